@@ -1,0 +1,250 @@
+//! Scripted demonstrators and the recordings they produce.
+
+use rand::{Rng, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use crate::env::{Env, Observation, SimError, Task};
+use crate::wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
+
+/// One recorded demonstration or rollout, in physical units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recording {
+    pub task: Task,
+    /// The style this episode was asked to show (wipe: base height in m, without noise).
+    pub style_value: f64,
+    /// Human-readable label of that style.
+    pub style_label: String,
+    /// The style the episode actually showed, by the task's style measure.
+    pub style_measured: f64,
+    /// Seed that produced this episode.
+    pub seed: u64,
+    pub fps: f64,
+    pub state_names: Vec<String>,
+    pub tactile_names: Vec<String>,
+    /// Per frame: state, tactile, grasp position, and the command sent at that frame.
+    pub states: Vec<Vec<f64>>,
+    pub tactile: Vec<Vec<f64>>,
+    pub grasp_pos: Vec<[f64; 3]>,
+    pub commands: Vec<Vec<f64>>,
+}
+
+impl Recording {
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// The reference's action: the next-state delta (zero at the last frame, "stop").
+    pub fn actions(&self) -> Vec<Vec<f64>> {
+        (0..self.len())
+            .map(|t| {
+                if t + 1 < self.len() {
+                    self.states[t + 1]
+                        .iter()
+                        .zip(&self.states[t])
+                        .map(|(a, b)| a - b)
+                        .collect()
+                } else {
+                    vec![0.0; self.states[t].len()]
+                }
+            })
+            .collect()
+    }
+
+    /// Mean of one tactile channel over all frames.
+    pub fn mean_tactile(&self, channel: usize) -> f64 {
+        if self.tactile.is_empty() {
+            return 0.0;
+        }
+        self.tactile.iter().map(|t| t[channel]).sum::<f64>() / self.tactile.len() as f64
+    }
+}
+
+/// Records observations and commands of a running episode.
+pub struct Recorder {
+    rec: Recording,
+}
+
+impl Recorder {
+    pub fn new(env: &dyn Env, seed: u64, style_value: f64, style_label: String) -> Self {
+        Self {
+            rec: Recording {
+                task: env.task(),
+                style_value,
+                style_label,
+                style_measured: f64::NAN,
+                seed,
+                fps: 1.0 / env.control_dt(),
+                state_names: env.state_names(),
+                tactile_names: env.tactile_names(),
+                states: Vec::new(),
+                tactile: Vec::new(),
+                grasp_pos: Vec::new(),
+                commands: Vec::new(),
+            },
+        }
+    }
+
+    /// Adds a frame: what was observed and the command then sent.
+    pub fn push(&mut self, obs: &Observation, command: &[f64]) {
+        self.rec.states.push(obs.state.clone());
+        self.rec.tactile.push(obs.tactile.clone());
+        self.rec.grasp_pos.push(obs.grasp_pos);
+        self.rec.commands.push(command.to_vec());
+    }
+
+    pub fn finish(mut self, style_measured: f64) -> Recording {
+        self.rec.style_measured = style_measured;
+        self.rec
+    }
+}
+
+/// How the wiping demonstrations are made (defaults follow the reference).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WipeDemoConfig {
+    /// Base wiping heights: grasp-frame height above the table (m).
+    pub heights: Vec<f64>,
+    pub per_style: usize,
+    /// Uniform noise (± m) on each demonstration's height.
+    pub height_noise: f64,
+    /// The descent also moves this far along +x (m), so the cloth lands behind the gripper.
+    pub approach_dx: f64,
+    /// Length of the sweep along +x (m).
+    pub sweep_length: f64,
+    /// Tool speed (m/s) of the descent and the sweep.
+    pub speed: f64,
+    /// Fewest control steps of one straight-line move (the reference's 10).
+    pub min_steps: usize,
+    /// How far past the start the grasp must be for a frame to count as sweeping (m).
+    pub sweep_threshold: f64,
+}
+
+impl Default for WipeDemoConfig {
+    fn default() -> Self {
+        Self {
+            heights: vec![0.05, 0.075, 0.10, 0.125, 0.15],
+            per_style: 6,
+            height_noise: 0.01,
+            approach_dx: 0.0,
+            sweep_length: 0.25,
+            speed: 0.1,
+            min_steps: 10,
+            sweep_threshold: 0.01,
+        }
+    }
+}
+
+/// Derives independent per-episode seeds from one dataset seed (SplitMix64).
+pub fn derive_seed(seed: u64, index: u64) -> u64 {
+    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(index.wrapping_add(1)));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Label of a wiping height.
+pub fn wipe_label(height: f64) -> String {
+    format!("height {height:.3} m")
+}
+
+/// The scripted wiping demonstrator: from the start pose, descend in a straight line to the
+/// wiping height, then sweep `sweep_length` along +x at constant height, with joint targets
+/// from inverse kinematics at every control step.
+pub struct WipeDemonstrator {
+    pub config: WipeDemoConfig,
+}
+
+impl WipeDemonstrator {
+    pub fn new(config: WipeDemoConfig) -> Self {
+        Self { config }
+    }
+
+    /// Waypoints (world) of one demonstration at height `h` above the table, starting at `start`.
+    pub fn waypoints(&self, env: &WipeEnv, start: [f64; 3], h: f64) -> Vec<[f64; 3]> {
+        let step = self.config.speed * env.control_dt();
+        let mut points = Vec::new();
+        let line = |from: [f64; 3], to: [f64; 3], points: &mut Vec<[f64; 3]>| {
+            let d =
+                ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2))
+                    .sqrt();
+            let n = ((d / step).floor() as usize).max(self.config.min_steps);
+            for k in 1..=n {
+                let a = k as f64 / n as f64;
+                points.push([0, 1, 2].map(|i| from[i] + a * (to[i] - from[i])));
+            }
+        };
+        let low = [start[0] + self.config.approach_dx, start[1], TABLE_TOP + h];
+        let end = [low[0] + self.config.sweep_length, start[1], TABLE_TOP + h];
+        line(start, low, &mut points);
+        line(low, end, &mut points);
+        points
+    }
+
+    /// One demonstration at base height `base` (noise drawn from `seed`).
+    pub fn demonstrate(
+        &self,
+        env: &mut WipeEnv,
+        base: f64,
+        seed: u64,
+    ) -> Result<Recording, SimError> {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let noise = self.config.height_noise;
+        let h = if noise > 0.0 {
+            base + rng.random_range(-noise..=noise)
+        } else {
+            base
+        };
+        let reset_seed = rng.random::<u64>();
+        let mut obs = env.reset(reset_seed)?;
+        let start = obs.grasp_pos;
+        let mut recorder = Recorder::new(env, seed, base, wipe_label(base));
+        let mut q = env.arm_joints();
+        let grip = env.config().grip_opening;
+        for p in self.waypoints(env, start, h) {
+            q = env.solve_ik(&q, p)?;
+            let mut command = q.to_vec();
+            command.push(grip);
+            recorder.push(&obs, &command);
+            obs = env.step(&command)?;
+        }
+        let hold = env.last_command().to_vec();
+        recorder.push(&obs, &hold);
+        let positions = &recorder.rec.grasp_pos;
+        let measured = wipe_style(
+            positions,
+            start[0] + self.config.approach_dx,
+            self.config.sweep_threshold,
+        )
+        .unwrap_or(f64::NAN);
+        Ok(recorder.finish(measured))
+    }
+
+    /// All demonstrations: `per_style` for each height, seeded from `seed`, in style order.
+    pub fn generate(
+        &self,
+        scene: &WipeSceneConfig,
+        seed: u64,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Vec<Recording>, SimError> {
+        if self.config.heights.is_empty() || self.config.per_style == 0 {
+            return Err(SimError::Config(
+                "no heights or zero demonstrations per style".into(),
+            ));
+        }
+        let mut env = WipeEnv::new(scene.clone())?;
+        let total = self.config.heights.len() * self.config.per_style;
+        let mut out = Vec::with_capacity(total);
+        for (si, &h) in self.config.heights.iter().enumerate() {
+            for k in 0..self.config.per_style {
+                let index = (si * self.config.per_style + k) as u64;
+                out.push(self.demonstrate(&mut env, h, derive_seed(seed, index))?);
+                progress(out.len(), total);
+            }
+        }
+        Ok(out)
+    }
+}

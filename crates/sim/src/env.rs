@@ -1,0 +1,241 @@
+//! The interface every task (simulated or, later, a real robot) offers to demonstrators and policies.
+
+use serde::{Deserialize, Serialize};
+
+/// Errors of the simulation layer. Every message names what was wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    #[error("MuJoCo rejected the {task} scene: {message}")]
+    Model { task: &'static str, message: String },
+    #[error("the scene has no {kind} named '{name}'")]
+    MissingElement { kind: &'static str, name: String },
+    #[error("command has {got} values, the {task} robot expects {expected}")]
+    CommandDimension {
+        task: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    #[error("command value {index} is not finite ({value})")]
+    NonFiniteCommand { index: usize, value: f64 },
+    #[error("observation field '{field}' value {index} is not finite ({value})")]
+    NonFiniteObservation {
+        field: &'static str,
+        index: usize,
+        value: f64,
+    },
+    #[error("the physics diverged at t = {time:.3} s ({detail})")]
+    Diverged { time: f64, detail: String },
+    #[error("inverse kinematics did not reach the target {target:?}: residual {residual:.2e}")]
+    Unreachable { target: [f64; 3], residual: f64 },
+    #[error("invalid configuration: {0}")]
+    Config(String),
+}
+
+/// Which task a scene, dataset or model belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Task {
+    Wipe,
+    Fold,
+}
+
+impl Task {
+    pub fn name(self) -> &'static str {
+        match self {
+            Task::Wipe => "wipe",
+            Task::Fold => "fold",
+        }
+    }
+
+    /// The natural-language task string stored with datasets.
+    pub fn description(self) -> &'static str {
+        match self {
+            Task::Wipe => "wipe the table with the cloth",
+            Task::Fold => "fold the cloth together with the partner",
+        }
+    }
+
+    /// The physical unit of this task's style value.
+    pub fn style_unit(self) -> &'static str {
+        match self {
+            Task::Wipe => "m (grasp height above the table)",
+            Task::Fold => "tightness (0 loosest, 1 tightest)",
+        }
+    }
+}
+
+impl std::str::FromStr for Task {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "wipe" => Ok(Task::Wipe),
+            "fold" => Ok(Task::Fold),
+            other => Err(format!("unknown task '{other}' (expected wipe or fold)")),
+        }
+    }
+}
+
+/// What the robot senses at one control step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Observation {
+    /// Proprioception: arm joint positions (rad) followed by the gripper state.
+    pub state: Vec<f64>,
+    /// Tactile forces in newtons (task-specific layout, see [`Env::tactile_names`]).
+    pub tactile: Vec<f64>,
+    /// Optional image features; `None` when the task records no images.
+    pub image: Option<Vec<f32>>,
+    /// World position of the grasp frame (m), used by style measures.
+    pub grasp_pos: [f64; 3],
+    /// Simulated time since reset (s).
+    pub time: f64,
+}
+
+impl Observation {
+    /// Rejects NaN or infinite values, so nothing non-finite reaches a policy.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let fields: [(&'static str, &[f64]); 3] = [
+            ("state", &self.state),
+            ("tactile", &self.tactile),
+            ("grasp_pos", &self.grasp_pos),
+        ];
+        for (field, values) in fields {
+            if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(SimError::NonFiniteObservation {
+                    field,
+                    index,
+                    value,
+                });
+            }
+        }
+        if let Some(image) = &self.image {
+            if let Some((index, &value)) = image.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(SimError::NonFiniteObservation {
+                    field: "image",
+                    index,
+                    value: value as f64,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Joint position and velocity limits from the robot description.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointLimits {
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    /// Maximum speed per command dimension (rad/s or m/s).
+    pub velocity: Vec<f64>,
+}
+
+impl JointLimits {
+    pub fn dim(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Clamps a command into the position limits and into what the velocity limits allow within
+    /// `dt` of the previous command. Rejects a wrong dimension or a non-finite value.
+    pub fn filter(
+        &self,
+        task: Task,
+        previous: &[f64],
+        command: &[f64],
+        dt: f64,
+    ) -> Result<Vec<f64>, SimError> {
+        if command.len() != self.dim() {
+            return Err(SimError::CommandDimension {
+                task: task.name(),
+                expected: self.dim(),
+                got: command.len(),
+            });
+        }
+        if let Some((index, &value)) = command.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SimError::NonFiniteCommand { index, value });
+        }
+        Ok(command
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let step = self.velocity[i] * dt;
+                let rate_limited = c.clamp(previous[i] - step, previous[i] + step);
+                rate_limited.clamp(self.lower[i], self.upper[i])
+            })
+            .collect())
+    }
+}
+
+/// A task environment: reset with a seed, then step with absolute joint-target commands at the
+/// control rate. Implemented by the simulated tasks and, later, by real robots.
+pub trait Env {
+    fn task(&self) -> Task;
+    /// Control period in seconds (one `step`).
+    fn control_dt(&self) -> f64;
+    /// Names of the state dimensions.
+    fn state_names(&self) -> Vec<String>;
+    /// Names of the tactile dimensions.
+    fn tactile_names(&self) -> Vec<String>;
+    fn limits(&self) -> &JointLimits;
+    /// Puts the task in its initial situation (seeded) and returns the first observation.
+    fn reset(&mut self, seed: u64) -> Result<Observation, SimError>;
+    /// Applies one command (absolute joint targets, passed through [`JointLimits::filter`]) for
+    /// one control period and returns the next observation.
+    fn step(&mut self, command: &[f64]) -> Result<Observation, SimError>;
+    /// The command actually applied at the last step (after the safety filter).
+    fn last_command(&self) -> &[f64];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> JointLimits {
+        JointLimits {
+            lower: vec![-1.0, 0.0],
+            upper: vec![1.0, 0.04],
+            velocity: vec![2.0, 0.1],
+        }
+    }
+
+    #[test]
+    fn filter_clamps_position_and_rate() {
+        let out = limits()
+            .filter(Task::Wipe, &[0.0, 0.02], &[5.0, -1.0], 0.05)
+            .unwrap();
+        assert!((out[0] - 0.1).abs() < 1e-12, "rate limit 2 rad/s × 0.05 s");
+        assert!((out[1] - 0.015).abs() < 1e-12);
+        let out = limits()
+            .filter(Task::Wipe, &[0.95, 0.02], &[1.5, 0.02], 1.0)
+            .unwrap();
+        assert_eq!(out[0], 1.0, "position limit");
+    }
+
+    #[test]
+    fn filter_rejects_nan_and_dimension() {
+        assert!(matches!(
+            limits().filter(Task::Wipe, &[0.0, 0.0], &[f64::NAN, 0.0], 0.05),
+            Err(SimError::NonFiniteCommand { index: 0, .. })
+        ));
+        assert!(matches!(
+            limits().filter(Task::Wipe, &[0.0, 0.0], &[0.0], 0.05),
+            Err(SimError::CommandDimension {
+                expected: 2,
+                got: 1,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn observation_validation_names_the_field() {
+        let obs = Observation {
+            state: vec![0.0, 1.0],
+            tactile: vec![0.0, f64::INFINITY],
+            image: None,
+            grasp_pos: [0.0; 3],
+            time: 0.0,
+        };
+        let err = obs.validate().unwrap_err().to_string();
+        assert!(err.contains("tactile") && err.contains("1"), "{err}");
+    }
+}

@@ -1,0 +1,14 @@
+//! `sim` owns the physics: the MuJoCo scenes (MJCF kept as data files in `assets/`), the [`Env`]
+//! interface shared by demonstrators, policy rollouts and later real robots, the scripted
+//! demonstrators, and each task's style measure in physical units. It knows nothing of datasets,
+//! models or language; it must never normalise tactile readings (they are newtons).
+
+pub mod demo;
+pub mod env;
+pub mod ik;
+pub mod math;
+pub mod wipe;
+
+pub use demo::{derive_seed, Recorder, Recording, WipeDemoConfig, WipeDemonstrator};
+pub use env::{Env, JointLimits, Observation, SimError, Task};
+pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
