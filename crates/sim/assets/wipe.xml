@@ -3,11 +3,11 @@
      and the reference's 6 ft x 3 ft x 34 in table. Placeholders {{...}} are filled by sim::wipe. -->
 <mujoco model="tacstyle_wipe">
   <compiler angle="radian" eulerseq="XYZ" autolimits="true"/>
-  <option timestep="{{timestep}}" gravity="0 0 -9.81" integrator="Euler" iterations="{{iterations}}" cone="elliptic" jacobian="sparse"/>
+  <option timestep="{{timestep}}" gravity="0 0 -9.81" integrator="Euler" iterations="{{iterations}}" cone="pyramidal" solver="CG"/>
   <size memory="16M"/>
   <default>
-    <default class="arm"><joint damping="{{kd}}" armature="0.1" frictionloss="0.1"/></default>
-    <default class="wrist"><joint damping="{{kd_wrist}}" armature="0.05" frictionloss="0.05"/><position kp="{{kp_wrist}}"/></default>
+    <default class="arm"><joint damping="{{kd}}" armature="0.1"/></default>
+    <default class="wrist"><joint damping="{{kd_wrist}}" armature="0.05"/><position kp="{{kp_wrist}}"/></default>
     <geom contype="0" conaffinity="0" rgba="0.75 0.75 0.78 1"/>
     <position kp="{{kp}}"/>
   </default>

@@ -84,7 +84,7 @@ impl Default for WipeSceneConfig {
         Self {
             timestep: 0.001,
             control_hz: 20.0,
-            solver_iterations: 50,
+            solver_iterations: 20,
             cloth_side: 0.14,
             cloth_count: 5,
             cloth_mass: 0.1,
@@ -211,6 +211,8 @@ pub struct WipeEnv {
     command: Vec<f64>,
     substeps: usize,
     expected_time: f64,
+    physics_steps: u64,
+    physics_time: std::time::Duration,
 }
 
 fn id(
@@ -285,9 +287,16 @@ impl WipeEnv {
             command: vec![0.0; 7],
             substeps,
             expected_time: 0.0,
+            physics_steps: 0,
+            physics_time: std::time::Duration::ZERO,
         };
         env.reset(0)?;
         Ok(env)
+    }
+
+    /// Physics steps run since creation, and the wall time they took (tactile readout included).
+    pub fn physics_counters(&self) -> (u64, std::time::Duration) {
+        (self.physics_steps, self.physics_time)
     }
 
     pub fn config(&self) -> &WipeSceneConfig {
@@ -377,6 +386,7 @@ impl WipeEnv {
     /// Runs `n` physics steps and returns the mean tactile reading over them.
     fn advance(&mut self, n: usize) -> Result<[f64; 3], SimError> {
         let mut sum = [0.0; 3];
+        let started = std::time::Instant::now();
         for _ in 0..n {
             self.data.step();
             self.expected_time += self.config.timestep;
@@ -385,6 +395,8 @@ impl WipeEnv {
                 sum[k] += t[k];
             }
         }
+        self.physics_time += started.elapsed();
+        self.physics_steps += n as u64;
         let time = self.data.ffi().time;
         if (time - self.expected_time).abs() > 0.5 * self.config.timestep {
             return Err(SimError::Diverged {

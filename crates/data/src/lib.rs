@@ -1,0 +1,47 @@
+//! `data` owns datasets on disk: the LeRobot v3 layout (parquet + `meta/info.json`), the
+//! [`Episode`] type that demonstrations are stored as, and normalisation-ready statistics. It
+//! reads back exactly what it writes and rejects anything malformed with an error naming the
+//! file and the field; it never panics on user data and never writes a half-finished dataset.
+
+mod episode;
+mod error;
+mod lerobot;
+mod stats;
+
+pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
+pub use error::DataError;
+pub use lerobot::{
+    timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH,
+    EPISODES_PATH, INFO_PATH, STATS_PATH, TASKS_PATH,
+};
+pub use stats::FeatureStats;
+
+/// Builds a dataset from simulator recordings of one task.
+pub fn dataset_from_recordings(
+    recordings: &[sim::Recording],
+    seed: u64,
+) -> Result<Dataset, DataError> {
+    let first = recordings.first().ok_or_else(|| DataError::Invalid {
+        path: std::path::PathBuf::from("<recordings>"),
+        message: "no recordings".into(),
+    })?;
+    let fps = first.fps.round() as u32;
+    Ok(Dataset {
+        fps,
+        robot_type: "fairino_fr5_sim".into(),
+        names: FeatureNames {
+            state: first.state_names.clone(),
+            tactile: first.tactile_names.clone(),
+        },
+        meta: TacStyleInfo {
+            task: first.task.name().into(),
+            style_unit: first.task.style_unit().into(),
+            seed,
+        },
+        episodes: recordings
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Episode::from_recording(i, r))
+            .collect(),
+    })
+}
