@@ -282,7 +282,7 @@ impl Dataset {
         Ok(())
     }
 
-    fn write_into(&self, root: &Path) -> Result<(), DataError> {
+    pub(crate) fn write_into(&self, root: &Path) -> Result<(), DataError> {
         for sub in ["meta/episodes/chunk-000", "data/chunk-000"] {
             let p = root.join(sub);
             std::fs::create_dir_all(&p).map_err(|e| DataError::io(&p, e))?;

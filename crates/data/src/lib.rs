@@ -45,3 +45,10 @@ pub fn dataset_from_recordings(
             .collect(),
     })
 }
+
+/// Writes `dataset` into `dir` without validating it first, as a foreign or faulty writer might.
+/// Only for testing the reader's checks.
+#[doc(hidden)]
+pub fn write_unvalidated(dataset: &Dataset, dir: &std::path::Path) -> Result<(), DataError> {
+    dataset.write_into(dir)
+}
