@@ -162,7 +162,7 @@ struct StyleSummary {
 fn summarize(ds: &data::Dataset) -> Vec<StyleSummary> {
     let mut styles: Vec<f64> = Vec::new();
     for e in &ds.episodes {
-        if !styles.iter().any(|s| *s == e.style_value) {
+        if !styles.contains(&e.style_value) {
             styles.push(e.style_value);
         }
     }

@@ -462,6 +462,7 @@ impl Dataset {
     }
 
     /// Reads and validates a dataset written in this layout.
+    #[allow(clippy::needless_range_loop)]
     pub fn read(dir: &Path) -> Result<Self, DataError> {
         let info_path = dir.join(INFO_PATH);
         let text = std::fs::read_to_string(&info_path).map_err(|e| DataError::io(&info_path, e))?;

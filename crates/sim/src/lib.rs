@@ -3,6 +3,9 @@
 //! demonstrators, and each task's style measure in physical units. It knows nothing of datasets,
 //! models or language; it must never normalise tactile readings (they are newtons).
 
+// Index loops read better than iterator chains in the small fixed-size numerics here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod demo;
 pub mod env;
 pub mod ik;
