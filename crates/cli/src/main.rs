@@ -11,11 +11,7 @@ use serde::{Deserialize, Serialize};
 use sim::{WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig};
 
 #[derive(Parser)]
-#[command(
-    name = "tacstyle",
-    version,
-    about = "Tune how a tactile robot policy does its task, in plain language"
-)]
+#[command(name = "tacstyle", version, about = "Tune how a tactile robot policy does its task, in plain language")]
 struct Cli {
     /// Log level filter (also RUST_LOG), e.g. info, debug.
     #[arg(long, global = true, default_value = "warn")]
@@ -41,6 +37,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Train the style encoder and policy on a dataset.
+    Train(TrainArgs),
+    /// Run a trained policy in closed loop with style z and measure the style it achieves.
+    Rollout(RolloutArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -73,6 +73,56 @@ struct WipeDemosArgs {
 }
 
 #[derive(Args)]
+struct TrainArgs {
+    /// Dataset folder (LeRobot v3, from `tacstyle demos`).
+    #[arg(long)]
+    data: PathBuf,
+    /// Checkpoint folder to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// `ours` (λ from the preset) or `ours-p` (λ = 0).
+    #[arg(long, default_value = "ours")]
+    method: model::Method,
+    /// `default`, `reference`, or a TOML file with [model] and [train].
+    #[arg(long, default_value = "default")]
+    preset: String,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Override the preset's number of epochs.
+    #[arg(long)]
+    epochs: Option<usize>,
+    /// Continue an interrupted run in --out.
+    #[arg(long)]
+    resume: bool,
+    /// Stop after this many epochs (checkpointed, resumable).
+    #[arg(long)]
+    stop_after: Option<usize>,
+    /// Write one JSON line per epoch to this file.
+    #[arg(long)]
+    log_json: Option<PathBuf>,
+    /// CPU threads (default 1).
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+}
+
+#[derive(Args)]
+struct RolloutArgs {
+    #[arg(long)]
+    checkpoint: PathBuf,
+    /// Style latent (comma-separated for a multi-dimensional latent).
+    #[arg(long, allow_hyphen_values = true)]
+    z: String,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write the trajectory (every frame) as JSON.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
 struct DemoArgs {
     /// Where the demo writes its dataset.
     #[arg(long, default_value = "out/demo")]
@@ -91,6 +141,15 @@ enum BenchWhat {
         #[arg(long)]
         json: bool,
     },
+    /// Train-step time of the `reference` preset (T = 89, 200; batch 5) and control-step latency
+    /// with the cache and with full recompute, on one thread.
+    Train {
+        #[arg(long)]
+        json: bool,
+        /// Timed repetitions per measurement.
+        #[arg(long, default_value_t = 3)]
+        reps: usize,
+    },
 }
 
 /// `[scene]` and `[demo]` of a wiping config file.
@@ -105,8 +164,7 @@ fn load_wipe_config(path: Option<&Path>) -> Result<WipeConfigFile> {
     let Some(path) = path else {
         return Ok(WipeConfigFile::default());
     };
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("reading config {}", path.display()))?;
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading config {}", path.display()))?;
     toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))
 }
 
@@ -121,28 +179,16 @@ fn progress(total: usize, what: &str) -> ProgressBar {
     bar
 }
 
-fn generate_wipe(
-    cfg: &WipeConfigFile,
-    seed: u64,
-    out: &Path,
-    overwrite: bool,
-) -> Result<data::Dataset> {
+fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
     let demonstrator = WipeDemonstrator::new(cfg.demo.clone());
     let total = cfg.demo.heights.len() * cfg.demo.per_style;
     let bar = progress(total, "demonstrations");
     let t0 = Instant::now();
-    let recordings =
-        demonstrator.generate(&cfg.scene, seed, |done, _| bar.set_position(done as u64))?;
+    let recordings = demonstrator.generate(&cfg.scene, seed, |done, _| bar.set_position(done as u64))?;
     bar.finish_and_clear();
-    tracing::info!(
-        episodes = recordings.len(),
-        seconds = t0.elapsed().as_secs_f64(),
-        "generated"
-    );
+    tracing::info!(episodes = recordings.len(), seconds = t0.elapsed().as_secs_f64(), "generated");
     let dataset = data::dataset_from_recordings(&recordings, seed)?;
-    dataset
-        .write(out, overwrite)
-        .with_context(|| format!("writing dataset {}", out.display()))?;
+    dataset.write(out, overwrite).with_context(|| format!("writing dataset {}", out.display()))?;
     Ok(dataset)
 }
 
@@ -170,8 +216,7 @@ fn summarize(ds: &data::Dataset) -> Vec<StyleSummary> {
     styles
         .iter()
         .map(|&s| {
-            let eps: Vec<&data::Episode> =
-                ds.episodes.iter().filter(|e| e.style_value == s).collect();
+            let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| e.style_value == s).collect();
             let n = eps.len() as f64;
             let sweep = |e: &data::Episode| e.mean_tactile(0, &e.sweep_frames(0.01));
             StyleSummary {
@@ -181,11 +226,7 @@ fn summarize(ds: &data::Dataset) -> Vec<StyleSummary> {
                 mean_length: eps.iter().map(|e| e.len() as f64).sum::<f64>() / n,
                 mean_measured_style: eps.iter().map(|e| e.style_measured).sum::<f64>() / n,
                 mean_tactile_normal_sweep: eps.iter().map(|e| sweep(e)).sum::<f64>() / n,
-                mean_tactile_normal_episode: eps
-                    .iter()
-                    .map(|e| e.mean_tactile(0, &[]))
-                    .sum::<f64>()
-                    / n,
+                mean_tactile_normal_episode: eps.iter().map(|e| e.mean_tactile(0, &[])).sum::<f64>() / n,
             }
         })
         .collect()
@@ -249,10 +290,7 @@ fn inspect(dir: &Path, json: bool) -> Result<()> {
     }
     print_summary(&ds, dir);
     println!();
-    println!(
-        "{:>4} {:>8} {:>7} {:>10} {:>14}",
-        "ep", "style", "length", "measured", "normal sweep N"
-    );
+    println!("{:>4} {:>8} {:>7} {:>10} {:>14}", "ep", "style", "length", "measured", "normal sweep N");
     for e in &ds.episodes {
         println!(
             "{:>4} {:>8.3} {:>7} {:>10.4} {:>14.3}",
@@ -271,10 +309,7 @@ fn bench_sim(per_style: usize, json: bool) -> Result<()> {
         bail!("--per-style must be at least 1");
     }
     let scene = WipeSceneConfig::default();
-    let demo = WipeDemoConfig {
-        per_style,
-        ..Default::default()
-    };
+    let demo = WipeDemoConfig { per_style, ..Default::default() };
     let demonstrator = WipeDemonstrator::new(demo.clone());
     let mut env = WipeEnv::new(scene.clone())?;
     let mut rows = Vec::new();
@@ -282,11 +317,7 @@ fn bench_sim(per_style: usize, json: bool) -> Result<()> {
     for (i, &h) in demo.heights.iter().enumerate() {
         let (a_steps, a_time) = env.physics_counters();
         for k in 0..per_style {
-            demonstrator.demonstrate(
-                &mut env,
-                h,
-                sim::derive_seed(0, (i * per_style + k) as u64),
-            )?;
+            demonstrator.demonstrate(&mut env, h, sim::derive_seed(0, (i * per_style + k) as u64))?;
         }
         let (b_steps, b_time) = env.physics_counters();
         let steps = b_steps - a_steps;
@@ -320,10 +351,7 @@ fn bench_sim(per_style: usize, json: bool) -> Result<()> {
             scene.cloth_count, scene.cloth_count, scene.timestep
         );
         for (h, s, t) in &rows {
-            println!(
-                "  height {h:.3} m: {:>8.0} steps/s ({s} steps)",
-                *s as f64 / t
-            );
+            println!("  height {h:.3} m: {:>8.0} steps/s ({s} steps)", *s as f64 / t);
         }
         println!("  all: {rate:.0} steps/s over {total_steps} steps in {total_secs:.2} s");
     }
@@ -335,10 +363,7 @@ fn main() {
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .or_else(|_| tracing_subscriber::EnvFilter::try_new(&cli.log))
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .init();
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
     if let Err(e) = run(cli.command) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
@@ -360,9 +385,7 @@ fn run(command: Command) -> Result<()> {
             );
             Ok(())
         }
-        Command::Demos {
-            task: DemosTask::Wipe(args),
-        } => {
+        Command::Demos { task: DemosTask::Wipe(args) } => {
             let mut cfg = load_wipe_config(args.config.as_deref())?;
             if let Some(k) = args.per_style {
                 cfg.demo.per_style = k;
@@ -372,8 +395,165 @@ fn run(command: Command) -> Result<()> {
             Ok(())
         }
         Command::Inspect { dir, json } => inspect(&dir, json),
-        Command::Bench {
-            what: BenchWhat::Sim { per_style, json },
-        } => bench_sim(per_style, json),
+        Command::Bench { what: BenchWhat::Sim { per_style, json } } => bench_sim(per_style, json),
+        Command::Bench { what: BenchWhat::Train { json, reps } } => {
+            set_threads(1)?;
+            bench_train(json, reps)
+        }
+        Command::Train(args) => train_cmd(args),
+        Command::Rollout(args) => rollout_cmd(args),
     }
+}
+
+fn set_threads(n: usize) -> Result<()> {
+    if n == 0 {
+        bail!("--threads must be at least 1");
+    }
+    // A second call (tests in one process) keeps the first pool; that is fine.
+    let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+    Ok(())
+}
+
+fn train_cmd(args: TrainArgs) -> Result<()> {
+    set_threads(args.threads)?;
+    let mut preset = model::Preset::load(&args.preset)?;
+    if let Some(e) = args.epochs {
+        preset.train.epochs = e;
+    }
+    let ds = data::Dataset::read(&args.data)?;
+    let opts =
+        model::TrainOptions { method: args.method, seed: args.seed, resume: args.resume, stop_after: args.stop_after };
+    let bar = progress(preset.train.epochs, "training");
+    let mut log_file = match &args.log_json {
+        Some(p) => Some(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?,
+        )),
+        None => None,
+    };
+    let mut log_error = None;
+    let summary = model::train(&ds, &args.data, &preset, &opts, &args.out, |log| {
+        bar.set_position(log.epoch as u64);
+        bar.set_message(format!("loss {:.4} bc {:.4} prop {:.4} β {:.3}", log.loss, log.bc, log.prop, log.beta));
+        if let Some(f) = log_file.as_mut() {
+            use std::io::Write;
+            let line = serde_json::to_string(log).unwrap_or_default();
+            if let Err(e) = writeln!(f, "{line}").and_then(|_| f.flush()) {
+                log_error = Some(e);
+            }
+        }
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = log_error {
+        bail!("writing the JSON log: {e}");
+    }
+    if !summary.finished {
+        println!("stopped after {} epochs; continue with --resume", summary.epochs_done);
+        return Ok(());
+    }
+    let meta = model::CheckpointMeta::load(&args.out)?;
+    let l = &meta.latents;
+    println!(
+        "trained {} ({}) for {} epochs in {:.1} s → {}",
+        meta.config.method.name(),
+        args.preset,
+        summary.epochs_done,
+        summary.seconds,
+        args.out.display()
+    );
+    if let Some(last) = &summary.last {
+        println!("final loss {:.5} (bc {:.5}, prop {:.5}, β {:.3})", last.loss, last.bc, last.prop, last.beta);
+    }
+    println!("z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}", l.z_min, l.z_max, l.z_min_label, l.z_max_label);
+    for s in &l.styles {
+        println!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
+    }
+    Ok(())
+}
+
+fn parse_z(text: &str) -> Result<Vec<f64>> {
+    let z: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().with_context(|| format!("--z: '{v}' is not a number")))
+        .collect::<Result<_>>()?;
+    if let Some(v) = z.iter().find(|v| !v.is_finite()) {
+        bail!("--z: {v} is not finite");
+    }
+    Ok(z)
+}
+
+fn rollout_cmd(args: RolloutArgs) -> Result<()> {
+    set_threads(1)?;
+    let z = parse_z(&args.z)?;
+    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    let mut env = eval::env_for(&runner.meta.config.task)?;
+    let result = eval::rollout(&mut runner, &mut env, &z, args.seed, args.out.is_some())?;
+    if let Some(path) = &args.out {
+        let text = serde_json::to_string_pretty(&result)?;
+        model::checkpoint::write_atomic(path, text.as_bytes())?;
+    }
+    let (lo, hi) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
+    let in_range = z[0] >= lo && z[0] <= hi;
+    if args.json {
+        let mut v = serde_json::to_value(&result)?;
+        if let Some(o) = v.as_object_mut() {
+            o.remove("frames");
+            o.insert("z_min".into(), lo.into());
+            o.insert("z_max".into(), hi.into());
+            o.insert("z_in_range".into(), in_range.into());
+        }
+        println!("{}", serde_json::to_string(&v)?);
+        return Ok(());
+    }
+    if !in_range {
+        eprintln!("warning: z = {} is outside the trained range [{lo:.4}, {hi:.4}]", z[0]);
+    }
+    match result.achieved_style {
+        Some(s) => println!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
+        None => println!("the rollout never swept; no style measured ({} steps)", result.steps),
+    }
+    println!(
+        "tactile: mean normal over the sweep {:.3} N, max {:.3} N, means per channel {:?} N",
+        result.mean_tactile_normal,
+        result.max_tactile_normal,
+        result.mean_tactile.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>()
+    );
+    if let Some(p) = &args.out {
+        println!("trajectory written to {}", p.display());
+    }
+    Ok(())
+}
+
+fn bench_train(json: bool, reps: usize) -> Result<()> {
+    let reps = reps.max(1);
+    let preset = model::Preset::load("reference")?;
+    let b = model::bench::Bench::new(&preset, 7, 3, 0)?;
+    let mut train_ms = serde_json::Map::new();
+    for t in [89usize, 200] {
+        let ms = b.train_step_ms(t, preset.train.batch_size, reps)?;
+        train_ms.insert(t.to_string(), ms.into());
+    }
+    let (cached, full) = b.control_step_ms(110, reps)?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "preset": "reference",
+                "threads": 1,
+                "batch": preset.train.batch_size,
+                "train_step_ms": train_ms,
+                "control_step_ms": {"cached": cached, "full_110": full},
+            })
+        );
+    } else {
+        println!("reference preset (d_model 256, 4 layers, 4 heads, FF 1024, GRU 128), one thread:");
+        for (t, ms) in &train_ms {
+            println!(
+                "  train step, batch {} at T = {t}: {:.1} ms",
+                preset.train.batch_size,
+                ms.as_f64().unwrap_or(f64::NAN)
+            );
+        }
+        println!("  control step at 110 steps of history: cached {cached:.3} ms, full recompute {full:.1} ms");
+    }
+    Ok(())
 }

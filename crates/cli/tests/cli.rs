@@ -35,7 +35,13 @@ fn demos_then_inspect_json() {
     assert!(firm > light + 0.05, "firm {firm} vs light {light}");
 
     // A second write to the same folder is refused unless asked for.
-    let again = tacstyle().args(["demos", "wipe", "--per-style", "1", "--config"]).arg(&cfg).arg("--out").arg(&out).output().unwrap();
+    let again = tacstyle()
+        .args(["demos", "wipe", "--per-style", "1", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(again.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&again.stderr).contains("already exists"));
 }
@@ -50,7 +56,13 @@ fn bad_inputs_give_clear_errors() {
 
     let cfg = tmp.path().join("bad.toml");
     std::fs::write(&cfg, "[scene]\ncloth_mas = 1.0\n").unwrap();
-    let run = tacstyle().args(["demos", "wipe", "--config"]).arg(&cfg).arg("--out").arg(tmp.path().join("o")).output().unwrap();
+    let run = tacstyle()
+        .args(["demos", "wipe", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(tmp.path().join("o"))
+        .output()
+        .unwrap();
     assert_eq!(run.status.code(), Some(1));
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("cloth_mas") && !err.contains("panicked"), "{err}");

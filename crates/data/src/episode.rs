@@ -38,11 +38,7 @@ impl Episode {
 
     /// Converts a simulator recording (f64, physical units) into a stored episode.
     pub fn from_recording(index: usize, rec: &sim::Recording) -> Self {
-        let f = |rows: &[Vec<f64>]| {
-            rows.iter()
-                .map(|r| r.iter().map(|&v| v as f32).collect())
-                .collect()
-        };
+        let f = |rows: &[Vec<f64>]| rows.iter().map(|r| r.iter().map(|&v| v as f32).collect()).collect();
         let grasp: Vec<Vec<f64>> = rec.grasp_pos.iter().map(|p| p.to_vec()).collect();
         Self {
             index,
@@ -65,25 +61,16 @@ impl Episode {
         let Some(first) = self.grasp_pos.first() else {
             return Vec::new();
         };
-        (0..self.len())
-            .filter(|&t| self.grasp_pos[t][0] - first[0] >= threshold)
-            .collect()
+        (0..self.len()).filter(|&t| self.grasp_pos[t][0] - first[0] >= threshold).collect()
     }
 
     /// Mean of tactile channel `channel` over the given frames (all frames when empty).
     pub fn mean_tactile(&self, channel: usize, frames: &[usize]) -> f64 {
-        let rows: Vec<usize> = if frames.is_empty() {
-            (0..self.len()).collect()
-        } else {
-            frames.to_vec()
-        };
+        let rows: Vec<usize> = if frames.is_empty() { (0..self.len()).collect() } else { frames.to_vec() };
         if rows.is_empty() {
             return 0.0;
         }
-        rows.iter()
-            .map(|&t| self.tactile[t][channel] as f64)
-            .sum::<f64>()
-            / rows.len() as f64
+        rows.iter().map(|&t| self.tactile[t][channel] as f64).sum::<f64>() / rows.len() as f64
     }
 }
 

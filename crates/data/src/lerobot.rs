@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use arrow_array::builder::{ListBuilder, StringBuilder};
 use arrow_array::{
-    Array, ArrayRef, FixedSizeListArray, Float32Array, Float64Array, Int64Array, ListArray,
-    RecordBatch, StringArray, UInt64Array,
+    Array, ArrayRef, FixedSizeListArray, Float32Array, Float64Array, Int64Array, ListArray, RecordBatch, StringArray,
+    UInt64Array,
 };
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -123,32 +123,11 @@ impl Dataset {
             Some(self.names.state.clone()),
         ];
         for ((f, d), n) in VECTOR_FEATURES.iter().zip(dims).zip(names) {
-            features.insert(
-                f.to_string(),
-                FeatureInfo {
-                    dtype: "float32".into(),
-                    shape: vec![d],
-                    names: n,
-                },
-            );
+            features.insert(f.to_string(), FeatureInfo { dtype: "float32".into(), shape: vec![d], names: n });
         }
-        features.insert(
-            "timestamp".into(),
-            FeatureInfo {
-                dtype: "float32".into(),
-                shape: vec![1],
-                names: None,
-            },
-        );
+        features.insert("timestamp".into(), FeatureInfo { dtype: "float32".into(), shape: vec![1], names: None });
         for k in ["frame_index", "episode_index", "index", "task_index"] {
-            features.insert(
-                k.into(),
-                FeatureInfo {
-                    dtype: "int64".into(),
-                    shape: vec![1],
-                    names: None,
-                },
-            );
+            features.insert(k.into(), FeatureInfo { dtype: "int64".into(), shape: vec![1], names: None });
         }
         let n = self.episodes.len();
         Info {
@@ -178,11 +157,8 @@ impl Dataset {
                 out.insert(f.to_string(), s);
             }
         }
-        let ts: Vec<[f32; 1]> = self
-            .episodes
-            .iter()
-            .flat_map(|e| (0..e.len()).map(|t| [timestamp(t, self.fps)]))
-            .collect();
+        let ts: Vec<[f32; 1]> =
+            self.episodes.iter().flat_map(|e| (0..e.len()).map(|t| [timestamp(t, self.fps)])).collect();
         if let Some(s) = FeatureStats::compute(ts.iter()) {
             out.insert("timestamp".into(), s);
         }
@@ -197,27 +173,17 @@ impl Dataset {
         let dims = self.dims();
         for (i, e) in self.episodes.iter().enumerate() {
             if e.index != i {
-                return Err(DataError::invalid(
-                    path,
-                    format!("episode {i} has index {}", e.index),
-                ));
+                return Err(DataError::invalid(path, format!("episode {i} has index {}", e.index)));
             }
             if e.is_empty() {
-                return Err(DataError::invalid(
-                    path,
-                    format!("episode {i} has no frames"),
-                ));
+                return Err(DataError::invalid(path, format!("episode {i} has no frames")));
             }
             for (f, d) in VECTOR_FEATURES.iter().zip(dims) {
                 let rows = Self::rows(e, f);
                 if rows.len() != e.len() {
                     return Err(DataError::invalid(
                         path,
-                        format!(
-                            "episode {i}: '{f}' has {} rows, not {}",
-                            rows.len(),
-                            e.len()
-                        ),
+                        format!("episode {i}: '{f}' has {} rows, not {}", rows.len(), e.len()),
                     ));
                 }
                 for (t, r) in rows.iter().enumerate() {
@@ -248,15 +214,9 @@ impl Dataset {
     pub fn write(&self, dir: &Path, overwrite: bool) -> Result<(), DataError> {
         self.validate(dir)?;
         if dir.exists() && !overwrite {
-            return Err(DataError::invalid(
-                dir,
-                "already exists (pass overwrite to replace it)",
-            ));
+            return Err(DataError::invalid(dir, "already exists (pass overwrite to replace it)"));
         }
-        let name = dir
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "dataset".into());
+        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "dataset".into());
         let parent = match dir.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -338,11 +298,7 @@ impl Dataset {
         let zeros = || Arc::new(Int64Array::from(vec![0i64; n])) as ArrayRef;
         let mut fields = vec![
             Field::new("episode_index", DataType::Int64, false),
-            Field::new(
-                "tasks",
-                DataType::List(Arc::new(Field::new("item", DataType::Utf8, true))),
-                false,
-            ),
+            Field::new("tasks", DataType::List(Arc::new(Field::new("item", DataType::Utf8, true))), false),
             Field::new("length", DataType::Int64, false),
             Field::new("dataset_from_index", DataType::Int64, false),
             Field::new("dataset_to_index", DataType::Int64, false),
@@ -358,27 +314,19 @@ impl Dataset {
         let mut columns: Vec<ArrayRef> = vec![
             Arc::new(Int64Array::from_iter_values(0..n as i64)),
             Arc::new(tasks.finish()),
-            Arc::new(Int64Array::from_iter_values(
-                self.episodes.iter().map(|e| e.len() as i64),
-            )),
+            Arc::new(Int64Array::from_iter_values(self.episodes.iter().map(|e| e.len() as i64))),
             Arc::new(Int64Array::from(from)),
             Arc::new(Int64Array::from(to)),
             zeros(),
             zeros(),
             zeros(),
             zeros(),
-            Arc::new(Float64Array::from_iter_values(
-                self.episodes.iter().map(|e| e.style_value),
+            Arc::new(Float64Array::from_iter_values(self.episodes.iter().map(|e| e.style_value))),
+            Arc::new(StringArray::from_iter_values(self.episodes.iter().map(|e| e.style_label.as_str()))),
+            Arc::new(Float64Array::from_iter(
+                self.episodes.iter().map(|e| e.style_measured.is_finite().then_some(e.style_measured)),
             )),
-            Arc::new(StringArray::from_iter_values(
-                self.episodes.iter().map(|e| e.style_label.as_str()),
-            )),
-            Arc::new(Float64Array::from_iter(self.episodes.iter().map(|e| {
-                e.style_measured.is_finite().then_some(e.style_measured)
-            }))),
-            Arc::new(UInt64Array::from_iter_values(
-                self.episodes.iter().map(|e| e.seed),
-            )),
+            Arc::new(UInt64Array::from_iter_values(self.episodes.iter().map(|e| e.seed))),
         ];
         // Per-episode statistics, flattened as LeRobot does: stats/<feature>/<stat>.
         let per_episode: Vec<BTreeMap<&str, FeatureStats>> = self
@@ -405,13 +353,8 @@ impl Dataset {
                     };
                     Some(v)
                 });
-                let list =
-                    ListArray::from_iter_primitive::<arrow_array::types::Float64Type, _, _>(values);
-                fields.push(Field::new(
-                    format!("stats/{f}/{stat}"),
-                    DataType::List(item),
-                    true,
-                ));
+                let list = ListArray::from_iter_primitive::<arrow_array::types::Float64Type, _, _>(values);
+                fields.push(Field::new(format!("stats/{f}/{stat}"), DataType::List(item), true));
                 columns.push(Arc::new(list));
             }
         }
@@ -419,11 +362,8 @@ impl Dataset {
     }
 
     fn data_schema(&self) -> Schema {
-        let mut fields: Vec<Field> = VECTOR_FEATURES
-            .iter()
-            .zip(self.dims())
-            .map(|(f, d)| Field::new(*f, fsl_type(d), false))
-            .collect();
+        let mut fields: Vec<Field> =
+            VECTOR_FEATURES.iter().zip(self.dims()).map(|(f, d)| Field::new(*f, fsl_type(d), false)).collect();
         fields.push(Field::new("timestamp", DataType::Float32, false));
         for k in ["frame_index", "episode_index", "index", "task_index"] {
             fields.push(Field::new(k, DataType::Int64, false));
@@ -445,14 +385,10 @@ impl Dataset {
                     .map_err(|err| DataError::parquet(path, err))?;
                 cols.push(Arc::new(list));
             }
-            cols.push(Arc::new(Float32Array::from_iter_values(
-                (0..n).map(|t| timestamp(t, self.fps)),
-            )));
+            cols.push(Arc::new(Float32Array::from_iter_values((0..n).map(|t| timestamp(t, self.fps)))));
             cols.push(Arc::new(Int64Array::from_iter_values(0..n as i64)));
             cols.push(Arc::new(Int64Array::from(vec![e.index as i64; n])));
-            cols.push(Arc::new(Int64Array::from_iter_values(
-                global..global + n as i64,
-            )));
+            cols.push(Arc::new(Int64Array::from_iter_values(global..global + n as i64)));
             let ti = tasks.iter().position(|t| *t == e.task).unwrap_or(0) as i64;
             cols.push(Arc::new(Int64Array::from(vec![ti; n])));
             global += n as i64;
@@ -466,30 +402,20 @@ impl Dataset {
     pub fn read(dir: &Path) -> Result<Self, DataError> {
         let info_path = dir.join(INFO_PATH);
         let text = std::fs::read_to_string(&info_path).map_err(|e| DataError::io(&info_path, e))?;
-        let info: Info = serde_json::from_str(&text).map_err(|e| DataError::Json {
-            path: info_path.clone(),
-            message: e.to_string(),
-        })?;
+        let info: Info = serde_json::from_str(&text)
+            .map_err(|e| DataError::Json { path: info_path.clone(), message: e.to_string() })?;
         if info.codebase_version != CODEBASE_VERSION {
             return Err(DataError::invalid(
                 &info_path,
-                format!(
-                    "codebase_version is '{}', this reader supports '{CODEBASE_VERSION}'",
-                    info.codebase_version
-                ),
+                format!("codebase_version is '{}', this reader supports '{CODEBASE_VERSION}'", info.codebase_version),
             ));
         }
         if info.fps == 0 {
             return Err(DataError::invalid(&info_path, "fps must be positive"));
         }
-        let meta = info
-            .tacstyle
-            .clone()
-            .ok_or_else(|| DataError::missing(&info_path, "tacstyle"))?;
+        let meta = info.tacstyle.clone().ok_or_else(|| DataError::missing(&info_path, "tacstyle"))?;
         let feature = |name: &str| -> Result<&FeatureInfo, DataError> {
-            info.features
-                .get(name)
-                .ok_or_else(|| DataError::missing(&info_path, &format!("features.{name}")))
+            info.features.get(name).ok_or_else(|| DataError::missing(&info_path, &format!("features.{name}")))
         };
         let state_info = feature(STATE)?;
         let tactile_info = feature(TACTILE)?;
@@ -507,15 +433,9 @@ impl Dataset {
             dims.push(fi.shape[0]);
         }
         let names_of = |fi: &FeatureInfo, d: usize| -> Vec<String> {
-            fi.names
-                .clone()
-                .filter(|n| n.len() == d)
-                .unwrap_or_else(|| (0..d).map(|i| format!("dim_{i}")).collect())
+            fi.names.clone().filter(|n| n.len() == d).unwrap_or_else(|| (0..d).map(|i| format!("dim_{i}")).collect())
         };
-        let names = FeatureNames {
-            state: names_of(state_info, dims[0]),
-            tactile: names_of(tactile_info, dims[1]),
-        };
+        let names = FeatureNames { state: names_of(state_info, dims[0]), tactile: names_of(tactile_info, dims[1]) };
         let expected_dims = [dims[0], dims[1], 3, dims[0], dims[0]];
         for ((f, d), e) in VECTOR_FEATURES.iter().zip(&dims).zip(expected_dims) {
             if *d != e {
@@ -562,7 +482,11 @@ impl Dataset {
                 if idx.value(i) != metas.len() as i64 {
                     return Err(DataError::invalid(
                         &ep_path,
-                        format!("episode_index {} where {} was expected (indices must be contiguous from 0)", idx.value(i), metas.len()),
+                        format!(
+                            "episode_index {} where {} was expected (indices must be contiguous from 0)",
+                            idx.value(i),
+                            metas.len()
+                        ),
                     ));
                 }
                 if len.value(i) <= 0 {
@@ -583,11 +507,7 @@ impl Dataset {
         if metas.len() != info.total_episodes {
             return Err(DataError::invalid(
                 &ep_path,
-                format!(
-                    "{} episodes, info.json says total_episodes = {}",
-                    metas.len(),
-                    info.total_episodes
-                ),
+                format!("{} episodes, info.json says total_episodes = {}", metas.len(), info.total_episodes),
             ));
         }
 
@@ -625,15 +545,9 @@ impl Dataset {
             for r in 0..b.num_rows() {
                 let row = global as usize;
                 let e = ei.value(r);
-                let ep = usize::try_from(e)
-                    .ok()
-                    .and_then(|e| episodes.get_mut(e))
-                    .ok_or_else(|| {
-                        DataError::invalid(
-                            &data_path,
-                            format!("row {row}: episode_index {e} has no episode"),
-                        )
-                    })?;
+                let ep = usize::try_from(e).ok().and_then(|e| episodes.get_mut(e)).ok_or_else(|| {
+                    DataError::invalid(&data_path, format!("row {row}: episode_index {e} has no episode"))
+                })?;
                 if gi.value(r) != global {
                     return Err(DataError::invalid(
                         &data_path,
@@ -654,17 +568,11 @@ impl Dataset {
                 if (ts.value(r) - expected_t).abs() > 1e-4 {
                     return Err(DataError::invalid(
                         &data_path,
-                        format!(
-                            "row {row}: timestamp {} is not frame_index / fps = {expected_t}",
-                            ts.value(r)
-                        ),
+                        format!("row {row}: timestamp {} is not frame_index / fps = {expected_t}", ts.value(r)),
                     ));
                 }
                 let task = tasks.get(&ti.value(r)).ok_or_else(|| {
-                    DataError::invalid(
-                        &data_path,
-                        format!("row {row}: task_index {} not in {TASKS_PATH}", ti.value(r)),
-                    )
+                    DataError::invalid(&data_path, format!("row {row}: task_index {} not in {TASKS_PATH}", ti.value(r)))
                 })?;
                 if ep.task.is_empty() {
                     ep.task = task.clone();
@@ -681,31 +589,17 @@ impl Dataset {
             if e.len() != m.length {
                 return Err(DataError::invalid(
                     &data_path,
-                    format!(
-                        "episode {} has {} frames, {EPISODES_PATH} says {}",
-                        e.index,
-                        e.len(),
-                        m.length
-                    ),
+                    format!("episode {} has {} frames, {EPISODES_PATH} says {}", e.index, e.len(), m.length),
                 ));
             }
         }
         if global as usize != info.total_frames {
             return Err(DataError::invalid(
                 &data_path,
-                format!(
-                    "{global} frames, info.json says total_frames = {}",
-                    info.total_frames
-                ),
+                format!("{global} frames, info.json says total_frames = {}", info.total_frames),
             ));
         }
-        Ok(Dataset {
-            fps: info.fps,
-            robot_type: info.robot_type.unwrap_or_default(),
-            names,
-            meta,
-            episodes,
-        })
+        Ok(Dataset { fps: info.fps, robot_type: info.robot_type.unwrap_or_default(), names, meta, episodes })
     }
 }
 
@@ -723,10 +617,8 @@ fn fsl_type(d: usize) -> DataType {
 }
 
 fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), DataError> {
-    let mut text = serde_json::to_string_pretty(value).map_err(|e| DataError::Json {
-        path: path.into(),
-        message: e.to_string(),
-    })?;
+    let mut text = serde_json::to_string_pretty(value)
+        .map_err(|e| DataError::Json { path: path.into(), message: e.to_string() })?;
     text.push('\n');
     std::fs::write(path, text).map_err(|e| DataError::io(path, e))
 }
@@ -734,17 +626,12 @@ fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), DataError> {
 fn write_parquet(path: &Path, schema: Schema, groups: Vec<Vec<ArrayRef>>) -> Result<(), DataError> {
     let schema = Arc::new(schema);
     let file = File::create(path).map_err(|e| DataError::io(path, e))?;
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .build();
-    let mut writer = ArrowWriter::try_new(file, schema.clone(), Some(props))
-        .map_err(|e| DataError::parquet(path, e))?;
+    let props = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
+    let mut writer =
+        ArrowWriter::try_new(file, schema.clone(), Some(props)).map_err(|e| DataError::parquet(path, e))?;
     for cols in groups {
-        let batch =
-            RecordBatch::try_new(schema.clone(), cols).map_err(|e| DataError::parquet(path, e))?;
-        writer
-            .write(&batch)
-            .map_err(|e| DataError::parquet(path, e))?;
+        let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| DataError::parquet(path, e))?;
+        writer.write(&batch).map_err(|e| DataError::parquet(path, e))?;
         // One row group per batch (per episode for the frame table).
         writer.flush().map_err(|e| DataError::parquet(path, e))?;
     }
@@ -758,31 +645,17 @@ fn read_parquet(path: &Path) -> Result<Vec<RecordBatch>, DataError> {
         .map_err(|e| DataError::parquet(path, e))?
         .build()
         .map_err(|e| DataError::parquet(path, e))?;
-    reader
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| DataError::parquet(path, e))
+    reader.collect::<Result<Vec<_>, _>>().map_err(|e| DataError::parquet(path, e))
 }
 
-fn column<'a, T: Array + 'static>(
-    path: &Path,
-    batch: &'a RecordBatch,
-    name: &str,
-) -> Result<&'a T, DataError> {
-    let col = batch
-        .column_by_name(name)
-        .ok_or_else(|| DataError::missing(path, name))?;
-    col.as_any()
-        .downcast_ref::<T>()
-        .ok_or_else(|| DataError::Type {
-            path: path.into(),
-            field: name.into(),
-            expected: std::any::type_name::<T>()
-                .rsplit("::")
-                .next()
-                .unwrap_or("array")
-                .to_string(),
-            got: col.data_type().to_string(),
-        })
+fn column<'a, T: Array + 'static>(path: &Path, batch: &'a RecordBatch, name: &str) -> Result<&'a T, DataError> {
+    let col = batch.column_by_name(name).ok_or_else(|| DataError::missing(path, name))?;
+    col.as_any().downcast_ref::<T>().ok_or_else(|| DataError::Type {
+        path: path.into(),
+        field: name.into(),
+        expected: std::any::type_name::<T>().rsplit("::").next().unwrap_or("array").to_string(),
+        got: col.data_type().to_string(),
+    })
 }
 
 fn vector_column(
@@ -795,30 +668,18 @@ fn vector_column(
     let list = column::<FixedSizeListArray>(path, batch, name)?;
     let got = list.value_length() as usize;
     if got != dim {
-        return Err(DataError::Shape {
-            path: path.into(),
-            field: name.into(),
-            expected: vec![dim],
-            got: vec![got],
-        });
+        return Err(DataError::Shape { path: path.into(), field: name.into(), expected: vec![dim], got: vec![got] });
     }
-    let values = list
-        .values()
-        .as_any()
-        .downcast_ref::<Float32Array>()
-        .ok_or_else(|| DataError::Type {
-            path: path.into(),
-            field: name.into(),
-            expected: "fixed_size_list<float32>".into(),
-            got: list.data_type().to_string(),
-        })?;
+    let values = list.values().as_any().downcast_ref::<Float32Array>().ok_or_else(|| DataError::Type {
+        path: path.into(),
+        field: name.into(),
+        expected: "fixed_size_list<float32>".into(),
+        got: list.data_type().to_string(),
+    })?;
     let mut out = Vec::with_capacity(list.len());
     for r in 0..list.len() {
         if list.is_null(r) {
-            return Err(DataError::invalid(
-                path,
-                format!("field '{name}' is null at row {}", first_row + r),
-            ));
+            return Err(DataError::invalid(path, format!("field '{name}' is null at row {}", first_row + r)));
         }
         let start = list.value_offset_at(r);
         let row: Vec<f32> = (start..start + dim).map(|i| values.value(i)).collect();

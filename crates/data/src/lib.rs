@@ -11,16 +11,13 @@ mod stats;
 pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
 pub use lerobot::{
-    timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH,
-    EPISODES_PATH, INFO_PATH, STATS_PATH, TASKS_PATH,
+    timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_PATH, INFO_PATH,
+    STATS_PATH, TASKS_PATH,
 };
 pub use stats::FeatureStats;
 
 /// Builds a dataset from simulator recordings of one task.
-pub fn dataset_from_recordings(
-    recordings: &[sim::Recording],
-    seed: u64,
-) -> Result<Dataset, DataError> {
+pub fn dataset_from_recordings(recordings: &[sim::Recording], seed: u64) -> Result<Dataset, DataError> {
     let first = recordings.first().ok_or_else(|| DataError::Invalid {
         path: std::path::PathBuf::from("<recordings>"),
         message: "no recordings".into(),
@@ -29,20 +26,9 @@ pub fn dataset_from_recordings(
     Ok(Dataset {
         fps,
         robot_type: "fairino_fr5_sim".into(),
-        names: FeatureNames {
-            state: first.state_names.clone(),
-            tactile: first.tactile_names.clone(),
-        },
-        meta: TacStyleInfo {
-            task: first.task.name().into(),
-            style_unit: first.task.style_unit().into(),
-            seed,
-        },
-        episodes: recordings
-            .iter()
-            .enumerate()
-            .map(|(i, r)| Episode::from_recording(i, r))
-            .collect(),
+        names: FeatureNames { state: first.state_names.clone(), tactile: first.tactile_names.clone() },
+        meta: TacStyleInfo { task: first.task.name().into(), style_unit: first.task.style_unit().into(), seed },
+        episodes: recordings.iter().enumerate().map(|(i, r)| Episode::from_recording(i, r)).collect(),
     })
 }
 
@@ -52,3 +38,6 @@ pub fn dataset_from_recordings(
 pub fn write_unvalidated(dataset: &Dataset, dir: &std::path::Path) -> Result<(), DataError> {
     dataset.write_into(dir)
 }
+
+/// One seed per item from one run seed (the same splitter the demonstrator uses).
+pub use sim::derive_seed;

@@ -41,13 +41,7 @@ impl FeatureStats {
             }
         }
         let std = var.iter().map(|v| (v / n as f64).sqrt()).collect();
-        Some(Self {
-            min,
-            max,
-            mean,
-            std,
-            count: vec![n],
-        })
+        Some(Self { min, max, mean, std, count: vec![n] })
     }
 }
 

@@ -7,14 +7,8 @@ use data::{DataError, Dataset, DATA_PATH, INFO_PATH};
 use sim::{WipeDemoConfig, WipeDemonstrator, WipeSceneConfig};
 
 fn small_dataset(seed: u64) -> Dataset {
-    let cfg = WipeDemoConfig {
-        heights: vec![0.05, 0.15],
-        per_style: 2,
-        ..Default::default()
-    };
-    let recs = WipeDemonstrator::new(cfg)
-        .generate(&WipeSceneConfig::default(), seed, |_, _| {})
-        .unwrap();
+    let cfg = WipeDemoConfig { heights: vec![0.05, 0.15], per_style: 2, ..Default::default() };
+    let recs = WipeDemonstrator::new(cfg).generate(&WipeSceneConfig::default(), seed, |_, _| {}).unwrap();
     data::dataset_from_recordings(&recs, seed).unwrap()
 }
 
@@ -27,10 +21,7 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
             if p.is_dir() {
                 stack.push(p);
             } else {
-                out.push((
-                    p.strip_prefix(dir).unwrap().display().to_string(),
-                    std::fs::read(&p).unwrap(),
-                ));
+                out.push((p.strip_prefix(dir).unwrap().display().to_string(), std::fs::read(&p).unwrap()));
             }
         }
     }
@@ -45,12 +36,7 @@ fn same_seed_writes_identical_bytes() {
     small_dataset(4).write(&a, false).unwrap();
     small_dataset(4).write(&b, false).unwrap();
     let (fa, fb) = (files(&a), files(&b));
-    assert_eq!(
-        fa.len(),
-        5,
-        "info, stats, tasks, episodes, data: {:?}",
-        fa.iter().map(|f| &f.0).collect::<Vec<_>>()
-    );
+    assert_eq!(fa.len(), 5, "info, stats, tasks, episodes, data: {:?}", fa.iter().map(|f| &f.0).collect::<Vec<_>>());
     assert_eq!(fa, fb);
     let c = tmp.path().join("c");
     small_dataset(5).write(&c, false).unwrap();
@@ -67,10 +53,7 @@ fn dataset_round_trips() {
     assert_eq!(back, ds);
     assert_eq!(back.episodes.len(), 4);
     assert_eq!(back.meta.task, "wipe");
-    assert!(
-        matches!(ds.write(&dir, false), Err(DataError::Invalid { .. })),
-        "no silent overwrite"
-    );
+    assert!(matches!(ds.write(&dir, false), Err(DataError::Invalid { .. })), "no silent overwrite");
     ds.write(&dir, true).unwrap();
     assert_eq!(Dataset::read(&dir).unwrap(), ds);
 }
@@ -84,25 +67,12 @@ fn python_with_pyarrow() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let venv = root.join(".deps/pyenv");
     let py = venv.join("bin/python");
-    let ok = |py: &Path| {
-        Command::new(py)
-            .args(["-c", "import pyarrow"])
-            .status()
-            .map(|s| s.success())
-            .unwrap_or(false)
-    };
+    let ok = |py: &Path| Command::new(py).args(["-c", "import pyarrow"]).status().map(|s| s.success()).unwrap_or(false);
     if !ok(&py) {
-        let status = Command::new("python3")
-            .arg("-m")
-            .arg("venv")
-            .arg(&venv)
-            .status()
-            .expect("python3 runs");
+        let status = Command::new("python3").arg("-m").arg("venv").arg(&venv).status().expect("python3 runs");
         assert!(status.success(), "creating {}", venv.display());
-        let status = Command::new(&py)
-            .args(["-m", "pip", "install", "--quiet", "pyarrow==23.0.1"])
-            .status()
-            .expect("pip runs");
+        let status =
+            Command::new(&py).args(["-m", "pip", "install", "--quiet", "pyarrow==23.0.1"]).status().expect("pip runs");
         assert!(status.success(), "installing pyarrow");
     }
     py
@@ -115,16 +85,8 @@ fn pyarrow_reads_our_files_with_the_lerobot_schema() {
     let ds = small_dataset(2);
     ds.write(&dir, false).unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check_lerobot.py");
-    let out = Command::new(python_with_pyarrow())
-        .arg(&script)
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = Command::new(python_with_pyarrow()).arg(&script).arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["fps"], 20);
     assert_eq!(v["total_episodes"], 4);
@@ -139,39 +101,16 @@ fn pyarrow_reads_our_files_with_the_lerobot_schema() {
         "index",
         "task_index",
     ] {
-        assert!(
-            v["data_columns"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|c| c == col),
-            "{col}"
-        );
+        assert!(v["data_columns"].as_array().unwrap().iter().any(|c| c == col), "{col}");
     }
-    for col in [
-        "episode_index",
-        "tasks",
-        "length",
-        "dataset_from_index",
-        "dataset_to_index",
-        "style_value",
-        "style_label",
-    ] {
-        assert!(
-            v["episode_columns"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .any(|c| c == col),
-            "{col}"
-        );
+    for col in
+        ["episode_index", "tasks", "length", "dataset_from_index", "dataset_to_index", "style_value", "style_label"]
+    {
+        assert!(v["episode_columns"].as_array().unwrap().iter().any(|c| c == col), "{col}");
     }
     assert_eq!(v["tasks"]["task"][0], "wipe the table with the cloth");
     assert_eq!(v["pandas_index"][0], "task");
-    assert_eq!(
-        v["style_values"],
-        serde_json::json!([0.05, 0.05, 0.15, 0.15])
-    );
+    assert_eq!(v["style_values"], serde_json::json!([0.05, 0.05, 0.15, 0.15]));
     let first = v["first_state"].as_array().unwrap();
     assert_eq!(first.len(), 7);
     assert!((first[0].as_f64().unwrap() - ds.episodes[0].state[0][0] as f64).abs() < 1e-6);
@@ -198,10 +137,7 @@ fn malformed_info_json_is_a_json_error() {
     let (_t, dir) = written();
     std::fs::write(dir.join(INFO_PATH), "{\"codebase_version\": ").unwrap();
     let err = Dataset::read(&dir).unwrap_err();
-    assert!(
-        matches!(err, DataError::Json { .. }) && err.to_string().contains("info.json"),
-        "{err}"
-    );
+    assert!(matches!(err, DataError::Json { .. }) && err.to_string().contains("info.json"), "{err}");
 }
 
 #[test]
@@ -212,27 +148,20 @@ fn truncated_parquet_names_the_file() {
     std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
     let err = Dataset::read(&dir).unwrap_err();
     assert!(matches!(err, DataError::Parquet { .. }), "{err}");
-    assert!(
-        err.to_string().contains("data/chunk-000/file-000.parquet"),
-        "{err}"
-    );
+    assert!(err.to_string().contains("data/chunk-000/file-000.parquet"), "{err}");
 }
 
 #[test]
 fn feature_of_the_wrong_shape_names_the_field() {
     let (_t, dir) = written();
     let p = dir.join(INFO_PATH);
-    let mut info: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let mut info: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
     info["features"]["observation.tactile"]["shape"] = serde_json::json!([4]);
     std::fs::write(&p, info.to_string()).unwrap();
     let err = Dataset::read(&dir).unwrap_err();
     let msg = err.to_string();
     assert!(matches!(err, DataError::Shape { .. }), "{msg}");
-    assert!(
-        msg.contains("observation.tactile") && msg.contains("file-000.parquet"),
-        "{msg}"
-    );
+    assert!(msg.contains("observation.tactile") && msg.contains("file-000.parquet"), "{msg}");
 }
 
 #[test]
@@ -247,10 +176,7 @@ fn nan_values_are_rejected_on_write_and_on_read() {
     data::write_unvalidated(&ds, &dir).unwrap();
     let err = Dataset::read(&dir).unwrap_err();
     let msg = err.to_string();
-    assert!(
-        matches!(err, DataError::NonFinite { .. }) && msg.contains("observation.tactile"),
-        "{msg}"
-    );
+    assert!(matches!(err, DataError::NonFinite { .. }) && msg.contains("observation.tactile"), "{msg}");
     assert!(msg.contains("file-000.parquet"), "{msg}");
 }
 
@@ -258,8 +184,7 @@ fn nan_values_are_rejected_on_write_and_on_read() {
 fn inconsistent_metadata_is_an_error() {
     let (_t, dir) = written();
     let p = dir.join(INFO_PATH);
-    let mut info: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let mut info: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
     info["total_frames"] = serde_json::json!(3);
     std::fs::write(&p, info.to_string()).unwrap();
     let err = Dataset::read(&dir).unwrap_err().to_string();

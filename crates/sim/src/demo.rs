@@ -42,11 +42,7 @@ impl Recording {
         (0..self.len())
             .map(|t| {
                 if t + 1 < self.len() {
-                    self.states[t + 1]
-                        .iter()
-                        .zip(&self.states[t])
-                        .map(|(a, b)| a - b)
-                        .collect()
+                    self.states[t + 1].iter().zip(&self.states[t]).map(|(a, b)| a - b).collect()
                 } else {
                     vec![0.0; self.states[t].len()]
                 }
@@ -168,9 +164,7 @@ impl WipeDemonstrator {
         let step = self.config.speed * env.control_dt();
         let mut points = Vec::new();
         let line = |from: [f64; 3], to: [f64; 3], points: &mut Vec<[f64; 3]>| {
-            let d =
-                ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2))
-                    .sqrt();
+            let d = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2)).sqrt();
             let n = ((d / step).floor() as usize).max(self.config.min_steps);
             for k in 1..=n {
                 let a = k as f64 / n as f64;
@@ -185,19 +179,10 @@ impl WipeDemonstrator {
     }
 
     /// One demonstration at base height `base` (noise drawn from `seed`).
-    pub fn demonstrate(
-        &self,
-        env: &mut WipeEnv,
-        base: f64,
-        seed: u64,
-    ) -> Result<Recording, SimError> {
+    pub fn demonstrate(&self, env: &mut WipeEnv, base: f64, seed: u64) -> Result<Recording, SimError> {
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let noise = self.config.height_noise;
-        let h = if noise > 0.0 {
-            base + rng.random_range(-noise..=noise)
-        } else {
-            base
-        };
+        let h = if noise > 0.0 { base + rng.random_range(-noise..=noise) } else { base };
         let reset_seed = rng.random::<u64>();
         let mut obs = env.reset(reset_seed)?;
         let start = obs.grasp_pos;
@@ -214,12 +199,8 @@ impl WipeDemonstrator {
         let hold = env.last_command().to_vec();
         recorder.push(&obs, &hold);
         let positions = &recorder.rec.grasp_pos;
-        let measured = wipe_style(
-            positions,
-            start[0] + self.config.approach_dx,
-            self.config.sweep_threshold,
-        )
-        .unwrap_or(f64::NAN);
+        let measured =
+            wipe_style(positions, start[0] + self.config.approach_dx, self.config.sweep_threshold).unwrap_or(f64::NAN);
         Ok(recorder.finish(measured))
     }
 
@@ -231,9 +212,7 @@ impl WipeDemonstrator {
         mut progress: impl FnMut(usize, usize),
     ) -> Result<Vec<Recording>, SimError> {
         if self.config.heights.is_empty() || self.config.per_style == 0 {
-            return Err(SimError::Config(
-                "no heights or zero demonstrations per style".into(),
-            ));
+            return Err(SimError::Config("no heights or zero demonstrations per style".into()));
         }
         let mut env = WipeEnv::new(scene.clone())?;
         let total = self.config.heights.len() * self.config.per_style;

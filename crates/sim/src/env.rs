@@ -10,19 +10,11 @@ pub enum SimError {
     #[error("the scene has no {kind} named '{name}'")]
     MissingElement { kind: &'static str, name: String },
     #[error("command has {got} values, the {task} robot expects {expected}")]
-    CommandDimension {
-        task: &'static str,
-        expected: usize,
-        got: usize,
-    },
+    CommandDimension { task: &'static str, expected: usize, got: usize },
     #[error("command value {index} is not finite ({value})")]
     NonFiniteCommand { index: usize, value: f64 },
     #[error("observation field '{field}' value {index} is not finite ({value})")]
-    NonFiniteObservation {
-        field: &'static str,
-        index: usize,
-        value: f64,
-    },
+    NonFiniteObservation { field: &'static str, index: usize, value: f64 },
     #[error("the physics diverged at t = {time:.3} s ({detail})")]
     Diverged { time: f64, detail: String },
     #[error("inverse kinematics did not reach the target {target:?}: residual {residual:.2e}")]
@@ -93,27 +85,16 @@ pub struct Observation {
 impl Observation {
     /// Rejects NaN or infinite values, so nothing non-finite reaches a policy.
     pub fn validate(&self) -> Result<(), SimError> {
-        let fields: [(&'static str, &[f64]); 3] = [
-            ("state", &self.state),
-            ("tactile", &self.tactile),
-            ("grasp_pos", &self.grasp_pos),
-        ];
+        let fields: [(&'static str, &[f64]); 3] =
+            [("state", &self.state), ("tactile", &self.tactile), ("grasp_pos", &self.grasp_pos)];
         for (field, values) in fields {
             if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(SimError::NonFiniteObservation {
-                    field,
-                    index,
-                    value,
-                });
+                return Err(SimError::NonFiniteObservation { field, index, value });
             }
         }
         if let Some(image) = &self.image {
             if let Some((index, &value)) = image.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(SimError::NonFiniteObservation {
-                    field: "image",
-                    index,
-                    value: value as f64,
-                });
+                return Err(SimError::NonFiniteObservation { field: "image", index, value: value as f64 });
             }
         }
         Ok(())
@@ -136,19 +117,9 @@ impl JointLimits {
 
     /// Clamps a command into the position limits and into what the velocity limits allow within
     /// `dt` of the previous command. Rejects a wrong dimension or a non-finite value.
-    pub fn filter(
-        &self,
-        task: Task,
-        previous: &[f64],
-        command: &[f64],
-        dt: f64,
-    ) -> Result<Vec<f64>, SimError> {
+    pub fn filter(&self, task: Task, previous: &[f64], command: &[f64], dt: f64) -> Result<Vec<f64>, SimError> {
         if command.len() != self.dim() {
-            return Err(SimError::CommandDimension {
-                task: task.name(),
-                expected: self.dim(),
-                got: command.len(),
-            });
+            return Err(SimError::CommandDimension { task: task.name(), expected: self.dim(), got: command.len() });
         }
         if let Some((index, &value)) = command.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(SimError::NonFiniteCommand { index, value });
@@ -190,23 +161,15 @@ mod tests {
     use super::*;
 
     fn limits() -> JointLimits {
-        JointLimits {
-            lower: vec![-1.0, 0.0],
-            upper: vec![1.0, 0.04],
-            velocity: vec![2.0, 0.1],
-        }
+        JointLimits { lower: vec![-1.0, 0.0], upper: vec![1.0, 0.04], velocity: vec![2.0, 0.1] }
     }
 
     #[test]
     fn filter_clamps_position_and_rate() {
-        let out = limits()
-            .filter(Task::Wipe, &[0.0, 0.02], &[5.0, -1.0], 0.05)
-            .unwrap();
+        let out = limits().filter(Task::Wipe, &[0.0, 0.02], &[5.0, -1.0], 0.05).unwrap();
         assert!((out[0] - 0.1).abs() < 1e-12, "rate limit 2 rad/s × 0.05 s");
         assert!((out[1] - 0.015).abs() < 1e-12);
-        let out = limits()
-            .filter(Task::Wipe, &[0.95, 0.02], &[1.5, 0.02], 1.0)
-            .unwrap();
+        let out = limits().filter(Task::Wipe, &[0.95, 0.02], &[1.5, 0.02], 1.0).unwrap();
         assert_eq!(out[0], 1.0, "position limit");
     }
 
@@ -218,11 +181,7 @@ mod tests {
         ));
         assert!(matches!(
             limits().filter(Task::Wipe, &[0.0, 0.0], &[0.0], 0.05),
-            Err(SimError::CommandDimension {
-                expected: 2,
-                got: 1,
-                ..
-            })
+            Err(SimError::CommandDimension { expected: 2, got: 1, .. })
         ));
     }
 

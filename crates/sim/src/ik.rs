@@ -36,17 +36,7 @@ impl Ik {
         }
         let nv = model.ffi().nv as usize;
         let data = MjData::new(model);
-        Self {
-            data,
-            site,
-            qpos_adr,
-            dof_adr,
-            lower,
-            upper,
-            nv,
-            tolerance: 1e-6,
-            max_iterations: 300,
-        }
+        Self { data, site, qpos_adr, dof_adr, lower, upper, nv, tolerance: 1e-6, max_iterations: 300 }
     }
 
     /// Forward kinematics: the site's world position and orientation for arm joints `q`.
@@ -56,10 +46,7 @@ impl Ik {
         }
         self.data.kinematics();
         self.data.com_pos();
-        (
-            self.data.site_xpos()[self.site],
-            self.data.site_xmat()[self.site],
-        )
+        (self.data.site_xpos()[self.site], self.data.site_xmat()[self.site])
     }
 
     fn error(&mut self, q: &[f64; 6], pos: Vec3, rot: &Mat3) -> [f64; 6] {
@@ -132,10 +119,7 @@ impl Ik {
         if residual < self.tolerance * 100.0 {
             Ok(q)
         } else {
-            Err(SimError::Unreachable {
-                target: pos,
-                residual,
-            })
+            Err(SimError::Unreachable { target: pos, residual })
         }
     }
 }

@@ -5,11 +5,7 @@ pub type Vec3 = [f64; 3];
 pub type Mat3 = [f64; 9];
 
 pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
 /// Column `c` of a row-major matrix: the world direction of the frame's axis `c`.

@@ -123,24 +123,17 @@ impl WipeSceneConfig {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(SimError::Config(format!(
-                    "{name} must be positive, got {v}"
-                )));
+                return Err(SimError::Config(format!("{name} must be positive, got {v}")));
             }
         }
         if self.cloth_count < 2 {
             return Err(SimError::Config("cloth_count must be at least 2".into()));
         }
         if self.substeps() == 0 {
-            return Err(SimError::Config(
-                "control_hz is faster than the physics".into(),
-            ));
+            return Err(SimError::Config("control_hz is faster than the physics".into()));
         }
         if !(self.friction.is_finite() && self.friction >= 0.0) {
-            return Err(SimError::Config(format!(
-                "friction must be non-negative, got {}",
-                self.friction
-            )));
+            return Err(SimError::Config(format!("friction must be non-negative, got {}", self.friction)));
         }
         Ok(())
     }
@@ -175,10 +168,7 @@ impl WipeSceneConfig {
             ("damping", f(self.cloth_damping)),
             ("edge_damping", f(0.01)),
             ("finger_offset", f(self.grip_opening / 2.0)),
-            (
-                "cloth_x",
-                f(self.grip_opening / 2.0 - self.cloth_side / 2.0 * self.cloth_tilt.sin()),
-            ),
+            ("cloth_x", f(self.grip_opening / 2.0 - self.cloth_side / 2.0 * self.cloth_tilt.sin())),
             ("cloth_z", f(self.cloth_side / 2.0 * self.cloth_tilt.cos())),
             ("tilt_x", f(-self.cloth_tilt.sin())),
             ("tilt_z", f(self.cloth_tilt.cos())),
@@ -215,27 +205,15 @@ pub struct WipeEnv {
     physics_time: std::time::Duration,
 }
 
-fn id(
-    model: &MjModel,
-    kind: MjtObjBase,
-    kind_name: &'static str,
-    name: &str,
-) -> Result<usize, SimError> {
-    model
-        .name_to_id(kind, name)
-        .ok_or_else(|| SimError::MissingElement {
-            kind: kind_name,
-            name: name.to_string(),
-        })
+fn id(model: &MjModel, kind: MjtObjBase, kind_name: &'static str, name: &str) -> Result<usize, SimError> {
+    model.name_to_id(kind, name).ok_or_else(|| SimError::MissingElement { kind: kind_name, name: name.to_string() })
 }
 
 impl WipeEnv {
     pub fn new(config: WipeSceneConfig) -> Result<Self, SimError> {
         config.validate()?;
-        let model = MjModel::from_xml_string(&config.mjcf()).map_err(|e| SimError::Model {
-            task: "wipe",
-            message: e.to_string(),
-        })?;
+        let model = MjModel::from_xml_string(&config.mjcf())
+            .map_err(|e| SimError::Model { task: "wipe", message: e.to_string() })?;
         let model = Arc::new(model);
         let grasp_site = id(&model, MjtObjBase::mjOBJ_SITE, "site", "grasp_frame")?;
         let pad_site = id(&model, MjtObjBase::mjOBJ_SITE, "site", "pad_mount")?;
@@ -255,20 +233,13 @@ impl WipeEnv {
         }
         let f1 = id(&model, MjtObjBase::mjOBJ_JOINT, "joint", "finger1_joint")?;
         let f2 = id(&model, MjtObjBase::mjOBJ_JOINT, "joint", "finger2_joint")?;
-        let finger_qpos = [
-            model.jnt_qposadr()[f1] as usize,
-            model.jnt_qposadr()[f2] as usize,
-        ];
+        let finger_qpos = [model.jnt_qposadr()[f1] as usize, model.jnt_qposadr()[f2] as usize];
         // Gripper opening: inner-face gap, from fully closed to both fingers at their stops.
         lower.push(config.grip_opening);
         upper.push(config.grip_opening + model.jnt_range()[f2][1] - model.jnt_range()[f1][0]);
         let mut velocity: Vec<f64> = ARM_VELOCITY_LIMITS.to_vec();
         velocity.push(0.1);
-        let limits = JointLimits {
-            lower,
-            upper,
-            velocity,
-        };
+        let limits = JointLimits { lower, upper, velocity };
         let ik = Ik::new(model.clone(), grasp_site, joints);
         let data = MjData::new(model.clone());
         let substeps = config.substeps();
@@ -362,11 +333,8 @@ impl WipeEnv {
             }
         }
         let weight = self.config.pad_mass * 9.81;
-        let on_pad = [
-            external[0] - sensor_world[0],
-            external[1] - sensor_world[1],
-            external[2] - sensor_world[2] + weight,
-        ];
+        let on_pad =
+            [external[0] - sensor_world[0], external[1] - sensor_world[1], external[2] - sensor_world[2] + weight];
         let local = transpose_mul(&r, on_pad);
         [-local[0], local[2], local[1]]
     }
@@ -399,16 +367,10 @@ impl WipeEnv {
         self.physics_steps += n as u64;
         let time = self.data.ffi().time;
         if (time - self.expected_time).abs() > 0.5 * self.config.timestep {
-            return Err(SimError::Diverged {
-                time: self.expected_time,
-                detail: "MuJoCo reset the state".into(),
-            });
+            return Err(SimError::Diverged { time: self.expected_time, detail: "MuJoCo reset the state".into() });
         }
         if let Some(v) = self.data.qpos().iter().find(|v| !v.is_finite()) {
-            return Err(SimError::Diverged {
-                time,
-                detail: format!("qpos value {v}"),
-            });
+            return Err(SimError::Diverged { time, detail: format!("qpos value {v}") });
         }
         Ok(sum.map(|s| s / n.max(1) as f64))
     }
@@ -431,11 +393,7 @@ impl WipeEnv {
         let n = self.config.start_noise;
         if n > 0.0 {
             let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
-            [
-                x + rng.random_range(-n..=n),
-                y + rng.random_range(-n..=n),
-                TABLE_TOP + h + rng.random_range(-n..=n),
-            ]
+            [x + rng.random_range(-n..=n), y + rng.random_range(-n..=n), TABLE_TOP + h + rng.random_range(-n..=n)]
         } else {
             [x, y, TABLE_TOP + h]
         }
@@ -458,11 +416,7 @@ impl Env for WipeEnv {
     }
 
     fn tactile_names(&self) -> Vec<String> {
-        vec![
-            "normal_n".into(),
-            "shear_tool_n".into(),
-            "shear_lateral_n".into(),
-        ]
+        vec!["normal_n".into(), "shear_tool_n".into(), "shear_lateral_n".into()]
     }
 
     fn limits(&self) -> &JointLimits {
@@ -482,11 +436,7 @@ impl Env for WipeEnv {
         self.data.forward();
         self.expected_time = 0.0;
         let settle = self.config.settle_steps as usize;
-        let tactile = if settle > 0 {
-            self.advance(settle)?
-        } else {
-            self.tactile_now()
-        };
+        let tactile = if settle > 0 { self.advance(settle)? } else { self.tactile_now() };
         let obs = self.observe(tactile);
         obs.validate()?;
         Ok(obs)
@@ -511,11 +461,8 @@ impl Env for WipeEnv {
 /// sweep, i.e. over the frames whose grasp x has moved at least `sweep_threshold` past
 /// `x_start` toward the robot. `None` when the rollout never swept.
 pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f64) -> Option<f64> {
-    let heights: Vec<f64> = grasp_positions
-        .iter()
-        .filter(|p| p[0] - x_start >= sweep_threshold)
-        .map(|p| p[2] - TABLE_TOP)
-        .collect();
+    let heights: Vec<f64> =
+        grasp_positions.iter().filter(|p| p[0] - x_start >= sweep_threshold).map(|p| p[2] - TABLE_TOP).collect();
     if heights.is_empty() {
         None
     } else {

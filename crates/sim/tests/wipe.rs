@@ -1,10 +1,7 @@
 //! The wiping scene against the robot description, the physics and the demonstrator's contract.
 
 use sim::wipe::{HOME_JOINTS_DEG, WIPE_ORIENTATION};
-use sim::{
-    wipe_style, Env, SimError, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig,
-    TABLE_TOP,
-};
+use sim::{wipe_style, Env, SimError, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig, TABLE_TOP};
 
 fn env() -> WipeEnv {
     WipeEnv::new(WipeSceneConfig::default()).expect("the default scene compiles")
@@ -37,10 +34,7 @@ fn inverse_kinematics_reaches_the_wiping_workspace() {
             assert!((rot[k] - WIPE_ORIENTATION[k]).abs() < 1e-5);
         }
     }
-    assert!(matches!(
-        env.solve_ik(&q, [-0.8, 0.0, TABLE_TOP + 0.05]),
-        Err(SimError::Unreachable { .. })
-    ));
+    assert!(matches!(env.solve_ik(&q, [-0.8, 0.0, TABLE_TOP + 0.05]), Err(SimError::Unreachable { .. })));
 }
 
 #[test]
@@ -50,83 +44,38 @@ fn hanging_cloth_weighs_on_the_pad_and_nothing_presses() {
     let obs = env.reset(0).unwrap();
     let free_mass = 0.1 * 20.0 / 25.0;
     let weight = free_mass * 9.81;
-    assert!(
-        (obs.tactile[1] - weight).abs() < 0.03 * weight,
-        "shear along the tool {:?}",
-        obs.tactile
-    );
-    assert!(
-        obs.tactile[0].abs() < 0.02,
-        "no drag, no normal force: {:?}",
-        obs.tactile
-    );
+    assert!((obs.tactile[1] - weight).abs() < 0.03 * weight, "shear along the tool {:?}", obs.tactile);
+    assert!(obs.tactile[0].abs() < 0.02, "no drag, no normal force: {:?}", obs.tactile);
     assert!(obs.tactile[2].abs() < 0.02, "{:?}", obs.tactile);
 }
 
 #[test]
 fn same_seed_gives_bit_identical_demonstrations() {
-    let demo = WipeDemonstrator::new(WipeDemoConfig {
-        heights: vec![0.05],
-        per_style: 2,
-        ..Default::default()
-    });
-    let a = demo
-        .generate(&WipeSceneConfig::default(), 11, |_, _| {})
-        .unwrap();
-    let b = demo
-        .generate(&WipeSceneConfig::default(), 11, |_, _| {})
-        .unwrap();
+    let demo = WipeDemonstrator::new(WipeDemoConfig { heights: vec![0.05], per_style: 2, ..Default::default() });
+    let a = demo.generate(&WipeSceneConfig::default(), 11, |_, _| {}).unwrap();
+    let b = demo.generate(&WipeSceneConfig::default(), 11, |_, _| {}).unwrap();
     assert_eq!(a.len(), 2);
     for (x, y) in a.iter().zip(&b) {
         let bits = |r: &sim::Recording| -> Vec<u64> {
-            r.states
-                .iter()
-                .chain(&r.tactile)
-                .chain(&r.commands)
-                .flatten()
-                .map(|v| v.to_bits())
-                .collect()
+            r.states.iter().chain(&r.tactile).chain(&r.commands).flatten().map(|v| v.to_bits()).collect()
         };
         assert_eq!(bits(x), bits(y));
     }
-    assert_ne!(
-        a[0].states, a[1].states,
-        "different episodes differ (height noise)"
-    );
-    let c = demo
-        .generate(&WipeSceneConfig::default(), 12, |_, _| {})
-        .unwrap();
-    assert_ne!(
-        a[0].states, c[0].states,
-        "another seed gives other demonstrations"
-    );
+    assert_ne!(a[0].states, a[1].states, "different episodes differ (height noise)");
+    let c = demo.generate(&WipeSceneConfig::default(), 12, |_, _| {}).unwrap();
+    assert_ne!(a[0].states, c[0].states, "another seed gives other demonstrations");
 }
 
 #[test]
 fn demonstrations_follow_the_requested_height_and_shape() {
-    let cfg = WipeDemoConfig {
-        heights: vec![0.05, 0.15],
-        per_style: 1,
-        height_noise: 0.0,
-        ..Default::default()
-    };
-    let recs = WipeDemonstrator::new(cfg)
-        .generate(&WipeSceneConfig::default(), 3, |_, _| {})
-        .unwrap();
+    let cfg = WipeDemoConfig { heights: vec![0.05, 0.15], per_style: 1, height_noise: 0.0, ..Default::default() };
+    let recs = WipeDemonstrator::new(cfg).generate(&WipeSceneConfig::default(), 3, |_, _| {}).unwrap();
     for r in &recs {
-        assert!(
-            (r.style_measured - r.style_value).abs() < 0.004,
-            "{} vs {}",
-            r.style_measured,
-            r.style_value
-        );
+        assert!((r.style_measured - r.style_value).abs() < 0.004, "{} vs {}", r.style_measured, r.style_value);
         assert!((55..=90).contains(&r.len()), "length {}", r.len());
         let x0 = r.grasp_pos[0][0];
         let x1 = r.grasp_pos[r.len() - 1][0];
-        assert!(
-            (x1 - x0 - 0.25).abs() < 0.01,
-            "sweeps 0.25 m along x: {x0} → {x1}"
-        );
+        assert!((x1 - x0 - 0.25).abs() < 0.01, "sweeps 0.25 m along x: {x0} → {x1}");
         assert_eq!(r.states[0].len(), 7);
         assert_eq!(r.tactile[0].len(), 3);
         let actions = r.actions();
@@ -136,14 +85,9 @@ fn demonstrations_follow_the_requested_height_and_shape() {
 
 #[test]
 fn mean_tactile_normal_force_falls_as_the_wiping_height_rises() {
-    let cfg = WipeDemoConfig {
-        per_style: 3,
-        ..Default::default()
-    };
+    let cfg = WipeDemoConfig { per_style: 3, ..Default::default() };
     let demo = WipeDemonstrator::new(cfg.clone());
-    let recs = demo
-        .generate(&WipeSceneConfig::default(), 5, |_, _| {})
-        .unwrap();
+    let recs = demo.generate(&WipeSceneConfig::default(), 5, |_, _| {}).unwrap();
     let means: Vec<f64> = cfg
         .heights
         .iter()
@@ -153,10 +97,8 @@ fn mean_tactile_normal_force_falls_as_the_wiping_height_rises() {
                 .filter(|r| r.style_value == *h)
                 .map(|r| {
                     let x0 = r.grasp_pos[0][0];
-                    let sweep: Vec<f64> = (0..r.len())
-                        .filter(|&t| r.grasp_pos[t][0] - x0 >= 0.01)
-                        .map(|t| r.tactile[t][0])
-                        .collect();
+                    let sweep: Vec<f64> =
+                        (0..r.len()).filter(|&t| r.grasp_pos[t][0] - x0 >= 0.01).map(|t| r.tactile[t][0]).collect();
                     sweep.iter().sum::<f64>() / sweep.len() as f64
                 })
                 .collect();
@@ -166,14 +108,8 @@ fn mean_tactile_normal_force_falls_as_the_wiping_height_rises() {
     for w in means.windows(2) {
         assert!(w[0] > w[1], "normal force must fall with height: {means:?}");
     }
-    assert!(
-        means[0] > 0.1,
-        "firm wiping presses with more than 0.1 N: {means:?}"
-    );
-    assert!(
-        means[4] < 0.05,
-        "the lightest style barely touches: {means:?}"
-    );
+    assert!(means[0] > 0.1, "firm wiping presses with more than 0.1 N: {means:?}");
+    assert!(means[4] < 0.05, "the lightest style barely touches: {means:?}");
 }
 
 #[test]
@@ -183,39 +119,21 @@ fn bad_commands_are_rejected_or_limited_before_the_physics() {
     let hold = env.hold_command();
     let mut bad = hold.clone();
     bad[2] = f64::NAN;
-    assert!(matches!(
-        env.step(&bad),
-        Err(SimError::NonFiniteCommand { index: 2, .. })
-    ));
-    assert!(matches!(
-        env.step(&hold[..6]),
-        Err(SimError::CommandDimension {
-            expected: 7,
-            got: 6,
-            ..
-        })
-    ));
+    assert!(matches!(env.step(&bad), Err(SimError::NonFiniteCommand { index: 2, .. })));
+    assert!(matches!(env.step(&hold[..6]), Err(SimError::CommandDimension { expected: 7, got: 6, .. })));
     // A jump of 2 rad is limited to what 3.15 rad/s allows in one 50 ms step.
     let before = env.last_command().to_vec();
     let mut jump = before.clone();
     jump[0] -= 2.0;
     env.step(&jump).unwrap();
     let applied = before[0] - env.last_command()[0];
-    assert!(
-        (applied - 3.15 * env.control_dt()).abs() < 1e-9,
-        "applied {applied}"
-    );
+    assert!((applied - 3.15 * env.control_dt()).abs() < 1e-9, "applied {applied}");
 }
 
 #[test]
 fn style_measure_uses_only_the_sweep() {
     let t = TABLE_TOP;
-    let path = [
-        [0.10, 0.0, t + 0.20],
-        [0.10, 0.0, t + 0.06],
-        [0.12, 0.0, t + 0.05],
-        [0.30, 0.0, t + 0.07],
-    ];
+    let path = [[0.10, 0.0, t + 0.20], [0.10, 0.0, t + 0.06], [0.12, 0.0, t + 0.05], [0.30, 0.0, t + 0.07]];
     let s = wipe_style(&path, 0.10, 0.01).unwrap();
     assert!((s - 0.06).abs() < 1e-12);
     assert_eq!(wipe_style(&path[..2], 0.10, 0.01), None);
@@ -223,10 +141,7 @@ fn style_measure_uses_only_the_sweep() {
 
 #[test]
 fn invalid_scene_config_is_a_clear_error() {
-    let cfg = WipeSceneConfig {
-        cloth_mass: -1.0,
-        ..Default::default()
-    };
+    let cfg = WipeSceneConfig { cloth_mass: -1.0, ..Default::default() };
     let err = WipeEnv::new(cfg).err().expect("rejected").to_string();
     assert!(err.contains("cloth_mass"), "{err}");
 }

@@ -1,0 +1,120 @@
+//! `eval` owns measured behaviour: closed-loop rollouts of a trained policy in the simulator,
+//! the style each rollout achieved (the task's style measure, in physical units) and its tactile
+//! summary. Later: prompt sets, experiments, reports and figures.
+
+use serde::Serialize;
+use sim::{Env, Observation, SimError, Task, WipeEnv, WipeSceneConfig};
+
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Model(#[from] model::ModelError),
+    #[error("{0}")]
+    Unsupported(String),
+    #[error("{path}: {source}")]
+    Io { path: std::path::PathBuf, source: std::io::Error },
+}
+
+/// One frame of a rollout, in physical units.
+#[derive(Clone, Debug, Serialize)]
+pub struct Frame {
+    pub t: usize,
+    pub state: Vec<f64>,
+    pub tactile: Vec<f64>,
+    pub grasp_pos: [f64; 3],
+    pub command: Vec<f64>,
+}
+
+/// What a rollout did.
+#[derive(Clone, Debug, Serialize)]
+pub struct RolloutResult {
+    pub task: String,
+    pub z: Vec<f64>,
+    pub seed: u64,
+    /// The task's style measure (wipe: mean grasp height above the table over the sweep, m);
+    /// `None` when the rollout never reached the sweep.
+    pub achieved_style: Option<f64>,
+    pub style_unit: String,
+    /// Mean tactile normal force (N) over the sweep (over the whole rollout if there was none).
+    pub mean_tactile_normal: f64,
+    /// Mean of each tactile channel over the whole rollout (N).
+    pub mean_tactile: Vec<f64>,
+    pub max_tactile_normal: f64,
+    pub steps: usize,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub frames: Vec<Frame>,
+}
+
+/// Frames counted as sweeping, as in the demonstrations.
+pub const SWEEP_THRESHOLD: f64 = 0.01;
+
+/// A simulator for the checkpoint's task.
+pub fn env_for(task: &str) -> Result<WipeEnv, EvalError> {
+    match task.parse::<Task>() {
+        Ok(Task::Wipe) => Ok(WipeEnv::new(WipeSceneConfig::default())?),
+        Ok(Task::Fold) => Err(EvalError::Unsupported("the fold task is not simulated yet".into())),
+        Err(e) => Err(EvalError::Unsupported(e)),
+    }
+}
+
+/// Runs the policy with style `z` in `env` from `reset(seed)` for its training horizon.
+pub fn rollout(
+    runner: &mut model::PolicyRunner,
+    env: &mut dyn Env,
+    z: &[f64],
+    seed: u64,
+    keep_frames: bool,
+) -> Result<RolloutResult, EvalError> {
+    let mut obs: Observation = env.reset(seed)?;
+    runner.reset(z, &obs.state)?;
+    let mut positions = vec![obs.grasp_pos];
+    let mut tactile = vec![obs.tactile.clone()];
+    let mut frames = Vec::new();
+    let steps = runner.rollout_steps();
+    for t in 0..steps {
+        let command = runner.act(&obs.state, &obs.tactile)?;
+        if keep_frames {
+            frames.push(Frame {
+                t,
+                state: obs.state.clone(),
+                tactile: obs.tactile.clone(),
+                grasp_pos: obs.grasp_pos,
+                command: command.clone(),
+            });
+        }
+        obs = env.step(&command)?;
+        positions.push(obs.grasp_pos);
+        tactile.push(obs.tactile.clone());
+    }
+    if keep_frames {
+        frames.push(Frame {
+            t: steps,
+            state: obs.state.clone(),
+            tactile: obs.tactile.clone(),
+            grasp_pos: obs.grasp_pos,
+            command: env.last_command().to_vec(),
+        });
+    }
+    let x0 = positions[0][0];
+    let achieved_style = sim::wipe_style(&positions, x0, SWEEP_THRESHOLD);
+    let sweep: Vec<usize> = (0..positions.len()).filter(|&i| positions[i][0] - x0 >= SWEEP_THRESHOLD).collect();
+    let rows: Vec<usize> = if sweep.is_empty() { (0..tactile.len()).collect() } else { sweep };
+    let mean_tactile_normal = rows.iter().map(|&i| tactile[i][0]).sum::<f64>() / rows.len() as f64;
+    let dims = tactile[0].len();
+    let mean_tactile = (0..dims).map(|k| tactile.iter().map(|r| r[k]).sum::<f64>() / tactile.len() as f64).collect();
+    let max_tactile_normal = tactile.iter().map(|r| r[0]).fold(f64::NEG_INFINITY, f64::max);
+    Ok(RolloutResult {
+        task: env.task().name().into(),
+        z: z.to_vec(),
+        seed,
+        achieved_style,
+        style_unit: env.task().style_unit().into(),
+        mean_tactile_normal,
+        mean_tactile,
+        max_tactile_normal,
+        steps,
+        frames,
+    })
+}

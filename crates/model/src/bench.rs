@@ -1,0 +1,96 @@
+//! Timing helpers for `tacstyle bench train`: training steps and control steps on synthetic
+//! inputs of the wiping task's dimensions (timings do not depend on the values).
+
+use std::time::Instant;
+
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::tensor::{Device, Tensor, TensorData};
+use rand::{Rng, SeedableRng};
+
+use crate::config::Preset;
+use crate::net::{block_causal_mask, TacStyleNet};
+use crate::train::{losses, Batch};
+use crate::ModelError;
+
+pub struct Bench {
+    preset: Preset,
+    state_dim: usize,
+    tactile_dim: usize,
+    seed: u64,
+}
+
+fn random(rng: &mut impl Rng, shape: [usize; 3], device: &Device) -> Tensor<3> {
+    let n = shape.iter().product();
+    let v: Vec<f32> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    Tensor::from_data(TensorData::new(v, shape), device)
+}
+
+impl Bench {
+    pub fn new(preset: &Preset, state_dim: usize, tactile_dim: usize, seed: u64) -> Result<Self, ModelError> {
+        preset.validate()?;
+        Ok(Self { preset: preset.clone(), state_dim, tactile_dim, seed })
+    }
+
+    /// Mean wall time (ms) of one optimiser step (forward, backward, Adam) on a batch of
+    /// `batch` sequences of `t` steps, after one warm-up step.
+    pub fn train_step_ms(&self, t: usize, batch: usize, reps: usize) -> Result<f64, ModelError> {
+        let device = Device::default().autodiff();
+        device.seed(self.seed);
+        let mut rng = rand::rngs::StdRng::seed_from_u64(self.seed);
+        let mut net = TacStyleNet::new(&self.preset.model, self.state_dim, self.tactile_dim, &device);
+        let mut optim = AdamConfig::new().init();
+        let mask = block_causal_mask(t, &device);
+        let mut total = 0.0;
+        for rep in 0..=reps {
+            let b = Batch {
+                states: random(&mut rng, [batch, t, self.state_dim], &device),
+                tactile: random(&mut rng, [batch, t, self.tactile_dim], &device),
+                targets: random(&mut rng, [batch, t, self.state_dim], &device),
+                distances: Tensor::ones([batch, batch], &device),
+            };
+            let t0 = Instant::now();
+            let (loss, _, _) =
+                losses(&net, &b, &mask, self.preset.model.pad_len.min(t - 1), self.preset.train.lambda_prop);
+            let grads = GradientsParams::from_grads(loss.backward(), &net);
+            net = optim.step(self.preset.train.lr, net, grads);
+            // Reading a value forces the step to complete.
+            let _ = net.log_beta.val().into_data();
+            if rep > 0 {
+                total += t0.elapsed().as_secs_f64() * 1e3;
+            }
+        }
+        Ok(total / reps as f64)
+    }
+
+    /// Batch-1 latency (ms) of the control step after `history` steps: with the key/value cache
+    /// and with a full re-encoding of the history.
+    pub fn control_step_ms(&self, history: usize, reps: usize) -> Result<(f64, f64), ModelError> {
+        let device = Device::default();
+        device.seed(self.seed);
+        let net = TacStyleNet::new(&self.preset.model, self.state_dim, self.tactile_dim, &device);
+        let z = Tensor::<2>::zeros([1, self.preset.model.style_dim], &device);
+        let zeros = |d: usize| Tensor::<3>::zeros([1, 1, d], &device);
+        let mut cached = 0.0;
+        for _ in 0..reps {
+            let mut cache = net.start(z.clone());
+            for _ in 0..history - 1 {
+                let _ = net.step(&mut cache, zeros(self.state_dim), zeros(self.tactile_dim));
+            }
+            let t0 = Instant::now();
+            let a = net.step(&mut cache, zeros(self.state_dim), zeros(self.tactile_dim));
+            let _ = a.into_data();
+            cached += t0.elapsed().as_secs_f64() * 1e3;
+        }
+        let mask = block_causal_mask(history, &device);
+        let mut full = 0.0;
+        for _ in 0..reps {
+            let s = Tensor::<3>::zeros([1, history, self.state_dim], &device);
+            let t = Tensor::<3>::zeros([1, history, self.tactile_dim], &device);
+            let t0 = Instant::now();
+            let out = net.forward(s, t, z.clone(), &mask);
+            let _ = out.narrow(1, history - 1, 1).into_data();
+            full += t0.elapsed().as_secs_f64() * 1e3;
+        }
+        Ok((cached / reps as f64, full / reps as f64))
+    }
+}

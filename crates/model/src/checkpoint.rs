@@ -1,0 +1,172 @@
+//! The checkpoint folder: `model.safetensors`, `config.json`, `normalization.json`,
+//! `latents.json`, plus `training_state.json` and `optimizer.bin` for `--resume`. Every file is
+//! written to a temporary name and renamed into place.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::config::{Method, Preset};
+use crate::prep::Normalization;
+use crate::ModelError;
+
+pub const MODEL_FILE: &str = "model.safetensors";
+pub const CONFIG_FILE: &str = "config.json";
+pub const NORMALIZATION_FILE: &str = "normalization.json";
+pub const LATENTS_FILE: &str = "latents.json";
+pub const STATE_FILE: &str = "training_state.json";
+pub const OPTIMIZER_FILE: &str = "optimizer.bin";
+
+/// `config.json`: everything needed to rebuild and judge the model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckpointConfig {
+    pub format: String,
+    pub method: Method,
+    pub seed: u64,
+    pub preset: Preset,
+    /// λ actually used (0 for ours-p).
+    pub lambda_prop: f64,
+    pub task: String,
+    pub style_unit: String,
+    pub state_dim: usize,
+    pub tactile_dim: usize,
+    pub state_names: Vec<String>,
+    pub tactile_names: Vec<String>,
+    /// Padded training sequence length and the longest demonstration.
+    pub seq_len: usize,
+    pub max_frames: usize,
+    /// Policy steps of a rollout (the training horizon: no step is out of distribution).
+    pub rollout_steps: usize,
+    pub fps: u32,
+    /// SHA-256 over the dataset's files.
+    pub dataset_fingerprint: String,
+    pub dataset_episodes: usize,
+}
+
+/// One training demonstration's latent.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DemoLatent {
+    pub episode: usize,
+    pub style_value: f64,
+    pub style_label: String,
+    pub z: Vec<f64>,
+}
+
+/// Per-style mean latent.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StyleLatent {
+    pub style_value: f64,
+    pub style_label: String,
+    pub mean_z: Vec<f64>,
+}
+
+/// `latents.json`: z of every training demonstration (encoder in eval mode) and the range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Latents {
+    /// Range of the first latent dimension.
+    pub z_min: f64,
+    pub z_max: f64,
+    /// Labels and style values of the demonstrations at each end of the range.
+    pub z_min_label: String,
+    pub z_max_label: String,
+    pub z_min_style: f64,
+    pub z_max_style: f64,
+    /// Range per latent dimension.
+    pub z_min_all: Vec<f64>,
+    pub z_max_all: Vec<f64>,
+    pub styles: Vec<StyleLatent>,
+    pub demos: Vec<DemoLatent>,
+    /// Learned β of the proportionality loss.
+    pub beta: f64,
+}
+
+/// Progress of a training run, for `--resume`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainingState {
+    pub epochs_done: usize,
+    pub epochs_total: usize,
+    pub finished: bool,
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
+    let tmp = tmp_path(path);
+    std::fs::write(&tmp, bytes).map_err(|e| ModelError::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| ModelError::io(path, e))
+}
+
+pub fn tmp_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(format!(".tmp-{}", std::process::id()));
+    path.with_file_name(name)
+}
+
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), ModelError> {
+    let mut text =
+        serde_json::to_string_pretty(value).map_err(|e| ModelError::Checkpoint(format!("{}: {e}", path.display())))?;
+    text.push('\n');
+    write_atomic(path, text.as_bytes())
+}
+
+pub fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, ModelError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ModelError::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| ModelError::Checkpoint(format!("{}: {e}", path.display())))
+}
+
+/// SHA-256 over a dataset folder's files (sorted by path).
+pub fn fingerprint(dir: &Path) -> Result<String, ModelError> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).map_err(|e| ModelError::io(&d, e))? {
+            let p = e.map_err(|e| ModelError::io(&d, e))?.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    let mut h = Sha256::new();
+    for f in files {
+        let rel = f.strip_prefix(dir).unwrap_or(&f).to_string_lossy().into_owned();
+        h.update(rel.as_bytes());
+        h.update(std::fs::read(&f).map_err(|e| ModelError::io(&f, e))?);
+    }
+    Ok(format!("{:x}", h.finalize()))
+}
+
+/// A loaded checkpoint's metadata.
+#[derive(Clone, Debug)]
+pub struct CheckpointMeta {
+    pub dir: PathBuf,
+    pub config: CheckpointConfig,
+    pub normalization: Normalization,
+    pub latents: Latents,
+}
+
+impl CheckpointMeta {
+    pub fn load(dir: &Path) -> Result<Self, ModelError> {
+        for f in [MODEL_FILE, CONFIG_FILE, NORMALIZATION_FILE, LATENTS_FILE] {
+            if !dir.join(f).is_file() {
+                return Err(ModelError::Checkpoint(format!("{}: missing {f}", dir.display())));
+            }
+        }
+        let config: CheckpointConfig = read_json(&dir.join(CONFIG_FILE))?;
+        let normalization: Normalization = read_json(&dir.join(NORMALIZATION_FILE))?;
+        let latents: Latents = read_json(&dir.join(LATENTS_FILE))?;
+        if normalization.state_mean.len() != config.state_dim || normalization.tactile_mean.len() != config.tactile_dim
+        {
+            return Err(ModelError::Checkpoint(format!(
+                "{}: normalization.json does not match the dimensions in config.json",
+                dir.display()
+            )));
+        }
+        if !(latents.z_min.is_finite() && latents.z_max.is_finite()) {
+            return Err(ModelError::Checkpoint(format!("{}: latents.json has a non-finite range", dir.display())));
+        }
+        Ok(Self { dir: dir.to_path_buf(), config, normalization, latents })
+    }
+}

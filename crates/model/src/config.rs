@@ -1,0 +1,131 @@
+//! Model and training configuration, with the shipped presets.
+
+use serde::{Deserialize, Serialize};
+
+use crate::ModelError;
+
+/// Architecture of the style encoder and the policy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelConfig {
+    pub d_model: usize,
+    pub n_heads: usize,
+    pub n_layers: usize,
+    pub d_ff: usize,
+    pub dropout: f64,
+    pub gru_hidden: usize,
+    /// Dimension of the style latent z.
+    pub style_dim: usize,
+    /// Temporal stride of the style encoder's input.
+    pub stride: usize,
+    /// Zero steps before each demonstration (the reference's PAD_LEN).
+    pub pad_len: usize,
+    /// Copies of the last frame after each demonstration, teaching the policy to stop.
+    pub end_pad: usize,
+}
+
+/// `ours`: behaviour cloning + λ·L_prop; `ours-p`: λ = 0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    Ours,
+    OursP,
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "ours" => Ok(Method::Ours),
+            "ours-p" => Ok(Method::OursP),
+            other => Err(format!("unknown method '{other}' (expected ours or ours-p)")),
+        }
+    }
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Ours => "ours",
+            Method::OursP => "ours-p",
+        }
+    }
+}
+
+/// How the model is trained.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    pub epochs: usize,
+    pub batch_size: usize,
+    pub lr: f64,
+    /// λ of the proportionality loss for `ours` (`ours-p` uses 0).
+    pub lambda_prop: f64,
+    /// Training noise on normalised states and tactile, times their per-dimension std.
+    pub state_noise: f64,
+    pub tactile_noise: f64,
+    /// Demonstrations are resampled to this many steps to compare them in L_prop.
+    pub align_len: usize,
+    /// Epochs between resumable checkpoints.
+    pub checkpoint_every: usize,
+}
+
+/// A preset: model and training configuration together.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Preset {
+    pub model: ModelConfig,
+    pub train: TrainConfig,
+}
+
+pub const REFERENCE_PRESET: &str = include_str!("../presets/reference.toml");
+pub const DEFAULT_PRESET: &str = include_str!("../presets/default.toml");
+
+impl Preset {
+    /// A shipped preset by name (`default` or `reference`) or a TOML file path.
+    pub fn load(name_or_path: &str) -> Result<Self, ModelError> {
+        let text = match name_or_path {
+            "default" => DEFAULT_PRESET.to_string(),
+            "reference" => REFERENCE_PRESET.to_string(),
+            path => std::fs::read_to_string(path).map_err(|e| ModelError::Config(format!("{path}: {e}")))?,
+        };
+        let preset: Preset = toml::from_str(&text).map_err(|e| ModelError::Config(format!("{name_or_path}: {e}")))?;
+        preset.validate()?;
+        Ok(preset)
+    }
+
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let m = &self.model;
+        let t = &self.train;
+        let check = |ok: bool, what: &str| if ok { Ok(()) } else { Err(ModelError::Config(what.to_string())) };
+        check(
+            m.d_model > 0 && m.n_heads > 0 && m.d_model % m.n_heads == 0,
+            "d_model must be a positive multiple of n_heads",
+        )?;
+        check(m.n_layers > 0 && m.d_ff > 0 && m.gru_hidden > 0, "n_layers, d_ff and gru_hidden must be positive")?;
+        check(m.style_dim > 0, "style_dim must be positive")?;
+        check(m.stride > 0, "stride must be positive")?;
+        check((0.0..1.0).contains(&m.dropout), "dropout must be in [0, 1)")?;
+        check(t.epochs > 0 && t.batch_size > 0, "epochs and batch_size must be positive")?;
+        check(t.lr.is_finite() && t.lr > 0.0, "lr must be positive")?;
+        check(t.lambda_prop.is_finite() && t.lambda_prop >= 0.0, "lambda_prop must be non-negative")?;
+        check(t.align_len >= 2, "align_len must be at least 2")?;
+        check(t.checkpoint_every > 0, "checkpoint_every must be positive")?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_parse_and_reference_matches_the_paper() {
+        let r = Preset::load("reference").unwrap();
+        assert_eq!((r.model.d_model, r.model.n_layers, r.model.n_heads, r.model.d_ff), (256, 4, 4, 1024));
+        assert_eq!((r.model.gru_hidden, r.model.stride, r.train.batch_size, r.train.epochs), (128, 4, 5, 4000));
+        assert_eq!((r.train.lr, r.train.lambda_prop), (1e-4, 0.1));
+        Preset::load("default").unwrap();
+        assert!(Preset::load("nonexistent.toml").is_err());
+    }
+}

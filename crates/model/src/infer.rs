@@ -1,0 +1,139 @@
+//! Closed-loop inference: a loaded checkpoint that turns observations into joint targets, reusing
+//! the keys and values of past steps (one control step costs one block of two tokens, not a
+//! re-encoding of the whole history).
+
+use std::path::Path;
+
+use burn::store::{ModuleSnapshot, SafetensorsStore};
+use burn::tensor::{Device, Tensor, TensorData};
+
+use crate::checkpoint::{CheckpointMeta, MODEL_FILE};
+use crate::net::{block_causal_mask, Cache, TacStyleNet};
+use crate::ModelError;
+
+/// A policy ready to run: checkpoint, network and the state of the current rollout.
+pub struct PolicyRunner {
+    pub meta: CheckpointMeta,
+    net: TacStyleNet,
+    device: Device,
+    cache: Option<Cache>,
+    z: Vec<f32>,
+    /// Joint targets, integrated from the predicted deltas (physical units).
+    target: Vec<f64>,
+    /// Normalised history, for the full-recompute path.
+    history_states: Vec<f32>,
+    history_tactile: Vec<f32>,
+    steps: usize,
+}
+
+fn check(field: &'static str, values: &[f64], expected: usize) -> Result<(), ModelError> {
+    if values.len() != expected {
+        return Err(ModelError::Dimension { field, expected, got: values.len() });
+    }
+    if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(ModelError::NonFinite { field, index, value });
+    }
+    Ok(())
+}
+
+impl PolicyRunner {
+    pub fn load(dir: &Path) -> Result<Self, ModelError> {
+        let meta = CheckpointMeta::load(dir)?;
+        let device = Device::default();
+        let c = &meta.config;
+        let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
+        let path = dir.join(MODEL_FILE);
+        let mut store = SafetensorsStore::from_file(&path);
+        net.load_from(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
+        Ok(Self {
+            meta,
+            net,
+            device,
+            cache: None,
+            z: Vec::new(),
+            target: Vec::new(),
+            history_states: Vec::new(),
+            history_tactile: Vec::new(),
+            steps: 0,
+        })
+    }
+
+    /// Policy steps a rollout should run (the training horizon).
+    pub fn rollout_steps(&self) -> usize {
+        self.meta.config.rollout_steps
+    }
+
+    /// Starts a rollout with style `z` from the robot's current state.
+    pub fn reset(&mut self, z: &[f64], state: &[f64]) -> Result<(), ModelError> {
+        let c = &self.meta.config;
+        check("z", z, c.preset.model.style_dim)?;
+        check("state", state, c.state_dim)?;
+        self.z = z.iter().map(|&v| v as f32).collect();
+        let zt = Tensor::<2>::from_data(TensorData::new(self.z.clone(), [1, self.z.len()]), &self.device);
+        let mut cache = self.net.start(zt);
+        // The front pad: zero steps in normalised space, as in training.
+        let pad = c.preset.model.pad_len;
+        for _ in 0..pad {
+            let s = Tensor::<3>::zeros([1, 1, c.state_dim], &self.device);
+            let t = Tensor::<3>::zeros([1, 1, c.tactile_dim], &self.device);
+            let _ = self.net.step(&mut cache, s, t);
+        }
+        self.cache = Some(cache);
+        self.history_states = vec![0.0; pad * c.state_dim];
+        self.history_tactile = vec![0.0; pad * c.tactile_dim];
+        self.target = state.to_vec();
+        self.steps = 0;
+        Ok(())
+    }
+
+    fn inputs(&self, state: &[f64], tactile: &[f64]) -> Result<(Vec<f32>, Vec<f32>), ModelError> {
+        let c = &self.meta.config;
+        check("state", state, c.state_dim)?;
+        check("tactile", tactile, c.tactile_dim)?;
+        let n = &self.meta.normalization;
+        Ok((n.state_f64(state), n.tactile_f64(tactile)))
+    }
+
+    fn apply(&mut self, action: Tensor<2>) -> Result<Vec<f64>, ModelError> {
+        let a = action.into_data().try_to_vec::<f32>().map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?;
+        if a.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFiniteAction { step: self.steps });
+        }
+        let delta = self.meta.normalization.action_to_physical(&a);
+        for (t, d) in self.target.iter_mut().zip(delta) {
+            *t += d;
+        }
+        self.steps += 1;
+        Ok(self.target.clone())
+    }
+
+    /// One control step with the cache: observation in, absolute joint targets out.
+    pub fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
+        let (s, t) = self.inputs(state, tactile)?;
+        let cache = self.cache.as_mut().ok_or_else(|| ModelError::Checkpoint("act() before reset()".into()))?;
+        let (ds, dt) = (s.len(), t.len());
+        self.history_states.extend_from_slice(&s);
+        self.history_tactile.extend_from_slice(&t);
+        let st = Tensor::<3>::from_data(TensorData::new(s, [1, 1, ds]), &self.device);
+        let tt = Tensor::<3>::from_data(TensorData::new(t, [1, 1, dt]), &self.device);
+        let a = self.net.step(cache, st, tt);
+        self.apply(a)
+    }
+
+    /// The same step without the cache: re-encodes the whole history, as the reference does.
+    /// Kept for benchmarks and to check the cache against.
+    pub fn act_full(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
+        let (s, t) = self.inputs(state, tactile)?;
+        let (ds, dt) = (s.len(), t.len());
+        self.history_states.extend_from_slice(&s);
+        self.history_tactile.extend_from_slice(&t);
+        let l = self.history_states.len() / ds;
+        let st = Tensor::<3>::from_data(TensorData::new(self.history_states.clone(), [1, l, ds]), &self.device);
+        let tt = Tensor::<3>::from_data(TensorData::new(self.history_tactile.clone(), [1, l, dt]), &self.device);
+        let z = Tensor::<2>::from_data(TensorData::new(self.z.clone(), [1, self.z.len()]), &self.device);
+        let mask = block_causal_mask(l, &self.device);
+        let out = self.net.forward(st, tt, z, &mask);
+        let a = out.narrow(1, l - 1, 1).reshape([1, ds]);
+        self.apply(a)
+    }
+}

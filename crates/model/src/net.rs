@@ -1,0 +1,300 @@
+//! The networks: per-step token encoders, the GRU style encoder, the block-causal transformer
+//! policy with a prepended style token, and incremental (key/value-cached) inference.
+
+use burn::module::{Module, Param};
+use burn::nn::{Dropout, DropoutConfig, Gru, GruConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
+use burn::tensor::activation::{gelu, softmax};
+use burn::tensor::{Device, Int, Tensor, TensorData};
+
+use crate::config::ModelConfig;
+
+/// LayerNorm → Linear(d → 2D) → GELU → Dropout → Linear(2D → D).
+#[derive(Module, Debug)]
+pub struct InputMlp {
+    norm: LayerNorm,
+    fc1: Linear,
+    fc2: Linear,
+    dropout: Dropout,
+}
+
+impl InputMlp {
+    fn new(d_in: usize, d: usize, p: f64, device: &Device) -> Self {
+        Self {
+            norm: LayerNormConfig::new(d_in).init(device),
+            fc1: LinearConfig::new(d_in, 2 * d).init(device),
+            fc2: LinearConfig::new(2 * d, d).init(device),
+            dropout: DropoutConfig::new(p).init(),
+        }
+    }
+
+    fn forward(&self, x: Tensor<3>) -> Tensor<3> {
+        self.fc2.forward(self.dropout.forward(gelu(self.fc1.forward(self.norm.forward(x)))))
+    }
+}
+
+/// One pre-norm transformer layer.
+#[derive(Module, Debug)]
+pub struct Block {
+    ln1: LayerNorm,
+    qkv: Linear,
+    out: Linear,
+    ln2: LayerNorm,
+    ff1: Linear,
+    ff2: Linear,
+    dropout: Dropout,
+    n_heads: usize,
+}
+
+impl Block {
+    fn new(cfg: &ModelConfig, device: &Device) -> Self {
+        let d = cfg.d_model;
+        Self {
+            ln1: LayerNormConfig::new(d).init(device),
+            qkv: LinearConfig::new(d, 3 * d).init(device),
+            out: LinearConfig::new(d, d).init(device),
+            ln2: LayerNormConfig::new(d).init(device),
+            ff1: LinearConfig::new(d, cfg.d_ff).init(device),
+            ff2: LinearConfig::new(cfg.d_ff, d).init(device),
+            dropout: DropoutConfig::new(cfg.dropout).init(),
+            n_heads: cfg.n_heads,
+        }
+    }
+
+    /// Splits [B, S, 3D] into q, k, v of [B, H, S, D/H].
+    fn heads(&self, qkv: Tensor<3>) -> [Tensor<4>; 3] {
+        let [b, s, d3] = qkv.dims();
+        let d = d3 / 3;
+        let h = self.n_heads;
+        let split = |i: usize| qkv.clone().narrow(2, i * d, d).reshape([b, s, h, d / h]).swap_dims(1, 2);
+        [split(0), split(1), split(2)]
+    }
+
+    fn attend(&self, q: Tensor<4>, k: Tensor<4>, v: Tensor<4>, mask: Option<&Tensor<4>>) -> Tensor<3> {
+        let [b, h, s, dh] = q.dims();
+        let mut scores = q.matmul(k.swap_dims(2, 3)).mul_scalar(1.0 / (dh as f64).sqrt());
+        if let Some(m) = mask {
+            scores = scores + m.clone();
+        }
+        let w = self.dropout.forward(softmax(scores, 3));
+        w.matmul(v).swap_dims(1, 2).reshape([b, s, h * dh])
+    }
+
+    fn feed_forward(&self, x: Tensor<3>) -> Tensor<3> {
+        let y = self.ff2.forward(self.dropout.forward(gelu(self.ff1.forward(self.ln2.forward(x.clone())))));
+        x + self.dropout.forward(y)
+    }
+
+    /// Full-sequence pass with an additive mask [1, 1, S, S].
+    fn forward(&self, x: Tensor<3>, mask: &Tensor<4>) -> Tensor<3> {
+        let [q, k, v] = self.heads(self.qkv.forward(self.ln1.forward(x.clone())));
+        let a = self.out.forward(self.attend(q, k, v, Some(mask)));
+        self.feed_forward(x + self.dropout.forward(a))
+    }
+
+    /// Incremental pass: the new tokens (one time step's block) attend to the cache and to each
+    /// other; their keys and values are appended to the cache.
+    fn forward_cached(&self, x: Tensor<3>, cache: &mut Option<(Tensor<4>, Tensor<4>)>) -> Tensor<3> {
+        let [q, k, v] = self.heads(self.qkv.forward(self.ln1.forward(x.clone())));
+        let (k, v) = match cache.take() {
+            Some((ck, cv)) => (Tensor::cat(vec![ck, k], 2), Tensor::cat(vec![cv, v], 2)),
+            None => (k, v),
+        };
+        *cache = Some((k.clone(), v.clone()));
+        let a = self.out.forward(self.attend(q, k, v, None));
+        self.feed_forward(x + self.dropout.forward(a))
+    }
+}
+
+/// Style encoder and policy, trained together.
+#[derive(Module, Debug)]
+pub struct TacStyleNet {
+    state_enc: InputMlp,
+    tactile_enc: InputMlp,
+    action_fc: Linear,
+    action_norm: LayerNorm,
+    fuse_fc: Linear,
+    fuse_norm: LayerNorm,
+    gru: Gru,
+    z_norm: LayerNorm,
+    z_fc1: Linear,
+    z_fc2: Linear,
+    style_fc1: Linear,
+    style_fc2: Linear,
+    style_norm: LayerNorm,
+    style_base: Param<Tensor<1>>,
+    type_embed: Param<Tensor<2>>,
+    blocks: Vec<Block>,
+    head_norm: LayerNorm,
+    head_fc1: Linear,
+    head_fc2: Linear,
+    input_dropout: Dropout,
+    /// log β of the proportionality loss.
+    pub log_beta: Param<Tensor<1>>,
+    stride: usize,
+    d_model: usize,
+}
+
+/// Sinusoidal embedding of step indices `start..start + len`: [len, d] (sin half first).
+pub fn time_embedding(start: usize, len: usize, d: usize, device: &Device) -> Tensor<2> {
+    let h = d / 2;
+    let mut v = vec![0.0f32; len * d];
+    for t in 0..len {
+        for k in 0..h {
+            let f = (-(k as f64) * (10000f64).ln() / (h.max(2) - 1) as f64).exp();
+            let a = (start + t) as f64 * f;
+            v[t * d + k] = a.sin() as f32;
+            v[t * d + h + k] = a.cos() as f32;
+        }
+    }
+    Tensor::from_data(TensorData::new(v, [len, d]), device)
+}
+
+/// Additive block-causal mask for `[STYLE, S_0, T_0, S_1, T_1, …]`: [1, 1, 1 + 2L, 1 + 2L].
+pub fn block_causal_mask(steps: usize, device: &Device) -> Tensor<4> {
+    let s = 1 + 2 * steps;
+    let step = |i: usize| if i == 0 { None } else { Some((i - 1) / 2) };
+    let mut v = vec![0.0f32; s * s];
+    for i in 0..s {
+        for j in 0..s {
+            let allowed = match (step(i), step(j)) {
+                (None, None) => true,
+                (None, Some(_)) => false,
+                (Some(_), None) => true,
+                (Some(a), Some(b)) => b <= a,
+            };
+            if !allowed {
+                v[i * s + j] = -1e9;
+            }
+        }
+    }
+    Tensor::from_data(TensorData::new(v, [1, 1, s, s]), device)
+}
+
+impl TacStyleNet {
+    pub fn new(cfg: &ModelConfig, state_dim: usize, tactile_dim: usize, device: &Device) -> Self {
+        let d = cfg.d_model;
+        let lin = |i: usize, o: usize| LinearConfig::new(i, o).init(device);
+        let ln = |n: usize| LayerNormConfig::new(n).init(device);
+        let normal = |shape: Vec<usize>| -> Vec<f32> {
+            let n: usize = shape.iter().product();
+            let t = Tensor::<1>::random([n], burn::tensor::Distribution::Normal(0.0, 0.02), device);
+            t.into_data().try_to_vec::<f32>().unwrap_or_else(|_| vec![0.0; n])
+        };
+        Self {
+            state_enc: InputMlp::new(state_dim, d, cfg.dropout, device),
+            tactile_enc: InputMlp::new(tactile_dim, d, cfg.dropout, device),
+            action_fc: lin(state_dim, d),
+            action_norm: ln(d),
+            fuse_fc: lin(3 * d, d),
+            fuse_norm: ln(d),
+            gru: GruConfig::new(d, cfg.gru_hidden, true).init(device),
+            z_norm: ln(cfg.gru_hidden),
+            z_fc1: lin(cfg.gru_hidden, 64),
+            z_fc2: lin(64, cfg.style_dim),
+            style_fc1: lin(cfg.style_dim, d),
+            style_fc2: lin(d, d),
+            style_norm: ln(d),
+            style_base: Param::from_tensor(Tensor::from_data(TensorData::new(normal(vec![d]), [d]), device)),
+            type_embed: Param::from_tensor(Tensor::from_data(TensorData::new(normal(vec![3, d]), [3, d]), device)),
+            blocks: (0..cfg.n_layers).map(|_| Block::new(cfg, device)).collect(),
+            head_norm: ln(d),
+            head_fc1: lin(d, d),
+            head_fc2: lin(d, state_dim),
+            input_dropout: DropoutConfig::new(cfg.dropout).init(),
+            log_beta: Param::from_tensor(Tensor::zeros([1], device)),
+            stride: cfg.stride,
+            d_model: d,
+        }
+    }
+
+    /// z of whole demonstrations: states, tactile and actions [B, L, ·] → [B, style_dim].
+    pub fn encode_style(&self, states: Tensor<3>, tactile: Tensor<3>, actions: Tensor<3>) -> Tensor<2> {
+        let [b, l, _] = states.dims();
+        let device = states.device();
+        let idx: Vec<i64> = (0..l).step_by(self.stride).map(|i| i as i64).collect();
+        let n = idx.len();
+        let idx = Tensor::<1, Int>::from_data(TensorData::new(idx, [n]), &device);
+        let s = self.state_enc.forward(states.select(1, idx.clone()));
+        let t = self.tactile_enc.forward(tactile.select(1, idx.clone()));
+        let a = self.action_norm.forward(gelu(self.action_fc.forward(actions.select(1, idx))));
+        let fused = self.fuse_norm.forward(gelu(self.fuse_fc.forward(Tensor::cat(vec![s, t, a], 2))));
+        let hidden = self.gru.forward(fused, None);
+        let [_, _, hd] = hidden.dims();
+        let last = hidden.narrow(1, n - 1, 1).reshape([b, hd]);
+        self.z_fc2.forward(gelu(self.z_fc1.forward(self.z_norm.forward(last))))
+    }
+
+    /// The style token for z [B, style_dim] → [B, 1, D].
+    pub fn style_token(&self, z: Tensor<2>) -> Tensor<3> {
+        let [b, _] = z.dims();
+        let d = self.d_model;
+        let tok = self.style_norm.forward(self.style_fc2.forward(gelu(self.style_fc1.forward(z))));
+        let base = self.style_base.val().reshape([1, d]);
+        let ty = self.type_embed.val().narrow(0, 0, 1);
+        (tok + base + ty).reshape([b, 1, d])
+    }
+
+    /// Per-step tokens of steps `start..start + L`: [B, 2L, D], interleaved state, tactile.
+    fn step_tokens(&self, states: Tensor<3>, tactile: Tensor<3>, start: usize) -> Tensor<3> {
+        let [b, l, _] = states.dims();
+        let d = self.d_model;
+        let device = states.device();
+        let time = time_embedding(start, l, d, &device).reshape([1, l, d]);
+        let ty = self.type_embed.val();
+        let s = self.state_enc.forward(states) + ty.clone().narrow(0, 1, 1).reshape([1, 1, d]) + time.clone();
+        let t = self.tactile_enc.forward(tactile) + ty.narrow(0, 2, 1).reshape([1, 1, d]) + time;
+        Tensor::stack::<4>(vec![s, t], 2).reshape([b, 2 * l, d])
+    }
+
+    fn head(&self, x: Tensor<3>) -> Tensor<3> {
+        self.head_fc2.forward(gelu(self.head_fc1.forward(self.head_norm.forward(x))))
+    }
+
+    /// Next-action predictions for every step in one pass: [B, L, state_dim].
+    pub fn forward(&self, states: Tensor<3>, tactile: Tensor<3>, z: Tensor<2>, mask: &Tensor<4>) -> Tensor<3> {
+        let [b, l, _] = states.dims();
+        let d = self.d_model;
+        let mut x =
+            self.input_dropout.forward(Tensor::cat(vec![self.style_token(z), self.step_tokens(states, tactile, 0)], 1));
+        for block in &self.blocks {
+            x = block.forward(x, mask);
+        }
+        let steps = x.narrow(1, 1, 2 * l).reshape([b, l, 2, d]).narrow(2, 0, 1).reshape([b, l, d]);
+        self.head(steps)
+    }
+
+    pub fn n_layers(&self) -> usize {
+        self.blocks.len()
+    }
+}
+
+/// Key/value caches of an incremental rollout.
+pub struct Cache {
+    layers: Vec<Option<(Tensor<4>, Tensor<4>)>>,
+    /// Time steps consumed so far (front pad included).
+    pub steps: usize,
+}
+
+impl TacStyleNet {
+    /// Starts an incremental rollout with style z [1, style_dim].
+    pub fn start(&self, z: Tensor<2>) -> Cache {
+        let mut cache = Cache { layers: vec![None; self.blocks.len()], steps: 0 };
+        let mut x = self.style_token(z);
+        for (block, c) in self.blocks.iter().zip(cache.layers.iter_mut()) {
+            x = block.forward_cached(x, c);
+        }
+        cache
+    }
+
+    /// Feeds one time step (state, tactile: [1, 1, ·]) and returns its action [1, state_dim].
+    pub fn step(&self, cache: &mut Cache, state: Tensor<3>, tactile: Tensor<3>) -> Tensor<2> {
+        let mut x = self.step_tokens(state, tactile, cache.steps);
+        for (block, c) in self.blocks.iter().zip(cache.layers.iter_mut()) {
+            x = block.forward_cached(x, c);
+        }
+        cache.steps += 1;
+        let out = self.head(x.narrow(1, 0, 1));
+        let [_, _, a] = out.dims();
+        out.reshape([1, a])
+    }
+}

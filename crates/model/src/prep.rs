@@ -1,0 +1,218 @@
+//! From a dataset to training tensors: normalisation statistics (computed on the training set and
+//! stored with the checkpoint), padding as the reference does it, and the trajectory distances of
+//! the proportionality loss.
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::ModelConfig;
+use crate::ModelError;
+
+/// Normalisation of states (per-dimension mean, one scalar scale: the largest per-dimension std,
+/// as the reference) and tactile forces (per-dimension mean and std).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Normalization {
+    pub state_mean: Vec<f64>,
+    pub state_scale: f64,
+    pub tactile_mean: Vec<f64>,
+    pub tactile_std: Vec<f64>,
+    /// Per-dimension std of the normalised training states and tactile (scales training noise).
+    pub state_norm_std: Vec<f64>,
+    pub tactile_norm_std: Vec<f64>,
+    pub state_floor: f64,
+    pub tactile_floor: f64,
+}
+
+fn mean_std(rows: &[&[f32]], d: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = rows.len().max(1) as f64;
+    let mut mean = vec![0.0; d];
+    for r in rows {
+        for k in 0..d {
+            mean[k] += r[k] as f64 / n;
+        }
+    }
+    let mut var = vec![0.0; d];
+    for r in rows {
+        for k in 0..d {
+            var[k] += (r[k] as f64 - mean[k]).powi(2) / n;
+        }
+    }
+    (mean, var.iter().map(|v| v.sqrt()).collect())
+}
+
+impl Normalization {
+    pub fn fit(episodes: &[data::Episode], state_floor: f64, tactile_floor: f64) -> Result<Self, ModelError> {
+        let states: Vec<&[f32]> = episodes.iter().flat_map(|e| e.state.iter().map(|r| r.as_slice())).collect();
+        let tactile: Vec<&[f32]> = episodes.iter().flat_map(|e| e.tactile.iter().map(|r| r.as_slice())).collect();
+        let (Some(s0), Some(t0)) = (states.first(), tactile.first()) else {
+            return Err(ModelError::Data("no frames to compute normalisation statistics from".into()));
+        };
+        let (ds, dt) = (s0.len(), t0.len());
+        let (state_mean, state_std) = mean_std(&states, ds);
+        let state_scale = state_std.iter().cloned().fold(0.0, f64::max).max(state_floor);
+        let (tactile_mean, tactile_std) = mean_std(&tactile, dt);
+        let tactile_std: Vec<f64> = tactile_std.iter().map(|s| s.max(tactile_floor)).collect();
+        let mut n = Self {
+            state_mean,
+            state_scale,
+            tactile_mean,
+            tactile_std,
+            state_norm_std: vec![],
+            tactile_norm_std: vec![],
+            state_floor,
+            tactile_floor,
+        };
+        let ns: Vec<Vec<f32>> = states.iter().map(|r| n.state(r)).collect();
+        let nt: Vec<Vec<f32>> = tactile.iter().map(|r| n.tactile(r)).collect();
+        n.state_norm_std = mean_std(&ns.iter().map(|r| r.as_slice()).collect::<Vec<_>>(), ds).1;
+        n.tactile_norm_std = mean_std(&nt.iter().map(|r| r.as_slice()).collect::<Vec<_>>(), dt).1;
+        Ok(n)
+    }
+
+    pub fn state(&self, x: &[f32]) -> Vec<f32> {
+        x.iter().zip(&self.state_mean).map(|(&v, m)| ((v as f64 - m) / self.state_scale) as f32).collect()
+    }
+
+    pub fn state_f64(&self, x: &[f64]) -> Vec<f32> {
+        x.iter().zip(&self.state_mean).map(|(&v, m)| ((v - m) / self.state_scale) as f32).collect()
+    }
+
+    pub fn tactile(&self, x: &[f32]) -> Vec<f32> {
+        x.iter()
+            .zip(self.tactile_mean.iter().zip(&self.tactile_std))
+            .map(|(&v, (m, s))| ((v as f64 - m) / s) as f32)
+            .collect()
+    }
+
+    pub fn tactile_f64(&self, x: &[f64]) -> Vec<f32> {
+        x.iter().zip(self.tactile_mean.iter().zip(&self.tactile_std)).map(|(&v, (m, s))| ((v - m) / s) as f32).collect()
+    }
+
+    /// A normalised action (state delta) in physical units.
+    pub fn action_to_physical(&self, a: &[f32]) -> Vec<f64> {
+        a.iter().map(|&v| v as f64 * self.state_scale).collect()
+    }
+}
+
+/// The training set as padded, normalised arrays (row-major, one sample = one demonstration).
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    pub n: usize,
+    /// Padded sequence length: pad_len + T_max + end_pad − 1.
+    pub len: usize,
+    pub state_dim: usize,
+    pub tactile_dim: usize,
+    /// [n, len, state_dim]: normalised states (zero on the front pad).
+    pub states: Vec<f32>,
+    /// [n, len, tactile_dim].
+    pub tactile: Vec<f32>,
+    /// [n, len, state_dim]: normalised next-state deltas.
+    pub actions: Vec<f32>,
+    /// [n, n]: mean distance between time-aligned normalised states (L_prop's d).
+    pub distances: Vec<f32>,
+    /// Style value of each demonstration.
+    pub styles: Vec<f64>,
+    pub labels: Vec<String>,
+    /// Longest demonstration (frames).
+    pub max_frames: usize,
+}
+
+/// Linear resampling of a sequence of vectors to `len` steps.
+pub fn resample(rows: &[Vec<f32>], len: usize) -> Vec<Vec<f32>> {
+    let t = rows.len();
+    if t == 1 || len == 1 {
+        return vec![rows[0].clone(); len];
+    }
+    (0..len)
+        .map(|i| {
+            let pos = i as f64 * (t - 1) as f64 / (len - 1) as f64;
+            let lo = pos.floor() as usize;
+            let hi = (lo + 1).min(t - 1);
+            let w = (pos - lo as f64) as f32;
+            rows[lo].iter().zip(&rows[hi]).map(|(a, b)| a * (1.0 - w) + b * w).collect()
+        })
+        .collect()
+}
+
+impl Prepared {
+    pub fn new(
+        episodes: &[data::Episode],
+        norm: &Normalization,
+        cfg: &ModelConfig,
+        align_len: usize,
+    ) -> Result<Self, ModelError> {
+        if episodes.is_empty() {
+            return Err(ModelError::Data("the dataset has no episodes".into()));
+        }
+        let state_dim = episodes[0].state[0].len();
+        let tactile_dim = episodes[0].tactile[0].len();
+        let max_frames = episodes.iter().map(|e| e.len()).max().unwrap_or(0);
+        // Reference layout: repeat the last frame to T_max + end_pad, take deltas (one fewer
+        // step), prepend pad_len zero steps.
+        let body = max_frames + cfg.end_pad;
+        let len = cfg.pad_len + body - 1;
+        let n = episodes.len();
+        let mut states = vec![0.0f32; n * len * state_dim];
+        let mut tactile = vec![0.0f32; n * len * tactile_dim];
+        let mut actions = vec![0.0f32; n * len * state_dim];
+        let mut aligned = Vec::with_capacity(n);
+        for (i, e) in episodes.iter().enumerate() {
+            if e.is_empty() {
+                return Err(ModelError::Data(format!("episode {} is empty", e.index)));
+            }
+            let ns: Vec<Vec<f32>> = e.state.iter().map(|r| norm.state(r)).collect();
+            let nt: Vec<Vec<f32>> = e.tactile.iter().map(|r| norm.tactile(r)).collect();
+            let at = |v: &Vec<Vec<f32>>, t: usize| v[t.min(v.len() - 1)].clone();
+            for t in 0..body - 1 {
+                let row = cfg.pad_len + t;
+                let (s, s_next, tac) = (at(&ns, t), at(&ns, t + 1), at(&nt, t));
+                let so = (i * len + row) * state_dim;
+                let to = (i * len + row) * tactile_dim;
+                for k in 0..state_dim {
+                    states[so + k] = s[k];
+                    actions[so + k] = s_next[k] - s[k];
+                }
+                tactile[to..to + tactile_dim].copy_from_slice(&tac);
+            }
+            aligned.push(resample(&ns, align_len));
+        }
+        let mut distances = vec![0.0f32; n * n];
+        for i in 0..n {
+            for j in i + 1..n {
+                let d: f32 = aligned[i]
+                    .iter()
+                    .zip(&aligned[j])
+                    .map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f32>().sqrt())
+                    .sum::<f32>()
+                    / align_len as f32;
+                distances[i * n + j] = d;
+                distances[j * n + i] = d;
+            }
+        }
+        Ok(Self {
+            n,
+            len,
+            state_dim,
+            tactile_dim,
+            states,
+            tactile,
+            actions,
+            distances,
+            styles: episodes.iter().map(|e| e.style_value).collect(),
+            labels: episodes.iter().map(|e| e.style_label.clone()).collect(),
+            max_frames,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resampling_keeps_end_points_and_interpolates() {
+        let rows = vec![vec![0.0], vec![1.0], vec![2.0]];
+        let r = resample(&rows, 5);
+        let v: Vec<f32> = r.iter().map(|x| x[0]).collect();
+        assert_eq!(v, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+    }
+}

@@ -1,0 +1,376 @@
+//! Training: behaviour cloning with corrective noise plus λ·L_prop, seeded per epoch so that an
+//! interrupted run resumed from its last checkpoint ends at the same weights.
+
+use std::path::Path;
+use std::time::Instant;
+
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::store::{ModuleSnapshot, SafetensorsStore};
+use burn::tensor::{Device, Tensor, TensorData};
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::Serialize;
+
+use crate::checkpoint::*;
+use crate::config::{Method, Preset};
+use crate::net::{block_causal_mask, TacStyleNet};
+use crate::prep::{Normalization, Prepared};
+use crate::ModelError;
+
+/// Floors of the normalisation scales (rad-scale states, newton-scale tactile).
+pub const STATE_FLOOR: f64 = 0.01;
+pub const TACTILE_FLOOR: f64 = 0.01;
+
+/// What a training run is asked to do.
+#[derive(Clone, Debug)]
+pub struct TrainOptions {
+    pub method: Method,
+    pub seed: u64,
+    /// Continue from the checkpoint in the output folder.
+    pub resume: bool,
+    /// Stop (after checkpointing) once this many epochs are done, as if interrupted.
+    pub stop_after: Option<usize>,
+}
+
+/// One epoch's losses (means over its batches).
+#[derive(Clone, Debug, Serialize)]
+pub struct EpochLog {
+    pub epoch: usize,
+    pub epochs: usize,
+    pub loss: f64,
+    pub bc: f64,
+    pub prop: f64,
+    pub beta: f64,
+    pub seconds: f64,
+}
+
+/// What a finished (or stopped) run reports.
+#[derive(Clone, Debug)]
+pub struct TrainSummary {
+    pub epochs_done: usize,
+    pub finished: bool,
+    pub seconds: f64,
+    pub last: Option<EpochLog>,
+}
+
+fn mix(seed: u64, salt: u64, epoch: usize) -> u64 {
+    data::derive_seed(seed ^ salt.wrapping_mul(0x2545_F491_4F6C_DD1D), epoch as u64)
+}
+
+/// One batch on the training device: noisy inputs, corrective targets, pairwise distances.
+pub struct Batch {
+    pub states: Tensor<3>,
+    pub tactile: Tensor<3>,
+    pub targets: Tensor<3>,
+    pub distances: Tensor<2>,
+}
+
+impl Prepared {
+    /// Builds the batch `idx` with training noise drawn from `rng` (none when `noise` is false).
+    pub fn batch(
+        &self,
+        idx: &[usize],
+        norm: &Normalization,
+        preset: &Preset,
+        rng: &mut impl rand::Rng,
+        noise: bool,
+        device: &Device,
+    ) -> Batch {
+        let (l, ds, dt) = (self.len, self.state_dim, self.tactile_dim);
+        let pad = preset.model.pad_len;
+        let b = idx.len();
+        let mut s = Vec::with_capacity(b * l * ds);
+        let mut t = Vec::with_capacity(b * l * dt);
+        let mut a = Vec::with_capacity(b * l * ds);
+        for &i in idx {
+            s.extend_from_slice(&self.states[i * l * ds..(i + 1) * l * ds]);
+            t.extend_from_slice(&self.tactile[i * l * dt..(i + 1) * l * dt]);
+            a.extend_from_slice(&self.actions[i * l * ds..(i + 1) * l * ds]);
+        }
+        if noise {
+            for bi in 0..b {
+                for step in pad..l {
+                    for k in 0..ds {
+                        let n: f64 = StandardNormal.sample(rng);
+                        let n = (n * preset.train.state_noise * (norm.state_norm_std[k] + 1e-6)) as f32;
+                        let o = (bi * l + step) * ds + k;
+                        s[o] += n;
+                        a[o] -= n; // the delta that still reaches the clean next state
+                    }
+                    for k in 0..dt {
+                        let n: f64 = StandardNormal.sample(rng);
+                        t[(bi * l + step) * dt + k] +=
+                            (n * preset.train.tactile_noise * (norm.tactile_norm_std[k] + 1e-6)) as f32;
+                    }
+                }
+            }
+        }
+        let mut d = vec![0.0f32; b * b];
+        for (x, &i) in idx.iter().enumerate() {
+            for (y, &j) in idx.iter().enumerate() {
+                d[x * b + y] = self.distances[i * self.n + j];
+            }
+        }
+        Batch {
+            states: Tensor::from_data(TensorData::new(s, [b, l, ds]), device),
+            tactile: Tensor::from_data(TensorData::new(t, [b, l, dt]), device),
+            targets: Tensor::from_data(TensorData::new(a, [b, l, ds]), device),
+            distances: Tensor::from_data(TensorData::new(d, [b, b]), device),
+        }
+    }
+}
+
+/// Losses of one batch: (total, behaviour cloning, proportionality).
+pub fn losses(
+    net: &TacStyleNet,
+    batch: &Batch,
+    mask: &Tensor<4>,
+    pad: usize,
+    lambda: f64,
+) -> (Tensor<1>, Tensor<1>, Tensor<1>) {
+    let [b, l, _] = batch.states.dims();
+    let z = net.encode_style(batch.states.clone(), batch.tactile.clone(), batch.targets.clone());
+    let pred = net.forward(batch.states.clone(), batch.tactile.clone(), z.clone(), mask);
+    let diff = pred.narrow(1, pad, l - pad) - batch.targets.clone().narrow(1, pad, l - pad);
+    let bc = diff.powi_scalar(2).mean();
+    let device = z.device();
+    let prop = if b >= 2 {
+        let [_, n] = z.dims();
+        let zi = z.clone().reshape([b, 1, n]);
+        let zj = z.reshape([1, b, n]);
+        let dz = (zi - zj).powi_scalar(2).sum_dim(2).reshape([b, b]).add_scalar(1e-12).sqrt();
+        let beta = net.log_beta.val().exp().reshape([1, 1]);
+        let resid = dz - batch.distances.clone() * beta;
+        let mut m = vec![0.0f32; b * b];
+        for i in 0..b {
+            for j in i + 1..b {
+                m[i * b + j] = 1.0;
+            }
+        }
+        let pairs = (b * (b - 1) / 2) as f64;
+        let m = Tensor::<2>::from_data(TensorData::new(m, [b, b]), &device);
+        (resid.powi_scalar(2) * m).sum().div_scalar(pairs)
+    } else {
+        Tensor::zeros([1], &device)
+    };
+    let total = bc.clone() + prop.clone().mul_scalar(lambda);
+    (total, bc, prop)
+}
+
+fn scalar(t: Tensor<1>) -> f64 {
+    t.into_data().try_to_vec::<f32>().ok().and_then(|v| v.first().copied()).map(f64::from).unwrap_or(f64::NAN)
+}
+
+/// The training device: the default device (CPU `flex` unless a GPU feature is on), with autodiff.
+pub fn training_device() -> Device {
+    Device::default().autodiff()
+}
+
+/// Trains on `dataset` (read from `dataset_dir`) and writes the checkpoint into `out`.
+pub fn train(
+    dataset: &data::Dataset,
+    dataset_dir: &Path,
+    preset: &Preset,
+    opts: &TrainOptions,
+    out: &Path,
+    mut on_epoch: impl FnMut(&EpochLog),
+) -> Result<TrainSummary, ModelError> {
+    preset.validate()?;
+    let started = Instant::now();
+    let device = training_device();
+    let lambda = match opts.method {
+        Method::Ours => preset.train.lambda_prop,
+        Method::OursP => 0.0,
+    };
+    let norm = Normalization::fit(&dataset.episodes, STATE_FLOOR, TACTILE_FLOOR)?;
+    let prep = Prepared::new(&dataset.episodes, &norm, &preset.model, preset.train.align_len)?;
+    let config = CheckpointConfig {
+        format: "tacstyle-checkpoint-1".into(),
+        method: opts.method,
+        seed: opts.seed,
+        preset: preset.clone(),
+        lambda_prop: lambda,
+        task: dataset.meta.task.clone(),
+        style_unit: dataset.meta.style_unit.clone(),
+        state_dim: prep.state_dim,
+        tactile_dim: prep.tactile_dim,
+        state_names: dataset.names.state.clone(),
+        tactile_names: dataset.names.tactile.clone(),
+        seq_len: prep.len,
+        max_frames: prep.max_frames,
+        rollout_steps: prep.max_frames + preset.model.end_pad - 1,
+        fps: dataset.fps,
+        dataset_fingerprint: fingerprint(dataset_dir)?,
+        dataset_episodes: dataset.episodes.len(),
+    };
+    std::fs::create_dir_all(out).map_err(|e| ModelError::io(out, e))?;
+
+    device.seed(opts.seed);
+    let mut net = TacStyleNet::new(&preset.model, prep.state_dim, prep.tactile_dim, &device);
+    let mut optim = AdamConfig::new().init();
+    let mut start_epoch = 0;
+    if opts.resume {
+        let state: TrainingState = read_json(&out.join(STATE_FILE))?;
+        let old: CheckpointConfig = read_json(&out.join(CONFIG_FILE))?;
+        if old != config {
+            return Err(ModelError::Checkpoint(format!(
+                "{}: cannot resume, the checkpoint was made with another configuration, seed or dataset",
+                out.display()
+            )));
+        }
+        if state.finished {
+            return Ok(TrainSummary { epochs_done: state.epochs_done, finished: true, seconds: 0.0, last: None });
+        }
+        let mut store = SafetensorsStore::from_file(out.join(MODEL_FILE));
+        net.load_from(&mut store)
+            .map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", out.join(MODEL_FILE).display())))?;
+        let bytes =
+            std::fs::read(out.join(OPTIMIZER_FILE)).map_err(|e| ModelError::io(&out.join(OPTIMIZER_FILE), e))?;
+        optim = optim
+            .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+            .map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", out.join(OPTIMIZER_FILE).display())))?;
+        start_epoch = state.epochs_done;
+    }
+    write_json(&out.join(CONFIG_FILE), &config)?;
+    write_json(&out.join(NORMALIZATION_FILE), &norm)?;
+
+    let mask = block_causal_mask(prep.len, &device);
+    let epochs = preset.train.epochs;
+    let mut last = None;
+    let mut done = start_epoch;
+    for epoch in start_epoch..epochs {
+        let t0 = Instant::now();
+        device.seed(mix(opts.seed, 1, epoch));
+        let mut rng = rand::rngs::StdRng::seed_from_u64(mix(opts.seed, 2, epoch));
+        let mut order: Vec<usize> = (0..prep.n).collect();
+        order.shuffle(&mut rng);
+        let (mut sum, mut sum_bc, mut sum_prop, mut batches) = (0.0, 0.0, 0.0, 0.0);
+        for idx in order.chunks(preset.train.batch_size) {
+            let batch = prep.batch(idx, &norm, preset, &mut rng, true, &device);
+            let (loss, bc, prop) = losses(&net, &batch, &mask, preset.model.pad_len, lambda);
+            let (l, b, p) = (scalar(loss.clone()), scalar(bc), scalar(prop));
+            if !l.is_finite() {
+                return Err(ModelError::Diverged { epoch, loss: l });
+            }
+            let grads = GradientsParams::from_grads(loss.backward(), &net);
+            net = optim.step(preset.train.lr, net, grads);
+            sum += l;
+            sum_bc += b;
+            sum_prop += p;
+            batches += 1.0;
+        }
+        done = epoch + 1;
+        let log = EpochLog {
+            epoch: done,
+            epochs,
+            loss: sum / batches,
+            bc: sum_bc / batches,
+            prop: sum_prop / batches,
+            beta: scalar(net.log_beta.val()).exp(),
+            seconds: t0.elapsed().as_secs_f64(),
+        };
+        on_epoch(&log);
+        last = Some(log);
+        let stop = opts.stop_after.is_some_and(|s| done >= s);
+        if done % preset.train.checkpoint_every == 0 || done == epochs || stop {
+            save_training(&net, &optim, out, done, epochs)?;
+        }
+        if stop && done < epochs {
+            return Ok(TrainSummary {
+                epochs_done: done,
+                finished: false,
+                seconds: started.elapsed().as_secs_f64(),
+                last,
+            });
+        }
+    }
+    let eval_net = net.valid();
+    let latents = compute_latents(&eval_net, &prep, &norm, preset)?;
+    write_json(&out.join(LATENTS_FILE), &latents)?;
+    write_json(&out.join(STATE_FILE), &TrainingState { epochs_done: done, epochs_total: epochs, finished: true })?;
+    Ok(TrainSummary { epochs_done: done, finished: true, seconds: started.elapsed().as_secs_f64(), last })
+}
+
+fn save_model(net: &TacStyleNet, path: &Path) -> Result<(), ModelError> {
+    let tmp = tmp_path(path);
+    let mut store = SafetensorsStore::from_file(&tmp);
+    net.save_into(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
+    std::fs::rename(&tmp, path).map_err(|e| ModelError::io(path, e))
+}
+
+fn save_training(
+    net: &TacStyleNet,
+    optim: &burn::optim::ModuleOptimizer,
+    out: &Path,
+    done: usize,
+    total: usize,
+) -> Result<(), ModelError> {
+    save_model(net, &out.join(MODEL_FILE))?;
+    let bytes = optim.into_bytes().map_err(|e| ModelError::Checkpoint(format!("optimizer state: {e:?}")))?;
+    write_atomic(&out.join(OPTIMIZER_FILE), &bytes)?;
+    write_json(&out.join(STATE_FILE), &TrainingState { epochs_done: done, epochs_total: total, finished: false })
+}
+
+/// z of every training demonstration with the encoder in eval mode (no dropout, no noise).
+pub fn compute_latents(
+    net: &TacStyleNet,
+    prep: &Prepared,
+    norm: &Normalization,
+    preset: &Preset,
+) -> Result<Latents, ModelError> {
+    let device = Device::default();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    let mut demos = Vec::with_capacity(prep.n);
+    for i in 0..prep.n {
+        let b = prep.batch(&[i], norm, preset, &mut rng, false, &device);
+        let z = net.encode_style(b.states, b.tactile, b.targets);
+        let z: Vec<f64> = z
+            .into_data()
+            .try_to_vec::<f32>()
+            .map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?
+            .into_iter()
+            .map(f64::from)
+            .collect();
+        if z.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::Diverged { epoch: preset.train.epochs, loss: f64::NAN });
+        }
+        demos.push(DemoLatent { episode: i, style_value: prep.styles[i], style_label: prep.labels[i].clone(), z });
+    }
+    let dims = demos[0].z.len();
+    let z_min_all: Vec<f64> = (0..dims).map(|k| demos.iter().map(|d| d.z[k]).fold(f64::INFINITY, f64::min)).collect();
+    let z_max_all: Vec<f64> =
+        (0..dims).map(|k| demos.iter().map(|d| d.z[k]).fold(f64::NEG_INFINITY, f64::max)).collect();
+    let lo = demos.iter().min_by(|a, b| a.z[0].total_cmp(&b.z[0])).cloned();
+    let hi = demos.iter().max_by(|a, b| a.z[0].total_cmp(&b.z[0])).cloned();
+    let (Some(lo), Some(hi)) = (lo, hi) else { return Err(ModelError::Data("no demonstrations".into())) };
+    let mut values: Vec<f64> = Vec::new();
+    for d in &demos {
+        if !values.contains(&d.style_value) {
+            values.push(d.style_value);
+        }
+    }
+    values.sort_by(f64::total_cmp);
+    let styles = values
+        .iter()
+        .map(|&v| {
+            let ds: Vec<&DemoLatent> = demos.iter().filter(|d| d.style_value == v).collect();
+            let mean_z = (0..dims).map(|k| ds.iter().map(|d| d.z[k]).sum::<f64>() / ds.len() as f64).collect();
+            StyleLatent { style_value: v, style_label: ds[0].style_label.clone(), mean_z }
+        })
+        .collect();
+    Ok(Latents {
+        z_min: z_min_all[0],
+        z_max: z_max_all[0],
+        z_min_label: lo.style_label.clone(),
+        z_max_label: hi.style_label.clone(),
+        z_min_style: lo.style_value,
+        z_max_style: hi.style_value,
+        z_min_all,
+        z_max_all,
+        styles,
+        demos,
+        beta: scalar(net.log_beta.val()).exp(),
+    })
+}
