@@ -87,6 +87,8 @@ pub struct TrainingState {
     pub epochs_done: usize,
     pub epochs_total: usize,
     pub finished: bool,
+    /// Parameter ids in visiting order (the optimizer state is keyed by them).
+    pub param_ids: Vec<u64>,
 }
 
 /// Writes `bytes` to `path` atomically.

@@ -59,6 +59,11 @@ pub struct TrainConfig {
     pub epochs: usize,
     pub batch_size: usize,
     pub lr: f64,
+    /// `constant`, or `cosine`: from `lr` down to `lr_min` over the run.
+    #[serde(default)]
+    pub lr_schedule: LrSchedule,
+    #[serde(default)]
+    pub lr_min: f64,
     /// λ of the proportionality loss for `ours` (`ours-p` uses 0).
     pub lambda_prop: f64,
     /// Training noise on normalised states and tactile, times their per-dimension std.
@@ -68,6 +73,28 @@ pub struct TrainConfig {
     pub align_len: usize,
     /// Epochs between resumable checkpoints.
     pub checkpoint_every: usize,
+}
+
+/// Learning-rate schedule.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LrSchedule {
+    #[default]
+    Constant,
+    Cosine,
+}
+
+impl TrainConfig {
+    /// Learning rate of epoch `epoch` (0-based).
+    pub fn lr_at(&self, epoch: usize) -> f64 {
+        match self.lr_schedule {
+            LrSchedule::Constant => self.lr,
+            LrSchedule::Cosine => {
+                let p = epoch as f64 / self.epochs.max(1) as f64;
+                self.lr_min + 0.5 * (self.lr - self.lr_min) * (1.0 + (std::f64::consts::PI * p).cos())
+            }
+        }
+    }
 }
 
 /// A preset: model and training configuration together.
@@ -108,6 +135,7 @@ impl Preset {
         check((0.0..1.0).contains(&m.dropout), "dropout must be in [0, 1)")?;
         check(t.epochs > 0 && t.batch_size > 0, "epochs and batch_size must be positive")?;
         check(t.lr.is_finite() && t.lr > 0.0, "lr must be positive")?;
+        check(t.lr_min.is_finite() && t.lr_min >= 0.0 && t.lr_min <= t.lr, "lr_min must be in [0, lr]")?;
         check(t.lambda_prop.is_finite() && t.lambda_prop >= 0.0, "lambda_prop must be non-negative")?;
         check(t.align_len >= 2, "align_len must be at least 2")?;
         check(t.checkpoint_every > 0, "checkpoint_every must be positive")?;

@@ -149,6 +149,10 @@ pub fn time_embedding(start: usize, len: usize, d: usize, device: &Device) -> Te
     Tensor::from_data(TensorData::new(v, [len, d]), device)
 }
 
+/// Additive score of a masked pair. Large enough that its softmax weight (< 1e-26 relative) is
+/// nothing in f32, small enough that `exp` never underflows (the slow path of `expf`).
+pub const MASKED: f32 = -60.0;
+
 /// Additive block-causal mask for `[STYLE, S_0, T_0, S_1, T_1, …]`: [1, 1, 1 + 2L, 1 + 2L].
 pub fn block_causal_mask(steps: usize, device: &Device) -> Tensor<4> {
     let s = 1 + 2 * steps;
@@ -163,7 +167,7 @@ pub fn block_causal_mask(steps: usize, device: &Device) -> Tensor<4> {
                 (Some(a), Some(b)) => b <= a,
             };
             if !allowed {
-                v[i * s + j] = -1e9;
+                v[i * s + j] = MASKED;
             }
         }
     }

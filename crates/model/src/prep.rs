@@ -18,9 +18,15 @@ pub struct Normalization {
     /// Per-dimension std of the normalised training states and tactile (scales training noise).
     pub state_norm_std: Vec<f64>,
     pub tactile_norm_std: Vec<f64>,
+    /// Per-dimension std of the normalised next-state deltas: actions are divided by it so that
+    /// the regression targets are of unit scale (the reference regresses the raw deltas, ~0.05).
+    pub action_std: Vec<f64>,
     pub state_floor: f64,
     pub tactile_floor: f64,
 }
+
+/// Floor of the action scale (normalised state units per step).
+pub const ACTION_FLOOR: f64 = 1e-3;
 
 fn mean_std(rows: &[&[f32]], d: usize) -> (Vec<f64>, Vec<f64>) {
     let n = rows.len().max(1) as f64;
@@ -58,12 +64,31 @@ impl Normalization {
             tactile_std,
             state_norm_std: vec![],
             tactile_norm_std: vec![],
+            action_std: vec![],
             state_floor,
             tactile_floor,
         };
         let ns: Vec<Vec<f32>> = states.iter().map(|r| n.state(r)).collect();
         let nt: Vec<Vec<f32>> = tactile.iter().map(|r| n.tactile(r)).collect();
         n.state_norm_std = mean_std(&ns.iter().map(|r| r.as_slice()).collect::<Vec<_>>(), ds).1;
+        let deltas: Vec<Vec<f32>> = episodes
+            .iter()
+            .flat_map(|e| {
+                let ns: Vec<Vec<f32>> = e.state.iter().map(|r| n.state(r)).collect();
+                (1..ns.len())
+                    .map(move |t| ns[t].iter().zip(&ns[t - 1]).map(|(a, b)| a - b).collect::<Vec<f32>>())
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        n.action_std = if deltas.is_empty() {
+            vec![1.0; ds]
+        } else {
+            // Dimensions that barely move (a joint the task does not use, the held gripper) keep
+            // a floor of a tenth of the largest scale, so their jitter is not blown up to unit size.
+            let std = mean_std(&deltas.iter().map(|r| r.as_slice()).collect::<Vec<_>>(), ds).1;
+            let floor = (0.1 * std.iter().cloned().fold(0.0, f64::max)).max(ACTION_FLOOR);
+            std.iter().map(|s| s.max(floor)).collect()
+        };
         n.tactile_norm_std = mean_std(&nt.iter().map(|r| r.as_slice()).collect::<Vec<_>>(), dt).1;
         Ok(n)
     }
@@ -87,9 +112,9 @@ impl Normalization {
         x.iter().zip(self.tactile_mean.iter().zip(&self.tactile_std)).map(|(&v, (m, s))| ((v - m) / s) as f32).collect()
     }
 
-    /// A normalised action (state delta) in physical units.
+    /// A model action (scaled normalised state delta) in physical units.
     pub fn action_to_physical(&self, a: &[f32]) -> Vec<f64> {
-        a.iter().map(|&v| v as f64 * self.state_scale).collect()
+        a.iter().zip(&self.action_std).map(|(&v, s)| v as f64 * s * self.state_scale).collect()
     }
 }
 
@@ -105,7 +130,7 @@ pub struct Prepared {
     pub states: Vec<f32>,
     /// [n, len, tactile_dim].
     pub tactile: Vec<f32>,
-    /// [n, len, state_dim]: normalised next-state deltas.
+    /// [n, len, state_dim]: normalised next-state deltas over `Normalization::action_std`.
     pub actions: Vec<f32>,
     /// [n, n]: mean distance between time-aligned normalised states (L_prop's d).
     pub distances: Vec<f32>,
@@ -169,7 +194,7 @@ impl Prepared {
                 let to = (i * len + row) * tactile_dim;
                 for k in 0..state_dim {
                     states[so + k] = s[k];
-                    actions[so + k] = s_next[k] - s[k];
+                    actions[so + k] = ((s_next[k] - s[k]) as f64 / norm.action_std[k]) as f32;
                 }
                 tactile[to..to + tactile_dim].copy_from_slice(&tac);
             }

@@ -97,7 +97,8 @@ impl Prepared {
                         let n = (n * preset.train.state_noise * (norm.state_norm_std[k] + 1e-6)) as f32;
                         let o = (bi * l + step) * ds + k;
                         s[o] += n;
-                        a[o] -= n; // the delta that still reaches the clean next state
+                        // The action that still reaches the clean next state.
+                        a[o] -= (n as f64 / norm.action_std[k]) as f32;
                     }
                     for k in 0..dt {
                         let n: f64 = StandardNormal.sample(rng);
@@ -226,6 +227,12 @@ pub fn train(
         let mut store = SafetensorsStore::from_file(out.join(MODEL_FILE));
         net.load_from(&mut store)
             .map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", out.join(MODEL_FILE).display())))?;
+        // The optimizer state is keyed by parameter id, which safetensors does not keep: give the
+        // parameters the ids they had when the state was saved.
+        if state.param_ids.len() != param_ids(&net).len() {
+            return Err(ModelError::Checkpoint(format!("{}: parameter ids do not match the model", out.display())));
+        }
+        net = net.map(&mut AssignIds { ids: state.param_ids.clone(), next: 0 });
         let bytes =
             std::fs::read(out.join(OPTIMIZER_FILE)).map_err(|e| ModelError::io(&out.join(OPTIMIZER_FILE), e))?;
         optim = optim
@@ -255,7 +262,7 @@ pub fn train(
                 return Err(ModelError::Diverged { epoch, loss: l });
             }
             let grads = GradientsParams::from_grads(loss.backward(), &net);
-            net = optim.step(preset.train.lr, net, grads);
+            net = optim.step(preset.train.lr_at(epoch), net, grads);
             sum += l;
             sum_bc += b;
             sum_prop += p;
@@ -289,7 +296,8 @@ pub fn train(
     let eval_net = net.valid();
     let latents = compute_latents(&eval_net, &prep, &norm, preset)?;
     write_json(&out.join(LATENTS_FILE), &latents)?;
-    write_json(&out.join(STATE_FILE), &TrainingState { epochs_done: done, epochs_total: epochs, finished: true })?;
+    let state = TrainingState { epochs_done: done, epochs_total: epochs, finished: true, param_ids: param_ids(&net) };
+    write_json(&out.join(STATE_FILE), &state)?;
     Ok(TrainSummary { epochs_done: done, finished: true, seconds: started.elapsed().as_secs_f64(), last })
 }
 
@@ -310,7 +318,40 @@ fn save_training(
     save_model(net, &out.join(MODEL_FILE))?;
     let bytes = optim.into_bytes().map_err(|e| ModelError::Checkpoint(format!("optimizer state: {e:?}")))?;
     write_atomic(&out.join(OPTIMIZER_FILE), &bytes)?;
-    write_json(&out.join(STATE_FILE), &TrainingState { epochs_done: done, epochs_total: total, finished: false })
+    let state = TrainingState { epochs_done: done, epochs_total: total, finished: false, param_ids: param_ids(net) };
+    write_json(&out.join(STATE_FILE), &state)
+}
+
+/// Parameter ids in visiting order.
+fn param_ids(net: &TacStyleNet) -> Vec<u64> {
+    struct Ids(Vec<u64>);
+    impl burn::module::ModuleVisitor for Ids {
+        fn visit_float<const D: usize>(&mut self, param: &burn::module::Param<Tensor<D>>) {
+            self.0.push(param.id.val());
+        }
+    }
+    let mut v = Ids(Vec::new());
+    net.visit(&mut v);
+    v.0
+}
+
+/// Gives parameters ids in visiting order.
+struct AssignIds {
+    ids: Vec<u64>,
+    next: usize,
+}
+
+impl burn::module::ModuleMapper for AssignIds {
+    fn map_float<const D: usize>(
+        &mut self,
+        mut param: burn::module::Param<Tensor<D>>,
+    ) -> burn::module::Param<Tensor<D>> {
+        if let Some(&id) = self.ids.get(self.next) {
+            param.id = burn::module::ParamId::from(id);
+        }
+        self.next += 1;
+        param
+    }
 }
 
 /// z of every training demonstration with the encoder in eval mode (no dropout, no noise).

@@ -1,0 +1,41 @@
+//! A `default` model trained on the wiping demonstrations reproduces its demonstrated styles in
+//! closed loop, and the achieved height is monotone in z.
+
+use model::{Method, PolicyRunner, Preset, TrainOptions};
+
+#[test]
+fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
+    let tmp = tempfile::tempdir().unwrap();
+    let demos = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default());
+    let recs = demos.generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
+    let ds = data::dataset_from_recordings(&recs, 0).unwrap();
+    let dir = tmp.path().join("wipe");
+    ds.write(&dir, false).unwrap();
+    let ck = tmp.path().join("ours");
+    let preset = Preset::load("default").unwrap();
+    let opts = TrainOptions { method: Method::Ours, seed: 0, resume: false, stop_after: None };
+    model::train(&ds, &dir, &preset, &opts, &ck, |_| {}).unwrap();
+
+    let mut runner = PolicyRunner::load(&ck).unwrap();
+    let mut env = eval::env_for("wipe").unwrap();
+    let latents = runner.meta.latents.clone();
+    let mut errors = Vec::new();
+    for s in &latents.styles {
+        let r = eval::rollout(&mut runner, &mut env, &s.mean_z, 1, false).unwrap();
+        let achieved = r.achieved_style.expect("the rollout sweeps");
+        errors.push((achieved - s.style_value).abs());
+    }
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    assert!(mean < 0.01, "mean |achieved − demonstrated| = {mean:.4} m, per style {errors:?}");
+
+    let (lo, hi) = (latents.z_min, latents.z_max);
+    let heights: Vec<f64> = (0..7)
+        .map(|i| {
+            let z = lo + (hi - lo) * i as f64 / 6.0;
+            eval::rollout(&mut runner, &mut env, &[z], 1, false).unwrap().achieved_style.unwrap()
+        })
+        .collect();
+    let rising = heights.windows(2).all(|w| w[1] > w[0]);
+    let falling = heights.windows(2).all(|w| w[1] < w[0]);
+    assert!(rising || falling, "achieved height not monotone in z: {heights:?}");
+}

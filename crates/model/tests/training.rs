@@ -1,0 +1,183 @@
+//! Training on real wiping demonstrations: gradients, the proportionality loss, checkpoints,
+//! resume, and cached inference.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::optim::GradientsParams;
+use burn::tensor::{Device, Tensor};
+use model::net::{block_causal_mask, TacStyleNet};
+use model::train::{losses, STATE_FLOOR, TACTILE_FLOOR};
+use model::{Method, Normalization, PolicyRunner, Prepared, Preset, TrainOptions};
+
+/// A small wiping dataset (2 heights × 3 demonstrations), written once per test binary.
+fn dataset() -> &'static (tempfile::TempDir, PathBuf, data::Dataset) {
+    static DS: OnceLock<(tempfile::TempDir, PathBuf, data::Dataset)> = OnceLock::new();
+    DS.get_or_init(|| {
+        let cfg = sim::WipeDemoConfig { heights: vec![0.05, 0.15], per_style: 3, ..Default::default() };
+        let recs = sim::WipeDemonstrator::new(cfg).generate(&sim::WipeSceneConfig::default(), 21, |_, _| {}).unwrap();
+        let ds = data::dataset_from_recordings(&recs, 21).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("wipe");
+        ds.write(&dir, false).unwrap();
+        (tmp, dir, ds)
+    })
+}
+
+/// The default preset, shrunk for fast tests.
+fn tiny(epochs: usize) -> Preset {
+    let mut p = Preset::load("default").unwrap();
+    p.model.d_model = 32;
+    p.model.n_layers = 1;
+    p.model.d_ff = 64;
+    p.model.gru_hidden = 16;
+    p.train.epochs = epochs;
+    p.train.checkpoint_every = 2;
+    p
+}
+
+struct GradCheck<'a> {
+    grads: &'a GradientsParams,
+    missing: Vec<String>,
+    count: usize,
+}
+
+impl ModuleVisitor for GradCheck<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        self.count += 1;
+        let nonzero =
+            self.grads.get::<D>(param.id).map(|g| g.abs().sum().into_scalar::<f32>() as f64 > 0.0).unwrap_or(false);
+        if !nonzero {
+            self.missing.push(format!("{:?} {:?}", param.id, param.val().dims()));
+        }
+    }
+}
+
+#[test]
+fn every_parameter_receives_a_gradient() {
+    let (_, _, ds) = dataset();
+    let preset = tiny(1);
+    let device = Device::default().autodiff();
+    device.seed(3);
+    let norm = Normalization::fit(&ds.episodes, STATE_FLOOR, TACTILE_FLOOR).unwrap();
+    let prep = Prepared::new(&ds.episodes, &norm, &preset.model, preset.train.align_len).unwrap();
+    let net = TacStyleNet::new(&preset.model, prep.state_dim, prep.tactile_dim, &device);
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
+    let batch = prep.batch(&[0, 1, 3, 4], &norm, &preset, &mut rng, true, &device);
+    let mask = block_causal_mask(prep.len, &device);
+    let (loss, _, prop) = losses(&net, &batch, &mask, preset.model.pad_len, 0.1);
+    assert!(prop.into_scalar::<f32>() as f64 > 0.0);
+    let grads = GradientsParams::from_grads(loss.backward(), &net);
+    let mut check = GradCheck { grads: &grads, missing: vec![], count: 0 };
+    net.visit(&mut check);
+    assert!(check.count > 40, "visited {} parameters", check.count);
+    assert!(check.missing.is_empty(), "parameters without gradient: {:?}", check.missing);
+}
+
+fn train(preset: &Preset, method: Method, out: &Path, resume: bool, stop_after: Option<usize>) -> Vec<model::EpochLog> {
+    let (_, dir, ds) = dataset();
+    let mut logs = Vec::new();
+    let opts = TrainOptions { method, seed: 5, resume, stop_after };
+    model::train(ds, dir, preset, &opts, out, |l| logs.push(l.clone())).unwrap();
+    logs
+}
+
+#[test]
+fn proportionality_loss_decreases_when_lambda_is_positive() {
+    let mut preset = tiny(12);
+    preset.train.lambda_prop = 1.0;
+    let tmp = tempfile::tempdir().unwrap();
+    let logs = train(&preset, Method::Ours, tmp.path(), false, None);
+    let first = logs.first().unwrap().prop;
+    let last = logs.last().unwrap().prop;
+    assert!(last < 0.5 * first, "L_prop {first} → {last}");
+    // ours-p ignores it: the logged total is the behaviour-cloning loss alone.
+    let tmp = tempfile::tempdir().unwrap();
+    let logs = train(&preset, Method::OursP, tmp.path(), false, None);
+    assert!(logs.iter().all(|l| (l.loss - l.bc).abs() < 1e-12));
+}
+
+#[test]
+fn checkpoint_folder_holds_weights_config_normalization_and_latents() {
+    let tmp = tempfile::tempdir().unwrap();
+    train(&tiny(3), Method::Ours, tmp.path(), false, None);
+    for f in ["model.safetensors", "config.json", "normalization.json", "latents.json"] {
+        assert!(tmp.path().join(f).is_file(), "{f}");
+    }
+    let latents: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("latents.json")).unwrap()).unwrap();
+    let (lo, hi) = (latents["z_min"].as_f64().unwrap(), latents["z_max"].as_f64().unwrap());
+    assert!(lo < hi);
+    assert_eq!(latents["demos"].as_array().unwrap().len(), 6);
+    let config: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("config.json")).unwrap()).unwrap();
+    assert_eq!(config["method"], "ours");
+    assert_eq!(config["seed"], 5);
+    assert_eq!(config["dataset_fingerprint"].as_str().unwrap().len(), 64);
+    assert!(!tmp.path().read_dir().unwrap().any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
+}
+
+#[test]
+fn resuming_an_interrupted_run_ends_at_the_same_weights() {
+    let preset = tiny(6);
+    let whole = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, whole.path(), false, None);
+    let parts = tempfile::tempdir().unwrap();
+    let first = train(&preset, Method::Ours, parts.path(), false, Some(3));
+    assert_eq!(first.len(), 3);
+    assert!(!parts.path().join("latents.json").exists(), "an interrupted run is not a finished checkpoint");
+    let rest = train(&preset, Method::Ours, parts.path(), true, None);
+    assert_eq!(rest.first().unwrap().epoch, 4);
+    let a = std::fs::read(whole.path().join("model.safetensors")).unwrap();
+    let b = std::fs::read(parts.path().join("model.safetensors")).unwrap();
+    assert!(a == b, "weights differ after resume");
+    assert_eq!(
+        std::fs::read_to_string(whole.path().join("latents.json")).unwrap(),
+        std::fs::read_to_string(parts.path().join("latents.json")).unwrap()
+    );
+    // Resuming with another seed is refused.
+    let (_, dir, ds) = dataset();
+    let opts = TrainOptions { method: Method::Ours, seed: 6, resume: true, stop_after: None };
+    assert!(model::train(ds, dir, &preset, &opts, parts.path(), |_| {}).is_err());
+}
+
+#[test]
+fn cached_inference_matches_full_recompute_and_rejects_nan() {
+    let tmp = tempfile::tempdir().unwrap();
+    train(&tiny(2), Method::Ours, tmp.path(), false, None);
+    let (_, _, ds) = dataset();
+    let ep = &ds.episodes[0];
+    let z = [0.1];
+    let mut cached = PolicyRunner::load(tmp.path()).unwrap();
+    let mut full = PolicyRunner::load(tmp.path()).unwrap();
+    let s0: Vec<f64> = ep.state[0].iter().map(|&v| v as f64).collect();
+    cached.reset(&z, &s0).unwrap();
+    full.reset(&z, &s0).unwrap();
+    for t in 0..20 {
+        let s: Vec<f64> = ep.state[t].iter().map(|&v| v as f64).collect();
+        let tac: Vec<f64> = ep.tactile[t].iter().map(|&v| v as f64).collect();
+        let a = cached.act(&s, &tac).unwrap();
+        let b = full.act_full(&s, &tac).unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-4, "step {t}: cached {a:?} vs full {b:?}");
+        }
+    }
+    let mut bad: Vec<f64> = ep.tactile[0].iter().map(|&v| v as f64).collect();
+    bad[0] = f64::NAN;
+    assert!(matches!(cached.act(&s0, &bad), Err(model::ModelError::NonFinite { field: "tactile", .. })));
+    assert!(matches!(cached.act(&s0[..3], &bad), Err(model::ModelError::Dimension { field: "state", .. })));
+    assert!(matches!(cached.reset(&[f64::INFINITY], &s0), Err(model::ModelError::NonFinite { field: "z", .. })));
+}
+
+#[test]
+fn a_malformed_checkpoint_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    train(&tiny(1), Method::Ours, tmp.path(), false, None);
+    std::fs::write(tmp.path().join("latents.json"), "{").unwrap();
+    let err = PolicyRunner::load(tmp.path()).err().unwrap().to_string();
+    assert!(err.contains("latents.json"), "{err}");
+    std::fs::remove_file(tmp.path().join("model.safetensors")).unwrap();
+    let err = PolicyRunner::load(tmp.path()).err().unwrap().to_string();
+    assert!(err.contains("model.safetensors"), "{err}");
+}
