@@ -22,7 +22,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Generate styled demonstrations and print their summary (the current main job).
+    /// The tour: demonstrations, training, closed-loop rollouts at several styles.
     Demo(DemoArgs),
     /// Generate scripted demonstrations of a task as a LeRobot v3 dataset.
     Demos {
@@ -124,7 +124,7 @@ struct RolloutArgs {
 
 #[derive(Args)]
 struct DemoArgs {
-    /// Where the demo writes its dataset.
+    /// Where the demo writes its dataset and checkpoint.
     #[arg(long, default_value = "out/demo")]
     out: PathBuf,
     #[arg(long, default_value_t = 0)]
@@ -372,19 +372,7 @@ fn main() {
 
 fn run(command: Command) -> Result<()> {
     match command {
-        Command::Demo(args) => {
-            let t0 = Instant::now();
-            let cfg = WipeConfigFile::default();
-            println!("TacStyle demo: scripted wiping demonstrations in MuJoCo, written as a LeRobot v3 dataset.");
-            let ds = generate_wipe(&cfg, args.seed, &args.out, true)?;
-            print_summary(&ds, &args.out);
-            println!(
-                "done in {:.1} s; inspect again with: tacstyle inspect {}",
-                t0.elapsed().as_secs_f64(),
-                args.out.display()
-            );
-            Ok(())
-        }
+        Command::Demo(args) => demo_cmd(args),
         Command::Demos { task: DemosTask::Wipe(args) } => {
             let mut cfg = load_wipe_config(args.config.as_deref())?;
             if let Some(k) = args.per_style {
@@ -403,6 +391,56 @@ fn run(command: Command) -> Result<()> {
         Command::Train(args) => train_cmd(args),
         Command::Rollout(args) => rollout_cmd(args),
     }
+}
+
+/// The tour: demonstrations → dataset → `ours` on the default preset → closed-loop rollouts.
+fn demo_cmd(args: DemoArgs) -> Result<()> {
+    set_threads(1)?;
+    let t0 = Instant::now();
+    let cfg = WipeConfigFile::default();
+    println!("TacStyle demo");
+    println!("1. scripted wiping demonstrations in MuJoCo, written as a LeRobot v3 dataset");
+    let data_dir = args.out.join("demos");
+    let ds = generate_wipe(&cfg, args.seed, &data_dir, true)?;
+    print_summary(&ds, &data_dir);
+    println!("\n2. training the style encoder and policy (ours, default preset, one core)");
+    let preset = model::Preset::load("default")?;
+    let ckpt = args.out.join("ours");
+    let opts = model::TrainOptions { method: model::Method::Ours, seed: args.seed, resume: false, stop_after: None };
+    let bar = progress(preset.train.epochs, "training");
+    let summary = model::train(&ds, &data_dir, &preset, &opts, &ckpt, |log| {
+        bar.set_position(log.epoch as u64);
+        bar.set_message(format!("loss {:.4} bc {:.4} prop {:.4}", log.loss, log.bc, log.prop));
+    })?;
+    bar.finish_and_clear();
+    let mut runner = model::PolicyRunner::load(&ckpt)?;
+    let l = runner.meta.latents.clone();
+    println!(
+        "   {} epochs in {:.1} s; z range [{:.3}, {:.3}] (z_min ↔ {}, z_max ↔ {})",
+        summary.epochs_done, summary.seconds, l.z_min, l.z_max, l.z_min_label, l.z_max_label
+    );
+    println!("\n3. closed-loop rollouts: the demonstrated styles' z, and z values between them");
+    println!("{:>9}  {:<22} {:>12} {:>16}", "z", "asked for", "achieved m", "normal force N");
+    let mut env = eval::env_for(&runner.meta.config.task)?;
+    let mut rows: Vec<(f64, String)> =
+        l.styles.iter().map(|s| (s.mean_z[0], format!("demonstrated {:.3} m", s.style_value))).collect();
+    for w in l.styles.windows(2) {
+        rows.push(((w[0].mean_z[0] + w[1].mean_z[0]) / 2.0, "between two styles".into()));
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (z, what) in rows {
+        let r = eval::rollout(&mut runner, &mut env, &[z], args.seed, false)?;
+        let achieved = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
+        println!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
+    }
+    println!(
+        "\ndone in {:.1} s; dataset {} , checkpoint {}",
+        t0.elapsed().as_secs_f64(),
+        data_dir.display(),
+        ckpt.display()
+    );
+    println!("next: tacstyle rollout --checkpoint {} --z <z> --json", ckpt.display());
+    Ok(())
 }
 
 fn set_threads(n: usize) -> Result<()> {

@@ -126,7 +126,7 @@ impl Preset {
         let t = &self.train;
         let check = |ok: bool, what: &str| if ok { Ok(()) } else { Err(ModelError::Config(what.to_string())) };
         check(
-            m.d_model > 0 && m.n_heads > 0 && m.d_model % m.n_heads == 0,
+            m.d_model > 0 && m.n_heads > 0 && m.d_model.is_multiple_of(m.n_heads),
             "d_model must be a positive multiple of n_heads",
         )?;
         check(m.n_layers > 0 && m.d_ff > 0 && m.gru_hidden > 0, "n_layers, d_ff and gru_hidden must be positive")?;

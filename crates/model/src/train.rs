@@ -164,6 +164,20 @@ fn scalar(t: Tensor<1>) -> f64 {
     t.into_data().try_to_vec::<f32>().ok().and_then(|v| v.first().copied()).map(f64::from).unwrap_or(f64::NAN)
 }
 
+/// Initial weights come from the device's random generator, which every thread of the process
+/// shares: seeding it and drawing the weights happen under this lock, so the weights depend on
+/// the seed alone even when several models are built at once. (Dropout draws from the same
+/// generator during training; concurrent trainings with dropout > 0 in one process are therefore
+/// not reproducible, separate processes are.)
+static INIT_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// A freshly initialised network for `seed`.
+pub fn init_network(preset: &Preset, state_dim: usize, tactile_dim: usize, seed: u64, device: &Device) -> TacStyleNet {
+    let _guard = INIT_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    device.seed(seed);
+    TacStyleNet::new(&preset.model, state_dim, tactile_dim, device)
+}
+
 /// The training device: the default device (CPU `flex` unless a GPU feature is on), with autodiff.
 pub fn training_device() -> Device {
     Device::default().autodiff()
@@ -208,8 +222,7 @@ pub fn train(
     };
     std::fs::create_dir_all(out).map_err(|e| ModelError::io(out, e))?;
 
-    device.seed(opts.seed);
-    let mut net = TacStyleNet::new(&preset.model, prep.state_dim, prep.tactile_dim, &device);
+    let mut net = init_network(preset, prep.state_dim, prep.tactile_dim, opts.seed, &device);
     let mut optim = AdamConfig::new().init();
     let mut start_epoch = 0;
     if opts.resume {
@@ -281,7 +294,7 @@ pub fn train(
         on_epoch(&log);
         last = Some(log);
         let stop = opts.stop_after.is_some_and(|s| done >= s);
-        if done % preset.train.checkpoint_every == 0 || done == epochs || stop {
+        if done.is_multiple_of(preset.train.checkpoint_every) || done == epochs || stop {
             save_training(&net, &optim, out, done, epochs)?;
         }
         if stop && done < epochs {

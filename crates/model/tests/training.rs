@@ -118,6 +118,26 @@ fn checkpoint_folder_holds_weights_config_normalization_and_latents() {
     assert!(!tmp.path().read_dir().unwrap().any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
 }
 
+/// Every weight of a checkpoint, in visiting order (the safetensors byte layout is not canonical).
+fn weights(dir: &Path) -> Vec<Vec<u32>> {
+    use burn::store::{ModuleSnapshot, SafetensorsStore};
+    let meta = model::CheckpointMeta::load(dir).unwrap();
+    let c = &meta.config;
+    let device = Device::default();
+    let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
+    net.load_from(&mut SafetensorsStore::from_file(dir.join("model.safetensors"))).unwrap();
+    struct All(Vec<Vec<u32>>);
+    impl ModuleVisitor for All {
+        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+            let v = p.val().into_data().try_to_vec::<f32>().unwrap();
+            self.0.push(v.iter().map(|x| x.to_bits()).collect());
+        }
+    }
+    let mut all = All(Vec::new());
+    net.visit(&mut all);
+    all.0
+}
+
 #[test]
 fn resuming_an_interrupted_run_ends_at_the_same_weights() {
     let preset = tiny(6);
@@ -129,9 +149,7 @@ fn resuming_an_interrupted_run_ends_at_the_same_weights() {
     assert!(!parts.path().join("latents.json").exists(), "an interrupted run is not a finished checkpoint");
     let rest = train(&preset, Method::Ours, parts.path(), true, None);
     assert_eq!(rest.first().unwrap().epoch, 4);
-    let a = std::fs::read(whole.path().join("model.safetensors")).unwrap();
-    let b = std::fs::read(parts.path().join("model.safetensors")).unwrap();
-    assert!(a == b, "weights differ after resume");
+    assert!(weights(whole.path()) == weights(parts.path()), "weights differ after resume");
     assert_eq!(
         std::fs::read_to_string(whole.path().join("latents.json")).unwrap(),
         std::fs::read_to_string(parts.path().join("latents.json")).unwrap()
