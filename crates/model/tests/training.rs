@@ -11,9 +11,12 @@ use model::net::{block_causal_mask, TacStyleNet};
 use model::train::{losses, STATE_FLOOR, TACTILE_FLOOR};
 use model::{Method, Normalization, PolicyRunner, Prepared, Preset, TrainOptions};
 
-/// A small wiping dataset (2 heights × 3 demonstrations), written once per test binary.
+/// A small wiping dataset (2 heights × 3 demonstrations), written once per test binary. Also
+/// pins the compute pool to one thread, as `tacstyle train` does: bit-identical results are
+/// promised for a single-threaded pool (a parallel reduction may add in another order).
 fn dataset() -> &'static (tempfile::TempDir, PathBuf, data::Dataset) {
     static DS: OnceLock<(tempfile::TempDir, PathBuf, data::Dataset)> = OnceLock::new();
+    let _ = rayon::ThreadPoolBuilder::new().num_threads(1).build_global();
     DS.get_or_init(|| {
         let cfg = sim::WipeDemoConfig { heights: vec![0.05, 0.15], per_style: 3, ..Default::default() };
         let recs = sim::WipeDemonstrator::new(cfg).generate(&sim::WipeSceneConfig::default(), 21, |_, _| {}).unwrap();
