@@ -5,6 +5,8 @@ use model::{Method, PolicyRunner, Preset, TrainOptions};
 
 #[test]
 fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
+    // One compute thread, as `tacstyle train` uses: the trained weights are then bit-reproducible.
+    let _ = rayon::ThreadPoolBuilder::new().num_threads(1).build_global();
     let tmp = tempfile::tempdir().unwrap();
     let demos = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default());
     let recs = demos.generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
