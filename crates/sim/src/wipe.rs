@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::env::{Env, JointLimits, Observation, SimError, Task};
 use crate::ik::Ik;
-use crate::math::{column, mul, transpose_mul, Mat3, Vec3};
+use crate::math::{mul, transpose_mul, Mat3, Vec3};
 
 /// The scene template; `{{name}}` placeholders are filled from [`WipeSceneConfig`].
 pub const WIPE_XML: &str = include_str!("../assets/wipe.xml");
@@ -375,11 +375,6 @@ impl WipeEnv {
         Ok(sum.map(|s| s / n.max(1) as f64))
     }
 
-    /// Observation of the current state without stepping (tactile from the last physics step).
-    pub fn peek(&self) -> Observation {
-        self.observe(self.tactile_now())
-    }
-
     /// Joint-position command that would hold the current pose.
     pub fn hold_command(&self) -> Vec<f64> {
         let mut c = self.arm_joints().to_vec();
@@ -468,11 +463,6 @@ pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
     } else {
         Some(heights.iter().sum::<f64>() / heights.len() as f64)
     }
-}
-
-/// The tool axis (world) of an orientation.
-pub fn tool_axis(rot: &Mat3) -> Vec3 {
-    column(rot, 2)
 }
 
 impl WipeEnv {
