@@ -1,0 +1,574 @@
+//! The built-in, deterministic reasoner (the offline default).
+//!
+//! It reads a prompt as evidence about a position `q` on the task's intensity axis, where
+//! q = 0 is the least intense style (gentle, loose) and q = 1 the most intense (firm, tight):
+//!
+//! * **Pole words** ("firmly", "gentle", "taut") pull toward an end; their strength comes from
+//!   the lexicon and is scaled by degree modifiers ("very", "slightly", "a bit", "fairly").
+//!   Superlatives, "as … as possible" and extreme magnitudes ("maximum pressure") mean the end.
+//! * **Magnitude words with an axis noun** ("more pressure", "lower height", "increase the
+//!   tension"): the head noun decides whether "more" means more or less intense.
+//! * **Midpoint words** ("moderate", "medium", "balanced") mean q = 0.5; "between X and Y" and
+//!   mixed descriptions ("a gentle touch with moderate contact") average their parts.
+//! * **Negation**: "not firm" leans to the other side, "not too firm" stays on the same side but
+//!   close to the middle, "firm but not the firmest" stays just short of the end.
+//! * **Words from the labels**: a word that is in only one of the two end labels, and unknown to
+//!   the lexicon, pulls toward that label's end (so labels like "close the door slowly" work).
+//!
+//! A prompt with a comparative ("firmer", "more gently", "less pressure") together with an anchor
+//! ("than before", "again", "still", "even") — or with nothing absolute in it — is **relative**:
+//! a step from the previous z of 12 % ("a bit", "slightly"), 20 % (plain) or 35 % ("much", "a lot")
+//! of the range. "Again" alone repeats the last step. Prompts asking to keep the style, and prompts
+//! with nothing the lexicon knows, are **unchanged**. Which end of the latent range is the intense
+//! one is read off the two labels with the same lexicon.
+
+use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
+use crate::lexicon::{Form, Lexicon};
+
+/// The deterministic offline reasoner.
+#[derive(Clone, Debug)]
+pub struct BuiltinReasoner {
+    lexicon: Lexicon,
+}
+
+impl Default for BuiltinReasoner {
+    fn default() -> Self {
+        Self::new(Lexicon::builtin())
+    }
+}
+
+/// One piece of evidence about the intensity.
+#[derive(Clone, Debug, PartialEq)]
+struct Signal {
+    /// Target q in [0, 1] this piece of evidence points at (absolute reading).
+    q: f64,
+    /// Direction (+1 more intense, −1 less) for a relative reading; 0 for midpoint evidence.
+    direction: f64,
+    comparative: bool,
+    word: String,
+}
+
+/// What a prompt says, before deciding.
+#[derive(Clone, Debug, Default)]
+struct Reading {
+    signals: Vec<Signal>,
+    verbs: Vec<Signal>,
+    anchor: bool,
+    unchanged: bool,
+    repeat: bool,
+    small: bool,
+    large: bool,
+    /// "than normal/average/usual": a comparative measured from the middle, not from z_prev.
+    from_midpoint: bool,
+}
+
+const CLAUSE: &str = "|";
+const SKIP_BEFORE_NOUN: &[&str] =
+    &["the", "a", "an", "some", "of", "your", "my", "its", "that", "this", "amount", "level", "bit", "lot", "much"];
+
+/// Lower-cases and splits a prompt into words; punctuation that ends a clause becomes `|`,
+/// hyphens and slashes split words, apostrophes vanish ("don't" → "dont"), "70%" stays a token.
+pub fn tokenize(prompt: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut Vec<String>| {
+        if !word.is_empty() {
+            out.push(std::mem::take(word));
+        }
+    };
+    for ch in prompt.chars().flat_map(char::to_lowercase) {
+        if ch.is_alphanumeric() || ch == '.' && word.chars().last().is_some_and(|c| c.is_ascii_digit()) {
+            word.push(ch);
+        } else if ch == '%' {
+            word.push('%');
+            flush(&mut word, &mut out);
+        } else if ch == '\'' || ch == '’' {
+            // drop apostrophes inside words
+        } else {
+            flush(&mut word, &mut out);
+            if matches!(ch, ',' | '.' | ';' | ':' | '!' | '?' | '(' | ')') && out.last().is_some_and(|w| w != CLAUSE) {
+                out.push(CLAUSE.to_string());
+            }
+        }
+    }
+    flush(&mut word, &mut out);
+    // A trailing "." stuck to a number ("0.5.") is removed.
+    for w in &mut out {
+        while w.ends_with('.') {
+            w.pop();
+        }
+    }
+    out.retain(|w| !w.is_empty());
+    out
+}
+
+fn q_of(direction: f64, strength: f64) -> f64 {
+    (0.5 + 0.5 * direction * strength.clamp(0.0, 1.0)).clamp(0.0, 1.0)
+}
+
+impl BuiltinReasoner {
+    pub fn new(lexicon: Lexicon) -> Self {
+        Self { lexicon }
+    }
+
+    pub fn lexicon(&self) -> &Lexicon {
+        &self.lexicon
+    }
+
+    /// A pole word; an axis noun ("tightness") is not read as its adjective's stem.
+    fn pole_word(&self, w: &str) -> Option<(crate::lexicon::Pole, Form)> {
+        if self.lexicon.is_exact_pole(w) || self.lexicon.noun(w).is_none() {
+            self.lexicon.pole(w)
+        } else {
+            None
+        }
+    }
+
+    /// Degree factor from the up to two words before `i` (stopping at a clause end).
+    fn degree_before(&self, toks: &[String], i: usize) -> f64 {
+        let mut factor = 1.0;
+        for back in 1..=2 {
+            let Some(j) = i.checked_sub(back) else { break };
+            let w = toks[j].as_str();
+            if w == CLAUSE {
+                break;
+            }
+            if let Some(f) = self.lexicon.degree(w) {
+                factor *= f;
+            } else if self.lexicon.is_midpoint(w) && back == 1 {
+                // "moderately firm", "medium-firm"
+                factor *= 0.55;
+            } else if !matches!(w, "a" | "of" | "more" | "less" | "much" | "and" | "yet" | "even" | "but") {
+                break;
+            }
+        }
+        factor
+    }
+
+    /// Whether a negation occurs among the three words before `i`, and whether it is
+    /// "not too"/"not so" (a softened, same-side reading).
+    fn negation_before(&self, toks: &[String], i: usize) -> (bool, bool) {
+        let mut softened = false;
+        for back in 1..=3 {
+            let Some(j) = i.checked_sub(back) else { break };
+            let w = toks[j].as_str();
+            if w == CLAUSE {
+                break;
+            }
+            if matches!(w, "too" | "so" | "overly" | "excessively") {
+                softened = true;
+            }
+            if self.lexicon.is_negation(w) {
+                return (true, softened);
+            }
+        }
+        (false, false)
+    }
+
+    /// "as firm as possible", "as gently as you can".
+    fn as_possible(toks: &[String], i: usize) -> bool {
+        let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
+        let after = toks.get(i + 1).map(String::as_str) == Some("as");
+        let then = toks.get(i + 2).map(String::as_str);
+        before && after && matches!(then, Some("possible" | "you" | "can" | "it" | "we" | "they" | "physically"))
+    }
+
+    /// The head noun a magnitude word at `i` talks about: the last axis noun in the run
+    /// after it, else the nearest one just before it.
+    fn head_noun(&self, toks: &[String], i: usize) -> Option<(f64, usize)> {
+        let mut found = None;
+        let mut j = i + 1;
+        let mut skipped = 0;
+        while j < toks.len() && skipped <= 3 {
+            let w = toks[j].as_str();
+            if w == CLAUSE {
+                break;
+            }
+            if let Some(n) = self.lexicon.noun(w) {
+                found = Some((n, j));
+            } else if found.is_some() {
+                break;
+            } else if SKIP_BEFORE_NOUN.contains(&w) || self.pole_word(w).is_some() {
+                skipped += 1;
+            } else {
+                break;
+            }
+            j += 1;
+        }
+        if found.is_some() {
+            return found;
+        }
+        for back in 1..=3 {
+            let Some(j) = i.checked_sub(back) else { break };
+            let w = toks[j].as_str();
+            if w == CLAUSE {
+                break;
+            }
+            if let Some(n) = self.lexicon.noun(w) {
+                return Some((n, j));
+            }
+        }
+        None
+    }
+
+    /// Reads a prompt. `label_words` maps words unique to one end label to that end's
+    /// intensity direction.
+    fn read(&self, prompt: &str, label_words: &[(String, f64)]) -> Reading {
+        let toks = tokenize(prompt);
+        let lex = &self.lexicon;
+        let mut r = Reading::default();
+        let mut consumed = vec![false; toks.len()];
+        for i in 0..toks.len() {
+            let w = toks[i].as_str();
+            if w == CLAUSE {
+                continue;
+            }
+            let prev = i.checked_sub(1).map(|j| toks[j].as_str());
+            let next = toks.get(i + 1).map(String::as_str);
+            if lex.is_small_step(w) && !(w == "little" && prev != Some("a")) && !(w == "small" && next.is_some_and(|n| lex.noun(n).is_some())) {
+                r.small = true;
+            }
+            if lex.is_large_step(w) {
+                r.large = true;
+            }
+            if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")
+                && (matches!(prev, Some("as" | "like")) || toks[..i].iter().any(|t| t == "same"))
+            {
+                // "as before", "like last time", "the same as before": keep
+                r.unchanged = true;
+                continue;
+            }
+            if lex.is_anchor(w) {
+                r.anchor = true;
+                if matches!(w, "again" | "further" | "another" | "continue" | "keep" | "step" | "notch" | "increment") {
+                    r.repeat = true;
+                }
+            }
+            if w == "once" && next == Some("more") || w == "one" && next == Some("more") {
+                r.repeat = true;
+                r.anchor = true;
+                consumed[i + 1] = true;
+                continue;
+            }
+            if lex.is_unchanged(w) {
+                r.unchanged = true;
+            }
+            if consumed[i] {
+                continue;
+            }
+            // Percentages of intensity: "70% pressure", "at 30 percent".
+            let percent = w.strip_suffix('%').and_then(|n| n.parse::<f64>().ok()).or_else(|| {
+                (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten()
+            });
+            if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
+                let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
+                let q = if noun > 0.0 { p / 100.0 } else { 1.0 - p / 100.0 };
+                r.signals.push(Signal { q, direction: 0.0, comparative: false, word: w.to_string() });
+                continue;
+            }
+            if let Some((pole, form)) = self.pole_word(w) {
+                let mut direction = pole.polarity;
+                let mut strength = pole.strength;
+                let mut comparative = form == Form::Comparative;
+                let mut superlative = form == Form::Superlative || Self::as_possible(&toks, i);
+                // "more gently", "less firmly", "a bit more firm"
+                for back in 1..=2 {
+                    let Some(j) = i.checked_sub(back) else { break };
+                    match toks[j].as_str() {
+                        "more" => {
+                            comparative = true;
+                            consumed[j] = true;
+                            break;
+                        }
+                        "less" => {
+                            comparative = true;
+                            direction = -direction;
+                            consumed[j] = true;
+                            break;
+                        }
+                        "most" => {
+                            superlative = true;
+                            consumed[j] = true;
+                            break;
+                        }
+                        "least" => {
+                            superlative = true;
+                            direction = -direction;
+                            consumed[j] = true;
+                            break;
+                        }
+                        _ => {}
+                    }
+                }
+                let (negated, softened) = self.negation_before(&toks, i);
+                // "too hard", "still way too firm": a complaint, i.e. a step the other way.
+                let too = (1..=2).any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
+                if too && !negated && !comparative && !superlative {
+                    r.signals.push(Signal {
+                        q: q_of(-direction, 0.6),
+                        direction: -direction,
+                        comparative: true,
+                        word: format!("too {w}"),
+                    });
+                    continue;
+                }
+                if !comparative {
+                    strength *= self.degree_before(&toks, i);
+                }
+                if superlative {
+                    strength = 1.0;
+                }
+                if negated {
+                    if superlative {
+                        strength = 0.6; // "firm but not the firmest"
+                    } else if softened {
+                        strength *= 0.35; // "not too firm"
+                    } else {
+                        direction = -direction; // "not firm", "don't press hard"
+                        strength = if comparative { strength } else { 0.35 };
+                    }
+                }
+                r.signals.push(Signal { q: q_of(direction, strength), direction, comparative, word: w.to_string() });
+                continue;
+            }
+            if lex.is_midpoint(w) {
+                let next_is_pole = next.is_some_and(|n| self.pole_word(n).is_some());
+                if matches!(prev, Some("above" | "over" | "below" | "under")) {
+                    // "above-average pressure", "below normal"
+                    let sign = if matches!(prev, Some("above" | "over")) { 1.0 } else { -1.0 };
+                    let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
+                    let direction = sign * noun;
+                    r.signals.push(Signal { q: q_of(direction, 0.33), direction, comparative: false, word: format!("{} {w}", prev.unwrap_or_default()) });
+                } else if (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "than")) {
+                    // "firmer than normal": the comparative is measured from the middle
+                    r.from_midpoint = true;
+                } else if !next_is_pole {
+                    r.signals.push(Signal { q: 0.5, direction: 0.0, comparative: false, word: w.to_string() });
+                }
+                continue;
+            }
+            if let Some(sign) = lex.magnitude(w) {
+                // "a little" is a degree, not a quantity; "more"/"less" before a pole word was
+                // handled there; "no" before a magnitude word is a negation of it.
+                let next_is_pole = next.is_some_and(|n| self.pole_word(n).is_some());
+                let next_is_mag = next.is_some_and(|n| lex.magnitude(n).is_some());
+                if (w == "little" && prev == Some("a")) || (next_is_pole && matches!(w, "more" | "less" | "most" | "least")) {
+                    continue;
+                }
+                if w == "no" && next_is_mag {
+                    continue;
+                }
+                if w == "down" && prev.is_some_and(|p| matches!(p, "press" | "push" | "bear" | "pressing" | "pushing")) {
+                    continue;
+                }
+                if w == "all" && prev == Some("at") {
+                    continue;
+                }
+                let noun = match self.head_noun(&toks, i) {
+                    Some((n, j)) => {
+                        if j > i {
+                            consumed[j] = true;
+                        }
+                        n
+                    }
+                    None if lex.is_spatial(w) => -1.0,
+                    None if w == "no" || w == "all" || w == "top" || w == "bottom" => continue,
+                    None => 1.0,
+                };
+                let (negated, _) = if w == "no" { (false, false) } else { self.negation_before(&toks, i) };
+                let mut direction = sign * noun;
+                if negated {
+                    direction = -direction;
+                }
+                let (q, comparative) = if lex.is_extreme(w) {
+                    (q_of(direction, 1.0), false)
+                } else if lex.is_absolute_magnitude(w) {
+                    (q_of(direction, 0.7 * self.degree_before(&toks, i)), false)
+                } else {
+                    (q_of(direction, 0.6), true)
+                };
+                r.signals.push(Signal { q, direction, comparative, word: w.to_string() });
+                continue;
+            }
+            if let Some(pole) = lex.verb(w) {
+                let (negated, _) = self.negation_before(&toks, i);
+                let direction = if negated { -pole.polarity } else { pole.polarity };
+                let strength = if negated { 0.35 } else { pole.strength };
+                r.verbs.push(Signal { q: q_of(direction, strength), direction, comparative: false, word: w.to_string() });
+                continue;
+            }
+            if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {
+                let (negated, _) = self.negation_before(&toks, i);
+                let direction = if negated { -dir } else { *dir };
+                let strength = if negated { 0.35 } else { 0.8 * self.degree_before(&toks, i) };
+                r.signals.push(Signal { q: q_of(direction, strength), direction, comparative: false, word: w.to_string() });
+            }
+        }
+        if r.signals.is_empty() {
+            r.signals = std::mem::take(&mut r.verbs);
+        }
+        r
+    }
+
+    /// The absolute intensity a text names, ignoring label-derived words (used on the labels).
+    fn label_intensity(&self, label: &str) -> Option<f64> {
+        let r = self.read(label, &[]);
+        if r.signals.is_empty() {
+            return None;
+        }
+        Some(r.signals.iter().map(|s| s.q).sum::<f64>() / r.signals.len() as f64)
+    }
+
+    /// Which end is the intense one: `Some(true)` if z_max, `Some(false)` if z_min, `None` if
+    /// the labels do not say.
+    fn orientation(&self, ctx: &StyleContext) -> Option<bool> {
+        let lo = self.label_intensity(&ctx.label_min);
+        let hi = self.label_intensity(&ctx.label_max);
+        match (lo, hi) {
+            (Some(a), Some(b)) if (a - b).abs() > 1e-9 => Some(b > a),
+            (Some(a), None) if (a - 0.5).abs() > 1e-9 => Some(a < 0.5),
+            (None, Some(b)) if (b - 0.5).abs() > 1e-9 => Some(b > 0.5),
+            _ => None,
+        }
+    }
+
+    /// Words unique to one label, unknown to the lexicon, with the intensity direction of that
+    /// label's end.
+    fn label_words(&self, ctx: &StyleContext, high_at_max: bool) -> Vec<(String, f64)> {
+        let lo: Vec<String> = tokenize(&ctx.label_min);
+        let hi: Vec<String> = tokenize(&ctx.label_max);
+        let usable = |w: &String| w != CLAUSE && w.len() > 2 && !self.lexicon.is_stopword(w) && !self.lexicon.knows(w);
+        let dir_min = if high_at_max { -1.0 } else { 1.0 };
+        let mut out = Vec::new();
+        for w in lo.iter().filter(|w| usable(w) && !hi.contains(w)) {
+            out.push((w.clone(), dir_min));
+        }
+        for w in hi.iter().filter(|w| usable(w) && !lo.contains(w)) {
+            out.push((w.clone(), -dir_min));
+        }
+        out
+    }
+}
+
+impl Reasoner for BuiltinReasoner {
+    fn name(&self) -> String {
+        "builtin".into()
+    }
+
+    fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        let oriented = self.orientation(ctx);
+        let high_at_max = oriented.unwrap_or(true);
+        let to_z = |q: f64| {
+            let p = if high_at_max { q } else { 1.0 - q };
+            ctx.clamp(ctx.z_min + p.clamp(0.0, 1.0) * ctx.range())
+        };
+        let to_q = |z: f64| {
+            let p = ((z - ctx.z_min) / ctx.range()).clamp(0.0, 1.0);
+            if high_at_max {
+                p
+            } else {
+                1.0 - p
+            }
+        };
+        let intense_label = if high_at_max { &ctx.label_max } else { &ctx.label_min };
+        let orientation_note =
+            if oriented.is_none() { " (the labels name no intensity; z_max taken as the more intense end)" } else { "" };
+        let r = self.read(prompt, &self.label_words(ctx, high_at_max));
+        let to_z = |q: f64| to_z(q);
+        let unchanged = |why: String| Decision { z: ctx.current(), kind: DecisionKind::Unchanged, explanation: why, error: None };
+
+        let directional: Vec<&Signal> = r.signals.iter().filter(|s| s.direction != 0.0).collect();
+        let comparatives: Vec<&Signal> = directional.iter().copied().filter(|s| s.comparative).collect();
+        let absolutes: Vec<&Signal> = r.signals.iter().filter(|s| !s.comparative).collect();
+        // Comparatives make a prompt relative when it says "than before"/"again"/"still" or
+        // names no absolute style besides; mixed descriptions ("softly, with lighter pressure")
+        // are read as absolute.
+        let relative = !comparatives.is_empty() && (r.anchor || absolutes.is_empty()) && !r.from_midpoint;
+        if r.from_midpoint && !comparatives.is_empty() {
+            let sum: f64 = comparatives.iter().map(|s| s.direction).sum();
+            let step = if r.small { self.lexicon.step_small } else if r.large { self.lexicon.step_large } else { self.lexicon.step_normal };
+            let q = (0.5 + sum.signum() * step).clamp(0.0, 1.0);
+            return Decision {
+                z: to_z(q),
+                kind: DecisionKind::Absolute,
+                explanation: format!("absolute: {:.0}% of the range from the middle toward \"{}\"{orientation_note}", step * 100.0,
+                    if sum > 0.0 { intense_label } else if high_at_max { &ctx.label_min } else { &ctx.label_max }),
+                error: None,
+            };
+        }
+
+        if r.signals.is_empty() {
+            if r.repeat {
+                if let Some(step) = ctx.last_step() {
+                    let z = ctx.clamp(ctx.current() + step);
+                    return Decision {
+                        z,
+                        kind: DecisionKind::Relative,
+                        explanation: format!("repeated the last step ({step:+.4} in z)"),
+                        error: None,
+                    };
+                }
+            }
+            if r.unchanged {
+                return unchanged("asked to keep the current style".into());
+            }
+            return unchanged(format!("found no style words in \"{}\"; kept the current style", prompt.trim()));
+        }
+
+        if relative {
+            let used: Vec<&Signal> = if comparatives.is_empty() { directional.clone() } else { comparatives.clone() };
+            let sum: f64 = used.iter().map(|s| s.direction).sum();
+            if sum == 0.0 {
+                return unchanged("the prompt asks for both more and less intensity; kept the current style".into());
+            }
+            let direction = sum.signum();
+            let (step, size) = match (r.small, r.large) {
+                (true, false) => (self.lexicon.step_small, "small"),
+                (false, true) => (self.lexicon.step_large, "large"),
+                _ => (self.lexicon.step_normal, "normal"),
+            };
+            let from = if r.from_midpoint { ctx.midpoint() } else { ctx.current() };
+            let q = (to_q(from) + direction * step).clamp(0.0, 1.0);
+            let z = to_z(q);
+            let words: Vec<&str> = used.iter().map(|s| s.word.as_str()).collect();
+            let start = if ctx.z_prev.is_some() { "the previous z" } else { "the midpoint (no previous z)" };
+            return Decision {
+                z,
+                kind: DecisionKind::Relative,
+                explanation: format!(
+                    "relative ({}): a {size} step of {:.0}% of the range {} intensity from {start}, toward \"{}\"{orientation_note}",
+                    words.join(", "),
+                    step * 100.0,
+                    if direction > 0.0 { "up in" } else { "down in" },
+                    if direction > 0.0 { intense_label } else if high_at_max { &ctx.label_min } else { &ctx.label_max },
+                ),
+                error: None,
+            };
+        }
+
+        let q = r.signals.iter().map(|s| s.q).sum::<f64>() / r.signals.len() as f64;
+        let words: Vec<String> = r.signals.iter().map(|s| format!("{} {:.2}", s.word, s.q)).collect();
+        Decision {
+            z: to_z(q),
+            kind: DecisionKind::Absolute,
+            explanation: format!(
+                "absolute ({}): {:.0}% of the way toward \"{intense_label}\"{orientation_note}",
+                words.join(", "),
+                q * 100.0
+            ),
+            error: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokenizer_keeps_words_numbers_and_clauses() {
+        assert_eq!(tokenize("Don't press, too-hard! 70% 0.5."), vec!["dont", "press", "|", "too", "hard", "|", "70%", "0.5"]);
+        assert!(tokenize("").is_empty());
+        assert_eq!(tokenize("¡Más fuerte, s'il vous plaît!"), vec!["más", "fuerte", "|", "sil", "vous", "plaît", "|"]);
+    }
+}

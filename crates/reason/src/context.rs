@@ -1,0 +1,178 @@
+//! What a reasoner is told (`StyleContext`), what it answers (`Decision`), and the
+//! `Conversation` that validates every answer and carries the previous z forward.
+
+use serde::{Deserialize, Serialize};
+
+use crate::ReasonError;
+
+/// How a decision relates to the previous style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DecisionKind {
+    /// A style named outright ("wipe firmly").
+    Absolute,
+    /// A step from the previous z ("a bit more gently than before").
+    Relative,
+    /// Keep the previous z (asked for, not understood, or a failed reasoner).
+    Unchanged,
+}
+
+impl DecisionKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Absolute => "absolute",
+            Self::Relative => "relative",
+            Self::Unchanged => "unchanged",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "absolute" => Some(Self::Absolute),
+            "relative" => Some(Self::Relative),
+            "unchanged" => Some(Self::Unchanged),
+            _ => None,
+        }
+    }
+}
+
+/// A reasoner's answer: always finite and inside the context's range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Decision {
+    pub z: f64,
+    pub kind: DecisionKind,
+    pub explanation: String,
+    /// Set when the reasoner failed and this is the safe fallback (the previous z).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// One exchange of a conversation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Turn {
+    pub prompt: String,
+    pub z_before: f64,
+    pub z: f64,
+    pub kind: DecisionKind,
+}
+
+/// Everything a reasoner may know: the task, the latent range, the labels of its two ends only,
+/// the previous z and the conversation so far.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StyleContext {
+    /// One sentence on the task ("wipe the table with a cloth held in the gripper").
+    pub task: String,
+    pub z_min: f64,
+    pub z_max: f64,
+    /// Label of the demonstrated style at `z_min` / `z_max`.
+    pub label_min: String,
+    pub label_max: String,
+    pub z_prev: Option<f64>,
+    #[serde(default)]
+    pub history: Vec<Turn>,
+}
+
+impl StyleContext {
+    /// A context with no previous z; the range is sorted and must be finite and non-empty.
+    pub fn new(
+        task: impl Into<String>,
+        z_min: f64,
+        z_max: f64,
+        label_min: impl Into<String>,
+        label_max: impl Into<String>,
+    ) -> Result<Self, ReasonError> {
+        if !z_min.is_finite() || !z_max.is_finite() {
+            return Err(ReasonError::Context(format!("latent range must be finite, got [{z_min}, {z_max}]")));
+        }
+        let (lo, hi, label_lo, label_hi) = if z_min <= z_max {
+            (z_min, z_max, label_min.into(), label_max.into())
+        } else {
+            (z_max, z_min, label_max.into(), label_min.into())
+        };
+        if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
+            return Err(ReasonError::Context(format!("latent range is empty: [{lo}, {hi}]")));
+        }
+        Ok(Self { task: task.into(), z_min: lo, z_max: hi, label_min: label_lo, label_max: label_hi, z_prev: None, history: Vec::new() })
+    }
+
+    pub fn with_previous(mut self, z_prev: Option<f64>) -> Self {
+        self.z_prev = z_prev.filter(|z| z.is_finite()).map(|z| self.clamp(z));
+        self
+    }
+
+    pub fn range(&self) -> f64 {
+        self.z_max - self.z_min
+    }
+
+    pub fn midpoint(&self) -> f64 {
+        0.5 * (self.z_min + self.z_max)
+    }
+
+    pub fn clamp(&self, z: f64) -> f64 {
+        z.clamp(self.z_min, self.z_max)
+    }
+
+    /// The previous z, or the midpoint when there is none.
+    pub fn current(&self) -> f64 {
+        self.z_prev.unwrap_or_else(|| self.midpoint())
+    }
+
+    /// The z step of the last relative decision, if the last turn was one.
+    pub fn last_step(&self) -> Option<f64> {
+        self.history.last().filter(|t| t.kind == DecisionKind::Relative).map(|t| t.z - t.z_before)
+    }
+
+    /// The safe answer when something went wrong: keep the previous z.
+    pub fn fallback(&self, error: impl Into<String>) -> Decision {
+        let error = error.into();
+        Decision {
+            z: self.current(),
+            kind: DecisionKind::Unchanged,
+            explanation: format!("kept the previous style because the reasoner failed: {error}"),
+            error: Some(error),
+        }
+    }
+
+    /// Validates a raw answer: non-finite → fallback, otherwise clamped into range.
+    pub fn validate(&self, mut decision: Decision) -> Decision {
+        if !decision.z.is_finite() {
+            return self.fallback(format!("the reasoner answered a non-finite z ({})", decision.z));
+        }
+        let clamped = self.clamp(decision.z);
+        if clamped != decision.z {
+            decision.explanation.push_str(&format!(" (z {:.4} clamped to {:.4})", decision.z, clamped));
+            decision.z = clamped;
+        }
+        decision
+    }
+}
+
+/// Anything that turns a prompt into a style decision.
+pub trait Reasoner {
+    /// Short name for logs and reports ("builtin", "openai:gpt-4o-mini").
+    fn name(&self) -> String;
+    /// Decides a new z. Implementations never fail: on trouble they return
+    /// `ctx.fallback(...)`; `Conversation` validates whatever comes back anyway.
+    fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision;
+}
+
+/// A running conversation: every decision is validated and becomes the next previous z.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Conversation {
+    pub context: StyleContext,
+}
+
+impl Conversation {
+    pub fn new(context: StyleContext) -> Self {
+        Self { context }
+    }
+
+    /// Asks `reasoner`, validates and clamps its answer, and records the turn.
+    pub fn ask(&mut self, reasoner: &dyn Reasoner, prompt: &str) -> Decision {
+        let decision = self.context.validate(reasoner.decide(&self.context, prompt));
+        let z_before = self.context.current();
+        self.context.history.push(Turn { prompt: prompt.to_string(), z_before, z: decision.z, kind: decision.kind });
+        self.context.z_prev = Some(decision.z);
+        decision
+    }
+}

@@ -1,0 +1,41 @@
+//! `reason` owns the online phase: turning a user's prompt into a latent style z.
+//!
+//! A [`StyleContext`] carries what a reasoner may know (latent range, the labels of its two
+//! ends only, the previous z, the conversation); a [`Reasoner`] answers a [`Decision`]
+//! {z, kind, explanation}; a [`Conversation`] validates and clamps every answer and makes it
+//! the next previous z. Two reasoners: [`BuiltinReasoner`] (deterministic, offline, driven by
+//! the documented `lexicon.toml`) and [`OpenAiReasoner`] (any OpenAI-compatible
+//! chat-completions server, JSON-schema output, safe fallback on every failure). [`corpus`]
+//! reads the prompt corpus and preference labels in `prompts/`.
+
+pub mod builtin;
+pub mod context;
+pub mod corpus;
+pub mod lexicon;
+pub mod openai;
+
+pub use builtin::BuiltinReasoner;
+pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
+pub use corpus::{AbsolutePrompt, Labels, PromptLine, RelativePrompt};
+pub use lexicon::Lexicon;
+pub use openai::{OpenAiConfig, OpenAiReasoner};
+
+/// Errors of this crate (reasoners themselves never fail; they fall back).
+#[derive(Debug, thiserror::Error)]
+pub enum ReasonError {
+    #[error("lexicon: {0}")]
+    Lexicon(String),
+    #[error("style context: {0}")]
+    Context(String),
+    #[error("prompt corpus: {0}")]
+    Corpus(String),
+}
+
+/// One-sentence descriptions of the tasks, for reasoners.
+pub fn task_description(task: &str) -> String {
+    match task {
+        "wipe" => "wipe a table with a cloth held in the robot's gripper; the style is the wiping pressure".into(),
+        "fold" => "fold a t-shirt together with a person, each holding one shoulder; the style is how tight the fold is".into(),
+        other => other.to_string(),
+    }
+}

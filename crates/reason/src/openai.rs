@@ -1,0 +1,310 @@
+//! A reasoner behind any OpenAI-compatible chat-completions endpoint (OpenAI, Ollama, vLLM, the
+//! llama.cpp server), asked for a JSON-schema answer {z, kind, explanation}.
+//!
+//! Every failure — timeout, refused connection, HTTP 4xx/5xx, malformed or truncated JSON, a
+//! missing field, a non-finite or far out-of-range z, a refusal — yields the context's safe
+//! decision (keep the previous z) with the reason in `Decision::error`. Timeouts, refused
+//! connections, 429 and 5xx are retried a bounded number of times with exponential backoff.
+//! The API key is sent only in the `Authorization` header and is scrubbed from every message.
+
+use std::time::Duration;
+
+use serde_json::{json, Value};
+
+use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
+
+/// How far outside the range (as a fraction of it) an answer may be and still be clamped
+/// rather than rejected (rounding in the model's output).
+pub const OUT_OF_RANGE_TOLERANCE: f64 = 0.05;
+
+/// Settings of the client.
+#[derive(Clone)]
+pub struct OpenAiConfig {
+    /// Base URL up to the API version, e.g. `https://api.openai.com/v1`.
+    pub base_url: String,
+    pub model: String,
+    /// Bearer token; `None` sends no `Authorization` header (local servers).
+    pub api_key: Option<String>,
+    /// Limit on one whole request (connect, send, wait, read).
+    pub timeout: Duration,
+    /// Retries after the first attempt, for transient failures only.
+    pub max_retries: u32,
+    /// Wait before the first retry; doubled for each further one.
+    pub backoff: Duration,
+    pub temperature: Option<f64>,
+}
+
+impl std::fmt::Debug for OpenAiConfig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OpenAiConfig")
+            .field("base_url", &self.base_url)
+            .field("model", &self.model)
+            .field("api_key", &self.api_key.as_ref().map(|_| "<set>"))
+            .field("timeout", &self.timeout)
+            .field("max_retries", &self.max_retries)
+            .field("backoff", &self.backoff)
+            .field("temperature", &self.temperature)
+            .finish()
+    }
+}
+
+impl OpenAiConfig {
+    pub fn new(base_url: impl Into<String>, model: impl Into<String>) -> Self {
+        Self {
+            base_url: base_url.into(),
+            model: model.into(),
+            api_key: None,
+            timeout: Duration::from_secs(30),
+            max_retries: 2,
+            backoff: Duration::from_millis(500),
+            temperature: Some(0.0),
+        }
+    }
+
+    pub fn endpoint(&self) -> String {
+        format!("{}/chat/completions", self.base_url.trim_end_matches('/'))
+    }
+}
+
+/// The chat-completions reasoner.
+pub struct OpenAiReasoner {
+    config: OpenAiConfig,
+    agent: ureq::Agent,
+}
+
+/// Why one attempt failed, and whether another attempt may help.
+#[derive(Debug)]
+enum Failure {
+    Transient(String),
+    Fatal(String),
+}
+
+impl OpenAiReasoner {
+    pub fn new(config: OpenAiConfig) -> Self {
+        let agent: ureq::Agent = ureq::Agent::config_builder()
+            .timeout_global(Some(config.timeout))
+            .http_status_as_error(false)
+            .user_agent(concat!("tacstyle/", env!("CARGO_PKG_VERSION")))
+            .build()
+            .into();
+        Self { config, agent }
+    }
+
+    pub fn config(&self) -> &OpenAiConfig {
+        &self.config
+    }
+
+    /// Removes the API key from any text that could reach a log or an error.
+    fn redact(&self, text: &str) -> String {
+        match &self.config.api_key {
+            Some(key) if !key.is_empty() => text.replace(key.as_str(), "[redacted]"),
+            _ => text.to_string(),
+        }
+    }
+
+    /// The system prompt: range, both end labels, the previous z and the step-size guidance.
+    pub fn system_prompt(ctx: &StyleContext) -> String {
+        let range = ctx.range();
+        let current = match ctx.z_prev {
+            Some(z) => format!("The current z is {z:.4}."),
+            None => format!(
+                "No style has been chosen yet; treat the midpoint {:.4} as the current z for relative requests.",
+                ctx.midpoint()
+            ),
+        };
+        format!(
+            "You set the style of a robot policy. Task: {task}.\n\
+             The style is one number z in [{lo:.4}, {hi:.4}], and the behaviour changes linearly along it.\n\
+             z = {lo:.4} is the demonstrated style \"{label_lo}\".\n\
+             z = {hi:.4} is the demonstrated style \"{label_hi}\".\n\
+             {current}\n\
+             Answer every user message with a JSON object {{\"z\": number, \"kind\": \"absolute\" | \"relative\" | \"unchanged\", \"explanation\": string}}.\n\
+             - kind \"absolute\" when the user names a style: place z from the meaning of the two ends and the requested intensity; \
+             a request for one end's behaviour goes near that end; \"moderate\", \"medium\", \"normal\" or \"balanced\" goes near the midpoint {mid:.4}.\n\
+             - kind \"relative\" when the user asks for a change from the current style: move from the current z toward the matching end, \
+             by 10-20% of the range ({small_lo:.4} to {small_hi:.4} in z) for small requests such as \"a bit\" or \"slightly\", \
+             and by 30-40% ({large_lo:.4} to {large_hi:.4}) for strong ones such as \"much\" or \"a lot\".\n\
+             - kind \"unchanged\" when the user wants to keep the style or the message is not about the style: answer the current z.\n\
+             - z must lie inside the range. explanation: one short sentence.",
+            task = ctx.task,
+            lo = ctx.z_min,
+            hi = ctx.z_max,
+            label_lo = ctx.label_min,
+            label_hi = ctx.label_max,
+            mid = ctx.midpoint(),
+            small_lo = 0.1 * range,
+            small_hi = 0.2 * range,
+            large_lo = 0.3 * range,
+            large_hi = 0.4 * range,
+        )
+    }
+
+    /// The request body for a prompt in a context (history included as earlier turns).
+    pub fn request_body(&self, ctx: &StyleContext, prompt: &str) -> Value {
+        let mut messages = vec![json!({"role": "system", "content": Self::system_prompt(ctx)})];
+        for turn in &ctx.history {
+            messages.push(json!({"role": "user", "content": format!("Current z: {:.4}\nUser instruction: {}", turn.z_before, turn.prompt)}));
+            messages.push(json!({"role": "assistant", "content": json!({"z": turn.z, "kind": turn.kind.name(), "explanation": ""}).to_string()}));
+        }
+        messages.push(json!({"role": "user", "content": format!("Current z: {:.4}\nUser instruction: {}", ctx.current(), prompt)}));
+        let mut body = json!({
+            "model": self.config.model,
+            "messages": messages,
+            "response_format": {
+                "type": "json_schema",
+                "json_schema": {
+                    "name": "style_decision",
+                    "strict": true,
+                    "schema": {
+                        "type": "object",
+                        "properties": {
+                            "z": {"type": "number"},
+                            "kind": {"type": "string", "enum": ["absolute", "relative", "unchanged"]},
+                            "explanation": {"type": "string"}
+                        },
+                        "required": ["z", "kind", "explanation"],
+                        "additionalProperties": false
+                    }
+                }
+            }
+        });
+        if let Some(t) = self.config.temperature {
+            body["temperature"] = json!(t);
+        }
+        body
+    }
+
+    fn attempt(&self, body: &str) -> Result<String, Failure> {
+        let mut request = self.agent.post(self.config.endpoint()).header("Content-Type", "application/json");
+        if let Some(key) = &self.config.api_key {
+            request = request.header("Authorization", format!("Bearer {key}"));
+        }
+        let mut response = match request.send(body) {
+            Ok(r) => r,
+            Err(ureq::Error::Timeout(_)) => {
+                return Err(Failure::Transient(format!("no answer within {:.1} s", self.config.timeout.as_secs_f64())))
+            }
+            Err(e @ (ureq::Error::Io(_) | ureq::Error::ConnectionFailed | ureq::Error::HostNotFound)) => {
+                return Err(Failure::Transient(format!("connection failed: {e}")))
+            }
+            Err(e) => return Err(Failure::Fatal(format!("request failed: {e}"))),
+        };
+        let status = response.status().as_u16();
+        let text = match response.body_mut().with_config().limit(4 << 20).read_to_string() {
+            Ok(t) => t,
+            Err(ureq::Error::Timeout(_)) => {
+                return Err(Failure::Transient(format!("answer not complete within {:.1} s", self.config.timeout.as_secs_f64())))
+            }
+            Err(e) => return Err(Failure::Transient(format!("reading the answer failed: {e}"))),
+        };
+        if status == 429 || status >= 500 {
+            return Err(Failure::Transient(format!("HTTP {status}: {}", snippet(&text))));
+        }
+        if status != 200 {
+            return Err(Failure::Fatal(format!("HTTP {status}: {}", snippet(&text))));
+        }
+        Ok(text)
+    }
+
+    /// Calls the endpoint with bounded retries; returns the response text of a 200.
+    fn call(&self, body: &str) -> Result<String, String> {
+        let mut wait = self.config.backoff;
+        let mut attempt = 0;
+        loop {
+            match self.attempt(body) {
+                Ok(text) => return Ok(text),
+                Err(Failure::Fatal(msg)) => return Err(msg),
+                Err(Failure::Transient(msg)) if attempt >= self.config.max_retries => {
+                    return Err(if attempt == 0 { msg } else { format!("{msg} (after {} attempts)", attempt + 1) });
+                }
+                Err(Failure::Transient(msg)) => {
+                    tracing::warn!("reasoner attempt {} failed: {}; retrying in {:?}", attempt + 1, self.redact(&msg), wait);
+                    std::thread::sleep(wait);
+                    wait = wait.saturating_mul(2);
+                    attempt += 1;
+                }
+            }
+        }
+    }
+}
+
+fn snippet(text: &str) -> String {
+    let t: String = text.chars().take(200).collect();
+    let t = t.replace(['\n', '\r'], " ");
+    if text.chars().count() > 200 {
+        format!("{t}…")
+    } else {
+        t
+    }
+}
+
+/// Parses a chat-completions response into a raw decision (z not yet clamped).
+pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String> {
+    let value: Value = serde_json::from_str(text).map_err(|e| format!("the response is not JSON ({e})"))?;
+    let choice = value
+        .get("choices")
+        .and_then(|c| c.get(0))
+        .ok_or_else(|| "the response has no choices".to_string())?;
+    let message = choice.get("message").ok_or_else(|| "the response has no message".to_string())?;
+    if let Some(refusal) = message.get("refusal").and_then(Value::as_str).filter(|r| !r.trim().is_empty()) {
+        return Err(format!("the model refused: {}", snippet(refusal)));
+    }
+    if choice.get("finish_reason").and_then(Value::as_str) == Some("length") {
+        return Err("the answer was cut off (finish_reason = length)".into());
+    }
+    let content = message.get("content").and_then(Value::as_str).ok_or_else(|| "the message has no text content".to_string())?;
+    let body = strip_fences(content);
+    let answer: Value = serde_json::from_str(body).map_err(|e| format!("the answer is not a JSON object ({e}): {}", snippet(content)))?;
+    let obj = answer.as_object().ok_or_else(|| format!("the answer is not a JSON object: {}", snippet(content)))?;
+    let z = match obj.get("z") {
+        Some(Value::Number(n)) => n.as_f64().ok_or_else(|| "z is not a number".to_string())?,
+        Some(other) => return Err(format!("z is not a number: {}", snippet(&other.to_string()))),
+        None => return Err("the answer has no field `z`".into()),
+    };
+    let kind = match obj.get("kind") {
+        Some(Value::String(s)) => DecisionKind::parse(s).ok_or_else(|| format!("unknown kind `{}`", snippet(s)))?,
+        Some(_) => return Err("`kind` is not a string".into()),
+        None => return Err("the answer has no field `kind`".into()),
+    };
+    let explanation = match obj.get("explanation") {
+        Some(Value::String(s)) => s.clone(),
+        Some(_) => return Err("`explanation` is not a string".into()),
+        None => return Err("the answer has no field `explanation`".into()),
+    };
+    if !z.is_finite() {
+        return Err(format!("z is not finite ({z})"));
+    }
+    let slack = OUT_OF_RANGE_TOLERANCE * ctx.range();
+    if z < ctx.z_min - slack || z > ctx.z_max + slack {
+        return Err(format!("z = {z} is outside the range [{:.4}, {:.4}]", ctx.z_min, ctx.z_max));
+    }
+    let z = if kind == DecisionKind::Unchanged { ctx.current() } else { z };
+    Ok(Decision { z, kind, explanation, error: None })
+}
+
+/// Accepts an answer wrapped in a Markdown code fence, as some local servers send.
+fn strip_fences(content: &str) -> &str {
+    let t = content.trim();
+    let Some(rest) = t.strip_prefix("```") else { return t };
+    let rest = rest.strip_prefix("json").unwrap_or(rest);
+    rest.strip_suffix("```").unwrap_or(rest).trim()
+}
+
+impl Reasoner for OpenAiReasoner {
+    fn name(&self) -> String {
+        format!("openai:{}", self.config.model)
+    }
+
+    fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        let body = self.request_body(ctx, prompt).to_string();
+        let outcome = self.call(&body).and_then(|text| parse_response(&text, ctx));
+        match outcome {
+            Ok(decision) => ctx.validate(decision),
+            Err(msg) => {
+                let msg = self.redact(&msg);
+                tracing::warn!("reasoner {} failed: {msg}; keeping the previous z", self.name());
+                ctx.fallback(msg)
+            }
+        }
+    }
+}
