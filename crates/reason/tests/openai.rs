@@ -1,0 +1,287 @@
+//! The OpenAI-compatible client against a real HTTP server on 127.0.0.1 that speaks the
+//! chat-completions protocol with scripted answers, good and bad.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::sync::{Arc, Mutex};
+use std::thread;
+use std::time::{Duration, Instant};
+
+use reason::{Conversation, DecisionKind, OpenAiConfig, OpenAiReasoner, Reasoner, StyleContext};
+use serde_json::{json, Value};
+
+const KEY: &str = "sk-test-0123456789abcdef-SECRET";
+
+#[derive(Clone)]
+struct Reply {
+    status: u16,
+    body: String,
+    delay: Duration,
+}
+
+fn reply(status: u16, body: impl Into<String>) -> Reply {
+    Reply { status, body: body.into(), delay: Duration::ZERO }
+}
+
+/// A chat-completions body whose message content is `content`.
+fn completion(content: &str) -> String {
+    json!({
+        "id": "chatcmpl-1", "object": "chat.completion", "model": "scripted",
+        "choices": [{"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": content}}]
+    })
+    .to_string()
+}
+
+#[derive(Clone, Debug)]
+struct Recorded {
+    head: String,
+    body: Value,
+}
+
+struct Server {
+    base_url: String,
+    requests: Arc<Mutex<Vec<Recorded>>>,
+}
+
+impl Server {
+    /// Serves the replies in order (the last one repeats).
+    fn start(replies: Vec<Reply>) -> Self {
+        let listener = TcpListener::bind("127.0.0.1:0").expect("bind");
+        let addr = listener.local_addr().expect("addr");
+        let requests = Arc::new(Mutex::new(Vec::new()));
+        let log = Arc::clone(&requests);
+        thread::spawn(move || {
+            let mut n = 0usize;
+            for stream in listener.incoming() {
+                let Ok(stream) = stream else { continue };
+                let r = replies[n.min(replies.len() - 1)].clone();
+                n += 1;
+                let log = Arc::clone(&log);
+                thread::spawn(move || handle(stream, r, log));
+            }
+        });
+        Self { base_url: format!("http://{addr}/v1"), requests }
+    }
+
+    fn requests(&self) -> Vec<Recorded> {
+        self.requests.lock().expect("lock").clone()
+    }
+}
+
+fn handle(stream: TcpStream, r: Reply, log: Arc<Mutex<Vec<Recorded>>>) {
+    let mut reader = BufReader::new(stream.try_clone().expect("clone"));
+    let mut head = String::new();
+    let mut length = 0usize;
+    loop {
+        let mut line = String::new();
+        if reader.read_line(&mut line).unwrap_or(0) == 0 {
+            return;
+        }
+        if line == "\r\n" {
+            break;
+        }
+        if let Some(v) = line.to_ascii_lowercase().strip_prefix("content-length:") {
+            length = v.trim().parse().unwrap_or(0);
+        }
+        head.push_str(&line);
+    }
+    let mut body = vec![0u8; length];
+    if reader.read_exact(&mut body).is_err() {
+        return;
+    }
+    let body: Value = serde_json::from_slice(&body).unwrap_or(Value::Null);
+    log.lock().expect("lock").push(Recorded { head, body });
+    thread::sleep(r.delay);
+    let mut stream = stream;
+    let _ = write!(
+        stream,
+        "HTTP/1.1 {} Scripted\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{}",
+        r.status,
+        r.body.len(),
+        r.body
+    );
+    let _ = stream.flush();
+}
+
+fn ctx() -> StyleContext {
+    StyleContext::new("wipe a table", -1.0, 1.0, "wipe the surface with firm pressure", "gently wipe the surface with a light touch")
+        .expect("ctx")
+        .with_previous(Some(0.2))
+}
+
+fn client(server: &Server, timeout_ms: u64, retries: u32) -> OpenAiReasoner {
+    let mut config = OpenAiConfig::new(&server.base_url, "scripted-model");
+    config.api_key = Some(KEY.to_string());
+    config.timeout = Duration::from_millis(timeout_ms);
+    config.max_retries = retries;
+    config.backoff = Duration::from_millis(20);
+    OpenAiReasoner::new(config)
+}
+
+/// Asserts the safe fallback: previous z kept, error set, key nowhere.
+fn assert_fallback(d: &reason::Decision, needle: &str) {
+    assert_eq!(d.kind, DecisionKind::Unchanged, "{d:?}");
+    assert_eq!(d.z, 0.2, "{d:?}");
+    let err = d.error.as_deref().expect("error set");
+    assert!(err.to_lowercase().contains(&needle.to_lowercase()), "`{err}` should mention `{needle}`");
+    assert!(!err.contains(KEY) && !d.explanation.contains(KEY), "key leaked: {d:?}");
+}
+
+#[test]
+fn good_answer_is_used_and_request_is_well_formed() {
+    let server = Server::start(vec![reply(200, completion(r#"{"z": -0.6, "kind": "absolute", "explanation": "firm"}"#))]);
+    let d = client(&server, 5000, 0).decide(&ctx(), "wipe firmly");
+    assert_eq!((d.z, d.kind, d.error.clone()), (-0.6, DecisionKind::Absolute, None));
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 1);
+    let head = reqs[0].head.to_lowercase();
+    assert!(head.starts_with("post /v1/chat/completions"), "{head}");
+    assert!(head.contains(&format!("authorization: bearer {}", KEY.to_lowercase())));
+    let body = &reqs[0].body;
+    assert_eq!(body["model"], "scripted-model");
+    assert_eq!(body["response_format"]["type"], "json_schema");
+    let schema = &body["response_format"]["json_schema"]["schema"];
+    assert_eq!(schema["required"], json!(["z", "kind", "explanation"]));
+    let system = body["messages"][0]["content"].as_str().expect("system prompt");
+    for part in ["-1.0000", "1.0000", "firm pressure", "light touch", "0.2000", "10-20%", "30-40%"] {
+        assert!(system.contains(part), "system prompt lacks {part}: {system}");
+    }
+    let user = body["messages"][1]["content"].as_str().expect("user");
+    assert!(user.contains("wipe firmly") && user.contains("0.2000"));
+}
+
+#[test]
+fn conversation_sends_history_and_previous_z() {
+    let server = Server::start(vec![
+        reply(200, completion(r#"{"z": -0.5, "kind": "absolute", "explanation": "a"}"#)),
+        reply(200, completion(r#"{"z": -0.3, "kind": "relative", "explanation": "b"}"#)),
+    ]);
+    let c = client(&server, 5000, 0);
+    let mut conv = Conversation::new(ctx());
+    conv.ask(&c, "wipe firmly");
+    let d = conv.ask(&c, "a bit more gently than before");
+    assert_eq!((d.z, d.kind), (-0.3, DecisionKind::Relative));
+    let reqs = server.requests();
+    let msgs = reqs[1].body["messages"].as_array().expect("messages");
+    assert_eq!(msgs.len(), 4, "system, past user, past assistant, new user");
+    assert!(msgs[0]["content"].as_str().is_some_and(|s| s.contains("-0.5000")), "previous z in the system prompt");
+    assert!(msgs[1]["content"].as_str().is_some_and(|s| s.contains("wipe firmly")));
+    assert!(msgs[2]["content"].as_str().is_some_and(|s| s.contains("-0.5")));
+    assert_eq!(conv.context.z_prev, Some(-0.3));
+}
+
+#[test]
+fn server_errors_are_retried_with_a_bound() {
+    let server = Server::start(vec![reply(500, "boom"), reply(200, completion(r#"{"z": 0.4, "kind": "absolute", "explanation": "ok"}"#))]);
+    let d = client(&server, 5000, 2).decide(&ctx(), "x");
+    assert_eq!(d.z, 0.4);
+    assert_eq!(server.requests().len(), 2);
+
+    let server = Server::start(vec![reply(503, "overloaded")]);
+    let d = client(&server, 5000, 2).decide(&ctx(), "x");
+    assert_fallback(&d, "503");
+    assert_eq!(server.requests().len(), 3, "one try and two retries");
+
+    let server = Server::start(vec![reply(429, r#"{"error": "rate limited"}"#), reply(200, completion(r#"{"z": 0.1, "kind": "absolute", "explanation": ""}"#))]);
+    assert_eq!(client(&server, 5000, 1).decide(&ctx(), "x").z, 0.1);
+}
+
+#[test]
+fn client_errors_are_not_retried_and_the_key_is_not_leaked() {
+    let server = Server::start(vec![reply(400, r#"{"error": {"message": "bad request"}}"#)]);
+    let d = client(&server, 5000, 3).decide(&ctx(), "x");
+    assert_fallback(&d, "HTTP 400");
+    assert_eq!(server.requests().len(), 1);
+
+    // A server that echoes the key back in its error body.
+    let server = Server::start(vec![reply(401, format!(r#"{{"error": "invalid key {KEY}"}}"#))]);
+    let d = client(&server, 5000, 0).decide(&ctx(), "x");
+    assert_fallback(&d, "401");
+    assert!(d.error.as_deref().is_some_and(|e| e.contains("[redacted]")));
+    let debug = format!("{:?}", client(&server, 5000, 0).config());
+    assert!(!debug.contains(KEY), "{debug}");
+}
+
+#[test]
+fn malformed_answers_fall_back() {
+    let cases: Vec<(String, &str)> = vec![
+        ("this is not json".into(), "not JSON"),
+        (json!({"choices": []}).to_string(), "no choices"),
+        (completion("the answer is 0.3"), "not a JSON object"),
+        (completion(r#"{"z": 0.3, "kind": "absol"#), "not a JSON object"),
+        (completion(r#"{"kind": "absolute", "explanation": ""}"#), "no field `z`"),
+        (completion(r#"{"z": 0.3, "explanation": ""}"#), "no field `kind`"),
+        (completion(r#"{"z": 0.3, "kind": "absolute"}"#), "no field `explanation`"),
+        (completion(r#"{"z": "high", "kind": "absolute", "explanation": ""}"#), "not a number"),
+        (completion(r#"{"z": 0.3, "kind": "sideways", "explanation": ""}"#), "unknown kind"),
+        (completion(r#"{"z": 50.0, "kind": "absolute", "explanation": ""}"#), "outside the range"),
+        (completion(r#"{"z": 1e400, "kind": "absolute", "explanation": ""}"#), "not a json"),
+        (
+            json!({"choices": [{"finish_reason": "length", "message": {"role": "assistant", "content": "{\"z\": 0.3, \"kind\": \"abs"}}]}).to_string(),
+            "cut off",
+        ),
+        (
+            json!({"choices": [{"finish_reason": "stop", "message": {"role": "assistant", "content": null, "refusal": "I can't help with robots."}}]}).to_string(),
+            "refused",
+        ),
+    ];
+    for (body, needle) in cases {
+        let server = Server::start(vec![reply(200, body.clone())]);
+        let d = client(&server, 5000, 2).decide(&ctx(), "x");
+        assert_fallback(&d, needle);
+        assert_eq!(server.requests().len(), 1, "malformed answers are not retried: {body}");
+    }
+}
+
+#[test]
+fn near_range_answers_are_clamped_and_fenced_json_is_accepted() {
+    let server = Server::start(vec![reply(200, completion(r#"{"z": 1.04, "kind": "absolute", "explanation": "edge"}"#))]);
+    let d = client(&server, 5000, 0).decide(&ctx(), "x");
+    assert_eq!((d.z, d.error.clone()), (1.0, None));
+    let server = Server::start(vec![reply(200, completion("```json\n{\"z\": -0.25, \"kind\": \"relative\", \"explanation\": \"\"}\n```"))]);
+    assert_eq!(client(&server, 5000, 0).decide(&ctx(), "x").z, -0.25);
+    // "unchanged" keeps the previous z whatever number came with it.
+    let server = Server::start(vec![reply(200, completion(r#"{"z": 0.9, "kind": "unchanged", "explanation": ""}"#))]);
+    assert_eq!(client(&server, 5000, 0).decide(&ctx(), "x").z, 0.2);
+}
+
+#[test]
+fn slow_answers_time_out_and_dead_servers_fall_back() {
+    let slow = Reply { delay: Duration::from_millis(3000), ..reply(200, completion(r#"{"z": 0.5, "kind": "absolute", "explanation": ""}"#)) };
+    let server = Server::start(vec![slow]);
+    let started = Instant::now();
+    let d = client(&server, 400, 1).decide(&ctx(), "x");
+    assert_fallback(&d, "within");
+    assert!(started.elapsed() < Duration::from_millis(2500), "{:?}", started.elapsed());
+    assert_eq!(server.requests().len(), 2, "a timeout is retried");
+
+    // Nothing listens on this port any more.
+    let port = TcpListener::bind("127.0.0.1:0").expect("bind").local_addr().expect("addr").port();
+    let mut config = OpenAiConfig::new(format!("http://127.0.0.1:{port}/v1"), "m");
+    config.max_retries = 1;
+    config.backoff = Duration::from_millis(10);
+    config.timeout = Duration::from_millis(500);
+    let d = OpenAiReasoner::new(config).decide(&ctx(), "x");
+    assert_fallback(&d, "connection");
+}
+
+/// Opt-in: `TACSTYLE_LIVE_LLM=1 OPENAI_API_KEY=… cargo test -p tacstyle-reason live_endpoint`
+/// (optionally `TACSTYLE_LLM_BASE_URL`, `TACSTYLE_LLM_MODEL`, e.g. an Ollama server).
+#[test]
+fn live_endpoint() {
+    if std::env::var_os("TACSTYLE_LIVE_LLM").is_none() {
+        eprintln!("skipped: set TACSTYLE_LIVE_LLM to run against a live endpoint");
+        return;
+    }
+    let base = std::env::var("TACSTYLE_LLM_BASE_URL").unwrap_or_else(|_| "https://api.openai.com/v1".into());
+    let model = std::env::var("TACSTYLE_LLM_MODEL").unwrap_or_else(|_| "gpt-4o-mini".into());
+    let mut config = OpenAiConfig::new(base, model);
+    config.api_key = std::env::var("OPENAI_API_KEY").ok();
+    let c = OpenAiReasoner::new(config);
+    let mut conv = Conversation::new(ctx().with_previous(None));
+    let firm = conv.ask(&c, "wipe as firmly as you can");
+    assert!(firm.error.is_none(), "{firm:?}");
+    assert!(firm.z < 0.0, "the firm label is at z_min: {firm:?}");
+    let softer = conv.ask(&c, "a bit more gently than before");
+    assert!(softer.error.is_none() && softer.z > firm.z, "{softer:?}");
+}
