@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Fetches the native MuJoCo 3.17.0 library from the pinned PyPI wheel into .deps/mujoco/lib
 # (git-ignored) and links it under the names the build (libmujoco.so) and the loader
-# (libmujoco.so.3.17.0, its SONAME) look for. Idempotent: does nothing when already in place.
+# (libmujoco.so.3.17.0, its SONAME) look for, then the baselines' text encoder
+# (scripts/fetch_text_encoder.sh). Idempotent: does nothing when both are already in place.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 version=3.17.0
 lib="$root/.deps/mujoco/lib"
 if [ -f "$lib/libmujoco.so.$version" ] && [ -L "$lib/libmujoco.so" ]; then
-  exit 0
+  exec bash "$root/scripts/fetch_text_encoder.sh"
 fi
 python=${PYTHON:-python3}
 tmp=$(mktemp -d)
@@ -30,3 +31,4 @@ os.replace(tmp, os.path.join(lib, f"libmujoco.so.{version}"))
 PY
 ln -sfn "libmujoco.so.$version" "$lib/libmujoco.so"
 echo "setup: MuJoCo $version in $lib" >&2
+bash "$root/scripts/fetch_text_encoder.sh"

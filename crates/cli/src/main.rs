@@ -1,6 +1,8 @@
 //! `tacstyle`, the command-line front end: argument parsing, progress bars, logging and the wiring
 //! between the crates. It holds no domain logic of its own.
 
+mod language;
+
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -41,6 +43,12 @@ enum Command {
     Train(TrainArgs),
     /// Run a trained policy in closed loop with style z and measure the style it achieves.
     Rollout(RolloutArgs),
+    /// Ask a reasoner for the style z of one prompt.
+    Ask(language::AskArgs),
+    /// Interactive loop: prompt → decision → closed-loop rollout → one line; saved as JSON lines.
+    Chat(language::ChatArgs),
+    /// Evaluate a checkpoint on a prompt set: decide, roll out, measure the style error.
+    Eval(language::EvalArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -80,9 +88,20 @@ struct TrainArgs {
     /// Checkpoint folder to write.
     #[arg(long)]
     out: PathBuf,
-    /// `ours` (λ from the preset) or `ours-p` (λ = 0).
+    /// `ours` (λ from the preset), `ours-p` (λ = 0) or `baseline` (style token from a frozen text
+    /// embedding of each trajectory's preference label).
     #[arg(long, default_value = "ours")]
     method: model::Method,
+    /// `baseline`: how many styles carry preference labels (2: the extremes, 3: + the middle, 5: all).
+    #[arg(long)]
+    labels: Option<usize>,
+    /// `baseline`: preference labels (JSON lines {task, style, label}); default: prompts/labels.jsonl.
+    #[arg(long)]
+    label_file: Option<PathBuf>,
+    /// `baseline`: Hugging Face text-encoder folder (default: $TACSTYLE_TEXT_ENCODER or
+    /// .deps/text-encoder/all-MiniLM-L6-v2 from scripts/fetch_text_encoder.sh).
+    #[arg(long)]
+    text_encoder: Option<PathBuf>,
     /// `default`, `reference`, or a TOML file with [model] and [train].
     #[arg(long, default_value = "default")]
     preset: String,
@@ -168,7 +187,7 @@ fn load_wipe_config(path: Option<&Path>) -> Result<WipeConfigFile> {
     toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))
 }
 
-fn progress(total: usize, what: &str) -> ProgressBar {
+pub(crate) fn progress(total: usize, what: &str) -> ProgressBar {
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
@@ -390,6 +409,9 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Train(args) => train_cmd(args),
         Command::Rollout(args) => rollout_cmd(args),
+        Command::Ask(args) => language::ask(args),
+        Command::Chat(args) => language::chat(args),
+        Command::Eval(args) => language::eval_cmd(args),
     }
 }
 
@@ -406,7 +428,7 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     println!("\n2. training the style encoder and policy (ours, default preset, one core)");
     let preset = model::Preset::load("default")?;
     let ckpt = args.out.join("ours");
-    let opts = model::TrainOptions { method: model::Method::Ours, seed: args.seed, resume: false, stop_after: None };
+    let opts = model::TrainOptions::new(model::Method::Ours, args.seed);
     let bar = progress(preset.train.epochs, "training");
     let summary = model::train(&ds, &data_dir, &preset, &opts, &ckpt, |log| {
         bar.set_position(log.epoch as u64);
@@ -443,7 +465,7 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     Ok(())
 }
 
-fn set_threads(n: usize) -> Result<()> {
+pub(crate) fn set_threads(n: usize) -> Result<()> {
     if n == 0 {
         bail!("--threads must be at least 1");
     }
@@ -459,8 +481,26 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
         preset.train.epochs = e;
     }
     let ds = data::Dataset::read(&args.data)?;
-    let opts =
-        model::TrainOptions { method: args.method, seed: args.seed, resume: args.resume, stop_after: args.stop_after };
+    let text = match (args.method, args.labels) {
+        (model::Method::Baseline, Some(k)) => {
+            let labels = match &args.label_file {
+                Some(p) => reason::Labels::read(p)?,
+                None => reason::Labels::builtin(),
+            };
+            let encoder = text::TextEncoder::load(&text::resolve_dir(args.text_encoder.as_deref())?)?;
+            Some(eval::baseline::text_training(&ds, &labels, k, &encoder)?)
+        }
+        (model::Method::Baseline, None) => bail!("--method baseline needs --labels 5|3|2"),
+        (_, Some(_)) => bail!("--labels is only for --method baseline"),
+        (_, None) => None,
+    };
+    let opts = model::TrainOptions {
+        method: args.method,
+        seed: args.seed,
+        resume: args.resume,
+        stop_after: args.stop_after,
+        text,
+    };
     let bar = progress(preset.train.epochs, "training");
     let mut log_file = match &args.log_json {
         Some(p) => Some(std::io::BufWriter::new(
@@ -489,6 +529,20 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
         return Ok(());
     }
     let meta = model::CheckpointMeta::load(&args.out)?;
+    if let Some(t) = &meta.config.text {
+        println!(
+            "trained baseline ({} labelled styles, {}) for {} epochs in {:.1} s → {}",
+            t.labels,
+            t.encoder,
+            summary.epochs_done,
+            summary.seconds,
+            args.out.display()
+        );
+        for s in &t.labelled {
+            println!("  style {:.3}: {}", s.style_value, s.labels.join(" | "));
+        }
+        return Ok(());
+    }
     let l = &meta.latents;
     println!(
         "trained {} ({}) for {} epochs in {:.1} s → {}",

@@ -67,3 +67,130 @@ fn bad_inputs_give_clear_errors() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("cloth_mas") && !err.contains("panicked"), "{err}");
 }
+
+/// A tiny trained checkpoint (2 demonstrations, 3 epochs): enough to exercise the commands.
+fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
+    let cfg = tmp.join("wipe.toml");
+    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    let ds = tmp.join("ds");
+    let run = tacstyle().args(["demos", "wipe", "--per-style", "1", "--config"]).arg(&cfg).arg("--out").arg(&ds).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let ck = tmp.join("ck");
+    let run = tacstyle().args(["train", "--epochs", "3", "--data"]).arg(&ds).arg("--out").arg(&ck).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    ck
+}
+
+#[test]
+fn ask_chat_and_eval_end_to_end() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tiny_checkpoint(tmp.path());
+
+    // ask: absolute, then relative from a previous z.
+    let ask = |extra: &[&str]| {
+        let run = tacstyle().arg("ask").arg("--checkpoint").arg(&ck).args(extra).arg("--json").output().unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice::<serde_json::Value>(&run.stdout).unwrap()
+    };
+    let firm = ask(&["--prompt", "wipe as firmly as possible"]);
+    let light = ask(&["--prompt", "wipe as gently as possible"]);
+    assert_eq!(firm["kind"], "absolute");
+    let (zmin, zmax) = (firm["z_min"].as_f64().unwrap(), firm["z_max"].as_f64().unwrap());
+    let (zf, zl) = (firm["z"].as_f64().unwrap(), light["z"].as_f64().unwrap());
+    assert!(zf == zmin || zf == zmax, "the firmest prompt goes to an end: {firm}");
+    assert!((zf - zl).abs() > 0.99 * (zmax - zmin), "opposite ends: {zf} {zl}");
+    let mid = 0.5 * (zmin + zmax);
+    let rel = ask(&["--prompt", "a bit more firmly than before", "--z-prev", &mid.to_string()]);
+    assert_eq!(rel["kind"], "relative");
+    let zr = rel["z"].as_f64().unwrap();
+    assert!((zr - mid).signum() == (zf - mid).signum() && (zr - mid).abs() < 0.25 * (zmax - zmin), "{rel}");
+
+    // An unreachable LLM server: a clear warning and the previous z, not a crash.
+    let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let dead = ask(&[
+        "--prompt",
+        "firmer",
+        "--z-prev",
+        &mid.to_string(),
+        "--reasoner",
+        "openai",
+        "--base-url",
+        &format!("http://127.0.0.1:{port}/v1"),
+        "--llm-retries",
+        "0",
+        "--llm-timeout",
+        "2",
+    ]);
+    assert_eq!(dead["kind"], "unchanged");
+    assert!((dead["z"].as_f64().unwrap() - mid).abs() < 1e-12);
+    assert!(dead["error"].as_str().is_some_and(|e| e.contains("connection")), "{dead}");
+
+    // chat: two prompts from stdin, one line each, and a session log of two JSON lines.
+    let session = tmp.path().join("session.jsonl");
+    let mut child = tacstyle()
+        .arg("chat")
+        .arg("--checkpoint")
+        .arg(&ck)
+        .arg("--session")
+        .arg(&session)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write;
+        let mut stdin = child.stdin.take().unwrap();
+        stdin.write_all(b"wipe firmly\na bit more gently than before\n").unwrap();
+    }
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.lines().count(), 2, "{text}");
+    assert!(text.lines().all(|l| l.contains("achieved") && l.contains(" N")), "{text}");
+    let log = std::fs::read_to_string(&session).unwrap();
+    let turns: Vec<serde_json::Value> = log.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(turns.len(), 2);
+    assert_eq!(turns[1]["decision"]["kind"], "relative");
+    assert_eq!(turns[1]["z_before"], turns[0]["decision"]["z"], "the second turn builds on the first");
+
+    // eval: a small prompt file with a line of another task.
+    let prompts = tmp.path().join("p.jsonl");
+    std::fs::write(
+        &prompts,
+        concat!(
+            "{\"task\": \"wipe\", \"prompt\": \"wipe firmly\", \"target\": 0.0667}\n",
+            "{\"task\": \"wipe\", \"prompt\": \"wipe very gently\", \"target\": 0.15}\n",
+            "{\"task\": \"fold\", \"prompt\": \"fold tightly\", \"target\": 1.0}\n",
+            "{\"task\": \"wipe\", \"start\": \"min\", \"prompt\": \"a bit more gently than before\", \"steps\": 2, \"direction\": \"up\"}\n"
+        ),
+    )
+    .unwrap();
+    let results = tmp.path().join("results.json");
+    let run = tacstyle()
+        .args(["eval", "--rollouts", "1", "--format", "json", "--checkpoint"])
+        .arg(&ck)
+        .arg("--prompts")
+        .arg(&prompts)
+        .arg("--out")
+        .arg(&results)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let saved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    assert_eq!(v, saved);
+    assert_eq!(v["skipped_other_task"], 1);
+    assert_eq!(v["absolute"].as_array().unwrap().len(), 2);
+    assert_eq!(v["relative"][0]["steps"].as_array().unwrap().len(), 2);
+    for key in ["mean_abs_error", "mean_abs_error_fraction", "relative_right_direction_fraction"] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
+    }
+
+    // A malformed prompt file names the line.
+    std::fs::write(&prompts, "{\"task\": \"wipe\", \"prompt\": \"x\", \"target\": 0.1}\nnot json\n").unwrap();
+    let run = tacstyle().args(["eval", "--checkpoint"]).arg(&ck).arg("--prompts").arg(&prompts).output().unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("p.jsonl:2") && !err.contains("panicked"), "{err}");
+}

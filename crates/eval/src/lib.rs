@@ -1,6 +1,9 @@
 //! `eval` owns measured behaviour: closed-loop rollouts of a trained policy in the simulator,
 //! the style each rollout achieved (the task's style measure, in physical units) and its tactile
-//! summary. Later: prompt sets, experiments, reports and figures.
+//! summary; and [`experiment`], the prompt-set evaluation behind `tacstyle eval`.
+
+pub mod baseline;
+pub mod experiment;
 
 use serde::Serialize;
 use sim::{Env, Observation, SimError, Task, WipeEnv, WipeSceneConfig};

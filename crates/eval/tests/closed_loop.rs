@@ -1,5 +1,6 @@
 //! A `default` model trained on the wiping demonstrations reproduces its demonstrated styles in
-//! closed loop, and the achieved height is monotone in z.
+//! closed loop, the achieved height is monotone in z, and with the built-in reasoner the shipped
+//! prompt corpus lands within 15 % of the style range with ≥ 95 % of relative steps the right way.
 
 use model::{Method, PolicyRunner, Preset, TrainOptions};
 
@@ -15,7 +16,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     ds.write(&dir, false).unwrap();
     let ck = tmp.path().join("ours");
     let preset = Preset::load("default").unwrap();
-    let opts = TrainOptions { method: Method::Ours, seed: 0, resume: false, stop_after: None };
+    let opts = TrainOptions::new(Method::Ours, 0);
     model::train(&ds, &dir, &preset, &opts, &ck, |_| {}).unwrap();
 
     let mut runner = PolicyRunner::load(&ck).unwrap();
@@ -40,4 +41,17 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     let rising = heights.windows(2).all(|w| w[1] > w[0]);
     let falling = heights.windows(2).all(|w| w[1] < w[0]);
     assert!(rising || falling, "achieved height not monotone in z: {heights:?}");
+
+    // The prompt corpus through the evaluation behind `tacstyle eval` (one rollout per decision).
+    let lines = reason::corpus::parse_prompts(reason::corpus::BUILTIN_WIPE_PROMPTS, "prompts/wipe.jsonl").unwrap();
+    let context = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin()).unwrap();
+    let reasoner = reason::BuiltinReasoner::default();
+    let conditioner = eval::experiment::Conditioner::Latent { reasoner: &reasoner, context };
+    let opts = eval::experiment::EvalOptions { rollouts: 1, seed: 0 };
+    let report = eval::experiment::evaluate(&mut runner, &mut env, &conditioner, &lines, &opts, |_, _| {}).unwrap();
+    assert_eq!(report.prompts_absolute, 56);
+    let err = report.mean_abs_error_fraction.unwrap();
+    let right = report.relative_right_direction_fraction.unwrap();
+    assert!(err < 0.15, "absolute prompts: mean error {:.1} % of the range", err * 100.0);
+    assert!(right >= 0.95, "relative steps in the right direction: {:.1} %", right * 100.0);
 }

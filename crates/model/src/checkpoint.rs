@@ -42,6 +42,28 @@ pub struct CheckpointConfig {
     /// SHA-256 over the dataset's files.
     pub dataset_fingerprint: String,
     pub dataset_episodes: usize,
+    /// Baselines only: how the style token is conditioned on text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub text: Option<TextConditioning>,
+}
+
+/// A baseline's text conditioning: the frozen encoder, and which styles carried labels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TextConditioning {
+    /// Encoder description (folder name, layers, dims).
+    pub encoder: String,
+    /// Embedding size (the style token's input size).
+    pub dim: usize,
+    /// Number of labelled styles (5, 3 or 2 in the paper).
+    pub labels: usize,
+    /// The labelled styles and the labels their trajectories were given.
+    pub labelled: Vec<LabelledStyle>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LabelledStyle {
+    pub style_value: f64,
+    pub labels: Vec<String>,
 }
 
 /// One training demonstration's latent.

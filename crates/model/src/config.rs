@@ -24,12 +24,14 @@ pub struct ModelConfig {
     pub end_pad: usize,
 }
 
-/// `ours`: behaviour cloning + λ·L_prop; `ours-p`: λ = 0.
+/// `ours`: behaviour cloning + λ·L_prop; `ours-p`: λ = 0; `baseline`: the style token comes from
+/// a frozen text embedding of the trajectory's preference label instead of a learned z.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
     Ours,
     OursP,
+    Baseline,
 }
 
 impl std::str::FromStr for Method {
@@ -38,7 +40,8 @@ impl std::str::FromStr for Method {
         match s {
             "ours" => Ok(Method::Ours),
             "ours-p" => Ok(Method::OursP),
-            other => Err(format!("unknown method '{other}' (expected ours or ours-p)")),
+            "baseline" => Ok(Method::Baseline),
+            other => Err(format!("unknown method '{other}' (expected ours, ours-p or baseline)")),
         }
     }
 }
@@ -48,6 +51,7 @@ impl Method {
         match self {
             Method::Ours => "ours",
             Method::OursP => "ours-p",
+            Method::Baseline => "baseline",
         }
     }
 }

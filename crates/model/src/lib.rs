@@ -14,11 +14,11 @@ pub mod train;
 
 use std::path::{Path, PathBuf};
 
-pub use checkpoint::{CheckpointConfig, CheckpointMeta, Latents};
+pub use checkpoint::{CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
 pub use config::{Method, ModelConfig, Preset, TrainConfig};
 pub use infer::PolicyRunner;
 pub use prep::{Normalization, Prepared};
-pub use train::{train, EpochLog, TrainOptions, TrainSummary};
+pub use train::{train, EpochLog, TextTraining, TrainOptions, TrainSummary};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {

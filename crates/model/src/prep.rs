@@ -139,6 +139,8 @@ pub struct Prepared {
     pub labels: Vec<String>,
     /// Longest demonstration (frames).
     pub max_frames: usize,
+    /// Baselines: one text embedding per demonstration (replaces z).
+    pub cond: Option<Vec<Vec<f32>>>,
 }
 
 /// Linear resampling of a sequence of vectors to `len` steps.
@@ -225,6 +227,7 @@ impl Prepared {
             styles: episodes.iter().map(|e| e.style_value).collect(),
             labels: episodes.iter().map(|e| e.style_label.clone()).collect(),
             max_frames,
+            cond: None,
         })
     }
 }

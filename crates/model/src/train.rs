@@ -32,6 +32,23 @@ pub struct TrainOptions {
     pub resume: bool,
     /// Stop (after checkpointing) once this many epochs are done, as if interrupted.
     pub stop_after: Option<usize>,
+    /// `baseline` only: the text conditioning and one embedding per episode (zeros = no label).
+    pub text: Option<TextTraining>,
+}
+
+/// The frozen text embeddings a baseline is conditioned on.
+#[derive(Clone, Debug)]
+pub struct TextTraining {
+    pub conditioning: TextConditioning,
+    /// One row per dataset episode, `conditioning.dim` long.
+    pub embeddings: Vec<Vec<f32>>,
+}
+
+impl TrainOptions {
+    /// Options for `method` with `seed`, no resume, no stop.
+    pub fn new(method: Method, seed: u64) -> Self {
+        Self { method, seed, resume: false, stop_after: None, text: None }
+    }
 }
 
 /// One epoch's losses (means over its batches).
@@ -65,6 +82,8 @@ pub struct Batch {
     pub tactile: Tensor<3>,
     pub targets: Tensor<3>,
     pub distances: Tensor<2>,
+    /// Baselines: the text embeddings that replace z.
+    pub cond: Option<Tensor<2>>,
 }
 
 impl Prepared {
@@ -119,6 +138,11 @@ impl Prepared {
             tactile: Tensor::from_data(TensorData::new(t, [b, l, dt]), device),
             targets: Tensor::from_data(TensorData::new(a, [b, l, ds]), device),
             distances: Tensor::from_data(TensorData::new(d, [b, b]), device),
+            cond: self.cond.as_ref().map(|c| {
+                let dim = c.first().map_or(0, Vec::len);
+                let rows: Vec<f32> = idx.iter().flat_map(|&i| c[i].iter().copied()).collect();
+                Tensor::from_data(TensorData::new(rows, [b, dim]), device)
+            }),
         }
     }
 }
@@ -132,12 +156,15 @@ pub fn losses(
     lambda: f64,
 ) -> (Tensor<1>, Tensor<1>, Tensor<1>) {
     let [b, l, _] = batch.states.dims();
-    let z = net.encode_style(batch.states.clone(), batch.tactile.clone(), batch.targets.clone());
+    let z = match &batch.cond {
+        Some(c) => c.clone(),
+        None => net.encode_style(batch.states.clone(), batch.tactile.clone(), batch.targets.clone()),
+    };
     let pred = net.forward(batch.states.clone(), batch.tactile.clone(), z.clone(), mask);
     let diff = pred.narrow(1, pad, l - pad) - batch.targets.clone().narrow(1, pad, l - pad);
     let bc = diff.powi_scalar(2).mean();
     let device = z.device();
-    let prop = if b >= 2 {
+    let prop = if b >= 2 && batch.cond.is_none() {
         let [_, n] = z.dims();
         let zi = z.clone().reshape([b, 1, n]);
         let zj = z.reshape([1, b, n]);
@@ -197,10 +224,31 @@ pub fn train(
     let device = training_device();
     let lambda = match opts.method {
         Method::Ours => preset.train.lambda_prop,
-        Method::OursP => 0.0,
+        Method::OursP | Method::Baseline => 0.0,
     };
+    let mut preset = preset.clone();
+    let text = match (opts.method, &opts.text) {
+        (Method::Baseline, Some(t)) => {
+            if t.embeddings.len() != dataset.episodes.len()
+                || t.embeddings.iter().any(|e| e.len() != t.conditioning.dim || e.iter().any(|v| !v.is_finite()))
+            {
+                return Err(ModelError::Data(format!(
+                    "baseline: need {} finite text embeddings of size {}",
+                    dataset.episodes.len(),
+                    t.conditioning.dim
+                )));
+            }
+            // The style token's MLP takes the embedding instead of z.
+            preset.model.style_dim = t.conditioning.dim;
+            Some(t)
+        }
+        (Method::Baseline, None) => return Err(ModelError::Data("baseline: no text embeddings given".into())),
+        (_, _) => None,
+    };
+    let preset = &preset;
     let norm = Normalization::fit(&dataset.episodes, STATE_FLOOR, TACTILE_FLOOR)?;
-    let prep = Prepared::new(&dataset.episodes, &norm, &preset.model, preset.train.align_len)?;
+    let mut prep = Prepared::new(&dataset.episodes, &norm, &preset.model, preset.train.align_len)?;
+    prep.cond = text.map(|t| t.embeddings.clone());
     let config = CheckpointConfig {
         format: "tacstyle-checkpoint-1".into(),
         method: opts.method,
@@ -219,6 +267,7 @@ pub fn train(
         fps: dataset.fps,
         dataset_fingerprint: fingerprint(dataset_dir)?,
         dataset_episodes: dataset.episodes.len(),
+        text: text.map(|t| t.conditioning.clone()),
     };
     std::fs::create_dir_all(out).map_err(|e| ModelError::io(out, e))?;
 

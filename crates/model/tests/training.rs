@@ -81,7 +81,7 @@ fn every_parameter_receives_a_gradient() {
 fn train(preset: &Preset, method: Method, out: &Path, resume: bool, stop_after: Option<usize>) -> Vec<model::EpochLog> {
     let (_, dir, ds) = dataset();
     let mut logs = Vec::new();
-    let opts = TrainOptions { method, seed: 5, resume, stop_after };
+    let opts = TrainOptions { method, seed: 5, resume, stop_after, text: None };
     model::train(ds, dir, preset, &opts, out, |l| logs.push(l.clone())).unwrap();
     logs
 }
@@ -159,7 +159,7 @@ fn resuming_an_interrupted_run_ends_at_the_same_weights() {
     );
     // Resuming with another seed is refused.
     let (_, dir, ds) = dataset();
-    let opts = TrainOptions { method: Method::Ours, seed: 6, resume: true, stop_after: None };
+    let opts = TrainOptions { method: Method::Ours, seed: 6, resume: true, stop_after: None, text: None };
     assert!(model::train(ds, dir, &preset, &opts, parts.path(), |_| {}).is_err());
 }
 

@@ -1,0 +1,297 @@
+//! `tacstyle ask`, `tacstyle chat` and `tacstyle eval`: the reasoner flags and the wiring from
+//! prompts to decisions to rollouts.
+
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use reason::{BuiltinReasoner, Conversation, Labels, OpenAiConfig, OpenAiReasoner, Reasoner};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReasonerKind {
+    /// Deterministic, offline (the default).
+    Builtin,
+    /// Any OpenAI-compatible chat-completions server.
+    Openai,
+}
+
+/// Which reasoner, and how to reach an LLM server.
+#[derive(Args, Clone, Debug)]
+pub struct ReasonerArgs {
+    #[arg(long, value_enum, default_value = "builtin")]
+    pub reasoner: ReasonerKind,
+    /// Base URL of the chat-completions API (OpenAI: https://api.openai.com/v1, Ollama:
+    /// http://localhost:11434/v1, vLLM: http://localhost:8000/v1, llama.cpp server: http://localhost:8080/v1).
+    #[arg(long, default_value = "https://api.openai.com/v1")]
+    pub base_url: String,
+    /// Model name on that server.
+    #[arg(long, default_value = "gpt-4o-mini")]
+    pub model: String,
+    /// Environment variable holding the API key (none needed for local servers).
+    #[arg(long, default_value = "OPENAI_API_KEY")]
+    pub api_key_env: String,
+    /// Seconds allowed per request.
+    #[arg(long, default_value_t = 30.0)]
+    pub llm_timeout: f64,
+    /// Retries for timeouts, refused connections, 429 and 5xx.
+    #[arg(long, default_value_t = 2)]
+    pub llm_retries: u32,
+    /// Preference-label file (JSON lines {task, style, label}); default: the shipped prompts/labels.jsonl.
+    #[arg(long)]
+    pub labels: Option<PathBuf>,
+}
+
+impl ReasonerArgs {
+    pub fn build(&self) -> Result<Box<dyn Reasoner>> {
+        match self.reasoner {
+            ReasonerKind::Builtin => Ok(Box::new(BuiltinReasoner::default())),
+            ReasonerKind::Openai => {
+                if !(self.llm_timeout.is_finite() && self.llm_timeout > 0.0) {
+                    bail!("--llm-timeout must be a positive number of seconds");
+                }
+                let mut config = OpenAiConfig::new(&self.base_url, &self.model);
+                config.api_key = std::env::var(&self.api_key_env).ok().filter(|k| !k.trim().is_empty());
+                if config.api_key.is_none() && self.base_url.contains("api.openai.com") {
+                    bail!("the OpenAI API needs a key: set {} (or name another variable with --api-key-env)", self.api_key_env);
+                }
+                config.timeout = Duration::from_secs_f64(self.llm_timeout);
+                config.max_retries = self.llm_retries;
+                Ok(Box::new(OpenAiReasoner::new(config)))
+            }
+        }
+    }
+
+    pub fn labels(&self) -> Result<Labels> {
+        match &self.labels {
+            Some(p) => Ok(Labels::read(p)?),
+            None => Ok(Labels::builtin()),
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct AskArgs {
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    #[arg(long)]
+    pub prompt: String,
+    /// The previous z, for relative prompts ("a bit more gently than before").
+    #[arg(long, allow_hyphen_values = true)]
+    pub z_prev: Option<f64>,
+    #[command(flatten)]
+    pub reasoner: ReasonerArgs,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn ask(args: AskArgs) -> Result<()> {
+    let meta = model::CheckpointMeta::load(&args.checkpoint)?;
+    let labels = args.reasoner.labels()?;
+    if let Some(z) = args.z_prev {
+        if !z.is_finite() {
+            bail!("--z-prev must be finite");
+        }
+    }
+    let ctx = eval::experiment::style_context(&meta, &labels)?.with_previous(args.z_prev);
+    let reasoner = args.reasoner.build()?;
+    let mut conv = Conversation::new(ctx);
+    let d = conv.ask(reasoner.as_ref(), &args.prompt);
+    let c = &conv.context;
+    if args.json {
+        let mut v = serde_json::to_value(&d)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("z_prev".into(), args.z_prev.into());
+            o.insert("z_min".into(), c.z_min.into());
+            o.insert("z_max".into(), c.z_max.into());
+            o.insert("label_min".into(), c.label_min.clone().into());
+            o.insert("label_max".into(), c.label_max.clone().into());
+            o.insert("reasoner".into(), reasoner.name().into());
+        }
+        println!("{}", serde_json::to_string(&v)?);
+    } else {
+        println!("z = {:.4} ({}) in [{:.4}, {:.4}]", d.z, d.kind.name(), c.z_min, c.z_max);
+        println!("{}", d.explanation);
+        if let Some(e) = &d.error {
+            eprintln!("warning: {e}");
+        }
+    }
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct ChatArgs {
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    #[command(flatten)]
+    pub reasoner: ReasonerArgs,
+    /// First rollout's environment seed (each turn adds one).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Session log (JSON lines, one per turn, appended and flushed as they happen);
+    /// default: chat-<unix time>.jsonl next to the checkpoint.
+    #[arg(long)]
+    pub session: Option<PathBuf>,
+    /// Start from this z (e.g. a style from an earlier session).
+    #[arg(long, allow_hyphen_values = true)]
+    pub z_prev: Option<f64>,
+}
+
+pub fn chat(args: ChatArgs) -> Result<()> {
+    crate::set_threads(1)?;
+    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    let labels = args.reasoner.labels()?;
+    let ctx = eval::experiment::style_context(&runner.meta, &labels)?.with_previous(args.z_prev);
+    let reasoner = args.reasoner.build()?;
+    let mut env = eval::env_for(&runner.meta.config.task)?;
+    let session = match &args.session {
+        Some(p) => p.clone(),
+        None => {
+            let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+            args.checkpoint.parent().unwrap_or(Path::new(".")).join(format!("chat-{t}.jsonl"))
+        }
+    };
+    let mut log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&session)
+        .with_context(|| format!("opening the session log {}", session.display()))?;
+    let mut conv = Conversation::new(ctx);
+    let unit = runner.meta.config.style_unit.clone();
+    eprintln!(
+        "chat with {} ({}): z in [{:.4}, {:.4}], z_min = \"{}\", z_max = \"{}\". Empty line or Ctrl-D ends; log: {}",
+        args.checkpoint.display(),
+        reasoner.name(),
+        conv.context.z_min,
+        conv.context.z_max,
+        conv.context.label_min,
+        conv.context.label_max,
+        session.display()
+    );
+    let stdin = std::io::stdin();
+    let mut turn = 0u64;
+    loop {
+        eprint!("> ");
+        let _ = std::io::stderr().flush();
+        let mut line = String::new();
+        if stdin.lock().read_line(&mut line).context("reading a prompt")? == 0 {
+            break;
+        }
+        let prompt = line.trim();
+        if prompt.is_empty() || prompt == "quit" || prompt == "exit" {
+            break;
+        }
+        let z_before = conv.context.current();
+        let d = conv.ask(reasoner.as_ref(), prompt);
+        let seed = args.seed + turn;
+        let r = eval::rollout(&mut runner, &mut env, &[d.z], seed, false)?;
+        let achieved = r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"));
+        println!(
+            "z {:.4} ({}) → achieved {achieved}, mean normal force {:.3} N — {}",
+            d.z,
+            d.kind.name(),
+            r.mean_tactile_normal,
+            d.explanation
+        );
+        if let Some(e) = &d.error {
+            eprintln!("warning: {e}");
+        }
+        let record = serde_json::json!({
+            "turn": turn,
+            "prompt": prompt,
+            "z_before": z_before,
+            "decision": d,
+            "seed": seed,
+            "achieved_style": r.achieved_style,
+            "style_unit": unit,
+            "mean_tactile_normal": r.mean_tactile_normal,
+            "reasoner": reasoner.name(),
+        });
+        writeln!(log, "{record}").and_then(|_| log.flush()).context("writing the session log")?;
+        turn += 1;
+    }
+    eprintln!("{turn} turns saved to {}", session.display());
+    Ok(())
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+#[derive(Args)]
+pub struct EvalArgs {
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    /// Prompt file (JSON lines); default: the shipped corpus of the checkpoint's task.
+    #[arg(long)]
+    pub prompts: Option<PathBuf>,
+    #[command(flatten)]
+    pub reasoner: ReasonerArgs,
+    /// Rollouts per decision.
+    #[arg(long, default_value_t = 3)]
+    pub rollouts: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Write the full results as JSON.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    /// Baseline checkpoints: the "Relative Baseline" variant, which appends a description of the
+    /// previously achieved style to relative prompts.
+    #[arg(long)]
+    pub relative_baseline: bool,
+    /// Baseline checkpoints: text-encoder folder (as for `train`).
+    #[arg(long)]
+    pub text_encoder: Option<PathBuf>,
+}
+
+pub fn eval_cmd(args: EvalArgs) -> Result<()> {
+    crate::set_threads(1)?;
+    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    let task = runner.meta.config.task.clone();
+    let lines = match &args.prompts {
+        Some(p) => reason::corpus::read_prompts(p)?,
+        None => {
+            let text = match task.as_str() {
+                "wipe" => reason::corpus::BUILTIN_WIPE_PROMPTS,
+                "fold" => reason::corpus::BUILTIN_FOLD_PROMPTS,
+                other => bail!("no shipped prompts for task `{other}`; pass --prompts"),
+            };
+            reason::corpus::parse_prompts(text, "prompts")?
+        }
+    };
+    let labels = args.reasoner.labels()?;
+    let mut env = eval::env_for(&task)?;
+    let reasoner = args.reasoner.build()?;
+    let encoder;
+    let conditioner = if runner.meta.config.text.is_some() {
+        encoder = text::TextEncoder::load(&text::resolve_dir(args.text_encoder.as_deref())?)?;
+        eval::experiment::Conditioner::Text { encoder: &encoder, describe: args.relative_baseline.then_some(&labels) }
+    } else {
+        if args.relative_baseline {
+            bail!("--relative-baseline is for baseline checkpoints");
+        }
+        let context = eval::experiment::style_context(&runner.meta, &labels)?;
+        eval::experiment::Conditioner::Latent { reasoner: reasoner.as_ref(), context }
+    };
+    let opts = eval::experiment::EvalOptions { rollouts: args.rollouts, seed: args.seed };
+    let bar = crate::progress(1, "evaluating");
+    let report = eval::experiment::evaluate(&mut runner, &mut env, &conditioner, &lines, &opts, |done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
+    let text = serde_json::to_string_pretty(&report)?;
+    if let Some(p) = &args.out {
+        model::checkpoint::write_atomic(p, text.as_bytes())?;
+    }
+    match args.format {
+        Format::Json => println!("{text}"),
+        Format::Table => print!("{}", eval::experiment::format_table(&report)),
+    }
+    Ok(())
+}
