@@ -160,6 +160,16 @@ enum BenchWhat {
         #[arg(long)]
         json: bool,
     },
+    /// Time per sentence embedding of the frozen text encoder (the baselines), one thread.
+    Text {
+        /// Text-encoder folder (default as for `train --method baseline`).
+        #[arg(long)]
+        text_encoder: Option<PathBuf>,
+        #[arg(long, default_value_t = 5)]
+        reps: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Train-step time of the `reference` preset (T = 89, 200; batch 5) and control-step latency
     /// with the cache and with full recompute, on one thread.
     Train {
@@ -403,6 +413,10 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Inspect { dir, json } => inspect(&dir, json),
         Command::Bench { what: BenchWhat::Sim { per_style, json } } => bench_sim(per_style, json),
+        Command::Bench { what: BenchWhat::Text { text_encoder, reps, json } } => {
+            set_threads(1)?;
+            bench_text(text_encoder.as_deref(), reps, json)
+        }
         Command::Bench { what: BenchWhat::Train { json, reps } } => {
             set_threads(1)?;
             bench_train(json, reps)
@@ -611,6 +625,37 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
     );
     if let Some(p) = &args.out {
         println!("trajectory written to {}", p.display());
+    }
+    Ok(())
+}
+
+fn bench_text(dir: Option<&Path>, reps: usize, json: bool) -> Result<()> {
+    let reps = reps.max(1);
+    let t0 = Instant::now();
+    let encoder = text::TextEncoder::load(&text::resolve_dir(dir)?)?;
+    let load_s = t0.elapsed().as_secs_f64();
+    let labels = reason::Labels::builtin();
+    let texts: Vec<&str> = labels.lines.iter().map(|l| l.label.as_str()).collect();
+    encoder.embed(texts[0])?; // warm-up
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        for t in &texts {
+            encoder.embed(t)?;
+        }
+    }
+    let n = reps * texts.len();
+    let ms = t0.elapsed().as_secs_f64() * 1000.0 / n as f64;
+    let mean_tokens =
+        texts.iter().map(|t| encoder.token_ids(t).map(|ids| ids.len()).unwrap_or(0)).sum::<usize>() as f64 / texts.len() as f64;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"encoder": encoder.name(), "load_s": load_s, "sentences": texts.len(), "reps": reps,
+                "mean_tokens": mean_tokens, "ms_per_embedding": ms, "threads": 1})
+        );
+    } else {
+        println!("{}: loaded in {load_s:.2} s", encoder.name());
+        println!("  {ms:.2} ms per embedding ({n} embeddings of the shipped labels, {mean_tokens:.1} tokens each, one thread)");
     }
     Ok(())
 }

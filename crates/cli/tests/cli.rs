@@ -194,3 +194,62 @@ fn ask_chat_and_eval_end_to_end() {
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("p.jsonl:2") && !err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn baseline_trains_and_evaluates() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("wipe.toml");
+    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.1, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    let ds = tmp.path().join("ds");
+    let run = tacstyle().args(["demos", "wipe", "--per-style", "1", "--config"]).arg(&cfg).arg("--out").arg(&ds).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let ck = tmp.path().join("b3");
+    let run = tacstyle()
+        .args(["train", "--method", "baseline", "--labels", "3", "--epochs", "3", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let config: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(ck.join("config.json")).unwrap()).unwrap();
+    assert_eq!(config["method"], "baseline");
+    assert_eq!(config["text"]["labels"], 3);
+    assert_eq!(config["text"]["dim"], 384);
+    assert_eq!(config["preset"]["model"]["style_dim"], 384);
+    assert_eq!(config["text"]["labelled"].as_array().unwrap().len(), 3);
+
+    let prompts = tmp.path().join("p.jsonl");
+    std::fs::write(
+        &prompts,
+        concat!(
+            "{\"task\": \"wipe\", \"prompt\": \"wipe firmly\", \"target\": 0.0667}\n",
+            "{\"task\": \"wipe\", \"start\": \"max\", \"prompt\": \"a bit more firmly than before\", \"steps\": 2, \"direction\": \"down\"}\n"
+        ),
+    )
+    .unwrap();
+    for extra in [&[][..], &["--relative-baseline"][..]] {
+        let run = tacstyle()
+            .args(["eval", "--rollouts", "1", "--format", "json", "--checkpoint"])
+            .arg(&ck)
+            .arg("--prompts")
+            .arg(&prompts)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        assert_eq!(v["method"], "baseline");
+        assert_eq!(v["absolute"][0]["text"], "wipe firmly");
+        assert!(v["mean_abs_error"].as_f64().is_some_and(f64::is_finite));
+        let step2 = v["relative"][0]["steps"][1]["text"].as_str().unwrap();
+        assert_eq!(step2.contains("given that the previous style was"), !extra.is_empty(), "{step2}");
+    }
+
+    // --labels without the baseline, and the baseline without --labels, are refused.
+    let run = tacstyle().args(["train", "--labels", "3", "--data"]).arg(&ds).arg("--out").arg(tmp.path().join("x")).output().unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    let run = tacstyle().args(["train", "--method", "baseline", "--data"]).arg(&ds).arg("--out").arg(tmp.path().join("y")).output().unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--labels"));
+}
