@@ -2,6 +2,7 @@
 //! between the crates. It holds no domain logic of its own.
 
 mod language;
+mod reproduce;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -49,6 +50,9 @@ enum Command {
     Chat(language::ChatArgs),
     /// Evaluate a checkpoint on a prompt set: decide, roll out, measure the style error.
     Eval(language::EvalArgs),
+    /// The paper's experiments: per seed, demonstrations, Ours, Ours−P and the baselines,
+    /// evaluated on the prompt corpus; results.json, report.md and figures. Resumable.
+    Reproduce(reproduce::ReproduceArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -426,6 +430,7 @@ fn run(command: Command) -> Result<()> {
         Command::Ask(args) => language::ask(args),
         Command::Chat(args) => language::chat(args),
         Command::Eval(args) => language::eval_cmd(args),
+        Command::Reproduce(args) => reproduce::reproduce(args),
     }
 }
 

@@ -4,6 +4,8 @@
 
 pub mod baseline;
 pub mod experiment;
+pub mod figures;
+pub mod reproduce;
 
 use serde::Serialize;
 use sim::{Env, Observation, SimError, Task, WipeEnv, WipeSceneConfig};

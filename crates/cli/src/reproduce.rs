@@ -1,0 +1,176 @@
+//! `tacstyle reproduce`: runs the plan from `eval::reproduce` as child `tacstyle` processes, as
+//! many at once as there are cores (each single-threaded, so results do not depend on how many
+//! run together), skipping finished jobs, then aggregates.
+
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use eval::reproduce::{self, Job, ReproduceOptions};
+
+#[derive(Args)]
+pub struct ReproduceArgs {
+    /// `wipe`, `fold` or `all`.
+    #[arg(long, default_value = "wipe")]
+    pub task: String,
+    /// Seeds per task (default 10 for wipe and 5 for fold, as the paper; 3 with --quick).
+    #[arg(long)]
+    pub seeds: Option<usize>,
+    /// 3 seeds, 1 rollout per decision, 4 phrasings per target.
+    #[arg(long)]
+    pub quick: bool,
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Jobs at once (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Rollouts per decision (default 3; 1 with --quick).
+    #[arg(long)]
+    pub rollouts: Option<usize>,
+    /// Text-encoder folder for the baselines (as for `train`).
+    #[arg(long)]
+    pub text_encoder: Option<PathBuf>,
+}
+
+struct Running {
+    index: usize,
+    child: Child,
+    started: Instant,
+}
+
+pub fn reproduce(args: ReproduceArgs) -> Result<()> {
+    let t0 = Instant::now();
+    let tasks: Vec<String> = match args.task.as_str() {
+        "wipe" => vec!["wipe".into()],
+        "fold" => bail!("the fold task is not simulated yet, so it cannot be reproduced"),
+        "all" => {
+            eprintln!("warning: the fold task is not simulated yet; reproducing wipe only");
+            vec!["wipe".into()]
+        }
+        other => bail!("--task {other}: expected wipe, fold or all"),
+    };
+    let seeds = args.seeds.unwrap_or(if args.quick { 3 } else { 10 });
+    if seeds == 0 {
+        bail!("--seeds must be at least 1");
+    }
+    let opts = ReproduceOptions {
+        tasks,
+        seeds,
+        quick: args.quick,
+        rollouts: args.rollouts.unwrap_or(if args.quick { 1 } else { 3 }).max(1),
+        phrasings: args.quick.then_some(4),
+        out: args.out.clone(),
+    };
+    // The encoder is needed by the baselines; find it now rather than in the middle of the run.
+    let encoder_dir = text::resolve_dir(args.text_encoder.as_deref())?;
+    reproduce::write_prompt_files(&opts)?;
+    let jobs = reproduce::plan(&opts)?;
+    let logs = opts.out.join("logs");
+    std::fs::create_dir_all(&logs).with_context(|| format!("creating {}", logs.display()))?;
+    let width = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let exe = std::env::current_exe().context("finding the tacstyle executable")?;
+
+    let mut done: Vec<bool> = jobs.iter().map(Job::is_done).collect();
+    let skipped = done.iter().filter(|d| **d).count();
+    let bar = crate::progress(jobs.len(), "reproduce");
+    bar.set_position(skipped as u64);
+    if skipped > 0 {
+        eprintln!("{skipped} of {} jobs already done in {}", jobs.len(), opts.out.display());
+    }
+    let mut started = vec![false; jobs.len()];
+    let mut running: Vec<Running> = Vec::new();
+    let mut failure: Option<String> = None;
+    let mut timings: Vec<(String, f64)> = Vec::new();
+    loop {
+        // Start what is ready.
+        while failure.is_none() && running.len() < width {
+            let next = (0..jobs.len()).find(|&i| !done[i] && !started[i] && jobs[i].deps.iter().all(|&d| done[d]));
+            let Some(i) = next else { break };
+            let log_path = logs.join(format!("{i:03}.log"));
+            let log = std::fs::File::create(&log_path).with_context(|| format!("creating {}", log_path.display()))?;
+            let err_log = log.try_clone()?;
+            let child = Command::new(&exe)
+                .args(jobs[i].command())
+                .env(text::ENV_VAR, &encoder_dir)
+                .stdin(Stdio::null())
+                .stdout(Stdio::from(log))
+                .stderr(Stdio::from(err_log))
+                .spawn()
+                .with_context(|| format!("starting {}", jobs[i].name))?;
+            started[i] = true;
+            running.push(Running { index: i, child, started: Instant::now() });
+        }
+        if running.is_empty() {
+            break;
+        }
+        bar.set_message(running.iter().map(|r| jobs[r.index].name.clone()).collect::<Vec<_>>().join("; "));
+        std::thread::sleep(Duration::from_millis(200));
+        let mut k = 0;
+        while k < running.len() {
+            match running[k].child.try_wait()? {
+                Some(status) => {
+                    let r = running.swap_remove(k);
+                    if status.success() && jobs[r.index].is_done() {
+                        done[r.index] = true;
+                        timings.push((jobs[r.index].name.clone(), r.started.elapsed().as_secs_f64()));
+                        bar.inc(1);
+                    } else if failure.is_none() {
+                        failure = Some(format!(
+                            "{} failed ({status}); its output is in {}",
+                            jobs[r.index].name,
+                            logs.join(format!("{:03}.log", r.index)).display()
+                        ));
+                    }
+                }
+                None => k += 1,
+            }
+        }
+    }
+    bar.finish_and_clear();
+    if let Some(f) = failure {
+        bail!("{f}; run the same command again to continue where it stopped");
+    }
+    let timing_json: serde_json::Value = timings.iter().map(|(n, s)| (n.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>().into();
+    model::checkpoint::write_atomic(&opts.out.join("timings.json"), serde_json::to_string_pretty(&timing_json)?.as_bytes())?;
+    let encoder = match text::TextEncoder::load(&encoder_dir) {
+        Ok(e) => Some(e),
+        Err(e) => {
+            eprintln!("warning: no PCA figure ({e})");
+            None
+        }
+    };
+    let results = reproduce::aggregate(&opts, encoder.as_ref(), t0.elapsed().as_secs_f64())?;
+    for t in &results.tasks {
+        println!("{} ({} seeds): mean |target − achieved| ({}), mean ± SE", t.task, t.seeds, t.style_unit);
+        for m in &t.methods {
+            println!(
+                "  {:<14} {:.4} ± {:.4}  ({:.1} % of the range)",
+                m.display,
+                m.mean_abs_error.mean,
+                m.mean_abs_error.se,
+                100.0 * m.mean_abs_error_fraction.mean
+            );
+        }
+        for c in t.relative.iter().filter(|c| c.method == "Ours") {
+            let seq: Vec<String> = c.achieved.iter().map(|a| format!("{:.4}", a.mean)).collect();
+            println!(
+                "  Ours relative from {} \"{}\": {} ({}/{} seeds monotone)",
+                c.start,
+                c.prompt,
+                seq.join(" → "),
+                c.monotone_seeds,
+                c.seeds
+            );
+        }
+    }
+    println!(
+        "done in {:.0} s: {}, {}, figures in {}",
+        t0.elapsed().as_secs_f64(),
+        opts.out.join("results.json").display(),
+        opts.out.join("report.md").display(),
+        opts.out.join("figures").display()
+    );
+    Ok(())
+}
