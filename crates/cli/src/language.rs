@@ -54,7 +54,10 @@ impl ReasonerArgs {
                 let mut config = OpenAiConfig::new(&self.base_url, &self.model);
                 config.api_key = std::env::var(&self.api_key_env).ok().filter(|k| !k.trim().is_empty());
                 if config.api_key.is_none() && self.base_url.contains("api.openai.com") {
-                    bail!("the OpenAI API needs a key: set {} (or name another variable with --api-key-env)", self.api_key_env);
+                    bail!(
+                        "the OpenAI API needs a key: set {} (or name another variable with --api-key-env)",
+                        self.api_key_env
+                    );
                 }
                 config.timeout = Duration::from_secs_f64(self.llm_timeout);
                 config.max_retries = self.llm_retries;
@@ -148,7 +151,8 @@ pub fn chat(args: ChatArgs) -> Result<()> {
     let session = match &args.session {
         Some(p) => p.clone(),
         None => {
-            let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+            let t =
+                std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
             args.checkpoint.parent().unwrap_or(Path::new(".")).join(format!("chat-{t}.jsonl"))
         }
     };

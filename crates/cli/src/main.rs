@@ -25,7 +25,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The tour: demonstrations, training, closed-loop rollouts at several styles.
+    /// The tour: demonstrations, training, closed-loop rollouts at several styles, a scripted
+    /// conversation with the built-in reasoner, figures.
     Demo(DemoArgs),
     /// Generate scripted demonstrations of a task as a LeRobot v3 dataset.
     Demos {
@@ -474,15 +475,62 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
         let achieved = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
         println!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
     }
+    println!("\n4. a conversation with the built-in reasoner (it sees only the range and the two end labels)");
+    let ctx = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin())?;
+    println!("   z_min = \"{}\", z_max = \"{}\"", ctx.label_min, ctx.label_max);
+    let mut conv = reason::Conversation::new(ctx);
+    let reasoner = reason::BuiltinReasoner::default();
+    println!("{:<36} {:>9} {:<9} {:>12} {:>16}", "prompt", "z", "kind", "achieved m", "normal force N");
+    let mut achieved = Vec::new();
+    for prompt in DEMO_CONVERSATION {
+        let d = conv.ask(&reasoner, prompt);
+        let r = eval::rollout(&mut runner, &mut env, &[d.z], args.seed, false)?;
+        let a = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
+        println!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.mean_tactile_normal);
+        achieved.push(r.achieved_style.unwrap_or(f64::NAN));
+    }
+    let fig_dir = args.out.join("figures");
+    std::fs::create_dir_all(&fig_dir).with_context(|| format!("creating {}", fig_dir.display()))?;
+    let curve =
+        eval::figures::Curve { label: "achieved grasp height".into(), se: vec![0.0; achieved.len()], mean: achieved };
+    let mut files = eval::figures::relative(
+        &fig_dir.join("conversation"),
+        "demo conversation: achieved style after each prompt",
+        "grasp height above the table (m)",
+        &[curve],
+    )?;
+    let points: Vec<eval::figures::Point> = l
+        .demos
+        .iter()
+        .map(|d| eval::figures::Point { x: d.style_value, y: d.z[0], group: "training demonstrations".into() })
+        .collect();
+    files.extend(eval::figures::scatter(
+        &fig_dir.join("latent"),
+        "learned latent z of each demonstration",
+        "demonstrated wiping height (m)",
+        "z",
+        &points,
+    )?);
     println!(
-        "\ndone in {:.1} s; dataset {} , checkpoint {}",
+        "\ndone in {:.1} s; dataset {}, checkpoint {}, figures {}",
         t0.elapsed().as_secs_f64(),
         data_dir.display(),
-        ckpt.display()
+        ckpt.display(),
+        files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
     );
-    println!("next: tacstyle rollout --checkpoint {} --z <z> --json", ckpt.display());
+    println!("next: tacstyle chat --checkpoint {}", ckpt.display());
     Ok(())
 }
+
+/// The demo's scripted conversation: absolute and relative prompts.
+const DEMO_CONVERSATION: [&str; 6] = [
+    "wipe firmly",
+    "a bit more gently than before",
+    "even more gently",
+    "wipe as lightly as you can",
+    "a little firmer than that",
+    "now use moderate pressure",
+];
 
 pub(crate) fn set_threads(n: usize) -> Result<()> {
     if n == 0 {
@@ -650,8 +698,9 @@ fn bench_text(dir: Option<&Path>, reps: usize, json: bool) -> Result<()> {
     }
     let n = reps * texts.len();
     let ms = t0.elapsed().as_secs_f64() * 1000.0 / n as f64;
-    let mean_tokens =
-        texts.iter().map(|t| encoder.token_ids(t).map(|ids| ids.len()).unwrap_or(0)).sum::<usize>() as f64 / texts.len() as f64;
+    let mean_tokens = texts.iter().map(|t| encoder.token_ids(t).map(|ids| ids.len()).unwrap_or(0)).sum::<usize>()
+        as f64
+        / texts.len() as f64;
     if json {
         println!(
             "{}",

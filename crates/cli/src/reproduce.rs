@@ -132,8 +132,12 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     if let Some(f) = failure {
         bail!("{f}; run the same command again to continue where it stopped");
     }
-    let timing_json: serde_json::Value = timings.iter().map(|(n, s)| (n.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>().into();
-    model::checkpoint::write_atomic(&opts.out.join("timings.json"), serde_json::to_string_pretty(&timing_json)?.as_bytes())?;
+    let timing_json: serde_json::Value =
+        timings.iter().map(|(n, s)| (n.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>().into();
+    model::checkpoint::write_atomic(
+        &opts.out.join("timings.json"),
+        serde_json::to_string_pretty(&timing_json)?.as_bytes(),
+    )?;
     let encoder = match text::TextEncoder::load(&encoder_dir) {
         Ok(e) => Some(e),
         Err(e) => {

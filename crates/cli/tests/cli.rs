@@ -73,7 +73,13 @@ fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
     let cfg = tmp.join("wipe.toml");
     std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
     let ds = tmp.join("ds");
-    let run = tacstyle().args(["demos", "wipe", "--per-style", "1", "--config"]).arg(&cfg).arg("--out").arg(&ds).output().unwrap();
+    let run = tacstyle()
+        .args(["demos", "wipe", "--per-style", "1", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&ds)
+        .output()
+        .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let ck = tmp.join("ck");
     let run = tacstyle().args(["train", "--epochs", "3", "--data"]).arg(&ds).arg("--out").arg(&ck).output().unwrap();
@@ -201,7 +207,13 @@ fn baseline_trains_and_evaluates() {
     let cfg = tmp.path().join("wipe.toml");
     std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.1, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
     let ds = tmp.path().join("ds");
-    let run = tacstyle().args(["demos", "wipe", "--per-style", "1", "--config"]).arg(&cfg).arg("--out").arg(&ds).output().unwrap();
+    let run = tacstyle()
+        .args(["demos", "wipe", "--per-style", "1", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&ds)
+        .output()
+        .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let ck = tmp.path().join("b3");
     let run = tacstyle()
@@ -212,7 +224,8 @@ fn baseline_trains_and_evaluates() {
         .output()
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    let config: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(ck.join("config.json")).unwrap()).unwrap();
+    let config: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ck.join("config.json")).unwrap()).unwrap();
     assert_eq!(config["method"], "baseline");
     assert_eq!(config["text"]["labels"], 3);
     assert_eq!(config["text"]["dim"], 384);
@@ -247,9 +260,56 @@ fn baseline_trains_and_evaluates() {
     }
 
     // --labels without the baseline, and the baseline without --labels, are refused.
-    let run = tacstyle().args(["train", "--labels", "3", "--data"]).arg(&ds).arg("--out").arg(tmp.path().join("x")).output().unwrap();
+    let run = tacstyle()
+        .args(["train", "--labels", "3", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(tmp.path().join("x"))
+        .output()
+        .unwrap();
     assert_eq!(run.status.code(), Some(1));
-    let run = tacstyle().args(["train", "--method", "baseline", "--data"]).arg(&ds).arg("--out").arg(tmp.path().join("y")).output().unwrap();
+    let run = tacstyle()
+        .args(["train", "--method", "baseline", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(tmp.path().join("y"))
+        .output()
+        .unwrap();
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("--labels"));
+}
+
+#[test]
+fn same_seed_same_results() {
+    // Two independent runs (demonstrations, training, evaluation) with the same seed agree bit for bit.
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    let ca = tiny_checkpoint(a.path());
+    let cb = tiny_checkpoint(b.path());
+    let read = |p: std::path::PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    assert_eq!(read(ca.join("model.safetensors")), read(cb.join("model.safetensors")));
+    assert_eq!(read(ca.join("latents.json")), read(cb.join("latents.json")));
+    let prompts = a.path().join("p.jsonl");
+    std::fs::write(
+        &prompts,
+        concat!(
+            "{\"task\": \"wipe\", \"prompt\": \"wipe firmly\", \"target\": 0.0667}\n",
+            "{\"task\": \"wipe\", \"start\": \"max\", \"prompt\": \"a bit more firmly than before\", \"steps\": 2, \"direction\": \"down\"}\n"
+        ),
+    )
+    .unwrap();
+    let eval = |ck: &std::path::Path| {
+        let run = tacstyle()
+            .args(["eval", "--rollouts", "2", "--seed", "4", "--format", "json", "--checkpoint"])
+            .arg(ck)
+            .arg("--prompts")
+            .arg(&prompts)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let mut v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        v["checkpoint"] = serde_json::Value::Null; // the only field that names the folder
+        v
+    };
+    assert_eq!(eval(&ca), eval(&cb));
 }

@@ -26,7 +26,11 @@ pub fn labelled_styles(styles: &[f64], k: usize) -> Result<Vec<f64>, EvalError> 
 /// Per episode: its preference label, or `None` when its style is not among the labelled ones
 /// (the null label, a zero embedding, as the reference does). The labels of a style are given to
 /// its episodes in turn.
-pub fn episode_labels(ds: &data::Dataset, labels: &Labels, k: usize) -> Result<(Vec<f64>, Vec<Option<String>>), EvalError> {
+pub fn episode_labels(
+    ds: &data::Dataset,
+    labels: &Labels,
+    k: usize,
+) -> Result<(Vec<f64>, Vec<Option<String>>), EvalError> {
     let styles: Vec<f64> = ds.episodes.iter().map(|e| e.style_value).collect();
     let chosen = labelled_styles(&styles, k)?;
     let task = &ds.meta.task;

@@ -56,7 +56,13 @@ impl Conditioner<'_> {
         }
     }
 
-    fn condition(&self, dialogue: &mut Dialogue, prompt: &str, task: &str, relative: bool) -> Result<Condition, EvalError> {
+    fn condition(
+        &self,
+        dialogue: &mut Dialogue,
+        prompt: &str,
+        task: &str,
+        relative: bool,
+    ) -> Result<Condition, EvalError> {
         match (self, dialogue) {
             (Self::Latent { reasoner, .. }, Dialogue::Latent(conv)) => {
                 let d = conv.ask(*reasoner, prompt);
@@ -201,7 +207,27 @@ pub fn style_context(meta: &model::CheckpointMeta, labels: &Labels) -> Result<St
     Ok(ctx)
 }
 
+/// Rollouts already made in this evaluation, by condition (rollouts are deterministic, so a
+/// condition seen before — two prompts that map to the same z — is not rolled out again).
+type Memo = std::collections::HashMap<Vec<u64>, Achieved>;
+
 fn measure(
+    runner: &mut model::PolicyRunner,
+    env: &mut dyn sim::Env,
+    z: &[f64],
+    opts: &EvalOptions,
+    memo: &mut Memo,
+) -> Result<Achieved, EvalError> {
+    let key: Vec<u64> = z.iter().map(|v| v.to_bits()).collect();
+    if let Some(a) = memo.get(&key) {
+        return Ok(a.clone());
+    }
+    let a = measure_uncached(runner, env, z, opts)?;
+    memo.insert(key, a.clone());
+    Ok(a)
+}
+
+fn measure_uncached(
     runner: &mut model::PolicyRunner,
     env: &mut dyn sim::Env,
     z: &[f64],
@@ -234,7 +260,12 @@ pub fn evaluate(
     let meta = runner.meta.clone();
     let task = meta.config.task.clone();
     let l = &meta.latents;
-    let (smin, smax) = (l.z_min_style.min(l.z_max_style), l.z_min_style.max(l.z_max_style));
+    // The demonstrated styles' range (not the styles at the ends of z: a baseline's z is unused).
+    let smin = l.styles.iter().map(|s| s.style_value).fold(f64::INFINITY, f64::min);
+    let smax = l.styles.iter().map(|s| s.style_value).fold(f64::NEG_INFINITY, f64::max);
+    if !(smin.is_finite() && smax.is_finite()) {
+        return Err(EvalError::Unsupported("the checkpoint lists no demonstrated styles".into()));
+    }
     let width = (smax - smin).abs().max(f64::EPSILON);
     let mine: Vec<&PromptLine> = lines.iter().filter(|p| p.task() == task).collect();
     let skipped = lines.len() - mine.len();
@@ -242,12 +273,13 @@ pub fn evaluate(
     let mut done = 0;
     let mut absolute = Vec::new();
     let mut relative = Vec::new();
+    let mut memo = Memo::new();
     for line in mine {
         match line {
             PromptLine::Absolute(a) => {
                 let mut dialogue = conditioner.start(None);
                 let c = conditioner.condition(&mut dialogue, &a.prompt, &task, false)?;
-                let achieved = measure(runner, env, &c.z, opts)?;
+                let achieved = measure(runner, env, &c.z, opts, &mut memo)?;
                 let abs_error = achieved.mean_style.map_or(width, |s| (a.target - s).abs());
                 absolute.push(AbsoluteResult {
                     prompt: a.prompt.clone(),
@@ -287,7 +319,9 @@ pub fn evaluate(
                                 t.labelled
                                     .iter()
                                     .min_by(|a, b| {
-                                        (a.style_value - start_style).abs().total_cmp(&(b.style_value - start_style).abs())
+                                        (a.style_value - start_style)
+                                            .abs()
+                                            .total_cmp(&(b.style_value - start_style).abs())
                                     })
                                     .and_then(|s| s.labels.first().cloned())
                             })
@@ -296,7 +330,7 @@ pub fn evaluate(
                         (None, Some(label), z)
                     }
                 };
-                let start_achieved = measure(runner, env, &start_condition, opts)?;
+                let start_achieved = measure(runner, env, &start_condition, opts, &mut memo)?;
                 done += 1;
                 progress(done, total);
                 let mut dialogue = conditioner.start(start_z);
@@ -307,7 +341,7 @@ pub fn evaluate(
                 let mut steps = Vec::new();
                 for step in 1..=r.steps {
                     let c = conditioner.condition(&mut dialogue, &r.prompt, &task, true)?;
-                    let achieved = measure(runner, env, &c.z, opts)?;
+                    let achieved = measure(runner, env, &c.z, opts, &mut memo)?;
                     let right_direction = match (last, achieved.mean_style) {
                         (Some(a), Some(b)) => match r.direction {
                             Direction::Up => b > a,

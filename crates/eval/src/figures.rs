@@ -87,13 +87,26 @@ pub fn style_error(stem: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Res
             let c = COLORS[i % COLORS.len()];
             let x0 = i as f64 + 0.15;
             let x1 = i as f64 + 0.85;
-            chart.draw_series(std::iter::once(Rectangle::new([(x0, 0.0), (x1, b.mean)], c.mix(0.8).filled()))).map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new([(x0, 0.0), (x1, b.mean)], c.mix(0.8).filled())))
+                .map_err(err)?;
             let xm = i as f64 + 0.5;
             chart
-                .draw_series(std::iter::once(ErrorBar::new_vertical(xm, (b.mean - b.se).max(0.0), b.mean, b.mean + b.se, BLACK.stroke_width(2), 12)))
+                .draw_series(std::iter::once(ErrorBar::new_vertical(
+                    xm,
+                    (b.mean - b.se).max(0.0),
+                    b.mean,
+                    b.mean + b.se,
+                    BLACK.stroke_width(2),
+                    12,
+                )))
                 .map_err(err)?;
             chart
-                .draw_series(std::iter::once(Text::new(b.label.clone(), (x0, -top * 0.04), ("sans-serif", 15).into_font())))
+                .draw_series(std::iter::once(Text::new(
+                    b.label.clone(),
+                    (x0, -top * 0.04),
+                    ("sans-serif", 15).into_font(),
+                )))
                 .map_err(err)?;
         }
     })
@@ -109,7 +122,10 @@ pub struct Curve {
 
 /// Achieved style against relative-prompt iteration, one line per method.
 pub fn relative(stem: &Path, title: &str, y_label: &str, curves: &[Curve]) -> Result<Vec<PathBuf>, EvalError> {
-    let finite = curves.iter().flat_map(|c| c.mean.iter().zip(&c.se).map(|(m, s)| (m - s, m + s))).filter(|(a, b)| a.is_finite() && b.is_finite());
+    let finite = curves
+        .iter()
+        .flat_map(|c| c.mean.iter().zip(&c.se).map(|(m, s)| (m - s, m + s)))
+        .filter(|(a, b)| a.is_finite() && b.is_finite());
     let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
     let (lo, hi) = if lo.is_finite() && hi > lo { (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)) } else { (0.0, 1.0) };
     let steps = curves.iter().map(|c| c.mean.len()).max().unwrap_or(1).max(2);
@@ -140,9 +156,11 @@ pub fn relative(stem: &Path, title: &str, y_label: &str, curves: &[Curve]) -> Re
                 .label(c.label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
             chart
-                .draw_series(c.mean.iter().zip(&c.se).enumerate().filter(|(_, (m, s))| m.is_finite() && s.is_finite()).map(
-                    |(k, (m, s))| ErrorBar::new_vertical(k as f64, m - s, *m, m + s, color.stroke_width(2), 8),
-                ))
+                .draw_series(
+                    c.mean.iter().zip(&c.se).enumerate().filter(|(_, (m, s))| m.is_finite() && s.is_finite()).map(
+                        |(k, (m, s))| ErrorBar::new_vertical(k as f64, m - s, *m, m + s, color.stroke_width(2), 8),
+                    ),
+                )
                 .map_err(err)?;
         }
         chart
@@ -165,9 +183,19 @@ pub struct Point {
 }
 
 /// A scatter plot, one colour per group (PCA of embeddings; latent against true style).
-pub fn scatter(stem: &Path, title: &str, x_label: &str, y_label: &str, points: &[Point]) -> Result<Vec<PathBuf>, EvalError> {
+pub fn scatter(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[Point],
+) -> Result<Vec<PathBuf>, EvalError> {
     let range = |f: &dyn Fn(&Point) -> f64| {
-        let (lo, hi) = points.iter().map(f).filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let (lo, hi) = points
+            .iter()
+            .map(f)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         if lo.is_finite() && hi > lo {
             (lo - 0.08 * (hi - lo), hi + 0.08 * (hi - lo))
         } else {
@@ -196,7 +224,10 @@ pub fn scatter(stem: &Path, title: &str, x_label: &str, y_label: &str, points: &
             let color = COLORS[i % COLORS.len()];
             chart
                 .draw_series(
-                    points.iter().filter(|p| &p.group == g && p.x.is_finite() && p.y.is_finite()).map(|p| Circle::new((p.x, p.y), 5, color.filled())),
+                    points
+                        .iter()
+                        .filter(|p| &p.group == g && p.x.is_finite() && p.y.is_finite())
+                        .map(|p| Circle::new((p.x, p.y), 5, color.filled())),
                 )
                 .map_err(err)?
                 .label(g.clone())
@@ -265,7 +296,10 @@ mod tests {
     fn figures_are_written_as_png_and_svg() {
         let dir = std::env::temp_dir().join(format!("tacstyle-fig-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let bars = vec![Bar { label: "Ours".into(), mean: 0.01, se: 0.002 }, Bar { label: "Baseline (2)".into(), mean: 0.03, se: 0.004 }];
+        let bars = vec![
+            Bar { label: "Ours".into(), mean: 0.01, se: 0.002 },
+            Bar { label: "Baseline (2)".into(), mean: 0.03, se: 0.004 },
+        ];
         let files = style_error(&dir.join("err"), "style error", "m", &bars).unwrap();
         let curves = vec![Curve { label: "Ours".into(), mean: vec![0.05, 0.06, 0.07], se: vec![0.001, 0.002, 0.001] }];
         let more = relative(&dir.join("rel"), "relative", "m", &curves).unwrap();

@@ -78,8 +78,10 @@ impl Job {
             JobKind::Demos { dir } => dir.join("meta/info.json").is_file(),
             JobKind::Train { out } => {
                 out.join(model::checkpoint::LATENTS_FILE).is_file()
-                    && model::checkpoint::read_json::<model::checkpoint::TrainingState>(&out.join(model::checkpoint::STATE_FILE))
-                        .is_ok_and(|s| s.finished)
+                    && model::checkpoint::read_json::<model::checkpoint::TrainingState>(
+                        &out.join(model::checkpoint::STATE_FILE),
+                    )
+                    .is_ok_and(|s| s.finished)
             }
             JobKind::Eval { out } => out.is_file(),
         }
@@ -174,20 +176,44 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
             jobs.push(Job {
                 name: format!("{task} seed {seed}: demonstrations"),
                 kind: JobKind::Demos { dir: demos.clone() },
-                args: vec!["demos".into(), task.clone(), "--seed".into(), seed.to_string(), "--out".into(), path(&demos), "--overwrite".into()],
+                args: vec![
+                    "demos".into(),
+                    task.clone(),
+                    "--seed".into(),
+                    seed.to_string(),
+                    "--out".into(),
+                    path(&demos),
+                    "--overwrite".into(),
+                ],
                 deps: vec![],
             });
             for m in methods(n_styles) {
                 let ck = dir.join(m.key());
                 let train_job = jobs.len();
-                let mut args = vec!["train".into(), "--data".into(), path(&demos), "--out".into(), path(&ck), "--seed".into(), seed.to_string()];
+                let mut args = vec![
+                    "train".into(),
+                    "--data".into(),
+                    path(&demos),
+                    "--out".into(),
+                    path(&ck),
+                    "--seed".into(),
+                    seed.to_string(),
+                ];
                 args.extend(m.train_args());
-                jobs.push(Job { name: format!("{task} seed {seed}: train {}", m.key()), kind: JobKind::Train { out: ck.clone() }, args, deps: vec![demo_job] });
+                jobs.push(Job {
+                    name: format!("{task} seed {seed}: train {}", m.key()),
+                    kind: JobKind::Train { out: ck.clone() },
+                    args,
+                    deps: vec![demo_job],
+                });
                 let mut variants = vec![(ck.join("eval.json"), false)];
                 if matches!(m, Method::Baseline(_)) {
                     variants.push((ck.join("eval-relative-baseline.json"), true));
                 }
                 for (out, rel) in variants {
+                    // The Relative Baseline differs only on relative prompts.
+                    let prompts =
+                        if rel { opts.out.join(format!("prompts-{task}-relative.jsonl")) } else { prompts.clone() };
                     let mut args = vec![
                         "eval".into(),
                         "--checkpoint".into(),
@@ -207,7 +233,11 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                         args.push("--relative-baseline".into());
                     }
                     jobs.push(Job {
-                        name: format!("{task} seed {seed}: eval {}{}", m.key(), if rel { " (relative baseline)" } else { "" }),
+                        name: format!(
+                            "{task} seed {seed}: eval {}{}",
+                            m.key(),
+                            if rel { " (relative baseline)" } else { "" }
+                        ),
                         kind: JobKind::Eval { out },
                         args,
                         deps: vec![train_job],
@@ -226,6 +256,9 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
         let text = experiment_prompts(task, opts.phrasings)?;
         let p = opts.out.join(format!("prompts-{task}.jsonl"));
         model::checkpoint::write_atomic(&p, text.as_bytes())?;
+        let relative: String = text.lines().filter(|l| l.contains("\"start\"")).map(|l| format!("{l}\n")).collect();
+        let p = opts.out.join(format!("prompts-{task}-relative.jsonl"));
+        model::checkpoint::write_atomic(&p, relative.as_bytes())?;
     }
     Ok(())
 }
@@ -245,7 +278,11 @@ pub fn mean_se(v: &[f64]) -> MeanSe {
         return MeanSe { mean: f64::NAN, se: f64::NAN, n };
     }
     let mean = v.iter().sum::<f64>() / n as f64;
-    let se = if n > 1 { (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() / (n as f64).sqrt() } else { 0.0 };
+    let se = if n > 1 {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() / (n as f64).sqrt()
+    } else {
+        0.0
+    };
     MeanSe { mean, se, n }
 }
 
@@ -330,7 +367,11 @@ fn relative_curves(method: &str, evals: &[Value]) -> Vec<RelativeCurve> {
                 .collect();
             let monotone_seeds = evals
                 .iter()
-                .filter(|e| e["relative"][q]["steps"].as_array().is_some_and(|s| s.iter().all(|x| x["right_direction"].as_bool() == Some(true))))
+                .filter(|e| {
+                    e["relative"][q]["steps"]
+                        .as_array()
+                        .is_some_and(|s| s.iter().all(|x| x["right_direction"].as_bool() == Some(true)))
+                })
                 .count();
             RelativeCurve {
                 method: method.to_string(),
@@ -347,7 +388,11 @@ fn relative_curves(method: &str, evals: &[Value]) -> Vec<RelativeCurve> {
 }
 
 /// Reads every evaluation, writes `results.json`, `report.md` and the figures.
-pub fn aggregate(opts: &ReproduceOptions, encoder: Option<&text::TextEncoder>, seconds: f64) -> Result<Results, EvalError> {
+pub fn aggregate(
+    opts: &ReproduceOptions,
+    encoder: Option<&text::TextEncoder>,
+    seconds: f64,
+) -> Result<Results, EvalError> {
     let mut tasks = Vec::new();
     let fig_dir = opts.out.join("figures");
     std::fs::create_dir_all(&fig_dir).map_err(|e| EvalError::Io { path: fig_dir.clone(), source: e })?;
@@ -375,13 +420,18 @@ pub fn aggregate(opts: &ReproduceOptions, encoder: Option<&text::TextEncoder>, s
             relative.extend(relative_curves(&m.display(), &evals));
             if matches!(m, Method::Baseline(_)) {
                 let evals: Vec<Value> = (0..opts.seeds)
-                    .map(|s| read_value(&seed_dir(&opts.out, task, s).join(m.key()).join("eval-relative-baseline.json")))
+                    .map(|s| {
+                        read_value(&seed_dir(&opts.out, task, s).join(m.key()).join("eval-relative-baseline.json"))
+                    })
                     .collect::<Result<_, _>>()?;
                 relative.extend(relative_curves(&format!("Relative {}", m.display()), &evals));
             }
         }
         let mut figs = Vec::new();
-        let bars: Vec<Bar> = methods_out.iter().map(|m| Bar { label: m.display.clone(), mean: m.mean_abs_error.mean, se: m.mean_abs_error.se }).collect();
+        let bars: Vec<Bar> = methods_out
+            .iter()
+            .map(|m| Bar { label: m.display.clone(), mean: m.mean_abs_error.mean, se: m.mean_abs_error.se })
+            .collect();
         figs.extend(figures::style_error(
             &fig_dir.join(format!("style_error_{task}")),
             &format!("{task}: style error (mean ± SE over {} seeds)", opts.seeds),
@@ -391,8 +441,15 @@ pub fn aggregate(opts: &ReproduceOptions, encoder: Option<&text::TextEncoder>, s
         for (start, label) in [("min", "from the min style"), ("max", "from the max style")] {
             let curves: Vec<Curve> = relative
                 .iter()
-                .filter(|c| c.start == start && (c.method == "Ours" || c.method.starts_with("Relative") || c.method == "Baseline (3)"))
-                .map(|c| Curve { label: c.method.clone(), mean: c.achieved.iter().map(|a| a.mean).collect(), se: c.achieved.iter().map(|a| a.se).collect() })
+                .filter(|c| {
+                    c.start == start
+                        && (c.method == "Ours" || c.method.starts_with("Relative") || c.method == "Baseline (3)")
+                })
+                .map(|c| Curve {
+                    label: c.method.clone(),
+                    mean: c.achieved.iter().map(|a| a.mean).collect(),
+                    se: c.achieved.iter().map(|a| a.se).collect(),
+                })
                 .collect();
             if curves.is_empty() {
                 continue;
@@ -409,7 +466,9 @@ pub fn aggregate(opts: &ReproduceOptions, encoder: Option<&text::TextEncoder>, s
         let mut pts = Vec::new();
         for m in [Method::Ours, Method::OursP] {
             for s in 0..opts.seeds {
-                let l: model::Latents = model::checkpoint::read_json(&seed_dir(&opts.out, task, s).join(m.key()).join(model::checkpoint::LATENTS_FILE))?;
+                let l: model::Latents = model::checkpoint::read_json(
+                    &seed_dir(&opts.out, task, s).join(m.key()).join(model::checkpoint::LATENTS_FILE),
+                )?;
                 let width = (l.z_max - l.z_min).max(f64::EPSILON);
                 // Oriented so that the min style is at 0.
                 let flip = l.z_min_style > l.z_max_style;
@@ -428,7 +487,8 @@ pub fn aggregate(opts: &ReproduceOptions, encoder: Option<&text::TextEncoder>, s
         )?);
         // PCA of the text embeddings the baselines condition on.
         if let Some(enc) = encoder {
-            let prompts = reason::corpus::parse_prompts(&experiment_prompts(task, None)?, task).map_err(|e| EvalError::Unsupported(e.to_string()))?;
+            let prompts = reason::corpus::parse_prompts(&experiment_prompts(task, None)?, task)
+                .map_err(|e| EvalError::Unsupported(e.to_string()))?;
             let mut texts = Vec::new();
             let mut groups = Vec::new();
             for p in &prompts {
@@ -447,7 +507,11 @@ pub fn aggregate(opts: &ReproduceOptions, encoder: Option<&text::TextEncoder>, s
                     }
                 }
             }
-            let emb: Vec<Vec<f32>> = texts.iter().map(|t| enc.embed(t)).collect::<Result<_, _>>().map_err(|e| EvalError::Unsupported(e.to_string()))?;
+            let emb: Vec<Vec<f32>> = texts
+                .iter()
+                .map(|t| enc.embed(t))
+                .collect::<Result<_, _>>()
+                .map_err(|e| EvalError::Unsupported(e.to_string()))?;
             let pcs = figures::pca2(&emb);
             let pts: Vec<Point> = pcs.iter().zip(groups).map(|((a, b), g)| Point { x: *a, y: *b, group: g }).collect();
             figs.extend(figures::scatter(
@@ -526,9 +590,72 @@ pub fn report(r: &Results) -> String {
                 o.mean_abs_error.mean,
                 b2.mean_abs_error.mean,
                 t.style_unit,
-                if o.mean_abs_error.mean < b2.mean_abs_error.mean { "more precise, as the paper reports" } else { "NOT more precise, unlike the paper" }
+                if o.mean_abs_error.mean < b2.mean_abs_error.mean {
+                    "more precise, as the paper reports"
+                } else {
+                    "NOT more precise, unlike the paper"
+                }
             ));
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plan_has_every_job_once_in_dependency_order() {
+        let out = std::env::temp_dir().join(format!("tacstyle-plan-{}", std::process::id()));
+        let opts = ReproduceOptions {
+            tasks: vec!["wipe".into()],
+            seeds: 2,
+            quick: true,
+            rollouts: 1,
+            phrasings: Some(4),
+            out: out.clone(),
+        };
+        let jobs = plan(&opts).unwrap();
+        // Per seed: demonstrations, 5 trainings, 5 evaluations, 3 relative-baseline evaluations.
+        assert_eq!(jobs.len(), 2 * 14);
+        for (i, j) in jobs.iter().enumerate() {
+            assert!(j.deps.iter().all(|&d| d < i), "{}", j.name);
+            assert!(!j.is_done());
+        }
+        let names: std::collections::BTreeSet<&str> = jobs.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(names.len(), jobs.len());
+        // A training with a state file continues with --resume.
+        let train = jobs.iter().find(|j| matches!(j.kind, JobKind::Train { .. })).unwrap();
+        assert!(!train.command().contains(&"--resume".to_string()));
+        let JobKind::Train { out: ck } = &train.kind else { unreachable!() };
+        std::fs::create_dir_all(ck).unwrap();
+        std::fs::write(ck.join(model::checkpoint::STATE_FILE), "{}").unwrap();
+        assert!(train.command().contains(&"--resume".to_string()));
+        assert!(!train.is_done(), "an unreadable or unfinished state is not done");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
+    #[test]
+    fn experiment_prompts_take_the_first_phrasings_and_two_sequences() {
+        let text = experiment_prompts("wipe", Some(4)).unwrap();
+        let lines = reason::corpus::parse_prompts(&text, "x").unwrap();
+        let abs = lines.iter().filter(|l| matches!(l, reason::PromptLine::Absolute(_))).count();
+        let rel: Vec<_> =
+            lines.iter().filter_map(|l| if let reason::PromptLine::Relative(r) = l { Some(r) } else { None }).collect();
+        assert_eq!(abs, 28);
+        assert_eq!(rel.len(), 2);
+        assert_eq!((rel[0].steps, rel[1].steps), (5, 3));
+        let all = reason::corpus::parse_prompts(&experiment_prompts("wipe", None).unwrap(), "x").unwrap();
+        assert_eq!(all.len(), 56 + 2);
+    }
+
+    #[test]
+    fn mean_and_standard_error() {
+        let m = mean_se(&[1.0, 2.0, 3.0, f64::NAN]);
+        assert_eq!(m.n, 3);
+        assert!((m.mean - 2.0).abs() < 1e-12);
+        assert!((m.se - 1.0 / 3f64.sqrt()).abs() < 1e-12);
+        assert!(mean_se(&[]).mean.is_nan());
+    }
 }

@@ -225,7 +225,10 @@ impl BuiltinReasoner {
             }
             let prev = i.checked_sub(1).map(|j| toks[j].as_str());
             let next = toks.get(i + 1).map(String::as_str);
-            if lex.is_small_step(w) && !(w == "little" && prev != Some("a")) && !(w == "small" && next.is_some_and(|n| lex.noun(n).is_some())) {
+            if lex.is_small_step(w)
+                && !(w == "little" && prev != Some("a"))
+                && !(w == "small" && next.is_some_and(|n| lex.noun(n).is_some()))
+            {
                 r.small = true;
             }
             if lex.is_large_step(w) {
@@ -257,9 +260,10 @@ impl BuiltinReasoner {
                 continue;
             }
             // Percentages of intensity: "70% pressure", "at 30 percent".
-            let percent = w.strip_suffix('%').and_then(|n| n.parse::<f64>().ok()).or_else(|| {
-                (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten()
-            });
+            let percent = w
+                .strip_suffix('%')
+                .and_then(|n| n.parse::<f64>().ok())
+                .or_else(|| (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten());
             if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
                 let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
                 let q = if noun > 0.0 { p / 100.0 } else { 1.0 - p / 100.0 };
@@ -302,7 +306,8 @@ impl BuiltinReasoner {
                 }
                 let (negated, softened) = self.negation_before(&toks, i);
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
-                let too = (1..=2).any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
+                let too = (1..=2)
+                    .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
                 if too && !negated && !comparative && !superlative {
                     r.signals.push(Signal {
                         q: q_of(-direction, 0.6),
@@ -338,7 +343,12 @@ impl BuiltinReasoner {
                     let sign = if matches!(prev, Some("above" | "over")) { 1.0 } else { -1.0 };
                     let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
                     let direction = sign * noun;
-                    r.signals.push(Signal { q: q_of(direction, 0.33), direction, comparative: false, word: format!("{} {w}", prev.unwrap_or_default()) });
+                    r.signals.push(Signal {
+                        q: q_of(direction, 0.33),
+                        direction,
+                        comparative: false,
+                        word: format!("{} {w}", prev.unwrap_or_default()),
+                    });
                 } else if (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "than")) {
                     // "firmer than normal": the comparative is measured from the middle
                     r.from_midpoint = true;
@@ -352,13 +362,16 @@ impl BuiltinReasoner {
                 // handled there; "no" before a magnitude word is a negation of it.
                 let next_is_pole = next.is_some_and(|n| self.pole_word(n).is_some());
                 let next_is_mag = next.is_some_and(|n| lex.magnitude(n).is_some());
-                if (w == "little" && prev == Some("a")) || (next_is_pole && matches!(w, "more" | "less" | "most" | "least")) {
+                if (w == "little" && prev == Some("a"))
+                    || (next_is_pole && matches!(w, "more" | "less" | "most" | "least"))
+                {
                     continue;
                 }
                 if w == "no" && next_is_mag {
                     continue;
                 }
-                if w == "down" && prev.is_some_and(|p| matches!(p, "press" | "push" | "bear" | "pressing" | "pushing")) {
+                if w == "down" && prev.is_some_and(|p| matches!(p, "press" | "push" | "bear" | "pressing" | "pushing"))
+                {
                     continue;
                 }
                 if w == "all" && prev == Some("at") {
@@ -394,14 +407,24 @@ impl BuiltinReasoner {
                 let (negated, _) = self.negation_before(&toks, i);
                 let direction = if negated { -pole.polarity } else { pole.polarity };
                 let strength = if negated { 0.35 } else { pole.strength };
-                r.verbs.push(Signal { q: q_of(direction, strength), direction, comparative: false, word: w.to_string() });
+                r.verbs.push(Signal {
+                    q: q_of(direction, strength),
+                    direction,
+                    comparative: false,
+                    word: w.to_string(),
+                });
                 continue;
             }
             if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {
                 let (negated, _) = self.negation_before(&toks, i);
                 let direction = if negated { -dir } else { *dir };
                 let strength = if negated { 0.35 } else { 0.8 * self.degree_before(&toks, i) };
-                r.signals.push(Signal { q: q_of(direction, strength), direction, comparative: false, word: w.to_string() });
+                r.signals.push(Signal {
+                    q: q_of(direction, strength),
+                    direction,
+                    comparative: false,
+                    word: w.to_string(),
+                });
             }
         }
         if r.signals.is_empty() {
@@ -471,11 +494,15 @@ impl Reasoner for BuiltinReasoner {
             }
         };
         let intense_label = if high_at_max { &ctx.label_max } else { &ctx.label_min };
-        let orientation_note =
-            if oriented.is_none() { " (the labels name no intensity; z_max taken as the more intense end)" } else { "" };
+        let orientation_note = if oriented.is_none() {
+            " (the labels name no intensity; z_max taken as the more intense end)"
+        } else {
+            ""
+        };
         let r = self.read(prompt, &self.label_words(ctx, high_at_max));
         let to_z = |q: f64| to_z(q);
-        let unchanged = |why: String| Decision { z: ctx.current(), kind: DecisionKind::Unchanged, explanation: why, error: None };
+        let unchanged =
+            |why: String| Decision { z: ctx.current(), kind: DecisionKind::Unchanged, explanation: why, error: None };
 
         let directional: Vec<&Signal> = r.signals.iter().filter(|s| s.direction != 0.0).collect();
         let comparatives: Vec<&Signal> = directional.iter().copied().filter(|s| s.comparative).collect();
@@ -486,13 +513,28 @@ impl Reasoner for BuiltinReasoner {
         let relative = !comparatives.is_empty() && (r.anchor || absolutes.is_empty()) && !r.from_midpoint;
         if r.from_midpoint && !comparatives.is_empty() {
             let sum: f64 = comparatives.iter().map(|s| s.direction).sum();
-            let step = if r.small { self.lexicon.step_small } else if r.large { self.lexicon.step_large } else { self.lexicon.step_normal };
+            let step = if r.small {
+                self.lexicon.step_small
+            } else if r.large {
+                self.lexicon.step_large
+            } else {
+                self.lexicon.step_normal
+            };
             let q = (0.5 + sum.signum() * step).clamp(0.0, 1.0);
             return Decision {
                 z: to_z(q),
                 kind: DecisionKind::Absolute,
-                explanation: format!("absolute: {:.0}% of the range from the middle toward \"{}\"{orientation_note}", step * 100.0,
-                    if sum > 0.0 { intense_label } else if high_at_max { &ctx.label_min } else { &ctx.label_max }),
+                explanation: format!(
+                    "absolute: {:.0}% of the range from the middle toward \"{}\"{orientation_note}",
+                    step * 100.0,
+                    if sum > 0.0 {
+                        intense_label
+                    } else if high_at_max {
+                        &ctx.label_min
+                    } else {
+                        &ctx.label_max
+                    }
+                ),
                 error: None,
             };
         }
@@ -567,7 +609,10 @@ mod tests {
 
     #[test]
     fn tokenizer_keeps_words_numbers_and_clauses() {
-        assert_eq!(tokenize("Don't press, too-hard! 70% 0.5."), vec!["dont", "press", "|", "too", "hard", "|", "70%", "0.5"]);
+        assert_eq!(
+            tokenize("Don't press, too-hard! 70% 0.5."),
+            vec!["dont", "press", "|", "too", "hard", "|", "70%", "0.5"]
+        );
         assert!(tokenize("").is_empty());
         assert_eq!(tokenize("¡Más fuerte, s'il vous plaît!"), vec!["más", "fuerte", "|", "sil", "vous", "plaît", "|"]);
     }

@@ -92,7 +92,15 @@ impl StyleContext {
         if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
             return Err(ReasonError::Context(format!("latent range is empty: [{lo}, {hi}]")));
         }
-        Ok(Self { task: task.into(), z_min: lo, z_max: hi, label_min: label_lo, label_max: label_hi, z_prev: None, history: Vec::new() })
+        Ok(Self {
+            task: task.into(),
+            z_min: lo,
+            z_max: hi,
+            label_min: label_lo,
+            label_max: label_hi,
+            z_prev: None,
+            history: Vec::new(),
+        })
     }
 
     pub fn with_previous(mut self, z_prev: Option<f64>) -> Self {

@@ -108,7 +108,11 @@ pub fn parse_prompts(text: &str, origin: &str) -> Result<Vec<PromptLine>, Reason
                 return Err(ReasonError::Corpus(format!("{origin}: prompt {} has a non-finite target", i + 1)));
             }
             PromptLine::Relative(r) if r.steps == 0 || r.steps > 100 => {
-                return Err(ReasonError::Corpus(format!("{origin}: prompt {} needs 1..=100 steps, has {}", i + 1, r.steps)));
+                return Err(ReasonError::Corpus(format!(
+                    "{origin}: prompt {} needs 1..=100 steps, has {}",
+                    i + 1,
+                    r.steps
+                )));
             }
             l if l.task().trim().is_empty() => {
                 return Err(ReasonError::Corpus(format!("{origin}: prompt {} has an empty task", i + 1)));
@@ -146,19 +150,16 @@ impl Labels {
     }
 
     pub fn read(path: &Path) -> Result<Self, ReasonError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ReasonError::Corpus(format!("{}: {e}", path.display())))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| ReasonError::Corpus(format!("{}: {e}", path.display())))?;
         Self::parse(&text, &path.display().to_string())
     }
 
     /// All labels of the demonstrated style nearest to `style` (within `tolerance`).
     pub fn for_style(&self, task: &str, style: f64, tolerance: f64) -> Vec<&str> {
-        let nearest = self
-            .lines
-            .iter()
-            .filter(|l| l.task == task)
-            .map(|l| (l.style - style).abs())
-            .fold(f64::INFINITY, f64::min);
-        if !(nearest <= tolerance) {
+        let nearest =
+            self.lines.iter().filter(|l| l.task == task).map(|l| (l.style - style).abs()).fold(f64::INFINITY, f64::min);
+        if nearest.is_nan() || nearest > tolerance {
             return Vec::new();
         }
         self.lines
@@ -203,7 +204,11 @@ mod tests {
     fn malformed_lines_name_the_line() {
         let err = parse_prompts("{\"task\":\"wipe\",\"prompt\":\"x\",\"target\":0.1}\n{oops", "f.jsonl").unwrap_err();
         assert!(err.to_string().contains("f.jsonl:2"), "{err}");
-        assert!(parse_prompts("{\"task\":\"wipe\",\"start\":\"min\",\"prompt\":\"x\",\"steps\":0,\"direction\":\"up\"}", "f").is_err());
+        assert!(parse_prompts(
+            "{\"task\":\"wipe\",\"start\":\"min\",\"prompt\":\"x\",\"steps\":0,\"direction\":\"up\"}",
+            "f"
+        )
+        .is_err());
         assert!(parse_prompts("{\"task\":\"wipe\",\"prompt\":\"x\",\"target\":0.1,\"extra\":1}", "f").is_err());
     }
 }

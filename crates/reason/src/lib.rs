@@ -35,7 +35,10 @@ pub enum ReasonError {
 pub fn task_description(task: &str) -> String {
     match task {
         "wipe" => "wipe a table with a cloth held in the robot's gripper; the style is the wiping pressure".into(),
-        "fold" => "fold a t-shirt together with a person, each holding one shoulder; the style is how tight the fold is".into(),
+        "fold" => {
+            "fold a t-shirt together with a person, each holding one shoulder; the style is how tight the fold is"
+                .into()
+        }
         other => other.to_string(),
     }
 }

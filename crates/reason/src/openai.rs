@@ -193,7 +193,10 @@ impl OpenAiReasoner {
         let text = match response.body_mut().with_config().limit(4 << 20).read_to_string() {
             Ok(t) => t,
             Err(ureq::Error::Timeout(_)) => {
-                return Err(Failure::Transient(format!("answer not complete within {:.1} s", self.config.timeout.as_secs_f64())))
+                return Err(Failure::Transient(format!(
+                    "answer not complete within {:.1} s",
+                    self.config.timeout.as_secs_f64()
+                )))
             }
             Err(e) => return Err(Failure::Transient(format!("reading the answer failed: {e}"))),
         };
@@ -218,7 +221,12 @@ impl OpenAiReasoner {
                     return Err(if attempt == 0 { msg } else { format!("{msg} (after {} attempts)", attempt + 1) });
                 }
                 Err(Failure::Transient(msg)) => {
-                    tracing::warn!("reasoner attempt {} failed: {}; retrying in {:?}", attempt + 1, self.redact(&msg), wait);
+                    tracing::warn!(
+                        "reasoner attempt {} failed: {}; retrying in {:?}",
+                        attempt + 1,
+                        self.redact(&msg),
+                        wait
+                    );
                     std::thread::sleep(wait);
                     wait = wait.saturating_mul(2);
                     attempt += 1;
@@ -241,10 +249,8 @@ fn snippet(text: &str) -> String {
 /// Parses a chat-completions response into a raw decision (z not yet clamped).
 pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String> {
     let value: Value = serde_json::from_str(text).map_err(|e| format!("the response is not JSON ({e})"))?;
-    let choice = value
-        .get("choices")
-        .and_then(|c| c.get(0))
-        .ok_or_else(|| "the response has no choices".to_string())?;
+    let choice =
+        value.get("choices").and_then(|c| c.get(0)).ok_or_else(|| "the response has no choices".to_string())?;
     let message = choice.get("message").ok_or_else(|| "the response has no message".to_string())?;
     if let Some(refusal) = message.get("refusal").and_then(Value::as_str).filter(|r| !r.trim().is_empty()) {
         return Err(format!("the model refused: {}", snippet(refusal)));
@@ -252,9 +258,11 @@ pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String
     if choice.get("finish_reason").and_then(Value::as_str) == Some("length") {
         return Err("the answer was cut off (finish_reason = length)".into());
     }
-    let content = message.get("content").and_then(Value::as_str).ok_or_else(|| "the message has no text content".to_string())?;
+    let content =
+        message.get("content").and_then(Value::as_str).ok_or_else(|| "the message has no text content".to_string())?;
     let body = strip_fences(content);
-    let answer: Value = serde_json::from_str(body).map_err(|e| format!("the answer is not a JSON object ({e}): {}", snippet(content)))?;
+    let answer: Value = serde_json::from_str(body)
+        .map_err(|e| format!("the answer is not a JSON object ({e}): {}", snippet(content)))?;
     let obj = answer.as_object().ok_or_else(|| format!("the answer is not a JSON object: {}", snippet(content)))?;
     let z = match obj.get("z") {
         Some(Value::Number(n)) => n.as_f64().ok_or_else(|| "z is not a number".to_string())?,

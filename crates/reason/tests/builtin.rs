@@ -146,7 +146,11 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
     ] {
         let d = r.decide(&ctx, prompt);
         assert!(d.z.is_finite() && d.z >= ctx.z_min && d.z <= ctx.z_max, "{prompt}");
-        if prompt.contains("weather") || prompt.contains("same") || prompt.contains("perfect") || prompt.trim().is_empty() {
+        if prompt.contains("weather")
+            || prompt.contains("same")
+            || prompt.contains("perfect")
+            || prompt.trim().is_empty()
+        {
             assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
             assert_eq!(d.z, 0.25);
         }
@@ -157,7 +161,8 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
 fn words_from_the_labels_work_for_other_tasks() {
     // A task whose labels share no word with the lexicon: the reasoner still finds the ends.
     let r = BuiltinReasoner::default();
-    let ctx = StyleContext::new("close the door", 0.0, 1.0, "close the door slowly", "close the door quickly").expect("ctx");
+    let ctx =
+        StyleContext::new("close the door", 0.0, 1.0, "close the door slowly", "close the door quickly").expect("ctx");
     let slow = r.decide(&ctx, "close it slowly").z;
     let quick = r.decide(&ctx, "close it quickly").z;
     let very_quick = r.decide(&ctx, "close it very quickly").z;

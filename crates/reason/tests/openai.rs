@@ -104,9 +104,15 @@ fn handle(stream: TcpStream, r: Reply, log: Arc<Mutex<Vec<Recorded>>>) {
 }
 
 fn ctx() -> StyleContext {
-    StyleContext::new("wipe a table", -1.0, 1.0, "wipe the surface with firm pressure", "gently wipe the surface with a light touch")
-        .expect("ctx")
-        .with_previous(Some(0.2))
+    StyleContext::new(
+        "wipe a table",
+        -1.0,
+        1.0,
+        "wipe the surface with firm pressure",
+        "gently wipe the surface with a light touch",
+    )
+    .expect("ctx")
+    .with_previous(Some(0.2))
 }
 
 fn client(server: &Server, timeout_ms: u64, retries: u32) -> OpenAiReasoner {
@@ -129,7 +135,8 @@ fn assert_fallback(d: &reason::Decision, needle: &str) {
 
 #[test]
 fn good_answer_is_used_and_request_is_well_formed() {
-    let server = Server::start(vec![reply(200, completion(r#"{"z": -0.6, "kind": "absolute", "explanation": "firm"}"#))]);
+    let server =
+        Server::start(vec![reply(200, completion(r#"{"z": -0.6, "kind": "absolute", "explanation": "firm"}"#))]);
     let d = client(&server, 5000, 0).decide(&ctx(), "wipe firmly");
     assert_eq!((d.z, d.kind, d.error.clone()), (-0.6, DecisionKind::Absolute, None));
     let reqs = server.requests();
@@ -172,7 +179,10 @@ fn conversation_sends_history_and_previous_z() {
 
 #[test]
 fn server_errors_are_retried_with_a_bound() {
-    let server = Server::start(vec![reply(500, "boom"), reply(200, completion(r#"{"z": 0.4, "kind": "absolute", "explanation": "ok"}"#))]);
+    let server = Server::start(vec![
+        reply(500, "boom"),
+        reply(200, completion(r#"{"z": 0.4, "kind": "absolute", "explanation": "ok"}"#)),
+    ]);
     let d = client(&server, 5000, 2).decide(&ctx(), "x");
     assert_eq!(d.z, 0.4);
     assert_eq!(server.requests().len(), 2);
@@ -182,7 +192,10 @@ fn server_errors_are_retried_with_a_bound() {
     assert_fallback(&d, "503");
     assert_eq!(server.requests().len(), 3, "one try and two retries");
 
-    let server = Server::start(vec![reply(429, r#"{"error": "rate limited"}"#), reply(200, completion(r#"{"z": 0.1, "kind": "absolute", "explanation": ""}"#))]);
+    let server = Server::start(vec![
+        reply(429, r#"{"error": "rate limited"}"#),
+        reply(200, completion(r#"{"z": 0.1, "kind": "absolute", "explanation": ""}"#)),
+    ]);
     assert_eq!(client(&server, 5000, 1).decide(&ctx(), "x").z, 0.1);
 }
 
@@ -235,10 +248,14 @@ fn malformed_answers_fall_back() {
 
 #[test]
 fn near_range_answers_are_clamped_and_fenced_json_is_accepted() {
-    let server = Server::start(vec![reply(200, completion(r#"{"z": 1.04, "kind": "absolute", "explanation": "edge"}"#))]);
+    let server =
+        Server::start(vec![reply(200, completion(r#"{"z": 1.04, "kind": "absolute", "explanation": "edge"}"#))]);
     let d = client(&server, 5000, 0).decide(&ctx(), "x");
     assert_eq!((d.z, d.error.clone()), (1.0, None));
-    let server = Server::start(vec![reply(200, completion("```json\n{\"z\": -0.25, \"kind\": \"relative\", \"explanation\": \"\"}\n```"))]);
+    let server = Server::start(vec![reply(
+        200,
+        completion("```json\n{\"z\": -0.25, \"kind\": \"relative\", \"explanation\": \"\"}\n```"),
+    )]);
     assert_eq!(client(&server, 5000, 0).decide(&ctx(), "x").z, -0.25);
     // "unchanged" keeps the previous z whatever number came with it.
     let server = Server::start(vec![reply(200, completion(r#"{"z": 0.9, "kind": "unchanged", "explanation": ""}"#))]);
@@ -247,7 +264,10 @@ fn near_range_answers_are_clamped_and_fenced_json_is_accepted() {
 
 #[test]
 fn slow_answers_time_out_and_dead_servers_fall_back() {
-    let slow = Reply { delay: Duration::from_millis(3000), ..reply(200, completion(r#"{"z": 0.5, "kind": "absolute", "explanation": ""}"#)) };
+    let slow = Reply {
+        delay: Duration::from_millis(3000),
+        ..reply(200, completion(r#"{"z": 0.5, "kind": "absolute", "explanation": ""}"#))
+    };
     let server = Server::start(vec![slow]);
     let started = Instant::now();
     let d = client(&server, 400, 1).decide(&ctx(), "x");

@@ -106,8 +106,7 @@ impl Weights<'_> {
         if view.shape() != shape {
             return Err(file_err(self.path, format!("tensor {full} has shape {:?}, expected {shape:?}", view.shape())));
         }
-        let v: Vec<f32> =
-            view.data().chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+        let v: Vec<f32> = view.data().chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
         if v.iter().any(|x| !x.is_finite()) {
             return Err(file_err(self.path, format!("tensor {full} holds non-finite values")));
         }
@@ -124,11 +123,18 @@ impl Weights<'_> {
 
     /// A Linear layer: stored as [out, in], kept as [in, out].
     fn dense(&self, name: &str, inp: usize, out: usize) -> Result<Dense, TextError> {
-        Ok(Dense { w: self.matrix(&format!("{name}.weight"), out, inp)?.transpose(), b: self.vector(&format!("{name}.bias"), out)? })
+        Ok(Dense {
+            w: self.matrix(&format!("{name}.weight"), out, inp)?.transpose(),
+            b: self.vector(&format!("{name}.bias"), out)?,
+        })
     }
 
     fn norm(&self, name: &str, n: usize, eps: f64) -> Result<Norm, TextError> {
-        Ok(Norm { gamma: self.vector(&format!("{name}.weight"), n)?, beta: self.vector(&format!("{name}.bias"), n)?, eps })
+        Ok(Norm {
+            gamma: self.vector(&format!("{name}.weight"), n)?,
+            beta: self.vector(&format!("{name}.bias"), n)?,
+            eps,
+        })
     }
 }
 
@@ -143,7 +149,10 @@ impl Bert {
             }
         }
         if config.hidden_act != "gelu" {
-            return Err(file_err(&cfg_path, format!("hidden_act `{}` is not supported (only gelu)", config.hidden_act)));
+            return Err(file_err(
+                &cfg_path,
+                format!("hidden_act `{}` is not supported (only gelu)", config.hidden_act),
+            ));
         }
         let (h, nh) = (config.hidden_size, config.num_attention_heads);
         if h == 0 || nh == 0 || h % nh != 0 {
@@ -193,7 +202,10 @@ impl Bert {
         let h = self.config.hidden_size;
         let nh = self.config.num_attention_heads;
         let dh = h / nh;
-        let idx = Tensor::<1, Int>::from_data(TensorData::new(ids.iter().map(|&i| i as i64).collect::<Vec<_>>(), [l]), &self.device);
+        let idx = Tensor::<1, Int>::from_data(
+            TensorData::new(ids.iter().map(|&i| i as i64).collect::<Vec<_>>(), [l]),
+            &self.device,
+        );
         let mut x = self.word.clone().select(0, idx)
             + self.position.clone().narrow(0, 0, l)
             + self.token_type.clone().narrow(0, 0, 1);
@@ -211,7 +223,10 @@ impl Bert {
             x = layer.out_norm.forward(x + ff);
         }
         let pooled = x.mean_dim(0).reshape([h]);
-        let v: Vec<f32> = pooled.into_data().try_to_vec::<f32>().map_err(|e| TextError::Model(format!("reading the embedding: {e:?}")))?;
+        let v: Vec<f32> = pooled
+            .into_data()
+            .try_to_vec::<f32>()
+            .map_err(|e| TextError::Model(format!("reading the embedding: {e:?}")))?;
         Ok(v)
     }
 }

@@ -27,7 +27,8 @@ fn tokens_and_embeddings_match_the_python_reference() {
     let mut worst = 1.0f64;
     for s in sentences {
         let text = s["text"].as_str().unwrap();
-        let want_ids: Vec<u32> = s["input_ids"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as u32).collect();
+        let want_ids: Vec<u32> =
+            s["input_ids"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as u32).collect();
         assert_eq!(enc.token_ids(text).unwrap(), want_ids, "token ids of {text:?}");
         let want: Vec<f32> = s["embedding"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
         let got = enc.embed(text).unwrap();
