@@ -287,7 +287,13 @@ fn same_seed_same_results() {
     let ca = tiny_checkpoint(a.path());
     let cb = tiny_checkpoint(b.path());
     let read = |p: std::path::PathBuf| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    assert_eq!(read(ca.join("model.safetensors")), read(cb.join("model.safetensors")));
+    // Same tensors, byte for byte; the header is compared as JSON (its metadata map has no fixed order).
+    let split = |bytes: Vec<u8>| {
+        let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+        let header: serde_json::Value = serde_json::from_slice(&bytes[8..8 + n]).unwrap();
+        (header, bytes[8 + n..].to_vec())
+    };
+    assert_eq!(split(read(ca.join("model.safetensors"))), split(read(cb.join("model.safetensors"))));
     assert_eq!(read(ca.join("latents.json")), read(cb.join("latents.json")));
     let prompts = a.path().join("p.jsonl");
     std::fs::write(
