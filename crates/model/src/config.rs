@@ -22,6 +22,10 @@ pub struct ModelConfig {
     pub pad_len: usize,
     /// Copies of the last frame after each demonstration, teaching the policy to stop.
     pub end_pad: usize,
+    /// Size of an optional per-step image-feature vector (a third token per step). 0 (the
+    /// default) means no image input: no token, no parameters, no cost.
+    #[serde(default)]
+    pub image_dim: usize,
 }
 
 /// `ours`: behaviour cloning + λ·L_prop; `ours-p`: λ = 0; `baseline`: the style token comes from

@@ -130,6 +130,9 @@ pub struct TacStyleNet {
     input_dropout: Dropout,
     /// log β of the proportionality loss.
     pub log_beta: Param<Tensor<1>>,
+    /// The optional image-feature token: encoder and type embedding (absent when image_dim = 0).
+    image_enc: Option<InputMlp>,
+    image_type: Option<Param<Tensor<1>>>,
     stride: usize,
     d_model: usize,
 }
@@ -155,8 +158,14 @@ pub const MASKED: f32 = -60.0;
 
 /// Additive block-causal mask for `[STYLE, S_0, T_0, S_1, T_1, …]`: [1, 1, 1 + 2L, 1 + 2L].
 pub fn block_causal_mask(steps: usize, device: &Device) -> Tensor<4> {
-    let s = 1 + 2 * steps;
-    let step = |i: usize| if i == 0 { None } else { Some((i - 1) / 2) };
+    block_causal_mask_k(steps, 2, device)
+}
+
+/// The same with `k` tokens per step (3 with image features).
+pub fn block_causal_mask_k(steps: usize, k: usize, device: &Device) -> Tensor<4> {
+    let k = k.max(1);
+    let s = 1 + k * steps;
+    let step = |i: usize| if i == 0 { None } else { Some((i - 1) / k) };
     let mut v = vec![0.0f32; s * s];
     for i in 0..s {
         for j in 0..s {
@@ -184,7 +193,7 @@ impl TacStyleNet {
             let t = Tensor::<1>::random([n], burn::tensor::Distribution::Normal(0.0, 0.02), device);
             t.into_data().try_to_vec::<f32>().unwrap_or_else(|_| vec![0.0; n])
         };
-        Self {
+        let mut net = Self {
             state_enc: InputMlp::new(state_dim, d, cfg.dropout, device),
             tactile_enc: InputMlp::new(tactile_dim, d, cfg.dropout, device),
             action_fc: lin(state_dim, d),
@@ -206,8 +215,25 @@ impl TacStyleNet {
             head_fc2: lin(d, state_dim),
             input_dropout: DropoutConfig::new(cfg.dropout).init(),
             log_beta: Param::from_tensor(Tensor::zeros([1], device)),
+            image_enc: None,
+            image_type: None,
             stride: cfg.stride,
             d_model: d,
+        };
+        // Only when asked for: a model without images has exactly the parameters it always had.
+        if cfg.image_dim > 0 {
+            net.image_enc = Some(InputMlp::new(cfg.image_dim, d, cfg.dropout, device));
+            net.image_type = Some(Param::from_tensor(Tensor::from_data(TensorData::new(normal(vec![d]), [d]), device)));
+        }
+        net
+    }
+
+    /// Tokens per time step: state and tactile, plus image features when the model has them.
+    pub fn tokens_per_step(&self) -> usize {
+        if self.image_enc.is_some() {
+            3
+        } else {
+            2
         }
     }
 
@@ -238,16 +264,26 @@ impl TacStyleNet {
         (tok + base + ty).reshape([b, 1, d])
     }
 
-    /// Per-step tokens of steps `start..start + L`: [B, 2L, D], interleaved state, tactile.
-    fn step_tokens(&self, states: Tensor<3>, tactile: Tensor<3>, start: usize) -> Tensor<3> {
+    /// Per-step tokens of steps `start..start + L`: [B, kL, D], interleaved state, tactile (and
+    /// image features when the model has them; missing features give a zero feature token).
+    fn step_tokens(&self, states: Tensor<3>, tactile: Tensor<3>, images: Option<Tensor<3>>, start: usize) -> Tensor<3> {
         let [b, l, _] = states.dims();
         let d = self.d_model;
         let device = states.device();
         let time = time_embedding(start, l, d, &device).reshape([1, l, d]);
         let ty = self.type_embed.val();
         let s = self.state_enc.forward(states) + ty.clone().narrow(0, 1, 1).reshape([1, 1, d]) + time.clone();
-        let t = self.tactile_enc.forward(tactile) + ty.narrow(0, 2, 1).reshape([1, 1, d]) + time;
-        Tensor::stack::<4>(vec![s, t], 2).reshape([b, 2 * l, d])
+        let t = self.tactile_enc.forward(tactile) + ty.narrow(0, 2, 1).reshape([1, 1, d]) + time.clone();
+        let mut tokens = vec![s, t];
+        if let (Some(enc), Some(image_type)) = (&self.image_enc, &self.image_type) {
+            let features = match images {
+                Some(i) => enc.forward(i),
+                None => Tensor::zeros([b, l, d], &device),
+            };
+            tokens.push(features + image_type.val().reshape([1, 1, d]) + time);
+        }
+        let k = tokens.len();
+        Tensor::stack::<4>(tokens, 2).reshape([b, k * l, d])
     }
 
     fn head(&self, x: Tensor<3>) -> Tensor<3> {
@@ -256,14 +292,29 @@ impl TacStyleNet {
 
     /// Next-action predictions for every step in one pass: [B, L, state_dim].
     pub fn forward(&self, states: Tensor<3>, tactile: Tensor<3>, z: Tensor<2>, mask: &Tensor<4>) -> Tensor<3> {
+        self.forward_with_images(states, tactile, None, z, mask)
+    }
+
+    /// `forward` with per-step image features [B, L, image_dim] (mask from
+    /// `block_causal_mask_k(L, tokens_per_step())`).
+    pub fn forward_with_images(
+        &self,
+        states: Tensor<3>,
+        tactile: Tensor<3>,
+        images: Option<Tensor<3>>,
+        z: Tensor<2>,
+        mask: &Tensor<4>,
+    ) -> Tensor<3> {
         let [b, l, _] = states.dims();
         let d = self.d_model;
-        let mut x =
-            self.input_dropout.forward(Tensor::cat(vec![self.style_token(z), self.step_tokens(states, tactile, 0)], 1));
+        let k = self.tokens_per_step();
+        let mut x = self
+            .input_dropout
+            .forward(Tensor::cat(vec![self.style_token(z), self.step_tokens(states, tactile, images, 0)], 1));
         for block in &self.blocks {
             x = block.forward(x, mask);
         }
-        let steps = x.narrow(1, 1, 2 * l).reshape([b, l, 2, d]).narrow(2, 0, 1).reshape([b, l, d]);
+        let steps = x.narrow(1, 1, k * l).reshape([b, l, k, d]).narrow(2, 0, 1).reshape([b, l, d]);
         self.head(steps)
     }
 
@@ -292,7 +343,18 @@ impl TacStyleNet {
 
     /// Feeds one time step (state, tactile: [1, 1, ·]) and returns its action [1, state_dim].
     pub fn step(&self, cache: &mut Cache, state: Tensor<3>, tactile: Tensor<3>) -> Tensor<2> {
-        let mut x = self.step_tokens(state, tactile, cache.steps);
+        self.step_with_image(cache, state, tactile, None)
+    }
+
+    /// `step` with the step's image features [1, 1, image_dim].
+    pub fn step_with_image(
+        &self,
+        cache: &mut Cache,
+        state: Tensor<3>,
+        tactile: Tensor<3>,
+        image: Option<Tensor<3>>,
+    ) -> Tensor<2> {
+        let mut x = self.step_tokens(state, tactile, image, cache.steps);
         for (block, c) in self.blocks.iter().zip(cache.layers.iter_mut()) {
             x = block.forward_cached(x, c);
         }

@@ -245,6 +245,12 @@ pub fn train(
         (Method::Baseline, None) => return Err(ModelError::Data("baseline: no text embeddings given".into())),
         (_, _) => None,
     };
+    if preset.model.image_dim > 0 {
+        return Err(ModelError::Data(format!(
+            "the preset asks for {} image features per step, but the dataset has no image features",
+            preset.model.image_dim
+        )));
+    }
     let preset = &preset;
     let norm = Normalization::fit(&dataset.episodes, STATE_FLOOR, TACTILE_FLOOR)?;
     let mut prep = Prepared::new(&dataset.episodes, &norm, &preset.model, preset.train.align_len)?;

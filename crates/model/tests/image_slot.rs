@@ -1,0 +1,77 @@
+//! The optional image-feature slot of the policy network. In its own test binary: it draws
+//! from the device's shared random generator, which the bit-reproducibility tests must not share.
+
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::{Device, Tensor};
+use model::net::{block_causal_mask, TacStyleNet};
+use model::Preset;
+
+fn tiny(epochs: usize) -> Preset {
+    let mut p = Preset::load("default").unwrap();
+    p.model.d_model = 32;
+    p.model.n_layers = 1;
+    p.model.d_ff = 64;
+    p.model.gru_hidden = 16;
+    p.train.epochs = epochs;
+    p
+}
+
+/// Every parameter's values, in visiting order.
+fn net_values(net: &TacStyleNet) -> Vec<Vec<u32>> {
+    struct All(Vec<Vec<u32>>);
+    impl ModuleVisitor for All {
+        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
+            let v = p.val().into_data().try_to_vec::<f32>().unwrap();
+            self.0.push(v.iter().map(|x| x.to_bits()).collect());
+        }
+    }
+    let mut all = All(Vec::new());
+    net.visit(&mut all);
+    all.0
+}
+
+#[test]
+fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
+    use burn::tensor::{Distribution, TensorData};
+    let device = Device::default();
+    let plain = tiny(1);
+    let mut with_images = tiny(1);
+    with_images.model.image_dim = 4;
+    let a = model::train::init_network(&plain, 7, 3, 11, &device);
+    let b = model::train::init_network(&with_images, 7, 3, 11, &device);
+    // Absent: two tokens per step, and not a single extra (or different) parameter.
+    assert_eq!(a.tokens_per_step(), 2);
+    assert_eq!(b.tokens_per_step(), 3);
+    // The slot adds exactly its encoder (LayerNorm, two Linear layers: 6 tensors) and its type
+    // embedding; without it the network is the one it always was (the code path is skipped).
+    let (va, vb) = (net_values(&a), net_values(&b));
+    assert_eq!(vb.len(), va.len() + 7);
+    let mask2 = block_causal_mask(5, &device);
+    assert_eq!(mask2.dims(), [1, 1, 11, 11], "1 + 2L tokens without images");
+
+    // Present: cached stepping equals the full block-causal pass, and the image changes the action.
+    let l = 6;
+    let states = Tensor::<3>::random([1, l, 7], Distribution::Normal(0.0, 1.0), &device);
+    let tactile = Tensor::<3>::random([1, l, 3], Distribution::Normal(0.0, 1.0), &device);
+    let images = Tensor::<3>::random([1, l, 4], Distribution::Normal(0.0, 1.0), &device);
+    let z = Tensor::<2>::from_data(TensorData::new(vec![0.3f32], [1, 1]), &device);
+    let mask = model::net::block_causal_mask_k(l, 3, &device);
+    let full = b.forward_with_images(states.clone(), tactile.clone(), Some(images.clone()), z.clone(), &mask);
+    let full = full.into_data().try_to_vec::<f32>().unwrap();
+    let mut cache = b.start(z.clone());
+    for t in 0..l {
+        let step = b.step_with_image(
+            &mut cache,
+            states.clone().narrow(1, t, 1),
+            tactile.clone().narrow(1, t, 1),
+            Some(images.clone().narrow(1, t, 1)),
+        );
+        let step = step.into_data().try_to_vec::<f32>().unwrap();
+        for (k, v) in step.iter().enumerate() {
+            assert!((v - full[t * 7 + k]).abs() < 1e-4, "step {t}");
+        }
+    }
+    let other = b.forward_with_images(states, tactile, Some(images.mul_scalar(-1.0)), z, &mask);
+    let other = other.into_data().try_to_vec::<f32>().unwrap();
+    assert!(full.iter().zip(&other).any(|(x, y)| (x - y).abs() > 1e-4), "the image features must reach the actions");
+}
