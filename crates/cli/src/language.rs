@@ -89,8 +89,21 @@ pub struct AskArgs {
     pub json: bool,
 }
 
+/// Reasoners choose a learned z; a baseline has none (it embeds the prompt itself).
+fn require_latent(meta: &model::CheckpointMeta) -> Result<()> {
+    if meta.config.text.is_some() {
+        bail!(
+            "{} is a text-conditioned baseline: it has no style latent for a reasoner to choose; \
+             evaluate it with `tacstyle eval`, which embeds each prompt directly",
+            meta.dir.display()
+        );
+    }
+    Ok(())
+}
+
 pub fn ask(args: AskArgs) -> Result<()> {
     let meta = model::CheckpointMeta::load(&args.checkpoint)?;
+    require_latent(&meta)?;
     let labels = args.reasoner.labels()?;
     if let Some(z) = args.z_prev {
         if !z.is_finite() {
@@ -144,6 +157,7 @@ pub struct ChatArgs {
 pub fn chat(args: ChatArgs) -> Result<()> {
     crate::set_threads(1)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    require_latent(&runner.meta)?;
     let labels = args.reasoner.labels()?;
     let ctx = eval::experiment::style_context(&runner.meta, &labels)?.with_previous(args.z_prev);
     let reasoner = args.reasoner.build()?;

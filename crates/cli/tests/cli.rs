@@ -259,6 +259,11 @@ fn baseline_trains_and_evaluates() {
         assert_eq!(step2.contains("given that the previous style was"), !extra.is_empty(), "{step2}");
     }
 
+    // A baseline has no latent for a reasoner.
+    let run = tacstyle().args(["ask", "--prompt", "wipe firmly", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("baseline"));
+
     // --labels without the baseline, and the baseline without --labels, are refused.
     let run = tacstyle()
         .args(["train", "--labels", "3", "--data"])
