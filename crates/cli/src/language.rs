@@ -203,7 +203,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         let z_before = conv.context.current();
         let d = conv.ask(reasoner.as_ref(), prompt);
         let seed = args.seed + turn;
-        let r = eval::rollout(&mut runner, &mut env, &[d.z], seed, false)?;
+        let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], seed, false)?;
         let achieved = r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"));
         println!(
             "z {:.4} ({}) → achieved {achieved}, mean normal force {:.3} N — {}",
@@ -298,7 +298,7 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     };
     let opts = eval::experiment::EvalOptions { rollouts: args.rollouts, seed: args.seed };
     let bar = crate::progress(1, "evaluating");
-    let report = eval::experiment::evaluate(&mut runner, &mut env, &conditioner, &lines, &opts, |done, total| {
+    let report = eval::experiment::evaluate(&mut runner, env.as_mut(), &conditioner, &lines, &opts, |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     })?;

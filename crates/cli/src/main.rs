@@ -471,7 +471,7 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     }
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (z, what) in rows {
-        let r = eval::rollout(&mut runner, &mut env, &[z], args.seed, false)?;
+        let r = eval::rollout(&mut runner, env.as_mut(), &[z], args.seed, false)?;
         let achieved = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
         println!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
     }
@@ -484,7 +484,7 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     let mut achieved = Vec::new();
     for prompt in DEMO_CONVERSATION {
         let d = conv.ask(&reasoner, prompt);
-        let r = eval::rollout(&mut runner, &mut env, &[d.z], args.seed, false)?;
+        let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], args.seed, false)?;
         let a = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
         println!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.mean_tactile_normal);
         achieved.push(r.achieved_style.unwrap_or(f64::NAN));
@@ -645,7 +645,7 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
     let z = parse_z(&args.z)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
     let mut env = eval::env_for(&runner.meta.config.task)?;
-    let result = eval::rollout(&mut runner, &mut env, &z, args.seed, args.out.is_some())?;
+    let result = eval::rollout(&mut runner, env.as_mut(), &z, args.seed, args.out.is_some())?;
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&result)?;
         model::checkpoint::write_atomic(path, text.as_bytes())?;

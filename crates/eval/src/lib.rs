@@ -53,12 +53,12 @@ pub struct RolloutResult {
 }
 
 /// Frames counted as sweeping, as in the demonstrations.
-pub const SWEEP_THRESHOLD: f64 = 0.01;
+pub const SWEEP_THRESHOLD: f64 = sim::SWEEP_THRESHOLD;
 
 /// A simulator for the checkpoint's task.
-pub fn env_for(task: &str) -> Result<WipeEnv, EvalError> {
+pub fn env_for(task: &str) -> Result<Box<dyn Env>, EvalError> {
     match task.parse::<Task>() {
-        Ok(Task::Wipe) => Ok(WipeEnv::new(WipeSceneConfig::default())?),
+        Ok(Task::Wipe) => Ok(Box::new(WipeEnv::new(WipeSceneConfig::default())?)),
         Ok(Task::Fold) => Err(EvalError::Unsupported("the fold task is not simulated yet".into())),
         Err(e) => Err(EvalError::Unsupported(e)),
     }
@@ -103,7 +103,7 @@ pub fn rollout(
         });
     }
     let x0 = positions[0][0];
-    let achieved_style = sim::wipe_style(&positions, x0, SWEEP_THRESHOLD);
+    let achieved_style = env.episode_style();
     let sweep: Vec<usize> = (0..positions.len()).filter(|&i| positions[i][0] - x0 >= SWEEP_THRESHOLD).collect();
     let rows: Vec<usize> = if sweep.is_empty() { (0..tactile.len()).collect() } else { sweep };
     let mean_tactile_normal = rows.iter().map(|&i| tactile[i][0]).sum::<f64>() / rows.len() as f64;

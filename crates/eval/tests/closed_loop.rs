@@ -24,7 +24,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     let latents = runner.meta.latents.clone();
     let mut errors = Vec::new();
     for s in &latents.styles {
-        let r = eval::rollout(&mut runner, &mut env, &s.mean_z, 1, false).unwrap();
+        let r = eval::rollout(&mut runner, env.as_mut(), &s.mean_z, 1, false).unwrap();
         let achieved = r.achieved_style.expect("the rollout sweeps");
         errors.push((achieved - s.style_value).abs());
     }
@@ -35,7 +35,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     let heights: Vec<f64> = (0..7)
         .map(|i| {
             let z = lo + (hi - lo) * i as f64 / 6.0;
-            eval::rollout(&mut runner, &mut env, &[z], 1, false).unwrap().achieved_style.unwrap()
+            eval::rollout(&mut runner, env.as_mut(), &[z], 1, false).unwrap().achieved_style.unwrap()
         })
         .collect();
     let rising = heights.windows(2).all(|w| w[1] > w[0]);
@@ -48,7 +48,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     let reasoner = reason::BuiltinReasoner::default();
     let conditioner = eval::experiment::Conditioner::Latent { reasoner: &reasoner, context };
     let opts = eval::experiment::EvalOptions { rollouts: 1, seed: 0 };
-    let report = eval::experiment::evaluate(&mut runner, &mut env, &conditioner, &lines, &opts, |_, _| {}).unwrap();
+    let report = eval::experiment::evaluate(&mut runner, env.as_mut(), &conditioner, &lines, &opts, |_, _| {}).unwrap();
     assert_eq!(report.prompts_absolute, 56);
     let err = report.mean_abs_error_fraction.unwrap();
     let right = report.relative_right_direction_fraction.unwrap();

@@ -154,6 +154,9 @@ pub trait Env {
     fn step(&mut self, command: &[f64]) -> Result<Observation, SimError>;
     /// The command actually applied at the last step (after the safety filter).
     fn last_command(&self) -> &[f64];
+    /// The task's style measure of the episode since the last reset, in its physical unit
+    /// (wipe: mean grasp height above the table over the sweep); `None` while undefined.
+    fn episode_style(&self) -> Option<f64>;
 }
 
 #[cfg(test)]

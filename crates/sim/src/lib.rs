@@ -14,4 +14,4 @@ pub mod wipe;
 
 pub use demo::{derive_seed, Recorder, Recording, WipeDemoConfig, WipeDemonstrator};
 pub use env::{Env, JointLimits, Observation, SimError, Task};
-pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
+pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, SWEEP_THRESHOLD, TABLE_TOP};

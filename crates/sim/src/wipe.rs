@@ -203,6 +203,8 @@ pub struct WipeEnv {
     expected_time: f64,
     physics_steps: u64,
     physics_time: std::time::Duration,
+    /// Grasp positions since the last reset (for the style measure).
+    track: Vec<[f64; 3]>,
 }
 
 fn id(model: &MjModel, kind: MjtObjBase, kind_name: &'static str, name: &str) -> Result<usize, SimError> {
@@ -260,6 +262,7 @@ impl WipeEnv {
             expected_time: 0.0,
             physics_steps: 0,
             physics_time: std::time::Duration::ZERO,
+            track: Vec::new(),
         };
         env.reset(0)?;
         Ok(env)
@@ -434,6 +437,8 @@ impl Env for WipeEnv {
         let tactile = if settle > 0 { self.advance(settle)? } else { self.tactile_now() };
         let obs = self.observe(tactile);
         obs.validate()?;
+        self.track.clear();
+        self.track.push(obs.grasp_pos);
         Ok(obs)
     }
 
@@ -444,13 +449,22 @@ impl Env for WipeEnv {
         let tactile = self.advance(self.substeps)?;
         let obs = self.observe(tactile);
         obs.validate()?;
+        self.track.push(obs.grasp_pos);
         Ok(obs)
     }
 
     fn last_command(&self) -> &[f64] {
         &self.command
     }
+
+    fn episode_style(&self) -> Option<f64> {
+        let x0 = self.track.first()?[0];
+        wipe_style(&self.track, x0, SWEEP_THRESHOLD)
+    }
 }
+
+/// A rollout sweeps once its grasp x has moved this far (m) from where it started.
+pub const SWEEP_THRESHOLD: f64 = 0.01;
 
 /// The wiping style of a rollout: the mean grasp-frame height above the table (m) over the
 /// sweep, i.e. over the frames whose grasp x has moved at least `sweep_threshold` past

@@ -145,3 +145,18 @@ fn invalid_scene_config_is_a_clear_error() {
     let err = WipeEnv::new(cfg).err().expect("rejected").to_string();
     assert!(err.contains("cloth_mass"), "{err}");
 }
+
+#[test]
+fn the_env_measures_the_style_of_its_own_episode() {
+    let mut e = env();
+    e.reset(1).unwrap();
+    assert_eq!(e.episode_style(), None, "no sweep yet");
+    let demo = WipeDemonstrator::new(WipeDemoConfig { height_noise: 0.0, ..Default::default() });
+    let rec = demo.demonstrate(&mut e, 0.1, 1).unwrap();
+    let style = e.episode_style().expect("the demonstration swept");
+    assert!((style - 0.1).abs() < 0.005, "{style}");
+    let x0 = rec.grasp_pos[0][0];
+    assert_eq!(Some(style), wipe_style(&rec.grasp_pos, x0, sim::SWEEP_THRESHOLD));
+    e.reset(2).unwrap();
+    assert_eq!(e.episode_style(), None, "reset starts a new episode");
+}
