@@ -1,34 +1,12 @@
 //! The optional image-feature slot of the policy network. In its own test binary: it draws
-//! from the device's shared random generator, which the bit-reproducibility tests must not share.
+//! from the device's shared random generator, which the bit-reproducibility tests must not share
+//! (within `training.rs` the tests take `common::serial()` for the same reason).
 
-use burn::module::{Module, ModuleVisitor, Param};
+mod common;
+
 use burn::tensor::{Device, Tensor};
-use model::net::{block_causal_mask, TacStyleNet};
-use model::Preset;
-
-fn tiny(epochs: usize) -> Preset {
-    let mut p = Preset::load("default").unwrap();
-    p.model.d_model = 32;
-    p.model.n_layers = 1;
-    p.model.d_ff = 64;
-    p.model.gru_hidden = 16;
-    p.train.epochs = epochs;
-    p
-}
-
-/// Every parameter's values, in visiting order.
-fn net_values(net: &TacStyleNet) -> Vec<Vec<u32>> {
-    struct All(Vec<Vec<u32>>);
-    impl ModuleVisitor for All {
-        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-            let v = p.val().into_data().try_to_vec::<f32>().unwrap();
-            self.0.push(v.iter().map(|x| x.to_bits()).collect());
-        }
-    }
-    let mut all = All(Vec::new());
-    net.visit(&mut all);
-    all.0
-}
+use common::{net_values, tiny};
+use model::net::block_causal_mask;
 
 #[test]
 fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {

@@ -1,12 +1,15 @@
 //! Training on real wiping demonstrations: gradients, the proportionality loss, checkpoints,
 //! resume, and cached inference.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
+use common::{net_values, tiny};
 use model::net::{block_causal_mask, TacStyleNet};
 use model::train::{losses, STATE_FLOOR, TACTILE_FLOOR};
 use model::{Method, Normalization, PolicyRunner, Prepared, Preset, TrainOptions};
@@ -28,18 +31,6 @@ fn dataset() -> &'static (tempfile::TempDir, PathBuf, data::Dataset) {
     })
 }
 
-/// The default preset, shrunk for fast tests.
-fn tiny(epochs: usize) -> Preset {
-    let mut p = Preset::load("default").unwrap();
-    p.model.d_model = 32;
-    p.model.n_layers = 1;
-    p.model.d_ff = 64;
-    p.model.gru_hidden = 16;
-    p.train.epochs = epochs;
-    p.train.checkpoint_every = 2;
-    p
-}
-
 struct GradCheck<'a> {
     grads: &'a GradientsParams,
     missing: Vec<String>,
@@ -59,6 +50,7 @@ impl ModuleVisitor for GradCheck<'_> {
 
 #[test]
 fn every_parameter_receives_a_gradient() {
+    let _serial = common::serial();
     let (_, _, ds) = dataset();
     let preset = tiny(1);
     let device = Device::default().autodiff();
@@ -88,6 +80,7 @@ fn train(preset: &Preset, method: Method, out: &Path, resume: bool, stop_after: 
 
 #[test]
 fn proportionality_loss_decreases_when_lambda_is_positive() {
+    let _serial = common::serial();
     let mut preset = tiny(12);
     preset.train.lambda_prop = 1.0;
     let tmp = tempfile::tempdir().unwrap();
@@ -103,6 +96,7 @@ fn proportionality_loss_decreases_when_lambda_is_positive() {
 
 #[test]
 fn checkpoint_folder_holds_weights_config_normalization_and_latents() {
+    let _serial = common::serial();
     let tmp = tempfile::tempdir().unwrap();
     train(&tiny(3), Method::Ours, tmp.path(), false, None);
     for f in ["model.safetensors", "config.json", "normalization.json", "latents.json"] {
@@ -129,20 +123,12 @@ fn weights(dir: &Path) -> Vec<Vec<u32>> {
     let device = Device::default();
     let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
     net.load_from(&mut SafetensorsStore::from_file(dir.join("model.safetensors"))).unwrap();
-    struct All(Vec<Vec<u32>>);
-    impl ModuleVisitor for All {
-        fn visit_float<const D: usize>(&mut self, p: &Param<Tensor<D>>) {
-            let v = p.val().into_data().try_to_vec::<f32>().unwrap();
-            self.0.push(v.iter().map(|x| x.to_bits()).collect());
-        }
-    }
-    let mut all = All(Vec::new());
-    net.visit(&mut all);
-    all.0
+    net_values(&net)
 }
 
 #[test]
 fn resuming_an_interrupted_run_ends_at_the_same_weights() {
+    let _serial = common::serial();
     let preset = tiny(6);
     let whole = tempfile::tempdir().unwrap();
     train(&preset, Method::Ours, whole.path(), false, None);
@@ -165,6 +151,7 @@ fn resuming_an_interrupted_run_ends_at_the_same_weights() {
 
 #[test]
 fn cached_inference_matches_full_recompute_and_rejects_nan() {
+    let _serial = common::serial();
     let tmp = tempfile::tempdir().unwrap();
     train(&tiny(2), Method::Ours, tmp.path(), false, None);
     let (_, _, ds) = dataset();
@@ -193,6 +180,7 @@ fn cached_inference_matches_full_recompute_and_rejects_nan() {
 
 #[test]
 fn a_malformed_checkpoint_is_a_clear_error() {
+    let _serial = common::serial();
     let tmp = tempfile::tempdir().unwrap();
     train(&tiny(1), Method::Ours, tmp.path(), false, None);
     std::fs::write(tmp.path().join("latents.json"), "{").unwrap();
