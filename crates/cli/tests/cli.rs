@@ -68,10 +68,10 @@ fn bad_inputs_give_clear_errors() {
     assert!(err.contains("cloth_mas") && !err.contains("panicked"), "{err}");
 }
 
-/// A tiny trained checkpoint (2 demonstrations, 3 epochs): enough to exercise the commands.
-fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
+/// One demonstration per height, with a short settle: a dataset in seconds.
+fn tiny_demos(tmp: &std::path::Path, heights: &str) -> std::path::PathBuf {
     let cfg = tmp.join("wipe.toml");
-    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    std::fs::write(&cfg, format!("[demo]\nheights = {heights}\n\n[scene]\nsettle_steps = 300\n")).unwrap();
     let ds = tmp.join("ds");
     let run = tacstyle()
         .args(["demos", "wipe", "--per-style", "1", "--config"])
@@ -81,6 +81,12 @@ fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
         .output()
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    ds
+}
+
+/// A tiny trained checkpoint (2 demonstrations, 3 epochs): enough to exercise the commands.
+fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
+    let ds = tiny_demos(tmp, "[0.05, 0.15]");
     let ck = tmp.join("ck");
     let run = tacstyle().args(["train", "--epochs", "3", "--data"]).arg(&ds).arg("--out").arg(&ck).output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
@@ -204,17 +210,7 @@ fn ask_chat_and_eval_end_to_end() {
 #[test]
 fn baseline_trains_and_evaluates() {
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = tmp.path().join("wipe.toml");
-    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.1, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
-    let ds = tmp.path().join("ds");
-    let run = tacstyle()
-        .args(["demos", "wipe", "--per-style", "1", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&ds)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let ds = tiny_demos(tmp.path(), "[0.05, 0.1, 0.15]");
     let ck = tmp.path().join("b3");
     let run = tacstyle()
         .args(["train", "--method", "baseline", "--labels", "3", "--epochs", "3", "--data"])

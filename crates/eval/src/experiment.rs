@@ -83,14 +83,14 @@ impl Conditioner<'_> {
     }
 }
 
+/// The item whose style value (`value`) is nearest to `style`.
+fn nearest<'a, T>(items: impl IntoIterator<Item = &'a T>, style: f64, value: impl Fn(&T) -> f64) -> Option<&'a T> {
+    items.into_iter().min_by(|a, b| (value(a) - style).abs().total_cmp(&(value(b) - style).abs()))
+}
+
 /// The label of the labelled style nearest to `style`.
 fn nearest_label<'l>(labels: &'l Labels, task: &str, style: f64) -> Option<&'l str> {
-    labels
-        .lines
-        .iter()
-        .filter(|l| l.task == task)
-        .min_by(|a, b| (a.style - style).abs().total_cmp(&(b.style - style).abs()))
-        .map(|l| l.label.as_str())
+    nearest(labels.lines.iter().filter(|l| l.task == task), style, |l| l.style).map(|l| l.label.as_str())
 }
 
 /// Settings of one evaluation.
@@ -300,14 +300,8 @@ pub fn evaluate(
                 };
                 let (start_z, start_text, start_condition) = match conditioner {
                     Conditioner::Latent { .. } => {
-                        let z = l
-                            .styles
-                            .iter()
-                            .min_by(|a, b| {
-                                (a.style_value - start_style).abs().total_cmp(&(b.style_value - start_style).abs())
-                            })
-                            .map(|s| s.mean_z[0])
-                            .unwrap_or(if start_style == l.z_min_style { l.z_min } else { l.z_max });
+                        // `l.styles` is not empty (checked above, for the style range).
+                        let z = nearest(&l.styles, start_style, |s| s.style_value).map_or(l.z_min, |s| s.mean_z[0]);
                         (Some(z), None, vec![z])
                     }
                     Conditioner::Text { encoder, .. } => {
@@ -315,16 +309,8 @@ pub fn evaluate(
                             .config
                             .text
                             .as_ref()
-                            .and_then(|t| {
-                                t.labelled
-                                    .iter()
-                                    .min_by(|a, b| {
-                                        (a.style_value - start_style)
-                                            .abs()
-                                            .total_cmp(&(b.style_value - start_style).abs())
-                                    })
-                                    .and_then(|s| s.labels.first().cloned())
-                            })
+                            .and_then(|t| nearest(&t.labelled, start_style, |s| s.style_value))
+                            .and_then(|s| s.labels.first().cloned())
                             .ok_or_else(|| EvalError::Unsupported("the baseline checkpoint has no labels".into()))?;
                         let z = embed(encoder, &label)?;
                         (None, Some(label), z)

@@ -38,14 +38,13 @@ fn check(field: &'static str, values: &[f64], expected: usize) -> Result<(), Mod
 
 impl PolicyRunner {
     pub fn load(dir: &Path) -> Result<Self, ModelError> {
-        let meta_check = CheckpointMeta::load(dir)?;
-        if meta_check.config.preset.model.image_dim > 0 {
+        let meta = CheckpointMeta::load(dir)?;
+        if meta.config.preset.model.image_dim > 0 {
             return Err(ModelError::Checkpoint(format!(
                 "{}: the policy takes image features, which the runner does not feed yet",
                 dir.display()
             )));
         }
-        let meta = CheckpointMeta::load(dir)?;
         let device = Device::default();
         let c = &meta.config;
         let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
