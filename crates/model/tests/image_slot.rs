@@ -10,6 +10,7 @@ use model::net::block_causal_mask;
 
 #[test]
 fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
+    let _serial = common::serial();
     use burn::tensor::{Distribution, TensorData};
     let device = Device::default();
     let plain = tiny(1);
