@@ -11,7 +11,9 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
-use sim::{WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig};
+use sim::{
+    FoldDemoConfig, FoldDemonstrator, FoldSceneConfig, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig,
+};
 
 #[derive(Parser)]
 #[command(name = "tacstyle", version, about = "Tune how a tactile robot policy does its task, in plain language")]
@@ -64,17 +66,19 @@ enum Command {
 #[derive(Subcommand)]
 enum DemosTask {
     /// The wiping task: five heights, six demonstrations each by default.
-    Wipe(WipeDemosArgs),
+    Wipe(DemosArgs),
+    /// The folding task: tightness 0.0, 0.5 and 1.0, five demonstrations each by default.
+    Fold(DemosArgs),
 }
 
 #[derive(Args)]
-struct WipeDemosArgs {
+struct DemosArgs {
     /// Output dataset folder.
     #[arg(long)]
     out: PathBuf,
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Demonstrations per style (default from the config: 6).
+    /// Demonstrations per style (default from the config: wipe 6, fold 5).
     #[arg(long)]
     per_style: Option<usize>,
     /// TOML file with [scene] and [demo] tables overriding the defaults.
@@ -194,9 +198,17 @@ struct WipeConfigFile {
     demo: WipeDemoConfig,
 }
 
-fn load_wipe_config(path: Option<&Path>) -> Result<WipeConfigFile> {
+/// `[scene]` and `[demo]` of a folding config file.
+#[derive(Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct FoldConfigFile {
+    scene: FoldSceneConfig,
+    demo: FoldDemoConfig,
+}
+
+fn load_config<T: Default + serde::de::DeserializeOwned>(path: Option<&Path>) -> Result<T> {
     let Some(path) = path else {
-        return Ok(WipeConfigFile::default());
+        return Ok(T::default());
     };
     let text = std::fs::read_to_string(path).with_context(|| format!("reading config {}", path.display()))?;
     toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))
@@ -220,14 +232,35 @@ fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -
     let t0 = Instant::now();
     let recordings = demonstrator.generate(&cfg.scene, seed, |done, _| bar.set_position(done as u64))?;
     bar.finish_and_clear();
+    write_demos(&recordings, seed, out, overwrite, t0)
+}
+
+fn generate_fold(cfg: &FoldConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
+    let demonstrator = FoldDemonstrator::new(cfg.demo.clone());
+    let total = cfg.demo.levels.len() * cfg.demo.per_style;
+    let bar = progress(total, "demonstrations");
+    let t0 = Instant::now();
+    let recordings = demonstrator.generate(&cfg.scene, seed, |done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    write_demos(&recordings, seed, out, overwrite, t0)
+}
+
+fn write_demos(
+    recordings: &[sim::Recording],
+    seed: u64,
+    out: &Path,
+    overwrite: bool,
+    t0: Instant,
+) -> Result<data::Dataset> {
     tracing::info!(episodes = recordings.len(), seconds = t0.elapsed().as_secs_f64(), "generated");
-    let dataset = data::dataset_from_recordings(&recordings, seed)?;
+    let dataset = data::dataset_from_recordings(recordings, seed)?;
     dataset.write(out, overwrite).with_context(|| format!("writing dataset {}", out.display()))?;
     Ok(dataset)
 }
 
-/// Per-style summary rows: style value, label, episodes, mean length, mean measured style, mean
-/// tactile normal force over the sweep.
+/// Per-style summary rows: style value, label, episodes, mean length, mean measured style, the
+/// task's tactile summary (`sim::Task::tactile_summary`) and the mean normal force over whole
+/// episodes.
 #[derive(Serialize)]
 struct StyleSummary {
     style_value: f64,
@@ -235,11 +268,24 @@ struct StyleSummary {
     episodes: usize,
     mean_length: f64,
     mean_measured_style: f64,
-    mean_tactile_normal_sweep: f64,
+    tactile_summary: f64,
     mean_tactile_normal_episode: f64,
 }
 
-fn summarize(ds: &data::Dataset) -> Vec<StyleSummary> {
+/// The dataset's task (datasets store its name).
+fn dataset_task(ds: &data::Dataset) -> Result<sim::Task> {
+    ds.meta.task.parse::<sim::Task>().map_err(|e| anyhow::anyhow!("dataset task: {e}"))
+}
+
+fn episode_normal(task: sim::Task, e: &data::Episode) -> f64 {
+    if e.tactile.is_empty() {
+        return 0.0;
+    }
+    let rows = e.tactile.iter().map(|r| task.frame_normal(&r.iter().map(|&v| v as f64).collect::<Vec<_>>()));
+    rows.sum::<f64>() / e.tactile.len() as f64
+}
+
+fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary> {
     let mut styles: Vec<f64> = Vec::new();
     for e in &ds.episodes {
         if !styles.contains(&e.style_value) {
@@ -252,21 +298,21 @@ fn summarize(ds: &data::Dataset) -> Vec<StyleSummary> {
         .map(|&s| {
             let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| e.style_value == s).collect();
             let n = eps.len() as f64;
-            let sweep = |e: &data::Episode| e.mean_tactile(0, &e.sweep_frames(0.01));
             StyleSummary {
                 style_value: s,
                 label: eps[0].style_label.clone(),
                 episodes: eps.len(),
                 mean_length: eps.iter().map(|e| e.len() as f64).sum::<f64>() / n,
                 mean_measured_style: eps.iter().map(|e| e.style_measured).sum::<f64>() / n,
-                mean_tactile_normal_sweep: eps.iter().map(|e| sweep(e)).sum::<f64>() / n,
-                mean_tactile_normal_episode: eps.iter().map(|e| e.mean_tactile(0, &[])).sum::<f64>() / n,
+                tactile_summary: eps.iter().map(|e| e.tactile_summary(task)).sum::<f64>() / n,
+                mean_tactile_normal_episode: eps.iter().map(|e| episode_normal(task, e)).sum::<f64>() / n,
             }
         })
         .collect()
 }
 
-fn print_summary(ds: &data::Dataset, dir: &Path) {
+fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
+    let task = dataset_task(ds)?;
     println!(
         "{}: task {}, {} episodes, {} frames at {} Hz, style unit {}",
         dir.display(),
@@ -276,11 +322,12 @@ fn print_summary(ds: &data::Dataset, dir: &Path) {
         ds.fps,
         ds.meta.style_unit
     );
+    println!("tactile summary: {}", task.tactile_summary_name());
     println!(
         "{:>8}  {:<18} {:>4} {:>7} {:>10} {:>14} {:>14}",
-        "style", "label", "eps", "length", "measured", "normal sweep N", "normal all N"
+        "style", "label", "eps", "length", "measured", "tactile N", "normal all N"
     );
-    for s in summarize(ds) {
+    for s in summarize(ds, task) {
         println!(
             "{:>8.3}  {:<18} {:>4} {:>7.1} {:>10.4} {:>14.3} {:>14.3}",
             s.style_value,
@@ -288,14 +335,16 @@ fn print_summary(ds: &data::Dataset, dir: &Path) {
             s.episodes,
             s.mean_length,
             s.mean_measured_style,
-            s.mean_tactile_normal_sweep,
+            s.tactile_summary,
             s.mean_tactile_normal_episode
         );
     }
+    Ok(())
 }
 
 fn inspect(dir: &Path, json: bool) -> Result<()> {
     let ds = data::Dataset::read(dir)?;
+    let task = dataset_task(&ds)?;
     if json {
         let episodes: Vec<serde_json::Value> = ds
             .episodes
@@ -307,7 +356,7 @@ fn inspect(dir: &Path, json: bool) -> Result<()> {
                     "style_label": e.style_label,
                     "style_measured": e.style_measured,
                     "length": e.len(),
-                    "mean_tactile_normal_sweep": e.mean_tactile(0, &e.sweep_frames(0.01)),
+                    "tactile_summary": e.tactile_summary(task),
                 })
             })
             .collect();
@@ -316,15 +365,16 @@ fn inspect(dir: &Path, json: bool) -> Result<()> {
             "fps": ds.fps,
             "total_episodes": ds.episodes.len(),
             "total_frames": ds.total_frames(),
-            "styles": summarize(&ds),
+            "tactile_summary": task.tactile_summary_name(),
+            "styles": summarize(&ds, task),
             "episodes": episodes,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    print_summary(&ds, dir);
+    print_summary(&ds, dir)?;
     println!();
-    println!("{:>4} {:>8} {:>7} {:>10} {:>14}", "ep", "style", "length", "measured", "normal sweep N");
+    println!("{:>4} {:>8} {:>7} {:>10} {:>14}", "ep", "style", "length", "measured", "tactile N");
     for e in &ds.episodes {
         println!(
             "{:>4} {:>8.3} {:>7} {:>10.4} {:>14.3}",
@@ -332,7 +382,7 @@ fn inspect(dir: &Path, json: bool) -> Result<()> {
             e.style_value,
             e.len(),
             e.style_measured,
-            e.mean_tactile(0, &e.sweep_frames(0.01))
+            e.tactile_summary(task)
         );
     }
     Ok(())
@@ -408,13 +458,20 @@ fn run(command: Command) -> Result<()> {
     match command {
         Command::Demo(args) => demo_cmd(args),
         Command::Demos { task: DemosTask::Wipe(args) } => {
-            let mut cfg = load_wipe_config(args.config.as_deref())?;
+            let mut cfg: WipeConfigFile = load_config(args.config.as_deref())?;
             if let Some(k) = args.per_style {
                 cfg.demo.per_style = k;
             }
             let ds = generate_wipe(&cfg, args.seed, &args.out, args.overwrite)?;
-            print_summary(&ds, &args.out);
-            Ok(())
+            print_summary(&ds, &args.out)
+        }
+        Command::Demos { task: DemosTask::Fold(args) } => {
+            let mut cfg: FoldConfigFile = load_config(args.config.as_deref())?;
+            if let Some(k) = args.per_style {
+                cfg.demo.per_style = k;
+            }
+            let ds = generate_fold(&cfg, args.seed, &args.out, args.overwrite)?;
+            print_summary(&ds, &args.out)
         }
         Command::Inspect { dir, json } => inspect(&dir, json),
         Command::Bench { what: BenchWhat::Sim { per_style, json } } => bench_sim(per_style, json),
@@ -444,7 +501,7 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     println!("1. scripted wiping demonstrations in MuJoCo, written as a LeRobot v3 dataset");
     let data_dir = args.out.join("demos");
     let ds = generate_wipe(&cfg, args.seed, &data_dir, true)?;
-    print_summary(&ds, &data_dir);
+    print_summary(&ds, &data_dir)?;
     println!("\n2. training the style encoder and policy (ours, default preset, one core)");
     let preset = model::Preset::load("default")?;
     let ckpt = args.out.join("ours");

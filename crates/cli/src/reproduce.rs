@@ -44,20 +44,16 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     let t0 = Instant::now();
     let tasks: Vec<String> = match args.task.as_str() {
         "wipe" => vec!["wipe".into()],
-        "fold" => bail!("the fold task is not simulated yet, so it cannot be reproduced"),
-        "all" => {
-            eprintln!("warning: the fold task is not simulated yet; reproducing wipe only");
-            vec!["wipe".into()]
-        }
+        "fold" => vec!["fold".into()],
+        "all" => vec!["wipe".into(), "fold".into()],
         other => bail!("--task {other}: expected wipe, fold or all"),
     };
-    let seeds = args.seeds.unwrap_or(if args.quick { 3 } else { 10 });
-    if seeds == 0 {
+    if args.seeds == Some(0) {
         bail!("--seeds must be at least 1");
     }
     let opts = ReproduceOptions {
         tasks,
-        seeds,
+        seeds: args.seeds,
         quick: args.quick,
         rollouts: args.rollouts.unwrap_or(if args.quick { 1 } else { 3 }).max(1),
         phrasings: args.quick.then_some(4),

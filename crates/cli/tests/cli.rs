@@ -30,8 +30,8 @@ fn demos_then_inspect_json() {
     assert_eq!(v["total_episodes"], 2);
     let styles = v["styles"].as_array().unwrap();
     assert_eq!(styles[0]["style_value"], 0.05);
-    let firm = styles[0]["mean_tactile_normal_sweep"].as_f64().unwrap();
-    let light = styles[1]["mean_tactile_normal_sweep"].as_f64().unwrap();
+    let firm = styles[0]["tactile_summary"].as_f64().unwrap();
+    let light = styles[1]["tactile_summary"].as_f64().unwrap();
     assert!(firm > light + 0.05, "firm {firm} vs light {light}");
 
     // A second write to the same folder is refused unless asked for.

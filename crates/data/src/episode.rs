@@ -55,13 +55,12 @@ impl Episode {
         }
     }
 
-    /// Frames of the wiping sweep: the grasp has moved at least `threshold` (m) along +x from
-    /// where the episode started.
-    pub fn sweep_frames(&self, threshold: f32) -> Vec<usize> {
-        let Some(first) = self.grasp_pos.first() else {
-            return Vec::new();
-        };
-        (0..self.len()).filter(|&t| self.grasp_pos[t][0] - first[0] >= threshold).collect()
+    /// The task's tactile summary of this episode ([`sim::Task::tactile_summary`]), in newtons.
+    pub fn tactile_summary(&self, task: sim::Task) -> f64 {
+        let tactile: Vec<Vec<f64>> = self.tactile.iter().map(|r| r.iter().map(|&v| v as f64).collect()).collect();
+        let grasp: Vec<[f64; 3]> =
+            self.grasp_pos.iter().map(|p| [0, 1, 2].map(|i| p.get(i).copied().unwrap_or(f32::NAN) as f64)).collect();
+        task.tactile_summary(&tactile, &grasp)
     }
 
     /// Mean of tactile channel `channel` over the given frames (all frames when empty).

@@ -8,7 +8,7 @@ pub mod figures;
 pub mod reproduce;
 
 use serde::Serialize;
-use sim::{Env, Observation, SimError, Task, WipeEnv, WipeSceneConfig};
+use sim::{Env, FoldEnv, FoldSceneConfig, Observation, SimError, Task, WipeEnv, WipeSceneConfig};
 
 #[derive(Debug, thiserror::Error)]
 pub enum EvalError {
@@ -38,28 +38,29 @@ pub struct RolloutResult {
     pub task: String,
     pub z: Vec<f64>,
     pub seed: u64,
-    /// The task's style measure (wipe: mean grasp height above the table over the sweep, m);
-    /// `None` when the rollout never reached the sweep.
+    /// The task's style measure (wipe: mean grasp height above the table over the sweep, m;
+    /// fold: tightness from the final grasp-point separation); `None` while undefined (a wiping
+    /// rollout that never reached the sweep).
     pub achieved_style: Option<f64>,
     pub style_unit: String,
-    /// Mean tactile normal force (N) over the sweep (over the whole rollout if there was none).
+    /// The task's tactile summary (N), [`Task::tactile_summary`]: wipe, the mean pad normal force
+    /// over the sweep (the whole rollout if there was none); fold, the mean taxel force over the
+    /// last 0.5 s.
     pub mean_tactile_normal: f64,
     /// Mean of each tactile channel over the whole rollout (N).
     pub mean_tactile: Vec<f64>,
+    /// Largest per-frame normal force ([`Task::frame_normal`]) of the rollout (N).
     pub max_tactile_normal: f64,
     pub steps: usize,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub frames: Vec<Frame>,
 }
 
-/// Frames counted as sweeping, as in the demonstrations.
-pub const SWEEP_THRESHOLD: f64 = sim::SWEEP_THRESHOLD;
-
 /// A simulator for the checkpoint's task.
 pub fn env_for(task: &str) -> Result<Box<dyn Env>, EvalError> {
     match task.parse::<Task>() {
         Ok(Task::Wipe) => Ok(Box::new(WipeEnv::new(WipeSceneConfig::default())?)),
-        Ok(Task::Fold) => Err(EvalError::Unsupported("the fold task is not simulated yet".into())),
+        Ok(Task::Fold) => Ok(Box::new(FoldEnv::new(FoldSceneConfig::default())?)),
         Err(e) => Err(EvalError::Unsupported(e)),
     }
 }
@@ -102,14 +103,12 @@ pub fn rollout(
             command: env.last_command().to_vec(),
         });
     }
-    let x0 = positions[0][0];
+    let task = env.task();
     let achieved_style = env.episode_style();
-    let sweep: Vec<usize> = (0..positions.len()).filter(|&i| positions[i][0] - x0 >= SWEEP_THRESHOLD).collect();
-    let rows: Vec<usize> = if sweep.is_empty() { (0..tactile.len()).collect() } else { sweep };
-    let mean_tactile_normal = rows.iter().map(|&i| tactile[i][0]).sum::<f64>() / rows.len() as f64;
+    let mean_tactile_normal = task.tactile_summary(&tactile, &positions);
     let dims = tactile[0].len();
     let mean_tactile = (0..dims).map(|k| tactile.iter().map(|r| r[k]).sum::<f64>() / tactile.len() as f64).collect();
-    let max_tactile_normal = tactile.iter().map(|r| r[0]).fold(f64::NEG_INFINITY, f64::max);
+    let max_tactile_normal = tactile.iter().map(|r| task.frame_normal(r)).fold(f64::NEG_INFINITY, f64::max);
     Ok(RolloutResult {
         task: env.task().name().into(),
         z: z.to_vec(),

@@ -103,12 +103,25 @@ impl Job {
 #[derive(Clone, Debug, Serialize)]
 pub struct ReproduceOptions {
     pub tasks: Vec<String>,
-    pub seeds: usize,
+    /// Seeds per task; `None`: the paper's (10 for wipe, 5 for fold), or 3 with `quick`.
+    pub seeds: Option<usize>,
     pub quick: bool,
     pub rollouts: usize,
     /// Phrasings per absolute target (`None`: all in the corpus).
     pub phrasings: Option<usize>,
     pub out: PathBuf,
+}
+
+impl ReproduceOptions {
+    /// How many seeds `task` runs.
+    pub fn seeds_for(&self, task: &str) -> usize {
+        match (self.seeds, self.quick, task) {
+            (Some(n), _, _) => n,
+            (None, true, _) => 3,
+            (None, false, "fold") => 5,
+            (None, false, _) => 10,
+        }
+    }
 }
 
 /// The prompt file of a task's experiment: absolute prompts (the first `phrasings` per target, in
@@ -157,7 +170,7 @@ pub fn seed_dir(out: &Path, task: &str, seed: usize) -> PathBuf {
 pub fn task_styles(task: &str) -> Result<usize, EvalError> {
     match task {
         "wipe" => Ok(sim::WipeDemoConfig::default().heights.len()),
-        "fold" => Err(EvalError::Unsupported("the fold task is not simulated yet".into())),
+        "fold" => Ok(sim::FoldDemoConfig::default().levels.len()),
         other => Err(EvalError::Unsupported(format!("unknown task {other}"))),
     }
 }
@@ -169,7 +182,7 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
     for task in &opts.tasks {
         let prompts = opts.out.join(format!("prompts-{task}.jsonl"));
         let n_styles = task_styles(task)?;
-        for seed in 0..opts.seeds {
+        for seed in 0..opts.seeds_for(task) {
             let dir = seed_dir(&opts.out, task, seed);
             let demos = dir.join("demos");
             let demo_job = jobs.len();
@@ -398,11 +411,12 @@ pub fn aggregate(
     std::fs::create_dir_all(&fig_dir).map_err(|e| EvalError::Io { path: fig_dir.clone(), source: e })?;
     for task in &opts.tasks {
         let n_styles = task_styles(task)?;
+        let seeds = opts.seeds_for(task);
         let mut methods_out = Vec::new();
         let mut relative = Vec::new();
         let mut unit = String::new();
         for m in methods(n_styles) {
-            let evals: Vec<Value> = (0..opts.seeds)
+            let evals: Vec<Value> = (0..seeds)
                 .map(|s| read_value(&seed_dir(&opts.out, task, s).join(m.key()).join("eval.json")))
                 .collect::<Result<_, _>>()?;
             unit = evals.first().and_then(|e| e["style_unit"].as_str()).unwrap_or_default().to_string();
@@ -419,7 +433,7 @@ pub fn aggregate(
             });
             relative.extend(relative_curves(&m.display(), &evals));
             if matches!(m, Method::Baseline(_)) {
-                let evals: Vec<Value> = (0..opts.seeds)
+                let evals: Vec<Value> = (0..seeds)
                     .map(|s| {
                         read_value(&seed_dir(&opts.out, task, s).join(m.key()).join("eval-relative-baseline.json"))
                     })
@@ -434,7 +448,7 @@ pub fn aggregate(
             .collect();
         figs.extend(figures::style_error(
             &fig_dir.join(format!("style_error_{task}")),
-            &format!("{task}: style error (mean ± SE over {} seeds)", opts.seeds),
+            &format!("{task}: style error (mean ± SE over {seeds} seeds)"),
             &format!("|target - achieved| ({unit})"),
             &bars,
         )?);
@@ -465,7 +479,7 @@ pub fn aggregate(
         // Learned latent of the training demonstrations against their true style (Ours, Ours−P).
         let mut pts = Vec::new();
         for m in [Method::Ours, Method::OursP] {
-            for s in 0..opts.seeds {
+            for s in 0..seeds {
                 let l: model::Latents = model::checkpoint::read_json(
                     &seed_dir(&opts.out, task, s).join(m.key()).join(model::checkpoint::LATENTS_FILE),
                 )?;
@@ -525,7 +539,7 @@ pub fn aggregate(
         tasks.push(TaskSummary {
             task: task.clone(),
             style_unit: unit,
-            seeds: opts.seeds,
+            seeds,
             methods: methods_out,
             relative,
             figures: figs.iter().map(|p| p.strip_prefix(&opts.out).unwrap_or(p).display().to_string()).collect(),
@@ -543,9 +557,8 @@ pub fn report(r: &Results) -> String {
     let mut s = String::new();
     s.push_str("# TacStyle reproduction\n\n");
     s.push_str(&format!(
-        "Tasks {}, {} seeds{}, {} rollouts per decision, {} phrasings per target; {:.0} s in all.\n\n",
-        r.options.tasks.join(", "),
-        r.options.seeds,
+        "Tasks {}{}, {} rollouts per decision, {} phrasings per target; {:.0} s in all.\n\n",
+        r.tasks.iter().map(|t| format!("{} ({} seeds)", t.task, t.seeds)).collect::<Vec<_>>().join(", "),
         if r.options.quick { " (--quick)" } else { "" },
         r.options.rollouts,
         r.options.phrasings.map_or("all".to_string(), |p| p.to_string()),
@@ -610,7 +623,7 @@ mod tests {
         let out = std::env::temp_dir().join(format!("tacstyle-plan-{}", std::process::id()));
         let opts = ReproduceOptions {
             tasks: vec!["wipe".into()],
-            seeds: 2,
+            seeds: Some(2),
             quick: true,
             rollouts: 1,
             phrasings: Some(4),

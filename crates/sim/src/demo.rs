@@ -227,3 +227,121 @@ impl WipeDemonstrator {
         Ok(out)
     }
 }
+
+/// How the folding demonstrations are made (defaults follow the reference).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FoldDemoConfig {
+    /// Tightness levels (0 loosest … 1 tightest).
+    pub levels: Vec<f64>,
+    pub per_style: usize,
+    /// Standard deviation (m) of the Gaussian noise on each demonstration's end target, per axis.
+    pub target_noise: f64,
+    /// Peak standard deviation (m) of the per-waypoint noise of the translation, σ·sin(απ).
+    pub waypoint_noise: f64,
+    /// How far the gripper turns about the vertical during the rotation phase (rad).
+    pub rotation: f64,
+}
+
+impl Default for FoldDemoConfig {
+    fn default() -> Self {
+        Self {
+            levels: crate::fold::FOLD_LEVELS.to_vec(),
+            per_style: 5,
+            target_noise: 0.005,
+            waypoint_noise: 0.003,
+            rotation: std::f64::consts::FRAC_PI_2,
+        }
+    }
+}
+
+/// Label of a folding tightness.
+pub fn fold_label(tightness: f64) -> String {
+    format!("tightness {tightness:.2}")
+}
+
+/// The scripted folding demonstrator, the reference's motion: turn the gripper about the
+/// vertical at the start position (the partner waits), then translate in a straight line toward
+/// the partner to the level's end target (the partner lowers its corner and steps back), with
+/// joint targets from inverse kinematics at every control step. The phase lengths are the
+/// scene's partner schedule, so both move together.
+pub struct FoldDemonstrator {
+    pub config: FoldDemoConfig,
+}
+
+impl FoldDemonstrator {
+    pub fn new(config: FoldDemoConfig) -> Self {
+        Self { config }
+    }
+
+    /// One demonstration at `tightness` (noise drawn from `seed`).
+    pub fn demonstrate(&self, env: &mut crate::FoldEnv, tightness: f64, seed: u64) -> Result<Recording, SimError> {
+        use rand_distr::{Distribution, Normal};
+        if !(tightness.is_finite() && (-0.5..=1.5).contains(&tightness)) {
+            return Err(SimError::Config(format!("tightness {tightness} is outside the folding scale")));
+        }
+        let gauss = |sigma: f64| {
+            Normal::new(0.0, sigma.max(0.0)).map_err(|e| SimError::Config(format!("noise σ {sigma}: {e}")))
+        };
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let offset = env.config().offset_for(tightness);
+        let target_noise = gauss(self.config.target_noise)?;
+        let reset_seed = rng.random::<u64>();
+        let noise: [f64; 3] = [0; 3].map(|_| target_noise.sample(&mut rng));
+        let mut obs = env.reset(reset_seed)?;
+        let start = env.start_position(reset_seed);
+        let target = [0, 1, 2].map(|i| start[i] + offset[i] + noise[i]);
+        let mut recorder = Recorder::new(env, seed, tightness, fold_label(tightness));
+        let mut q = env.arm_joints();
+        let grip = env.config().grip_opening;
+        let rotate = env.config().partner_wait_steps as usize;
+        let translate = env.config().partner_move_steps as usize;
+        let mut send = |env: &mut crate::FoldEnv, q: [f64; 6], obs: &mut Observation| -> Result<(), SimError> {
+            let mut command = q.to_vec();
+            command.push(grip);
+            recorder.push(obs, &command);
+            *obs = env.step(&command)?;
+            Ok(())
+        };
+        let mut rot = crate::fold::fold_orientation(0.0);
+        for i in 1..=rotate {
+            rot = crate::fold::fold_orientation(self.config.rotation * i as f64 / rotate as f64);
+            q = env.solve_ik(&q, start, &rot)?;
+            send(env, q, &mut obs)?;
+        }
+        for i in 1..=translate {
+            let a = i as f64 / translate as f64;
+            let jitter = gauss(self.config.waypoint_noise * (a * std::f64::consts::PI).sin())?;
+            let p = [0, 1, 2].map(|k| start[k] + a * (target[k] - start[k]) + jitter.sample(&mut rng));
+            q = env.solve_ik(&q, p, &rot)?;
+            send(env, q, &mut obs)?;
+        }
+        let hold = env.last_command().to_vec();
+        recorder.push(&obs, &hold);
+        let measured = env.episode_style().unwrap_or(f64::NAN);
+        Ok(recorder.finish(measured))
+    }
+
+    /// All demonstrations: `per_style` for each level, seeded from `seed`, in style order.
+    pub fn generate(
+        &self,
+        scene: &crate::FoldSceneConfig,
+        seed: u64,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Vec<Recording>, SimError> {
+        if self.config.levels.is_empty() || self.config.per_style == 0 {
+            return Err(SimError::Config("no tightness levels or zero demonstrations per style".into()));
+        }
+        let mut env = crate::FoldEnv::new(scene.clone())?;
+        let total = self.config.levels.len() * self.config.per_style;
+        let mut out = Vec::with_capacity(total);
+        for (si, &t) in self.config.levels.iter().enumerate() {
+            for k in 0..self.config.per_style {
+                let index = (si * self.config.per_style + k) as u64;
+                out.push(self.demonstrate(&mut env, t, derive_seed(seed, index))?);
+                progress(out.len(), total);
+            }
+        }
+        Ok(out)
+    }
+}

@@ -6,12 +6,17 @@
 // Index loops read better than iterator chains in the small fixed-size numerics here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod arm;
 pub mod demo;
 pub mod env;
+pub mod fold;
 pub mod ik;
 pub mod math;
 pub mod wipe;
 
-pub use demo::{derive_seed, Recorder, Recording, WipeDemoConfig, WipeDemonstrator};
+pub use demo::{
+    derive_seed, fold_label, FoldDemoConfig, FoldDemonstrator, Recorder, Recording, WipeDemoConfig, WipeDemonstrator,
+};
 pub use env::{Env, JointLimits, Observation, SimError, Task};
+pub use fold::{fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, FOLD_TACTILE_WINDOW, TAXELS};
 pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, SWEEP_THRESHOLD, TABLE_TOP};

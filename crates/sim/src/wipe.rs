@@ -16,6 +16,7 @@ use mujoco_rs::prelude::*;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use crate::arm::{check_physics, id, Arm};
 use crate::env::{Env, JointLimits, Observation, SimError, Task};
 use crate::ik::Ik;
 use crate::math::{mul, transpose_mul, Mat3, Vec3};
@@ -26,11 +27,7 @@ pub const WIPE_XML: &str = include_str!("../assets/wipe.xml");
 /// Height of the table top above the floor (m), from the reference scene.
 pub const TABLE_TOP: f64 = 0.8636;
 
-/// Arm joint names in command order.
-pub const ARM_JOINTS: [&str; 6] = ["j1", "j2", "j3", "j4", "j5", "j6"];
-
-/// Velocity limits of the FR5 joints (rad/s) from its robot description.
-pub const ARM_VELOCITY_LIMITS: [f64; 6] = [3.15, 3.15, 3.15, 3.2, 3.2, 3.2];
+pub use crate::arm::{ARM_JOINTS, ARM_VELOCITY_LIMITS};
 
 /// The reference's home pose (deg). It puts the grasp frame at about (1.433, 0.102, 1.001) m.
 pub const HOME_JOINTS_DEG: [f64; 6] = [0.0, -70.0, 90.0, -110.0, -90.0, 30.0];
@@ -195,9 +192,7 @@ pub struct WipeEnv {
     pad_site: usize,
     pad_sensor_adr: usize,
     cloth_flex: i32,
-    arm_qpos: [usize; 6],
-    finger_qpos: [usize; 2],
-    limits: JointLimits,
+    arm: Arm,
     command: Vec<f64>,
     substeps: usize,
     expected_time: f64,
@@ -205,10 +200,6 @@ pub struct WipeEnv {
     physics_time: std::time::Duration,
     /// Grasp positions since the last reset (for the style measure).
     track: Vec<[f64; 3]>,
-}
-
-fn id(model: &MjModel, kind: MjtObjBase, kind_name: &'static str, name: &str) -> Result<usize, SimError> {
-    model.name_to_id(kind, name).ok_or_else(|| SimError::MissingElement { kind: kind_name, name: name.to_string() })
 }
 
 impl WipeEnv {
@@ -222,27 +213,8 @@ impl WipeEnv {
         let sensor = id(&model, MjtObjBase::mjOBJ_SENSOR, "sensor", "pad_force")?;
         let pad_sensor_adr = model.sensor_adr()[sensor] as usize;
         let cloth_flex = id(&model, MjtObjBase::mjOBJ_FLEX, "flex", "cloth")? as i32;
-        let mut joints = [0usize; 6];
-        let mut arm_qpos = [0usize; 6];
-        let mut lower = Vec::with_capacity(7);
-        let mut upper = Vec::with_capacity(7);
-        for (k, name) in ARM_JOINTS.iter().enumerate() {
-            let j = id(&model, MjtObjBase::mjOBJ_JOINT, "joint", name)?;
-            joints[k] = j;
-            arm_qpos[k] = model.jnt_qposadr()[j] as usize;
-            lower.push(model.jnt_range()[j][0]);
-            upper.push(model.jnt_range()[j][1]);
-        }
-        let f1 = id(&model, MjtObjBase::mjOBJ_JOINT, "joint", "finger1_joint")?;
-        let f2 = id(&model, MjtObjBase::mjOBJ_JOINT, "joint", "finger2_joint")?;
-        let finger_qpos = [model.jnt_qposadr()[f1] as usize, model.jnt_qposadr()[f2] as usize];
-        // Gripper opening: inner-face gap, from fully closed to both fingers at their stops.
-        lower.push(config.grip_opening);
-        upper.push(config.grip_opening + model.jnt_range()[f2][1] - model.jnt_range()[f1][0]);
-        let mut velocity: Vec<f64> = ARM_VELOCITY_LIMITS.to_vec();
-        velocity.push(0.1);
-        let limits = JointLimits { lower, upper, velocity };
-        let ik = Ik::new(model.clone(), grasp_site, joints);
+        let arm = Arm::new(&model, config.grip_opening)?;
+        let ik = arm.ik(model.clone(), grasp_site);
         let data = MjData::new(model.clone());
         let substeps = config.substeps();
         let mut env = Self {
@@ -254,9 +226,7 @@ impl WipeEnv {
             pad_site,
             pad_sensor_adr,
             cloth_flex,
-            arm_qpos,
-            finger_qpos,
-            limits,
+            arm,
             command: vec![0.0; 7],
             substeps,
             expected_time: 0.0,
@@ -297,22 +267,7 @@ impl WipeEnv {
 
     /// Current arm joint positions.
     pub fn arm_joints(&self) -> [f64; 6] {
-        let q = self.data.qpos();
-        self.arm_qpos.map(|a| q[a])
-    }
-
-    fn gripper_opening(&self) -> f64 {
-        let q = self.data.qpos();
-        self.config.grip_opening + q[self.finger_qpos[1]] - q[self.finger_qpos[0]]
-    }
-
-    fn set_controls(&mut self) {
-        let c = &self.command;
-        let ctrl = self.data.ctrl_mut();
-        ctrl[..6].copy_from_slice(&c[..6]);
-        let half = (c[6] - self.config.grip_opening) / 2.0;
-        ctrl[6] = -half;
-        ctrl[7] = half;
+        self.arm.joints_of(&self.data)
     }
 
     /// The force of the cloth on the pad, in the pad frame: [normal (into the pad), along the
@@ -343,10 +298,8 @@ impl WipeEnv {
     }
 
     fn observe(&self, tactile: [f64; 3]) -> Observation {
-        let mut state: Vec<f64> = self.arm_joints().to_vec();
-        state.push(self.gripper_opening());
         Observation {
-            state,
+            state: self.arm.state(&self.data),
             tactile: tactile.to_vec(),
             image: None,
             grasp_pos: self.data.site_xpos()[self.grasp_site],
@@ -368,21 +321,13 @@ impl WipeEnv {
         }
         self.physics_time += started.elapsed();
         self.physics_steps += n as u64;
-        let time = self.data.ffi().time;
-        if (time - self.expected_time).abs() > 0.5 * self.config.timestep {
-            return Err(SimError::Diverged { time: self.expected_time, detail: "MuJoCo reset the state".into() });
-        }
-        if let Some(v) = self.data.qpos().iter().find(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { time, detail: format!("qpos value {v}") });
-        }
+        check_physics(&self.data, self.expected_time, self.config.timestep)?;
         Ok(sum.map(|s| s / n.max(1) as f64))
     }
 
     /// Joint-position command that would hold the current pose.
     pub fn hold_command(&self) -> Vec<f64> {
-        let mut c = self.arm_joints().to_vec();
-        c.push(self.gripper_opening());
-        c
+        self.arm.hold_command(&self.data)
     }
 
     /// The world position the reset puts the grasp frame at, for a seed.
@@ -408,9 +353,7 @@ impl Env for WipeEnv {
     }
 
     fn state_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = ARM_JOINTS.iter().map(|j| format!("{j}_rad")).collect();
-        names.push("gripper_opening_m".into());
-        names
+        Arm::state_names()
     }
 
     fn tactile_names(&self) -> Vec<String> {
@@ -418,19 +361,14 @@ impl Env for WipeEnv {
     }
 
     fn limits(&self) -> &JointLimits {
-        &self.limits
+        &self.arm.limits
     }
 
     fn reset(&mut self, seed: u64) -> Result<Observation, SimError> {
         let start = self.start_position(seed);
         let q = self.solve_ik(&Self::ready_joints(), start)?;
         self.data.reset();
-        for k in 0..6 {
-            self.data.qpos_mut()[self.arm_qpos[k]] = q[k];
-        }
-        self.command = q.to_vec();
-        self.command.push(self.config.grip_opening);
-        self.set_controls();
+        self.command = self.arm.place(&mut self.data, &q);
         self.data.forward();
         self.expected_time = 0.0;
         let settle = self.config.settle_steps as usize;
@@ -444,8 +382,8 @@ impl Env for WipeEnv {
 
     fn step(&mut self, command: &[f64]) -> Result<Observation, SimError> {
         let dt = self.control_dt();
-        self.command = self.limits.filter(Task::Wipe, &self.command, command, dt)?;
-        self.set_controls();
+        self.command = self.arm.limits.filter(Task::Wipe, &self.command, command, dt)?;
+        self.arm.set_controls(&mut self.data, &self.command);
         let tactile = self.advance(self.substeps)?;
         let obs = self.observe(tactile);
         obs.validate()?;
