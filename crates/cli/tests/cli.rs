@@ -320,3 +320,84 @@ fn same_seed_same_results() {
     };
     assert_eq!(eval(&ca), eval(&cb));
 }
+
+#[test]
+fn the_fold_task_runs_end_to_end() {
+    // demos fold → inspect → train (ours and a baseline) → rollout → ask → eval, as for wipe.
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("fold.toml");
+    std::fs::write(&cfg, "[demo]\nlevels = [0.0, 1.0]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    let ds = tmp.path().join("ds");
+    let run = tacstyle()
+        .args(["demos", "fold", "--per-style", "1", "--seed", "4", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&ds)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = tacstyle().arg("inspect").arg(&ds).arg("--json").output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(v["task"], "fold");
+    let styles = v["styles"].as_array().unwrap();
+    let (loose, tight) = (&styles[0], &styles[1]);
+    assert!(loose["mean_measured_style"].as_f64().unwrap() < 0.2, "{loose}");
+    assert!(tight["mean_measured_style"].as_f64().unwrap() > 0.8, "{tight}");
+    assert!(tight["tactile_summary"].as_f64().unwrap() > loose["tactile_summary"].as_f64().unwrap(), "{v}");
+
+    let ck = tmp.path().join("ck");
+    let run = tacstyle().args(["train", "--epochs", "3", "--data"]).arg(&ds).arg("--out").arg(&ck).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = tacstyle().args(["rollout", "--z", "0.0", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(r["task"], "fold");
+    assert!(r["achieved_style"].as_f64().is_some_and(f64::is_finite), "{r}");
+    assert!(r["mean_tactile_normal"].as_f64().is_some_and(|f| f > 0.0), "the clamp presses the taxels: {r}");
+    assert_eq!(r["mean_tactile"].as_array().unwrap().len(), 15);
+
+    let ask = |prompt: &str| {
+        let run = tacstyle().args(["ask", "--json", "--prompt", prompt, "--checkpoint"]).arg(&ck).output().unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice::<serde_json::Value>(&run.stdout).unwrap()
+    };
+    let t = ask("fold as tightly as possible");
+    let l = ask("fold the cloth very loosely");
+    let width = t["z_max"].as_f64().unwrap() - t["z_min"].as_f64().unwrap();
+    assert!((t["z"].as_f64().unwrap() - l["z"].as_f64().unwrap()).abs() > 0.9 * width, "{t} {l}");
+
+    let prompts = tmp.path().join("p.jsonl");
+    std::fs::write(
+        &prompts,
+        concat!(
+            "{\"task\": \"fold\", \"prompt\": \"fold tightly\", \"target\": 1.0}\n",
+            "{\"task\": \"wipe\", \"prompt\": \"wipe firmly\", \"target\": 0.05}\n",
+            "{\"task\": \"fold\", \"start\": \"max\", \"prompt\": \"fold a bit more loosely than before\", \"steps\": 2, \"direction\": \"down\"}\n"
+        ),
+    )
+    .unwrap();
+    let b2 = tmp.path().join("b2");
+    let run = tacstyle()
+        .args(["train", "--method", "baseline", "--labels", "2", "--epochs", "2", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(&b2)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    for checkpoint in [&ck, &b2] {
+        let run = tacstyle()
+            .args(["eval", "--rollouts", "1", "--format", "json", "--checkpoint"])
+            .arg(checkpoint)
+            .arg("--prompts")
+            .arg(&prompts)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        assert_eq!(v["skipped_other_task"], 1);
+        assert_eq!(v["relative"][0]["steps"].as_array().unwrap().len(), 2);
+        assert!(v["mean_abs_error"].as_f64().is_some_and(f64::is_finite), "{v}");
+    }
+}
