@@ -206,7 +206,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], seed, false)?;
         let achieved = r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"));
         println!(
-            "z {:.4} ({}) → achieved {achieved}, mean normal force {:.3} N — {}",
+            "z {:.4} ({}) → achieved {achieved}, tactile {:.3} N — {}",
             d.z,
             d.kind.name(),
             r.mean_tactile_normal,

@@ -163,7 +163,10 @@ struct DemoArgs {
 enum BenchWhat {
     /// Physics steps per second of the whole wiping scene (arm + cloth + table) while wiping.
     Sim {
-        /// Demonstrations per height to time.
+        /// `wipe` or `fold`.
+        #[arg(long, default_value = "wipe")]
+        task: sim::Task,
+        /// Demonstrations per style to time.
         #[arg(long, default_value_t = 2)]
         per_style: usize,
         #[arg(long)]
@@ -388,54 +391,65 @@ fn inspect(dir: &Path, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn bench_sim(per_style: usize, json: bool) -> Result<()> {
+fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result<()> {
     if per_style == 0 {
         bail!("--per-style must be at least 1");
     }
-    let scene = WipeSceneConfig::default();
-    let demo = WipeDemoConfig { per_style, ..Default::default() };
-    let demonstrator = WipeDemonstrator::new(demo.clone());
-    let mut env = WipeEnv::new(scene.clone())?;
+    // Per style: (style value, physics steps, seconds), from the scene's own counters.
     let mut rows = Vec::new();
-    let (s0, t0) = env.physics_counters();
-    for (i, &h) in demo.heights.iter().enumerate() {
-        let (a_steps, a_time) = env.physics_counters();
-        for k in 0..per_style {
-            demonstrator.demonstrate(&mut env, h, sim::derive_seed(0, (i * per_style + k) as u64))?;
+    let scene_name = match task {
+        sim::Task::Wipe => {
+            let demo = WipeDemoConfig { per_style, ..Default::default() };
+            let demonstrator = WipeDemonstrator::new(demo.clone());
+            let mut env = WipeEnv::new(WipeSceneConfig::default())?;
+            for (i, &h) in demo.heights.iter().enumerate() {
+                let (a_steps, a_time) = env.physics_counters();
+                for k in 0..per_style {
+                    demonstrator.demonstrate(&mut env, h, sim::derive_seed(0, (i * per_style + k) as u64))?;
+                }
+                let (b_steps, b_time) = env.physics_counters();
+                rows.push((h, b_steps - a_steps, (b_time - a_time).as_secs_f64()));
+            }
+            "wipe (arm + gripper + 5x5 flexcomp cloth + table)"
         }
-        let (b_steps, b_time) = env.physics_counters();
-        let steps = b_steps - a_steps;
-        let secs = (b_time - a_time).as_secs_f64();
-        rows.push((h, steps, secs));
-    }
-    let (s1, t1) = env.physics_counters();
-    let total_steps = s1 - s0;
-    let total_secs = (t1 - t0).as_secs_f64();
+        sim::Task::Fold => {
+            let demo = FoldDemoConfig { per_style, ..Default::default() };
+            let demonstrator = FoldDemonstrator::new(demo.clone());
+            let mut env = sim::FoldEnv::new(FoldSceneConfig::default())?;
+            for (i, &t) in demo.levels.iter().enumerate() {
+                let (a_steps, a_time) = env.physics_counters();
+                for k in 0..per_style {
+                    demonstrator.demonstrate(&mut env, t, sim::derive_seed(0, (i * per_style + k) as u64))?;
+                }
+                let (b_steps, b_time) = env.physics_counters();
+                rows.push((t, b_steps - a_steps, (b_time - a_time).as_secs_f64()));
+            }
+            "fold (arm + gripper + clamp on 15 taxels + 7x5 flexcomp cloth + partner)"
+        }
+    };
+    let total_steps: u64 = rows.iter().map(|r| r.1).sum();
+    let total_secs: f64 = rows.iter().map(|r| r.2).sum();
     let rate = total_steps as f64 / total_secs;
     if json {
-        let per_height: Vec<serde_json::Value> = rows
+        let per_style: Vec<serde_json::Value> = rows
             .iter()
-            .map(|(h, s, t)| serde_json::json!({"height": h, "steps": s, "steps_per_s": *s as f64 / t}))
+            .map(|(v, s, t)| serde_json::json!({"style": v, "steps": s, "steps_per_s": *s as f64 / t}))
             .collect();
         println!(
             "{}",
             serde_json::json!({
-                "scene": "wipe (arm + gripper + 5x5 flexcomp cloth + table)",
-                "cloth_count": scene.cloth_count,
-                "timestep": scene.timestep,
+                "task": task.name(),
+                "scene": scene_name,
                 "steps": total_steps,
                 "seconds": total_secs,
                 "steps_per_s": rate,
-                "per_height": per_height,
+                "per_style": per_style,
             })
         );
     } else {
-        println!(
-            "wiping scene physics ({}x{} cloth, dt {} s), one thread:",
-            scene.cloth_count, scene.cloth_count, scene.timestep
-        );
-        for (h, s, t) in &rows {
-            println!("  height {h:.3} m: {:>8.0} steps/s ({s} steps)", *s as f64 / t);
+        println!("{scene_name} physics, one thread (tactile readout included):");
+        for (v, s, t) in &rows {
+            println!("  style {v:.3}: {:>8.0} steps/s ({s} steps)", *s as f64 / t);
         }
         println!("  all: {rate:.0} steps/s over {total_steps} steps in {total_secs:.2} s");
     }
@@ -474,7 +488,7 @@ fn run(command: Command) -> Result<()> {
             print_summary(&ds, &args.out)
         }
         Command::Inspect { dir, json } => inspect(&dir, json),
-        Command::Bench { what: BenchWhat::Sim { per_style, json } } => bench_sim(per_style, json),
+        Command::Bench { what: BenchWhat::Sim { task, per_style, json } } => bench_sim(task, per_style, json),
         Command::Bench { what: BenchWhat::Text { text_encoder, reps, json } } => {
             set_threads(1)?;
             bench_text(text_encoder.as_deref(), reps, json)
@@ -725,10 +739,12 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
     }
     match result.achieved_style {
         Some(s) => println!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
-        None => println!("the rollout never swept; no style measured ({} steps)", result.steps),
+        None => println!("no style measured: the rollout never reached the sweep ({} steps)", result.steps),
     }
+    let task: sim::Task = runner.meta.config.task.parse().map_err(|e: String| anyhow::anyhow!(e))?;
     println!(
-        "tactile: mean normal over the sweep {:.3} N, max {:.3} N, means per channel {:?} N",
+        "tactile: {} {:.3} N, max {:.3} N, means per channel {:?} N",
+        task.tactile_summary_name().trim_end_matches(" (N)"),
         result.mean_tactile_normal,
         result.max_tactile_normal,
         result.mean_tactile.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>()

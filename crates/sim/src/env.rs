@@ -231,6 +231,22 @@ mod tests {
     }
 
     #[test]
+    fn tactile_summary_takes_each_task_where_its_style_shows() {
+        // Wipe: channel 0 over the frames that moved ≥ 1 cm along +x; all frames if none did.
+        let tactile = vec![vec![9.0, 1.0, 1.0], vec![2.0, 0.0, 0.0], vec![4.0, 0.0, 0.0]];
+        let swept = [[0.0, 0.0, 0.0], [0.02, 0.0, 0.0], [0.05, 0.0, 0.0]];
+        assert_eq!(Task::Wipe.tactile_summary(&tactile, &swept), 3.0);
+        assert_eq!(Task::Wipe.tactile_summary(&tactile, &[[0.0; 3]; 3]), 5.0);
+        // Fold: the mean over all taxels of the last window of frames.
+        let frames: Vec<Vec<f64>> = (0..20).map(|t| vec![t as f64; 15]).collect();
+        let expected = (10..20).map(|t| t as f64).sum::<f64>() / 10.0;
+        assert_eq!(Task::Fold.tactile_summary(&frames, &[[0.0; 3]; 20]), expected);
+        assert_eq!(Task::Fold.tactile_summary(&frames[..3], &[[0.0; 3]; 3]), 1.0, "short episode: all frames");
+        assert_eq!(Task::Fold.frame_normal(&[1.0, 2.0, 3.0]), 2.0);
+        assert_eq!(Task::Wipe.tactile_summary(&[], &[]), 0.0);
+    }
+
+    #[test]
     fn observation_validation_names_the_field() {
         let obs = Observation {
             state: vec![0.0, 1.0],
