@@ -231,32 +231,29 @@ pub(crate) fn progress(total: usize, what: &str) -> ProgressBar {
 fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
     let demonstrator = WipeDemonstrator::new(cfg.demo.clone());
     let total = cfg.demo.heights.len() * cfg.demo.per_style;
-    let bar = progress(total, "demonstrations");
-    let t0 = Instant::now();
-    let recordings = demonstrator.generate(&cfg.scene, seed, |done, _| bar.set_position(done as u64))?;
-    bar.finish_and_clear();
-    write_demos(&recordings, seed, out, overwrite, t0)
+    write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
 }
 
 fn generate_fold(cfg: &FoldConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
     let demonstrator = FoldDemonstrator::new(cfg.demo.clone());
     let total = cfg.demo.levels.len() * cfg.demo.per_style;
-    let bar = progress(total, "demonstrations");
-    let t0 = Instant::now();
-    let recordings = demonstrator.generate(&cfg.scene, seed, |done, _| bar.set_position(done as u64))?;
-    bar.finish_and_clear();
-    write_demos(&recordings, seed, out, overwrite, t0)
+    write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
 }
 
+/// Runs a demonstrator (with a progress bar over `total` episodes) and writes the dataset.
 fn write_demos(
-    recordings: &[sim::Recording],
+    total: usize,
     seed: u64,
     out: &Path,
     overwrite: bool,
-    t0: Instant,
+    generate: impl FnOnce(&mut dyn FnMut(usize, usize)) -> Result<Vec<sim::Recording>, sim::SimError>,
 ) -> Result<data::Dataset> {
+    let bar = progress(total, "demonstrations");
+    let t0 = Instant::now();
+    let recordings = generate(&mut |done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
     tracing::info!(episodes = recordings.len(), seconds = t0.elapsed().as_secs_f64(), "generated");
-    let dataset = data::dataset_from_recordings(recordings, seed)?;
+    let dataset = data::dataset_from_recordings(&recordings, seed)?;
     dataset.write(out, overwrite).with_context(|| format!("writing dataset {}", out.display()))?;
     Ok(dataset)
 }
@@ -395,38 +392,51 @@ fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result<()> {
     if per_style == 0 {
         bail!("--per-style must be at least 1");
     }
-    // Per style: (style value, physics steps, seconds), from the scene's own counters.
-    let mut rows = Vec::new();
+    // Per style: (style value, physics steps, seconds), from the scene's own counters. The
+    // episode seeds are those of a dataset with seed 0.
+    let mut rows: Vec<(f64, u64, f64)> = Vec::new();
+    let mut timed = |style: f64, before: (u64, std::time::Duration), after: (u64, std::time::Duration)| {
+        rows.push((style, after.0 - before.0, (after.1 - before.1).as_secs_f64()));
+    };
+    let mut ignore = |_: usize, _: usize| {};
     let scene_name = match task {
         sim::Task::Wipe => {
             let demo = WipeDemoConfig { per_style, ..Default::default() };
             let demonstrator = WipeDemonstrator::new(demo.clone());
             let mut env = WipeEnv::new(WipeSceneConfig::default())?;
-            for (i, &h) in demo.heights.iter().enumerate() {
-                let (a_steps, a_time) = env.physics_counters();
-                for k in 0..per_style {
-                    demonstrator.demonstrate(&mut env, h, sim::derive_seed(0, (i * per_style + k) as u64))?;
-                }
-                let (b_steps, b_time) = env.physics_counters();
-                rows.push((h, b_steps - a_steps, (b_time - a_time).as_secs_f64()));
-            }
+            sim::demo::each_style(&demo.heights, per_style, 0, &mut ignore, |h, seed| {
+                let before = env.physics_counters();
+                let r = demonstrator.demonstrate(&mut env, h, seed)?;
+                timed(h, before, env.physics_counters());
+                Ok(r)
+            })?;
             "wipe (arm + gripper + 5x5 flexcomp cloth + table)"
         }
         sim::Task::Fold => {
             let demo = FoldDemoConfig { per_style, ..Default::default() };
             let demonstrator = FoldDemonstrator::new(demo.clone());
             let mut env = sim::FoldEnv::new(FoldSceneConfig::default())?;
-            for (i, &t) in demo.levels.iter().enumerate() {
-                let (a_steps, a_time) = env.physics_counters();
-                for k in 0..per_style {
-                    demonstrator.demonstrate(&mut env, t, sim::derive_seed(0, (i * per_style + k) as u64))?;
-                }
-                let (b_steps, b_time) = env.physics_counters();
-                rows.push((t, b_steps - a_steps, (b_time - a_time).as_secs_f64()));
-            }
+            sim::demo::each_style(&demo.levels, per_style, 0, &mut ignore, |t, seed| {
+                let before = env.physics_counters();
+                let r = demonstrator.demonstrate(&mut env, t, seed)?;
+                timed(t, before, env.physics_counters());
+                Ok(r)
+            })?;
             "fold (arm + gripper + clamp on 15 taxels + 7x5 flexcomp cloth + partner)"
         }
     };
+    // One row per style: the sums over its demonstrations.
+    let mut per: Vec<(f64, u64, f64)> = Vec::new();
+    for (style, steps, secs) in rows {
+        match per.last_mut() {
+            Some(last) if last.0 == style => {
+                last.1 += steps;
+                last.2 += secs;
+            }
+            _ => per.push((style, steps, secs)),
+        }
+    }
+    let rows = per;
     let total_steps: u64 = rows.iter().map(|r| r.1).sum();
     let total_secs: f64 = rows.iter().map(|r| r.2).sum();
     let rate = total_steps as f64 / total_secs;

@@ -142,6 +142,26 @@ pub fn derive_seed(seed: u64, index: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Runs `one(style, episode seed)` `per_style` times for each style, in style order; episode `i`
+/// of the dataset gets `derive_seed(seed, i)`. Reports `(done, total)` after each.
+pub fn each_style(
+    styles: &[f64],
+    per_style: usize,
+    seed: u64,
+    progress: &mut impl FnMut(usize, usize),
+    mut one: impl FnMut(f64, u64) -> Result<Recording, SimError>,
+) -> Result<Vec<Recording>, SimError> {
+    let total = styles.len() * per_style;
+    let mut out = Vec::with_capacity(total);
+    for (si, &style) in styles.iter().enumerate() {
+        for k in 0..per_style {
+            out.push(one(style, derive_seed(seed, (si * per_style + k) as u64))?);
+            progress(out.len(), total);
+        }
+    }
+    Ok(out)
+}
+
 /// Label of a wiping height.
 pub fn wipe_label(height: f64) -> String {
     format!("height {height:.3} m")
@@ -215,16 +235,9 @@ impl WipeDemonstrator {
             return Err(SimError::Config("no heights or zero demonstrations per style".into()));
         }
         let mut env = WipeEnv::new(scene.clone())?;
-        let total = self.config.heights.len() * self.config.per_style;
-        let mut out = Vec::with_capacity(total);
-        for (si, &h) in self.config.heights.iter().enumerate() {
-            for k in 0..self.config.per_style {
-                let index = (si * self.config.per_style + k) as u64;
-                out.push(self.demonstrate(&mut env, h, derive_seed(seed, index))?);
-                progress(out.len(), total);
-            }
-        }
-        Ok(out)
+        each_style(&self.config.heights, self.config.per_style, seed, &mut progress, |h, s| {
+            self.demonstrate(&mut env, h, s)
+        })
     }
 }
 
@@ -333,15 +346,8 @@ impl FoldDemonstrator {
             return Err(SimError::Config("no tightness levels or zero demonstrations per style".into()));
         }
         let mut env = crate::FoldEnv::new(scene.clone())?;
-        let total = self.config.levels.len() * self.config.per_style;
-        let mut out = Vec::with_capacity(total);
-        for (si, &t) in self.config.levels.iter().enumerate() {
-            for k in 0..self.config.per_style {
-                let index = (si * self.config.per_style + k) as u64;
-                out.push(self.demonstrate(&mut env, t, derive_seed(seed, index))?);
-                progress(out.len(), total);
-            }
-        }
-        Ok(out)
+        each_style(&self.config.levels, self.config.per_style, seed, &mut progress, |t, s| {
+            self.demonstrate(&mut env, t, s)
+        })
     }
 }
