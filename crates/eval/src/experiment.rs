@@ -235,10 +235,18 @@ fn measure_uncached(
 ) -> Result<Achieved, EvalError> {
     let mut styles = Vec::with_capacity(opts.rollouts);
     let mut tactile = 0.0;
+    // Without start noise every seed gives the same episode (the policy is deterministic): roll
+    // out once and count it `rollouts` times, which is exactly what repeating it would give.
+    let distinct = if env.reset_depends_on_seed() { opts.rollouts } else { opts.rollouts.min(1) };
+    let mut last = None;
     for k in 0..opts.rollouts {
-        let r = rollout(runner, env, z, sim::derive_seed(opts.seed, k as u64), false)?;
+        let r = match (&last, k < distinct) {
+            (Some(r), false) => Clone::clone(r),
+            _ => rollout(runner, env, z, sim::derive_seed(opts.seed, k as u64), false)?,
+        };
         styles.push(r.achieved_style);
         tactile += r.mean_tactile_normal;
+        last = Some(r);
     }
     let measured: Vec<f64> = styles.iter().flatten().copied().collect();
     let mean_style = (!measured.is_empty()).then(|| measured.iter().sum::<f64>() / measured.len() as f64);

@@ -199,6 +199,12 @@ pub trait Env {
     /// The task's style measure of the episode since the last reset, in its physical unit
     /// (wipe: mean grasp height above the table over the sweep); `None` while undefined.
     fn episode_style(&self) -> Option<f64>;
+    /// Whether `reset(seed)` depends on the seed. When it does not (a simulated scene without
+    /// start noise), a deterministic policy gives the same episode for every seed, and an
+    /// evaluation need not repeat it.
+    fn reset_depends_on_seed(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

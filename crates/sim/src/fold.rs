@@ -597,6 +597,10 @@ impl Env for FoldEnv {
         &self.command
     }
 
+    fn reset_depends_on_seed(&self) -> bool {
+        self.config.start_noise > 0.0
+    }
+
     fn episode_style(&self) -> Option<f64> {
         if self.step_count == 0 || !self.last_separation.is_finite() {
             return None;

@@ -395,6 +395,10 @@ impl Env for WipeEnv {
         &self.command
     }
 
+    fn reset_depends_on_seed(&self) -> bool {
+        self.config.start_noise > 0.0
+    }
+
     fn episode_style(&self) -> Option<f64> {
         let x0 = self.track.first()?[0];
         wipe_style(&self.track, x0, SWEEP_THRESHOLD)

@@ -113,3 +113,22 @@ fn demonstrations_separate_the_three_tightness_levels_and_press_harder_when_tigh
     let forces: Vec<f64> = by_level.iter().map(|(_, _, t)| mean(t)).collect();
     assert!(forces[0] < forces[1] && forces[1] < forces[2], "mean taxel force rises with tightness: {forces:?}");
 }
+
+#[test]
+fn resets_depend_on_the_seed_exactly_when_the_scene_says_so() {
+    // Evaluation repeats a rollout per seed only when `reset_depends_on_seed` says the seed matters.
+    for noise in [0.0, 0.01] {
+        let mut fold =
+            FoldEnv::new(FoldSceneConfig { start_noise: noise, settle_steps: 50, ..Default::default() }).unwrap();
+        let mut wipe =
+            sim::WipeEnv::new(sim::WipeSceneConfig { start_noise: noise, settle_steps: 50, ..Default::default() })
+                .unwrap();
+        for env in [&mut fold as &mut dyn Env, &mut wipe as &mut dyn Env] {
+            let a = env.reset(1).unwrap();
+            let b = env.reset(2).unwrap();
+            let again = env.reset(1).unwrap();
+            assert_eq!(a, again, "the same seed gives the same start");
+            assert_eq!(env.reset_depends_on_seed(), a != b, "{:?} with start noise {noise}", env.task());
+        }
+    }
+}
