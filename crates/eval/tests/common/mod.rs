@@ -1,0 +1,66 @@
+//! Shared by the closed-loop tests: train `ours` on the `default` preset, and the checks on what
+//! its rollouts achieve.
+
+use model::{Method, PolicyRunner, Preset, TrainOptions};
+
+/// Writes `recs` as a dataset and trains `ours` (seed 0) on it; the folder lives as long as the
+/// returned guard.
+pub fn train_default(recs: &[sim::Recording]) -> (tempfile::TempDir, PolicyRunner) {
+    // One compute thread, as `tacstyle train` uses: the trained weights are then bit-reproducible.
+    let _ = rayon::ThreadPoolBuilder::new().num_threads(1).build_global();
+    let tmp = tempfile::tempdir().unwrap();
+    let ds = data::dataset_from_recordings(recs, 0).unwrap();
+    let dir = tmp.path().join("demos");
+    ds.write(&dir, false).unwrap();
+    let ck = tmp.path().join("ours");
+    let preset = Preset::load("default").unwrap();
+    model::train(&ds, &dir, &preset, &TrainOptions::new(Method::Ours, 0), &ck, |_| {}).unwrap();
+    let runner = PolicyRunner::load(&ck).unwrap();
+    (tmp, runner)
+}
+
+/// Mean |achieved − demonstrated| of rollouts at each demonstrated style's mean z.
+pub fn error_at_demonstrated_styles(runner: &mut PolicyRunner, env: &mut dyn sim::Env) -> (f64, Vec<f64>) {
+    let latents = runner.meta.latents.clone();
+    let errors: Vec<f64> = latents
+        .styles
+        .iter()
+        .map(|s| {
+            let r = eval::rollout(runner, env, &s.mean_z, 1, false).unwrap();
+            (r.achieved_style.expect("a measured style") - s.style_value).abs()
+        })
+        .collect();
+    (errors.iter().sum::<f64>() / errors.len() as f64, errors)
+}
+
+/// Achieved styles at `n` evenly spaced z over [z_min, z_max], and whether they are strictly
+/// monotone (either way).
+pub fn sweep_z(runner: &mut PolicyRunner, env: &mut dyn sim::Env, n: usize) -> (Vec<f64>, bool) {
+    let (lo, hi) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
+    let styles: Vec<f64> = (0..n)
+        .map(|i| {
+            let z = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+            eval::rollout(runner, env, &[z], 1, false).unwrap().achieved_style.unwrap()
+        })
+        .collect();
+    let rising = styles.windows(2).all(|w| w[1] > w[0]);
+    let falling = styles.windows(2).all(|w| w[1] < w[0]);
+    (styles, rising || falling)
+}
+
+/// The shipped corpus of a task through `tacstyle eval`'s evaluation with the built-in reasoner,
+/// one rollout per decision: (absolute prompts, mean error as a fraction of the range, fraction of
+/// relative steps the right way).
+pub fn corpus_eval(runner: &mut PolicyRunner, env: &mut dyn sim::Env, corpus: &str) -> (usize, f64, f64) {
+    let lines = reason::corpus::parse_prompts(corpus, "corpus").unwrap();
+    let context = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin()).unwrap();
+    let reasoner = reason::BuiltinReasoner::default();
+    let conditioner = eval::experiment::Conditioner::Latent { reasoner: &reasoner, context };
+    let opts = eval::experiment::EvalOptions { rollouts: 1, seed: 0 };
+    let report = eval::experiment::evaluate(runner, env, &conditioner, &lines, &opts, |_, _| {}).unwrap();
+    (
+        report.prompts_absolute,
+        report.mean_abs_error_fraction.unwrap(),
+        report.relative_right_direction_fraction.unwrap(),
+    )
+}
