@@ -7,7 +7,7 @@ use serde::Serialize;
 use reason::corpus::{Direction, Start};
 use reason::{Conversation, Decision, Labels, PromptLine, Reasoner, StyleContext};
 
-use crate::{rollout, EvalError};
+use crate::{rollout, EvalError, RolloutResult};
 
 /// How a prompt becomes a policy condition.
 pub enum Conditioner<'a> {
@@ -238,15 +238,13 @@ fn measure_uncached(
     // Without start noise every seed gives the same episode (the policy is deterministic): roll
     // out once and count it `rollouts` times, which is exactly what repeating it would give.
     let distinct = if env.reset_depends_on_seed() { opts.rollouts } else { opts.rollouts.min(1) };
-    let mut last = None;
+    let runs: Vec<RolloutResult> = (0..distinct)
+        .map(|k| rollout(runner, env, z, sim::derive_seed(opts.seed, k as u64), false))
+        .collect::<Result<_, _>>()?;
     for k in 0..opts.rollouts {
-        let r = match (&last, k < distinct) {
-            (Some(r), false) => Clone::clone(r),
-            _ => rollout(runner, env, z, sim::derive_seed(opts.seed, k as u64), false)?,
-        };
+        let r = &runs[k.min(distinct - 1)];
         styles.push(r.achieved_style);
         tactile += r.mean_tactile_normal;
-        last = Some(r);
     }
     let measured: Vec<f64> = styles.iter().flatten().copied().collect();
     let mean_style = (!measured.is_empty()).then(|| measured.iter().sum::<f64>() / measured.len() as f64);

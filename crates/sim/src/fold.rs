@@ -357,7 +357,6 @@ pub struct FoldEnv {
     command: Vec<f64>,
     substeps: usize,
     expected_time: f64,
-    anchors: [f64; 3],
     /// Control steps since the reset, and where that reset put the grasp frame.
     step_count: u64,
     start: Vec3,
@@ -395,7 +394,6 @@ impl FoldEnv {
         let ik = arm.ik(model.clone(), grasp_site);
         let data = MjData::new(model.clone());
         let substeps = config.substeps();
-        let anchors = config.anchor_ratios();
         let start = config.start;
         let mut env = Self {
             config,
@@ -409,7 +407,6 @@ impl FoldEnv {
             command: vec![0.0; 7],
             substeps,
             expected_time: 0.0,
-            anchors,
             step_count: 0,
             start,
             last_separation: f64::NAN,
@@ -435,7 +432,7 @@ impl FoldEnv {
 
     /// The separation ratios the three demonstrated levels aim for (the style measure's anchors).
     pub fn anchors(&self) -> [f64; 3] {
-        self.anchors
+        self.config.anchor_ratios()
     }
 
     /// Arm joints that put the grasp frame at `pos` (world) with orientation `rot`.
@@ -605,6 +602,6 @@ impl Env for FoldEnv {
         if self.step_count == 0 || !self.last_separation.is_finite() {
             return None;
         }
-        Some(fold_style(self.separation_ratio(), self.anchors))
+        Some(fold_style(self.separation_ratio(), self.anchors()))
     }
 }
