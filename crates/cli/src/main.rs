@@ -466,7 +466,25 @@ fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result<()> {
     Ok(())
 }
 
+/// Keeps freed memory in the process instead of returning it to the system after every tensor.
+/// A training step allocates and frees a few megabyte-sized attention tensors per layer; with
+/// glibc's defaults each one is a fresh `mmap` (page faults, zeroing, kernel locks), about a
+/// tenth of a training's time on this machine. Tensors up to 64 MiB now come from the heap, and
+/// the heap is trimmed only beyond 512 MiB of free memory.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn tune_allocator() {
+    // SAFETY: mallopt only sets allocator parameters; called before any other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 64 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 512 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn tune_allocator() {}
+
 fn main() {
+    tune_allocator();
     let cli = Cli::parse();
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .or_else(|_| tracing_subscriber::EnvFilter::try_new(&cli.log))

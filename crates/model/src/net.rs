@@ -71,7 +71,9 @@ impl Block {
 
     fn attend(&self, q: Tensor<4>, k: Tensor<4>, v: Tensor<4>, mask: Option<&Tensor<4>>) -> Tensor<3> {
         let [b, h, s, dh] = q.dims();
-        let mut scores = q.matmul(k.swap_dims(2, 3)).mul_scalar(1.0 / (dh as f64).sqrt());
+        // Scaling q ([S, D/H]) instead of the scores ([S, S]) saves a pass over the largest
+        // tensor of the step, forward and backward.
+        let mut scores = q.mul_scalar(1.0 / (dh as f64).sqrt()).matmul(k.swap_dims(2, 3));
         if let Some(m) = mask {
             scores = scores + m.clone();
         }
