@@ -824,7 +824,8 @@ fn bench_train(json: bool, reps: usize) -> Result<()> {
         let ms = b.train_step_ms(t, preset.train.batch_size, reps)?;
         train_ms.insert(t.to_string(), ms.into());
     }
-    let (cached, full) = b.control_step_ms(110, reps)?;
+    let c = b.control_step_ms(110, reps)?;
+    let (cached, full) = (c.cached, c.full);
     if json {
         println!(
             "{}",
@@ -833,7 +834,8 @@ fn bench_train(json: bool, reps: usize) -> Result<()> {
                 "threads": 1,
                 "batch": preset.train.batch_size,
                 "train_step_ms": train_ms,
-                "control_step_ms": {"cached": cached, "full_110": full},
+                "control_step_ms": {"cached": cached, "full_110": full, "weight_stream_floor": c.stream},
+                "control_step_weight_bytes": c.weight_bytes,
             })
         );
     } else {
@@ -846,6 +848,11 @@ fn bench_train(json: bool, reps: usize) -> Result<()> {
             );
         }
         println!("  control step at 110 steps of history: cached {cached:.3} ms, full recompute {full:.1} ms");
+        println!(
+            "  reading the step's {:.1} MB of weights once: {:.3} ms (the floor of a batch-1 step)",
+            c.weight_bytes as f64 / 1e6,
+            c.stream
+        );
     }
     Ok(())
 }

@@ -8,6 +8,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use rand::{Rng, SeedableRng};
 
 use crate::config::Preset;
+use crate::kernel::PolicyKernel;
 use crate::net::{block_causal_mask, TacStyleNet};
 use crate::train::{losses, Batch};
 use crate::ModelError;
@@ -63,24 +64,28 @@ impl Bench {
         Ok(total / reps as f64)
     }
 
-    /// Batch-1 latency (ms) of the control step after `history` steps: with the key/value cache
-    /// and with a full re-encoding of the history.
-    pub fn control_step_ms(&self, history: usize, reps: usize) -> Result<(f64, f64), ModelError> {
+    /// Batch-1 latency of the control step after `history` steps: with the key/value cache
+    /// (the incremental kernel, the 110th step of `10 × reps` rollouts) and with a full
+    /// re-encoding of the history; and what streaming the step's weights alone costs.
+    pub fn control_step_ms(&self, history: usize, reps: usize) -> Result<ControlStepTimes, ModelError> {
         let device = Device::default();
         device.seed(self.seed);
         let net = TacStyleNet::new(&self.preset.model, self.state_dim, self.tactile_dim, &device);
         let z = Tensor::<2>::zeros([1, self.preset.model.style_dim], &device);
-        let zeros = |d: usize| Tensor::<3>::zeros([1, 1, d], &device);
+        let kernel = PolicyKernel::new(&net)?;
+        let z0 = vec![0.0f32; self.preset.model.style_dim];
+        let (s0, t0) = (vec![0.0f32; self.state_dim], vec![0.0f32; self.tactile_dim]);
+        let runs = 10 * reps.max(1);
         let mut cached = 0.0;
-        for _ in 0..reps {
-            let mut cache = net.start(z.clone());
+        for _ in 0..runs {
+            let mut cache = kernel.start(&z0)?;
             for _ in 0..history - 1 {
-                let _ = net.step(&mut cache, zeros(self.state_dim), zeros(self.tactile_dim));
+                kernel.step(&mut cache, &s0, &t0, None)?;
             }
-            let t0 = Instant::now();
-            let a = net.step(&mut cache, zeros(self.state_dim), zeros(self.tactile_dim));
-            let _ = a.into_data();
-            cached += t0.elapsed().as_secs_f64() * 1e3;
+            let start = Instant::now();
+            let a = kernel.step(&mut cache, &s0, &t0, None)?;
+            std::hint::black_box(a);
+            cached += start.elapsed().as_secs_f64() * 1e3;
         }
         let mask = block_causal_mask(history, &device);
         let mut full = 0.0;
@@ -92,6 +97,43 @@ impl Bench {
             let _ = out.narrow(1, history - 1, 1).into_data();
             full += t0.elapsed().as_secs_f64() * 1e3;
         }
-        Ok((cached / reps as f64, full / reps as f64))
+        let weight_bytes = kernel.step_weight_bytes();
+        Ok(ControlStepTimes {
+            cached: cached / runs as f64,
+            full: full / reps as f64,
+            weight_bytes,
+            stream: stream_ms(weight_bytes, runs),
+        })
     }
+}
+
+/// `Bench::control_step_ms`'s figures.
+#[derive(Debug, Clone, Copy)]
+pub struct ControlStepTimes {
+    /// ms per step with the cache.
+    pub cached: f64,
+    /// ms per step re-encoding the whole history.
+    pub full: f64,
+    /// Bytes of weights one step reads.
+    pub weight_bytes: usize,
+    /// ms to read that many bytes from memory once (fastest of the runs): the floor of a batch-1
+    /// step, whose weights do not fit in the core's cache.
+    pub stream: f64,
+}
+
+fn stream_ms(bytes: usize, runs: usize) -> f64 {
+    let v = vec![1.0f32; bytes / 4];
+    let mut best = f64::INFINITY;
+    for _ in 0..runs.max(1) {
+        let start = Instant::now();
+        let mut acc = [0.0f32; 16];
+        for c in v.chunks_exact(16) {
+            for (a, x) in acc.iter_mut().zip(c) {
+                *a += x;
+            }
+        }
+        std::hint::black_box(acc);
+        best = best.min(start.elapsed().as_secs_f64() * 1e3);
+    }
+    best
 }

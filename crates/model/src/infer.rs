@@ -1,6 +1,6 @@
 //! Closed-loop inference: a loaded checkpoint that turns observations into joint targets, reusing
 //! the keys and values of past steps (one control step costs one block of two tokens, not a
-//! re-encoding of the whole history).
+//! re-encoding of the whole history; see `kernel`).
 
 use std::path::Path;
 
@@ -8,15 +8,17 @@ use burn::store::{ModuleSnapshot, SafetensorsStore};
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::checkpoint::{CheckpointMeta, MODEL_FILE};
-use crate::net::{block_causal_mask, Cache, TacStyleNet};
+use crate::kernel::{KvCache, PolicyKernel};
+use crate::net::{block_causal_mask, TacStyleNet};
 use crate::ModelError;
 
 /// A policy ready to run: checkpoint, network and the state of the current rollout.
 pub struct PolicyRunner {
     pub meta: CheckpointMeta,
     net: TacStyleNet,
+    kernel: PolicyKernel,
     device: Device,
-    cache: Option<Cache>,
+    cache: Option<KvCache>,
     z: Vec<f32>,
     /// Joint targets, integrated from the predicted deltas (physical units).
     target: Vec<f64>,
@@ -51,9 +53,11 @@ impl PolicyRunner {
         let path = dir.join(MODEL_FILE);
         let mut store = SafetensorsStore::from_file(&path);
         net.load_from(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
+        let kernel = PolicyKernel::new(&net)?;
         Ok(Self {
             meta,
             net,
+            kernel,
             device,
             cache: None,
             z: Vec::new(),
@@ -75,14 +79,12 @@ impl PolicyRunner {
         check("z", z, c.preset.model.style_dim)?;
         check("state", state, c.state_dim)?;
         self.z = z.iter().map(|&v| v as f32).collect();
-        let zt = Tensor::<2>::from_data(TensorData::new(self.z.clone(), [1, self.z.len()]), &self.device);
-        let mut cache = self.net.start(zt);
+        let mut cache = self.kernel.start(&self.z)?;
         // The front pad: zero steps in normalised space, as in training.
         let pad = c.preset.model.pad_len;
+        let (zs, zt) = (vec![0.0; c.state_dim], vec![0.0; c.tactile_dim]);
         for _ in 0..pad {
-            let s = Tensor::<3>::zeros([1, 1, c.state_dim], &self.device);
-            let t = Tensor::<3>::zeros([1, 1, c.tactile_dim], &self.device);
-            let _ = self.net.step(&mut cache, s, t);
+            self.kernel.step(&mut cache, &zs, &zt, None)?;
         }
         self.cache = Some(cache);
         self.history_states = vec![0.0; pad * c.state_dim];
@@ -100,8 +102,7 @@ impl PolicyRunner {
         Ok((n.state_f64(state), n.tactile_f64(tactile)))
     }
 
-    fn apply(&mut self, action: Tensor<2>) -> Result<Vec<f64>, ModelError> {
-        let a = action.into_data().try_to_vec::<f32>().map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?;
+    fn apply(&mut self, a: Vec<f32>) -> Result<Vec<f64>, ModelError> {
         if a.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFiniteAction { step: self.steps });
         }
@@ -117,12 +118,9 @@ impl PolicyRunner {
     pub fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
         let (s, t) = self.inputs(state, tactile)?;
         let cache = self.cache.as_mut().ok_or_else(|| ModelError::Checkpoint("act() before reset()".into()))?;
-        let (ds, dt) = (s.len(), t.len());
         self.history_states.extend_from_slice(&s);
         self.history_tactile.extend_from_slice(&t);
-        let st = Tensor::<3>::from_data(TensorData::new(s, [1, 1, ds]), &self.device);
-        let tt = Tensor::<3>::from_data(TensorData::new(t, [1, 1, dt]), &self.device);
-        let a = self.net.step(cache, st, tt);
+        let a = self.kernel.step(cache, &s, &t, None)?;
         self.apply(a)
     }
 
@@ -139,7 +137,7 @@ impl PolicyRunner {
         let z = Tensor::<2>::from_data(TensorData::new(self.z.clone(), [1, self.z.len()]), &self.device);
         let mask = block_causal_mask(l, &self.device);
         let out = self.net.forward(st, tt, z, &mask);
-        let a = out.narrow(1, l - 1, 1).reshape([1, ds]);
-        self.apply(a)
+        let a = out.narrow(1, l - 1, 1).into_data().try_to_vec::<f32>();
+        self.apply(a.map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?)
     }
 }

@@ -8,6 +8,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod config;
 pub mod infer;
+pub mod kernel;
 pub mod net;
 pub mod prep;
 pub mod train;
@@ -17,6 +18,7 @@ use std::path::{Path, PathBuf};
 pub use checkpoint::{CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
 pub use config::{Method, ModelConfig, Preset, TrainConfig};
 pub use infer::PolicyRunner;
+pub use kernel::{KvCache, PolicyKernel};
 pub use prep::{Normalization, Prepared};
 pub use train::{train, EpochLog, TextTraining, TrainOptions, TrainSummary};
 

@@ -1,5 +1,6 @@
-//! The networks: per-step token encoders, the GRU style encoder, the block-causal transformer
-//! policy with a prepended style token, and incremental (key/value-cached) inference.
+//! The networks: per-step token encoders, the GRU style encoder and the block-causal transformer
+//! policy with a prepended style token (training and the full-sequence pass; closed-loop steps
+//! run on the same weights in `kernel`).
 
 use burn::module::{Module, Param};
 use burn::nn::{Dropout, DropoutConfig, Gru, GruConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
@@ -11,10 +12,10 @@ use crate::config::ModelConfig;
 /// LayerNorm → Linear(d → 2D) → GELU → Dropout → Linear(2D → D).
 #[derive(Module, Debug)]
 pub struct InputMlp {
-    norm: LayerNorm,
-    fc1: Linear,
-    fc2: Linear,
-    dropout: Dropout,
+    pub(crate) norm: LayerNorm,
+    pub(crate) fc1: Linear,
+    pub(crate) fc2: Linear,
+    pub(crate) dropout: Dropout,
 }
 
 impl InputMlp {
@@ -35,14 +36,14 @@ impl InputMlp {
 /// One pre-norm transformer layer.
 #[derive(Module, Debug)]
 pub struct Block {
-    ln1: LayerNorm,
-    qkv: Linear,
-    out: Linear,
-    ln2: LayerNorm,
-    ff1: Linear,
-    ff2: Linear,
-    dropout: Dropout,
-    n_heads: usize,
+    pub(crate) ln1: LayerNorm,
+    pub(crate) qkv: Linear,
+    pub(crate) out: Linear,
+    pub(crate) ln2: LayerNorm,
+    pub(crate) ff1: Linear,
+    pub(crate) ff2: Linear,
+    pub(crate) dropout: Dropout,
+    pub(crate) n_heads: usize,
 }
 
 impl Block {
@@ -69,14 +70,11 @@ impl Block {
         [split(0), split(1), split(2)]
     }
 
-    fn attend(&self, q: Tensor<4>, k: Tensor<4>, v: Tensor<4>, mask: Option<&Tensor<4>>) -> Tensor<3> {
+    fn attend(&self, q: Tensor<4>, k: Tensor<4>, v: Tensor<4>, mask: &Tensor<4>) -> Tensor<3> {
         let [b, h, s, dh] = q.dims();
         // Scaling q ([S, D/H]) instead of the scores ([S, S]) saves a pass over the largest
         // tensor of the step, forward and backward.
-        let mut scores = q.mul_scalar(1.0 / (dh as f64).sqrt()).matmul(k.swap_dims(2, 3));
-        if let Some(m) = mask {
-            scores = scores + m.clone();
-        }
+        let scores = q.mul_scalar(1.0 / (dh as f64).sqrt()).matmul(k.swap_dims(2, 3)) + mask.clone();
         let w = self.dropout.forward(softmax(scores, 3));
         w.matmul(v).swap_dims(1, 2).reshape([b, s, h * dh])
     }
@@ -89,20 +87,7 @@ impl Block {
     /// Full-sequence pass with an additive mask [1, 1, S, S].
     fn forward(&self, x: Tensor<3>, mask: &Tensor<4>) -> Tensor<3> {
         let [q, k, v] = self.heads(self.qkv.forward(self.ln1.forward(x.clone())));
-        let a = self.out.forward(self.attend(q, k, v, Some(mask)));
-        self.feed_forward(x + self.dropout.forward(a))
-    }
-
-    /// Incremental pass: the new tokens (one time step's block) attend to the cache and to each
-    /// other; their keys and values are appended to the cache.
-    fn forward_cached(&self, x: Tensor<3>, cache: &mut Option<(Tensor<4>, Tensor<4>)>) -> Tensor<3> {
-        let [q, k, v] = self.heads(self.qkv.forward(self.ln1.forward(x.clone())));
-        let (k, v) = match cache.take() {
-            Some((ck, cv)) => (Tensor::cat(vec![ck, k], 2), Tensor::cat(vec![cv, v], 2)),
-            None => (k, v),
-        };
-        *cache = Some((k.clone(), v.clone()));
-        let a = self.out.forward(self.attend(q, k, v, None));
+        let a = self.out.forward(self.attend(q, k, v, mask));
         self.feed_forward(x + self.dropout.forward(a))
     }
 }
@@ -110,47 +95,51 @@ impl Block {
 /// Style encoder and policy, trained together.
 #[derive(Module, Debug)]
 pub struct TacStyleNet {
-    state_enc: InputMlp,
-    tactile_enc: InputMlp,
-    action_fc: Linear,
-    action_norm: LayerNorm,
-    fuse_fc: Linear,
-    fuse_norm: LayerNorm,
-    gru: Gru,
-    z_norm: LayerNorm,
-    z_fc1: Linear,
-    z_fc2: Linear,
-    style_fc1: Linear,
-    style_fc2: Linear,
-    style_norm: LayerNorm,
-    style_base: Param<Tensor<1>>,
-    type_embed: Param<Tensor<2>>,
-    blocks: Vec<Block>,
-    head_norm: LayerNorm,
-    head_fc1: Linear,
-    head_fc2: Linear,
-    input_dropout: Dropout,
+    pub(crate) state_enc: InputMlp,
+    pub(crate) tactile_enc: InputMlp,
+    pub(crate) action_fc: Linear,
+    pub(crate) action_norm: LayerNorm,
+    pub(crate) fuse_fc: Linear,
+    pub(crate) fuse_norm: LayerNorm,
+    pub(crate) gru: Gru,
+    pub(crate) z_norm: LayerNorm,
+    pub(crate) z_fc1: Linear,
+    pub(crate) z_fc2: Linear,
+    pub(crate) style_fc1: Linear,
+    pub(crate) style_fc2: Linear,
+    pub(crate) style_norm: LayerNorm,
+    pub(crate) style_base: Param<Tensor<1>>,
+    pub(crate) type_embed: Param<Tensor<2>>,
+    pub(crate) blocks: Vec<Block>,
+    pub(crate) head_norm: LayerNorm,
+    pub(crate) head_fc1: Linear,
+    pub(crate) head_fc2: Linear,
+    pub(crate) input_dropout: Dropout,
     /// log β of the proportionality loss.
     pub log_beta: Param<Tensor<1>>,
     /// The optional image-feature token: encoder and type embedding (absent when image_dim = 0).
-    image_enc: Option<InputMlp>,
-    image_type: Option<Param<Tensor<1>>>,
-    stride: usize,
-    d_model: usize,
+    pub(crate) image_enc: Option<InputMlp>,
+    pub(crate) image_type: Option<Param<Tensor<1>>>,
+    pub(crate) stride: usize,
+    pub(crate) d_model: usize,
 }
 
-/// Sinusoidal embedding of step indices `start..start + len`: [len, d] (sin half first).
-pub fn time_embedding(start: usize, len: usize, d: usize, device: &Device) -> Tensor<2> {
+/// Sinusoidal embedding of step index `t`: d values, sin half first.
+pub fn time_row(t: usize, d: usize) -> Vec<f32> {
     let h = d / 2;
-    let mut v = vec![0.0f32; len * d];
-    for t in 0..len {
-        for k in 0..h {
-            let f = (-(k as f64) * (10000f64).ln() / (h.max(2) - 1) as f64).exp();
-            let a = (start + t) as f64 * f;
-            v[t * d + k] = a.sin() as f32;
-            v[t * d + h + k] = a.cos() as f32;
-        }
+    let mut v = vec![0.0f32; d];
+    for k in 0..h {
+        let f = (-(k as f64) * (10000f64).ln() / (h.max(2) - 1) as f64).exp();
+        let a = t as f64 * f;
+        v[k] = a.sin() as f32;
+        v[h + k] = a.cos() as f32;
     }
+    v
+}
+
+/// Sinusoidal embedding of step indices `start..start + len`: [len, d].
+pub fn time_embedding(start: usize, len: usize, d: usize, device: &Device) -> Tensor<2> {
+    let v: Vec<f32> = (start..start + len).flat_map(|t| time_row(t, d)).collect();
     Tensor::from_data(TensorData::new(v, [len, d]), device)
 }
 
@@ -266,13 +255,13 @@ impl TacStyleNet {
         (tok + base + ty).reshape([b, 1, d])
     }
 
-    /// Per-step tokens of steps `start..start + L`: [B, kL, D], interleaved state, tactile (and
+    /// Per-step tokens of steps `0..L`: [B, kL, D], interleaved state, tactile (and
     /// image features when the model has them; missing features give a zero feature token).
-    fn step_tokens(&self, states: Tensor<3>, tactile: Tensor<3>, images: Option<Tensor<3>>, start: usize) -> Tensor<3> {
+    fn step_tokens(&self, states: Tensor<3>, tactile: Tensor<3>, images: Option<Tensor<3>>) -> Tensor<3> {
         let [b, l, _] = states.dims();
         let d = self.d_model;
         let device = states.device();
-        let time = time_embedding(start, l, d, &device).reshape([1, l, d]);
+        let time = time_embedding(0, l, d, &device).reshape([1, l, d]);
         let ty = self.type_embed.val();
         let s = self.state_enc.forward(states) + ty.clone().narrow(0, 1, 1).reshape([1, 1, d]) + time.clone();
         let t = self.tactile_enc.forward(tactile) + ty.narrow(0, 2, 1).reshape([1, 1, d]) + time.clone();
@@ -312,7 +301,7 @@ impl TacStyleNet {
         let k = self.tokens_per_step();
         let mut x = self
             .input_dropout
-            .forward(Tensor::cat(vec![self.style_token(z), self.step_tokens(states, tactile, images, 0)], 1));
+            .forward(Tensor::cat(vec![self.style_token(z), self.step_tokens(states, tactile, images)], 1));
         for block in &self.blocks {
             x = block.forward(x, mask);
         }
@@ -322,47 +311,5 @@ impl TacStyleNet {
 
     pub fn n_layers(&self) -> usize {
         self.blocks.len()
-    }
-}
-
-/// Key/value caches of an incremental rollout.
-pub struct Cache {
-    layers: Vec<Option<(Tensor<4>, Tensor<4>)>>,
-    /// Time steps consumed so far (front pad included).
-    pub steps: usize,
-}
-
-impl TacStyleNet {
-    /// Starts an incremental rollout with style z [1, style_dim].
-    pub fn start(&self, z: Tensor<2>) -> Cache {
-        let mut cache = Cache { layers: vec![None; self.blocks.len()], steps: 0 };
-        let mut x = self.style_token(z);
-        for (block, c) in self.blocks.iter().zip(cache.layers.iter_mut()) {
-            x = block.forward_cached(x, c);
-        }
-        cache
-    }
-
-    /// Feeds one time step (state, tactile: [1, 1, ·]) and returns its action [1, state_dim].
-    pub fn step(&self, cache: &mut Cache, state: Tensor<3>, tactile: Tensor<3>) -> Tensor<2> {
-        self.step_with_image(cache, state, tactile, None)
-    }
-
-    /// `step` with the step's image features [1, 1, image_dim].
-    pub fn step_with_image(
-        &self,
-        cache: &mut Cache,
-        state: Tensor<3>,
-        tactile: Tensor<3>,
-        image: Option<Tensor<3>>,
-    ) -> Tensor<2> {
-        let mut x = self.step_tokens(state, tactile, image, cache.steps);
-        for (block, c) in self.blocks.iter().zip(cache.layers.iter_mut()) {
-            x = block.forward_cached(x, c);
-        }
-        cache.steps += 1;
-        let out = self.head(x.narrow(1, 0, 1));
-        let [_, _, a] = out.dims();
-        out.reshape([1, a])
     }
 }

@@ -28,7 +28,8 @@ fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
     let mask2 = block_causal_mask(5, &device);
     assert_eq!(mask2.dims(), [1, 1, 11, 11], "1 + 2L tokens without images");
 
-    // Present: cached stepping equals the full block-causal pass, and the image changes the action.
+    // Present: the incremental kernel equals the full block-causal pass, and the image changes the
+    // action.
     let l = 6;
     let states = Tensor::<3>::random([1, l, 7], Distribution::Normal(0.0, 1.0), &device);
     let tactile = Tensor::<3>::random([1, l, 3], Distribution::Normal(0.0, 1.0), &device);
@@ -37,19 +38,23 @@ fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
     let mask = model::net::block_causal_mask_k(l, 3, &device);
     let full = b.forward_with_images(states.clone(), tactile.clone(), Some(images.clone()), z.clone(), &mask);
     let full = full.into_data().try_to_vec::<f32>().unwrap();
-    let mut cache = b.start(z.clone());
+    let kernel = model::PolicyKernel::new(&b).unwrap();
+    assert_eq!(kernel.tokens_per_step(), 3);
+    let rows = |t: Tensor<3>| t.into_data().try_to_vec::<f32>().unwrap();
+    let (sv, tv, iv) = (rows(states.clone()), rows(tactile.clone()), rows(images.clone()));
+    let mut cache = kernel.start(&[0.3]).unwrap();
     for t in 0..l {
-        let step = b.step_with_image(
-            &mut cache,
-            states.clone().narrow(1, t, 1),
-            tactile.clone().narrow(1, t, 1),
-            Some(images.clone().narrow(1, t, 1)),
-        );
-        let step = step.into_data().try_to_vec::<f32>().unwrap();
+        let step = kernel
+            .step(&mut cache, &sv[t * 7..(t + 1) * 7], &tv[t * 3..(t + 1) * 3], Some(&iv[t * 4..(t + 1) * 4]))
+            .unwrap();
         for (k, v) in step.iter().enumerate() {
             assert!((v - full[t * 7 + k]).abs() < 1e-4, "step {t}");
         }
     }
+    // The plain model's kernel refuses image features.
+    let plain_kernel = model::PolicyKernel::new(&a).unwrap();
+    let mut c = plain_kernel.start(&[0.3]).unwrap();
+    assert!(plain_kernel.step(&mut c, &sv[..7], &tv[..3], Some(&iv[..4])).is_err());
     let other = b.forward_with_images(states, tactile, Some(images.mul_scalar(-1.0)), z, &mask);
     let other = other.into_data().try_to_vec::<f32>().unwrap();
     assert!(full.iter().zip(&other).any(|(x, y)| (x - y).abs() > 1e-4), "the image features must reach the actions");

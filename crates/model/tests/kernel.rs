@@ -1,0 +1,61 @@
+//! The incremental kernel against the network's full block-causal pass. In its own test binary:
+//! it draws from burn's process-global random generator (see `common::serial`).
+
+#[allow(dead_code)]
+mod common;
+
+use burn::tensor::{Device, Distribution, Tensor, TensorData};
+use model::net::block_causal_mask;
+use model::PolicyKernel;
+
+fn rows(t: Tensor<3>) -> Vec<f32> {
+    t.into_data().try_to_vec::<f32>().unwrap()
+}
+
+#[test]
+fn every_incremental_step_equals_the_full_pass_on_an_odd_shaped_network() {
+    let _serial = common::serial();
+    let device = Device::default();
+    let mut preset = common::tiny(1);
+    // Widths that fill neither the 32-column weight panels nor the 8-wide dot products, several
+    // layers (the last one skips the tactile token's feed-forward) and heads.
+    preset.model.d_model = 40;
+    preset.model.n_heads = 4;
+    preset.model.n_layers = 3;
+    preset.model.d_ff = 72;
+    let (ds, dt, l) = (7, 3, 12);
+    let net = model::train::init_network(&preset, ds, dt, 5, &device);
+    let kernel = PolicyKernel::new(&net).unwrap();
+    let states = Tensor::<3>::random([1, l, ds], Distribution::Normal(0.0, 1.0), &device);
+    let tactile = Tensor::<3>::random([1, l, dt], Distribution::Normal(0.0, 1.0), &device);
+    for z in [-0.8f32, 0.4] {
+        let zt = Tensor::<2>::from_data(TensorData::new(vec![z], [1, 1]), &device);
+        let full = rows(net.forward(states.clone(), tactile.clone(), zt, &block_causal_mask(l, &device)));
+        let (sv, tv) = (rows(states.clone()), rows(tactile.clone()));
+        let mut cache = kernel.start(&[z]).unwrap();
+        assert_eq!(cache.tokens(), 1, "the style token");
+        let mut worst = 0.0f32;
+        for t in 0..l {
+            let a = kernel.step(&mut cache, &sv[t * ds..(t + 1) * ds], &tv[t * dt..(t + 1) * dt], None).unwrap();
+            assert_eq!(a.len(), ds);
+            for (k, v) in a.iter().enumerate() {
+                worst = worst.max((v - full[t * ds + k]).abs());
+            }
+        }
+        assert!(worst < 1e-5, "z {z}: largest difference {worst}");
+        assert_eq!(cache.tokens(), 1 + 2 * l);
+        assert_eq!(cache.steps, l);
+    }
+    // Wrong sizes are errors, not panics.
+    let mut cache = kernel.start(&[0.0]).unwrap();
+    assert!(matches!(kernel.start(&[0.0, 1.0]), Err(model::ModelError::Dimension { field: "z", .. })));
+    assert!(matches!(
+        kernel.step(&mut cache, &[0.0; 6], &[0.0; 3], None),
+        Err(model::ModelError::Dimension { field: "state", .. })
+    ));
+    assert!(matches!(
+        kernel.step(&mut cache, &[0.0; 7], &[0.0; 4], None),
+        Err(model::ModelError::Dimension { field: "tactile", .. })
+    ));
+    assert_eq!(cache.steps, 0, "a refused step leaves the cache as it was");
+}
