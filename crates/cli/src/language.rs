@@ -161,7 +161,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
     let labels = args.reasoner.labels()?;
     let ctx = eval::experiment::style_context(&runner.meta, &labels)?.with_previous(args.z_prev);
     let reasoner = args.reasoner.build()?;
-    let mut env = eval::env_for(&runner.meta.config.task)?;
+    let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
     let session = match &args.session {
         Some(p) => p.clone(),
         None => {
@@ -253,6 +253,11 @@ pub struct EvalArgs {
     pub rollouts: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Start each rollout from a position perturbed uniformly by up to this many metres per
+    /// axis, drawn from the rollout's seed (0: every rollout starts from the same pose, so
+    /// `--rollouts` repeats one rollout).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub start_noise: f64,
     /// Write the full results as JSON.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -283,7 +288,7 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         }
     };
     let labels = args.reasoner.labels()?;
-    let mut env = eval::env_for(&task)?;
+    let mut env = eval::env_for(&task, args.start_noise)?;
     let reasoner = args.reasoner.build()?;
     let encoder;
     let conditioner = if runner.meta.config.text.is_some() {
@@ -296,7 +301,8 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         let context = eval::experiment::style_context(&runner.meta, &labels)?;
         eval::experiment::Conditioner::Latent { reasoner: reasoner.as_ref(), context }
     };
-    let opts = eval::experiment::EvalOptions { rollouts: args.rollouts, seed: args.seed };
+    let opts =
+        eval::experiment::EvalOptions { rollouts: args.rollouts, seed: args.seed, start_noise: args.start_noise };
     let bar = crate::progress(1, "evaluating");
     let report = eval::experiment::evaluate(&mut runner, env.as_mut(), &conditioner, &lines, &opts, |done, total| {
         bar.set_length(total as u64);

@@ -140,8 +140,12 @@ struct RolloutArgs {
     /// Style latent (comma-separated for a multi-dimensional latent).
     #[arg(long, allow_hyphen_values = true)]
     z: String,
+    /// Environment seed (it matters with --start-noise).
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Perturb the start position uniformly by up to this many metres per axis, from --seed.
+    #[arg(long, default_value_t = 0.0)]
+    start_noise: f64,
     /// Write the trajectory (every frame) as JSON.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -187,6 +191,9 @@ enum BenchWhat {
     Train {
         #[arg(long)]
         json: bool,
+        /// `reference` (the anchor), `default`, or a preset TOML file.
+        #[arg(long, default_value = "reference")]
+        preset: String,
         /// Timed repetitions per measurement.
         #[arg(long, default_value_t = 3)]
         reps: usize,
@@ -521,9 +528,9 @@ fn run(command: Command) -> Result<()> {
             set_threads(1)?;
             bench_text(text_encoder.as_deref(), reps, json)
         }
-        Command::Bench { what: BenchWhat::Train { json, reps } } => {
+        Command::Bench { what: BenchWhat::Train { json, preset, reps } } => {
             set_threads(1)?;
-            bench_train(json, reps)
+            bench_train(&preset, json, reps)
         }
         Command::Train(args) => train_cmd(args),
         Command::Rollout(args) => rollout_cmd(args),
@@ -562,7 +569,7 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     );
     println!("\n3. closed-loop rollouts: the demonstrated styles' z, and z values between them");
     println!("{:>9}  {:<22} {:>12} {:>16}", "z", "asked for", "achieved m", "normal force N");
-    let mut env = eval::env_for(&runner.meta.config.task)?;
+    let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
     let mut rows: Vec<(f64, String)> =
         l.styles.iter().map(|s| (s.mean_z[0], format!("demonstrated {:.3} m", s.style_value))).collect();
     for w in l.styles.windows(2) {
@@ -743,7 +750,7 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
     set_threads(1)?;
     let z = parse_z(&args.z)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
-    let mut env = eval::env_for(&runner.meta.config.task)?;
+    let mut env = eval::env_for(&runner.meta.config.task, args.start_noise)?;
     let result = eval::rollout(&mut runner, env.as_mut(), &z, args.seed, args.out.is_some())?;
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&result)?;
@@ -815,9 +822,9 @@ fn bench_text(dir: Option<&Path>, reps: usize, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn bench_train(json: bool, reps: usize) -> Result<()> {
+fn bench_train(preset_name: &str, json: bool, reps: usize) -> Result<()> {
     let reps = reps.max(1);
-    let preset = model::Preset::load("reference")?;
+    let preset = model::Preset::load(preset_name)?;
     let b = model::bench::Bench::new(&preset, 7, 3, 0)?;
     let mut train_ms = serde_json::Map::new();
     for t in [89usize, 200] {
@@ -830,7 +837,7 @@ fn bench_train(json: bool, reps: usize) -> Result<()> {
         println!(
             "{}",
             serde_json::json!({
-                "preset": "reference",
+                "preset": preset_name,
                 "threads": 1,
                 "batch": preset.train.batch_size,
                 "train_step_ms": train_ms,
@@ -839,7 +846,11 @@ fn bench_train(json: bool, reps: usize) -> Result<()> {
             })
         );
     } else {
-        println!("reference preset (d_model 256, 4 layers, 4 heads, FF 1024, GRU 128), one thread:");
+        let m = &preset.model;
+        println!(
+            "{preset_name} preset (d_model {}, {} layers, {} heads, FF {}, GRU {}), one thread:",
+            m.d_model, m.n_layers, m.n_heads, m.d_ff, m.gru_hidden
+        );
         for (t, ms) in &train_ms {
             println!(
                 "  train step, batch {} at T = {t}: {:.1} ms",

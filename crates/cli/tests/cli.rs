@@ -305,9 +305,20 @@ fn same_seed_same_results() {
         ),
     )
     .unwrap();
-    let eval = |ck: &std::path::Path| {
+    let eval_with = |ck: &std::path::Path, noise: &str| {
         let run = tacstyle()
-            .args(["eval", "--rollouts", "2", "--seed", "4", "--format", "json", "--checkpoint"])
+            .args([
+                "eval",
+                "--rollouts",
+                "2",
+                "--seed",
+                "4",
+                "--format",
+                "json",
+                "--start-noise",
+                noise,
+                "--checkpoint",
+            ])
             .arg(ck)
             .arg("--prompts")
             .arg(&prompts)
@@ -318,7 +329,29 @@ fn same_seed_same_results() {
         v["checkpoint"] = serde_json::Value::Null; // the only field that names the folder
         v
     };
-    assert_eq!(eval(&ca), eval(&cb));
+    let eval = |ck: &std::path::Path| eval_with(ck, "0");
+    let still = eval(&ca);
+    assert_eq!(still, eval(&cb));
+    // Without start noise both rollouts of a decision are one; with it they start from two
+    // poses and measure two styles, again the same for the same seed.
+    let styles = |v: &serde_json::Value| v["absolute"][0]["achieved"]["styles"].as_array().unwrap().clone();
+    let same = styles(&still);
+    assert_eq!(same.len(), 2);
+    assert_eq!(same[0], same[1]);
+    let noisy = eval_with(&ca, "0.01");
+    assert_eq!(noisy["start_noise"], 0.01);
+    let two = styles(&noisy);
+    assert_ne!(two[0], two[1], "{two:?}");
+    assert_eq!(noisy, eval_with(&cb, "0.01"));
+    let run = tacstyle().args(["eval", "--start-noise", "-1", "--checkpoint"]).arg(&ca).output().unwrap();
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("start_noise"));
+    let run = tacstyle()
+        .args(["rollout", "--z", "0", "--start-noise", "0.01", "--seed", "3", "--json", "--checkpoint"])
+        .arg(&ca)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
 }
 
 #[test]

@@ -100,11 +100,15 @@ pub struct EvalOptions {
     /// and method).
     pub rollouts: usize,
     pub seed: u64,
+    /// Half-width (m) of the uniform perturbation of the start position per axis, drawn from
+    /// each rollout's seed (0: every rollout starts from the same pose). The environment passed to
+    /// `evaluate` must have been built with it (`env_for(task, start_noise)`); it is reported.
+    pub start_noise: f64,
 }
 
 impl Default for EvalOptions {
     fn default() -> Self {
-        Self { rollouts: 3, seed: 0 }
+        Self { rollouts: 3, seed: 0, start_noise: 0.0 }
     }
 }
 
@@ -172,6 +176,8 @@ pub struct EvalReport {
     pub checkpoint: String,
     pub rollouts: usize,
     pub seed: u64,
+    /// See `EvalOptions::start_noise`.
+    pub start_noise: f64,
     /// Demonstrated style range [min, max] (physical unit); fractions are of its width.
     pub style_range: [f64; 2],
     pub z_range: [f64; 2],
@@ -374,6 +380,7 @@ pub fn evaluate(
         checkpoint: meta.dir.display().to_string(),
         rollouts: opts.rollouts,
         seed: opts.seed,
+        start_noise: opts.start_noise,
         style_range: [smin, smax],
         z_range: [l.z_min, l.z_max],
         prompts_absolute: absolute.len(),

@@ -57,10 +57,10 @@ pub struct RolloutResult {
 }
 
 /// A simulator for the checkpoint's task.
-pub fn env_for(task: &str) -> Result<Box<dyn Env>, EvalError> {
+pub fn env_for(task: &str, start_noise: f64) -> Result<Box<dyn Env>, EvalError> {
     match task.parse::<Task>() {
-        Ok(Task::Wipe) => Ok(Box::new(WipeEnv::new(WipeSceneConfig::default())?)),
-        Ok(Task::Fold) => Ok(Box::new(FoldEnv::new(FoldSceneConfig::default())?)),
+        Ok(Task::Wipe) => Ok(Box::new(WipeEnv::new(WipeSceneConfig { start_noise, ..Default::default() })?)),
+        Ok(Task::Fold) => Ok(Box::new(FoldEnv::new(FoldSceneConfig { start_noise, ..Default::default() })?)),
         Err(e) => Err(EvalError::Unsupported(e)),
     }
 }

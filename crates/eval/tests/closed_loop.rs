@@ -9,7 +9,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     let demos = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default());
     let recs = demos.generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
     let (_tmp, mut runner) = common::train_default(&recs);
-    let mut env = eval::env_for("wipe").unwrap();
+    let mut env = eval::env_for("wipe", 0.0).unwrap();
 
     let (mean, errors) = common::error_at_demonstrated_styles(&mut runner, env.as_mut());
     assert!(mean < 0.01, "mean |achieved − demonstrated| = {mean:.4} m, per style {errors:?}");

@@ -9,7 +9,7 @@ fn default_model_reproduces_demonstrated_fold_tightness_in_closed_loop() {
     let demos = sim::FoldDemonstrator::new(sim::FoldDemoConfig::default());
     let recs = demos.generate(&sim::FoldSceneConfig::default(), 0, |_, _| {}).unwrap();
     let (_tmp, mut runner) = common::train_default(&recs);
-    let mut env = eval::env_for("fold").unwrap();
+    let mut env = eval::env_for("fold", 0.0).unwrap();
 
     let (mean, errors) = common::error_at_demonstrated_styles(&mut runner, env.as_mut());
     println!("per level |achieved − demonstrated|: {errors:?}");

@@ -162,6 +162,9 @@ impl FoldSceneConfig {
                 return Err(SimError::Config(format!("{name} must be positive, got {v}")));
             }
         }
+        if !(self.start_noise.is_finite() && self.start_noise >= 0.0) {
+            return Err(SimError::Config(format!("start_noise must be non-negative, got {}", self.start_noise)));
+        }
         if !(self.grip_force.is_finite() && self.grip_force >= 0.0) {
             return Err(SimError::Config(format!("grip_force must be non-negative, got {}", self.grip_force)));
         }

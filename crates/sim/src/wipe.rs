@@ -123,6 +123,9 @@ impl WipeSceneConfig {
                 return Err(SimError::Config(format!("{name} must be positive, got {v}")));
             }
         }
+        if !(self.start_noise.is_finite() && self.start_noise >= 0.0) {
+            return Err(SimError::Config(format!("start_noise must be non-negative, got {}", self.start_noise)));
+        }
         if self.cloth_count < 2 {
             return Err(SimError::Config("cloth_count must be at least 2".into()));
         }

@@ -62,6 +62,8 @@ fn the_style_measure_puts_the_three_aims_at_zero_half_and_one() {
     let bad =
         FoldSceneConfig { style_offsets: [[0.0, -0.2, -0.28], [0.0, -0.3, -0.28], [0.0, -0.35, -0.28]], ..config };
     assert!(FoldEnv::new(bad).is_err(), "offsets whose separations shrink with tightness are refused");
+    let err = FoldEnv::new(FoldSceneConfig { start_noise: -0.01, ..config }).err().expect("rejected");
+    assert!(err.to_string().contains("start_noise"), "{err}");
 }
 
 #[test]

@@ -144,6 +144,10 @@ fn invalid_scene_config_is_a_clear_error() {
     let cfg = WipeSceneConfig { cloth_mass: -1.0, ..Default::default() };
     let err = WipeEnv::new(cfg).err().expect("rejected").to_string();
     assert!(err.contains("cloth_mass"), "{err}");
+    for bad in [-0.01, f64::NAN] {
+        let err = WipeEnv::new(WipeSceneConfig { start_noise: bad, ..Default::default() }).err().expect("rejected");
+        assert!(err.to_string().contains("start_noise"), "{err}");
+    }
 }
 
 #[test]

@@ -56,7 +56,7 @@ pub fn corpus_eval(runner: &mut PolicyRunner, env: &mut dyn sim::Env, corpus: &s
     let context = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin()).unwrap();
     let reasoner = reason::BuiltinReasoner::default();
     let conditioner = eval::experiment::Conditioner::Latent { reasoner: &reasoner, context };
-    let opts = eval::experiment::EvalOptions { rollouts: 1, seed: 0 };
+    let opts = eval::experiment::EvalOptions { rollouts: 1, seed: 0, start_noise: 0.0 };
     let report = eval::experiment::evaluate(runner, env, &conditioner, &lines, &opts, |_, _| {}).unwrap();
     (
         report.prompts_absolute,
