@@ -82,7 +82,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     loop {
         // Start what is ready.
         while failure.is_none() && running.len() < width {
-            let next = (0..jobs.len()).find(|&i| !done[i] && !started[i] && jobs[i].deps.iter().all(|&d| done[d]));
+            let next = reproduce::next_ready(&jobs, &done, &started);
             let Some(i) = next else { break };
             let log_path = logs.join(format!("{i:03}.log"));
             let log = std::fs::File::create(&log_path).with_context(|| format!("creating {}", log_path.display()))?;

@@ -87,6 +87,17 @@ impl Job {
         }
     }
 
+    /// Which of several ready jobs starts first (lower first): demonstrations unblock the
+    /// trainings, and the trainings are the long jobs, so the short evaluations are left to fill
+    /// the cores at the end instead of one core waiting on a last training.
+    pub fn priority(&self) -> u8 {
+        match self.kind {
+            JobKind::Demos { .. } => 0,
+            JobKind::Train { .. } => 1,
+            JobKind::Eval { .. } => 2,
+        }
+    }
+
     /// The command line to run now: an interrupted training continues with `--resume`.
     pub fn command(&self) -> Vec<String> {
         let mut args = self.args.clone();
@@ -97,6 +108,14 @@ impl Job {
         }
         args
     }
+}
+
+/// The job to start next: of those not done or started whose dependencies are done, the one of
+/// lowest `Job::priority`, then the earliest in the plan.
+pub fn next_ready(jobs: &[Job], done: &[bool], started: &[bool]) -> Option<usize> {
+    (0..jobs.len())
+        .filter(|&i| !done[i] && !started[i] && jobs[i].deps.iter().all(|&d| done[d]))
+        .min_by_key(|&i| (jobs[i].priority(), i))
 }
 
 /// Settings of a reproduction.
@@ -647,6 +666,26 @@ mod tests {
         assert!(train.command().contains(&"--resume".to_string()));
         assert!(!train.is_done(), "an unreadable or unfinished state is not done");
         std::fs::remove_dir_all(&out).unwrap();
+
+        // Scheduling: the demonstrations of both seeds first, then every training before any
+        // evaluation whatever the seed, each job only after its dependencies.
+        let (mut done, mut started) = (vec![false; jobs.len()], vec![false; jobs.len()]);
+        let mut order = Vec::new();
+        while let Some(i) = next_ready(&jobs, &done, &started) {
+            started[i] = true;
+            // One job at a time, finishing at once: the order is the priorities'.
+            done[i] = true;
+            order.push(i);
+        }
+        assert_eq!(order.len(), jobs.len());
+        let kinds: Vec<u8> = order.iter().map(|&i| jobs[i].priority()).collect();
+        assert!(kinds.windows(2).all(|w| w[0] <= w[1]), "{kinds:?}");
+        let mut busy = vec![false; jobs.len()];
+        busy[0] = true; // seed 0's demonstrations running: seed 1's are next, not a training
+        assert!(matches!(
+            jobs[next_ready(&jobs, &vec![false; jobs.len()], &busy).unwrap()].kind,
+            JobKind::Demos { .. }
+        ));
     }
 
     #[test]
