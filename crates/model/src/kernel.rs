@@ -162,45 +162,50 @@ fn dot(a: &[f32], b: &[f32]) -> f32 {
     s
 }
 
-/// Attention of the query rows in `qkv` ([row][q | k | v], 3d each) over every cached token
-/// (`keys`, `values`: [token][d]), heads side by side; writes [row][d] into `out`.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn attend_body(
-    qkv: &[f32],
-    keys: &[f32],
-    values: &[f32],
+/// One layer's cached keys and values ([token][d] each), as attention reads them.
+struct Context<'a> {
+    keys: &'a [f32],
+    values: &'a [f32],
     d: usize,
     n_heads: usize,
-    scores: &mut Vec<f32>,
-    query: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    let dh = d / n_heads;
+}
+
+/// Attention's work buffers: one score per cached token, one scaled query head.
+#[derive(Default)]
+struct AttnScratch {
+    scores: Vec<f32>,
+    query: Vec<f32>,
+}
+
+/// Attention of the query rows in `qkv` ([row][q | k | v], 3d each) over every cached token,
+/// heads side by side; writes [row][d] into `out`.
+#[inline(always)]
+fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
+    let (d, dh) = (c.d, c.d / c.n_heads);
     let scale = 1.0 / (dh as f32).sqrt();
-    scores.resize(keys.len() / d, 0.0);
+    w.scores.resize(c.keys.len() / d, 0.0);
     out.fill(0.0);
     for (row, o) in qkv.chunks_exact(3 * d).zip(out.chunks_exact_mut(d)) {
-        for h in 0..n_heads {
+        for h in 0..c.n_heads {
             let head = h * dh..(h + 1) * dh;
             // As the full pass: q is scaled before the products.
-            query.clear();
-            query.extend(row[head.clone()].iter().map(|v| v * scale));
+            w.query.clear();
+            w.query.extend(row[head.clone()].iter().map(|v| v * scale));
             let mut max = f32::NEG_INFINITY;
-            for (sc, k) in scores.iter_mut().zip(keys.chunks_exact(d)) {
-                *sc = dot(query, &k[head.clone()]);
+            for (sc, k) in w.scores.iter_mut().zip(c.keys.chunks_exact(d)) {
+                *sc = dot(&w.query, &k[head.clone()]);
                 max = max.max(*sc);
             }
             let mut sum = 0.0;
-            for sc in scores.iter_mut() {
+            for sc in w.scores.iter_mut() {
                 *sc = (*sc - max).exp();
                 sum += *sc;
             }
             let oh = &mut o[head.clone()];
-            for (&w, v) in scores.iter().zip(values.chunks_exact(d)) {
-                let w = w / sum;
+            for (&p, v) in w.scores.iter().zip(c.values.chunks_exact(d)) {
+                let p = p / sum;
                 for (x, &vv) in oh.iter_mut().zip(&v[head.clone()]) {
-                    *x += w * vv;
+                    *x += p * vv;
                 }
             }
         }
@@ -209,40 +214,20 @@ fn attend_body(
 
 /// # Safety
 /// The CPU must have AVX2.
-#[allow(clippy::too_many_arguments)]
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn attend_avx2(
-    qkv: &[f32],
-    keys: &[f32],
-    values: &[f32],
-    d: usize,
-    n_heads: usize,
-    scores: &mut Vec<f32>,
-    query: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    attend_body(qkv, keys, values, d, n_heads, scores, query, out)
+unsafe fn attend_avx2(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
+    attend_body(c, qkv, w, out)
 }
 
 /// `attend_body`, vectorised where the CPU allows; the sums are the same in either case.
-#[allow(clippy::too_many_arguments)]
-fn attend(
-    qkv: &[f32],
-    keys: &[f32],
-    values: &[f32],
-    d: usize,
-    n_heads: usize,
-    scores: &mut Vec<f32>,
-    query: &mut Vec<f32>,
-    out: &mut [f32],
-) {
+fn attend(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above); the body is safe Rust.
-        return unsafe { attend_avx2(qkv, keys, values, d, n_heads, scores, query, out) };
+        return unsafe { attend_avx2(c, qkv, w, out) };
     }
-    attend_body(qkv, keys, values, d, n_heads, scores, query, out)
+    attend_body(c, qkv, w, out)
 }
 
 struct Norm {
@@ -343,8 +328,7 @@ struct Scratch {
     attn: Vec<f32>,
     proj: Vec<f32>,
     ff: Vec<f32>,
-    scores: Vec<f32>,
-    query: Vec<f32>,
+    attention: AttnScratch,
 }
 
 impl KvCache {
@@ -467,8 +451,7 @@ impl PolicyKernel {
                 attn: vec![0.0; 3 * d],
                 proj: vec![0.0; 3 * d],
                 ff: vec![0.0; 3 * self.layers.first().map_or(0, |l| l.ff1.n_out)],
-                scores: Vec::new(),
-                query: Vec::new(),
+                attention: AttnScratch::default(),
             },
             d,
         };
@@ -546,7 +529,8 @@ impl PolicyKernel {
             }
             let live = if li == last { 1 } else { rows };
             let attn = &mut s.attn[..live * d];
-            attend(&qkv[..live * 3 * d], keys, vals, d, self.n_heads, &mut s.scores, &mut s.query, attn);
+            let context = Context { keys, values: vals, d, n_heads: self.n_heads };
+            attend(&context, &qkv[..live * 3 * d], &mut s.attention, attn);
             let proj = &mut s.proj[..live * d];
             layer.out.apply(attn, live, proj);
             for (v, p) in x[..live * d].iter_mut().zip(proj.iter()) {
