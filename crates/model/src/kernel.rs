@@ -46,6 +46,11 @@ impl Dense {
             Some(b) => values(b, what)?,
             None => vec![0.0; n_out],
         };
+        Ok(Self::pack(&w, b, n_in, n_out))
+    }
+
+    /// From W [in][out] and the bias.
+    fn pack(w: &[f32], b: Vec<f32>, n_in: usize, n_out: usize) -> Self {
         let panels = n_out.div_ceil(PANEL);
         let mut packed = vec![0.0; panels * n_in * PANEL];
         for p in 0..panels {
@@ -55,7 +60,7 @@ impl Dense {
                 }
             }
         }
-        Ok(Self { packed, b, n_in, n_out })
+        Self { packed, b, n_in, n_out }
     }
 
     /// `rows` (at most 3) input rows of `n_in` values → `rows` output rows of `n_out` values.
@@ -560,16 +565,7 @@ mod tests {
         let v = |k: usize| ((k * 2654435761) % 1000) as f32 / 250.0 - 2.0;
         let w: Vec<f32> = (0..n_in * n_out).map(v).collect();
         let b: Vec<f32> = (0..n_out).map(|k| v(k + 7)).collect();
-        let panels = n_out.div_ceil(PANEL);
-        let mut packed = vec![0.0; panels * n_in * PANEL];
-        for p in 0..panels {
-            for i in 0..n_in {
-                for j in 0..PANEL.min(n_out - p * PANEL) {
-                    packed[(p * n_in + i) * PANEL + j] = w[i * n_out + p * PANEL + j];
-                }
-            }
-        }
-        Dense { packed, b, n_in, n_out }
+        Dense::pack(&w, b, n_in, n_out)
     }
 
     #[test]
