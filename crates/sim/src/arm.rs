@@ -127,3 +127,24 @@ pub(crate) fn check_physics(data: &MjData<Arc<MjModel>>, expected_time: f64, tim
     }
     Ok(())
 }
+
+/// A scene right after its settling phase, kept when the reset does not depend on the seed so
+/// that the next reset restores it instead of simulating the settling again (`mj_copyData`
+/// copies the whole physics state, warm starts included: the episode that follows is
+/// bit-identical).
+pub(crate) struct Settled<T> {
+    pub data: MjData<Arc<MjModel>>,
+    pub command: Vec<f64>,
+    pub expected_time: f64,
+    /// The tactile reading the settling ended with.
+    pub tactile: T,
+}
+
+impl<T: Copy> Settled<T> {
+    /// Puts `data` back into the settled state; returns the command and tactile reading to resume
+    /// with.
+    pub fn restore(&self, data: &mut MjData<Arc<MjModel>>) -> Result<(Vec<f64>, f64, T), SimError> {
+        self.data.copy_to(data).map_err(|e| SimError::Config(format!("restoring the settled scene: {e}")))?;
+        Ok((self.command.clone(), self.expected_time, self.tactile))
+    }
+}

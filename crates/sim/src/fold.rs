@@ -27,7 +27,7 @@ use mujoco_rs::prelude::*;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{check_physics, id, Arm};
+use crate::arm::{check_physics, id, Arm, Settled};
 use crate::env::{Env, JointLimits, Observation, SimError, Task};
 use crate::ik::Ik;
 use crate::math::{Mat3, Vec3};
@@ -100,6 +100,9 @@ pub struct FoldSceneConfig {
     /// Physics steps at the start pose before the first observation (the partner takes its
     /// corner to its start during the first half).
     pub settle_steps: u32,
+    /// Restore the state the first settling ended in at every later reset instead of settling
+    /// again (only when resets do not depend on the seed; the episodes are bit-identical).
+    pub reuse_settled: bool,
 }
 
 impl Default for FoldSceneConfig {
@@ -133,6 +136,7 @@ impl Default for FoldSceneConfig {
             partner_move_steps: 50,
             style_offsets: [[0.012, -0.356, -0.286], [0.030, -0.295, -0.289], [0.030, -0.213, -0.287]],
             settle_steps: 500,
+            reuse_settled: true,
         }
     }
 }
@@ -367,6 +371,8 @@ pub struct FoldEnv {
     last_separation: f64,
     physics_steps: u64,
     physics_time: std::time::Duration,
+    /// The settled reset, when resets do not depend on the seed.
+    settled: Option<Settled<[f64; TAXELS]>>,
 }
 
 impl FoldEnv {
@@ -415,6 +421,7 @@ impl FoldEnv {
             last_separation: f64::NAN,
             physics_steps: 0,
             physics_time: std::time::Duration::ZERO,
+            settled: None,
         };
         env.reset(0)?;
         Ok(env)
@@ -551,6 +558,15 @@ impl Env for FoldEnv {
 
     fn reset(&mut self, seed: u64) -> Result<Observation, SimError> {
         let start = self.start_position(seed);
+        if let Some(s) = &self.settled {
+            let tactile;
+            (self.command, self.expected_time, tactile) = s.restore(&mut self.data)?;
+            self.start = start;
+            self.step_count = 0;
+            let obs = self.observe(tactile);
+            obs.validate()?;
+            return Ok(obs);
+        }
         let q = self.solve_ik(&Self::home_joints(), start, &fold_orientation(0.0))?;
         self.data.reset();
         self.command = self.arm.place(&mut self.data, &q);
@@ -574,6 +590,14 @@ impl Env for FoldEnv {
             self.data.mocap_pos_mut()[0] = p0;
             self.data.forward();
             self.taxels_now(&mut tactile);
+        }
+        if self.config.reuse_settled && !self.reset_depends_on_seed() {
+            self.settled = Some(Settled {
+                data: self.data.clone(),
+                command: self.command.clone(),
+                expected_time: self.expected_time,
+                tactile,
+            });
         }
         let obs = self.observe(tactile);
         obs.validate()?;

@@ -16,7 +16,7 @@ use mujoco_rs::prelude::*;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{check_physics, id, Arm};
+use crate::arm::{check_physics, id, Arm, Settled};
 use crate::env::{Env, JointLimits, Observation, SimError, Task};
 use crate::ik::Ik;
 use crate::math::{mul, transpose_mul, Mat3, Vec3};
@@ -74,6 +74,9 @@ pub struct WipeSceneConfig {
     pub start_noise: f64,
     /// Physics steps at the start pose before the first observation (lets the cloth settle).
     pub settle_steps: u32,
+    /// Restore the state the first settling ended in at every later reset instead of settling
+    /// again (only when resets do not depend on the seed; the episodes are bit-identical).
+    pub reuse_settled: bool,
 }
 
 impl Default for WipeSceneConfig {
@@ -100,6 +103,7 @@ impl Default for WipeSceneConfig {
             start: [0.10, 0.0, 0.20],
             start_noise: 0.0,
             settle_steps: 500,
+            reuse_settled: true,
         }
     }
 }
@@ -203,6 +207,8 @@ pub struct WipeEnv {
     physics_time: std::time::Duration,
     /// Grasp positions since the last reset (for the style measure).
     track: Vec<[f64; 3]>,
+    /// The settled reset, when resets do not depend on the seed.
+    settled: Option<Settled<[f64; 3]>>,
 }
 
 impl WipeEnv {
@@ -236,6 +242,7 @@ impl WipeEnv {
             physics_steps: 0,
             physics_time: std::time::Duration::ZERO,
             track: Vec::new(),
+            settled: None,
         };
         env.reset(0)?;
         Ok(env)
@@ -368,14 +375,31 @@ impl Env for WipeEnv {
     }
 
     fn reset(&mut self, seed: u64) -> Result<Observation, SimError> {
-        let start = self.start_position(seed);
-        let q = self.solve_ik(&Self::ready_joints(), start)?;
-        self.data.reset();
-        self.command = self.arm.place(&mut self.data, &q);
-        self.data.forward();
-        self.expected_time = 0.0;
-        let settle = self.config.settle_steps as usize;
-        let tactile = if settle > 0 { self.advance(settle)? } else { self.tactile_now() };
+        let tactile = match &self.settled {
+            Some(s) => {
+                (self.command, self.expected_time, _) = s.restore(&mut self.data)?;
+                s.tactile
+            }
+            None => {
+                let start = self.start_position(seed);
+                let q = self.solve_ik(&Self::ready_joints(), start)?;
+                self.data.reset();
+                self.command = self.arm.place(&mut self.data, &q);
+                self.data.forward();
+                self.expected_time = 0.0;
+                let settle = self.config.settle_steps as usize;
+                let tactile = if settle > 0 { self.advance(settle)? } else { self.tactile_now() };
+                if self.config.reuse_settled && !self.reset_depends_on_seed() {
+                    self.settled = Some(Settled {
+                        data: self.data.clone(),
+                        command: self.command.clone(),
+                        expected_time: self.expected_time,
+                        tactile,
+                    });
+                }
+                tactile
+            }
+        };
         let obs = self.observe(tactile);
         obs.validate()?;
         self.track.clear();

@@ -134,3 +134,34 @@ fn resets_depend_on_the_seed_exactly_when_the_scene_says_so() {
         }
     }
 }
+
+#[test]
+fn a_restored_settled_reset_continues_exactly_as_a_simulated_one() {
+    // Both scenes, with and without reusing the settled state: the episodes that follow a reset
+    // are bit-identical, the first reset and every later one (which restores the snapshot).
+    fn episode(env: &mut dyn Env, seed: u64) -> Vec<sim::Observation> {
+        let mut obs = vec![env.reset(seed).unwrap()];
+        for k in 0..8 {
+            let mut command = env.last_command().to_vec();
+            command[0] += 0.002 * k as f64;
+            command[3] -= 0.003 * k as f64;
+            obs.push(env.step(&command).unwrap());
+        }
+        obs
+    }
+    let fold = |reuse| FoldEnv::new(FoldSceneConfig { settle_steps: 200, reuse_settled: reuse, ..Default::default() });
+    let wipe = |reuse| {
+        sim::WipeEnv::new(sim::WipeSceneConfig { settle_steps: 200, reuse_settled: reuse, ..Default::default() })
+    };
+    let (mut f_fresh, mut f_reused) = (fold(false).unwrap(), fold(true).unwrap());
+    let (mut w_fresh, mut w_reused) = (wipe(false).unwrap(), wipe(true).unwrap());
+    let pairs: [(&mut dyn Env, &mut dyn Env); 2] = [(&mut f_fresh, &mut f_reused), (&mut w_fresh, &mut w_reused)];
+    for (fresh, reused) in pairs {
+        let reference = episode(fresh, 0);
+        for seed in [0, 3, 0] {
+            assert_eq!(episode(reused, seed), reference, "{:?}, seed {seed}", fresh.task());
+            assert_eq!(episode(fresh, seed), reference, "{:?} simulated again", fresh.task());
+        }
+        assert_eq!(reused.episode_style(), fresh.episode_style());
+    }
+}
