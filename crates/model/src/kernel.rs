@@ -320,8 +320,7 @@ impl Layer {
 pub struct KvCache {
     keys: Vec<Vec<f32>>,
     values: Vec<Vec<f32>>,
-    /// Time steps fed so far (front pad included).
-    pub steps: usize,
+    steps: usize,
     scratch: Scratch,
     d: usize,
 }
@@ -337,6 +336,11 @@ struct Scratch {
 }
 
 impl KvCache {
+    /// Time steps fed so far (front pad included).
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
     /// Tokens held (the style token and every step's block).
     pub fn tokens(&self) -> usize {
         self.keys.first().map_or(0, |k| k.len() / self.d.max(1))
@@ -473,6 +477,9 @@ impl PolicyKernel {
         tactile: &[f32],
         image: Option<&[f32]>,
     ) -> Result<Vec<f32>, ModelError> {
+        if cache.d != self.d || cache.keys.len() != self.layers.len() {
+            return Err(ModelError::Checkpoint("the cache was started by another policy kernel".into()));
+        }
         let dims = [("state", state.len(), self.state_dim), ("tactile", tactile.len(), self.tactile_dim)];
         for (field, got, expected) in dims {
             if got != expected {

@@ -44,7 +44,7 @@ fn every_incremental_step_equals_the_full_pass_on_an_odd_shaped_network() {
         }
         assert!(worst < 1e-5, "z {z}: largest difference {worst}");
         assert_eq!(cache.tokens(), 1 + 2 * l);
-        assert_eq!(cache.steps, l);
+        assert_eq!(cache.steps(), l);
     }
     // Wrong sizes are errors, not panics.
     let mut cache = kernel.start(&[0.0]).unwrap();
@@ -57,5 +57,10 @@ fn every_incremental_step_equals_the_full_pass_on_an_odd_shaped_network() {
         kernel.step(&mut cache, &[0.0; 7], &[0.0; 4], None),
         Err(model::ModelError::Dimension { field: "tactile", .. })
     ));
-    assert_eq!(cache.steps, 0, "a refused step leaves the cache as it was");
+    assert_eq!(cache.steps(), 0, "a refused step leaves the cache as it was");
+    // A cache belongs to the kernel that started it.
+    let mut wider = preset.clone();
+    wider.model.d_model = 48;
+    let other = PolicyKernel::new(&model::train::init_network(&wider, ds, dt, 5, &device)).unwrap();
+    assert!(matches!(other.step(&mut cache, &[0.0; 7], &[0.0; 3], None), Err(model::ModelError::Checkpoint(_))));
 }
