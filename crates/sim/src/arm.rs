@@ -141,6 +141,11 @@ pub(crate) struct Settled<T> {
 }
 
 impl<T: Copy> Settled<T> {
+    /// A copy of the scene as it stands.
+    pub fn capture(data: &MjData<Arc<MjModel>>, command: &[f64], expected_time: f64, tactile: T) -> Self {
+        Self { data: data.clone(), command: command.to_vec(), expected_time, tactile }
+    }
+
     /// Puts `data` back into the settled state; returns the command and tactile reading to resume
     /// with.
     pub fn restore(&self, data: &mut MjData<Arc<MjModel>>) -> Result<(Vec<f64>, f64, T), SimError> {

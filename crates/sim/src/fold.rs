@@ -592,12 +592,7 @@ impl Env for FoldEnv {
             self.taxels_now(&mut tactile);
         }
         if self.config.reuse_settled && !self.reset_depends_on_seed() {
-            self.settled = Some(Settled {
-                data: self.data.clone(),
-                command: self.command.clone(),
-                expected_time: self.expected_time,
-                tactile,
-            });
+            self.settled = Some(Settled::capture(&self.data, &self.command, self.expected_time, tactile));
         }
         let obs = self.observe(tactile);
         obs.validate()?;

@@ -390,12 +390,7 @@ impl Env for WipeEnv {
                 let settle = self.config.settle_steps as usize;
                 let tactile = if settle > 0 { self.advance(settle)? } else { self.tactile_now() };
                 if self.config.reuse_settled && !self.reset_depends_on_seed() {
-                    self.settled = Some(Settled {
-                        data: self.data.clone(),
-                        command: self.command.clone(),
-                        expected_time: self.expected_time,
-                        tactile,
-                    });
+                    self.settled = Some(Settled::capture(&self.data, &self.command, self.expected_time, tactile));
                 }
                 tactile
             }
