@@ -270,7 +270,7 @@ fn gelu(x: &mut [f32]) {
     }
 }
 
-/// LayerNorm → Linear → GELU → Linear, one row per token.
+/// LayerNorm → Linear → GELU → Linear, one row: the step encoders and the action head.
 struct Mlp {
     norm: Norm,
     fc1: Dense,
@@ -282,13 +282,16 @@ impl Mlp {
         Ok(Self { norm: Norm::from(&m.norm, what)?, fc1: Dense::from(&m.fc1, what)?, fc2: Dense::from(&m.fc2, what)? })
     }
 
-    fn apply(&self, x: &[f32], out: &mut [f32]) {
-        let mut n = vec![0.0; x.len()];
-        self.norm.apply(x, &mut n);
-        let mut h = vec![0.0; self.fc1.n_out];
-        self.fc1.apply(&n, 1, &mut h);
-        gelu(&mut h);
-        self.fc2.apply(&h, 1, out);
+    /// `buf` holds the normalised input and the hidden layer between calls (no allocation once
+    /// they have grown).
+    fn apply(&self, x: &[f32], out: &mut [f32], buf: &mut [Vec<f32>; 2]) {
+        let [n, h] = buf;
+        n.resize(x.len(), 0.0);
+        self.norm.apply(x, n);
+        h.resize(self.fc1.n_out, 0.0);
+        self.fc1.apply(n, 1, h);
+        gelu(h);
+        self.fc2.apply(h, 1, out);
     }
 }
 
@@ -333,6 +336,8 @@ struct Scratch {
     proj: Vec<f32>,
     ff: Vec<f32>,
     attention: AttnScratch,
+    /// `Mlp::apply`'s buffers.
+    mlp: [Vec<f32>; 2],
 }
 
 impl KvCache {
@@ -365,9 +370,7 @@ pub struct PolicyKernel {
     /// [3][d]: style, state, tactile.
     type_embed: Vec<f32>,
     layers: Vec<Layer>,
-    head_norm: Norm,
-    head_fc1: Dense,
-    head_fc2: Dense,
+    head: Mlp,
 }
 
 impl PolicyKernel {
@@ -399,9 +402,11 @@ impl PolicyKernel {
             style_base: values(&net.style_base, "style token")?,
             type_embed: values(&net.type_embed, "type embedding")?,
             layers: net.blocks.iter().map(Layer::from).collect::<Result<_, _>>()?,
-            head_norm: Norm::from(&net.head_norm, "action head")?,
-            head_fc1: Dense::from(&net.head_fc1, "action head")?,
-            head_fc2: Dense::from(&net.head_fc2, "action head")?,
+            head: Mlp {
+                norm: Norm::from(&net.head_norm, "action head")?,
+                fc1: Dense::from(&net.head_fc1, "action head")?,
+                fc2: Dense::from(&net.head_fc2, "action head")?,
+            },
         };
         Ok(kernel)
     }
@@ -429,8 +434,7 @@ impl PolicyKernel {
             + mlp(&self.state_enc)
             + mlp(&self.tactile_enc)
             + self.image_enc.as_ref().map_or(0, mlp)
-            + dense(&self.head_fc1)
-            + dense(&self.head_fc2)
+            + mlp(&self.head)
     }
 
     /// Starts a rollout with style `z`: the cache holds the style token.
@@ -461,6 +465,7 @@ impl PolicyKernel {
                 proj: vec![0.0; 3 * d],
                 ff: vec![0.0; 3 * self.layers.first().map_or(0, |l| l.ff1.n_out)],
                 attention: AttnScratch::default(),
+                mlp: [Vec::new(), Vec::new()],
             },
             d,
         };
@@ -495,11 +500,12 @@ impl PolicyKernel {
         let k = self.tokens_per_step();
         let time = time_row(cache.steps, d);
         let mut x = vec![0.0; k * d];
-        self.state_enc.apply(state, &mut x[..d]);
-        self.tactile_enc.apply(tactile, &mut x[d..2 * d]);
+        let buf = &mut cache.scratch.mlp;
+        self.state_enc.apply(state, &mut x[..d], buf);
+        self.tactile_enc.apply(tactile, &mut x[d..2 * d], buf);
         if let (Some(enc), Some(img)) = (&self.image_enc, image) {
             // Without features the token is its type and time embedding alone.
-            enc.apply(img, &mut x[2 * d..]);
+            enc.apply(img, &mut x[2 * d..], buf);
         }
         for (j, row) in x.chunks_exact_mut(d).enumerate() {
             let ty: &[f32] = if j < 2 { &self.type_embed[(j + 1) * d..(j + 2) * d] } else { &self.image_type };
@@ -510,13 +516,8 @@ impl PolicyKernel {
         self.run_layers(cache, &mut x, k);
         cache.steps += 1;
         // The action comes from the step's state token.
-        let mut n = vec![0.0; d];
-        self.head_norm.apply(&x[..d], &mut n);
-        let mut h = vec![0.0; self.head_fc1.n_out];
-        self.head_fc1.apply(&n, 1, &mut h);
-        gelu(&mut h);
-        let mut a = vec![0.0; self.head_fc2.n_out];
-        self.head_fc2.apply(&h, 1, &mut a);
+        let mut a = vec![0.0; self.head.fc2.n_out];
+        self.head.apply(&x[..d], &mut a, &mut cache.scratch.mlp);
         Ok(a)
     }
 
