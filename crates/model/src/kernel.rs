@@ -15,6 +15,7 @@ use burn::module::Param;
 use burn::nn::{LayerNorm, Linear};
 use burn::tensor::Tensor;
 
+use crate::fused::{dot, gelu_in_place, softmax_row};
 use crate::net::{time_row, Block, InputMlp, TacStyleNet};
 use crate::ModelError;
 
@@ -149,24 +150,6 @@ fn matmul<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
     matmul_body::<R>(d, x, out)
 }
 
-/// Dot product with eight running sums (vectorises without reassociating across them).
-#[inline(always)]
-fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let mut acc = [0.0f32; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for j in 0..8 {
-            acc[j] += x[j] * y[j];
-        }
-    }
-    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-    for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
-    }
-    s
-}
-
 /// One layer's cached keys and values ([token][d] each), as attention reads them.
 struct Context<'a> {
     keys: &'a [f32],
@@ -196,19 +179,12 @@ fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
             // As the full pass: q is scaled before the products.
             w.query.clear();
             w.query.extend(row[head.clone()].iter().map(|v| v * scale));
-            let mut max = f32::NEG_INFINITY;
             for (sc, k) in w.scores.iter_mut().zip(c.keys.chunks_exact(d)) {
                 *sc = dot(&w.query, &k[head.clone()]);
-                max = max.max(*sc);
             }
-            let mut sum = 0.0;
-            for sc in w.scores.iter_mut() {
-                *sc = (*sc - max).exp();
-                sum += *sc;
-            }
+            softmax_row(&mut w.scores);
             let oh = &mut o[head.clone()];
             for (&p, v) in w.scores.iter().zip(c.values.chunks_exact(d)) {
-                let p = p / sum;
                 for (x, &vv) in oh.iter_mut().zip(&v[head.clone()]) {
                     *x += p * vv;
                 }
@@ -264,12 +240,6 @@ impl Norm {
     }
 }
 
-fn gelu(x: &mut [f32]) {
-    for v in x {
-        *v = 0.5 * *v * (1.0 + libm::erff(*v / std::f32::consts::SQRT_2));
-    }
-}
-
 /// LayerNorm → Linear → GELU → Linear, one row: the step encoders and the action head.
 struct Mlp {
     norm: Norm,
@@ -290,7 +260,7 @@ impl Mlp {
         self.norm.apply(x, n);
         h.resize(self.fc1.n_out, 0.0);
         self.fc1.apply(n, 1, h);
-        gelu(h);
+        gelu_in_place(h);
         self.fc2.apply(h, 1, out);
     }
 }
@@ -445,7 +415,7 @@ impl PolicyKernel {
         let d = self.d;
         let mut h = vec![0.0; d];
         self.style_fc1.apply(z, 1, &mut h);
-        gelu(&mut h);
+        gelu_in_place(&mut h);
         let mut t = vec![0.0; d];
         self.style_fc2.apply(&h, 1, &mut t);
         let mut x = vec![0.0; d];
@@ -554,7 +524,7 @@ impl PolicyKernel {
             let f = layer.ff1.n_out;
             let ff = &mut s.ff[..live * f];
             layer.ff1.apply(norm, live, ff);
-            gelu(ff);
+            gelu_in_place(ff);
             let proj = &mut s.proj[..live * d];
             layer.ff2.apply(ff, live, proj);
             for (v, p) in x[..live * d].iter_mut().zip(proj.iter()) {
@@ -603,13 +573,5 @@ mod tests {
                 assert_eq!(bits(&portable), bits(&dispatched), "{n_in}×{n_out}, {rows} rows");
             }
         }
-    }
-
-    #[test]
-    fn dot_handles_remainders() {
-        let a: Vec<f32> = (0..19).map(|k| k as f32).collect();
-        let b: Vec<f32> = (0..19).map(|k| 1.0 - k as f32 * 0.5).collect();
-        let exact: f32 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
-        assert!((dot(&a, &b) - exact).abs() < 1e-3);
     }
 }

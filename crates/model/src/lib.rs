@@ -7,6 +7,7 @@
 pub mod bench;
 pub mod checkpoint;
 pub mod config;
+pub mod fused;
 pub mod infer;
 pub mod kernel;
 pub mod net;

@@ -4,10 +4,10 @@
 
 use burn::module::{Module, Param};
 use burn::nn::{Dropout, DropoutConfig, Gru, GruConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
-use burn::tensor::activation::{gelu, softmax};
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
 use crate::config::ModelConfig;
+use crate::fused::{gelu, masked_softmax};
 
 /// LayerNorm → Linear(d → 2D) → GELU → Dropout → Linear(2D → D).
 #[derive(Module, Debug)]
@@ -74,8 +74,8 @@ impl Block {
         let [b, h, s, dh] = q.dims();
         // Scaling q ([S, D/H]) instead of the scores ([S, S]) saves a pass over the largest
         // tensor of the step, forward and backward.
-        let scores = q.mul_scalar(1.0 / (dh as f64).sqrt()).matmul(k.swap_dims(2, 3)) + mask.clone();
-        let w = self.dropout.forward(softmax(scores, 3));
+        let scores = q.mul_scalar(1.0 / (dh as f64).sqrt()).matmul(k.swap_dims(2, 3));
+        let w = self.dropout.forward(masked_softmax(scores, mask.clone()));
         w.matmul(v).swap_dims(1, 2).reshape([b, s, h * dh])
     }
 
