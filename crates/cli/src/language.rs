@@ -270,11 +270,14 @@ pub struct EvalArgs {
     /// Baseline checkpoints: text-encoder folder (as for `train`).
     #[arg(long)]
     pub text_encoder: Option<PathBuf>,
+    /// How the policy kernel stores its per-step weights: `f32` or `f16` (see `rollout`).
+    #[arg(long, default_value = "f32")]
+    pub kernel_weights: model::WeightPrecision,
 }
 
 pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     crate::set_threads(1)?;
-    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
     let task = runner.meta.config.task.clone();
     let lines = match &args.prompts {
         Some(p) => reason::corpus::read_prompts(p)?,

@@ -152,6 +152,10 @@ struct RolloutArgs {
     /// One JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// How the policy kernel stores its per-step weights: `f32`, or `f16` (half the bytes per
+    /// control step, weights rounded to 11 significant bits).
+    #[arg(long, default_value = "f32")]
+    kernel_weights: model::WeightPrecision,
 }
 
 #[derive(Args)]
@@ -197,6 +201,9 @@ enum BenchWhat {
         /// Timed repetitions per measurement.
         #[arg(long, default_value_t = 3)]
         reps: usize,
+        /// Only the control step (no training steps), timed over `10 × reps` rollouts.
+        #[arg(long)]
+        control_only: bool,
     },
 }
 
@@ -528,9 +535,9 @@ fn run(command: Command) -> Result<()> {
             set_threads(1)?;
             bench_text(text_encoder.as_deref(), reps, json)
         }
-        Command::Bench { what: BenchWhat::Train { json, preset, reps } } => {
+        Command::Bench { what: BenchWhat::Train { json, preset, reps, control_only } } => {
             set_threads(1)?;
-            bench_train(&preset, json, reps)
+            bench_train(&preset, json, reps, control_only)
         }
         Command::Train(args) => train_cmd(args),
         Command::Rollout(args) => rollout_cmd(args),
@@ -749,7 +756,7 @@ fn parse_z(text: &str) -> Result<Vec<f64>> {
 fn rollout_cmd(args: RolloutArgs) -> Result<()> {
     set_threads(1)?;
     let z = parse_z(&args.z)?;
-    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
     let mut env = eval::env_for(&runner.meta.config.task, args.start_noise)?;
     let result = eval::rollout(&mut runner, env.as_mut(), &z, args.seed, args.out.is_some())?;
     if let Some(path) = &args.out {
@@ -765,6 +772,7 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
             o.insert("z_min".into(), lo.into());
             o.insert("z_max".into(), hi.into());
             o.insert("z_in_range".into(), in_range.into());
+            o.insert("kernel_weights".into(), args.kernel_weights.to_string().into());
         }
         println!("{}", serde_json::to_string(&v)?);
         return Ok(());
@@ -822,12 +830,12 @@ fn bench_text(dir: Option<&Path>, reps: usize, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn bench_train(preset_name: &str, json: bool, reps: usize) -> Result<()> {
+fn bench_train(preset_name: &str, json: bool, reps: usize, control_only: bool) -> Result<()> {
     let reps = reps.max(1);
     let preset = model::Preset::load(preset_name)?;
     let b = model::bench::Bench::new(&preset, 7, 3, 0)?;
     let mut train_ms = serde_json::Map::new();
-    for t in [89usize, 200] {
+    for t in [89usize, 200].into_iter().filter(|_| !control_only) {
         let ms = b.train_step_ms(t, preset.train.batch_size, reps)?;
         train_ms.insert(t.to_string(), ms.into());
     }
@@ -841,8 +849,14 @@ fn bench_train(preset_name: &str, json: bool, reps: usize) -> Result<()> {
                 "threads": 1,
                 "batch": preset.train.batch_size,
                 "train_step_ms": train_ms,
-                "control_step_ms": {"cached": cached, "full_110": full, "weight_stream_floor": c.stream},
+                "control_step_ms": {
+                    "cached": cached,
+                    "cached_f16_weights": c.cached_f16,
+                    "full_110": full,
+                    "weight_stream_floor": c.stream,
+                },
                 "control_step_weight_bytes": c.weight_bytes,
+                "control_step_weight_bytes_f16": c.weight_bytes_f16,
             })
         );
     } else {
@@ -859,6 +873,11 @@ fn bench_train(preset_name: &str, json: bool, reps: usize) -> Result<()> {
             );
         }
         println!("  control step at 110 steps of history: cached {cached:.3} ms, full recompute {full:.1} ms");
+        println!(
+            "  cached with half-precision weights ({:.1} MB): {:.3} ms",
+            c.weight_bytes_f16 as f64 / 1e6,
+            c.cached_f16
+        );
         println!(
             "  reading the step's {:.1} MB of weights once: {:.3} ms (the floor of a batch-1 step)",
             c.weight_bytes as f64 / 1e6,

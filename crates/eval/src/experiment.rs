@@ -178,6 +178,8 @@ pub struct EvalReport {
     pub seed: u64,
     /// See `EvalOptions::start_noise`.
     pub start_noise: f64,
+    /// How the policy kernel stored its per-step weights: `f32` or `f16`.
+    pub kernel_weights: String,
     /// Demonstrated style range [min, max] (physical unit); fractions are of its width.
     pub style_range: [f64; 2],
     pub z_range: [f64; 2],
@@ -381,6 +383,7 @@ pub fn evaluate(
         rollouts: opts.rollouts,
         seed: opts.seed,
         start_noise: opts.start_noise,
+        kernel_weights: runner.weight_precision().to_string(),
         style_range: [smin, smax],
         z_range: [l.z_min, l.z_max],
         prompts_absolute: absolute.len(),

@@ -8,7 +8,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use rand::{Rng, SeedableRng};
 
 use crate::config::Preset;
-use crate::kernel::PolicyKernel;
+use crate::kernel::{PolicyKernel, WeightPrecision};
 use crate::net::{block_causal_mask, TacStyleNet};
 use crate::train::{losses, Batch};
 use crate::ModelError;
@@ -72,21 +72,27 @@ impl Bench {
         device.seed(self.seed);
         let net = TacStyleNet::new(&self.preset.model, self.state_dim, self.tactile_dim, &device);
         let z = Tensor::<2>::zeros([1, self.preset.model.style_dim], &device);
-        let kernel = PolicyKernel::new(&net)?;
         let z0 = vec![0.0f32; self.preset.model.style_dim];
-        let (s0, t0) = (vec![0.0f32; self.state_dim], vec![0.0f32; self.tactile_dim]);
         let runs = 10 * reps.max(1);
-        let mut cached = 0.0;
-        for _ in 0..runs {
-            let mut cache = kernel.start(&z0)?;
-            for _ in 0..history - 1 {
-                kernel.step(&mut cache, &s0, &t0, None)?;
+        let time_cached = |kernel: &PolicyKernel| -> Result<f64, ModelError> {
+            let (s0, t0) = (vec![0.0f32; self.state_dim], vec![0.0f32; self.tactile_dim]);
+            let mut total = 0.0;
+            for _ in 0..runs {
+                let mut cache = kernel.start(&z0)?;
+                for _ in 0..history - 1 {
+                    kernel.step(&mut cache, &s0, &t0, None)?;
+                }
+                let start = Instant::now();
+                let a = kernel.step(&mut cache, &s0, &t0, None)?;
+                std::hint::black_box(a);
+                total += start.elapsed().as_secs_f64() * 1e3;
             }
-            let start = Instant::now();
-            let a = kernel.step(&mut cache, &s0, &t0, None)?;
-            std::hint::black_box(a);
-            cached += start.elapsed().as_secs_f64() * 1e3;
-        }
+            Ok(total / runs as f64)
+        };
+        let kernel = PolicyKernel::new(&net)?;
+        let kernel_f16 = PolicyKernel::with_precision(&net, WeightPrecision::F16)?;
+        let cached = time_cached(&kernel)?;
+        let cached_f16 = time_cached(&kernel_f16)?;
         let mask = block_causal_mask(history, &device);
         let mut full = 0.0;
         for _ in 0..reps {
@@ -99,9 +105,11 @@ impl Bench {
         }
         let weight_bytes = kernel.step_weight_bytes();
         Ok(ControlStepTimes {
-            cached: cached / runs as f64,
+            cached,
+            cached_f16,
             full: full / reps as f64,
             weight_bytes,
+            weight_bytes_f16: kernel_f16.step_weight_bytes(),
             stream: stream_ms(weight_bytes, runs),
         })
     }
@@ -112,10 +120,14 @@ impl Bench {
 pub struct ControlStepTimes {
     /// ms per step with the cache.
     pub cached: f64,
+    /// The same with the kernel's weights in half precision (`WeightPrecision::F16`).
+    pub cached_f16: f64,
     /// ms per step re-encoding the whole history.
     pub full: f64,
     /// Bytes of weights one step reads.
     pub weight_bytes: usize,
+    /// The same with half-precision weights.
+    pub weight_bytes_f16: usize,
     /// ms to read that many bytes from memory once (fastest of the runs): the floor of a batch-1
     /// step, whose weights do not fit in the core's cache.
     pub stream: f64,

@@ -31,13 +31,7 @@ pub(crate) fn exp(x: f32) -> f32 {
     const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it rounds to an integer
     const LN2_HI: f32 = 0.693_359_4; // few mantissa bits: n·LN2_HI is exact
     const LN2_LO: f32 = -2.121_944_4e-4;
-    let xc = if x < -87.0 {
-        -87.0
-    } else if x > 88.0 {
-        88.0
-    } else {
-        x
-    };
+    let xc = x.clamp(-87.0, 88.0); // NaN stays NaN
     let t = xc * std::f32::consts::LOG2_E + MAGIC;
     let n = t - MAGIC;
     let r = (xc - n * LN2_HI) - n * LN2_LO;

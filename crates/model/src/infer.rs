@@ -8,7 +8,7 @@ use burn::store::{ModuleSnapshot, SafetensorsStore};
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::checkpoint::{CheckpointMeta, MODEL_FILE};
-use crate::kernel::{KvCache, PolicyKernel};
+use crate::kernel::{KvCache, PolicyKernel, WeightPrecision};
 use crate::net::{block_causal_mask, TacStyleNet};
 use crate::ModelError;
 
@@ -17,6 +17,7 @@ pub struct PolicyRunner {
     pub meta: CheckpointMeta,
     net: TacStyleNet,
     kernel: PolicyKernel,
+    precision: WeightPrecision,
     device: Device,
     cache: Option<KvCache>,
     z: Vec<f32>,
@@ -39,7 +40,13 @@ fn check(field: &'static str, values: &[f64], expected: usize) -> Result<(), Mod
 }
 
 impl PolicyRunner {
+    /// Loads a checkpoint folder; the kernel keeps the weights in `f32`.
     pub fn load(dir: &Path) -> Result<Self, ModelError> {
+        Self::load_with(dir, WeightPrecision::F32)
+    }
+
+    /// The same with the kernel's per-step weights at `precision` (`act_full` keeps `f32`).
+    pub fn load_with(dir: &Path, precision: WeightPrecision) -> Result<Self, ModelError> {
         let meta = CheckpointMeta::load(dir)?;
         if meta.config.preset.model.image_dim > 0 {
             return Err(ModelError::Checkpoint(format!(
@@ -53,11 +60,12 @@ impl PolicyRunner {
         let path = dir.join(MODEL_FILE);
         let mut store = SafetensorsStore::from_file(&path);
         net.load_from(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
-        let kernel = PolicyKernel::new(&net)?;
+        let kernel = PolicyKernel::with_precision(&net, precision)?;
         Ok(Self {
             meta,
             net,
             kernel,
+            precision,
             device,
             cache: None,
             z: Vec::new(),
@@ -66,6 +74,11 @@ impl PolicyRunner {
             history_tactile: Vec::new(),
             steps: 0,
         })
+    }
+
+    /// How the kernel stores its per-step weights.
+    pub fn weight_precision(&self) -> WeightPrecision {
+        self.precision
     }
 
     /// Policy steps a rollout should run (the training horizon).

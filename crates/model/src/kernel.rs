@@ -29,29 +29,90 @@ fn values<const D: usize>(p: &Param<Tensor<D>>, what: &str) -> Result<Vec<f32>, 
 /// Output columns per packed panel: four AVX registers per token row.
 const PANEL: usize = 32;
 
+/// How the kernel stores the weights of its matrix products (biases, norms and embeddings stay
+/// `f32`; every sum is `f32` either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WeightPrecision {
+    /// The trained weights as they are.
+    #[default]
+    F32,
+    /// Rounded to IEEE half precision (11 significant bits): half the bytes a step streams, at a
+    /// relative error of at most 2⁻¹¹ per weight. Its products accumulate with fused
+    /// multiply-adds (software ones, slow, on a CPU without FMA).
+    F16,
+}
+
+impl std::str::FromStr for WeightPrecision {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "f32" => Ok(Self::F32),
+            "f16" => Ok(Self::F16),
+            other => Err(format!("weight precision `{other}`: expected f32 or f16")),
+        }
+    }
+}
+
+impl std::fmt::Display for WeightPrecision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::F32 => "f32",
+            Self::F16 => "f16",
+        })
+    }
+}
+
+/// Packed weights in either precision ([panel][in][PANEL], zero-padded).
+enum Packed {
+    F32(Vec<f32>),
+    /// IEEE half-precision bit patterns.
+    F16(Vec<u16>),
+}
+
+/// A weight element the portable products read, and how its products accumulate: `f32` weights
+/// as a product then a sum (the default kernel's sums do not depend on the CPU having FMA), `f16`
+/// weights fused (`mul_add`, as their vectorised path, which requires FMA).
+trait Weight: Copy {
+    fn accumulate(self, acc: f32, x: f32) -> f32;
+}
+
+impl Weight for f32 {
+    #[inline(always)]
+    fn accumulate(self, acc: f32, x: f32) -> f32 {
+        acc + x * self
+    }
+}
+
+impl Weight for u16 {
+    #[inline(always)]
+    fn accumulate(self, acc: f32, x: f32) -> f32 {
+        x.mul_add(half::f16::from_bits(self).to_f32(), acc)
+    }
+}
+
 /// x·W + b, with burn's `Linear` weight [in][out] repacked into panels of `PANEL` output columns
 /// ([panel][in][PANEL], zero-padded), so that a step streams the weights once, contiguously,
 /// while the partial sums of up to three token rows stay in registers.
 struct Dense {
-    packed: Vec<f32>,
+    packed: Packed,
     b: Vec<f32>,
     n_in: usize,
     n_out: usize,
 }
 
 impl Dense {
-    fn from(l: &Linear, what: &str) -> Result<Self, ModelError> {
+    fn from(l: &Linear, what: &str, precision: WeightPrecision) -> Result<Self, ModelError> {
         let [n_in, n_out] = l.weight.val().dims();
         let w = values(&l.weight, what)?;
         let b = match &l.bias {
             Some(b) => values(b, what)?,
             None => vec![0.0; n_out],
         };
-        Ok(Self::pack(&w, b, n_in, n_out))
+        Ok(Self::pack(&w, b, n_in, n_out, precision))
     }
 
     /// From W [in][out] and the bias.
-    fn pack(w: &[f32], b: Vec<f32>, n_in: usize, n_out: usize) -> Self {
+    fn pack(w: &[f32], b: Vec<f32>, n_in: usize, n_out: usize, precision: WeightPrecision) -> Self {
         let panels = n_out.div_ceil(PANEL);
         let mut packed = vec![0.0; panels * n_in * PANEL];
         for p in 0..panels {
@@ -61,7 +122,18 @@ impl Dense {
                 }
             }
         }
+        let packed = match precision {
+            WeightPrecision::F32 => Packed::F32(packed),
+            WeightPrecision::F16 => Packed::F16(packed.iter().map(|&v| half::f16::from_f32(v).to_bits()).collect()),
+        };
         Self { packed, b, n_in, n_out }
+    }
+
+    fn bytes(&self) -> usize {
+        match &self.packed {
+            Packed::F32(w) => w.len() * 4,
+            Packed::F16(w) => w.len() * 2,
+        }
     }
 
     /// `rows` (at most 3) input rows of `n_in` values → `rows` output rows of `n_out` values.
@@ -75,9 +147,9 @@ impl Dense {
 }
 
 #[inline(always)]
-fn matmul_body<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
+fn matmul_body<const R: usize, W: Weight>(d: &Dense, packed: &[W], x: &[f32], out: &mut [f32]) {
     let (n_in, n_out) = (d.n_in, d.n_out);
-    for (p, panel) in d.packed.chunks_exact(n_in * PANEL).enumerate() {
+    for (p, panel) in packed.chunks_exact(n_in * PANEL).enumerate() {
         let cols = PANEL.min(n_out - p * PANEL);
         let mut acc = [[0.0f32; PANEL]; R];
         for row in acc.iter_mut() {
@@ -87,7 +159,7 @@ fn matmul_body<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
             for (r, row) in acc.iter_mut().enumerate() {
                 let xv = x[r * n_in + i];
                 for (a, &wv) in row.iter_mut().zip(w) {
-                    *a += xv * wv;
+                    *a = wv.accumulate(*a, xv);
                 }
             }
         }
@@ -97,57 +169,97 @@ fn matmul_body<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
     }
 }
 
-/// The same sums as `matmul_body`, in the same order (a product, then an addition: no fused
-/// multiply-add), eight columns per instruction.
-///
-/// # Safety
-/// The CPU must have AVX2, `x` must hold `R * n_in` values and `out` `R * n_out`.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn matmul_avx2<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
-    use std::arch::x86_64::{_mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_set1_ps, _mm256_storeu_ps};
-    let (n_in, n_out) = (d.n_in, d.n_out);
-    for (p, panel) in d.packed.chunks_exact(n_in * PANEL).enumerate() {
-        let cols = PANEL.min(n_out - p * PANEL);
-        let mut buf = [0.0f32; PANEL];
-        buf[..cols].copy_from_slice(&d.b[p * PANEL..p * PANEL + cols]);
-        let b = buf.as_ptr();
-        let mut acc =
-            [[_mm256_loadu_ps(b), _mm256_loadu_ps(b.add(8)), _mm256_loadu_ps(b.add(16)), _mm256_loadu_ps(b.add(24))];
-                R];
-        let w = panel.as_ptr();
-        for i in 0..n_in {
-            let wi = w.add(i * PANEL);
-            let ws = [
-                _mm256_loadu_ps(wi),
-                _mm256_loadu_ps(wi.add(8)),
-                _mm256_loadu_ps(wi.add(16)),
-                _mm256_loadu_ps(wi.add(24)),
-            ];
-            for (r, a) in acc.iter_mut().enumerate() {
-                let xv = _mm256_set1_ps(*x.get_unchecked(r * n_in + i));
-                for (aj, &wj) in a.iter_mut().zip(&ws) {
-                    *aj = _mm256_add_ps(*aj, _mm256_mul_ps(xv, wj));
+/// The same sums as `matmul_body`, in the same order, eight columns per instruction; `$load`
+/// reads eight weights as `f32`, `$acc(acc, x, w)` accumulates as `Weight::accumulate` does.
+macro_rules! matmul_simd {
+    ($(#[$m:meta])* $name:ident, $elem:ty, $features:literal, $load:expr, $acc:expr) => {
+        $(#[$m])*
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<const R: usize>(d: &Dense, packed: &[$elem], x: &[f32], out: &mut [f32]) {
+            use std::arch::x86_64::{_mm256_loadu_ps, _mm256_set1_ps, _mm256_storeu_ps};
+            let load = $load;
+            let accumulate = $acc;
+            let (n_in, n_out) = (d.n_in, d.n_out);
+            for (p, panel) in packed.chunks_exact(n_in * PANEL).enumerate() {
+                let cols = PANEL.min(n_out - p * PANEL);
+                let mut buf = [0.0f32; PANEL];
+                buf[..cols].copy_from_slice(&d.b[p * PANEL..p * PANEL + cols]);
+                let b = buf.as_ptr();
+                let mut acc = [[
+                    _mm256_loadu_ps(b),
+                    _mm256_loadu_ps(b.add(8)),
+                    _mm256_loadu_ps(b.add(16)),
+                    _mm256_loadu_ps(b.add(24)),
+                ]; R];
+                let w = panel.as_ptr();
+                for i in 0..n_in {
+                    let wi = w.add(i * PANEL);
+                    let ws = [load(wi), load(wi.add(8)), load(wi.add(16)), load(wi.add(24))];
+                    for (r, a) in acc.iter_mut().enumerate() {
+                        let xv = _mm256_set1_ps(*x.get_unchecked(r * n_in + i));
+                        for (aj, &wj) in a.iter_mut().zip(&ws) {
+                            *aj = accumulate(*aj, xv, wj);
+                        }
+                    }
+                }
+                for (r, a) in acc.iter().enumerate() {
+                    for (j, &aj) in a.iter().enumerate() {
+                        _mm256_storeu_ps(buf.as_mut_ptr().add(8 * j), aj);
+                    }
+                    out[r * n_out + p * PANEL..r * n_out + p * PANEL + cols].copy_from_slice(&buf[..cols]);
                 }
             }
         }
-        for (r, a) in acc.iter().enumerate() {
-            for (j, &aj) in a.iter().enumerate() {
-                _mm256_storeu_ps(buf.as_mut_ptr().add(8 * j), aj);
-            }
-            out[r * n_out + p * PANEL..r * n_out + p * PANEL + cols].copy_from_slice(&buf[..cols]);
-        }
-    }
+    };
 }
+
+matmul_simd!(
+    /// # Safety
+    /// The CPU must have AVX2, `x` must hold `R * n_in` values, `out` `R * n_out` and `packed`
+    /// whole panels.
+    matmul_avx2_f32,
+    f32,
+    "avx2",
+    |p: *const f32| unsafe { _mm256_loadu_ps(p) },
+    |a, x, w| std::arch::x86_64::_mm256_add_ps(a, std::arch::x86_64::_mm256_mul_ps(x, w))
+);
+matmul_simd!(
+    /// # Safety
+    /// As `matmul_avx2_f32`, and the CPU must have F16C and FMA.
+    matmul_avx2_f16,
+    u16,
+    "avx2,f16c,fma",
+    |p: *const u16| unsafe {
+        std::arch::x86_64::_mm256_cvtph_ps(std::arch::x86_64::_mm_loadu_si128(p as *const std::arch::x86_64::__m128i))
+    },
+    |a, x, w| std::arch::x86_64::_mm256_fmadd_ps(x, w, a)
+);
 
 fn matmul<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
     assert!(x.len() >= R * d.n_in && out.len() >= R * d.n_out, "kernel buffers too small");
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above) and the buffers' sizes were asserted.
-        return unsafe { matmul_avx2::<R>(d, x, out) };
+    match &d.packed {
+        Packed::F32(w) => {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked just above); the buffers' sizes were asserted
+                // and `pack` writes whole panels.
+                return unsafe { matmul_avx2_f32::<R>(d, w, x, out) };
+            }
+            matmul_body::<R, f32>(d, w, x, out)
+        }
+        Packed::F16(w) => {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("f16c")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                // SAFETY: as above, and the CPU has F16C and FMA.
+                return unsafe { matmul_avx2_f16::<R>(d, w, x, out) };
+            }
+            matmul_body::<R, u16>(d, w, x, out)
+        }
     }
-    matmul_body::<R>(d, x, out)
 }
 
 /// One layer's cached keys and values ([token][d] each), as attention reads them.
@@ -168,7 +280,7 @@ struct AttnScratch {
 /// Attention of the query rows in `qkv` ([row][q | k | v], 3d each) over every cached token,
 /// heads side by side; writes [row][d] into `out`.
 #[inline(always)]
-fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
+fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32], dot: impl Fn(&[f32], &[f32]) -> f32) {
     let (d, dh) = (c.d, c.d / c.n_heads);
     let scale = 1.0 / (dh as f32).sqrt();
     w.scores.resize(c.keys.len() / d, 0.0);
@@ -198,7 +310,38 @@ fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn attend_avx2(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
-    attend_body(c, qkv, w, out)
+    // SAFETY: the CPU has AVX2 (this function's contract).
+    attend_body(c, qkv, w, out, |a, b| unsafe { dot_avx2(a, b) })
+}
+
+/// `fused::dot` with explicit AVX2 (the compiler's version of that loop shuffles lanes through
+/// 128-bit registers): the same eight partial sums, the same pairwise reduction.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dot_avx2(a: &[f32], b: &[f32]) -> f32 {
+    use std::arch::x86_64::*;
+    let n = a.len().min(b.len());
+    let mut acc = _mm256_setzero_ps();
+    let mut i = 0;
+    while i + 8 <= n {
+        let x = _mm256_loadu_ps(a.as_ptr().add(i));
+        let y = _mm256_loadu_ps(b.as_ptr().add(i));
+        acc = _mm256_add_ps(acc, _mm256_mul_ps(x, y));
+        i += 8;
+    }
+    // [a0+a4, a1+a5, a2+a6, a3+a7], then (a0+a4)+(a1+a5) and (a2+a6)+(a3+a7), then their sum.
+    let t = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps::<1>(acc));
+    let t = _mm_hadd_ps(t, t);
+    let t = _mm_hadd_ps(t, t);
+    let mut s = _mm_cvtss_f32(t);
+    while i < n {
+        s += a[i] * b[i];
+        i += 1;
+    }
+    s
 }
 
 /// `attend_body`, vectorised where the CPU allows; the sums are the same in either case.
@@ -208,7 +351,7 @@ fn attend(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
         // SAFETY: the CPU has AVX2 (checked just above); the body is safe Rust.
         return unsafe { attend_avx2(c, qkv, w, out) };
     }
-    attend_body(c, qkv, w, out)
+    attend_body(c, qkv, w, out, dot)
 }
 
 struct Norm {
@@ -248,8 +391,12 @@ struct Mlp {
 }
 
 impl Mlp {
-    fn from(m: &InputMlp, what: &str) -> Result<Self, ModelError> {
-        Ok(Self { norm: Norm::from(&m.norm, what)?, fc1: Dense::from(&m.fc1, what)?, fc2: Dense::from(&m.fc2, what)? })
+    fn from(m: &InputMlp, what: &str, precision: WeightPrecision) -> Result<Self, ModelError> {
+        Ok(Self {
+            norm: Norm::from(&m.norm, what)?,
+            fc1: Dense::from(&m.fc1, what, precision)?,
+            fc2: Dense::from(&m.fc2, what, precision)?,
+        })
     }
 
     /// `buf` holds the normalised input and the hidden layer between calls (no allocation once
@@ -275,15 +422,15 @@ struct Layer {
 }
 
 impl Layer {
-    fn from(b: &Block) -> Result<Self, ModelError> {
+    fn from(b: &Block, precision: WeightPrecision) -> Result<Self, ModelError> {
         let w = "transformer layer";
         Ok(Self {
             ln1: Norm::from(&b.ln1, w)?,
-            qkv: Dense::from(&b.qkv, w)?,
-            out: Dense::from(&b.out, w)?,
+            qkv: Dense::from(&b.qkv, w, precision)?,
+            out: Dense::from(&b.out, w, precision)?,
             ln2: Norm::from(&b.ln2, w)?,
-            ff1: Dense::from(&b.ff1, w)?,
-            ff2: Dense::from(&b.ff2, w)?,
+            ff1: Dense::from(&b.ff1, w, precision)?,
+            ff2: Dense::from(&b.ff2, w, precision)?,
         })
     }
 }
@@ -346,12 +493,18 @@ pub struct PolicyKernel {
 impl PolicyKernel {
     /// Copies the policy's weights out of the network.
     pub fn new(net: &TacStyleNet) -> Result<Self, ModelError> {
+        Self::with_precision(net, WeightPrecision::F32)
+    }
+
+    /// The same with the weights of the per-step matrix products stored at `precision` (the style
+    /// token, computed once per rollout, keeps `f32`).
+    pub fn with_precision(net: &TacStyleNet, precision: WeightPrecision) -> Result<Self, ModelError> {
         let d = net.d_model;
         let n_heads = net.blocks.first().map_or(1, |b| b.n_heads);
         if d == 0 || n_heads == 0 || !d.is_multiple_of(n_heads) {
             return Err(ModelError::Checkpoint(format!("d_model {d} is not a multiple of {n_heads} heads")));
         }
-        let image_enc = net.image_enc.as_ref().map(|m| Mlp::from(m, "image encoder")).transpose()?;
+        let image_enc = net.image_enc.as_ref().map(|m| Mlp::from(m, "image encoder", precision)).transpose()?;
         let image_type = match &net.image_type {
             Some(p) => values(p, "image type embedding")?,
             None => Vec::new(),
@@ -362,20 +515,20 @@ impl PolicyKernel {
             state_dim: net.state_enc.fc1.weight.val().dims()[0],
             tactile_dim: net.tactile_enc.fc1.weight.val().dims()[0],
             image_dim: net.image_enc.as_ref().map_or(0, |m| m.fc1.weight.val().dims()[0]),
-            state_enc: Mlp::from(&net.state_enc, "state encoder")?,
-            tactile_enc: Mlp::from(&net.tactile_enc, "tactile encoder")?,
+            state_enc: Mlp::from(&net.state_enc, "state encoder", precision)?,
+            tactile_enc: Mlp::from(&net.tactile_enc, "tactile encoder", precision)?,
             image_enc,
             image_type,
-            style_fc1: Dense::from(&net.style_fc1, "style token")?,
-            style_fc2: Dense::from(&net.style_fc2, "style token")?,
+            style_fc1: Dense::from(&net.style_fc1, "style token", WeightPrecision::F32)?,
+            style_fc2: Dense::from(&net.style_fc2, "style token", WeightPrecision::F32)?,
             style_norm: Norm::from(&net.style_norm, "style token")?,
             style_base: values(&net.style_base, "style token")?,
             type_embed: values(&net.type_embed, "type embedding")?,
-            layers: net.blocks.iter().map(Layer::from).collect::<Result<_, _>>()?,
+            layers: net.blocks.iter().map(|b| Layer::from(b, precision)).collect::<Result<_, _>>()?,
             head: Mlp {
                 norm: Norm::from(&net.head_norm, "action head")?,
-                fc1: Dense::from(&net.head_fc1, "action head")?,
-                fc2: Dense::from(&net.head_fc2, "action head")?,
+                fc1: Dense::from(&net.head_fc1, "action head", precision)?,
+                fc2: Dense::from(&net.head_fc2, "action head", precision)?,
             },
         };
         Ok(kernel)
@@ -396,7 +549,7 @@ impl PolicyKernel {
 
     /// Bytes of weights a step reads (every layer, the step encoders and the action head).
     pub fn step_weight_bytes(&self) -> usize {
-        let dense = |d: &Dense| d.packed.len() * 4;
+        let dense = |d: &Dense| d.bytes();
         let mlp = |m: &Mlp| dense(&m.fc1) + dense(&m.fc2);
         let layers: usize =
             self.layers.iter().map(|l| dense(&l.qkv) + dense(&l.out) + dense(&l.ff1) + dense(&l.ff2)).sum();
@@ -538,39 +691,75 @@ impl PolicyKernel {
 mod tests {
     use super::*;
 
-    fn dense(n_in: usize, n_out: usize) -> Dense {
+    fn dense(n_in: usize, n_out: usize, precision: WeightPrecision) -> Dense {
         // A fixed pseudo-random fill: values of mixed sign and magnitude.
         let v = |k: usize| ((k * 2654435761) % 1000) as f32 / 250.0 - 2.0;
         let w: Vec<f32> = (0..n_in * n_out).map(v).collect();
         let b: Vec<f32> = (0..n_out).map(|k| v(k + 7)).collect();
-        Dense::pack(&w, b, n_in, n_out)
+        Dense::pack(&w, b, n_in, n_out, precision)
+    }
+
+    fn portable<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
+        match &d.packed {
+            Packed::F32(w) => matmul_body::<R, f32>(d, w, x, out),
+            Packed::F16(w) => matmul_body::<R, u16>(d, w, x, out),
+        }
     }
 
     #[test]
     fn the_vectorised_and_portable_products_are_bit_identical_and_right() {
-        for (n_in, n_out) in [(7, 64), (40, 7), (33, 100), (256, 96)] {
-            let d = dense(n_in, n_out);
-            let x: Vec<f32> = (0..3 * n_in).map(|k| (k as f32 * 0.37).sin()).collect();
-            for rows in 1..=3 {
-                let mut portable = vec![0.0; rows * n_out];
-                match rows {
-                    1 => matmul_body::<1>(&d, &x, &mut portable),
-                    2 => matmul_body::<2>(&d, &x, &mut portable),
-                    _ => matmul_body::<3>(&d, &x, &mut portable),
-                }
-                // Against the plain definition, in f64.
-                let v = |k: usize| ((k * 2654435761) % 1000) as f64 / 250.0 - 2.0;
-                for r in 0..rows {
-                    for o in 0..n_out {
-                        let exact: f64 =
-                            v(o + 7) + (0..n_in).map(|i| x[r * n_in + i] as f64 * v(i * n_out + o)).sum::<f64>();
-                        assert!((portable[r * n_out + o] as f64 - exact).abs() < 1e-3 * (1.0 + exact.abs()));
+        // f16 weights: each within 2⁻¹¹ relative, so a sum of n_in products of |x| ≤ 1 and
+        // |w| ≤ 2 is within n_in·2·2⁻¹¹ of the exact one.
+        for precision in [WeightPrecision::F32, WeightPrecision::F16] {
+            let rel = match precision {
+                WeightPrecision::F32 => 0.0,
+                WeightPrecision::F16 => 2.0f64.powi(-11),
+            };
+            for (n_in, n_out) in [(7, 64), (40, 7), (33, 100), (256, 96)] {
+                let d = dense(n_in, n_out, precision);
+                let x: Vec<f32> = (0..3 * n_in).map(|k| (k as f32 * 0.37).sin()).collect();
+                for rows in 1..=3 {
+                    let mut portable_out = vec![0.0; rows * n_out];
+                    match rows {
+                        1 => portable::<1>(&d, &x, &mut portable_out),
+                        2 => portable::<2>(&d, &x, &mut portable_out),
+                        _ => portable::<3>(&d, &x, &mut portable_out),
                     }
+                    // Against the plain definition, in f64.
+                    let v = |k: usize| ((k * 2654435761) % 1000) as f64 / 250.0 - 2.0;
+                    let mut worst = 0.0f64;
+                    for r in 0..rows {
+                        for o in 0..n_out {
+                            let exact: f64 =
+                                v(o + 7) + (0..n_in).map(|i| x[r * n_in + i] as f64 * v(i * n_out + o)).sum::<f64>();
+                            let err = (portable_out[r * n_out + o] as f64 - exact).abs();
+                            assert!(err < 1e-3 * (1.0 + exact.abs()) + rel * 2.0 * n_in as f64, "{precision}");
+                            worst = worst.max(err);
+                        }
+                    }
+                    if precision == WeightPrecision::F16 && n_in > 32 {
+                        assert!(worst > 1e-4, "f16 weights were not rounded");
+                    }
+                    let mut dispatched = vec![0.0; rows * n_out];
+                    d.apply(&x, rows, &mut dispatched);
+                    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&portable_out), bits(&dispatched), "{precision} {n_in}×{n_out}, {rows} rows");
                 }
-                let mut dispatched = vec![0.0; rows * n_out];
-                d.apply(&x, rows, &mut dispatched);
-                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&portable), bits(&dispatched), "{n_in}×{n_out}, {rows} rows");
+            }
+        }
+        assert_eq!(dense(40, 7, WeightPrecision::F16).bytes() * 2, dense(40, 7, WeightPrecision::F32).bytes());
+    }
+
+    #[test]
+    fn the_explicit_avx2_dot_equals_the_portable_one_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            for n in 0..70 {
+                let a: Vec<f32> = (0..n).map(|k| (k as f32 * 0.731).sin() * 3.0).collect();
+                let b: Vec<f32> = (0..n).map(|k| (k as f32 * 1.37).cos()).collect();
+                // SAFETY: the CPU has AVX2 (checked above).
+                let v = unsafe { dot_avx2(&a, &b) };
+                assert_eq!(v.to_bits(), dot(&a, &b).to_bits(), "length {n}");
             }
         }
     }

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 pub use checkpoint::{CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
 pub use config::{Method, ModelConfig, Preset, TrainConfig};
 pub use infer::PolicyRunner;
-pub use kernel::{KvCache, PolicyKernel};
+pub use kernel::{KvCache, PolicyKernel, WeightPrecision};
 pub use prep::{Normalization, Prepared};
 pub use train::{train, EpochLog, TextTraining, TrainOptions, TrainSummary};
 
