@@ -1,5 +1,6 @@
-//! Fused softmax and GELU: one pass over each row instead of burn's chain of element-wise
-//! tensors, with their own backward passes, and the row functions the inference kernel shares so
+//! Fused softmax, GELU and dropout: one pass over each row instead of burn's chain of
+//! element-wise tensors (and, for dropout, a hashed mask instead of one generator draw per
+//! element), with their own backward passes, and the row functions the inference kernel shares so
 //! training and closed-loop steps compute the same activations.
 //!
 //! The row functions are plain Rust the compiler vectorises; on x86-64 with AVX2 they are
@@ -7,8 +8,8 @@
 //! every sum runs over the same eight partial sums, so both give bit-identical results.
 //!
 //! The tensor operations are a burn backend extension: `Flex` runs the row functions on its
-//! buffers, `Autodiff` records the fused backward, and any other backend falls back to burn's own
-//! operations (the trait's default bodies).
+//! buffers and `Autodiff` records the fused backward. Tensors on any other backend (the `cuda`
+//! feature) take burn's own operations (`masked_softmax` and `gelu` check the device).
 
 use burn::backend::autodiff::checkpoint::base::Checkpointer;
 use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
@@ -17,8 +18,9 @@ use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
 use burn::backend::flex::FlexTensor;
 use burn::backend::ops::ActivationOps;
 use burn::backend::tensor::FloatTensor;
-use burn::backend::{backend_extension, Autodiff, Backend, Dispatch, Flex, TensorMetadata};
-use burn::tensor::{Tensor, TensorData};
+use burn::backend::{backend_extension, Autodiff, Backend, Dispatch, DispatchDevice, Flex, TensorMetadata};
+use burn::nn::Dropout;
+use burn::tensor::{Device, Distribution, Int, Tensor, TensorData};
 
 // ---------------------------------------------------------------------------------------------
 // Row functions
@@ -175,6 +177,24 @@ fn gelu_grad_body(x: &[f32], g: &[f32], out: &mut [f32]) {
     }
 }
 
+/// Counter-based dropout mask: element `i` is kept when a 32-bit hash of (`seed`, `i`)
+/// (MurmurHash3's finaliser) falls below `keep`·2²⁴ in its top 24 bits; kept elements are scaled
+/// by `scale`. The same seed gives the same mask, for the forward pass and its backward.
+#[inline(always)]
+fn dropout_body(x: &[f32], threshold: u32, scale: f32, seed: u64, out: &mut [f32]) {
+    let (lo, hi) = (seed as u32, (seed >> 32) as u32);
+    for (i, (o, &v)) in out.iter_mut().zip(x).enumerate() {
+        let mut h = (i as u32).wrapping_mul(0x9E37_79B9) ^ lo;
+        h = h.wrapping_add(hi);
+        h ^= h >> 16;
+        h = h.wrapping_mul(0x85EB_CA6B);
+        h ^= h >> 13;
+        h = h.wrapping_mul(0xC2B2_AE35);
+        h ^= h >> 16;
+        *o = if (h >> 8) < threshold { v * scale } else { 0.0 };
+    }
+}
+
 /// A row function compiled twice, for AVX2 and portable, picked at run time.
 macro_rules! vectorised {
     ($(#[$m:meta])* $name:ident => $body:ident ($($arg:ident: $ty:ty),*)) => {
@@ -207,6 +227,10 @@ vectorised!(
     gelu_slice => gelu_body(x: &[f32], out: &mut [f32])
 );
 vectorised!(
+    /// Dropout with the mask of `seed` (see `dropout_body`).
+    dropout_slice => dropout_body(x: &[f32], threshold: u32, scale: f32, seed: u64, out: &mut [f32])
+);
+vectorised!(
     /// GELU of every element, in place.
     gelu_in_place => gelu_in_place_body(x: &mut [f32])
 );
@@ -232,6 +256,13 @@ fn softmax_grad_composite<B: Backend>(y: FloatTensor<B>, grad: FloatTensor<B>) -
     B::float_mul(y, B::float_sub(grad, s))
 }
 
+/// Dropout with burn's Bernoulli mask (one generator draw per element).
+fn dropout_composite<B: Backend>(x: FloatTensor<B>, keep: f32) -> FloatTensor<B> {
+    let dtype = burn::backend::FloatDType::from(x.dtype());
+    let mask = B::float_random(x.shape(), Distribution::Bernoulli(keep as f64), &x.device(), dtype);
+    B::float_mul_scalar(B::float_mul(x, mask), (1.0 / keep).into())
+}
+
 /// The fused operations as backend methods. Default bodies compose burn's own operations.
 #[backend_extension(Flex, Autodiff)]
 pub trait FusedOps: Backend {
@@ -254,6 +285,15 @@ pub trait FusedOps: Backend {
     /// `g ⊙ GELU'(x)`.
     fn gelu_exact_backward(x: FloatTensor<Self>, grad: FloatTensor<Self>) -> FloatTensor<Self> {
         Self::gelu_backward(x, grad)
+    }
+
+    /// Zeroes each element with probability `1 − keep` (the mask a function of `seed`), scales
+    /// the others by `1 / keep`. Its own backward: the same call on the gradient. The default
+    /// draws burn's Bernoulli mask instead and ignores `seed` (it has no backward of its own, and
+    /// the tensor API never routes autodiff tensors of other backends here).
+    fn seeded_dropout(x: FloatTensor<Self>, keep: f32, seed: u64) -> FloatTensor<Self> {
+        let _ = seed;
+        dropout_composite::<Self>(x, keep)
     }
 }
 
@@ -306,6 +346,15 @@ impl FusedOps for Flex {
         flex_from(out, dims)
     }
 
+    fn seeded_dropout(x: FlexTensor, keep: f32, seed: u64) -> FlexTensor {
+        let Some((x, dims)) = f32_contiguous(x.clone()) else { return dropout_composite::<Self>(x, keep) };
+        let xs = x.as_slice::<f32>().unwrap_or(&[]);
+        let threshold = (keep.clamp(0.0, 1.0) as f64 * (1u32 << 24) as f64).round() as u32;
+        let mut out = vec![0.0f32; xs.len()];
+        dropout_slice(xs, threshold, 1.0 / keep, seed, &mut out);
+        flex_from(out, dims)
+    }
+
     fn gelu_exact_backward(x: FlexTensor, grad: FlexTensor) -> FlexTensor {
         let (Some((x, dims)), Some((g, _))) = (f32_contiguous(x.clone()), f32_contiguous(grad.clone())) else {
             return Self::gelu_backward(x, grad);
@@ -319,6 +368,29 @@ impl FusedOps for Flex {
 }
 
 impl<B: Backend + FusedOps, C: CheckpointStrategy> FusedOps for Autodiff<B, C> {
+    fn seeded_dropout(x: FloatTensor<Self>, keep: f32, seed: u64) -> FloatTensor<Self> {
+        #[derive(Debug)]
+        struct DropoutBackward;
+
+        impl<B: Backend + FusedOps> Backward<B, 1> for DropoutBackward {
+            type State = (f32, u64); // keep, seed: the backward regenerates the mask
+
+            fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
+                let [parent] = ops.parents;
+                let grad = grads.consume::<B>(&ops.node);
+                let (keep, seed) = ops.state;
+                if let Some(node) = parent {
+                    grads.register::<B>(node.id, B::seeded_dropout(grad, keep, seed));
+                }
+            }
+        }
+
+        match DropoutBackward.prepare::<C>([x.node()]).compute_bound().stateful() {
+            OpsKind::Tracked(prep) => prep.finish((keep, seed), B::seeded_dropout(x.into_primitive(), keep, seed)),
+            OpsKind::UnTracked(prep) => prep.finish(B::seeded_dropout(x.into_primitive(), keep, seed)),
+        }
+    }
+
     fn masked_softmax(scores: FloatTensor<Self>, bias: FloatTensor<Self>) -> FloatTensor<Self> {
         #[derive(Debug)]
         struct SoftmaxBackward;
@@ -374,13 +446,44 @@ impl<B: Backend + FusedOps, C: CheckpointStrategy> FusedOps for Autodiff<B, C> {
 // ---------------------------------------------------------------------------------------------
 // Tensor API
 
+/// Whether tensors on `device` take the fused path: the `Flex` backend, with or without autodiff
+/// (the extension is not implemented for the others, which use burn's operations).
+fn fused_device(device: &Device) -> bool {
+    matches!(device.clone().without_autodiff().as_dispatch(), DispatchDevice::Flex(_))
+}
+
 /// Softmax over the last dimension of `scores + bias` (`bias`: [1, 1, S_q, S_k], no gradient).
 pub fn masked_softmax(scores: Tensor<4>, bias: Tensor<4>) -> Tensor<4> {
+    if !fused_device(&scores.device()) {
+        return burn::tensor::activation::softmax(scores + bias, 3);
+    }
     Tensor::from_dispatch(<Dispatch as FusedOps>::masked_softmax(scores.into_dispatch(), bias.into_dispatch()))
+}
+
+/// burn's `Dropout::forward` with a counter-based mask: the same semantics (only on an autodiff
+/// device, only while the module trains, kept values scaled by `1 / (1 − p)`), the mask drawn from
+/// one 60-bit seed taken from the device's random generator instead of one generator draw per
+/// element (which cost a quarter of a `reference` training step).
+pub fn dropout<const D: usize>(module: &Dropout, x: Tensor<D>) -> Tensor<D> {
+    if !module.training.is_enabled() || !x.device().is_autodiff() || module.prob == 0.0 {
+        return x;
+    }
+    let device = x.device();
+    if !fused_device(&device) {
+        return module.forward(x);
+    }
+    // Two 30-bit draws (the device's integers may be 32-bit).
+    let draw = Tensor::<1, Int>::random([2], Distribution::Uniform(0.0, 1_073_741_824.0), &device.without_autodiff());
+    let seed = draw.into_data().iter::<i64>().fold(0u64, |acc, v| (acc << 30) ^ (v as u64));
+    let keep = (1.0 - module.prob) as f32;
+    Tensor::from_dispatch(<Dispatch as FusedOps>::seeded_dropout(x.into_dispatch(), keep, seed))
 }
 
 /// GELU (erf form).
 pub fn gelu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    if !fused_device(&x.device()) {
+        return burn::tensor::activation::gelu(x);
+    }
     Tensor::from_dispatch(<Dispatch as FusedOps>::gelu_exact(x.into_dispatch()))
 }
 
@@ -499,6 +602,10 @@ mod tests {
         gelu_grad(&x, &g, &mut a);
         gelu_grad_body(&x, &g, &mut b);
         assert_eq!(bits(&a), bits(&b));
+        dropout_slice(&x, 3 << 22, 4.0 / 3.0, 0x1234_5678_9abc, &mut a);
+        dropout_body(&x, 3 << 22, 4.0 / 3.0, 0x1234_5678_9abc, &mut b);
+        assert_eq!(bits(&a), bits(&b));
+        assert!(a.contains(&0.0) && a.iter().any(|&v| v != 0.0));
     }
 
     #[test]

@@ -7,7 +7,7 @@ use burn::nn::{Dropout, DropoutConfig, Gru, GruConfig, LayerNorm, LayerNormConfi
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
 use crate::config::ModelConfig;
-use crate::fused::{gelu, masked_softmax};
+use crate::fused::{dropout, gelu, masked_softmax};
 
 /// LayerNorm → Linear(d → 2D) → GELU → Dropout → Linear(2D → D).
 #[derive(Module, Debug)]
@@ -29,7 +29,7 @@ impl InputMlp {
     }
 
     fn forward(&self, x: Tensor<3>) -> Tensor<3> {
-        self.fc2.forward(self.dropout.forward(gelu(self.fc1.forward(self.norm.forward(x)))))
+        self.fc2.forward(dropout(&self.dropout, gelu(self.fc1.forward(self.norm.forward(x)))))
     }
 }
 
@@ -75,20 +75,20 @@ impl Block {
         // Scaling q ([S, D/H]) instead of the scores ([S, S]) saves a pass over the largest
         // tensor of the step, forward and backward.
         let scores = q.mul_scalar(1.0 / (dh as f64).sqrt()).matmul(k.swap_dims(2, 3));
-        let w = self.dropout.forward(masked_softmax(scores, mask.clone()));
+        let w = dropout(&self.dropout, masked_softmax(scores, mask.clone()));
         w.matmul(v).swap_dims(1, 2).reshape([b, s, h * dh])
     }
 
     fn feed_forward(&self, x: Tensor<3>) -> Tensor<3> {
-        let y = self.ff2.forward(self.dropout.forward(gelu(self.ff1.forward(self.ln2.forward(x.clone())))));
-        x + self.dropout.forward(y)
+        let y = self.ff2.forward(dropout(&self.dropout, gelu(self.ff1.forward(self.ln2.forward(x.clone())))));
+        x + dropout(&self.dropout, y)
     }
 
     /// Full-sequence pass with an additive mask [1, 1, S, S].
     fn forward(&self, x: Tensor<3>, mask: &Tensor<4>) -> Tensor<3> {
         let [q, k, v] = self.heads(self.qkv.forward(self.ln1.forward(x.clone())));
         let a = self.out.forward(self.attend(q, k, v, mask));
-        self.feed_forward(x + self.dropout.forward(a))
+        self.feed_forward(x + dropout(&self.dropout, a))
     }
 }
 

@@ -82,3 +82,42 @@ fn fused_gelu_and_its_gradient_equal_burns() {
     assert!(max_diff(&y_f, &y_b) < 2e-6, "forward {}", max_diff(&y_f, &y_b));
     assert!(max_diff(&g_f, &g_b) < 2e-6, "gradient {}", max_diff(&g_f, &g_b));
 }
+
+#[test]
+fn seeded_dropout_keeps_its_fraction_scales_them_and_masks_the_gradient_alike() {
+    // The only test of this binary that draws from the device's (process-global) generator.
+    use burn::nn::DropoutConfig;
+    let device = Device::default().autodiff();
+    let module = DropoutConfig::new(0.25).init();
+    let (rows, cols) = (64, 1000);
+    let weights = Tensor::<2>::from_data(TensorData::new(data(rows * cols, 1.0), [rows, cols]), &device);
+    let run = || {
+        let x = Tensor::<2>::ones([rows, cols], &device).require_grad();
+        let y = fused::dropout(&module, x.clone());
+        let grads = (y.clone() * weights.clone()).sum().backward();
+        (values(y), values(x.grad(&grads).unwrap()))
+    };
+    device.seed(7);
+    let (y, g) = run();
+    let dropped = y.iter().filter(|&&v| v == 0.0).count() as f64 / y.len() as f64;
+    assert!((dropped - 0.25).abs() < 0.01, "dropped {dropped}");
+    let w = data(rows * cols, 1.0);
+    for i in 0..y.len() {
+        assert!(y[i] == 0.0 || (y[i] - 1.0 / 0.75).abs() < 1e-6, "kept value {}", y[i]);
+        let want = if y[i] == 0.0 { 0.0 } else { w[i] / 0.75 };
+        assert!((g[i] - want).abs() < 1e-6, "gradient {i}: {} vs {want}", g[i]);
+    }
+    // Neighbouring elements are not correlated (a counter-based mask could stripe).
+    let pairs = y.windows(2).filter(|p| (p[0] == 0.0) && (p[1] == 0.0)).count() as f64 / (y.len() - 1) as f64;
+    assert!((pairs - 0.0625).abs() < 0.005, "adjacent dropped pairs {pairs}");
+    // The device seed decides the masks; successive calls draw new ones.
+    let (y_next, _) = run();
+    assert_ne!(y, y_next);
+    device.seed(7);
+    assert_eq!(run().0, y);
+    // Outside training (no autodiff) and at p = 0 it is the identity.
+    let plain = Tensor::<2>::ones([2, 3], &Device::default());
+    assert_eq!(values(fused::dropout(&module, plain)), vec![1.0; 6]);
+    let none = DropoutConfig::new(0.0).init();
+    assert_eq!(values(fused::dropout(&none, Tensor::<2>::ones([2, 3], &device))), vec![1.0; 6]);
+}
