@@ -367,6 +367,28 @@ impl FusedOps for Flex {
     }
 }
 
+/// The backward step of a one-input operation whose input gradient is `f(saved, output gradient)`,
+/// `saved` being the tensor the forward pass kept (its input or its output).
+struct SavedTensorBackward<B: Backend>(fn(FloatTensor<B>, FloatTensor<B>) -> FloatTensor<B>);
+
+impl<B: Backend> std::fmt::Debug for SavedTensorBackward<B> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SavedTensorBackward")
+    }
+}
+
+impl<B: Backend> Backward<B, 1> for SavedTensorBackward<B> {
+    type State = FloatTensor<B>;
+
+    fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
+        let [parent] = ops.parents;
+        let grad = grads.consume::<B>(&ops.node);
+        if let Some(node) = parent {
+            grads.register::<B>(node.id, (self.0)(ops.state, grad));
+        }
+    }
+}
+
 impl<B: Backend + FusedOps, C: CheckpointStrategy> FusedOps for Autodiff<B, C> {
     fn seeded_dropout(x: FloatTensor<Self>, keep: f32, seed: u64) -> FloatTensor<Self> {
         #[derive(Debug)]
@@ -392,23 +414,10 @@ impl<B: Backend + FusedOps, C: CheckpointStrategy> FusedOps for Autodiff<B, C> {
     }
 
     fn masked_softmax(scores: FloatTensor<Self>, bias: FloatTensor<Self>) -> FloatTensor<Self> {
-        #[derive(Debug)]
-        struct SoftmaxBackward;
-
-        impl<B: Backend + FusedOps> Backward<B, 1> for SoftmaxBackward {
-            type State = FloatTensor<B>; // the output
-
-            fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
-                let [parent] = ops.parents;
-                let grad = grads.consume::<B>(&ops.node);
-                if let Some(node) = parent {
-                    grads.register::<B>(node.id, B::masked_softmax_backward(ops.state, grad));
-                }
-            }
-        }
-
         let b = bias.into_primitive();
-        match SoftmaxBackward.prepare::<C>([scores.node()]).compute_bound().stateful() {
+        // The backward reads the output.
+        let step = SavedTensorBackward::<B>(B::masked_softmax_backward);
+        match step.prepare::<C>([scores.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let y = B::masked_softmax(scores.into_primitive(), b);
                 prep.finish(y.clone(), y)
@@ -418,22 +427,9 @@ impl<B: Backend + FusedOps, C: CheckpointStrategy> FusedOps for Autodiff<B, C> {
     }
 
     fn gelu_exact(x: FloatTensor<Self>) -> FloatTensor<Self> {
-        #[derive(Debug)]
-        struct GeluBackward;
-
-        impl<B: Backend + FusedOps> Backward<B, 1> for GeluBackward {
-            type State = FloatTensor<B>; // the input
-
-            fn backward(self, ops: Ops<Self::State, 1>, grads: &mut Gradients, _: &mut Checkpointer) {
-                let [parent] = ops.parents;
-                let grad = grads.consume::<B>(&ops.node);
-                if let Some(node) = parent {
-                    grads.register::<B>(node.id, B::gelu_exact_backward(ops.state, grad));
-                }
-            }
-        }
-
-        match GeluBackward.prepare::<C>([x.node()]).compute_bound().stateful() {
+        // The backward reads the input.
+        let step = SavedTensorBackward::<B>(B::gelu_exact_backward);
+        match step.prepare::<C>([x.node()]).compute_bound().stateful() {
             OpsKind::Tracked(prep) => {
                 let input = x.into_primitive();
                 prep.finish(input.clone(), B::gelu_exact(input))
