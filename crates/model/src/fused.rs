@@ -297,73 +297,64 @@ pub trait FusedOps: Backend {
     }
 }
 
-/// The tensor's elements, contiguous, as `f32` (None for another dtype).
-fn f32_contiguous(t: FlexTensor) -> Option<(FlexTensor, Vec<usize>)> {
-    let t = if t.as_slice::<f32>().is_some() { t } else { t.to_contiguous() };
-    t.as_slice::<f32>()?;
-    let dims = t.layout().shape().to_vec();
-    Some((t, dims))
-}
-
-fn flex_from(v: Vec<f32>, dims: Vec<usize>) -> FlexTensor {
-    FlexTensor::from_data(TensorData::new(v, dims))
+/// Runs `f` on the `f32` elements of `inputs` (made contiguous where they are not) and an output
+/// buffer of the first input's size, returned as a tensor of its shape; None when an input is not
+/// `f32`, for the caller's fallback to burn's operations.
+fn map_f32<const N: usize>(
+    inputs: [&FlexTensor; N],
+    f: impl FnOnce([&[f32]; N], &[usize], &mut [f32]),
+) -> Option<FlexTensor> {
+    let owned: Vec<FlexTensor> =
+        inputs.iter().map(|t| if t.as_slice::<f32>().is_some() { (*t).clone() } else { t.to_contiguous() }).collect();
+    let mut slices = [&[][..]; N];
+    for (s, t) in slices.iter_mut().zip(&owned) {
+        *s = t.as_slice::<f32>()?;
+    }
+    let dims = owned.first()?.layout().shape().to_vec();
+    let mut out = vec![0.0f32; slices[0].len()];
+    f(slices, &dims, &mut out);
+    Some(FlexTensor::from_data(TensorData::new(out, dims)))
 }
 
 impl FusedOps for Flex {
     fn masked_softmax(scores: FlexTensor, bias: FlexTensor) -> FlexTensor {
-        let (Some((x, dims)), Some((b, bdims))) = (f32_contiguous(scores.clone()), f32_contiguous(bias.clone())) else {
-            return softmax_composite::<Self>(scores, bias);
-        };
-        let (xs, bs) = (x.as_slice::<f32>().unwrap_or(&[]), b.as_slice::<f32>().unwrap_or(&[]));
-        let cols = dims.last().copied().unwrap_or(0);
-        let rows_q = dims.len().checked_sub(2).map(|i| dims[i]).unwrap_or(1);
-        assert!(
-            bs.len() == rows_q * cols && bdims.last() == dims.last() && cols > 0 && xs.len() % bs.len() == 0,
-            "masked_softmax: bias {bdims:?} does not broadcast over scores {dims:?}"
-        );
-        let mut out = vec![0.0f32; xs.len()];
-        softmax_rows(xs, bs, cols, &mut out);
-        flex_from(out, dims)
+        let bdims = bias.layout().shape().to_vec();
+        let fused = map_f32([&scores, &bias], |[xs, bs], dims, out| {
+            let cols = dims.last().copied().unwrap_or(0);
+            let rows_q = dims.len().checked_sub(2).map(|i| dims[i]).unwrap_or(1);
+            assert!(
+                bs.len() == rows_q * cols && bdims.last() == dims.last() && cols > 0 && xs.len() % bs.len() == 0,
+                "masked_softmax: bias {bdims:?} does not broadcast over scores {dims:?}"
+            );
+            softmax_rows(xs, bs, cols, out);
+        });
+        fused.unwrap_or_else(|| softmax_composite::<Self>(scores, bias))
     }
 
     fn masked_softmax_backward(y: FlexTensor, grad: FlexTensor) -> FlexTensor {
-        let (Some((y, dims)), Some((g, _))) = (f32_contiguous(y.clone()), f32_contiguous(grad.clone())) else {
-            return softmax_grad_composite::<Self>(y, grad);
-        };
-        let (ys, gs) = (y.as_slice::<f32>().unwrap_or(&[]), g.as_slice::<f32>().unwrap_or(&[]));
-        assert_eq!(ys.len(), gs.len(), "masked_softmax_backward: gradient of another shape");
-        let cols = dims.last().copied().unwrap_or(1).max(1);
-        let mut out = vec![0.0f32; ys.len()];
-        softmax_grad(ys, gs, cols, &mut out);
-        flex_from(out, dims)
+        let fused = map_f32([&y, &grad], |[ys, gs], dims, out| {
+            assert_eq!(ys.len(), gs.len(), "masked_softmax_backward: gradient of another shape");
+            softmax_grad(ys, gs, dims.last().copied().unwrap_or(1).max(1), out);
+        });
+        fused.unwrap_or_else(|| softmax_grad_composite::<Self>(y, grad))
     }
 
     fn gelu_exact(x: FlexTensor) -> FlexTensor {
-        let Some((x, dims)) = f32_contiguous(x.clone()) else { return Self::gelu(x) };
-        let xs = x.as_slice::<f32>().unwrap_or(&[]);
-        let mut out = vec![0.0f32; xs.len()];
-        gelu_slice(xs, &mut out);
-        flex_from(out, dims)
+        map_f32([&x], |[xs], _, out| gelu_slice(xs, out)).unwrap_or_else(|| Self::gelu(x))
     }
 
     fn seeded_dropout(x: FlexTensor, keep: f32, seed: u64) -> FlexTensor {
-        let Some((x, dims)) = f32_contiguous(x.clone()) else { return dropout_composite::<Self>(x, keep) };
-        let xs = x.as_slice::<f32>().unwrap_or(&[]);
         let threshold = (keep.clamp(0.0, 1.0) as f64 * (1u32 << 24) as f64).round() as u32;
-        let mut out = vec![0.0f32; xs.len()];
-        dropout_slice(xs, threshold, 1.0 / keep, seed, &mut out);
-        flex_from(out, dims)
+        map_f32([&x], |[xs], _, out| dropout_slice(xs, threshold, 1.0 / keep, seed, out))
+            .unwrap_or_else(|| dropout_composite::<Self>(x, keep))
     }
 
     fn gelu_exact_backward(x: FlexTensor, grad: FlexTensor) -> FlexTensor {
-        let (Some((x, dims)), Some((g, _))) = (f32_contiguous(x.clone()), f32_contiguous(grad.clone())) else {
-            return Self::gelu_backward(x, grad);
-        };
-        let (xs, gs) = (x.as_slice::<f32>().unwrap_or(&[]), g.as_slice::<f32>().unwrap_or(&[]));
-        assert_eq!(xs.len(), gs.len(), "gelu_exact_backward: gradient of another shape");
-        let mut out = vec![0.0f32; xs.len()];
-        gelu_grad(xs, gs, &mut out);
-        flex_from(out, dims)
+        let fused = map_f32([&x, &grad], |[xs, gs], _, out| {
+            assert_eq!(xs.len(), gs.len(), "gelu_exact_backward: gradient of another shape");
+            gelu_grad(xs, gs, out);
+        });
+        fused.unwrap_or_else(|| Self::gelu_backward(x, grad))
     }
 }
 
