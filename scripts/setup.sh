@@ -14,7 +14,7 @@ python=${PYTHON:-python3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 echo "setup: fetching mujoco==$version wheel from PyPI" >&2
-"$python" -m pip download --quiet --no-deps --only-binary :all: "mujoco==$version" -d "$tmp"
+"$python" -m pip download --quiet --no-cache-dir --no-deps --only-binary :all: "mujoco==$version" -d "$tmp"
 wheel=$(ls "$tmp"/mujoco-"$version"-*.whl | head -n 1)
 mkdir -p "$lib"
 "$python" - "$wheel" "$lib" "$version" <<'PY'

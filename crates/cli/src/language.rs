@@ -270,7 +270,7 @@ pub struct EvalArgs {
     /// Baseline checkpoints: text-encoder folder (as for `train`).
     #[arg(long)]
     pub text_encoder: Option<PathBuf>,
-    /// How the policy kernel stores its per-step weights: `f32` or `f16` (see `rollout`).
+    /// How the policy kernel stores its per-step weights: `f32`, `f16` or `i8` (see `rollout`).
     #[arg(long, default_value = "f32")]
     pub kernel_weights: model::WeightPrecision,
 }

@@ -152,8 +152,9 @@ struct RolloutArgs {
     /// One JSON object instead of text.
     #[arg(long)]
     json: bool,
-    /// How the policy kernel stores its per-step weights: `f32`, or `f16` (half the bytes per
-    /// control step, weights rounded to 11 significant bits).
+    /// How the policy kernel stores its per-step weights: `f32`, `f16` (half the bytes per
+    /// control step, weights rounded to 11 significant bits) or `i8` (a quarter, 8-bit integers
+    /// with one scale per output column).
     #[arg(long, default_value = "f32")]
     kernel_weights: model::WeightPrecision,
 }
@@ -852,11 +853,13 @@ fn bench_train(preset_name: &str, json: bool, reps: usize, control_only: bool) -
                 "control_step_ms": {
                     "cached": cached,
                     "cached_f16_weights": c.cached_f16,
+                    "cached_i8_weights": c.cached_i8,
                     "full_110": full,
                     "weight_stream_floor": c.stream,
                 },
                 "control_step_weight_bytes": c.weight_bytes,
                 "control_step_weight_bytes_f16": c.weight_bytes_f16,
+                "control_step_weight_bytes_i8": c.weight_bytes_i8,
             })
         );
     } else {
@@ -878,6 +881,7 @@ fn bench_train(preset_name: &str, json: bool, reps: usize, control_only: bool) -
             c.weight_bytes_f16 as f64 / 1e6,
             c.cached_f16
         );
+        println!("  cached with 8-bit weights ({:.1} MB): {:.3} ms", c.weight_bytes_i8 as f64 / 1e6, c.cached_i8);
         println!(
             "  reading the step's {:.1} MB of weights once: {:.3} ms (the floor of a batch-1 step)",
             c.weight_bytes as f64 / 1e6,

@@ -71,8 +71,10 @@ fn python_with_pyarrow() -> PathBuf {
     if !ok(&py) {
         let status = Command::new("python3").arg("-m").arg("venv").arg(&venv).status().expect("python3 runs");
         assert!(status.success(), "creating {}", venv.display());
-        let status =
-            Command::new(&py).args(["-m", "pip", "install", "--quiet", "pyarrow==23.0.1"]).status().expect("pip runs");
+        let status = Command::new(&py)
+            .args(["-m", "pip", "install", "--quiet", "--no-cache-dir", "pyarrow==23.0.1"])
+            .status()
+            .expect("pip runs");
         assert!(status.success(), "installing pyarrow");
     }
     py

@@ -91,8 +91,10 @@ impl Bench {
         };
         let kernel = PolicyKernel::new(&net)?;
         let kernel_f16 = PolicyKernel::with_precision(&net, WeightPrecision::F16)?;
+        let kernel_i8 = PolicyKernel::with_precision(&net, WeightPrecision::I8)?;
         let cached = time_cached(&kernel)?;
         let cached_f16 = time_cached(&kernel_f16)?;
+        let cached_i8 = time_cached(&kernel_i8)?;
         let mask = block_causal_mask(history, &device);
         let mut full = 0.0;
         for _ in 0..reps {
@@ -107,9 +109,11 @@ impl Bench {
         Ok(ControlStepTimes {
             cached,
             cached_f16,
+            cached_i8,
             full: full / reps as f64,
             weight_bytes,
             weight_bytes_f16: kernel_f16.step_weight_bytes(),
+            weight_bytes_i8: kernel_i8.step_weight_bytes(),
             stream: stream_ms(weight_bytes, runs),
         })
     }
@@ -122,12 +126,16 @@ pub struct ControlStepTimes {
     pub cached: f64,
     /// The same with the kernel's weights in half precision (`WeightPrecision::F16`).
     pub cached_f16: f64,
+    /// The same with 8-bit weights (`WeightPrecision::I8`).
+    pub cached_i8: f64,
     /// ms per step re-encoding the whole history.
     pub full: f64,
     /// Bytes of weights one step reads.
     pub weight_bytes: usize,
     /// The same with half-precision weights.
     pub weight_bytes_f16: usize,
+    /// The same with 8-bit weights and their per-column scales.
+    pub weight_bytes_i8: usize,
     /// ms to read that many bytes from memory once (fastest of the runs): the floor of a batch-1
     /// step, whose weights do not fit in the core's cache.
     pub stream: f64,

@@ -26,11 +26,11 @@ fn values<const D: usize>(p: &Param<Tensor<D>>, what: &str) -> Result<Vec<f32>, 
     p.val().into_data().try_to_vec::<f32>().map_err(|e| ModelError::Checkpoint(format!("{what}: {e:?}")))
 }
 
-/// Output columns per packed panel: four AVX registers per token row.
+/// Output columns per packed panel: four AVX2 or two AVX-512 registers per token row.
 const PANEL: usize = 32;
 
 /// How the kernel stores the weights of its matrix products (biases, norms and embeddings stay
-/// `f32`; every sum is `f32` either way).
+/// `f32`; every sum is `f32` whatever the storage).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum WeightPrecision {
     /// The trained weights as they are.
@@ -40,6 +40,11 @@ pub enum WeightPrecision {
     /// relative error of at most 2⁻¹¹ per weight. Its products accumulate with fused
     /// multiply-adds (software ones, slow, on a CPU without FMA).
     F16,
+    /// Symmetric 8-bit integers with one scale per output column (the column's largest |w| maps
+    /// to 127): a quarter of the bytes, an absolute error of at most half a step (max|w|/254)
+    /// per weight. The integer sums accumulate in `f32` with fused multiply-adds, then
+    /// `bias + scale · sum`.
+    I8,
 }
 
 impl std::str::FromStr for WeightPrecision {
@@ -48,7 +53,8 @@ impl std::str::FromStr for WeightPrecision {
         match s {
             "f32" => Ok(Self::F32),
             "f16" => Ok(Self::F16),
-            other => Err(format!("weight precision `{other}`: expected f32 or f16")),
+            "i8" => Ok(Self::I8),
+            other => Err(format!("weight precision `{other}`: expected f32, f16 or i8")),
         }
     }
 }
@@ -58,21 +64,26 @@ impl std::fmt::Display for WeightPrecision {
         f.write_str(match self {
             Self::F32 => "f32",
             Self::F16 => "f16",
+            Self::I8 => "i8",
         })
     }
 }
 
-/// Packed weights in either precision ([panel][in][PANEL], zero-padded).
+/// Packed weights in one of the precisions ([panel][in][PANEL], zero-padded).
 enum Packed {
     F32(Vec<f32>),
     /// IEEE half-precision bit patterns.
     F16(Vec<u16>),
+    /// Integers; `Dense::scale` holds each column's step.
+    I8(Vec<i8>),
 }
 
 /// A weight element the portable products read, and how its products accumulate: `f32` weights
-/// as a product then a sum (the default kernel's sums do not depend on the CPU having FMA), `f16`
-/// weights fused (`mul_add`, as their vectorised path, which requires FMA).
+/// as a product then a sum (the default kernel's sums do not depend on the CPU having FMA), the
+/// others fused (`mul_add`, as their vectorised paths, which require FMA). `SCALED` weights sum
+/// from zero and finish as `bias + scale · sum`; the others start from the bias.
 trait Weight: Copy {
+    const SCALED: bool = false;
     fn accumulate(self, acc: f32, x: f32) -> f32;
 }
 
@@ -90,12 +101,23 @@ impl Weight for u16 {
     }
 }
 
+impl Weight for i8 {
+    const SCALED: bool = true;
+    #[inline(always)]
+    fn accumulate(self, acc: f32, x: f32) -> f32 {
+        x.mul_add(self as f32, acc)
+    }
+}
+
 /// x·W + b, with burn's `Linear` weight [in][out] repacked into panels of `PANEL` output columns
 /// ([panel][in][PANEL], zero-padded), so that a step streams the weights once, contiguously,
 /// while the partial sums of up to three token rows stay in registers.
 struct Dense {
     packed: Packed,
+    /// The bias, zero-padded to whole panels.
     b: Vec<f32>,
+    /// Per-column steps of `I8` weights (zero-padded); empty otherwise.
+    scale: Vec<f32>,
     n_in: usize,
     n_out: usize,
 }
@@ -111,8 +133,12 @@ impl Dense {
         Ok(Self::pack(&w, b, n_in, n_out, precision))
     }
 
+    fn panels(&self) -> usize {
+        self.n_out.div_ceil(PANEL)
+    }
+
     /// From W [in][out] and the bias.
-    fn pack(w: &[f32], b: Vec<f32>, n_in: usize, n_out: usize, precision: WeightPrecision) -> Self {
+    fn pack(w: &[f32], mut b: Vec<f32>, n_in: usize, n_out: usize, precision: WeightPrecision) -> Self {
         let panels = n_out.div_ceil(PANEL);
         let mut packed = vec![0.0; panels * n_in * PANEL];
         for p in 0..panels {
@@ -122,17 +148,44 @@ impl Dense {
                 }
             }
         }
+        b.resize(panels * PANEL, 0.0);
+        let mut scale = Vec::new();
         let packed = match precision {
             WeightPrecision::F32 => Packed::F32(packed),
             WeightPrecision::F16 => Packed::F16(packed.iter().map(|&v| half::f16::from_f32(v).to_bits()).collect()),
+            WeightPrecision::I8 => {
+                scale = vec![0.0f32; panels * PANEL];
+                for (p, panel) in packed.chunks_exact(n_in * PANEL).enumerate() {
+                    for row in panel.chunks_exact(PANEL) {
+                        for (s, &v) in scale[p * PANEL..].iter_mut().zip(row) {
+                            *s = s.max(v.abs());
+                        }
+                    }
+                }
+                for s in scale.iter_mut() {
+                    *s = if *s > 0.0 && s.is_finite() { *s / 127.0 } else { 1.0 };
+                }
+                let q = packed
+                    .chunks_exact(n_in * PANEL)
+                    .enumerate()
+                    .flat_map(|(p, panel)| {
+                        let steps = &scale[p * PANEL..(p + 1) * PANEL];
+                        panel.chunks_exact(PANEL).flat_map(move |row| {
+                            row.iter().zip(steps).map(|(&v, &s)| (v / s).round().clamp(-127.0, 127.0) as i8)
+                        })
+                    })
+                    .collect();
+                Packed::I8(q)
+            }
         };
-        Self { packed, b, n_in, n_out }
+        Self { packed, b, scale, n_in, n_out }
     }
 
     fn bytes(&self) -> usize {
         match &self.packed {
             Packed::F32(w) => w.len() * 4,
             Packed::F16(w) => w.len() * 2,
+            Packed::I8(w) => w.len() + self.scale.len() * 4,
         }
     }
 
@@ -151,9 +204,12 @@ fn matmul_body<const R: usize, W: Weight>(d: &Dense, packed: &[W], x: &[f32], ou
     let (n_in, n_out) = (d.n_in, d.n_out);
     for (p, panel) in packed.chunks_exact(n_in * PANEL).enumerate() {
         let cols = PANEL.min(n_out - p * PANEL);
+        let bias = &d.b[p * PANEL..(p + 1) * PANEL];
         let mut acc = [[0.0f32; PANEL]; R];
-        for row in acc.iter_mut() {
-            row[..cols].copy_from_slice(&d.b[p * PANEL..p * PANEL + cols]);
+        if !W::SCALED {
+            for row in acc.iter_mut() {
+                row.copy_from_slice(bias);
+            }
         }
         for (i, w) in panel.chunks_exact(PANEL).enumerate() {
             for (r, row) in acc.iter_mut().enumerate() {
@@ -163,53 +219,93 @@ fn matmul_body<const R: usize, W: Weight>(d: &Dense, packed: &[W], x: &[f32], ou
                 }
             }
         }
+        if W::SCALED {
+            let scale = &d.scale[p * PANEL..(p + 1) * PANEL];
+            for row in acc.iter_mut() {
+                for ((a, &b), &s) in row.iter_mut().zip(bias).zip(scale) {
+                    *a = b + *a * s;
+                }
+            }
+        }
         for (r, row) in acc.iter().enumerate() {
             out[r * n_out + p * PANEL..r * n_out + p * PANEL + cols].copy_from_slice(&row[..cols]);
         }
     }
 }
 
-/// The same sums as `matmul_body`, in the same order, eight columns per instruction; `$load`
-/// reads eight weights as `f32`, `$acc(acc, x, w)` accumulates as `Weight::accumulate` does.
+/// The same sums as `matmul_body`, in the same order, one vector of `$lanes` columns per
+/// instruction, `G` panels side by side (so that at least eight independent sums are in flight
+/// whatever `R`). `$load` reads `$lanes` weights as `f32`, `$acc(acc, x, w)` accumulates as
+/// `Weight::accumulate` does; `$scaled` as `Weight::SCALED`. Returns the first panel it did not
+/// do (the caller finishes a remainder with `G = 1`).
 macro_rules! matmul_simd {
-    ($(#[$m:meta])* $name:ident, $elem:ty, $features:literal, $load:expr, $acc:expr) => {
+    ($(#[$m:meta])* $name:ident, $elem:ty, $features:literal, $vec:ty, $lanes:literal, $scaled:literal,
+     zero: $zero:path, loadu: $loadu:path, storeu: $storeu:path, set1: $set1:path, add: $add:path, mul: $mul:path,
+     load: $load:expr, acc: $acc:expr) => {
         $(#[$m])*
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<const R: usize>(d: &Dense, packed: &[$elem], x: &[f32], out: &mut [f32]) {
-            use std::arch::x86_64::{_mm256_loadu_ps, _mm256_set1_ps, _mm256_storeu_ps};
+        unsafe fn $name<const R: usize, const G: usize>(
+            d: &Dense,
+            packed: &[$elem],
+            x: &[f32],
+            out: &mut [f32],
+            first: usize,
+        ) -> usize {
+            const V: usize = PANEL / $lanes;
             let load = $load;
             let accumulate = $acc;
             let (n_in, n_out) = (d.n_in, d.n_out);
-            for (p, panel) in packed.chunks_exact(n_in * PANEL).enumerate() {
-                let cols = PANEL.min(n_out - p * PANEL);
-                let mut buf = [0.0f32; PANEL];
-                buf[..cols].copy_from_slice(&d.b[p * PANEL..p * PANEL + cols]);
-                let b = buf.as_ptr();
-                let mut acc = [[
-                    _mm256_loadu_ps(b),
-                    _mm256_loadu_ps(b.add(8)),
-                    _mm256_loadu_ps(b.add(16)),
-                    _mm256_loadu_ps(b.add(24)),
-                ]; R];
-                let w = panel.as_ptr();
-                for i in 0..n_in {
-                    let wi = w.add(i * PANEL);
-                    let ws = [load(wi), load(wi.add(8)), load(wi.add(16)), load(wi.add(24))];
-                    for (r, a) in acc.iter_mut().enumerate() {
-                        let xv = _mm256_set1_ps(*x.get_unchecked(r * n_in + i));
-                        for (aj, &wj) in a.iter_mut().zip(&ws) {
-                            *aj = accumulate(*aj, xv, wj);
+            let panels = d.panels();
+            let mut p = first;
+            while p + G <= panels {
+                let mut acc: [[[$vec; V]; G]; R] = [[[$zero(); V]; G]; R];
+                if !$scaled {
+                    for row in acc.iter_mut() {
+                        for (g, a) in row.iter_mut().enumerate() {
+                            for (v, av) in a.iter_mut().enumerate() {
+                                *av = $loadu(d.b.as_ptr().add((p + g) * PANEL + v * $lanes));
+                            }
                         }
                     }
                 }
-                for (r, a) in acc.iter().enumerate() {
-                    for (j, &aj) in a.iter().enumerate() {
-                        _mm256_storeu_ps(buf.as_mut_ptr().add(8 * j), aj);
+                let w = packed.as_ptr().add(p * n_in * PANEL);
+                for i in 0..n_in {
+                    let mut ws: [[$vec; V]; G] = [[$zero(); V]; G];
+                    for (g, wg) in ws.iter_mut().enumerate() {
+                        for (v, wv) in wg.iter_mut().enumerate() {
+                            *wv = load(w.add((g * n_in + i) * PANEL + v * $lanes));
+                        }
                     }
-                    out[r * n_out + p * PANEL..r * n_out + p * PANEL + cols].copy_from_slice(&buf[..cols]);
+                    for (r, row) in acc.iter_mut().enumerate() {
+                        let xv = $set1(*x.get_unchecked(r * n_in + i));
+                        for (a, wg) in row.iter_mut().zip(&ws) {
+                            for (av, &wv) in a.iter_mut().zip(wg) {
+                                *av = accumulate(*av, xv, wv);
+                            }
+                        }
+                    }
                 }
+                for (r, row) in acc.iter().enumerate() {
+                    for (g, a) in row.iter().enumerate() {
+                        let mut buf = [0.0f32; PANEL];
+                        for (v, &av) in a.iter().enumerate() {
+                            let at = (p + g) * PANEL + v * $lanes;
+                            let value = if $scaled {
+                                $add($loadu(d.b.as_ptr().add(at)), $mul(av, $loadu(d.scale.as_ptr().add(at))))
+                            } else {
+                                av
+                            };
+                            $storeu(buf.as_mut_ptr().add(v * $lanes), value);
+                        }
+                        let cols = PANEL.min(n_out - (p + g) * PANEL);
+                        let o = r * n_out + (p + g) * PANEL;
+                        out[o..o + cols].copy_from_slice(&buf[..cols]);
+                    }
+                }
+                p += G;
             }
+            p
         }
     };
 }
@@ -218,47 +314,156 @@ matmul_simd!(
     /// # Safety
     /// The CPU must have AVX2, `x` must hold `R * n_in` values, `out` `R * n_out` and `packed`
     /// whole panels.
-    matmul_avx2_f32,
-    f32,
-    "avx2",
-    |p: *const f32| unsafe { _mm256_loadu_ps(p) },
-    |a, x, w| std::arch::x86_64::_mm256_add_ps(a, std::arch::x86_64::_mm256_mul_ps(x, w))
+    matmul_avx2_f32, f32, "avx2", std::arch::x86_64::__m256, 8, false,
+    zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
+    storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
+    add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+    load: |p: *const f32| unsafe { std::arch::x86_64::_mm256_loadu_ps(p) },
+    acc: |a, x, w| std::arch::x86_64::_mm256_add_ps(a, std::arch::x86_64::_mm256_mul_ps(x, w))
 );
 matmul_simd!(
     /// # Safety
     /// As `matmul_avx2_f32`, and the CPU must have F16C and FMA.
-    matmul_avx2_f16,
-    u16,
-    "avx2,f16c,fma",
-    |p: *const u16| unsafe {
+    matmul_avx2_f16, u16, "avx2,f16c,fma", std::arch::x86_64::__m256, 8, false,
+    zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
+    storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
+    add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+    load: |p: *const u16| unsafe {
         std::arch::x86_64::_mm256_cvtph_ps(std::arch::x86_64::_mm_loadu_si128(p as *const std::arch::x86_64::__m128i))
     },
-    |a, x, w| std::arch::x86_64::_mm256_fmadd_ps(x, w, a)
+    acc: |a, x, w| std::arch::x86_64::_mm256_fmadd_ps(x, w, a)
+);
+matmul_simd!(
+    /// # Safety
+    /// As `matmul_avx2_f32`, and the CPU must have FMA.
+    matmul_avx2_i8, i8, "avx2,fma", std::arch::x86_64::__m256, 8, true,
+    zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
+    storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
+    add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+    load: |p: *const i8| unsafe {
+        use std::arch::x86_64::*;
+        _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(_mm_loadl_epi64(p as *const __m128i)))
+    },
+    acc: |a, x, w| std::arch::x86_64::_mm256_fmadd_ps(x, w, a)
+);
+matmul_simd!(
+    /// # Safety
+    /// As `matmul_avx2_f32`, with AVX-512F instead of AVX2.
+    matmul_avx512_f32, f32, "avx512f", std::arch::x86_64::__m512, 16, false,
+    zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
+    storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
+    add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+    load: |p: *const f32| unsafe { std::arch::x86_64::_mm512_loadu_ps(p) },
+    acc: |a, x, w| std::arch::x86_64::_mm512_add_ps(a, std::arch::x86_64::_mm512_mul_ps(x, w))
+);
+matmul_simd!(
+    /// # Safety
+    /// As `matmul_avx512_f32` (AVX-512F converts half precision and has FMA).
+    matmul_avx512_f16, u16, "avx512f", std::arch::x86_64::__m512, 16, false,
+    zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
+    storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
+    add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+    load: |p: *const u16| unsafe {
+        std::arch::x86_64::_mm512_cvtph_ps(std::arch::x86_64::_mm256_loadu_si256(p as *const std::arch::x86_64::__m256i))
+    },
+    acc: |a, x, w| std::arch::x86_64::_mm512_fmadd_ps(x, w, a)
+);
+matmul_simd!(
+    /// # Safety
+    /// As `matmul_avx512_f32`.
+    matmul_avx512_i8, i8, "avx512f", std::arch::x86_64::__m512, 16, true,
+    zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
+    storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
+    add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+    load: |p: *const i8| unsafe {
+        use std::arch::x86_64::*;
+        _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(_mm_loadu_si128(p as *const __m128i)))
+    },
+    acc: |a, x, w| std::arch::x86_64::_mm512_fmadd_ps(x, w, a)
 );
 
+/// Runs a `matmul_simd!` kernel over every panel: groups of as many panels as make at least
+/// eight independent sums (`vectors` per panel row, `R` rows), then the remainder one by one.
+macro_rules! grouped {
+    ($kernel:ident, $vectors:expr, $d:expr, $w:expr, $x:expr, $out:expr) => {{
+        let next = match 8usize.div_ceil(R * $vectors) {
+            g if g >= 4 => $kernel::<R, 4>($d, $w, $x, $out, 0),
+            2 | 3 => $kernel::<R, 2>($d, $w, $x, $out, 0),
+            _ => 0,
+        };
+        $kernel::<R, 1>($d, $w, $x, $out, next);
+    }};
+}
+
+/// Which vector units the products may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Isa {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Isa {
+    /// The widest this CPU has for weights of `precision`.
+    fn best(precision: WeightPrecision) -> Self {
+        Self::available(precision).last().copied().unwrap_or(Self::Portable)
+    }
+
+    /// Every variant this CPU runs for weights of `precision`, narrowest first.
+    fn available(precision: WeightPrecision) -> Vec<Self> {
+        #[allow(unused_mut)]
+        let mut isas = vec![Self::Portable];
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            let avx2 = has!("avx2")
+                && match precision {
+                    WeightPrecision::F32 => true,
+                    WeightPrecision::F16 => has!("f16c") && has!("fma"),
+                    WeightPrecision::I8 => has!("fma"),
+                };
+            if avx2 {
+                isas.push(Self::Avx2);
+            }
+            if has!("avx512f") {
+                isas.push(Self::Avx512);
+            }
+        }
+        isas
+    }
+}
+
 fn matmul<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
+    let precision = match &d.packed {
+        Packed::F32(_) => WeightPrecision::F32,
+        Packed::F16(_) => WeightPrecision::F16,
+        Packed::I8(_) => WeightPrecision::I8,
+    };
+    matmul_with::<R>(Isa::best(precision), d, x, out)
+}
+
+fn matmul_with<const R: usize>(isa: Isa, d: &Dense, x: &[f32], out: &mut [f32]) {
     assert!(x.len() >= R * d.n_in && out.len() >= R * d.n_out, "kernel buffers too small");
-    match &d.packed {
-        Packed::F32(w) => {
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2 (checked just above); the buffers' sizes were asserted
-                // and `pack` writes whole panels.
-                return unsafe { matmul_avx2_f32::<R>(d, w, x, out) };
-            }
-            matmul_body::<R, f32>(d, w, x, out)
-        }
-        Packed::F16(w) => {
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("f16c")
-                && std::arch::is_x86_feature_detected!("fma")
-            {
-                // SAFETY: as above, and the CPU has F16C and FMA.
-                return unsafe { matmul_avx2_f16::<R>(d, w, x, out) };
-            }
-            matmul_body::<R, u16>(d, w, x, out)
-        }
+    match (isa, &d.packed) {
+        (Isa::Portable, Packed::F32(w)) => matmul_body::<R, f32>(d, w, x, out),
+        (Isa::Portable, Packed::F16(w)) => matmul_body::<R, u16>(d, w, x, out),
+        (Isa::Portable, Packed::I8(w)) => matmul_body::<R, i8>(d, w, x, out),
+        // SAFETY (every arm below): `Isa::available` checked the CPU's features for this
+        // precision; the buffers' sizes were asserted and `pack` writes whole panels.
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx2, Packed::F32(w)) => unsafe { grouped!(matmul_avx2_f32, 4, d, w, x, out) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx2, Packed::F16(w)) => unsafe { grouped!(matmul_avx2_f16, 4, d, w, x, out) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx2, Packed::I8(w)) => unsafe { grouped!(matmul_avx2_i8, 4, d, w, x, out) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx512, Packed::F32(w)) => unsafe { grouped!(matmul_avx512_f32, 2, d, w, x, out) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx512, Packed::F16(w)) => unsafe { grouped!(matmul_avx512_f16, 2, d, w, x, out) },
+        #[cfg(target_arch = "x86_64")]
+        (Isa::Avx512, Packed::I8(w)) => unsafe { grouped!(matmul_avx512_i8, 2, d, w, x, out) },
     }
 }
 
@@ -278,9 +483,18 @@ struct AttnScratch {
 }
 
 /// Attention of the query rows in `qkv` ([row][q | k | v], 3d each) over every cached token,
-/// heads side by side; writes [row][d] into `out`.
+/// heads side by side; writes [row][d] into `out`. `scores(q, keys, head_start, out)` writes
+/// the product of the (scaled) query head with each key's head; `mix(p, values, head_start, out)`
+/// adds each value's head weighted by `p` to `out` (zeroed), token by token.
 #[inline(always)]
-fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32], dot: impl Fn(&[f32], &[f32]) -> f32) {
+fn attend_body(
+    c: &Context,
+    qkv: &[f32],
+    w: &mut AttnScratch,
+    out: &mut [f32],
+    scores: impl Fn(&[f32], &[f32], usize, &mut [f32]),
+    mix: impl Fn(&[f32], &[f32], usize, &mut [f32]),
+) {
     let (d, dh) = (c.d, c.d / c.n_heads);
     let scale = 1.0 / (dh as f32).sqrt();
     w.scores.resize(c.keys.len() / d, 0.0);
@@ -291,17 +505,97 @@ fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32], d
             // As the full pass: q is scaled before the products.
             w.query.clear();
             w.query.extend(row[head.clone()].iter().map(|v| v * scale));
-            for (sc, k) in w.scores.iter_mut().zip(c.keys.chunks_exact(d)) {
-                *sc = dot(&w.query, &k[head.clone()]);
-            }
+            scores(&w.query, c.keys, h * dh, &mut w.scores);
             softmax_row(&mut w.scores);
-            let oh = &mut o[head.clone()];
-            for (&p, v) in w.scores.iter().zip(c.values.chunks_exact(d)) {
-                for (x, &vv) in oh.iter_mut().zip(&v[head.clone()]) {
-                    *x += p * vv;
-                }
+            mix(&w.scores, c.values, h * dh, &mut o[head]);
+        }
+    }
+}
+
+/// `attend_body`'s products, one key at a time.
+#[inline(always)]
+fn scores_portable(q: &[f32], keys: &[f32], at: usize, out: &mut [f32], d: usize) {
+    for (sc, k) in out.iter_mut().zip(keys.chunks_exact(d)) {
+        *sc = dot(q, &k[at..at + q.len()]);
+    }
+}
+
+/// `attend_body`'s weighted sum, one value at a time.
+#[inline(always)]
+fn mix_portable(p: &[f32], values: &[f32], at: usize, out: &mut [f32], d: usize) {
+    let dh = out.len();
+    for (&p, v) in p.iter().zip(values.chunks_exact(d)) {
+        for (x, &vv) in out.iter_mut().zip(&v[at..at + dh]) {
+            *x += p * vv;
+        }
+    }
+}
+
+/// `scores_portable` for heads of a multiple of 8 values, eight keys at a time: each key's
+/// eight partial sums as in `fused::dot`, then the eight keys' pairwise reductions together
+/// (the same additions in the same order, so the same bits).
+///
+/// # Safety
+/// The CPU must have AVX2; `q.len()` must be a multiple of 8 and `keys` whole rows of `d` with
+/// `at + q.len() ≤ d`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn scores_avx2(q: &[f32], keys: &[f32], at: usize, out: &mut [f32], d: usize) {
+    use std::arch::x86_64::*;
+    let n = out.len().min(keys.len() / d);
+    let dh = q.len();
+    let mut t = 0;
+    while t + 8 <= n {
+        let mut acc = [_mm256_setzero_ps(); 8];
+        let base = keys.as_ptr().add(t * d + at);
+        for i in (0..dh).step_by(8) {
+            let x = _mm256_loadu_ps(q.as_ptr().add(i));
+            for (j, a) in acc.iter_mut().enumerate() {
+                *a = _mm256_add_ps(*a, _mm256_mul_ps(x, _mm256_loadu_ps(base.add(j * d + i))));
             }
         }
+        // Per key [a0+a4, a1+a5, a2+a6, a3+a7], two keys per register.
+        let pair = |a: __m256, b: __m256| {
+            _mm256_add_ps(_mm256_permute2f128_ps::<0x20>(a, b), _mm256_permute2f128_ps::<0x31>(a, b))
+        };
+        let (p01, p23, p45, p67) =
+            (pair(acc[0], acc[1]), pair(acc[2], acc[3]), pair(acc[4], acc[5]), pair(acc[6], acc[7]));
+        // (a0+a4)+(a1+a5) and (a2+a6)+(a3+a7), then their sum: keys in the order 0 2 4 6 1 3 5 7.
+        let s = _mm256_hadd_ps(_mm256_hadd_ps(p01, p23), _mm256_hadd_ps(p45, p67));
+        let s = _mm256_permutevar8x32_ps(s, _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+        _mm256_storeu_ps(out.as_mut_ptr().add(t), s);
+        t += 8;
+    }
+    for (sc, k) in out[t..n].iter_mut().zip(keys[t * d..].chunks_exact(d)) {
+        *sc = dot_avx2(q, &k[at..at + dh]);
+    }
+}
+
+/// `mix_portable` for heads of 8 to 64 values in multiples of 8: the head's sums stay in
+/// registers across all the values (the same products and additions in the same order).
+///
+/// # Safety
+/// The CPU must have AVX2; `out.len()` must be a multiple of 8 no larger than 64, and `values`
+/// whole rows of `d` with `at + out.len() ≤ d`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn mix_avx2(p: &[f32], values: &[f32], at: usize, out: &mut [f32], d: usize) {
+    use std::arch::x86_64::*;
+    let vectors = out.len() / 8;
+    let mut acc = [_mm256_setzero_ps(); 8];
+    for (j, a) in acc.iter_mut().enumerate().take(vectors) {
+        *a = _mm256_loadu_ps(out.as_ptr().add(8 * j));
+    }
+    let n = p.len().min(values.len() / d);
+    for (t, &pt) in p[..n].iter().enumerate() {
+        let pv = _mm256_set1_ps(pt);
+        let v = values.as_ptr().add(t * d + at);
+        for (j, a) in acc.iter_mut().enumerate().take(vectors) {
+            *a = _mm256_add_ps(*a, _mm256_mul_ps(pv, _mm256_loadu_ps(v.add(8 * j))));
+        }
+    }
+    for (j, a) in acc.iter().enumerate().take(vectors) {
+        _mm256_storeu_ps(out.as_mut_ptr().add(8 * j), *a);
     }
 }
 
@@ -310,8 +604,31 @@ fn attend_body(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32], d
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn attend_avx2(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
-    // SAFETY: the CPU has AVX2 (this function's contract).
-    attend_body(c, qkv, w, out, |a, b| unsafe { dot_avx2(a, b) })
+    let d = c.d;
+    let dh = d / c.n_heads;
+    let vector_heads = dh.is_multiple_of(8);
+    attend_body(
+        c,
+        qkv,
+        w,
+        out,
+        // SAFETY (both): the CPU has AVX2 (this function's contract); the heads' sizes are
+        // checked here, `attend_body` passes whole cache rows and heads inside them.
+        |q, keys, at, s| {
+            if vector_heads {
+                unsafe { scores_avx2(q, keys, at, s, d) }
+            } else {
+                scores_portable(q, keys, at, s, d)
+            }
+        },
+        |p, values, at, o| {
+            if vector_heads && dh <= 64 {
+                unsafe { mix_avx2(p, values, at, o, d) }
+            } else {
+                mix_portable(p, values, at, o, d)
+            }
+        },
+    )
 }
 
 /// `fused::dot` with explicit AVX2 (the compiler's version of that loop shuffles lanes through
@@ -351,7 +668,19 @@ fn attend(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
         // SAFETY: the CPU has AVX2 (checked just above); the body is safe Rust.
         return unsafe { attend_avx2(c, qkv, w, out) };
     }
-    attend_body(c, qkv, w, out, dot)
+    attend_portable(c, qkv, w, out)
+}
+
+fn attend_portable(c: &Context, qkv: &[f32], w: &mut AttnScratch, out: &mut [f32]) {
+    let d = c.d;
+    attend_body(
+        c,
+        qkv,
+        w,
+        out,
+        |q, keys, at, s| scores_portable(q, keys, at, s, d),
+        |p, values, at, o| mix_portable(p, values, at, o, d),
+    )
 }
 
 struct Norm {
@@ -699,32 +1028,41 @@ mod tests {
         Dense::pack(&w, b, n_in, n_out, precision)
     }
 
-    fn portable<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
-        match &d.packed {
-            Packed::F32(w) => matmul_body::<R, f32>(d, w, x, out),
-            Packed::F16(w) => matmul_body::<R, u16>(d, w, x, out),
-        }
+    /// The products of `rows` rows by every variant this CPU runs, narrowest (portable) first.
+    fn every_variant(d: &Dense, precision: WeightPrecision, x: &[f32], rows: usize) -> Vec<(Isa, Vec<f32>)> {
+        Isa::available(precision)
+            .into_iter()
+            .map(|isa| {
+                let mut out = vec![0.0; rows * d.n_out];
+                match rows {
+                    1 => matmul_with::<1>(isa, d, x, &mut out),
+                    2 => matmul_with::<2>(isa, d, x, &mut out),
+                    _ => matmul_with::<3>(isa, d, x, &mut out),
+                }
+                (isa, out)
+            })
+            .collect()
     }
 
     #[test]
-    fn the_vectorised_and_portable_products_are_bit_identical_and_right() {
+    fn every_products_variant_is_bit_identical_to_the_portable_one_and_right() {
         // f16 weights: each within 2⁻¹¹ relative, so a sum of n_in products of |x| ≤ 1 and
-        // |w| ≤ 2 is within n_in·2·2⁻¹¹ of the exact one.
-        for precision in [WeightPrecision::F32, WeightPrecision::F16] {
-            let rel = match precision {
+        // |w| ≤ 2 is within n_in·2·2⁻¹¹ of the exact one; i8 weights within max|w|/254 = 2/254
+        // absolute each.
+        for precision in [WeightPrecision::F32, WeightPrecision::F16, WeightPrecision::I8] {
+            let per_input = match precision {
                 WeightPrecision::F32 => 0.0,
-                WeightPrecision::F16 => 2.0f64.powi(-11),
+                WeightPrecision::F16 => 2.0 * 2.0f64.powi(-11),
+                WeightPrecision::I8 => 2.0 / 254.0,
             };
-            for (n_in, n_out) in [(7, 64), (40, 7), (33, 100), (256, 96)] {
+            // Panel counts 1 to 8: every grouping and remainder of the vectorised loops.
+            for (n_in, n_out) in [(7, 64), (40, 7), (33, 100), (256, 96), (20, 230), (5, 256)] {
                 let d = dense(n_in, n_out, precision);
                 let x: Vec<f32> = (0..3 * n_in).map(|k| (k as f32 * 0.37).sin()).collect();
                 for rows in 1..=3 {
-                    let mut portable_out = vec![0.0; rows * n_out];
-                    match rows {
-                        1 => portable::<1>(&d, &x, &mut portable_out),
-                        2 => portable::<2>(&d, &x, &mut portable_out),
-                        _ => portable::<3>(&d, &x, &mut portable_out),
-                    }
+                    let variants = every_variant(&d, precision, &x, rows);
+                    let (isa, portable_out) = &variants[0];
+                    assert_eq!(*isa, Isa::Portable);
                     // Against the plain definition, in f64.
                     let v = |k: usize| ((k * 2654435761) % 1000) as f64 / 250.0 - 2.0;
                     let mut worst = 0.0f64;
@@ -733,21 +1071,55 @@ mod tests {
                             let exact: f64 =
                                 v(o + 7) + (0..n_in).map(|i| x[r * n_in + i] as f64 * v(i * n_out + o)).sum::<f64>();
                             let err = (portable_out[r * n_out + o] as f64 - exact).abs();
-                            assert!(err < 1e-3 * (1.0 + exact.abs()) + rel * 2.0 * n_in as f64, "{precision}");
+                            assert!(err < 1e-3 * (1.0 + exact.abs()) + per_input * n_in as f64, "{precision}");
                             worst = worst.max(err);
                         }
                     }
-                    if precision == WeightPrecision::F16 && n_in > 32 {
-                        assert!(worst > 1e-4, "f16 weights were not rounded");
+                    if precision != WeightPrecision::F32 && n_in > 32 {
+                        assert!(worst > 1e-4, "{precision} weights were not rounded");
+                    }
+                    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    for (isa, out) in &variants[1..] {
+                        assert_eq!(bits(portable_out), bits(out), "{precision} {isa:?} {n_in}×{n_out}, {rows} rows");
                     }
                     let mut dispatched = vec![0.0; rows * n_out];
                     d.apply(&x, rows, &mut dispatched);
-                    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    assert_eq!(bits(&portable_out), bits(&dispatched), "{precision} {n_in}×{n_out}, {rows} rows");
+                    assert_eq!(bits(portable_out), bits(&dispatched), "{precision} {n_in}×{n_out}, {rows} rows");
                 }
             }
         }
-        assert_eq!(dense(40, 7, WeightPrecision::F16).bytes() * 2, dense(40, 7, WeightPrecision::F32).bytes());
+        let bytes = |p| dense(40, 7, p).bytes();
+        assert_eq!(bytes(WeightPrecision::F16) * 2, bytes(WeightPrecision::F32));
+        assert_eq!(bytes(WeightPrecision::I8), 40 * 32 + 32 * 4);
+    }
+
+    #[test]
+    fn vectorised_attention_equals_the_portable_one_bit_for_bit() {
+        // Heads of 64 (the vector paths), 24 (vector products, 24-wide sums) and 12 (portable
+        // fallbacks); 21 cached tokens: two groups of eight keys and a remainder.
+        for (d, heads) in [(256, 4), (48, 2), (48, 4)] {
+            let tokens = 21;
+            let v = |k: usize, s: f32| ((k * 2654435761) % 2000) as f32 / 1000.0 * s - s;
+            let keys: Vec<f32> = (0..tokens * d).map(|k| v(k, 1.5)).collect();
+            let values: Vec<f32> = (0..tokens * d).map(|k| v(k + 11, 2.0)).collect();
+            let qkv: Vec<f32> = (0..2 * 3 * d).map(|k| v(k + 5, 3.0)).collect();
+            let c = Context { keys: &keys, values: &values, d, n_heads: heads };
+            let (mut a, mut b) = (vec![0.0; 2 * d], vec![1.0; 2 * d]);
+            attend(&c, &qkv, &mut AttnScratch::default(), &mut a);
+            attend_portable(&c, &qkv, &mut AttnScratch::default(), &mut b);
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a), bits(&b), "d {d}, {heads} heads");
+            // And the portable pass is attention: row 0, head 0 against its definition in f64.
+            let dh = d / heads;
+            let q: Vec<f64> = qkv[..dh].iter().map(|&x| x as f64 / (dh as f64).sqrt()).collect();
+            let s: Vec<f64> = (0..tokens).map(|t| (0..dh).map(|i| q[i] * keys[t * d + i] as f64).sum()).collect();
+            let m = s.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let z: f64 = s.iter().map(|x| (x - m).exp()).sum();
+            for i in 0..dh {
+                let want: f64 = (0..tokens).map(|t| (s[t] - m).exp() / z * values[t * d + i] as f64).sum();
+                assert!((b[i] as f64 - want).abs() < 1e-5, "d {d} column {i}: {} vs {want}", b[i]);
+            }
+        }
     }
 
     #[test]

@@ -161,25 +161,31 @@ fn cached_inference_matches_full_recompute_and_rejects_nan() {
     let mut full = PolicyRunner::load(tmp.path()).unwrap();
     let mut half = PolicyRunner::load_with(tmp.path(), model::WeightPrecision::F16).unwrap();
     assert_eq!(half.weight_precision(), model::WeightPrecision::F16);
+    let mut int8 = PolicyRunner::load_with(tmp.path(), model::WeightPrecision::I8).unwrap();
     let s0: Vec<f64> = ep.state[0].iter().map(|&v| v as f64).collect();
     cached.reset(&z, &s0).unwrap();
     full.reset(&z, &s0).unwrap();
     half.reset(&z, &s0).unwrap();
-    let (mut worst_half, mut scale) = (0.0f64, 0.0f64);
+    int8.reset(&z, &s0).unwrap();
+    let (mut worst_half, mut worst_int8, mut scale) = (0.0f64, 0.0f64, 0.0f64);
     for t in 0..20 {
         let s: Vec<f64> = ep.state[t].iter().map(|&v| v as f64).collect();
         let tac: Vec<f64> = ep.tactile[t].iter().map(|&v| v as f64).collect();
         let a = cached.act(&s, &tac).unwrap();
         let b = full.act_full(&s, &tac).unwrap();
         let h = half.act(&s, &tac).unwrap();
-        for ((x, y), v) in a.iter().zip(&b).zip(&h) {
+        let q = int8.act(&s, &tac).unwrap();
+        for (((x, y), v), w) in a.iter().zip(&b).zip(&h).zip(&q) {
             assert!((x - y).abs() < 1e-4, "step {t}: cached {a:?} vs full {b:?}");
             worst_half = worst_half.max((x - v).abs());
+            worst_int8 = worst_int8.max((x - w).abs());
             scale = scale.max(x.abs());
         }
     }
     // Half-precision weights: rounded (the actions differ), by little (11 significant bits).
     assert!(worst_half > 0.0 && worst_half < 1e-3 * scale, "f16 off by {worst_half} on actions up to {scale}");
+    // 8-bit weights: coarser (steps of max|w|/127 per column), still a small fraction.
+    assert!(worst_int8 > worst_half && worst_int8 < 2e-2 * scale, "i8 off by {worst_int8} on actions up to {scale}");
     let mut bad: Vec<f64> = ep.tactile[0].iter().map(|&v| v as f64).collect();
     bad[0] = f64::NAN;
     assert!(matches!(cached.act(&s0, &bad), Err(model::ModelError::NonFinite { field: "tactile", .. })));
