@@ -22,8 +22,14 @@ use crate::ModelError;
 /// burn's `LayerNormConfig` default, which the network uses.
 const LN_EPS: f32 = 1e-5;
 
+/// A parameter's values; a NaN or infinite one is an error (a corrupt checkpoint), never a
+/// silent wrong action (8-bit packing would otherwise turn it into a finite weight).
 fn values<const D: usize>(p: &Param<Tensor<D>>, what: &str) -> Result<Vec<f32>, ModelError> {
-    p.val().into_data().try_to_vec::<f32>().map_err(|e| ModelError::Checkpoint(format!("{what}: {e:?}")))
+    let v = p.val().into_data().try_to_vec::<f32>().map_err(|e| ModelError::Checkpoint(format!("{what}: {e:?}")))?;
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(ModelError::Checkpoint(format!("{what}: parameter value {i} is {}", v[i]))),
+        None => Ok(v),
+    }
 }
 
 /// Output columns per packed panel: four AVX2 or two AVX-512 registers per token row.
@@ -1119,6 +1125,20 @@ mod tests {
                 let want: f64 = (0..tokens).map(|t| (s[t] - m).exp() / z * values[t * d + i] as f64).sum();
                 assert!((b[i] as f64 - want).abs() < 1e-5, "d {d} column {i}: {} vs {want}", b[i]);
             }
+        }
+    }
+
+    #[test]
+    fn a_non_finite_weight_is_refused_in_every_precision() {
+        let device = burn::tensor::Device::default();
+        let mut l = burn::nn::LinearConfig::new(3, 4).init(&device);
+        assert!(Dense::from(&l, "layer", WeightPrecision::I8).is_ok());
+        let mut w = vec![0.5f32; 12];
+        w[5] = f32::NAN;
+        l.weight = Param::from_tensor(Tensor::from_data(burn::tensor::TensorData::new(w, [3, 4]), &device));
+        for precision in [WeightPrecision::F32, WeightPrecision::F16, WeightPrecision::I8] {
+            let err = Dense::from(&l, "layer", precision).err().map(|e| e.to_string()).unwrap_or_default();
+            assert!(err.contains("layer") && err.contains("NaN"), "{precision}: {err}");
         }
     }
 
