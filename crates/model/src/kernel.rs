@@ -245,6 +245,20 @@ fn matmul_body<const R: usize, W: Weight>(d: &Dense, packed: &[W], x: &[f32], ou
 /// `Weight::accumulate` does; `$scaled` as `Weight::SCALED`. Returns the first panel it did not
 /// do (the caller finishes a remainder with `G = 1`).
 macro_rules! matmul_simd {
+    (avx2: $(#[$m:meta])* $name:ident, $elem:ty, $features:literal, $scaled:literal, load: $load:expr, acc: $acc:expr) => {
+        matmul_simd!($(#[$m])* $name, $elem, $features, std::arch::x86_64::__m256, 8, $scaled,
+            zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
+            storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
+            add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+            load: $load, acc: $acc);
+    };
+    (avx512: $(#[$m:meta])* $name:ident, $elem:ty, $scaled:literal, load: $load:expr, acc: $acc:expr) => {
+        matmul_simd!($(#[$m])* $name, $elem, "avx512f", std::arch::x86_64::__m512, 16, $scaled,
+            zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
+            storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
+            add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+            load: $load, acc: $acc);
+    };
     ($(#[$m:meta])* $name:ident, $elem:ty, $features:literal, $vec:ty, $lanes:literal, $scaled:literal,
      zero: $zero:path, loadu: $loadu:path, storeu: $storeu:path, set1: $set1:path, add: $add:path, mul: $mul:path,
      load: $load:expr, acc: $acc:expr) => {
@@ -316,71 +330,53 @@ macro_rules! matmul_simd {
     };
 }
 
-matmul_simd!(
+matmul_simd!(avx2:
     /// # Safety
     /// The CPU must have AVX2, `x` must hold `R * n_in` values, `out` `R * n_out` and `packed`
     /// whole panels.
-    matmul_avx2_f32, f32, "avx2", std::arch::x86_64::__m256, 8, false,
-    zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
-    storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
-    add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+    matmul_avx2_f32, f32, "avx2", false,
     load: |p: *const f32| unsafe { std::arch::x86_64::_mm256_loadu_ps(p) },
     acc: |a, x, w| std::arch::x86_64::_mm256_add_ps(a, std::arch::x86_64::_mm256_mul_ps(x, w))
 );
-matmul_simd!(
+matmul_simd!(avx2:
     /// # Safety
     /// As `matmul_avx2_f32`, and the CPU must have F16C and FMA.
-    matmul_avx2_f16, u16, "avx2,f16c,fma", std::arch::x86_64::__m256, 8, false,
-    zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
-    storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
-    add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+    matmul_avx2_f16, u16, "avx2,f16c,fma", false,
     load: |p: *const u16| unsafe {
         std::arch::x86_64::_mm256_cvtph_ps(std::arch::x86_64::_mm_loadu_si128(p as *const std::arch::x86_64::__m128i))
     },
     acc: |a, x, w| std::arch::x86_64::_mm256_fmadd_ps(x, w, a)
 );
-matmul_simd!(
+matmul_simd!(avx2:
     /// # Safety
     /// As `matmul_avx2_f32`, and the CPU must have FMA.
-    matmul_avx2_i8, i8, "avx2,fma", std::arch::x86_64::__m256, 8, true,
-    zero: std::arch::x86_64::_mm256_setzero_ps, loadu: std::arch::x86_64::_mm256_loadu_ps,
-    storeu: std::arch::x86_64::_mm256_storeu_ps, set1: std::arch::x86_64::_mm256_set1_ps,
-    add: std::arch::x86_64::_mm256_add_ps, mul: std::arch::x86_64::_mm256_mul_ps,
+    matmul_avx2_i8, i8, "avx2,fma", true,
     load: |p: *const i8| unsafe {
         use std::arch::x86_64::*;
         _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(_mm_loadl_epi64(p as *const __m128i)))
     },
     acc: |a, x, w| std::arch::x86_64::_mm256_fmadd_ps(x, w, a)
 );
-matmul_simd!(
+matmul_simd!(avx512:
     /// # Safety
     /// As `matmul_avx2_f32`, with AVX-512F instead of AVX2.
-    matmul_avx512_f32, f32, "avx512f", std::arch::x86_64::__m512, 16, false,
-    zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
-    storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
-    add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+    matmul_avx512_f32, f32, false,
     load: |p: *const f32| unsafe { std::arch::x86_64::_mm512_loadu_ps(p) },
     acc: |a, x, w| std::arch::x86_64::_mm512_add_ps(a, std::arch::x86_64::_mm512_mul_ps(x, w))
 );
-matmul_simd!(
+matmul_simd!(avx512:
     /// # Safety
     /// As `matmul_avx512_f32` (AVX-512F converts half precision and has FMA).
-    matmul_avx512_f16, u16, "avx512f", std::arch::x86_64::__m512, 16, false,
-    zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
-    storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
-    add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+    matmul_avx512_f16, u16, false,
     load: |p: *const u16| unsafe {
         std::arch::x86_64::_mm512_cvtph_ps(std::arch::x86_64::_mm256_loadu_si256(p as *const std::arch::x86_64::__m256i))
     },
     acc: |a, x, w| std::arch::x86_64::_mm512_fmadd_ps(x, w, a)
 );
-matmul_simd!(
+matmul_simd!(avx512:
     /// # Safety
     /// As `matmul_avx512_f32`.
-    matmul_avx512_i8, i8, "avx512f", std::arch::x86_64::__m512, 16, true,
-    zero: std::arch::x86_64::_mm512_setzero_ps, loadu: std::arch::x86_64::_mm512_loadu_ps,
-    storeu: std::arch::x86_64::_mm512_storeu_ps, set1: std::arch::x86_64::_mm512_set1_ps,
-    add: std::arch::x86_64::_mm512_add_ps, mul: std::arch::x86_64::_mm512_mul_ps,
+    matmul_avx512_i8, i8, true,
     load: |p: *const i8| unsafe {
         use std::arch::x86_64::*;
         _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(_mm_loadu_si128(p as *const __m128i)))
