@@ -126,6 +126,8 @@ struct Dense {
     scale: Vec<f32>,
     n_in: usize,
     n_out: usize,
+    /// The widest products this CPU runs for `packed`, chosen once when packing.
+    isa: Isa,
 }
 
 impl Dense {
@@ -184,7 +186,7 @@ impl Dense {
                 Packed::I8(q)
             }
         };
-        Self { packed, b, scale, n_in, n_out }
+        Self { packed, b, scale, n_in, n_out, isa: Isa::best(precision) }
     }
 
     fn bytes(&self) -> usize {
@@ -438,12 +440,7 @@ impl Isa {
 }
 
 fn matmul<const R: usize>(d: &Dense, x: &[f32], out: &mut [f32]) {
-    let precision = match &d.packed {
-        Packed::F32(_) => WeightPrecision::F32,
-        Packed::F16(_) => WeightPrecision::F16,
-        Packed::I8(_) => WeightPrecision::I8,
-    };
-    matmul_with::<R>(Isa::best(precision), d, x, out)
+    matmul_with::<R>(d.isa, d, x, out)
 }
 
 fn matmul_with<const R: usize>(isa: Isa, d: &Dense, x: &[f32], out: &mut [f32]) {
