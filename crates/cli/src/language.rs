@@ -41,6 +41,25 @@ pub struct ReasonerArgs {
     /// Preference-label file (JSON lines {task, style, label}); default: the shipped prompts/labels.jsonl.
     #[arg(long)]
     pub labels: Option<PathBuf>,
+    /// `auto`: reason on the checkpoint's calibrated style axis when it has one (`sweep.json`);
+    /// `none`: the paper's linear use of [z_min, z_max].
+    #[arg(long, value_enum, default_value = "auto")]
+    pub calibration: CalibrationArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CalibrationArg {
+    Auto,
+    None,
+}
+
+impl CalibrationArg {
+    pub fn choice(self) -> eval::experiment::CalibrationChoice {
+        match self {
+            Self::Auto => eval::experiment::CalibrationChoice::Auto,
+            Self::None => eval::experiment::CalibrationChoice::None,
+        }
+    }
 }
 
 impl ReasonerArgs {
@@ -110,7 +129,8 @@ pub fn ask(args: AskArgs) -> Result<()> {
             bail!("--z-prev must be finite");
         }
     }
-    let ctx = eval::experiment::style_context(&meta, &labels)?.with_previous(args.z_prev);
+    let ctx =
+        eval::experiment::style_context(&meta, &labels, args.reasoner.calibration.choice())?.with_previous(args.z_prev);
     let reasoner = args.reasoner.build()?;
     let mut conv = Conversation::new(ctx);
     let d = conv.ask(reasoner.as_ref(), &args.prompt);
@@ -124,10 +144,15 @@ pub fn ask(args: AskArgs) -> Result<()> {
             o.insert("label_min".into(), c.label_min.clone().into());
             o.insert("label_max".into(), c.label_max.clone().into());
             o.insert("reasoner".into(), reasoner.name().into());
+            o.insert("calibrated".into(), c.calibration.is_some().into());
         }
         println!("{}", serde_json::to_string(&v)?);
     } else {
-        println!("z = {:.4} ({}) in [{:.4}, {:.4}]", d.z, d.kind.name(), c.z_min, c.z_max);
+        let at = match (&c.calibration, d.position) {
+            (Some(_), Some(p)) => format!(", {:.0} % along the calibrated axis", p * 100.0),
+            _ => String::new(),
+        };
+        println!("z = {:.4} ({}) in [{:.4}, {:.4}]{at}", d.z, d.kind.name(), c.z_min, c.z_max);
         println!("{}", d.explanation);
         if let Some(e) = &d.error {
             eprintln!("warning: {e}");
@@ -159,7 +184,8 @@ pub fn chat(args: ChatArgs) -> Result<()> {
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
     require_latent(&runner.meta)?;
     let labels = args.reasoner.labels()?;
-    let ctx = eval::experiment::style_context(&runner.meta, &labels)?.with_previous(args.z_prev);
+    let ctx = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?
+        .with_previous(args.z_prev);
     let reasoner = args.reasoner.build()?;
     let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
     let session = match &args.session {
@@ -200,7 +226,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         if prompt.is_empty() || prompt == "quit" || prompt == "exit" {
             break;
         }
-        let z_before = conv.context.current();
+        let z_before = conv.current_z();
         let d = conv.ask(reasoner.as_ref(), prompt);
         let seed = args.seed + turn;
         let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], seed, false)?;
@@ -301,7 +327,7 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         if args.relative_baseline {
             bail!("--relative-baseline is for baseline checkpoints");
         }
-        let context = eval::experiment::style_context(&runner.meta, &labels)?;
+        let context = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?;
         eval::experiment::Conditioner::Latent { reasoner: reasoner.as_ref(), context }
     };
     let opts =

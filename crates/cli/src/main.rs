@@ -3,6 +3,7 @@
 
 mod language;
 mod reproduce;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -35,9 +36,10 @@ enum Command {
         #[command(subcommand)]
         task: DemosTask,
     },
-    /// Print the episodes, styles, lengths and per-style tactile means of a dataset.
+    /// Print the episodes, styles, lengths and per-style tactile means of a dataset, or a
+    /// checkpoint's training, latent range, calibration and z → style sweep.
     Inspect {
-        /// Dataset folder.
+        /// Dataset or checkpoint folder.
         dir: PathBuf,
         /// One JSON object instead of a table.
         #[arg(long)]
@@ -47,6 +49,9 @@ enum Command {
     Train(TrainArgs),
     /// Run a trained policy in closed loop with style z and measure the style it achieves.
     Rollout(RolloutArgs),
+    /// Roll out an even z grid: the z → style map (monotone? linear?) and the label-free
+    /// calibration of the style axis.
+    Sweep(sweep::SweepArgs),
     /// Ask a reasoner for the style z of one prompt.
     Ask(language::AskArgs),
     /// Interactive loop: prompt → decision → closed-loop rollout → one line; saved as JSON lines.
@@ -119,6 +124,13 @@ struct TrainArgs {
     /// Override the preset's number of epochs.
     #[arg(long)]
     epochs: Option<usize>,
+    /// Override the preset's λ of the proportionality loss (the paper's units; `ours` only).
+    #[arg(long)]
+    lambda: Option<f64>,
+    /// After training a z-conditioned model, roll out this many even z points (and as many at
+    /// the calibrated z) and store `sweep.json` and the calibration; 0 skips it.
+    #[arg(long, default_value_t = 11)]
+    sweep_points: usize,
     /// Continue an interrupted run in --out.
     #[arg(long)]
     resume: bool,
@@ -358,6 +370,9 @@ fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
 }
 
 fn inspect(dir: &Path, json: bool) -> Result<()> {
+    if dir.join(model::checkpoint::CONFIG_FILE).is_file() && dir.join(model::checkpoint::LATENTS_FILE).is_file() {
+        return sweep::inspect_checkpoint(dir, json);
+    }
     let ds = data::Dataset::read(dir)?;
     let task = dataset_task(&ds)?;
     if json {
@@ -542,6 +557,7 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Train(args) => train_cmd(args),
         Command::Rollout(args) => rollout_cmd(args),
+        Command::Sweep(args) => sweep::sweep(args),
         Command::Ask(args) => language::ask(args),
         Command::Chat(args) => language::chat(args),
         Command::Eval(args) => language::eval_cmd(args),
@@ -570,6 +586,10 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     })?;
     bar.finish_and_clear();
     let mut runner = model::PolicyRunner::load(&ckpt)?;
+    // The z → style map and the calibration of the axis the reasoner will use.
+    let s = sweep::run_sweep(&mut runner, 11, args.seed, false)?;
+    eval::sweep::save(&ckpt, &s)?;
+    let mut runner = model::PolicyRunner::load(&ckpt)?;
     let l = runner.meta.latents.clone();
     println!(
         "   {} epochs in {:.1} s; z range [{:.3}, {:.3}] (z_min ↔ {}, z_max ↔ {})",
@@ -590,7 +610,11 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
         println!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
     }
     println!("\n4. a conversation with the built-in reasoner (it sees only the range and the two end labels)");
-    let ctx = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin())?;
+    let ctx = eval::experiment::style_context(
+        &runner.meta,
+        &reason::Labels::builtin(),
+        eval::experiment::CalibrationChoice::Auto,
+    )?;
     println!("   z_min = \"{}\", z_max = \"{}\"", ctx.label_min, ctx.label_max);
     let mut conv = reason::Conversation::new(ctx);
     let reasoner = reason::BuiltinReasoner::default();
@@ -660,6 +684,16 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
     let mut preset = model::Preset::load(&args.preset)?;
     if let Some(e) = args.epochs {
         preset.train.epochs = e;
+    }
+    if let Some(l) = args.lambda {
+        if args.method != model::Method::Ours {
+            bail!("--lambda is for --method ours (ours-p and the baselines use λ = 0)");
+        }
+        preset.train.lambda_prop = l;
+        preset.validate()?;
+    }
+    if args.sweep_points == 1 || args.sweep_points == 2 {
+        bail!("--sweep-points must be 0 (no sweep) or at least 3");
     }
     let ds = data::Dataset::read(&args.data)?;
     let text = match (args.method, args.labels) {
@@ -736,9 +770,20 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
     if let Some(last) = &summary.last {
         println!("final loss {:.5} (bc {:.5}, prop {:.5}, β {:.3})", last.loss, last.bc, last.prop, last.beta);
     }
+    println!(
+        "λ {} (paper units; {:.4} in ours, BC scale {:.3e})",
+        meta.config.lambda_prop, meta.config.lambda_prop_internal, meta.config.bc_scale
+    );
     println!("z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}", l.z_min, l.z_max, l.z_min_label, l.z_max_label);
     for s in &l.styles {
         println!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
+    }
+    if args.sweep_points > 0 {
+        let mut runner = model::PolicyRunner::load(&args.out)?;
+        let s = sweep::run_sweep(&mut runner, args.sweep_points, 0, true)?;
+        eval::sweep::save(&args.out, &s)?;
+        println!("sweep ({} points, stored in sweep.json; calibration in latents.json):", args.sweep_points);
+        print!("{}", eval::sweep::format_sweep(&s));
     }
     Ok(())
 }

@@ -32,6 +32,13 @@ pub struct ReproduceArgs {
     /// Text-encoder folder for the baselines (as for `train`).
     #[arg(long)]
     pub text_encoder: Option<PathBuf>,
+    /// `lambda`: instead of the paper's methods, train Ours at each λ of `--lambdas` (3 seeds
+    /// unless --seeds) and report error, sweep linearity and monotonicity against λ.
+    #[arg(long, value_parser = ["lambda"])]
+    pub study: Option<String>,
+    /// The λ values (paper units) of `--study lambda`.
+    #[arg(long, value_delimiter = ',', default_value = "0,0.01,0.1,1,10")]
+    pub lambdas: Vec<f64>,
 }
 
 struct Running {
@@ -58,6 +65,15 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         rollouts: args.rollouts.unwrap_or(if args.quick { 1 } else { 3 }).max(1),
         phrasings: args.quick.then_some(4),
         out: args.out.clone(),
+        lambdas: match args.study.as_deref() {
+            Some(_) => {
+                if args.lambdas.is_empty() || args.lambdas.iter().any(|l| !(l.is_finite() && *l >= 0.0)) {
+                    bail!("--lambdas must be finite non-negative numbers");
+                }
+                Some(args.lambdas.clone())
+            }
+            None => None,
+        },
     };
     // The encoder is needed by the baselines; find it now rather than in the middle of the run.
     let encoder_dir = text::resolve_dir(args.text_encoder.as_deref())?;

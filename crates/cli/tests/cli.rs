@@ -84,11 +84,18 @@ fn tiny_demos(tmp: &std::path::Path, heights: &str) -> std::path::PathBuf {
     ds
 }
 
-/// A tiny trained checkpoint (2 demonstrations, 3 epochs): enough to exercise the commands.
+/// A tiny trained checkpoint (2 demonstrations, 3 epochs, a 3-point sweep): enough to exercise
+/// the commands.
 fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
     let ds = tiny_demos(tmp, "[0.05, 0.15]");
     let ck = tmp.join("ck");
-    let run = tacstyle().args(["train", "--epochs", "3", "--data"]).arg(&ds).arg("--out").arg(&ck).output().unwrap();
+    let run = tacstyle()
+        .args(["train", "--epochs", "3", "--sweep-points", "3", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     ck
 }
@@ -116,6 +123,41 @@ fn ask_chat_and_eval_end_to_end() {
     assert_eq!(rel["kind"], "relative");
     let zr = rel["z"].as_f64().unwrap();
     assert!((zr - mid).signum() == (zf - mid).signum() && (zr - mid).abs() < 0.25 * (zmax - zmin), "{rel}");
+
+    // The training stored its sweep and the calibration; `ask` reasons on the calibrated axis
+    // unless told not to, and `--calibration none` is the linear range.
+    let latents: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ck.join("latents.json")).unwrap()).unwrap();
+    let knots = latents["calibration"]["position"].as_array().expect("a calibration").clone();
+    assert_eq!(knots.len(), 3);
+    assert!(ck.join("sweep.json").is_file());
+    assert_eq!(rel["calibrated"], true);
+    let linear = ask(&["--prompt", "medium pressure", "--calibration", "none"]);
+    let calibrated = ask(&["--prompt", "medium pressure"]);
+    assert_eq!(linear["calibrated"], false);
+    assert!((linear["z"].as_f64().unwrap() - mid).abs() < 0.05 * (zmax - zmin), "{linear}");
+    // The calibrated z of the axis' middle is where the calibration puts position 0.5.
+    let (z0, p1) = (latents["calibration"]["z"][1].as_f64().unwrap(), knots[1].as_f64().unwrap());
+    let pos = calibrated["position"].as_f64().unwrap();
+    assert!((pos - linear["position"].as_f64().unwrap()).abs() < 1e-12, "same place on the axis");
+    if (pos - p1).abs() < 1e-9 {
+        assert!((calibrated["z"].as_f64().unwrap() - z0).abs() < 1e-9);
+    }
+    // sweep: the z grid, its shape and a strictly increasing calibration; inspect shows it.
+    let run = tacstyle().args(["sweep", "--points", "4", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let sw: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(sw["points"].as_array().unwrap().len(), 4);
+    assert_eq!(sw["calibrated_points"].as_array().unwrap().len(), 4);
+    let pos: Vec<f64> = sw["calibration"]["position"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!(pos.windows(2).all(|w| w[1] > w[0]) && pos[0] == 0.0 && pos[3] == 1.0, "{pos:?}");
+    assert!(sw["shape"]["monotone"].is_boolean());
+    let run = tacstyle().arg("inspect").arg(&ck).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("calibration: cumulative") && text.contains("linear z grid: monotone"), "{text}");
+    let run = tacstyle().args(["sweep", "--points", "2", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert_eq!(run.status.code(), Some(1));
 
     // An unreachable LLM server: a clear warning and the previous z, not a crash.
     let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
@@ -380,7 +422,13 @@ fn the_fold_task_runs_end_to_end() {
     assert!(tight["tactile_summary"].as_f64().unwrap() > loose["tactile_summary"].as_f64().unwrap(), "{v}");
 
     let ck = tmp.path().join("ck");
-    let run = tacstyle().args(["train", "--epochs", "3", "--data"]).arg(&ds).arg("--out").arg(&ck).output().unwrap();
+    let run = tacstyle()
+        .args(["train", "--epochs", "3", "--sweep-points", "3", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let run = tacstyle().args(["rollout", "--z", "0.0", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));

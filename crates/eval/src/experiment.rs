@@ -2,7 +2,7 @@
 //! several times, and measure |target − achieved| in the task's physical unit; relative prompt
 //! sequences record the achieved style after each step and whether it moved the requested way.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use reason::corpus::{Direction, Start};
 use reason::{Conversation, Decision, Labels, PromptLine, Reasoner, StyleContext};
@@ -113,7 +113,7 @@ impl Default for EvalOptions {
 }
 
 /// The closed-loop outcome of one decision.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Achieved {
     /// Per rollout; `None` where the rollout never reached the sweep.
     pub styles: Vec<Option<f64>>,
@@ -122,7 +122,7 @@ pub struct Achieved {
     pub mean_tactile_normal: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AbsoluteResult {
     pub prompt: String,
     pub target: f64,
@@ -138,7 +138,7 @@ pub struct AbsoluteResult {
     pub abs_error_fraction: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RelativeStep {
     pub step: usize,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -150,7 +150,7 @@ pub struct RelativeStep {
     pub right_direction: bool,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RelativeResult {
     pub prompt: String,
     pub start: Start,
@@ -167,7 +167,7 @@ pub struct RelativeResult {
 }
 
 /// `results.json` of `tacstyle eval`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EvalReport {
     pub task: String,
     pub style_unit: String,
@@ -183,6 +183,9 @@ pub struct EvalReport {
     /// Demonstrated style range [min, max] (physical unit); fractions are of its width.
     pub style_range: [f64; 2],
     pub z_range: [f64; 2],
+    /// How reasoners placed styles on the axis: `none` (linear in z) or the calibration's method.
+    #[serde(default)]
+    pub calibration: String,
     pub prompts_absolute: usize,
     pub prompts_relative: usize,
     pub skipped_other_task: usize,
@@ -194,8 +197,37 @@ pub struct EvalReport {
     pub relative: Vec<RelativeResult>,
 }
 
-/// The reasoner's view of a checkpoint: its range and the preference labels of its two ends.
-pub fn style_context(meta: &model::CheckpointMeta, labels: &Labels) -> Result<StyleContext, EvalError> {
+/// Whether reasoners work on the checkpoint's calibrated style axis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CalibrationChoice {
+    /// The checkpoint's calibration (`latents.json`) when it has one, else the linear range.
+    #[default]
+    Auto,
+    /// The paper's linear use of [z_min, z_max].
+    None,
+}
+
+/// The calibration a context will use, as `reason` takes it.
+pub fn calibration_of(
+    meta: &model::CheckpointMeta,
+    choice: CalibrationChoice,
+) -> Result<Option<reason::Calibration>, EvalError> {
+    match (choice, &meta.latents.calibration) {
+        (CalibrationChoice::Auto, Some(c)) => reason::Calibration::new(c.z.clone(), c.position.clone())
+            .map(Some)
+            .map_err(|e| EvalError::Unsupported(format!("{}: latents.json: {e}", meta.dir.display()))),
+        _ => Ok(None),
+    }
+}
+
+/// The reasoner's view of a checkpoint: its range, the preference labels of its two ends, and
+/// (with `CalibrationChoice::Auto`) the calibration of its style axis.
+pub fn style_context(
+    meta: &model::CheckpointMeta,
+    labels: &Labels,
+    calibration: CalibrationChoice,
+) -> Result<StyleContext, EvalError> {
     let l = &meta.latents;
     let task = &meta.config.task;
     let styles: Vec<f64> = l.styles.iter().map(|s| s.style_value).collect();
@@ -211,7 +243,9 @@ pub fn style_context(meta: &model::CheckpointMeta, labels: &Labels) -> Result<St
         label(l.z_min_style, &l.z_min_label),
         label(l.z_max_style, &l.z_max_label),
     )
-    .map_err(|e| EvalError::Unsupported(e.to_string()))?;
+    .map_err(|e| EvalError::Unsupported(e.to_string()))?
+    .with_calibration(calibration_of(meta, calibration)?)
+    .map_err(|e| EvalError::Unsupported(format!("{}: {e}", meta.dir.display())))?;
     Ok(ctx)
 }
 
@@ -386,6 +420,13 @@ pub fn evaluate(
         kernel_weights: runner.weight_precision().to_string(),
         style_range: [smin, smax],
         z_range: [l.z_min, l.z_max],
+        calibration: match conditioner {
+            Conditioner::Latent { context, .. } => match (&context.calibration, &l.calibration) {
+                (Some(_), Some(c)) => c.method.clone(),
+                _ => "none".into(),
+            },
+            Conditioner::Text { .. } => "none".into(),
+        },
         prompts_absolute: absolute.len(),
         prompts_relative: relative.len(),
         skipped_other_task: skipped,

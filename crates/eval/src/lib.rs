@@ -1,11 +1,13 @@
 //! `eval` owns measured behaviour: closed-loop rollouts of a trained policy in the simulator,
 //! the style each rollout achieved (the task's style measure, in physical units) and its tactile
-//! summary; and [`experiment`], the prompt-set evaluation behind `tacstyle eval`.
+//! summary; [`experiment`], the prompt-set evaluation behind `tacstyle eval`; and [`sweep`], the
+//! z → style map of a checkpoint with the label-free calibration of its style axis.
 
 pub mod baseline;
 pub mod experiment;
 pub mod figures;
 pub mod reproduce;
+pub mod sweep;
 
 use serde::Serialize;
 use sim::{Env, FoldEnv, FoldSceneConfig, Observation, SimError, Task, WipeEnv, WipeSceneConfig};

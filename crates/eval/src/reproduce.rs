@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use serde_json::Value;
 
+use crate::experiment::EvalReport;
 use crate::figures::{self, Bar, Curve, Point};
 use crate::EvalError;
 
@@ -22,11 +22,19 @@ pub fn methods(n_styles: usize) -> Vec<Method> {
     m
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A trained method: what `tacstyle train` is asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
     Ours,
     OursP,
     Baseline(usize),
+    /// Ours at another λ (the paper's units): the λ study.
+    OursLambda(f64),
+}
+
+/// λ as written in keys and tables ("0.01", "10").
+pub fn lambda_text(l: f64) -> String {
+    format!("{l}")
 }
 
 impl Method {
@@ -35,6 +43,7 @@ impl Method {
             Self::Ours => "ours".into(),
             Self::OursP => "ours-p".into(),
             Self::Baseline(k) => format!("baseline-{k}"),
+            Self::OursLambda(l) => format!("ours-lambda-{}", lambda_text(l)),
         }
     }
     pub fn display(self) -> String {
@@ -42,6 +51,7 @@ impl Method {
             Self::Ours => "Ours".into(),
             Self::OursP => "Ours-P".into(),
             Self::Baseline(k) => format!("Baseline ({k})"),
+            Self::OursLambda(l) => format!("Ours λ={}", lambda_text(l)),
         }
     }
     fn train_args(self) -> Vec<String> {
@@ -49,8 +59,61 @@ impl Method {
             Self::Ours => vec!["--method".into(), "ours".into()],
             Self::OursP => vec!["--method".into(), "ours-p".into()],
             Self::Baseline(k) => vec!["--method".into(), "baseline".into(), "--labels".into(), k.to_string()],
+            Self::OursLambda(l) => vec!["--method".into(), "ours".into(), "--lambda".into(), lambda_text(l)],
         }
     }
+    /// Whether the method has a style latent (and so a sweep and a calibration).
+    pub fn has_latent(self) -> bool {
+        !matches!(self, Self::Baseline(_))
+    }
+
+    /// The evaluations of one trained model. Ours is evaluated as the paper uses it (linear in
+    /// z) and on its calibrated axis; the baselines also as the "Relative Baseline".
+    pub fn variants(self) -> Vec<Variant> {
+        let v = |key: String, display: String, file: &'static str, args: &[&str], relative_only: bool| Variant {
+            key,
+            display,
+            file,
+            args: args.iter().map(|a| a.to_string()).collect(),
+            relative_only,
+        };
+        match self {
+            Self::Ours | Self::OursLambda(_) => vec![
+                v(self.key(), self.display(), "eval.json", &["--calibration", "none"], false),
+                v(
+                    format!("{}-calibrated", self.key()),
+                    format!("{} (calibrated)", self.display()),
+                    "eval-calibrated.json",
+                    &["--calibration", "auto"],
+                    false,
+                ),
+            ],
+            Self::OursP => vec![v(self.key(), self.display(), "eval.json", &["--calibration", "none"], false)],
+            Self::Baseline(_) => vec![
+                v(self.key(), self.display(), "eval.json", &[], false),
+                v(
+                    format!("relative-{}", self.key()),
+                    format!("Relative {}", self.display()),
+                    "eval-relative-baseline.json",
+                    &["--relative-baseline"],
+                    true,
+                ),
+            ],
+        }
+    }
+}
+
+/// One evaluation of a trained model: a row of the results (or, `relative_only`, only relative
+/// curves: the Relative Baseline differs from its baseline only on relative prompts).
+#[derive(Clone, Debug)]
+pub struct Variant {
+    pub key: String,
+    pub display: String,
+    /// File in the checkpoint folder.
+    pub file: &'static str,
+    /// Extra `tacstyle eval` arguments.
+    pub args: Vec<String>,
+    pub relative_only: bool,
 }
 
 /// What a job does.
@@ -129,13 +192,25 @@ pub struct ReproduceOptions {
     /// Phrasings per absolute target (`None`: all in the corpus).
     pub phrasings: Option<usize>,
     pub out: PathBuf,
+    /// The λ study: train Ours at each of these λ (paper units) instead of the paper's methods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambdas: Option<Vec<f64>>,
 }
 
 impl ReproduceOptions {
+    /// The trained methods of `task`.
+    pub fn methods_for(&self, task: &str) -> Result<Vec<Method>, EvalError> {
+        Ok(match &self.lambdas {
+            Some(ls) => ls.iter().map(|&l| Method::OursLambda(l)).collect(),
+            None => methods(task_styles(task)?),
+        })
+    }
+
     /// How many seeds `task` runs.
     pub fn seeds_for(&self, task: &str) -> usize {
         match (self.seeds, self.quick, task) {
             (Some(n), _, _) => n,
+            (None, _, _) if self.lambdas.is_some() => 3,
             (None, true, _) => 3,
             (None, false, "fold") => 5,
             (None, false, _) => 10,
@@ -200,7 +275,7 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
     let path = |p: &Path| p.display().to_string();
     for task in &opts.tasks {
         let prompts = opts.out.join(format!("prompts-{task}.jsonl"));
-        let n_styles = task_styles(task)?;
+        let methods = opts.methods_for(task)?;
         for seed in 0..opts.seeds_for(task) {
             let dir = seed_dir(&opts.out, task, seed);
             let demos = dir.join("demos");
@@ -219,7 +294,7 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                 ],
                 deps: vec![],
             });
-            for m in methods(n_styles) {
+            for &m in &methods {
                 let ck = dir.join(m.key());
                 let train_job = jobs.len();
                 let mut args = vec![
@@ -238,14 +313,13 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                     args,
                     deps: vec![demo_job],
                 });
-                let mut variants = vec![(ck.join("eval.json"), false)];
-                if matches!(m, Method::Baseline(_)) {
-                    variants.push((ck.join("eval-relative-baseline.json"), true));
-                }
-                for (out, rel) in variants {
-                    // The Relative Baseline differs only on relative prompts.
-                    let prompts =
-                        if rel { opts.out.join(format!("prompts-{task}-relative.jsonl")) } else { prompts.clone() };
+                for v in m.variants() {
+                    let out = ck.join(v.file);
+                    let prompts = if v.relative_only {
+                        opts.out.join(format!("prompts-{task}-relative.jsonl"))
+                    } else {
+                        prompts.clone()
+                    };
                     let mut args = vec![
                         "eval".into(),
                         "--checkpoint".into(),
@@ -261,15 +335,9 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                         "--format".into(),
                         "json".into(),
                     ];
-                    if rel {
-                        args.push("--relative-baseline".into());
-                    }
+                    args.extend(v.args.iter().cloned());
                     jobs.push(Job {
-                        name: format!(
-                            "{task} seed {seed}: eval {}{}",
-                            m.key(),
-                            if rel { " (relative baseline)" } else { "" }
-                        ),
+                        name: format!("{task} seed {seed}: eval {}", v.key),
                         kind: JobKind::Eval { out },
                         args,
                         deps: vec![train_job],
@@ -318,13 +386,9 @@ pub fn mean_se(v: &[f64]) -> MeanSe {
     MeanSe { mean, se, n }
 }
 
-fn read_value(p: &Path) -> Result<Value, EvalError> {
+fn read_report(p: &Path) -> Result<EvalReport, EvalError> {
     let text = std::fs::read_to_string(p).map_err(|e| EvalError::Io { path: p.to_path_buf(), source: e })?;
     serde_json::from_str(&text).map_err(|e| EvalError::Unsupported(format!("{}: {e}", p.display())))
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
 }
 
 /// A relative sequence aggregated over seeds: mean ± SE of the achieved style per iteration.
@@ -335,11 +399,52 @@ pub struct RelativeCurve {
     pub start: String,
     pub direction: String,
     pub achieved: Vec<MeanSe>,
+    /// Per seed, the achieved style at each iteration (`None`: not measured).
+    pub per_seed: Vec<Vec<Option<f64>>>,
     /// Fraction of steps (over seeds) that moved the requested way.
     pub right_direction_fraction: f64,
     /// Seeds whose whole sequence moved the requested way at every step.
     pub monotone_seeds: usize,
     pub seeds: usize,
+}
+
+/// Error and signed bias at one target style.
+#[derive(Clone, Debug, Serialize)]
+pub struct TargetSummary {
+    pub target: f64,
+    /// |target − achieved|, per seed the mean over the target's phrasings, then mean ± SE.
+    pub abs_error: MeanSe,
+    /// achieved − target, likewise (positive: above the target).
+    pub bias: MeanSe,
+    /// Prompts (over seeds) whose rollouts measured no style (counted as the whole range in
+    /// `abs_error`, left out of `bias`).
+    pub unmeasured: usize,
+}
+
+/// One seed's z → style sweep (`sweep.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct SeedSweep {
+    pub seed: usize,
+    pub positions: Vec<f64>,
+    pub styles: Vec<Option<f64>>,
+    pub shape: crate::sweep::MapShape,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibrated_styles: Option<Vec<Option<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibrated_shape: Option<crate::sweep::MapShape>,
+}
+
+/// The sweeps of a method's checkpoints over seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepSummary {
+    pub seeds: usize,
+    pub monotone_seeds: usize,
+    pub r2: MeanSe,
+    pub linearity_error_max: MeanSe,
+    pub flat_fraction: MeanSe,
+    pub calibrated_monotone_seeds: usize,
+    pub calibrated_linearity_error_max: MeanSe,
+    pub per_seed: Vec<SeedSweep>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -350,6 +455,19 @@ pub struct MethodSummary {
     pub mean_abs_error: MeanSe,
     pub mean_abs_error_fraction: MeanSe,
     pub relative_right_direction_fraction: MeanSe,
+    /// Seeds on which every relative sequence moved the requested way at every step.
+    pub relative_monotone_seeds: usize,
+    pub per_target: Vec<TargetSummary>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSummary>,
+}
+
+/// A − B of the per-seed mean error fraction, paired by seed.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairedDifference {
+    pub a: String,
+    pub b: String,
+    pub difference_fraction: MeanSe,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -359,6 +477,7 @@ pub struct TaskSummary {
     pub seeds: usize,
     pub methods: Vec<MethodSummary>,
     pub relative: Vec<RelativeCurve>,
+    pub paired: Vec<PairedDifference>,
     pub figures: Vec<String>,
 }
 
@@ -369,54 +488,116 @@ pub struct Results {
     pub seconds: f64,
 }
 
-fn relative_curves(method: &str, evals: &[Value]) -> Vec<RelativeCurve> {
+fn relative_curves(method: &str, evals: &[EvalReport]) -> Vec<RelativeCurve> {
     let Some(first) = evals.first() else { return Vec::new() };
-    let n_seq = first["relative"].as_array().map_or(0, Vec::len);
-    (0..n_seq)
-        .map(|q| {
-            let seq0 = &first["relative"][q];
-            let steps = seq0["steps"].as_array().map_or(0, Vec::len);
-            let achieved = (0..=steps)
+    first
+        .relative
+        .iter()
+        .enumerate()
+        .map(|(q, seq0)| {
+            let per_seed: Vec<Vec<Option<f64>>> = evals
+                .iter()
+                .map(|e| match e.relative.get(q) {
+                    Some(r) => std::iter::once(r.start_achieved.mean_style)
+                        .chain(r.steps.iter().map(|s| s.achieved.mean_style))
+                        .collect(),
+                    None => Vec::new(),
+                })
+                .collect();
+            let achieved = (0..=seq0.steps.len())
                 .map(|k| {
-                    let v: Vec<f64> = evals
-                        .iter()
-                        .map(|e| {
-                            let r = &e["relative"][q];
-                            if k == 0 {
-                                f(&r["start_achieved"]["mean_style"])
-                            } else {
-                                f(&r["steps"][k - 1]["achieved"]["mean_style"])
-                            }
-                        })
-                        .collect();
+                    let v: Vec<f64> =
+                        per_seed.iter().map(|s| s.get(k).copied().flatten().unwrap_or(f64::NAN)).collect();
                     mean_se(&v)
                 })
                 .collect();
             let rights: Vec<bool> = evals
                 .iter()
-                .flat_map(|e| e["relative"][q]["steps"].as_array().cloned().unwrap_or_default())
-                .map(|s| s["right_direction"].as_bool().unwrap_or(false))
+                .flat_map(|e| e.relative.get(q).map(|r| r.steps.clone()).unwrap_or_default())
+                .map(|s| s.right_direction)
                 .collect();
             let monotone_seeds = evals
                 .iter()
-                .filter(|e| {
-                    e["relative"][q]["steps"]
-                        .as_array()
-                        .is_some_and(|s| s.iter().all(|x| x["right_direction"].as_bool() == Some(true)))
-                })
+                .filter(|e| e.relative.get(q).is_some_and(|r| r.steps.iter().all(|x| x.right_direction)))
                 .count();
             RelativeCurve {
                 method: method.to_string(),
-                prompt: seq0["prompt"].as_str().unwrap_or_default().to_string(),
-                start: seq0["start"].as_str().unwrap_or_default().to_string(),
-                direction: seq0["direction"].as_str().unwrap_or_default().to_string(),
+                prompt: seq0.prompt.clone(),
+                start: format!("{:?}", seq0.start).to_lowercase(),
+                direction: format!("{:?}", seq0.direction).to_lowercase(),
                 achieved,
+                per_seed,
                 right_direction_fraction: rights.iter().filter(|r| **r).count() as f64 / rights.len().max(1) as f64,
                 monotone_seeds,
                 seeds: evals.len(),
             }
         })
         .collect()
+}
+
+/// Error and bias per target, over seeds.
+fn per_target(evals: &[EvalReport]) -> Vec<TargetSummary> {
+    let mut targets: Vec<f64> = Vec::new();
+    for e in evals {
+        for a in &e.absolute {
+            if !targets.iter().any(|t| (t - a.target).abs() < 1e-9) {
+                targets.push(a.target);
+            }
+        }
+    }
+    targets.sort_by(f64::total_cmp);
+    targets
+        .iter()
+        .map(|&t| {
+            let mut errors = Vec::new();
+            let mut biases = Vec::new();
+            let mut unmeasured = 0;
+            for e in evals {
+                let here: Vec<&crate::experiment::AbsoluteResult> =
+                    e.absolute.iter().filter(|a| (a.target - t).abs() < 1e-9).collect();
+                if here.is_empty() {
+                    continue;
+                }
+                errors.push(here.iter().map(|a| a.abs_error).sum::<f64>() / here.len() as f64);
+                let measured: Vec<f64> = here.iter().filter_map(|a| a.achieved.mean_style.map(|s| s - t)).collect();
+                unmeasured += here.len() - measured.len();
+                if !measured.is_empty() {
+                    biases.push(measured.iter().sum::<f64>() / measured.len() as f64);
+                }
+            }
+            TargetSummary { target: t, abs_error: mean_se(&errors), bias: mean_se(&biases), unmeasured }
+        })
+        .collect()
+}
+
+fn sweep_summary(out: &Path, task: &str, m: Method, seeds: usize) -> Result<Option<SweepSummary>, EvalError> {
+    let mut per_seed = Vec::new();
+    for s in 0..seeds {
+        let Some(sw) = crate::sweep::load(&seed_dir(out, task, s).join(m.key()))? else { return Ok(None) };
+        per_seed.push(SeedSweep {
+            seed: s,
+            positions: sw.points.iter().map(|p| p.position).collect(),
+            styles: sw.points.iter().map(|p| p.achieved_style).collect(),
+            shape: sw.shape,
+            calibrated_styles: sw.calibrated_points.map(|c| c.iter().map(|p| p.achieved_style).collect()),
+            calibrated_shape: sw.calibrated_shape,
+        });
+    }
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let of = |f: &dyn Fn(&SeedSweep) -> f64| mean_se(&per_seed.iter().map(f).collect::<Vec<_>>());
+    Ok(Some(SweepSummary {
+        seeds,
+        monotone_seeds: per_seed.iter().filter(|p| p.shape.monotone).count(),
+        r2: of(&|p| nan(p.shape.r2)),
+        linearity_error_max: of(&|p| nan(p.shape.linearity_error_max)),
+        flat_fraction: of(&|p| nan(p.shape.flat_fraction)),
+        calibrated_monotone_seeds: per_seed
+            .iter()
+            .filter(|p| p.calibrated_shape.as_ref().is_some_and(|c| c.monotone))
+            .count(),
+        calibrated_linearity_error_max: of(&|p| nan(p.calibrated_shape.as_ref().and_then(|c| c.linearity_error_max))),
+        per_seed,
+    }))
 }
 
 /// Reads every evaluation, writes `results.json`, `report.md` and the figures.
@@ -429,35 +610,60 @@ pub fn aggregate(
     let fig_dir = opts.out.join("figures");
     std::fs::create_dir_all(&fig_dir).map_err(|e| EvalError::Io { path: fig_dir.clone(), source: e })?;
     for task in &opts.tasks {
-        let n_styles = task_styles(task)?;
+        let methods = opts.methods_for(task)?;
         let seeds = opts.seeds_for(task);
         let mut methods_out = Vec::new();
         let mut relative = Vec::new();
+        let mut per_seed_fraction: Vec<(String, Vec<f64>)> = Vec::new();
         let mut unit = String::new();
-        for m in methods(n_styles) {
-            let evals: Vec<Value> = (0..seeds)
-                .map(|s| read_value(&seed_dir(&opts.out, task, s).join(m.key()).join("eval.json")))
-                .collect::<Result<_, _>>()?;
-            unit = evals.first().and_then(|e| e["style_unit"].as_str()).unwrap_or_default().to_string();
-            let per_seed: Vec<f64> = evals.iter().map(|e| f(&e["mean_abs_error"])).collect();
-            let frac: Vec<f64> = evals.iter().map(|e| f(&e["mean_abs_error_fraction"])).collect();
-            let rel: Vec<f64> = evals.iter().map(|e| f(&e["relative_right_direction_fraction"])).collect();
-            methods_out.push(MethodSummary {
-                method: m.key(),
-                display: m.display(),
-                mean_abs_error: mean_se(&per_seed),
-                per_seed_mean_abs_error: per_seed,
-                mean_abs_error_fraction: mean_se(&frac),
-                relative_right_direction_fraction: mean_se(&rel),
-            });
-            relative.extend(relative_curves(&m.display(), &evals));
-            if matches!(m, Method::Baseline(_)) {
-                let evals: Vec<Value> = (0..seeds)
-                    .map(|s| {
-                        read_value(&seed_dir(&opts.out, task, s).join(m.key()).join("eval-relative-baseline.json"))
-                    })
+        for &m in &methods {
+            let sweep = if m.has_latent() { sweep_summary(&opts.out, task, m, seeds)? } else { None };
+            for v in m.variants() {
+                let evals: Vec<EvalReport> = (0..seeds)
+                    .map(|s| read_report(&seed_dir(&opts.out, task, s).join(m.key()).join(v.file)))
                     .collect::<Result<_, _>>()?;
-                relative.extend(relative_curves(&format!("Relative {}", m.display()), &evals));
+                relative.extend(relative_curves(&v.display, &evals));
+                if v.relative_only {
+                    continue;
+                }
+                unit = evals.first().map(|e| e.style_unit.clone()).unwrap_or_default();
+                let per_seed: Vec<f64> = evals.iter().map(|e| e.mean_abs_error.unwrap_or(f64::NAN)).collect();
+                let frac: Vec<f64> = evals.iter().map(|e| e.mean_abs_error_fraction.unwrap_or(f64::NAN)).collect();
+                let rel: Vec<f64> =
+                    evals.iter().map(|e| e.relative_right_direction_fraction.unwrap_or(f64::NAN)).collect();
+                let relative_monotone_seeds = evals
+                    .iter()
+                    .filter(|e| {
+                        !e.relative.is_empty() && e.relative.iter().all(|r| r.steps.iter().all(|s| s.right_direction))
+                    })
+                    .count();
+                per_seed_fraction.push((v.key.clone(), frac.clone()));
+                methods_out.push(MethodSummary {
+                    method: v.key.clone(),
+                    display: v.display.clone(),
+                    mean_abs_error: mean_se(&per_seed),
+                    per_seed_mean_abs_error: per_seed,
+                    mean_abs_error_fraction: mean_se(&frac),
+                    relative_right_direction_fraction: mean_se(&rel),
+                    relative_monotone_seeds,
+                    per_target: per_target(&evals),
+                    sweep: sweep.clone(),
+                });
+            }
+        }
+        let fraction = |k: &str| per_seed_fraction.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone());
+        let mut paired = Vec::new();
+        let mut pairs: Vec<(String, String)> =
+            vec![("ours".into(), "ours-p".into()), ("ours-calibrated".into(), "ours".into())];
+        for &m in &methods {
+            if let Method::OursLambda(_) = m {
+                pairs.push((format!("{}-calibrated", m.key()), m.key()));
+            }
+        }
+        for (a, b) in pairs {
+            if let (Some(va), Some(vb)) = (fraction(&a), fraction(&b)) {
+                let d: Vec<f64> = va.iter().zip(&vb).map(|(x, y)| x - y).collect();
+                paired.push(PairedDifference { a, b, difference_fraction: mean_se(&d) });
             }
         }
         let mut figs = Vec::new();
@@ -476,7 +682,10 @@ pub fn aggregate(
                 .iter()
                 .filter(|c| {
                     c.start == start
-                        && (c.method == "Ours" || c.method.starts_with("Relative") || c.method == "Baseline (3)")
+                        && (c.method.starts_with("Ours")
+                            || c.method.starts_with("Relative")
+                            || c.method == "Baseline (3)")
+                        && c.method != "Ours-P"
                 })
                 .map(|c| Curve {
                     label: c.method.clone(),
@@ -495,9 +704,43 @@ pub fn aggregate(
                 &curves,
             )?);
         }
+        // The z → style map of every seed's checkpoint, linear grid and calibrated grid.
+        for m in methods_out.iter().filter(|m| !m.method.ends_with("-calibrated")) {
+            let Some(sw) = &m.sweep else { continue };
+            for (what, calibrated) in [("sweep", false), ("sweep_calibrated", true)] {
+                let lines: Vec<figures::Line> = sw
+                    .per_seed
+                    .iter()
+                    .filter_map(|p| {
+                        let styles = if calibrated { p.calibrated_styles.as_ref()? } else { &p.styles };
+                        Some(figures::Line {
+                            label: format!("seed {}", p.seed),
+                            points: p.positions.iter().zip(styles).map(|(x, y)| (*x, y.unwrap_or(f64::NAN))).collect(),
+                        })
+                    })
+                    .collect();
+                if lines.is_empty() {
+                    continue;
+                }
+                figs.extend(figures::lines(
+                    &fig_dir.join(format!("{what}_{task}_{}", m.method)),
+                    &format!(
+                        "{task}, {}: achieved style along the {} axis",
+                        m.display,
+                        if calibrated { "calibrated" } else { "linear z" }
+                    ),
+                    if calibrated { "position on the calibrated axis" } else { "(z - z_min) / (z_max - z_min)" },
+                    &format!("achieved style ({unit})"),
+                    &lines,
+                )?);
+            }
+        }
+        if let Some(ls) = &opts.lambdas {
+            figs.extend(lambda_figure(&fig_dir, task, ls, &methods_out, &unit)?);
+        }
         // Learned latent of the training demonstrations against their true style (Ours, Ours−P).
         let mut pts = Vec::new();
-        for m in [Method::Ours, Method::OursP] {
+        for m in methods.iter().copied().filter(|m| m.has_latent()) {
             for s in 0..seeds {
                 let l: model::Latents = model::checkpoint::read_json(
                     &seed_dir(&opts.out, task, s).join(m.key()).join(model::checkpoint::LATENTS_FILE),
@@ -561,6 +804,7 @@ pub fn aggregate(
             seeds,
             methods: methods_out,
             relative,
+            paired,
             figures: figs.iter().map(|p| p.strip_prefix(&opts.out).unwrap_or(p).display().to_string()).collect(),
         });
     }
@@ -571,10 +815,57 @@ pub fn aggregate(
     Ok(results)
 }
 
-/// `report.md`: mean ± SE per method and task, the relative experiment, and the figures.
+/// x position of λ on the study's log axis (λ = 0 one decade below the smallest positive λ).
+fn lambda_x(l: f64, lambdas: &[f64]) -> f64 {
+    let smallest = lambdas.iter().copied().filter(|&v| v > 0.0).fold(f64::INFINITY, f64::min);
+    if l > 0.0 {
+        l.log10()
+    } else if smallest.is_finite() {
+        smallest.log10() - 1.0
+    } else {
+        0.0
+    }
+}
+
+fn lambda_figure(
+    fig_dir: &Path,
+    task: &str,
+    lambdas: &[f64],
+    methods: &[MethodSummary],
+    unit: &str,
+) -> Result<Vec<PathBuf>, EvalError> {
+    let find = |k: String| methods.iter().find(|m| m.method == k);
+    let line = |label: &str, f: &dyn Fn(f64) -> Option<f64>| figures::Line {
+        label: label.to_string(),
+        points: lambdas.iter().map(|&l| (lambda_x(l, lambdas), f(l).unwrap_or(f64::NAN))).collect(),
+    };
+    let key = |l: f64| Method::OursLambda(l).key();
+    let mut files = figures::lines(
+        &fig_dir.join(format!("lambda_{task}")),
+        &format!("{task}: style error against λ (λ = 0 drawn one decade left)"),
+        "log10 λ (paper units)",
+        "style error (fraction of the range)",
+        &[
+            line("linear z", &|l| find(key(l)).map(|m| m.mean_abs_error_fraction.mean)),
+            line("calibrated", &|l| find(format!("{}-calibrated", key(l))).map(|m| m.mean_abs_error_fraction.mean)),
+            line("sweep: largest distance from the line", &|l| {
+                find(key(l)).and_then(|m| m.sweep.as_ref()).map(|s| s.linearity_error_max.mean)
+            }),
+            line("sweep: monotone seeds (fraction)", &|l| {
+                find(key(l)).and_then(|m| m.sweep.as_ref()).map(|s| s.monotone_seeds as f64 / s.seeds.max(1) as f64)
+            }),
+        ],
+    )?;
+    let _ = unit;
+    files.retain(|f| f.exists());
+    Ok(files)
+}
+
+/// `report.md`: mean ± SE per method and task, per target, the sweeps, the relative experiment,
+/// and the figures.
 pub fn report(r: &Results) -> String {
     let mut s = String::new();
-    s.push_str("# TacStyle reproduction\n\n");
+    s.push_str(if r.options.lambdas.is_some() { "# TacStyle λ study\n\n" } else { "# TacStyle reproduction\n\n" });
     s.push_str(&format!(
         "Tasks {}{}, {} rollouts per decision, {} phrasings per target; {:.0} s in all.\n\n",
         r.tasks.iter().map(|t| format!("{} ({} seeds)", t.task, t.seeds)).collect::<Vec<_>>().join(", "),
@@ -583,19 +874,88 @@ pub fn report(r: &Results) -> String {
         r.options.phrasings.map_or("all".to_string(), |p| p.to_string()),
         r.seconds
     ));
+    let pm = |m: &MeanSe, scale: f64, d: usize| format!("{:.d$} ± {:.d$}", m.mean * scale, m.se * scale);
     for t in &r.tasks {
         s.push_str(&format!("## {}\n\nStyle error |target − achieved| over the absolute prompts ({}), mean ± standard error over seeds:\n\n", t.task, t.style_unit));
-        s.push_str("| method | mean abs error | fraction of range | relative steps right |\n|---|---|---|---|\n");
+        s.push_str("| method | mean abs error | fraction of range | relative steps right | seeds monotone in every sequence |\n|---|---|---|---|---|\n");
         for m in &t.methods {
             s.push_str(&format!(
-                "| {} | {:.4} ± {:.4} | {:.1} % ± {:.1} | {:.0} % |\n",
+                "| {} | {} | {} % | {:.0} % | {}/{} |\n",
                 m.display,
-                m.mean_abs_error.mean,
-                m.mean_abs_error.se,
-                100.0 * m.mean_abs_error_fraction.mean,
-                100.0 * m.mean_abs_error_fraction.se,
-                100.0 * m.relative_right_direction_fraction.mean
+                pm(&m.mean_abs_error, 1.0, 4),
+                pm(&m.mean_abs_error_fraction, 100.0, 1),
+                100.0 * m.relative_right_direction_fraction.mean,
+                m.relative_monotone_seeds,
+                m.per_seed_mean_abs_error.len()
             ));
+        }
+        if !t.paired.is_empty() {
+            s.push_str(
+                "\nPaired by seed (difference of the error fraction, mean ± SE; negative: the first is better):\n\n",
+            );
+            for p in &t.paired {
+                s.push_str(&format!("- {} − {}: {} %\n", p.a, p.b, pm(&p.difference_fraction, 100.0, 1)));
+            }
+        }
+        s.push_str(&format!(
+            "\nPer target ({}): error, and signed bias achieved − target, mean ± SE over seeds:\n\n",
+            t.style_unit
+        ));
+        s.push_str(&format!(
+            "| target | {} |\n|---|{}\n",
+            t.methods.iter().map(|m| m.display.clone()).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(t.methods.len())
+        ));
+        let targets: Vec<f64> =
+            t.methods.first().map(|m| m.per_target.iter().map(|x| x.target).collect()).unwrap_or_default();
+        for target in targets {
+            let cells: Vec<String> = t
+                .methods
+                .iter()
+                .map(|m| match m.per_target.iter().find(|x| (x.target - target).abs() < 1e-9) {
+                    Some(x) => format!("{} (bias {:+.4})", pm(&x.abs_error, 1.0, 4), x.bias.mean),
+                    None => "-".into(),
+                })
+                .collect();
+            s.push_str(&format!("| {target:.4} | {} |\n", cells.join(" | ")));
+        }
+        let swept: Vec<&MethodSummary> =
+            t.methods.iter().filter(|m| m.sweep.is_some() && !m.method.ends_with("-calibrated")).collect();
+        if !swept.is_empty() {
+            s.push_str(
+                "\nz → style sweeps (11 even z from z_min to z_max, and 11 even positions of the calibrated axis):\n\n",
+            );
+            s.push_str("| method | monotone seeds | R² | largest distance from the line | flat part | calibrated: monotone seeds | calibrated: largest distance |\n|---|---|---|---|---|---|---|\n");
+            for m in swept {
+                let Some(w) = &m.sweep else { continue };
+                s.push_str(&format!(
+                    "| {} | {}/{} | {} | {} % | {} % | {}/{} | {} % |\n",
+                    m.display,
+                    w.monotone_seeds,
+                    w.seeds,
+                    pm(&w.r2, 1.0, 3),
+                    pm(&w.linearity_error_max, 100.0, 0),
+                    pm(&w.flat_fraction, 100.0, 0),
+                    w.calibrated_monotone_seeds,
+                    w.seeds,
+                    pm(&w.calibrated_linearity_error_max, 100.0, 0)
+                ));
+            }
+            s.push_str("\nPer seed (achieved style at the 11 grid points):\n\n");
+            for m in t.methods.iter().filter(|m| !m.method.ends_with("-calibrated")) {
+                let Some(w) = &m.sweep else { continue };
+                for p in &w.per_seed {
+                    let v: Vec<String> = p.styles.iter().map(|x| x.map_or("-".into(), |x| format!("{x:.3}"))).collect();
+                    s.push_str(&format!(
+                        "- {} seed {}: {} (monotone {}, R² {})\n",
+                        m.display,
+                        p.seed,
+                        v.join(" "),
+                        if p.shape.monotone { "yes" } else { "NO" },
+                        p.shape.r2.map_or("-".into(), |x| format!("{x:.3}"))
+                    ));
+                }
+            }
         }
         s.push_str("\nRelative prompts (achieved style after each iteration, mean ± SE over seeds):\n\n");
         s.push_str("| method | from | prompt | achieved per iteration | steps right | monotone seeds |\n|---|---|---|---|---|---|\n");
@@ -647,10 +1007,12 @@ mod tests {
             rollouts: 1,
             phrasings: Some(4),
             out: out.clone(),
+            lambdas: None,
         };
         let jobs = plan(&opts).unwrap();
-        // Per seed: demonstrations, 5 trainings, 5 evaluations, 3 relative-baseline evaluations.
-        assert_eq!(jobs.len(), 2 * 14);
+        // Per seed: demonstrations, 5 trainings, 5 evaluations, Ours calibrated, 3
+        // relative-baseline evaluations.
+        assert_eq!(jobs.len(), 2 * 15);
         for (i, j) in jobs.iter().enumerate() {
             assert!(j.deps.iter().all(|&d| d < i), "{}", j.name);
             assert!(!j.is_done());

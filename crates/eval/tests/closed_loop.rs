@@ -1,6 +1,8 @@
 //! A `default` model trained on the wiping demonstrations reproduces its demonstrated styles in
-//! closed loop, the achieved height is monotone in z, and with the built-in reasoner the shipped
-//! prompt corpus lands within 15 % of the style range with ≥ 95 % of relative steps the right way.
+//! closed loop, the achieved height is monotone in z, the label-free calibration makes equal
+//! steps along the axis more even steps of height than equal steps of z, and with the built-in
+//! reasoner the shipped prompt corpus lands within 15 % of the style range with ≥ 95 % of
+//! relative steps the right way, on the linear and on the calibrated axis.
 
 mod common;
 
@@ -13,11 +15,28 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
 
     let (mean, errors) = common::error_at_demonstrated_styles(&mut runner, env.as_mut());
     assert!(mean < 0.01, "mean |achieved − demonstrated| = {mean:.4} m, per style {errors:?}");
-    let (heights, monotone) = common::sweep_z(&mut runner, env.as_mut(), 7);
-    assert!(monotone, "achieved height not monotone in z: {heights:?}");
+    let s = common::sweep_and_calibrate(&mut runner, env.as_mut(), 11);
+    assert!(s.shape.monotone, "achieved height not monotone in z: {}", eval::sweep::describe_shape(&s.shape));
+    let c = runner.meta.latents.calibration.clone().unwrap();
+    assert!(c.position.windows(2).all(|w| w[1] > w[0]) && c.z.windows(2).all(|w| w[1] > w[0]));
+    let cal = s.calibrated_shape.clone().unwrap();
+    let (lin_rms, cal_rms) = (s.shape.linearity_error_rms.unwrap(), cal.linearity_error_rms.unwrap());
+    assert!(
+        cal_rms < lin_rms,
+        "calibrated steps not more even: RMS distance from the line {cal_rms:.3} vs {lin_rms:.3}"
+    );
 
-    let (absolute, err, right) = common::corpus_eval(&mut runner, env.as_mut(), reason::corpus::BUILTIN_WIPE_PROMPTS);
-    assert_eq!(absolute, 56);
-    assert!(err < 0.15, "absolute prompts: mean error {:.1} % of the range", err * 100.0);
-    assert!(right >= 0.95, "relative steps in the right direction: {:.1} %", right * 100.0);
+    use eval::experiment::CalibrationChoice;
+    for choice in [CalibrationChoice::None, CalibrationChoice::Auto] {
+        let (absolute, err, right) =
+            common::corpus_eval(&mut runner, env.as_mut(), reason::corpus::BUILTIN_WIPE_PROMPTS, choice);
+        println!(
+            "{choice:?}: mean error {:.1} % of the range, relative steps right {:.0} %",
+            err * 100.0,
+            right * 100.0
+        );
+        assert_eq!(absolute, 56);
+        assert!(err < 0.15, "{choice:?}: absolute prompts: mean error {:.1} % of the range", err * 100.0);
+        assert!(right >= 0.95, "{choice:?}: relative steps in the right direction: {:.1} %", right * 100.0);
+    }
 }

@@ -15,10 +15,15 @@ fn default_model_reproduces_demonstrated_fold_tightness_in_closed_loop() {
     println!("per level |achieved − demonstrated|: {errors:?}");
     // Answering the middle level for all three would be off by 0.33 on average.
     assert!(mean < 0.25, "mean |achieved − demonstrated| = {mean:.3}, per level {errors:?}");
-    let (tightness, monotone) = common::sweep_z(&mut runner, env.as_mut(), 5);
-    assert!(monotone, "achieved tightness not monotone in z: {tightness:?}");
+    let s = common::sweep_and_calibrate(&mut runner, env.as_mut(), 5);
+    assert!(s.shape.monotone, "achieved tightness not monotone in z: {}", eval::sweep::describe_shape(&s.shape));
 
-    let (absolute, err, right) = common::corpus_eval(&mut runner, env.as_mut(), reason::corpus::BUILTIN_FOLD_PROMPTS);
+    let (absolute, err, right) = common::corpus_eval(
+        &mut runner,
+        env.as_mut(),
+        reason::corpus::BUILTIN_FOLD_PROMPTS,
+        eval::experiment::CalibrationChoice::None,
+    );
     assert_eq!(absolute, 40);
     println!("fold corpus: mean error {:.1} % of the range, relative steps right {:.0} %", err * 100.0, right * 100.0);
     // Always answering the midpoint would score 30 % on these five evenly spaced targets.

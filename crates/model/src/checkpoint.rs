@@ -17,6 +17,8 @@ pub const NORMALIZATION_FILE: &str = "normalization.json";
 pub const LATENTS_FILE: &str = "latents.json";
 pub const STATE_FILE: &str = "training_state.json";
 pub const OPTIMIZER_FILE: &str = "optimizer.bin";
+/// The z → style map measured after training (`tacstyle sweep`).
+pub const SWEEP_FILE: &str = "sweep.json";
 
 /// `config.json`: everything needed to rebuild and judge the model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,8 +27,16 @@ pub struct CheckpointConfig {
     pub method: Method,
     pub seed: u64,
     pub preset: Preset,
-    /// λ actually used (0 for ours-p).
+    /// λ of the proportionality loss in the paper's (the reference's) units, as in the preset
+    /// (0 for ours-p and the baselines).
     pub lambda_prop: f64,
+    /// The λ the loss was computed with: `lambda_prop / bc_scale` (see `bc_scale`).
+    #[serde(default)]
+    pub lambda_prop_internal: f64,
+    /// Our BC term times this is the reference's (`Normalization::bc_scale`: the mean squared
+    /// action scale, since our actions are divided by their per-dimension std).
+    #[serde(default = "one")]
+    pub bc_scale: f64,
     pub task: String,
     pub style_unit: String,
     pub state_dim: usize,
@@ -45,6 +55,10 @@ pub struct CheckpointConfig {
     /// Baselines only: how the style token is conditioned on text.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub text: Option<TextConditioning>,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// A baseline's text conditioning: the frozen encoder, and which styles carried labels.
@@ -101,6 +115,22 @@ pub struct Latents {
     pub demos: Vec<DemoLatent>,
     /// Learned β of the proportionality loss.
     pub beta: f64,
+    /// The label-free calibration of the style axis measured on this model (`tacstyle sweep`),
+    /// used by every reasoner unless `--calibration none`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<AxisCalibration>,
+}
+
+/// A monotone map from the position along the style axis (0 at `z_min`, 1 at `z_max`) to z,
+/// linear between the knots.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AxisCalibration {
+    /// How it was measured (e.g. "trajectory distance along an 11-point z sweep").
+    pub method: String,
+    /// Strictly increasing, from z_min to z_max.
+    pub z: Vec<f64>,
+    /// Strictly increasing, from 0 to 1.
+    pub position: Vec<f64>,
 }
 
 /// Progress of a training run, for `--resume`.
@@ -190,6 +220,14 @@ impl CheckpointMeta {
         }
         if !(latents.z_min.is_finite() && latents.z_max.is_finite()) {
             return Err(ModelError::Checkpoint(format!("{}: latents.json has a non-finite range", dir.display())));
+        }
+        if latents.z_min > latents.z_max {
+            return Err(ModelError::Checkpoint(format!(
+                "{}: latents.json has z_min {} above z_max {}",
+                dir.display(),
+                latents.z_min,
+                latents.z_max
+            )));
         }
         Ok(Self { dir: dir.to_path_buf(), config, normalization, latents })
     }

@@ -16,7 +16,7 @@ pub mod train;
 
 use std::path::{Path, PathBuf};
 
-pub use checkpoint::{CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
+pub use checkpoint::{AxisCalibration, CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
 pub use config::{Method, ModelConfig, Preset, TrainConfig};
 pub use infer::PolicyRunner;
 pub use kernel::{KvCache, PolicyKernel, WeightPrecision};

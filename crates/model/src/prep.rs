@@ -112,6 +112,25 @@ impl Normalization {
         x.iter().zip(self.tactile_mean.iter().zip(&self.tactile_std)).map(|(&v, (m, s))| ((v - m) / s) as f32).collect()
     }
 
+    /// The reference's loss scale relative to ours: the mean over action dimensions of
+    /// `action_std²`. The reference regresses the raw normalised-state deltas, so its BC term is
+    /// the mean of `action_std_k² · e_k²` where ours is the mean of `e_k²` (`e` the error in our
+    /// scaled units); for errors of similar size in every dimension its BC term is ours times
+    /// this factor.
+    pub fn bc_scale(&self) -> f64 {
+        if self.action_std.is_empty() {
+            return 1.0;
+        }
+        self.action_std.iter().map(|s| s * s).sum::<f64>() / self.action_std.len() as f64
+    }
+
+    /// λ in our loss units for a λ given in the paper's (the reference's) units: the total
+    /// `BC_ref + λ·L_prop` equals `bc_scale · (BC_ours + λ_internal·L_prop)`, so
+    /// `λ_internal = λ / bc_scale` keeps the ratio of the two terms, which is all Adam sees.
+    pub fn internal_lambda(&self, lambda_paper: f64) -> f64 {
+        lambda_paper / self.bc_scale().max(f64::MIN_POSITIVE)
+    }
+
     /// A model action (scaled normalised state delta) in physical units.
     pub fn action_to_physical(&self, a: &[f32]) -> Vec<f64> {
         a.iter().zip(&self.action_std).map(|(&v, s)| v as f64 * s * self.state_scale).collect()
@@ -242,5 +261,44 @@ mod tests {
         let r = resample(&rows, 5);
         let v: Vec<f32> = r.iter().map(|x| x[0]).collect();
         assert_eq!(v, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+    }
+}
+
+#[cfg(test)]
+mod lambda_tests {
+    use super::*;
+
+    fn norm_with(action_std: Vec<f64>) -> Normalization {
+        let d = action_std.len();
+        Normalization {
+            state_mean: vec![0.0; d],
+            state_scale: 1.0,
+            tactile_mean: vec![],
+            tactile_std: vec![],
+            state_norm_std: vec![1.0; d],
+            tactile_norm_std: vec![],
+            action_std,
+            state_floor: 0.01,
+            tactile_floor: 0.01,
+        }
+    }
+
+    #[test]
+    fn lambda_in_paper_units_keeps_the_reference_ratio_of_the_two_terms() {
+        let norm = norm_with(vec![0.02, 0.01, 0.04]);
+        let scale = (0.02f64.powi(2) + 0.01f64.powi(2) + 0.04f64.powi(2)) / 3.0;
+        assert!((norm.bc_scale() - scale).abs() < 1e-15);
+        // The same prediction error, the same size in every scaled dimension: our BC term is the
+        // mean of e², the reference's (raw normalised deltas) the mean of (std_k·e)².
+        let e = 0.3f64;
+        let bc_ours = e * e;
+        let bc_ref: f64 = norm.action_std.iter().map(|s| (s * e).powi(2)).sum::<f64>() / 3.0;
+        let (lambda, prop) = (0.1, 0.7);
+        let ref_ratio = lambda * prop / bc_ref;
+        let ours_ratio = norm.internal_lambda(lambda) * prop / bc_ours;
+        assert!((ref_ratio - ours_ratio).abs() < 1e-9 * ref_ratio, "{ref_ratio} vs {ours_ratio}");
+        // Unit-scale actions need no conversion; λ = 0 stays 0.
+        assert_eq!(norm_with(vec![1.0, 1.0]).internal_lambda(0.25), 0.25);
+        assert_eq!(norm.internal_lambda(0.0), 0.0);
     }
 }

@@ -222,7 +222,7 @@ pub fn train(
     preset.validate()?;
     let started = Instant::now();
     let device = training_device();
-    let lambda = match opts.method {
+    let lambda_paper = match opts.method {
         Method::Ours => preset.train.lambda_prop,
         Method::OursP | Method::Baseline => 0.0,
     };
@@ -253,6 +253,8 @@ pub fn train(
     }
     let preset = &preset;
     let norm = Normalization::fit(&dataset.episodes, STATE_FLOOR, TACTILE_FLOOR)?;
+    // λ is given in the paper's units; our BC term is on actions divided by their std.
+    let lambda = norm.internal_lambda(lambda_paper);
     let mut prep = Prepared::new(&dataset.episodes, &norm, &preset.model, preset.train.align_len)?;
     prep.cond = text.map(|t| t.embeddings.clone());
     let config = CheckpointConfig {
@@ -260,7 +262,9 @@ pub fn train(
         method: opts.method,
         seed: opts.seed,
         preset: preset.clone(),
-        lambda_prop: lambda,
+        lambda_prop: lambda_paper,
+        lambda_prop_internal: lambda,
+        bc_scale: norm.bc_scale(),
         task: dataset.meta.task.clone(),
         style_unit: dataset.meta.style_unit.clone(),
         state_dim: prep.state_dim,
@@ -481,5 +485,6 @@ pub fn compute_latents(
         styles,
         demos,
         beta: scalar(net.log_beta.val()).exp(),
+        calibration: None,
     })
 }

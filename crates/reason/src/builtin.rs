@@ -501,8 +501,13 @@ impl Reasoner for BuiltinReasoner {
         };
         let r = self.read(prompt, &self.label_words(ctx, high_at_max));
         let to_z = |q: f64| to_z(q);
-        let unchanged =
-            |why: String| Decision { z: ctx.current(), kind: DecisionKind::Unchanged, explanation: why, error: None };
+        let unchanged = |why: String| Decision {
+            z: ctx.current(),
+            kind: DecisionKind::Unchanged,
+            explanation: why,
+            error: None,
+            position: None,
+        };
 
         let directional: Vec<&Signal> = r.signals.iter().filter(|s| s.direction != 0.0).collect();
         let comparatives: Vec<&Signal> = directional.iter().copied().filter(|s| s.comparative).collect();
@@ -536,6 +541,7 @@ impl Reasoner for BuiltinReasoner {
                     }
                 ),
                 error: None,
+                position: None,
             };
         }
 
@@ -548,6 +554,7 @@ impl Reasoner for BuiltinReasoner {
                         kind: DecisionKind::Relative,
                         explanation: format!("repeated the last step ({step:+.4} in z)"),
                         error: None,
+                        position: None,
                     };
                 }
             }
@@ -585,6 +592,7 @@ impl Reasoner for BuiltinReasoner {
                     if direction > 0.0 { intense_label } else if high_at_max { &ctx.label_min } else { &ctx.label_max },
                 ),
                 error: None,
+                position: None,
             };
         }
 
@@ -599,6 +607,7 @@ impl Reasoner for BuiltinReasoner {
                 q * 100.0
             ),
             error: None,
+            position: None,
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::ReasonError;
+use crate::{Calibration, ReasonError};
 
 /// How a decision relates to the previous style.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -45,6 +45,11 @@ pub struct Decision {
     /// Set when the reasoner failed and this is the safe fallback (the previous z).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// Where the decision sits on the style axis (0 at z_min, 1 at z_max), as the reasoner chose
+    /// it; with a calibration, `z` is the calibrated z at this position. Filled in by
+    /// [`Conversation::ask`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
 }
 
 /// One exchange of a conversation.
@@ -70,6 +75,10 @@ pub struct StyleContext {
     pub z_prev: Option<f64>,
     #[serde(default)]
     pub history: Vec<Turn>,
+    /// The monotone map from the axis to the policy's z. Reasoners work on the axis: `z_prev`,
+    /// the history and their answers are axis values, which equal z when this is `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<Calibration>,
 }
 
 impl StyleContext {
@@ -100,12 +109,54 @@ impl StyleContext {
             label_max: label_hi,
             z_prev: None,
             history: Vec::new(),
+            calibration: None,
         })
     }
 
+    /// Reason on a calibrated axis: `calibration` must span this context's range (its ends are
+    /// the range's ends within 1e-9 of the width). Call before `with_previous`.
+    pub fn with_calibration(mut self, calibration: Option<Calibration>) -> Result<Self, ReasonError> {
+        if let Some(c) = &calibration {
+            let tol = 1e-9 * self.range();
+            if (c.z_min() - self.z_min).abs() > tol || (c.z_max() - self.z_max).abs() > tol {
+                return Err(ReasonError::Context(format!(
+                    "the calibration spans [{}, {}], the latent range is [{}, {}]",
+                    c.z_min(),
+                    c.z_max(),
+                    self.z_min,
+                    self.z_max
+                )));
+            }
+        }
+        self.calibration = calibration;
+        Ok(self)
+    }
+
+    /// Starts from the policy's z `z_prev` (mapped onto the axis when calibrated).
     pub fn with_previous(mut self, z_prev: Option<f64>) -> Self {
-        self.z_prev = z_prev.filter(|z| z.is_finite()).map(|z| self.clamp(z));
+        self.z_prev = z_prev.filter(|z| z.is_finite()).map(|z| self.to_axis(self.clamp(z)));
         self
+    }
+
+    /// The axis value of the policy's z.
+    pub fn to_axis(&self, z: f64) -> f64 {
+        match &self.calibration {
+            Some(c) => self.z_min + c.position_of(z) * self.range(),
+            None => z,
+        }
+    }
+
+    /// The policy's z at an axis value.
+    pub fn to_policy(&self, axis: f64) -> f64 {
+        match &self.calibration {
+            Some(c) => c.z_at((axis - self.z_min) / self.range()),
+            None => axis,
+        }
+    }
+
+    /// Position along the axis (0 at z_min, 1 at z_max) of an axis value.
+    pub fn position(&self, axis: f64) -> f64 {
+        (axis - self.z_min) / self.range()
     }
 
     pub fn range(&self) -> f64 {
@@ -138,6 +189,7 @@ impl StyleContext {
             kind: DecisionKind::Unchanged,
             explanation: format!("kept the previous style because the reasoner failed: {error}"),
             error: Some(error),
+            position: None,
         }
     }
 
@@ -164,7 +216,9 @@ pub trait Reasoner {
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision;
 }
 
-/// A running conversation: every decision is validated and becomes the next previous z.
+/// A running conversation: every decision is validated and becomes the next previous z. The
+/// context (and so its history) is kept on the style axis; the decisions `ask` returns carry the
+/// policy's z.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Conversation {
     pub context: StyleContext,
@@ -175,12 +229,21 @@ impl Conversation {
         Self { context }
     }
 
-    /// Asks `reasoner`, validates and clamps its answer, and records the turn.
+    /// Asks `reasoner`, validates and clamps its answer, and records the turn. The returned
+    /// decision's `z` is the policy's z (the calibrated one when the context has a calibration)
+    /// and `position` where the reasoner put it on the axis.
     pub fn ask(&mut self, reasoner: &dyn Reasoner, prompt: &str) -> Decision {
-        let decision = self.context.validate(reasoner.decide(&self.context, prompt));
+        let mut decision = self.context.validate(reasoner.decide(&self.context, prompt));
         let z_before = self.context.current();
         self.context.history.push(Turn { prompt: prompt.to_string(), z_before, z: decision.z, kind: decision.kind });
         self.context.z_prev = Some(decision.z);
+        decision.position = Some(self.context.position(decision.z));
+        decision.z = self.context.to_policy(decision.z);
         decision
+    }
+
+    /// The policy's z now (the previous decision's, or the middle of the axis).
+    pub fn current_z(&self) -> f64 {
+        self.context.to_policy(self.context.current())
     }
 }

@@ -9,12 +9,14 @@
 //! reads the prompt corpus and preference labels in `prompts/`.
 
 pub mod builtin;
+pub mod calibration;
 pub mod context;
 pub mod corpus;
 pub mod lexicon;
 pub mod openai;
 
 pub use builtin::BuiltinReasoner;
+pub use calibration::Calibration;
 pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
 pub use corpus::{AbsolutePrompt, Labels, PromptLine, RelativePrompt};
 pub use lexicon::Lexicon;

@@ -193,7 +193,13 @@ fn conversation_validates_foreign_answers() {
             "nan".into()
         }
         fn decide(&self, _: &StyleContext, _: &str) -> reason::Decision {
-            reason::Decision { z: f64::NAN, kind: DecisionKind::Absolute, explanation: String::new(), error: None }
+            reason::Decision {
+                z: f64::NAN,
+                kind: DecisionKind::Absolute,
+                explanation: String::new(),
+                error: None,
+                position: None,
+            }
         }
     }
     struct Far;
@@ -202,7 +208,13 @@ fn conversation_validates_foreign_answers() {
             "far".into()
         }
         fn decide(&self, _: &StyleContext, _: &str) -> reason::Decision {
-            reason::Decision { z: 1e9, kind: DecisionKind::Absolute, explanation: String::new(), error: None }
+            reason::Decision {
+                z: 1e9,
+                kind: DecisionKind::Absolute,
+                explanation: String::new(),
+                error: None,
+                position: None,
+            }
         }
     }
     let ctx = StyleContext::new("wipe", 0.0, 1.0, FIRM, LIGHT).expect("ctx").with_previous(Some(0.3));

@@ -33,27 +33,30 @@ pub fn error_at_demonstrated_styles(runner: &mut PolicyRunner, env: &mut dyn sim
     (errors.iter().sum::<f64>() / errors.len() as f64, errors)
 }
 
-/// Achieved styles at `n` evenly spaced z over [z_min, z_max], and whether they are strictly
-/// monotone (either way).
-pub fn sweep_z(runner: &mut PolicyRunner, env: &mut dyn sim::Env, n: usize) -> (Vec<f64>, bool) {
-    let (lo, hi) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
-    let styles: Vec<f64> = (0..n)
-        .map(|i| {
-            let z = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-            eval::rollout(runner, env, &[z], 1, false).unwrap().achieved_style.unwrap()
-        })
-        .collect();
-    let rising = styles.windows(2).all(|w| w[1] > w[0]);
-    let falling = styles.windows(2).all(|w| w[1] < w[0]);
-    (styles, rising || falling)
+/// The checkpoint's z → style sweep over `n` even z (and the calibrated grid), stored in the
+/// checkpoint as `tacstyle train` does; the runner is reloaded so that it sees the calibration.
+pub fn sweep_and_calibrate(runner: &mut PolicyRunner, env: &mut dyn sim::Env, n: usize) -> eval::sweep::Sweep {
+    let opts = eval::sweep::SweepOptions { points: n, seed: 1, check_calibration: true };
+    let s = eval::sweep::sweep(runner, env, &opts).unwrap();
+    let dir = runner.meta.dir.clone();
+    eval::sweep::save(&dir, &s).unwrap();
+    *runner = PolicyRunner::load(&dir).unwrap();
+    assert!(runner.meta.latents.calibration.is_some());
+    print!("{}", eval::sweep::format_sweep(&s));
+    s
 }
 
 /// The shipped corpus of a task through `tacstyle eval`'s evaluation with the built-in reasoner,
 /// one rollout per decision: (absolute prompts, mean error as a fraction of the range, fraction of
-/// relative steps the right way).
-pub fn corpus_eval(runner: &mut PolicyRunner, env: &mut dyn sim::Env, corpus: &str) -> (usize, f64, f64) {
+/// relative steps the right way), on the linear or the calibrated axis.
+pub fn corpus_eval(
+    runner: &mut PolicyRunner,
+    env: &mut dyn sim::Env,
+    corpus: &str,
+    calibration: eval::experiment::CalibrationChoice,
+) -> (usize, f64, f64) {
     let lines = reason::corpus::parse_prompts(corpus, "corpus").unwrap();
-    let context = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin()).unwrap();
+    let context = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin(), calibration).unwrap();
     let reasoner = reason::BuiltinReasoner::default();
     let conditioner = eval::experiment::Conditioner::Latent { reasoner: &reasoner, context };
     let opts = eval::experiment::EvalOptions { rollouts: 1, seed: 0, start_noise: 0.0 };

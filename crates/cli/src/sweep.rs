@@ -1,0 +1,119 @@
+//! `tacstyle sweep`: the z → style map of a checkpoint and its label-free calibration.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+
+#[derive(Args)]
+pub struct SweepArgs {
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    /// Points of the even z grid over [z_min, z_max].
+    #[arg(long, default_value_t = 11)]
+    pub points: usize,
+    /// Environment seed of every rollout.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Skip the rollouts at the calibrated z of even positions (half the time).
+    #[arg(long)]
+    pub no_check: bool,
+    /// Store the result in the checkpoint: `sweep.json`, and the calibration in `latents.json`.
+    #[arg(long)]
+    pub save: bool,
+    /// One JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Sweeps a loaded checkpoint; `train` calls this too.
+pub fn run_sweep(
+    runner: &mut model::PolicyRunner,
+    points: usize,
+    seed: u64,
+    check: bool,
+) -> Result<eval::sweep::Sweep> {
+    let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
+    let opts = eval::sweep::SweepOptions { points, seed, check_calibration: check };
+    Ok(eval::sweep::sweep(runner, env.as_mut(), &opts)?)
+}
+
+pub fn sweep(args: SweepArgs) -> Result<()> {
+    crate::set_threads(1)?;
+    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    let s = run_sweep(&mut runner, args.points, args.seed, !args.no_check)?;
+    if args.save {
+        eval::sweep::save(&args.checkpoint, &s)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&s)?);
+    } else {
+        print!("{}", eval::sweep::format_sweep(&s));
+        if args.save {
+            println!("saved to {}", args.checkpoint.join(model::checkpoint::SWEEP_FILE).display());
+        }
+    }
+    Ok(())
+}
+
+/// `tacstyle inspect CKPT`: training, latent range, calibration and the stored sweep.
+pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
+    let meta = model::CheckpointMeta::load(dir)?;
+    let sweep = eval::sweep::load(dir)?;
+    let c = &meta.config;
+    let l = &meta.latents;
+    if json {
+        let out = serde_json::json!({
+            "checkpoint": dir.display().to_string(),
+            "task": c.task,
+            "method": c.method.name(),
+            "seed": c.seed,
+            "epochs": c.preset.train.epochs,
+            "lambda_prop": c.lambda_prop,
+            "lambda_prop_internal": c.lambda_prop_internal,
+            "bc_scale": c.bc_scale,
+            "dataset_episodes": c.dataset_episodes,
+            "z_min": l.z_min,
+            "z_max": l.z_max,
+            "z_min_label": l.z_min_label,
+            "z_max_label": l.z_max_label,
+            "beta": l.beta,
+            "styles": l.styles,
+            "calibration": l.calibration,
+            "sweep": sweep,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "{}: {} on {} ({} episodes), seed {}, {} epochs, λ {} (paper units; {:.4} internal)",
+        dir.display(),
+        c.method.name(),
+        c.task,
+        c.dataset_episodes,
+        c.seed,
+        c.preset.train.epochs,
+        c.lambda_prop,
+        c.lambda_prop_internal
+    );
+    if c.text.is_some() {
+        println!("text-conditioned baseline: no style latent");
+        return Ok(());
+    }
+    println!(
+        "z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}",
+        l.z_min, l.z_max, l.z_min_label, l.z_max_label, l.beta
+    );
+    for s in &l.styles {
+        println!("  {:<18} style {:.4} mean z {:.4}", s.style_label, s.style_value, s.mean_z[0]);
+    }
+    match &l.calibration {
+        Some(cal) => println!("calibration: {}", cal.method),
+        None => println!("calibration: none (reasoners use the range linearly; `tacstyle sweep --save` adds one)"),
+    }
+    match &sweep {
+        Some(s) => print!("{}", eval::sweep::format_sweep(s)),
+        None => println!("no sweep.json"),
+    }
+    Ok(())
+}

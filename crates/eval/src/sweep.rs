@@ -1,0 +1,418 @@
+//! The z → style map of a trained checkpoint (`tacstyle sweep`, `sweep.json`): closed-loop
+//! rollouts on an even z grid over [z_min, z_max], how linear and monotone the achieved style is
+//! along it, and the label-free calibration of the style axis measured from the same rollouts.
+//!
+//! The calibration uses neither style labels nor the task's style measure (a real robot may have
+//! neither): the distance between the rollouts of neighbouring grid points — the time-aligned
+//! mean distance L_prop uses, on the checkpoint's normalised states, plus the RMS distance of the
+//! normalised tactile readings — accumulated along z gives each grid point a position along the
+//! axis; equal steps of that position are equal steps of behaviour as the policy's own inputs see
+//! it. The style measure is only used to report how well that worked.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{rollout, EvalError, Frame};
+
+/// A local slope below this fraction of the end-to-end (linear) slope counts as "the style does
+/// not change there" (`flat_fraction`).
+pub const FLAT_SLOPE: f64 = 0.2;
+
+/// Weight of the tactile distance against the state distance in the calibration. 0: the
+/// calibration uses the state distance L_prop uses. Measured on wipe models (README, "Calibration"):
+/// with the tactile distance at weight 1 the calibrated steps were less even than the linear grid's
+/// (contact forces change most at the firm end, so it crowded the positions there); the states
+/// alone made them 2–4× more even. The tactile distance is still recorded per point.
+pub const TACTILE_WEIGHT: f64 = 0.0;
+
+/// One grid point.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SweepPoint {
+    pub z: f64,
+    /// Position along the axis of this z: linear (z − z_min)/(z_max − z_min) on the grid; on the
+    /// calibrated grid, the position the calibration was asked for.
+    pub position: f64,
+    /// The task's style measure (`None`: undefined, e.g. a wipe that never reached the sweep).
+    pub achieved_style: Option<f64>,
+    /// The task's tactile summary (N).
+    pub tactile_summary: f64,
+    pub max_tactile_normal: f64,
+    /// Trajectory distance to the previous grid point (normalised states; 0 for the first).
+    pub state_distance: f64,
+    /// RMS distance of the normalised tactile readings to the previous grid point.
+    pub tactile_distance: f64,
+}
+
+/// How the achieved style follows the position along a grid.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MapShape {
+    /// Every step moves the style the same way as the whole grid does (strictly).
+    pub monotone: bool,
+    /// R² of a least-squares line of style against position.
+    pub r2: Option<f64>,
+    /// Smallest and largest local slope relative to the end-to-end slope (1 = linear).
+    pub slope_min_rel: Option<f64>,
+    pub slope_max_rel: Option<f64>,
+    /// Part of the axis over which the local slope is below `FLAT_SLOPE` of the end-to-end one.
+    pub flat_fraction: Option<f64>,
+    /// Largest and RMS distance of the achieved styles from the straight line between the two
+    /// ends, as a fraction of the style span between the ends.
+    pub linearity_error_max: Option<f64>,
+    pub linearity_error_rms: Option<f64>,
+    /// Achieved style at the two ends of the grid.
+    pub style_first: Option<f64>,
+    pub style_last: Option<f64>,
+}
+
+/// `sweep.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Sweep {
+    pub task: String,
+    pub style_unit: String,
+    pub seed: u64,
+    pub z_min: f64,
+    pub z_max: f64,
+    /// The even z grid.
+    pub points: Vec<SweepPoint>,
+    pub shape: MapShape,
+    /// The calibration measured from `points`.
+    pub calibration: model::AxisCalibration,
+    /// Rollouts at the calibrated z of an even position grid, and their shape (absent when not
+    /// asked for).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibrated_points: Option<Vec<SweepPoint>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibrated_shape: Option<MapShape>,
+}
+
+/// What to sweep.
+#[derive(Clone, Copy, Debug)]
+pub struct SweepOptions {
+    /// Grid points (≥ 3).
+    pub points: usize,
+    /// Environment seed of every rollout.
+    pub seed: u64,
+    /// Also roll out the calibrated grid.
+    pub check_calibration: bool,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        Self { points: 11, seed: 0, check_calibration: true }
+    }
+}
+
+/// The shape of the style along `positions` (strictly increasing).
+pub fn map_shape(positions: &[f64], styles: &[Option<f64>]) -> MapShape {
+    let first = styles.first().copied().flatten();
+    let last = styles.last().copied().flatten();
+    let measured: Option<Vec<f64>> = styles.iter().copied().collect();
+    let Some(s) = measured.filter(|s| s.len() >= 2 && s.len() == positions.len()) else {
+        return MapShape {
+            monotone: false,
+            r2: None,
+            slope_min_rel: None,
+            slope_max_rel: None,
+            flat_fraction: None,
+            linearity_error_max: None,
+            linearity_error_rms: None,
+            style_first: first,
+            style_last: last,
+        };
+    };
+    let p = positions;
+    let n = s.len();
+    let span = s[n - 1] - s[0];
+    let width = p[n - 1] - p[0];
+    let sign = span.signum();
+    let monotone = span != 0.0 && s.windows(2).all(|w| (w[1] - w[0]) * sign > 0.0);
+    let mp = p.iter().sum::<f64>() / n as f64;
+    let ms = s.iter().sum::<f64>() / n as f64;
+    let sxy: f64 = p.iter().zip(&s).map(|(x, y)| (x - mp) * (y - ms)).sum();
+    let sxx: f64 = p.iter().map(|x| (x - mp).powi(2)).sum();
+    let syy: f64 = s.iter().map(|y| (y - ms).powi(2)).sum();
+    let r2 = (sxx > 0.0 && syy > 0.0).then(|| sxy * sxy / (sxx * syy));
+    let linear = span / width;
+    let rel: Vec<f64> = (0..n - 1).map(|k| (s[k + 1] - s[k]) / (p[k + 1] - p[k]) / linear).collect();
+    let ok = span != 0.0 && width > 0.0;
+    let flat: f64 =
+        (0..n - 1).filter(|&k| rel[k].abs() < FLAT_SLOPE).map(|k| p[k + 1] - p[k]).sum::<f64>() / width + 0.0;
+    let dev: Vec<f64> = (0..n).map(|k| ((s[k] - (s[0] + span * (p[k] - p[0]) / width)) / span).abs()).collect();
+    MapShape {
+        monotone,
+        r2,
+        slope_min_rel: ok.then(|| rel.iter().copied().fold(f64::INFINITY, f64::min)),
+        slope_max_rel: ok.then(|| rel.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+        flat_fraction: ok.then_some(flat),
+        linearity_error_max: ok.then(|| dev.iter().copied().fold(0.0, f64::max)),
+        linearity_error_rms: ok.then(|| (dev.iter().map(|d| d * d).sum::<f64>() / n as f64).sqrt()),
+        style_first: first,
+        style_last: last,
+    }
+}
+
+/// Normalised per-frame state and tactile of a rollout.
+fn normalised(meta: &model::CheckpointMeta, frames: &[Frame]) -> Vec<(Vec<f32>, Vec<f32>)> {
+    let n = &meta.normalization;
+    frames.iter().map(|f| (n.state_f64(&f.state), n.tactile_f64(&f.tactile))).collect()
+}
+
+/// Time-aligned distances between two rollouts of the same length: mean over frames of the
+/// Euclidean state distance, and of the RMS tactile distance.
+fn distances(a: &[(Vec<f32>, Vec<f32>)], b: &[(Vec<f32>, Vec<f32>)]) -> (f64, f64) {
+    let t = a.len().min(b.len()).max(1) as f64;
+    let mut ds = 0.0;
+    let mut dt = 0.0;
+    for ((sa, ta), (sb, tb)) in a.iter().zip(b) {
+        ds += sa.iter().zip(sb).map(|(x, y)| ((x - y) as f64).powi(2)).sum::<f64>().sqrt();
+        let k = ta.len().max(1) as f64;
+        dt += (ta.iter().zip(tb).map(|(x, y)| ((x - y) as f64).powi(2)).sum::<f64>() / k).sqrt();
+    }
+    (ds / t, dt / t)
+}
+
+fn roll(
+    runner: &mut model::PolicyRunner,
+    env: &mut dyn sim::Env,
+    z: f64,
+    position: f64,
+    seed: u64,
+    previous: Option<&[(Vec<f32>, Vec<f32>)]>,
+) -> Result<(SweepPoint, Vec<(Vec<f32>, Vec<f32>)>), EvalError> {
+    let r = rollout(runner, env, &[z], seed, true)?;
+    let traj = normalised(&runner.meta, &r.frames);
+    let (state_distance, tactile_distance) = previous.map_or((0.0, 0.0), |p| distances(p, &traj));
+    Ok((
+        SweepPoint {
+            z,
+            position,
+            achieved_style: r.achieved_style,
+            tactile_summary: r.mean_tactile_normal,
+            max_tactile_normal: r.max_tactile_normal,
+            state_distance,
+            tactile_distance,
+        },
+        traj,
+    ))
+}
+
+/// The calibration from a grid's neighbour distances: cumulative distance, rescaled to [0, 1].
+/// A step of zero distance (the policy ignores z there) still advances by a sliver, so the map
+/// stays strictly increasing; a grid whose rollouts never differ gives the linear map.
+pub fn calibration_from(points: &[SweepPoint], points_desc: &str) -> model::AxisCalibration {
+    let steps: Vec<f64> =
+        points.iter().skip(1).map(|p| p.state_distance + TACTILE_WEIGHT * p.tactile_distance).collect();
+    let total: f64 = steps.iter().sum();
+    let linear = !(total.is_finite() && total > 0.0);
+    let floor = if linear { 1.0 } else { 1e-3 * total / steps.len().max(1) as f64 };
+    let mut position = vec![0.0];
+    for (k, d) in steps.iter().enumerate() {
+        let d = if linear || !d.is_finite() { floor } else { d.max(floor) };
+        position.push(position[k] + d);
+    }
+    let end = position.last().copied().unwrap_or(1.0);
+    model::AxisCalibration {
+        method: if TACTILE_WEIGHT == 0.0 {
+            format!("cumulative time-aligned distance of the normalised states along {points_desc}")
+        } else {
+            format!(
+                "cumulative trajectory distance (normalised states + {TACTILE_WEIGHT} × normalised tactile) along {points_desc}"
+            )
+        },
+        z: points.iter().map(|p| p.z).collect(),
+        position: position.iter().map(|p| p / end).collect(),
+    }
+}
+
+/// Sweeps `runner`'s checkpoint (a z-conditioned one).
+pub fn sweep(
+    runner: &mut model::PolicyRunner,
+    env: &mut dyn sim::Env,
+    opts: &SweepOptions,
+) -> Result<Sweep, EvalError> {
+    if opts.points < 3 {
+        return Err(EvalError::Unsupported(format!("a sweep needs at least 3 points, got {}", opts.points)));
+    }
+    if runner.meta.config.text.is_some() {
+        return Err(EvalError::Unsupported(format!(
+            "{} is a text-conditioned baseline: it has no style latent to sweep",
+            runner.meta.dir.display()
+        )));
+    }
+    let (z_min, z_max) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
+    if !(z_max > z_min) {
+        return Err(EvalError::Unsupported(format!("the latent range [{z_min}, {z_max}] is empty")));
+    }
+    let n = opts.points;
+    let mut points = Vec::with_capacity(n);
+    let mut prev: Option<Vec<(Vec<f32>, Vec<f32>)>> = None;
+    for k in 0..n {
+        let position = k as f64 / (n - 1) as f64;
+        // The ends exactly, in between the even grid.
+        let z = if k == n - 1 { z_max } else { z_min + position * (z_max - z_min) };
+        let (p, traj) = roll(runner, env, z, position, opts.seed, prev.as_deref())?;
+        points.push(p);
+        prev = Some(traj);
+    }
+    let positions: Vec<f64> = points.iter().map(|p| p.position).collect();
+    let shape = map_shape(&positions, &points.iter().map(|p| p.achieved_style).collect::<Vec<_>>());
+    let calibration = calibration_from(&points, &format!("an even {n}-point z grid"));
+    let (calibrated_points, calibrated_shape) = if opts.check_calibration {
+        let c = reason::Calibration::new(calibration.z.clone(), calibration.position.clone())
+            .map_err(|e| EvalError::Unsupported(e.to_string()))?;
+        let mut cal = Vec::with_capacity(n);
+        let mut prev: Option<Vec<(Vec<f32>, Vec<f32>)>> = None;
+        for &position in &positions {
+            let (p, traj) = roll(runner, env, c.z_at(position), position, opts.seed, prev.as_deref())?;
+            prev = Some(traj);
+            cal.push(p);
+        }
+        let shape = map_shape(&positions, &cal.iter().map(|p| p.achieved_style).collect::<Vec<_>>());
+        (Some(cal), Some(shape))
+    } else {
+        (None, None)
+    };
+    Ok(Sweep {
+        task: runner.meta.config.task.clone(),
+        style_unit: runner.meta.config.style_unit.clone(),
+        seed: opts.seed,
+        z_min,
+        z_max,
+        points,
+        shape,
+        calibration,
+        calibrated_points,
+        calibrated_shape,
+    })
+}
+
+/// A compact text table of a sweep.
+pub fn format_sweep(s: &Sweep) -> String {
+    let mut out = String::new();
+    let unit = &s.style_unit;
+    out.push_str(&format!(
+        "{:>9} {:>8} {:>12} {:>10} {:>10} {:>9}\n",
+        "z",
+        "position",
+        format!("style {unit}"),
+        "tactile N",
+        "traj dist",
+        "calib pos"
+    ));
+    for (p, c) in s.points.iter().zip(&s.calibration.position) {
+        let style = p.achieved_style.map_or("-".to_string(), |v| format!("{v:.4}"));
+        out.push_str(&format!(
+            "{:>9.4} {:>8.3} {:>12} {:>10.3} {:>10.4} {:>9.3}\n",
+            p.z,
+            p.position,
+            style,
+            p.tactile_summary,
+            p.state_distance + TACTILE_WEIGHT * p.tactile_distance,
+            c
+        ));
+    }
+    out.push_str(&format!("linear z grid: {}\n", describe_shape(&s.shape)));
+    if let (Some(points), Some(shape)) = (&s.calibrated_points, &s.calibrated_shape) {
+        let styles: Vec<String> =
+            points.iter().map(|p| p.achieved_style.map_or("-".to_string(), |v| format!("{v:.4}"))).collect();
+        out.push_str(&format!("calibrated grid (even positions): {}\n", styles.join(" ")));
+        out.push_str(&format!("calibrated grid: {}\n", describe_shape(shape)));
+    }
+    out
+}
+
+/// One line on a map's shape.
+pub fn describe_shape(m: &MapShape) -> String {
+    let f = |v: Option<f64>, d: usize| v.map_or("-".to_string(), |v| format!("{v:.d$}"));
+    format!(
+        "monotone {}, R² {}, local slope {}–{}× linear, flat over {} of the axis, largest distance from the line {} of the span",
+        if m.monotone { "yes" } else { "NO" },
+        f(m.r2, 3),
+        f(m.slope_min_rel, 2),
+        f(m.slope_max_rel, 2),
+        m.flat_fraction.map_or("-".to_string(), |v| format!("{:.0} %", v * 100.0)),
+        m.linearity_error_max.map_or("-".to_string(), |v| format!("{:.0} %", v * 100.0)),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pts(d: &[f64]) -> Vec<SweepPoint> {
+        d.iter()
+            .enumerate()
+            .map(|(k, &dist)| SweepPoint {
+                z: k as f64,
+                position: k as f64 / (d.len() - 1) as f64,
+                achieved_style: None,
+                tactile_summary: 0.0,
+                max_tactile_normal: 0.0,
+                state_distance: dist,
+                tactile_distance: 0.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shape_of_linear_s_shaped_and_reversing_maps() {
+        let p: Vec<f64> = (0..5).map(|k| k as f64 / 4.0).collect();
+        let lin = map_shape(&p, &[Some(0.0), Some(1.0), Some(2.0), Some(3.0), Some(4.0)]);
+        assert!(lin.monotone);
+        assert!((lin.r2.unwrap() - 1.0).abs() < 1e-12);
+        assert!((lin.slope_min_rel.unwrap() - 1.0).abs() < 1e-12 && (lin.slope_max_rel.unwrap() - 1.0).abs() < 1e-12);
+        assert!(lin.linearity_error_max.unwrap() < 1e-12 && lin.flat_fraction.unwrap() == 0.0);
+        // Decreasing is monotone too; an S shape is flat at the ends.
+        let s = map_shape(&p, &[Some(4.0), Some(3.9), Some(2.0), Some(0.1), Some(0.0)]);
+        assert!(s.monotone);
+        assert!((s.flat_fraction.unwrap() - 0.5).abs() < 1e-12);
+        assert!((s.slope_max_rel.unwrap() - 1.9).abs() < 1e-9);
+        let back = map_shape(&p, &[Some(0.0), Some(1.0), Some(2.0), Some(3.0), Some(2.5)]);
+        assert!(!back.monotone);
+        assert!(back.slope_min_rel.unwrap() < 0.0);
+        assert!(!map_shape(&p, &[Some(0.0), None, Some(2.0), Some(3.0), Some(4.0)]).monotone);
+    }
+
+    #[test]
+    fn calibration_accumulates_distance_and_stays_strictly_increasing() {
+        let c = calibration_from(&pts(&[0.0, 1.0, 3.0, 0.0, 4.0]), "test");
+        assert_eq!(c.position.first(), Some(&0.0));
+        assert!((c.position[4] - 1.0).abs() < 1e-12);
+        assert!(c.position.windows(2).all(|w| w[1] > w[0]));
+        assert!((c.position[1] - 1.0 / 8.0).abs() < 1e-3 && (c.position[2] - 0.5).abs() < 1e-3);
+        reason::Calibration::new(c.z.clone(), c.position.clone()).unwrap();
+        // No difference anywhere: the linear map.
+        let flat = calibration_from(&pts(&[0.0, 0.0, 0.0]), "test");
+        assert_eq!(flat.position, vec![0.0, 0.5, 1.0]);
+    }
+}
+
+/// Stores `sweep` in the checkpoint folder `dir`: `sweep.json`, and its calibration in
+/// `latents.json` (both written atomically; `latents.json` last, so a checkpoint never has a
+/// calibration without the sweep it came from).
+pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
+    use model::checkpoint::{read_json, write_json, LATENTS_FILE, SWEEP_FILE};
+    let mut latents: model::Latents = read_json(&dir.join(LATENTS_FILE))?;
+    if latents.z_min != sweep.z_min || latents.z_max != sweep.z_max {
+        return Err(EvalError::Unsupported(format!(
+            "{}: the sweep spans [{}, {}], latents.json [{}, {}]",
+            dir.display(),
+            sweep.z_min,
+            sweep.z_max,
+            latents.z_min,
+            latents.z_max
+        )));
+    }
+    write_json(&dir.join(SWEEP_FILE), sweep)?;
+    latents.calibration = Some(sweep.calibration.clone());
+    write_json(&dir.join(LATENTS_FILE), &latents)?;
+    Ok(())
+}
+
+/// The checkpoint's `sweep.json`, if it has one.
+pub fn load(dir: &std::path::Path) -> Result<Option<Sweep>, EvalError> {
+    let p = dir.join(model::checkpoint::SWEEP_FILE);
+    if !p.is_file() {
+        return Ok(None);
+    }
+    Ok(Some(model::checkpoint::read_json(&p)?))
+}
