@@ -45,6 +45,14 @@ pub struct ReasonerArgs {
     /// `none`: the paper's linear use of [z_min, z_max].
     #[arg(long, value_enum, default_value = "auto")]
     pub calibration: CalibrationArg,
+    /// Text-encoder folder: the built-in reasoner's last resort for prompts with no word it
+    /// knows, and the baselines' encoder (default: $TACSTYLE_TEXT_ENCODER or
+    /// .deps/text-encoder/all-MiniLM-L6-v2).
+    #[arg(long)]
+    pub text_encoder: Option<PathBuf>,
+    /// The built-in reasoner without its text-similarity fallback.
+    #[arg(long)]
+    pub no_text_fallback: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -65,7 +73,14 @@ impl CalibrationArg {
 impl ReasonerArgs {
     pub fn build(&self) -> Result<Box<dyn Reasoner>> {
         match self.reasoner {
-            ReasonerKind::Builtin => Ok(Box::new(BuiltinReasoner::default())),
+            ReasonerKind::Builtin => {
+                let r = BuiltinReasoner::default();
+                if self.no_text_fallback {
+                    return Ok(Box::new(r));
+                }
+                let fallback = eval::embedder::LazyTextEncoder::new(self.text_encoder.clone());
+                Ok(Box::new(r.with_fallback(std::sync::Arc::new(fallback))))
+            }
             ReasonerKind::Openai => {
                 if !(self.llm_timeout.is_finite() && self.llm_timeout > 0.0) {
                     bail!("--llm-timeout must be a positive number of seconds");
@@ -293,9 +308,6 @@ pub struct EvalArgs {
     /// previously achieved style to relative prompts.
     #[arg(long)]
     pub relative_baseline: bool,
-    /// Baseline checkpoints: text-encoder folder (as for `train`).
-    #[arg(long)]
-    pub text_encoder: Option<PathBuf>,
     /// How the policy kernel stores its per-step weights: `f32`, `f16` or `i8` (see `rollout`).
     #[arg(long, default_value = "f32")]
     pub kernel_weights: model::WeightPrecision,
@@ -321,7 +333,7 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     let reasoner = args.reasoner.build()?;
     let encoder;
     let conditioner = if runner.meta.config.text.is_some() {
-        encoder = text::TextEncoder::load(&text::resolve_dir(args.text_encoder.as_deref())?)?;
+        encoder = text::TextEncoder::load(&text::resolve_dir(args.reasoner.text_encoder.as_deref())?)?;
         eval::experiment::Conditioner::Text { encoder: &encoder, describe: args.relative_baseline.then_some(&labels) }
     } else {
         if args.relative_baseline {

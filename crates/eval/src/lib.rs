@@ -4,6 +4,7 @@
 //! z → style map of a checkpoint with the label-free calibration of its style axis.
 
 pub mod baseline;
+pub mod embedder;
 pub mod experiment;
 pub mod figures;
 pub mod reproduce;

@@ -25,15 +25,47 @@
 use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
 use crate::lexicon::{Form, Lexicon};
 
+/// A sentence embedder for the built-in reasoner's last resort (the baselines' frozen text
+/// encoder in `tacstyle`; this crate depends on no model).
+pub trait Embedder: Send + Sync {
+    /// A unit-length embedding, or why there is none.
+    fn embed(&self, text: &str) -> Result<Vec<f32>, String>;
+    fn name(&self) -> String;
+}
+
+/// How much closer (in cosine similarity) a prompt must be to one end label than to the other
+/// before the fallback steps toward it.
+pub const SIMILARITY_MARGIN: f64 = 0.05;
+
 /// The deterministic offline reasoner.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct BuiltinReasoner {
     lexicon: Lexicon,
+    fallback: Option<std::sync::Arc<dyn Embedder>>,
+}
+
+impl std::fmt::Debug for BuiltinReasoner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BuiltinReasoner")
+            .field("fallback", &self.fallback.as_ref().map(|e| e.name()))
+            .finish_non_exhaustive()
+    }
 }
 
 impl Default for BuiltinReasoner {
     fn default() -> Self {
         Self::new(Lexicon::builtin())
+    }
+}
+
+fn cosine(a: &[f32], b: &[f32]) -> f64 {
+    let dot: f64 = a.iter().zip(b).map(|(x, y)| *x as f64 * *y as f64).sum();
+    let na: f64 = a.iter().map(|x| (*x as f64).powi(2)).sum::<f64>().sqrt();
+    let nb: f64 = b.iter().map(|x| (*x as f64).powi(2)).sum::<f64>().sqrt();
+    if na > 0.0 && nb > 0.0 {
+        dot / (na * nb)
+    } else {
+        0.0
     }
 }
 
@@ -46,6 +78,8 @@ struct Signal {
     direction: f64,
     comparative: bool,
     word: String,
+    /// Which rule read it ("pole word", "WordNet synonym of \"taut\"", "phrasal verb", …).
+    rule: String,
 }
 
 /// What a prompt says, before deciding.
@@ -60,6 +94,18 @@ struct Reading {
     large: bool,
     /// "than normal/average/usual": a comparative measured from the middle, not from z_prev.
     from_midpoint: bool,
+}
+
+/// A negation before a pole word.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Negation {
+    None,
+    /// "not firm", "don't press hard".
+    Plain,
+    /// "not too firm".
+    Too,
+    /// "not so hard", "not as tight".
+    Comparison,
 }
 
 const CLAUSE: &str = "|";
@@ -108,20 +154,106 @@ fn q_of(direction: f64, strength: f64) -> f64 {
 
 impl BuiltinReasoner {
     pub fn new(lexicon: Lexicon) -> Self {
-        Self { lexicon }
+        Self { lexicon, fallback: None }
+    }
+
+    /// With a sentence embedder for prompts that hold no word the lexicon knows: such a prompt
+    /// is compared with the two end labels and moves a step toward the clearly closer one.
+    pub fn with_fallback(mut self, embedder: std::sync::Arc<dyn Embedder>) -> Self {
+        self.fallback = Some(embedder);
+        self
+    }
+
+    /// The last resort for a prompt with no known word: a normal relative step toward the end
+    /// label the prompt's embedding is clearly closer to, else unchanged, saying why.
+    fn similarity_fallback(
+        &self,
+        ctx: &StyleContext,
+        prompt: &str,
+        high_at_max: bool,
+        to_q: &dyn Fn(f64) -> f64,
+        to_z: &dyn Fn(f64) -> f64,
+    ) -> Decision {
+        let keep = |explanation: String, rule: &str| Decision {
+            z: ctx.current(),
+            kind: DecisionKind::Unchanged,
+            explanation,
+            error: None,
+            position: None,
+            rule: Some(rule.to_string()),
+        };
+        let not_understood = format!("found no style words in \"{}\"", prompt.trim());
+        let Some(embedder) = &self.fallback else {
+            return keep(format!("{not_understood}; kept the current style"), "no style words");
+        };
+        let embedded = (|| -> Result<(f64, f64), String> {
+            let p = embedder.embed(prompt)?;
+            Ok((cosine(&p, &embedder.embed(&ctx.label_min)?), cosine(&p, &embedder.embed(&ctx.label_max)?)))
+        })();
+        let (c_min, c_max) = match embedded {
+            Ok(c) => c,
+            Err(e) => {
+                return keep(
+                    format!("{not_understood}, and the text encoder failed ({e}); kept the current style"),
+                    "no style words",
+                )
+            }
+        };
+        let margin = (c_max - c_min).abs();
+        if margin < SIMILARITY_MARGIN {
+            return keep(
+                format!(
+                    "{not_understood}; it is about as close to \"{}\" ({c_min:.2}) as to \"{}\" ({c_max:.2}) \
+                     in {}'s embedding, so kept the current style",
+                    ctx.label_min,
+                    ctx.label_max,
+                    embedder.name()
+                ),
+                "no style words; text similarity inconclusive",
+            );
+        }
+        let toward_max = c_max > c_min;
+        let direction = if toward_max == high_at_max { 1.0 } else { -1.0 };
+        let step = self.lexicon.step_normal;
+        let q = (to_q(ctx.current()) + direction * step).clamp(0.0, 1.0);
+        let label = if toward_max { &ctx.label_max } else { &ctx.label_min };
+        Decision {
+            z: to_z(q),
+            kind: DecisionKind::Relative,
+            explanation: format!(
+                "{not_understood}; by {}'s embedding it is closer to \"{label}\" ({:.2} vs {:.2}), so a step of \
+                 {:.0}% of the range toward it",
+                embedder.name(),
+                c_min.max(c_max),
+                c_min.min(c_max),
+                step * 100.0
+            ),
+            error: None,
+            position: None,
+            rule: Some("text similarity to the end labels".into()),
+        }
     }
 
     pub fn lexicon(&self) -> &Lexicon {
         &self.lexicon
     }
 
-    /// A pole word; an axis noun ("tightness") is not read as its adjective's stem.
-    fn pole_word(&self, w: &str) -> Option<(crate::lexicon::Pole, Form)> {
-        if self.lexicon.is_exact_pole(w) || self.lexicon.noun(w).is_none() {
-            self.lexicon.pole(w)
-        } else {
-            None
+    /// A pole word, from the lexicon or else a WordNet adjective related to one, with the rule
+    /// that found it; an axis noun ("tightness") is not read as its adjective's stem.
+    fn pole_word(&self, w: &str) -> Option<(crate::lexicon::Pole, Form, String)> {
+        if !(self.lexicon.is_exact_pole(w) || self.lexicon.noun(w).is_none()) {
+            return None;
         }
+        if let Some((p, f)) = self.lexicon.pole(w) {
+            return Some((p, f, "pole word".into()));
+        }
+        // A verb form ("tightened") is a change verb, not an adjective.
+        if self.lexicon.change_verb(w).is_some()
+            && !self.lexicon.related_adjective(w).is_some_and(|(_, f)| f == Form::Base)
+        {
+            return None;
+        }
+        self.lexicon.related_adjective(w).map(|(r, f)| (r.pole, f, r.describe()))
     }
 
     /// Degree factor from the up to two words before `i` (stopping at a clause end).
@@ -145,24 +277,78 @@ impl BuiltinReasoner {
         factor
     }
 
-    /// Whether a negation occurs among the three words before `i`, and whether it is
-    /// "not too"/"not so" (a softened, same-side reading).
-    fn negation_before(&self, toks: &[String], i: usize) -> (bool, bool) {
-        let mut softened = false;
+    /// The negation among the three words before `i`: "not too"/"not overly" (a moderate,
+    /// same-side reading), "not so"/"not as" (a comparison: less of it than now), or plain.
+    fn negation_before(&self, toks: &[String], i: usize) -> Negation {
+        let mut kind = Negation::Plain;
         for back in 1..=3 {
             let Some(j) = i.checked_sub(back) else { break };
             let w = toks[j].as_str();
             if w == CLAUSE {
                 break;
             }
-            if matches!(w, "too" | "so" | "overly" | "excessively") {
-                softened = true;
+            if matches!(w, "too" | "overly" | "excessively") {
+                kind = Negation::Too;
+            } else if matches!(w, "so" | "as") && kind == Negation::Plain {
+                kind = Negation::Comparison;
             }
             if self.lexicon.is_negation(w) {
-                return (true, softened);
+                return kind;
             }
         }
-        (false, false)
+        Negation::None
+    }
+
+    /// Whether a verb that changes the level ("soften", "loosen", "reduce", "tighten") comes
+    /// earlier in the clause of `i`.
+    fn changes_before(&self, toks: &[String], i: usize) -> bool {
+        let lex = &self.lexicon;
+        toks[..i].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| {
+            lex.change_verb(t).is_some()
+                || (lex.magnitude(t).is_some()
+                    && !lex.is_absolute_magnitude(t)
+                    && !matches!(t.as_str(), "more" | "less" | "little" | "most" | "least"))
+        })
+    }
+
+    /// A phrasal verb at `i` ("crank it up", "dial it back a notch", "back off", "ease up"):
+    /// its direction (+1 more intense), the particle's index, and the rule.
+    fn phrasal(&self, toks: &[String], i: usize) -> Option<(f64, usize, String)> {
+        let lex = &self.lexicon;
+        let w = toks[i].as_str();
+        let own = lex
+            .change_verb(w)
+            .map(|r| (r.pole.polarity, r.describe()))
+            .or_else(|| lex.verb(w).map(|p| (p.polarity, "intensity verb".to_string())))
+            .or_else(|| lex.magnitude(w).filter(|_| !lex.is_spatial(w)).map(|m| (m, "magnitude verb".to_string())));
+        let retreat = lex.is_retreat_verb(w);
+        let control = lex.is_control_verb(w);
+        if own.is_none() && !retreat && !control {
+            return None;
+        }
+        let mut noun = 1.0;
+        for j in i + 1..toks.len().min(i + 6) {
+            let t = toks[j].as_str();
+            if t == CLAUSE {
+                return None;
+            }
+            if let Some(p) = lex.particle(t) {
+                let (direction, why) = match &own {
+                    // "ease up", "loosen up", "tighten it up": the particle completes the verb
+                    Some((d, why)) => (*d * noun, format!("phrasal verb \"{w} … {t}\" ({why})")),
+                    None if retreat && (p < 0.0 || t == "up") => (-1.0, format!("phrasal verb \"{w} {t}\" (retreat)")),
+                    None if control => (p * noun, format!("phrasal verb \"{w} … {t}\" (level set by the particle)")),
+                    None => return None,
+                };
+                return Some((direction, j, why));
+            }
+            if let Some(n) = lex.noun(t) {
+                noun = n;
+            } else if self.pole_word(t).is_some() || lex.magnitude(t).is_some() && !matches!(t, "little") {
+                return None;
+            }
+        }
+        None
     }
 
     /// "as firm as possible", "as gently as you can".
@@ -259,6 +445,22 @@ impl BuiltinReasoner {
             if consumed[i] {
                 continue;
             }
+            // Phrasal verbs ("crank it up", "back off"): the particle is not a height word.
+            if let Some((direction, j, rule)) = self.phrasal(&toks, i) {
+                for c in consumed.iter_mut().take(j + 1).skip(i + 1) {
+                    *c = true;
+                }
+                let negated = self.negation_before(&toks, i) != Negation::None;
+                let direction = if negated { -direction } else { direction };
+                r.signals.push(Signal {
+                    q: q_of(direction, 0.6),
+                    direction,
+                    comparative: true,
+                    word: format!("{w} {}", toks[j]),
+                    rule,
+                });
+                continue;
+            }
             // Percentages of intensity: "70% pressure", "at 30 percent".
             let percent = w
                 .strip_suffix('%')
@@ -267,10 +469,16 @@ impl BuiltinReasoner {
             if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
                 let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
                 let q = if noun > 0.0 { p / 100.0 } else { 1.0 - p / 100.0 };
-                r.signals.push(Signal { q, direction: 0.0, comparative: false, word: w.to_string() });
+                r.signals.push(Signal {
+                    q,
+                    direction: 0.0,
+                    comparative: false,
+                    word: w.to_string(),
+                    rule: "percentage".into(),
+                });
                 continue;
             }
-            if let Some((pole, form)) = self.pole_word(w) {
+            if let Some((pole, form, pole_rule)) = self.pole_word(w) {
                 let mut direction = pole.polarity;
                 let mut strength = pole.strength;
                 let mut comparative = form == Form::Comparative;
@@ -304,7 +512,8 @@ impl BuiltinReasoner {
                         _ => {}
                     }
                 }
-                let (negated, softened) = self.negation_before(&toks, i);
+                let negation = self.negation_before(&toks, i);
+                let negated = negation != Negation::None;
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
                 let too = (1..=2)
                     .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
@@ -314,6 +523,7 @@ impl BuiltinReasoner {
                         direction: -direction,
                         comparative: true,
                         word: format!("too {w}"),
+                        rule: "complaint (\"too …\")".into(),
                     });
                     continue;
                 }
@@ -323,17 +533,36 @@ impl BuiltinReasoner {
                 if superlative {
                     strength = 1.0;
                 }
-                if negated {
-                    if superlative {
+                let mut rule = pole_rule;
+                match negation {
+                    Negation::None => {}
+                    _ if superlative => {
                         strength = 0.6; // "firm but not the firmest"
-                    } else if softened {
-                        strength *= 0.35; // "not too firm"
-                    } else {
+                        rule = format!("{rule}, negated superlative");
+                    }
+                    Negation::Too => {
+                        strength *= 0.35; // "not too firm": moderate, on the same side
+                        rule = format!("{rule}, \"not too\": moderate");
+                    }
+                    Negation::Comparison => {
+                        // "not so hard", "not as tight": less of it than now, a relative step away
+                        direction = -direction;
+                        comparative = true;
+                        rule = format!("{rule}, negated comparison (\"not so/as …\"): a step away");
+                    }
+                    Negation::Plain => {
                         direction = -direction; // "not firm", "don't press hard"
                         strength = if comparative { strength } else { 0.35 };
+                        rule = format!("{rule}, negated");
                     }
                 }
-                r.signals.push(Signal { q: q_of(direction, strength), direction, comparative, word: w.to_string() });
+                r.signals.push(Signal {
+                    q: q_of(direction, strength),
+                    direction,
+                    comparative,
+                    word: w.to_string(),
+                    rule,
+                });
                 continue;
             }
             if lex.is_midpoint(w) {
@@ -348,13 +577,26 @@ impl BuiltinReasoner {
                         direction,
                         comparative: false,
                         word: format!("{} {w}", prev.unwrap_or_default()),
+                        rule: "above/below the middle".into(),
                     });
                 } else if (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "than")) {
                     // "firmer than normal": the comparative is measured from the middle
                     r.from_midpoint = true;
                 } else if !next_is_pole {
-                    r.signals.push(Signal { q: 0.5, direction: 0.0, comparative: false, word: w.to_string() });
+                    r.signals.push(Signal {
+                        q: 0.5,
+                        direction: 0.0,
+                        comparative: false,
+                        word: w.to_string(),
+                        rule: "midpoint word".into(),
+                    });
                 }
+                continue;
+            }
+            if matches!(w, "more" | "further") && self.changes_before(&toks, i) {
+                // "soften it a little more", "loosen it further": more of the change the verb
+                // asks for, not more intensity.
+                r.anchor = true;
                 continue;
             }
             if let Some(sign) = lex.magnitude(w) {
@@ -388,7 +630,7 @@ impl BuiltinReasoner {
                     None if w == "no" || w == "all" || w == "top" || w == "bottom" => continue,
                     None => 1.0,
                 };
-                let (negated, _) = if w == "no" { (false, false) } else { self.negation_before(&toks, i) };
+                let negated = w != "no" && self.negation_before(&toks, i) != Negation::None;
                 let mut direction = sign * noun;
                 if negated {
                     direction = -direction;
@@ -400,11 +642,18 @@ impl BuiltinReasoner {
                 } else {
                     (q_of(direction, 0.6), true)
                 };
-                r.signals.push(Signal { q, direction, comparative, word: w.to_string() });
+                let rule = if noun != 1.0 || self.head_noun(&toks, i).is_some() {
+                    "magnitude with an axis noun"
+                } else if lex.is_spatial(w) {
+                    "spatial word (height)"
+                } else {
+                    "magnitude word"
+                };
+                r.signals.push(Signal { q, direction, comparative, word: w.to_string(), rule: rule.into() });
                 continue;
             }
             if let Some(pole) = lex.verb(w) {
-                let (negated, _) = self.negation_before(&toks, i);
+                let negated = self.negation_before(&toks, i) != Negation::None;
                 let direction = if negated { -pole.polarity } else { pole.polarity };
                 let strength = if negated { 0.35 } else { pole.strength };
                 r.verbs.push(Signal {
@@ -412,11 +661,33 @@ impl BuiltinReasoner {
                     direction,
                     comparative: false,
                     word: w.to_string(),
+                    rule: "intensity verb".into(),
+                });
+                continue;
+            }
+            if let Some(rel) = lex.change_verb(w) {
+                // "tighten it a bit", "relax the pressure", "harden your grip": a change from
+                // the current style, turned around by an inverse axis noun or a negation.
+                let noun = match self.head_noun(&toks, i) {
+                    Some((n, j)) if j > i => {
+                        consumed[j] = true;
+                        n
+                    }
+                    _ => 1.0,
+                };
+                let negated = self.negation_before(&toks, i) != Negation::None;
+                let direction = rel.pole.polarity * noun * if negated { -1.0 } else { 1.0 };
+                r.signals.push(Signal {
+                    q: q_of(direction, 0.6),
+                    direction,
+                    comparative: true,
+                    word: w.to_string(),
+                    rule: format!("change verb, {}", rel.describe()),
                 });
                 continue;
             }
             if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {
-                let (negated, _) = self.negation_before(&toks, i);
+                let negated = self.negation_before(&toks, i) != Negation::None;
                 let direction = if negated { -dir } else { *dir };
                 let strength = if negated { 0.35 } else { 0.8 * self.degree_before(&toks, i) };
                 r.signals.push(Signal {
@@ -424,6 +695,7 @@ impl BuiltinReasoner {
                     direction,
                     comparative: false,
                     word: w.to_string(),
+                    rule: "word of one end label".into(),
                 });
             }
         }
@@ -501,12 +773,22 @@ impl Reasoner for BuiltinReasoner {
         };
         let r = self.read(prompt, &self.label_words(ctx, high_at_max));
         let to_z = |q: f64| to_z(q);
-        let unchanged = |why: String| Decision {
+        let unchanged = |why: String, rule: &str| Decision {
             z: ctx.current(),
             kind: DecisionKind::Unchanged,
             explanation: why,
             error: None,
             position: None,
+            rule: Some(rule.to_string()),
+        };
+        let rules = |signals: &[&Signal]| {
+            let mut out: Vec<&str> = Vec::new();
+            for s in signals {
+                if !out.contains(&s.rule.as_str()) {
+                    out.push(&s.rule);
+                }
+            }
+            Some(out.join("; "))
         };
 
         let directional: Vec<&Signal> = r.signals.iter().filter(|s| s.direction != 0.0).collect();
@@ -542,6 +824,7 @@ impl Reasoner for BuiltinReasoner {
                 ),
                 error: None,
                 position: None,
+                rule: Some("comparative measured from the middle (\"than normal\")".into()),
             };
         }
 
@@ -555,20 +838,24 @@ impl Reasoner for BuiltinReasoner {
                         explanation: format!("repeated the last step ({step:+.4} in z)"),
                         error: None,
                         position: None,
+                        rule: Some("repeat the last step".into()),
                     };
                 }
             }
             if r.unchanged {
-                return unchanged("asked to keep the current style".into());
+                return unchanged("asked to keep the current style".into(), "keep");
             }
-            return unchanged(format!("found no style words in \"{}\"; kept the current style", prompt.trim()));
+            return self.similarity_fallback(ctx, prompt, high_at_max, &to_q, &to_z);
         }
 
         if relative {
             let used: Vec<&Signal> = if comparatives.is_empty() { directional.clone() } else { comparatives.clone() };
             let sum: f64 = used.iter().map(|s| s.direction).sum();
             if sum == 0.0 {
-                return unchanged("the prompt asks for both more and less intensity; kept the current style".into());
+                return unchanged(
+                    "the prompt asks for both more and less intensity; kept the current style".into(),
+                    "contradiction",
+                );
             }
             let direction = sum.signum();
             let (step, size) = match (r.small, r.large) {
@@ -593,6 +880,7 @@ impl Reasoner for BuiltinReasoner {
                 ),
                 error: None,
                 position: None,
+                rule: rules(&used),
             };
         }
 
@@ -608,6 +896,7 @@ impl Reasoner for BuiltinReasoner {
             ),
             error: None,
             position: None,
+            rule: rules(&r.signals.iter().collect::<Vec<_>>()),
         }
     }
 }

@@ -50,6 +50,9 @@ pub struct Decision {
     /// [`Conversation::ask`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position: Option<f64>,
+    /// Which rule of the reasoner decided (the built-in reasoner names one for every decision).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rule: Option<String>,
 }
 
 /// One exchange of a conversation.
@@ -190,6 +193,7 @@ impl StyleContext {
             explanation: format!("kept the previous style because the reasoner failed: {error}"),
             error: Some(error),
             position: None,
+            rule: None,
         }
     }
 

@@ -15,7 +15,7 @@ pub mod corpus;
 pub mod lexicon;
 pub mod openai;
 
-pub use builtin::BuiltinReasoner;
+pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;
 pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
 pub use corpus::{AbsolutePrompt, Labels, PromptLine, RelativePrompt};

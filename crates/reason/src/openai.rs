@@ -287,7 +287,7 @@ pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String
         return Err(format!("z = {z} is outside the range [{:.4}, {:.4}]", ctx.z_min, ctx.z_max));
     }
     let z = if kind == DecisionKind::Unchanged { ctx.current() } else { z };
-    Ok(Decision { z, kind, explanation, error: None, position: None })
+    Ok(Decision { z, kind, explanation, error: None, position: None, rule: None })
 }
 
 /// Accepts an answer wrapped in a Markdown code fence, as some local servers send.

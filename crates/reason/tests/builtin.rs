@@ -199,6 +199,7 @@ fn conversation_validates_foreign_answers() {
                 explanation: String::new(),
                 error: None,
                 position: None,
+                rule: None,
             }
         }
     }
@@ -214,6 +215,7 @@ fn conversation_validates_foreign_answers() {
                 explanation: String::new(),
                 error: None,
                 position: None,
+                rule: None,
             }
         }
     }

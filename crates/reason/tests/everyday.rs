@@ -1,0 +1,182 @@
+//! Everyday phrasings outside the hand-written word lists: the prompts people used that the
+//! reasoner once ignored or turned the wrong way, and the generalisation set generated from
+//! WordNet's own relations of every pole word (`prompts/generalisation.jsonl`,
+//! `scripts/wordnet_poles.py --generalisation`) in the corpus's frames.
+
+use reason::{BuiltinReasoner, DecisionKind, Embedder, Labels, Reasoner, StyleContext};
+
+/// The context `eval` builds for a task: the labels of the two extreme demonstrated styles, the
+/// intense end at z_max or at z_min.
+fn context(task: &str, intense_at_max: bool) -> StyleContext {
+    let labels = Labels::builtin();
+    let (lo, hi) = match task {
+        "wipe" => (0.15, 0.05), // height: high = gentle
+        _ => (0.0, 1.0),        // tightness
+    };
+    let label = |s: f64| labels.first_for_style(task, s, 1e-6).expect("a label").to_string();
+    let (gentle, intense) = (label(lo), label(hi));
+    let ctx = if intense_at_max {
+        StyleContext::new(task, -1.0, 1.0, gentle, intense)
+    } else {
+        StyleContext::new(task, -1.0, 1.0, intense, gentle)
+    };
+    ctx.expect("context").with_previous(Some(0.0))
+}
+
+/// Intensity change of a decision from the middle (positive: more intense).
+fn moved(ctx: &StyleContext, z: f64, intense_at_max: bool) -> f64 {
+    let p = (z - ctx.z_min) / ctx.range() - 0.5;
+    if intense_at_max {
+        p
+    } else {
+        -p
+    }
+}
+
+#[test]
+fn everyday_requests_move_the_way_a_person_means() {
+    // (prompt, tasks, +1 more intense / -1 less, relative?)
+    let cases: &[(&str, &[&str], f64, bool)] = &[
+        ("tighten it a bit", &["fold", "wipe"], 1.0, true),
+        ("slacken it", &["fold"], -1.0, true),
+        ("relax the cloth", &["fold"], -1.0, true),
+        ("relax the pressure", &["wipe"], -1.0, true),
+        ("back off", &["wipe"], -1.0, true),
+        ("dial it back a notch", &["wipe"], -1.0, true),
+        ("harden your grip on the table", &["wipe"], 1.0, false),
+        ("crank it up", &["wipe"], 1.0, true),
+        ("not so hard", &["wipe"], -1.0, true),
+        ("not as tight", &["fold"], -1.0, true),
+        ("less firmly than that", &["wipe"], -1.0, true),
+        ("ease up a little", &["wipe"], -1.0, true),
+        ("turn it down", &["wipe"], -1.0, true),
+        ("turn the pressure up a bit", &["wipe"], 1.0, true),
+        ("loosen it up", &["fold"], -1.0, true),
+        ("let up on the pressure", &["wipe"], -1.0, true),
+    ];
+    let r = BuiltinReasoner::default();
+    for &(prompt, tasks, want, relative) in cases {
+        for &task in tasks {
+            for intense_at_max in [true, false] {
+                let ctx = context(task, intense_at_max);
+                let d = r.decide(&ctx, prompt);
+                let m = moved(&ctx, d.z, intense_at_max);
+                assert!(
+                    m * want > 0.0,
+                    "{task} \"{prompt}\": moved {m:+.3}, wanted {want:+}: {} [{:?}]",
+                    d.explanation,
+                    d.rule
+                );
+                if relative {
+                    assert_eq!(d.kind, DecisionKind::Relative, "{task} \"{prompt}\": {}", d.explanation);
+                    assert!(m.abs() <= 0.36, "{task} \"{prompt}\" is a step, not a jump: {m:+.3}");
+                }
+                assert!(d.rule.is_some(), "every decision names its rule");
+            }
+        }
+    }
+    // "not too hard" stays an absolute, moderate request on the firm side.
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "not too hard");
+        assert_eq!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
+        let m = moved(&ctx, d.z, intense_at_max);
+        assert!(m > 0.0 && m < 0.25, "{m}: {}", d.explanation);
+    }
+    // Literal height is still height: "move up" in wiping is lighter.
+    let ctx = context("wipe", true);
+    let d = r.decide(&ctx, "move the cloth up a bit");
+    assert!(moved(&ctx, d.z, true) < 0.0, "{}", d.explanation);
+}
+
+/// A toy embedder: bag-of-words vectors over a fixed vocabulary (no model), in which "grandma"
+/// sits with the firm label's words; enough to check the fallback's rule: a clear margin steps
+/// toward the closer label, an unclear one keeps the style.
+struct Toy;
+impl Embedder for Toy {
+    fn embed(&self, text: &str) -> Result<Vec<f32>, String> {
+        let dims: [&[&str]; 3] = [&["grandma", "hard", "scrubbing"], &["feather", "touch"], &["wipe"]];
+        let t = text.to_lowercase();
+        Ok(dims.iter().map(|ws| ws.iter().filter(|w| t.contains(*w)).count() as f32).chain([0.1]).collect())
+    }
+    fn name(&self) -> String {
+        "toy".into()
+    }
+}
+
+#[test]
+fn prompts_with_no_known_word_fall_back_to_text_similarity_or_say_what_was_not_understood() {
+    let r = BuiltinReasoner::default().with_fallback(std::sync::Arc::new(Toy));
+    let ctx = StyleContext::new("wipe", 0.0, 1.0, "feather touch", "hard scrubbing").unwrap().with_previous(Some(0.5));
+    // "grandma" is no word of the lexicon's; the toy embedding puts it next to the firm label.
+    let d = r.decide(&ctx, "the way grandma does it");
+    assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+    assert!(d.z > 0.5, "{}", d.explanation);
+    assert_eq!(d.rule.as_deref(), Some("text similarity to the end labels"));
+    let d = r.decide(&ctx, "qwerty zxcv");
+    assert_eq!(d.kind, DecisionKind::Unchanged);
+    assert!(d.explanation.contains("qwerty zxcv") && d.explanation.contains("about as close"), "{}", d.explanation);
+    // Without an embedder the same prompt is unchanged, and says so.
+    let d = BuiltinReasoner::default().decide(&ctx, "the way grandma does it");
+    assert_eq!(d.kind, DecisionKind::Unchanged);
+    assert!(d.explanation.contains("found no style words"), "{}", d.explanation);
+}
+
+#[derive(serde::Deserialize)]
+struct Generated {
+    prompt: String,
+    task: String,
+    word: String,
+    #[serde(default)]
+    direction: Option<String>,
+    #[serde(default)]
+    end: Option<String>,
+}
+
+#[test]
+fn generalisation_set_from_wordnet_relations() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../prompts/generalisation.jsonl"))
+        .expect("prompts/generalisation.jsonl (scripts/wordnet_poles.py --generalisation)");
+    let lines: Vec<Generated> = text.lines().map(|l| serde_json::from_str(l).expect("a line")).collect();
+    assert!(lines.len() > 1000, "{} prompts", lines.len());
+    let r = BuiltinReasoner::default();
+    let (mut rel, mut right, mut unchanged, mut abs, mut abs_err) = (0usize, 0usize, Vec::new(), 0usize, 0.0f64);
+    let mut wrong = Vec::new();
+    for g in &lines {
+        for intense_at_max in [true, false] {
+            let ctx = context(&g.task, intense_at_max);
+            let d = r.decide(&ctx, &g.prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            if d.kind == DecisionKind::Unchanged {
+                unchanged.push(format!("{} ({})", g.prompt, g.word));
+            }
+            if let Some(dir) = &g.direction {
+                rel += 1;
+                let want = if dir == "up" { 1.0 } else { -1.0 };
+                if m * want > 0.0 {
+                    right += 1;
+                } else {
+                    wrong.push(format!("{}: {} [{}]", g.task, g.prompt, d.explanation));
+                }
+            }
+            if let Some(end) = &g.end {
+                abs += 1;
+                abs_err += (m + 0.5 - if end == "high" { 1.0 } else { 0.0 }).abs();
+            }
+        }
+    }
+    let rate = right as f64 / rel as f64;
+    let mean_abs = abs_err / abs.max(1) as f64;
+    println!(
+        "generalisation set: {} prompts; relative right {:.1} % of {rel}; absolute ('as … as possible') mean error {:.1} % of the range over {abs}; unchanged {}",
+        lines.len(),
+        rate * 100.0,
+        mean_abs * 100.0,
+        unchanged.len()
+    );
+    for w in wrong.iter().take(25) {
+        println!("  wrong: {w}");
+    }
+    assert!(unchanged.is_empty(), "unchanged: {:?}", &unchanged[..unchanged.len().min(20)]);
+    assert!(rate >= 0.95, "relative prompts right in direction: {:.1} %", rate * 100.0);
+}
