@@ -1,6 +1,7 @@
 //! `tacstyle`, the command-line front end: argument parsing, progress bars, logging and the wiring
 //! between the crates. It holds no domain logic of its own.
 
+mod bench;
 mod language;
 mod reproduce;
 mod sweep;
@@ -199,6 +200,13 @@ enum BenchWhat {
         #[arg(long)]
         text_encoder: Option<PathBuf>,
         #[arg(long, default_value_t = 5)]
+        reps: usize,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Start-up and per-prompt decision time of the built-in reasoner.
+    Reason {
+        #[arg(long, default_value_t = 20)]
         reps: usize,
         #[arg(long)]
         json: bool,
@@ -551,6 +559,7 @@ fn run(command: Command) -> Result<()> {
             set_threads(1)?;
             bench_text(text_encoder.as_deref(), reps, json)
         }
+        Command::Bench { what: BenchWhat::Reason { reps, json } } => bench::bench_reason(reps, json),
         Command::Bench { what: BenchWhat::Train { json, preset, reps, control_only } } => {
             set_threads(1)?;
             bench_train(&preset, json, reps, control_only)

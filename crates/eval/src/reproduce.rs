@@ -70,33 +70,42 @@ impl Method {
     /// The evaluations of one trained model. Ours is evaluated as the paper uses it (linear in
     /// z) and on its calibrated axis; the baselines also as the "Relative Baseline".
     pub fn variants(self) -> Vec<Variant> {
-        let v = |key: String, display: String, file: &'static str, args: &[&str], relative_only: bool| Variant {
+        let v = |key: String, display: String, file: &'static str, args: &[&str], prompts: VariantPrompts| Variant {
             key,
             display,
             file,
             args: args.iter().map(|a| a.to_string()).collect(),
-            relative_only,
+            relative_only: prompts == VariantPrompts::Relative,
+            prompts,
         };
+        use VariantPrompts::{Experiment, Labels, Relative};
         match self {
             Self::Ours | Self::OursLambda(_) => vec![
-                v(self.key(), self.display(), "eval.json", &["--calibration", "none"], false),
+                v(self.key(), self.display(), "eval.json", &["--calibration", "none"], Experiment),
                 v(
                     format!("{}-calibrated", self.key()),
                     format!("{} (calibrated)", self.display()),
                     "eval-calibrated.json",
                     &["--calibration", "auto"],
-                    false,
+                    Experiment,
                 ),
             ],
-            Self::OursP => vec![v(self.key(), self.display(), "eval.json", &["--calibration", "none"], false)],
-            Self::Baseline(_) => vec![
-                v(self.key(), self.display(), "eval.json", &[], false),
+            Self::OursP => vec![v(self.key(), self.display(), "eval.json", &["--calibration", "none"], Experiment)],
+            Self::Baseline(k) => vec![
+                v(self.key(), self.display(), "eval.json", &[], Experiment),
                 v(
                     format!("relative-{}", self.key()),
                     format!("Relative {}", self.display()),
                     "eval-relative-baseline.json",
                     &["--relative-baseline"],
-                    true,
+                    Relative,
+                ),
+                v(
+                    format!("{}-own-labels", self.key()),
+                    format!("{}, its training labels as prompts", self.display()),
+                    "eval-own-labels.json",
+                    &[],
+                    Labels(k),
                 ),
             ],
         }
@@ -114,6 +123,30 @@ pub struct Variant {
     /// Extra `tacstyle eval` arguments.
     pub args: Vec<String>,
     pub relative_only: bool,
+    pub prompts: VariantPrompts,
+}
+
+/// Which prompt file a variant is evaluated on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VariantPrompts {
+    /// The experiment's prompts (`prompts-<task>.jsonl`).
+    Experiment,
+    /// Its relative sequences only.
+    Relative,
+    /// The preference labels of the k labelled styles, each as an absolute prompt for its own
+    /// style (`prompts-<task>-labels-<k>.jsonl`): a baseline's training labels, so that the
+    /// encoder's weakness and the distance of new phrasings can be told apart.
+    Labels(usize),
+}
+
+impl VariantPrompts {
+    pub fn file(self, out: &Path, task: &str) -> PathBuf {
+        match self {
+            Self::Experiment => out.join(format!("prompts-{task}.jsonl")),
+            Self::Relative => out.join(format!("prompts-{task}-relative.jsonl")),
+            Self::Labels(k) => out.join(format!("prompts-{task}-labels-{k}.jsonl")),
+        }
+    }
 }
 
 /// What a job does.
@@ -274,7 +307,6 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
     let mut jobs: Vec<Job> = Vec::new();
     let path = |p: &Path| p.display().to_string();
     for task in &opts.tasks {
-        let prompts = opts.out.join(format!("prompts-{task}.jsonl"));
         let methods = opts.methods_for(task)?;
         for seed in 0..opts.seeds_for(task) {
             let dir = seed_dir(&opts.out, task, seed);
@@ -315,11 +347,7 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                 });
                 for v in m.variants() {
                     let out = ck.join(v.file);
-                    let prompts = if v.relative_only {
-                        opts.out.join(format!("prompts-{task}-relative.jsonl"))
-                    } else {
-                        prompts.clone()
-                    };
+                    let prompts = v.prompts.file(&opts.out, task);
                     let mut args = vec![
                         "eval".into(),
                         "--checkpoint".into(),
@@ -359,6 +387,23 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
         let relative: String = text.lines().filter(|l| l.contains("\"start\"")).map(|l| format!("{l}\n")).collect();
         let p = opts.out.join(format!("prompts-{task}-relative.jsonl"));
         model::checkpoint::write_atomic(&p, relative.as_bytes())?;
+        let styles: Vec<f64> = match task.as_str() {
+            "wipe" => sim::WipeDemoConfig::default().heights,
+            "fold" => sim::FoldDemoConfig::default().levels,
+            other => return Err(EvalError::Unsupported(format!("unknown task {other}"))),
+        };
+        let labels = reason::Labels::builtin();
+        for m in opts.methods_for(task)? {
+            let Method::Baseline(k) = m else { continue };
+            let mut text = String::new();
+            for s in crate::baseline::labelled_styles(&styles, k)? {
+                for label in labels.for_style(task, s, 1e-6) {
+                    let line = serde_json::json!({"task": task, "prompt": label, "target": s});
+                    text.push_str(&format!("{line}\n"));
+                }
+            }
+            model::checkpoint::write_atomic(&VariantPrompts::Labels(k).file(&opts.out, task), text.as_bytes())?;
+        }
     }
     Ok(())
 }
@@ -1011,8 +1056,8 @@ mod tests {
         };
         let jobs = plan(&opts).unwrap();
         // Per seed: demonstrations, 5 trainings, 5 evaluations, Ours calibrated, 3
-        // relative-baseline evaluations.
-        assert_eq!(jobs.len(), 2 * 15);
+        // relative-baseline and 3 own-label evaluations.
+        assert_eq!(jobs.len(), 2 * 18);
         for (i, j) in jobs.iter().enumerate() {
             assert!(j.deps.iter().all(|&d| d < i), "{}", j.name);
             assert!(!j.is_done());

@@ -185,6 +185,17 @@ mod tests {
         assert!(labels.first_for_style("wipe", 0.05, 1e-3).is_some());
         assert!(labels.first_for_style("wipe", 0.15, 1e-3).is_some());
         assert!(labels.first_for_style("fold", 1.0, 1e-3).is_some());
+        // One label of its own for every demonstration (6 per wiping height, 5 per fold level).
+        for (task, styles, per) in
+            [("wipe", &[0.05, 0.075, 0.1, 0.125, 0.15][..], 6), ("fold", &[0.0, 0.5, 1.0][..], 5)]
+        {
+            for &s in styles {
+                let mut v = labels.for_style(task, s, 1e-6);
+                v.sort();
+                v.dedup();
+                assert!(v.len() >= per, "{task} {s}: {v:?}");
+            }
+        }
         for (text, task, targets) in [(BUILTIN_WIPE_PROMPTS, "wipe", 7), (BUILTIN_FOLD_PROMPTS, "fold", 5)] {
             let lines = parse_prompts(text, task).expect("prompts");
             let mut per_target = std::collections::BTreeMap::<i64, usize>::new();
