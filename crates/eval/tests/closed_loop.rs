@@ -40,3 +40,18 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
         assert!(right >= 0.95, "{choice:?}: relative steps in the right direction: {:.1} %", right * 100.0);
     }
 }
+
+#[test]
+fn a_seed_whose_firm_end_once_turned_back_is_monotone() {
+    // Training seed 1 on the demonstrations of seed 11 (default preset): with a constant learning
+    // rate its 7-point sweep went 0.1607 0.1321 0.1172 0.0896 0.0624 0.0459 0.0637 m, turning
+    // back at the firm end; the cosine schedule settles it.
+    let demos = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default());
+    let recs = demos.generate(&sim::WipeSceneConfig::default(), 11, |_, _| {}).unwrap();
+    let (_tmp, mut runner) = common::train_default_seed(&recs, 11, 1);
+    let mut env = eval::env_for("wipe", 0.0).unwrap();
+    let opts = eval::sweep::SweepOptions { points: 7, seed: 0, check_calibration: false };
+    let s = eval::sweep::sweep(&mut runner, env.as_mut(), &opts).unwrap();
+    let styles: Vec<Option<f64>> = s.points.iter().map(|p| p.achieved_style).collect();
+    assert!(s.shape.monotone, "{styles:?}: {}", eval::sweep::describe_shape(&s.shape));
+}

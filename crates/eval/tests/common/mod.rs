@@ -6,15 +6,20 @@ use model::{Method, PolicyRunner, Preset, TrainOptions};
 /// Writes `recs` as a dataset and trains `ours` (seed 0) on it; the folder lives as long as the
 /// returned guard.
 pub fn train_default(recs: &[sim::Recording]) -> (tempfile::TempDir, PolicyRunner) {
+    train_default_seed(recs, 0, 0)
+}
+
+/// As `train_default`, with the dataset's seed and the training seed.
+pub fn train_default_seed(recs: &[sim::Recording], data_seed: u64, seed: u64) -> (tempfile::TempDir, PolicyRunner) {
     // One compute thread, as `tacstyle train` uses: the trained weights are then bit-reproducible.
     let _ = rayon::ThreadPoolBuilder::new().num_threads(1).build_global();
     let tmp = tempfile::tempdir().unwrap();
-    let ds = data::dataset_from_recordings(recs, 0).unwrap();
+    let ds = data::dataset_from_recordings(recs, data_seed).unwrap();
     let dir = tmp.path().join("demos");
     ds.write(&dir, false).unwrap();
     let ck = tmp.path().join("ours");
     let preset = Preset::load("default").unwrap();
-    model::train(&ds, &dir, &preset, &TrainOptions::new(Method::Ours, 0), &ck, |_| {}).unwrap();
+    model::train(&ds, &dir, &preset, &TrainOptions::new(Method::Ours, seed), &ck, |_| {}).unwrap();
     let runner = PolicyRunner::load(&ck).unwrap();
     (tmp, runner)
 }
