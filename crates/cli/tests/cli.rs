@@ -235,6 +235,8 @@ fn ask_chat_and_eval_end_to_end() {
     let saved: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
     assert_eq!(v, saved);
     assert_eq!(v["skipped_other_task"], 1);
+    assert!(v["sweep"]["monotone"].is_boolean(), "eval reports the checkpoint's sweep: {}", v["sweep"]);
+    assert!(v["calibration"].as_str().is_some_and(|c| c.starts_with("cumulative")), "{}", v["calibration"]);
     assert_eq!(v["absolute"].as_array().unwrap().len(), 2);
     assert_eq!(v["relative"][0]["steps"].as_array().unwrap().len(), 2);
     for key in ["mean_abs_error", "mean_abs_error_fraction", "relative_right_direction_fraction"] {

@@ -186,6 +186,9 @@ pub struct EvalReport {
     /// How reasoners placed styles on the axis: `none` (linear in z) or the calibration's method.
     #[serde(default)]
     pub calibration: String,
+    /// The shape of the checkpoint's z → style map (`sweep.json`), when it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<crate::sweep::MapShape>,
     pub prompts_absolute: usize,
     pub prompts_relative: usize,
     pub skipped_other_task: usize,
@@ -427,6 +430,8 @@ pub fn evaluate(
             },
             Conditioner::Text { .. } => "none".into(),
         },
+        // A damaged sweep.json does not stop an evaluation; it is then left out.
+        sweep: crate::sweep::load(&meta.dir).ok().flatten().map(|s| s.shape),
         prompts_absolute: absolute.len(),
         prompts_relative: relative.len(),
         skipped_other_task: skipped,
@@ -476,6 +481,13 @@ pub fn format_table(report: &EvalReport) -> String {
             r.steps.len()
         ));
     }
+    if let Some(shape) = &report.sweep {
+        out.push_str(&format!("z → style sweep of the checkpoint: {}\n", crate::sweep::describe_shape(shape)));
+    }
+    out.push_str(&format!(
+        "axis: {}\n",
+        if report.calibration == "none" { "linear in z" } else { &report.calibration }
+    ));
     let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.1} %", v * 100.0));
     out.push_str(&format!(
         "mean |error| {} {unit} ({} of the style range); relative steps in the right direction: {}; skipped (other task): {}\n",

@@ -150,8 +150,11 @@ pub fn map_shape(positions: &[f64], styles: &[Option<f64>]) -> MapShape {
     }
 }
 
+/// A rollout's normalised (state, tactile) per frame.
+type Trajectory = Vec<(Vec<f32>, Vec<f32>)>;
+
 /// Normalised per-frame state and tactile of a rollout.
-fn normalised(meta: &model::CheckpointMeta, frames: &[Frame]) -> Vec<(Vec<f32>, Vec<f32>)> {
+fn normalised(meta: &model::CheckpointMeta, frames: &[Frame]) -> Trajectory {
     let n = &meta.normalization;
     frames.iter().map(|f| (n.state_f64(&f.state), n.tactile_f64(&f.tactile))).collect()
 }
@@ -177,7 +180,7 @@ fn roll(
     position: f64,
     seed: u64,
     previous: Option<&[(Vec<f32>, Vec<f32>)]>,
-) -> Result<(SweepPoint, Vec<(Vec<f32>, Vec<f32>)>), EvalError> {
+) -> Result<(SweepPoint, Trajectory), EvalError> {
     let r = rollout(runner, env, &[z], seed, true)?;
     let traj = normalised(&runner.meta, &r.frames);
     let (state_distance, tactile_distance) = previous.map_or((0.0, 0.0), |p| distances(p, &traj));
@@ -239,12 +242,12 @@ pub fn sweep(
         )));
     }
     let (z_min, z_max) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
-    if !(z_max > z_min) {
+    if z_max.partial_cmp(&z_min) != Some(std::cmp::Ordering::Greater) {
         return Err(EvalError::Unsupported(format!("the latent range [{z_min}, {z_max}] is empty")));
     }
     let n = opts.points;
     let mut points = Vec::with_capacity(n);
-    let mut prev: Option<Vec<(Vec<f32>, Vec<f32>)>> = None;
+    let mut prev: Option<Trajectory> = None;
     for k in 0..n {
         let position = k as f64 / (n - 1) as f64;
         // The ends exactly, in between the even grid.
@@ -260,7 +263,7 @@ pub fn sweep(
         let c = reason::Calibration::new(calibration.z.clone(), calibration.position.clone())
             .map_err(|e| EvalError::Unsupported(e.to_string()))?;
         let mut cal = Vec::with_capacity(n);
-        let mut prev: Option<Vec<(Vec<f32>, Vec<f32>)>> = None;
+        let mut prev: Option<Trajectory> = None;
         for &position in &positions {
             let (p, traj) = roll(runner, env, c.z_at(position), position, opts.seed, prev.as_deref())?;
             prev = Some(traj);
@@ -334,6 +337,37 @@ pub fn describe_shape(m: &MapShape) -> String {
     )
 }
 
+/// Stores `sweep` in the checkpoint folder `dir`: `sweep.json`, and its calibration in
+/// `latents.json` (both written atomically; `latents.json` last, so a checkpoint never has a
+/// calibration without the sweep it came from).
+pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
+    use model::checkpoint::{read_json, write_json, LATENTS_FILE, SWEEP_FILE};
+    let mut latents: model::Latents = read_json(&dir.join(LATENTS_FILE))?;
+    if latents.z_min != sweep.z_min || latents.z_max != sweep.z_max {
+        return Err(EvalError::Unsupported(format!(
+            "{}: the sweep spans [{}, {}], latents.json [{}, {}]",
+            dir.display(),
+            sweep.z_min,
+            sweep.z_max,
+            latents.z_min,
+            latents.z_max
+        )));
+    }
+    write_json(&dir.join(SWEEP_FILE), sweep)?;
+    latents.calibration = Some(sweep.calibration.clone());
+    write_json(&dir.join(LATENTS_FILE), &latents)?;
+    Ok(())
+}
+
+/// The checkpoint's `sweep.json`, if it has one.
+pub fn load(dir: &std::path::Path) -> Result<Option<Sweep>, EvalError> {
+    let p = dir.join(model::checkpoint::SWEEP_FILE);
+    if !p.is_file() {
+        return Ok(None);
+    }
+    Ok(Some(model::checkpoint::read_json(&p)?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -384,35 +418,4 @@ mod tests {
         let flat = calibration_from(&pts(&[0.0, 0.0, 0.0]), "test");
         assert_eq!(flat.position, vec![0.0, 0.5, 1.0]);
     }
-}
-
-/// Stores `sweep` in the checkpoint folder `dir`: `sweep.json`, and its calibration in
-/// `latents.json` (both written atomically; `latents.json` last, so a checkpoint never has a
-/// calibration without the sweep it came from).
-pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
-    use model::checkpoint::{read_json, write_json, LATENTS_FILE, SWEEP_FILE};
-    let mut latents: model::Latents = read_json(&dir.join(LATENTS_FILE))?;
-    if latents.z_min != sweep.z_min || latents.z_max != sweep.z_max {
-        return Err(EvalError::Unsupported(format!(
-            "{}: the sweep spans [{}, {}], latents.json [{}, {}]",
-            dir.display(),
-            sweep.z_min,
-            sweep.z_max,
-            latents.z_min,
-            latents.z_max
-        )));
-    }
-    write_json(&dir.join(SWEEP_FILE), sweep)?;
-    latents.calibration = Some(sweep.calibration.clone());
-    write_json(&dir.join(LATENTS_FILE), &latents)?;
-    Ok(())
-}
-
-/// The checkpoint's `sweep.json`, if it has one.
-pub fn load(dir: &std::path::Path) -> Result<Option<Sweep>, EvalError> {
-    let p = dir.join(model::checkpoint::SWEEP_FILE);
-    if !p.is_file() {
-        return Ok(None);
-    }
-    Ok(Some(model::checkpoint::read_json(&p)?))
 }

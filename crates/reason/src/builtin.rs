@@ -316,10 +316,14 @@ impl BuiltinReasoner {
     fn phrasal(&self, toks: &[String], i: usize) -> Option<(f64, usize, String)> {
         let lex = &self.lexicon;
         let w = toks[i].as_str();
+        // Intensity verbs ("press down", "push down") keep their own reading: the particle is
+        // literal there.
+        if lex.verb(w).is_some() {
+            return None;
+        }
         let own = lex
             .change_verb(w)
             .map(|r| (r.pole.polarity, r.describe()))
-            .or_else(|| lex.verb(w).map(|p| (p.polarity, "intensity verb".to_string())))
             .or_else(|| lex.magnitude(w).filter(|_| !lex.is_spatial(w)).map(|m| (m, "magnitude verb".to_string())));
         let retreat = lex.is_retreat_verb(w);
         let control = lex.is_control_verb(w);
@@ -327,8 +331,8 @@ impl BuiltinReasoner {
             return None;
         }
         let mut noun = 1.0;
-        for j in i + 1..toks.len().min(i + 6) {
-            let t = toks[j].as_str();
+        for (j, t) in toks.iter().enumerate().skip(i + 1).take(5) {
+            let t = t.as_str();
             if t == CLAUSE {
                 return None;
             }

@@ -14,9 +14,24 @@ use crate::ReasonError;
 /// A strictly increasing map between the position along the style axis (`position`, from 0 to
 /// 1) and the policy's z (`z`, from z_min to z_max), linear between the knots.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Knots")]
 pub struct Calibration {
     z: Vec<f64>,
     position: Vec<f64>,
+}
+
+/// A calibration as written, checked by [`Calibration::new`] when read.
+#[derive(Deserialize)]
+struct Knots {
+    z: Vec<f64>,
+    position: Vec<f64>,
+}
+
+impl TryFrom<Knots> for Calibration {
+    type Error = ReasonError;
+    fn try_from(k: Knots) -> Result<Self, ReasonError> {
+        Calibration::new(k.z, k.position)
+    }
 }
 
 fn strictly_increasing(v: &[f64]) -> bool {
@@ -113,6 +128,9 @@ mod tests {
 
     #[test]
     fn bad_knots_are_refused() {
+        assert!(serde_json::from_str::<Calibration>(r#"{"z": [], "position": []}"#).is_err());
+        let ok: Calibration = serde_json::from_str(r#"{"z": [0, 1], "position": [0, 2]}"#).unwrap();
+        assert_eq!(ok.z_at(0.5), 0.5);
         assert!(Calibration::new(vec![0.0], vec![0.0]).is_err());
         assert!(Calibration::new(vec![0.0, 1.0], vec![0.0]).is_err());
         assert!(Calibration::new(vec![0.0, 0.0], vec![0.0, 1.0]).is_err());
