@@ -88,16 +88,20 @@ fn tiny_demos(tmp: &std::path::Path, heights: &str) -> std::path::PathBuf {
 /// the commands.
 fn tiny_checkpoint(tmp: &std::path::Path) -> std::path::PathBuf {
     let ds = tiny_demos(tmp, "[0.05, 0.15]");
-    let ck = tmp.join("ck");
+    train_tiny(&ds, &tmp.join("ck"))
+}
+
+/// `ours` for 3 epochs with a 3-point sweep on `ds`, into `ck`.
+fn train_tiny(ds: &std::path::Path, ck: &std::path::Path) -> std::path::PathBuf {
     let run = tacstyle()
         .args(["train", "--epochs", "3", "--sweep-points", "3", "--data"])
-        .arg(&ds)
+        .arg(ds)
         .arg("--out")
-        .arg(&ck)
+        .arg(ck)
         .output()
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    ck
+    ck.to_path_buf()
 }
 
 #[test]
@@ -423,15 +427,7 @@ fn the_fold_task_runs_end_to_end() {
     assert!(tight["mean_measured_style"].as_f64().unwrap() > 0.8, "{tight}");
     assert!(tight["tactile_summary"].as_f64().unwrap() > loose["tactile_summary"].as_f64().unwrap(), "{v}");
 
-    let ck = tmp.path().join("ck");
-    let run = tacstyle()
-        .args(["train", "--epochs", "3", "--sweep-points", "3", "--data"])
-        .arg(&ds)
-        .arg("--out")
-        .arg(&ck)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let ck = train_tiny(&ds, &tmp.path().join("ck"));
     let run = tacstyle().args(["rollout", "--z", "0.0", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let r: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();

@@ -43,6 +43,36 @@ macro_rules! on_both {
     }};
 }
 
+/// The finite values' range widened by `pad` of its width on each side (`fallback` when empty
+/// or flat).
+fn padded_range(values: impl Iterator<Item = f64>, pad: f64, fallback: (f64, f64)) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo.is_finite() && hi > lo {
+        (lo - pad * (hi - lo), hi + pad * (hi - lo))
+    } else {
+        fallback
+    }
+}
+
+/// The legend box every figure with several series draws.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    font_size: u32,
+) -> Result<(), EvalError> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_size))
+        .draw()
+        .map_err(err)
+}
+
 /// One bar of the style-error figure.
 #[derive(Clone, Debug)]
 pub struct Bar {
@@ -163,13 +193,7 @@ pub fn relative(stem: &Path, title: &str, y_label: &str, curves: &[Curve]) -> Re
                 )
                 .map_err(err)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut chart, 15)?;
     })
 }
 
@@ -190,20 +214,8 @@ pub fn scatter(
     y_label: &str,
     points: &[Point],
 ) -> Result<Vec<PathBuf>, EvalError> {
-    let range = |f: &dyn Fn(&Point) -> f64| {
-        let (lo, hi) = points
-            .iter()
-            .map(f)
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-        if lo.is_finite() && hi > lo {
-            (lo - 0.08 * (hi - lo), hi + 0.08 * (hi - lo))
-        } else {
-            (-1.0, 1.0)
-        }
-    };
-    let (x0, x1) = range(&|p| p.x);
-    let (y0, y1) = range(&|p| p.y);
+    let (x0, x1) = padded_range(points.iter().map(|p| p.x), 0.08, (-1.0, 1.0));
+    let (y0, y1) = padded_range(points.iter().map(|p| p.y), 0.08, (-1.0, 1.0));
     let mut groups: Vec<String> = Vec::new();
     for p in points {
         if !groups.contains(&p.group) {
@@ -233,13 +245,7 @@ pub fn scatter(
                 .label(g.clone())
                 .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut chart, 14)?;
     })
 }
 
@@ -347,16 +353,8 @@ pub fn lines(
 ) -> Result<Vec<PathBuf>, EvalError> {
     let all: Vec<(f64, f64)> =
         lines.iter().flat_map(|l| l.points.iter().copied()).filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
-    let span = |v: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        if lo.is_finite() && hi > lo {
-            (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
-        } else {
-            (0.0, 1.0)
-        }
-    };
-    let (x0, x1) = span(&mut all.iter().map(|p| p.0));
-    let (y0, y1) = span(&mut all.iter().map(|p| p.1));
+    let (x0, x1) = padded_range(all.iter().map(|p| p.0), 0.05, (0.0, 1.0));
+    let (y0, y1) = padded_range(all.iter().map(|p| p.1), 0.05, (0.0, 1.0));
     on_both!(stem, |root| {
         root.fill(&WHITE).map_err(err)?;
         let mut chart = ChartBuilder::on(&root)
@@ -378,12 +376,6 @@ pub fn lines(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(err)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut chart, 14)?;
     })
 }

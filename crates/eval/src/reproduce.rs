@@ -887,9 +887,9 @@ fn lambda_figure(
     let key = |l: f64| Method::OursLambda(l).key();
     let mut files = figures::lines(
         &fig_dir.join(format!("lambda_{task}")),
-        &format!("{task}: style error against λ (λ = 0 drawn one decade left)"),
+        &format!("{task}: error, linearity and monotone seeds against λ (λ = 0 one decade left)"),
         "log10 λ (paper units)",
-        "style error (fraction of the range)",
+        "fraction (of the style range; of the seeds)",
         &[
             line("linear z", &|l| find(key(l)).map(|m| m.mean_abs_error_fraction.mean)),
             line("calibrated", &|l| find(format!("{}-calibrated", key(l))).map(|m| m.mean_abs_error_fraction.mean)),
