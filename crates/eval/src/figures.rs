@@ -55,6 +55,30 @@ fn padded_range(values: impl Iterator<Item = f64>, pad: f64, fallback: (f64, f64
     }
 }
 
+/// A white figure with a title and a mesh with axis labels over x × y.
+fn xy_chart<'a, DB: DrawingBackend + 'a>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    EvalError,
+> {
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    chart.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
+    Ok(chart)
+}
+
 /// The legend box every figure with several series draws.
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<
@@ -223,15 +247,7 @@ pub fn scatter(
         }
     }
     on_both!(stem, |root| {
-        root.fill(&WHITE).map_err(err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(err)?;
-        chart.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
+        let mut chart = xy_chart(&root, title, x_label, y_label, x0..x1, y0..y1)?;
         for (i, g) in groups.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             chart
@@ -356,15 +372,7 @@ pub fn lines(
     let (x0, x1) = padded_range(all.iter().map(|p| p.0), 0.05, (0.0, 1.0));
     let (y0, y1) = padded_range(all.iter().map(|p| p.1), 0.05, (0.0, 1.0));
     on_both!(stem, |root| {
-        root.fill(&WHITE).map_err(err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(err)?;
-        chart.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
+        let mut chart = xy_chart(&root, title, x_label, y_label, x0..x1, y0..y1)?;
         for (i, l) in lines.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             let pts: Vec<(f64, f64)> =
