@@ -9,12 +9,17 @@ pub struct LazyTextEncoder {
     dir: Option<PathBuf>,
     // `TextEncoder` holds burn tensors; the lock keeps the embedder `Sync` whatever they are.
     encoder: OnceLock<Result<Mutex<text::TextEncoder>, String>>,
+    /// Embeddings already made (the two end labels are asked for at every fallback); bounded.
+    cache: Mutex<std::collections::HashMap<String, Vec<f32>>>,
 }
+
+/// Texts whose embeddings are kept.
+const CACHE_LIMIT: usize = 256;
 
 impl LazyTextEncoder {
     /// `dir` as `--text-encoder` takes it (`None`: `$TACSTYLE_TEXT_ENCODER` or the fetched default).
     pub fn new(dir: Option<PathBuf>) -> Self {
-        Self { dir, encoder: OnceLock::new() }
+        Self { dir, encoder: OnceLock::new(), cache: Mutex::new(std::collections::HashMap::new()) }
     }
 
     fn get(&self) -> Result<&Mutex<text::TextEncoder>, String> {
@@ -30,9 +35,16 @@ impl LazyTextEncoder {
 
 impl reason::Embedder for LazyTextEncoder {
     fn embed(&self, text: &str) -> Result<Vec<f32>, String> {
+        if let Some(e) = self.cache.lock().unwrap_or_else(|e| e.into_inner()).get(text) {
+            return Ok(e.clone());
+        }
         let enc = self.get()?;
-        let enc = enc.lock().unwrap_or_else(|e| e.into_inner());
-        enc.embed(text).map_err(|e| e.to_string())
+        let e = enc.lock().unwrap_or_else(|e| e.into_inner()).embed(text).map_err(|e| e.to_string())?;
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if cache.len() < CACHE_LIMIT {
+            cache.insert(text.to_string(), e.clone());
+        }
+        Ok(e)
     }
 
     fn name(&self) -> String {

@@ -295,9 +295,14 @@ pub fn seed_dir(out: &Path, task: &str, seed: usize) -> PathBuf {
 
 /// The demonstrated styles of a task (for the method list).
 pub fn task_styles(task: &str) -> Result<usize, EvalError> {
+    Ok(task_style_values(task)?.len())
+}
+
+/// The demonstrated style values of a task's default demonstrator.
+pub fn task_style_values(task: &str) -> Result<Vec<f64>, EvalError> {
     match task {
-        "wipe" => Ok(sim::WipeDemoConfig::default().heights.len()),
-        "fold" => Ok(sim::FoldDemoConfig::default().levels.len()),
+        "wipe" => Ok(sim::WipeDemoConfig::default().heights),
+        "fold" => Ok(sim::FoldDemoConfig::default().levels),
         other => Err(EvalError::Unsupported(format!("unknown task {other}"))),
     }
 }
@@ -387,11 +392,7 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
         let relative: String = text.lines().filter(|l| l.contains("\"start\"")).map(|l| format!("{l}\n")).collect();
         let p = opts.out.join(format!("prompts-{task}-relative.jsonl"));
         model::checkpoint::write_atomic(&p, relative.as_bytes())?;
-        let styles: Vec<f64> = match task.as_str() {
-            "wipe" => sim::WipeDemoConfig::default().heights,
-            "fold" => sim::FoldDemoConfig::default().levels,
-            other => return Err(EvalError::Unsupported(format!("unknown task {other}"))),
-        };
+        let styles = task_style_values(task)?;
         let labels = reason::Labels::builtin();
         for m in opts.methods_for(task)? {
             let Method::Baseline(k) = m else { continue };
