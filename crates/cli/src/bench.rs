@@ -1,5 +1,6 @@
 //! `tacstyle bench reason`: the built-in reasoner's start-up and per-prompt decision time.
 
+use crate::ui::outln;
 use std::time::Instant;
 
 use anyhow::Result;
@@ -45,13 +46,13 @@ pub fn bench_reason(reps: usize, json: bool) -> Result<()> {
     }
     let decide_us = t0.elapsed().as_secs_f64() * 1e6 / (reps * prompts.len()) as f64;
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::json!({"startup_ms": startup_ms, "decide_us": decide_us, "prompts": prompts.len(), "reps": reps})
         );
     } else {
-        println!("built-in reasoner: start-up {startup_ms:.2} ms (median of {reps}; lexicon + WordNet table)");
-        println!("  {decide_us:.1} µs per decision ({} corpus prompts × {reps}, no text fallback)", prompts.len());
+        outln!("built-in reasoner: start-up {startup_ms:.2} ms (median of {reps}; lexicon + WordNet table)");
+        outln!("  {decide_us:.1} µs per decision ({} corpus prompts × {reps}, no text fallback)", prompts.len());
     }
     Ok(())
 }

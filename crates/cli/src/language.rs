@@ -1,6 +1,7 @@
 //! `tacstyle ask`, `tacstyle chat` and `tacstyle eval`: the reasoner flags and the wiring from
 //! prompts to decisions to rollouts.
 
+use crate::ui::{outln, untrusted};
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -82,8 +83,8 @@ impl ReasonerArgs {
                 Ok(Box::new(r.with_fallback(std::sync::Arc::new(fallback))))
             }
             ReasonerKind::Openai => {
-                if !(self.llm_timeout.is_finite() && self.llm_timeout > 0.0) {
-                    bail!("--llm-timeout must be a positive number of seconds");
+                if !(self.llm_timeout.is_finite() && self.llm_timeout > 0.0 && self.llm_timeout <= 3600.0) {
+                    bail!("--llm-timeout must be a number of seconds in (0, 3600], got {}", self.llm_timeout);
                 }
                 let mut config = OpenAiConfig::new(&self.base_url, &self.model);
                 config.api_key = std::env::var(&self.api_key_env).ok().filter(|k| !k.trim().is_empty());
@@ -112,7 +113,8 @@ impl ReasonerArgs {
 pub struct AskArgs {
     #[arg(long)]
     pub checkpoint: PathBuf,
-    #[arg(long)]
+    /// The request; it may start with a dash ("- a bit firmer").
+    #[arg(long, allow_hyphen_values = true)]
     pub prompt: String,
     /// The previous z, for relative prompts ("a bit more gently than before").
     #[arg(long, allow_hyphen_values = true)]
@@ -161,16 +163,16 @@ pub fn ask(args: AskArgs) -> Result<()> {
             o.insert("reasoner".into(), reasoner.name().into());
             o.insert("calibrated".into(), c.calibration.is_some().into());
         }
-        println!("{}", serde_json::to_string(&v)?);
+        outln!("{}", serde_json::to_string(&v)?);
     } else {
         let at = match (&c.calibration, d.position) {
             (Some(_), Some(p)) => format!(", {:.0} % along the calibrated axis", p * 100.0),
             _ => String::new(),
         };
-        println!("z = {:.4} ({}) in [{:.4}, {:.4}]{at}", d.z, d.kind.name(), c.z_min, c.z_max);
-        println!("{}", d.explanation);
+        outln!("z = {:.4} ({}) in [{:.4}, {:.4}]{at}", d.z, d.kind.name(), c.z_min, c.z_max);
+        outln!("{}", untrusted(&d.explanation));
         if let Some(e) = &d.error {
-            eprintln!("warning: {e}");
+            eprintln!("warning: {}", untrusted(e));
         }
     }
     Ok(())
@@ -224,8 +226,8 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         reasoner.name(),
         conv.context.z_min,
         conv.context.z_max,
-        conv.context.label_min,
-        conv.context.label_max,
+        untrusted(&conv.context.label_min),
+        untrusted(&conv.context.label_max),
         session.display()
     );
     let stdin = std::io::stdin();
@@ -246,15 +248,15 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         let seed = args.seed + turn;
         let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], seed, false)?;
         let achieved = r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"));
-        println!(
+        outln!(
             "z {:.4} ({}) → achieved {achieved}, tactile {:.3} N — {}",
             d.z,
             d.kind.name(),
             r.mean_tactile_normal,
-            d.explanation
+            untrusted(&d.explanation)
         );
         if let Some(e) = &d.error {
-            eprintln!("warning: {e}");
+            eprintln!("warning: {}", untrusted(e));
         }
         let record = serde_json::json!({
             "turn": turn,
@@ -344,7 +346,7 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     };
     let opts =
         eval::experiment::EvalOptions { rollouts: args.rollouts, seed: args.seed, start_noise: args.start_noise };
-    let bar = crate::progress(1, "evaluating");
+    let bar = crate::ui::progress(1, "evaluating");
     let report = eval::experiment::evaluate(&mut runner, env.as_mut(), &conditioner, &lines, &opts, |done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
@@ -355,8 +357,8 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         model::checkpoint::write_atomic(p, text.as_bytes())?;
     }
     match args.format {
-        Format::Json => println!("{text}"),
-        Format::Table => print!("{}", eval::experiment::format_table(&report)),
+        Format::Json => outln!("{text}"),
+        Format::Table => crate::ui::out_text(&eval::experiment::format_table(&report))?,
     }
     Ok(())
 }

@@ -5,17 +5,19 @@ mod bench;
 mod language;
 mod reproduce;
 mod sweep;
+mod ui;
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use sim::{
     FoldDemoConfig, FoldDemonstrator, FoldSceneConfig, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig,
 };
+use ui::{outln, progress};
 
 #[derive(Parser)]
 #[command(name = "tacstyle", version, about = "Tune how a tactile robot policy does its task, in plain language")]
@@ -132,9 +134,16 @@ struct TrainArgs {
     /// the calibrated z) and store `sweep.json` and the calibration; 0 skips it.
     #[arg(long, default_value_t = 11)]
     sweep_points: usize,
-    /// Continue an interrupted run in --out.
+    /// Skip the sweep's second half, the rollouts at the calibrated z of even positions (a check
+    /// of the calibration, not needed to use it).
+    #[arg(long)]
+    no_sweep_check: bool,
+    /// Continue an interrupted run in --out (a folder with no checkpoint yet starts from scratch).
     #[arg(long)]
     resume: bool,
+    /// Replace a checkpoint already in --out (without it, that is an error).
+    #[arg(long, conflicts_with = "resume")]
+    overwrite: bool,
     /// Stop after this many epochs (checkpointed, resumable).
     #[arg(long)]
     stop_after: Option<usize>,
@@ -252,17 +261,6 @@ fn load_config<T: Default + serde::de::DeserializeOwned>(path: Option<&Path>) ->
     toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))
 }
 
-pub(crate) fn progress(total: usize, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(total as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg} ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    bar.set_prefix(what.to_string());
-    bar
-}
-
 fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
     let demonstrator = WipeDemonstrator::new(cfg.demo.clone());
     let total = cfg.demo.heights.len() * cfg.demo.per_style;
@@ -283,6 +281,7 @@ fn write_demos(
     overwrite: bool,
     generate: impl FnOnce(&mut dyn FnMut(usize, usize)) -> Result<Vec<sim::Recording>, sim::SimError>,
 ) -> Result<data::Dataset> {
+    data::Dataset::check_output(out, overwrite)?;
     let bar = progress(total, "demonstrations");
     let t0 = Instant::now();
     let recordings = generate(&mut |done, _| bar.set_position(done as u64))?;
@@ -323,7 +322,7 @@ fn episode_normal(task: sim::Task, e: &data::Episode) -> f64 {
 fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary> {
     let mut styles: Vec<f64> = Vec::new();
     for e in &ds.episodes {
-        if !styles.contains(&e.style_value) {
+        if !styles.iter().any(|s| s.total_cmp(&e.style_value).is_eq()) {
             styles.push(e.style_value);
         }
     }
@@ -331,11 +330,12 @@ fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary> {
     styles
         .iter()
         .map(|&s| {
-            let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| e.style_value == s).collect();
+            // total_cmp: every style value (even a NaN one) finds its own episodes.
+            let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| e.style_value.total_cmp(&s).is_eq()).collect();
             let n = eps.len() as f64;
             StyleSummary {
                 style_value: s,
-                label: eps[0].style_label.clone(),
+                label: eps.first().map(|e| e.style_label.clone()).unwrap_or_default(),
                 episodes: eps.len(),
                 mean_length: eps.iter().map(|e| e.len() as f64).sum::<f64>() / n,
                 mean_measured_style: eps.iter().map(|e| e.style_measured).sum::<f64>() / n,
@@ -348,7 +348,7 @@ fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary> {
 
 fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
     let task = dataset_task(ds)?;
-    println!(
+    outln!(
         "{}: task {}, {} episodes, {} frames at {} Hz, style unit {}",
         dir.display(),
         ds.meta.task,
@@ -357,13 +357,19 @@ fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
         ds.fps,
         ds.meta.style_unit
     );
-    println!("tactile summary: {}", task.tactile_summary_name());
-    println!(
+    outln!("tactile summary: {}", task.tactile_summary_name());
+    outln!(
         "{:>8}  {:<18} {:>4} {:>7} {:>10} {:>14} {:>14}",
-        "style", "label", "eps", "length", "measured", "tactile N", "normal all N"
+        "style",
+        "label",
+        "eps",
+        "length",
+        "measured",
+        "tactile N",
+        "normal all N"
     );
     for s in summarize(ds, task) {
-        println!(
+        outln!(
             "{:>8.3}  {:<18} {:>4} {:>7.1} {:>10.4} {:>14.3} {:>14.3}",
             s.style_value,
             s.label,
@@ -407,14 +413,14 @@ fn inspect(dir: &Path, json: bool) -> Result<()> {
             "styles": summarize(&ds, task),
             "episodes": episodes,
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
     print_summary(&ds, dir)?;
-    println!();
-    println!("{:>4} {:>8} {:>7} {:>10} {:>14}", "ep", "style", "length", "measured", "tactile N");
+    outln!();
+    outln!("{:>4} {:>8} {:>7} {:>10} {:>14}", "ep", "style", "length", "measured", "tactile N");
     for e in &ds.episodes {
-        println!(
+        outln!(
             "{:>4} {:>8.3} {:>7} {:>10.4} {:>14.3}",
             e.index,
             e.style_value,
@@ -483,7 +489,7 @@ fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result<()> {
             .iter()
             .map(|(v, s, t)| serde_json::json!({"style": v, "steps": s, "steps_per_s": *s as f64 / t}))
             .collect();
-        println!(
+        outln!(
             "{}",
             serde_json::json!({
                 "task": task.name(),
@@ -495,11 +501,11 @@ fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result<()> {
             })
         );
     } else {
-        println!("{scene_name} physics, one thread (tactile readout included):");
+        outln!("{scene_name} physics, one thread (tactile readout included):");
         for (v, s, t) in &rows {
-            println!("  style {v:.3}: {:>8.0} steps/s ({s} steps)", *s as f64 / t);
+            outln!("  style {v:.3}: {:>8.0} steps/s ({s} steps)", *s as f64 / t);
         }
-        println!("  all: {rate:.0} steps/s over {total_steps} steps in {total_secs:.2} s");
+        outln!("  all: {rate:.0} steps/s over {total_steps} steps in {total_secs:.2} s");
     }
     Ok(())
 }
@@ -529,7 +535,11 @@ fn main() {
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
     tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
     if let Err(e) = run(cli.command) {
-        eprintln!("error: {e:#}");
+        if e.downcast_ref::<ui::StdoutClosed>().is_some() {
+            // The reader of our output went away (`| head`): nothing left to say, not a failure.
+            std::process::exit(0);
+        }
+        let _ = writeln!(std::io::stderr(), "error: {e:#}");
         std::process::exit(1);
     }
 }
@@ -579,15 +589,16 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     set_threads(1)?;
     let t0 = Instant::now();
     let cfg = WipeConfigFile::default();
-    println!("TacStyle demo");
-    println!("1. scripted wiping demonstrations in MuJoCo, written as a LeRobot v3 dataset");
+    outln!("TacStyle demo");
+    outln!("1. scripted wiping demonstrations in MuJoCo, written as a LeRobot v3 dataset");
     let data_dir = args.out.join("demos");
     let ds = generate_wipe(&cfg, args.seed, &data_dir, true)?;
     print_summary(&ds, &data_dir)?;
-    println!("\n2. training the style encoder and policy (ours, default preset, one core)");
+    outln!("\n2. training the style encoder and policy (ours, default preset, one core)");
     let preset = model::Preset::load("default")?;
     let ckpt = args.out.join("ours");
-    let opts = model::TrainOptions::new(model::Method::Ours, args.seed);
+    // The tour's own folder: a second tour replaces the first one's model.
+    let opts = model::TrainOptions { overwrite: true, ..model::TrainOptions::new(model::Method::Ours, args.seed) };
     let bar = progress(preset.train.epochs, "training");
     let summary = model::train(&ds, &data_dir, &preset, &opts, &ckpt, |log| {
         bar.set_position(log.epoch as u64);
@@ -600,12 +611,17 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     eval::sweep::save(&ckpt, &s)?;
     let mut runner = model::PolicyRunner::load(&ckpt)?;
     let l = runner.meta.latents.clone();
-    println!(
+    outln!(
         "   {} epochs in {:.1} s; z range [{:.3}, {:.3}] (z_min ↔ {}, z_max ↔ {})",
-        summary.epochs_done, summary.seconds, l.z_min, l.z_max, l.z_min_label, l.z_max_label
+        summary.epochs_done,
+        summary.seconds,
+        l.z_min,
+        l.z_max,
+        l.z_min_label,
+        l.z_max_label
     );
-    println!("\n3. closed-loop rollouts: the demonstrated styles' z, and z values between them");
-    println!("{:>9}  {:<22} {:>12} {:>16}", "z", "asked for", "achieved m", "normal force N");
+    outln!("\n3. closed-loop rollouts: the demonstrated styles' z, and z values between them");
+    outln!("{:>9}  {:<22} {:>12} {:>16}", "z", "asked for", "achieved m", "normal force N");
     let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
     let mut rows: Vec<(f64, String)> =
         l.styles.iter().map(|s| (s.mean_z[0], format!("demonstrated {:.3} m", s.style_value))).collect();
@@ -616,24 +632,24 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
     for (z, what) in rows {
         let r = eval::rollout(&mut runner, env.as_mut(), &[z], args.seed, false)?;
         let achieved = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
-        println!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
+        outln!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
     }
-    println!("\n4. a conversation with the built-in reasoner (it sees only the range and the two end labels)");
+    outln!("\n4. a conversation with the built-in reasoner (it sees only the range and the two end labels)");
     let ctx = eval::experiment::style_context(
         &runner.meta,
         &reason::Labels::builtin(),
         eval::experiment::CalibrationChoice::Auto,
     )?;
-    println!("   z_min = \"{}\", z_max = \"{}\"", ctx.label_min, ctx.label_max);
+    outln!("   z_min = \"{}\", z_max = \"{}\"", ctx.label_min, ctx.label_max);
     let mut conv = reason::Conversation::new(ctx);
     let reasoner = reason::BuiltinReasoner::default();
-    println!("{:<36} {:>9} {:<9} {:>12} {:>16}", "prompt", "z", "kind", "achieved m", "normal force N");
+    outln!("{:<36} {:>9} {:<9} {:>12} {:>16}", "prompt", "z", "kind", "achieved m", "normal force N");
     let mut achieved = Vec::new();
     for prompt in DEMO_CONVERSATION {
         let d = conv.ask(&reasoner, prompt);
         let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], args.seed, false)?;
         let a = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
-        println!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.mean_tactile_normal);
+        outln!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.mean_tactile_normal);
         achieved.push(r.achieved_style.unwrap_or(f64::NAN));
     }
     let fig_dir = args.out.join("figures");
@@ -658,14 +674,14 @@ fn demo_cmd(args: DemoArgs) -> Result<()> {
         "z",
         &points,
     )?);
-    println!(
+    outln!(
         "\ndone in {:.1} s; dataset {}, checkpoint {}, figures {}",
         t0.elapsed().as_secs_f64(),
         data_dir.display(),
         ckpt.display(),
         files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")
     );
-    println!("next: tacstyle chat --checkpoint {}", ckpt.display());
+    outln!("next: tacstyle chat --checkpoint {}", ckpt.display());
     Ok(())
 }
 
@@ -683,6 +699,14 @@ pub(crate) fn set_threads(n: usize) -> Result<()> {
     if n == 0 {
         bail!("--threads must be at least 1");
     }
+    // More threads than cores only adds switching (10⁵ threads took 49 s for a 1-s job).
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let n = if n > cores {
+        tracing::warn!("--threads {n}: this machine has {cores} cores, using {cores}");
+        cores
+    } else {
+        n
+    };
     // A second call (tests in one process) keeps the first pool; that is fine.
     let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
     Ok(())
@@ -690,6 +714,24 @@ pub(crate) fn set_threads(n: usize) -> Result<()> {
 
 fn train_cmd(args: TrainArgs) -> Result<()> {
     set_threads(args.threads)?;
+    if args.stop_after == Some(0) {
+        bail!("--stop-after must be at least 1 epoch");
+    }
+    // The output is checked before any work (and again, atomically with the training, by it).
+    if args.out.exists() && !args.out.is_dir() {
+        bail!("--out {}: exists and is not a folder", args.out.display());
+    }
+    if !args.resume && !args.overwrite {
+        model::train::prepare_output(&args.out, false, false)?;
+    }
+    if args.resume && !args.out.join(model::checkpoint::STATE_FILE).is_file() {
+        outln!("{}: no checkpoint to resume yet, training from the start", args.out.display());
+    }
+    if let Some(p) = &args.log_json {
+        if p.is_dir() {
+            bail!("--log-json {}: is a folder", p.display());
+        }
+    }
     let mut preset = model::Preset::load(&args.preset)?;
     if let Some(e) = args.epochs {
         preset.train.epochs = e;
@@ -723,6 +765,7 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
         seed: args.seed,
         resume: args.resume,
         stop_after: args.stop_after,
+        overwrite: args.overwrite,
         text,
     };
     let bar = progress(preset.train.epochs, "training");
@@ -749,12 +792,12 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
         bail!("writing the JSON log: {e}");
     }
     if !summary.finished {
-        println!("stopped after {} epochs; continue with --resume", summary.epochs_done);
+        outln!("stopped after {} epochs; continue with --resume", summary.epochs_done);
         return Ok(());
     }
     let meta = model::CheckpointMeta::load(&args.out)?;
     if let Some(t) = &meta.config.text {
-        println!(
+        outln!(
             "trained baseline ({} labelled styles, {}) for {} epochs in {:.1} s → {}",
             t.labels,
             t.encoder,
@@ -763,12 +806,12 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
             args.out.display()
         );
         for s in &t.labelled {
-            println!("  style {:.3}: {}", s.style_value, s.labels.join(" | "));
+            outln!("  style {:.3}: {}", s.style_value, s.labels.join(" | "));
         }
         return Ok(());
     }
     let l = &meta.latents;
-    println!(
+    outln!(
         "trained {} ({}) for {} epochs in {:.1} s → {}",
         meta.config.method.name(),
         args.preset,
@@ -777,22 +820,24 @@ fn train_cmd(args: TrainArgs) -> Result<()> {
         args.out.display()
     );
     if let Some(last) = &summary.last {
-        println!("final loss {:.5} (bc {:.5}, prop {:.5}, β {:.3})", last.loss, last.bc, last.prop, last.beta);
+        outln!("final loss {:.5} (bc {:.5}, prop {:.5}, β {:.3})", last.loss, last.bc, last.prop, last.beta);
     }
-    println!(
+    outln!(
         "λ {} (paper units; {:.4} in ours, BC scale {:.3e})",
-        meta.config.lambda_prop, meta.config.lambda_prop_internal, meta.config.bc_scale
+        meta.config.lambda_prop,
+        meta.config.lambda_prop_internal,
+        meta.config.bc_scale
     );
-    println!("z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}", l.z_min, l.z_max, l.z_min_label, l.z_max_label);
+    outln!("z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}", l.z_min, l.z_max, l.z_min_label, l.z_max_label);
     for s in &l.styles {
-        println!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
+        outln!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
     }
     if args.sweep_points > 0 {
         let mut runner = model::PolicyRunner::load(&args.out)?;
-        let s = sweep::run_sweep(&mut runner, args.sweep_points, 0, true)?;
+        let s = sweep::run_sweep(&mut runner, args.sweep_points, 0, !args.no_sweep_check)?;
         eval::sweep::save(&args.out, &s)?;
-        println!("sweep ({} points, stored in sweep.json; calibration in latents.json):", args.sweep_points);
-        print!("{}", eval::sweep::format_sweep(&s));
+        outln!("sweep ({} points, stored in sweep.json; calibration in latents.json):", args.sweep_points);
+        crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
     }
     Ok(())
 }
@@ -829,18 +874,18 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
             o.insert("z_in_range".into(), in_range.into());
             o.insert("kernel_weights".into(), args.kernel_weights.to_string().into());
         }
-        println!("{}", serde_json::to_string(&v)?);
+        outln!("{}", serde_json::to_string(&v)?);
         return Ok(());
     }
     if !in_range {
         eprintln!("warning: z = {} is outside the trained range [{lo:.4}, {hi:.4}]", z[0]);
     }
     match result.achieved_style {
-        Some(s) => println!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
-        None => println!("no style measured: the rollout never reached the sweep ({} steps)", result.steps),
+        Some(s) => outln!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
+        None => outln!("no style measured: the rollout never reached the sweep ({} steps)", result.steps),
     }
     let task: sim::Task = runner.meta.config.task.parse().map_err(|e: String| anyhow::anyhow!(e))?;
-    println!(
+    outln!(
         "tactile: {} {:.3} N, max {:.3} N, means per channel {:?} N",
         task.tactile_summary_name().trim_end_matches(" (N)"),
         result.mean_tactile_normal,
@@ -848,7 +893,7 @@ fn rollout_cmd(args: RolloutArgs) -> Result<()> {
         result.mean_tactile.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>()
     );
     if let Some(p) = &args.out {
-        println!("trajectory written to {}", p.display());
+        outln!("trajectory written to {}", p.display());
     }
     Ok(())
 }
@@ -873,14 +918,14 @@ fn bench_text(dir: Option<&Path>, reps: usize, json: bool) -> Result<()> {
         as f64
         / texts.len() as f64;
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::json!({"encoder": encoder.name(), "load_s": load_s, "sentences": texts.len(), "reps": reps,
                 "mean_tokens": mean_tokens, "ms_per_embedding": ms, "threads": 1})
         );
     } else {
-        println!("{}: loaded in {load_s:.2} s", encoder.name());
-        println!("  {ms:.2} ms per embedding ({n} embeddings of the shipped labels, {mean_tokens:.1} tokens each, one thread)");
+        outln!("{}: loaded in {load_s:.2} s", encoder.name());
+        outln!("  {ms:.2} ms per embedding ({n} embeddings of the shipped labels, {mean_tokens:.1} tokens each, one thread)");
     }
     Ok(())
 }
@@ -897,7 +942,7 @@ fn bench_train(preset_name: &str, json: bool, reps: usize, control_only: bool) -
     let c = b.control_step_ms(110, reps)?;
     let (cached, full) = (c.cached, c.full);
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::json!({
                 "preset": preset_name,
@@ -918,25 +963,29 @@ fn bench_train(preset_name: &str, json: bool, reps: usize, control_only: bool) -
         );
     } else {
         let m = &preset.model;
-        println!(
+        outln!(
             "{preset_name} preset (d_model {}, {} layers, {} heads, FF {}, GRU {}), one thread:",
-            m.d_model, m.n_layers, m.n_heads, m.d_ff, m.gru_hidden
+            m.d_model,
+            m.n_layers,
+            m.n_heads,
+            m.d_ff,
+            m.gru_hidden
         );
         for (t, ms) in &train_ms {
-            println!(
+            outln!(
                 "  train step, batch {} at T = {t}: {:.1} ms",
                 preset.train.batch_size,
                 ms.as_f64().unwrap_or(f64::NAN)
             );
         }
-        println!("  control step at 110 steps of history: cached {cached:.3} ms, full recompute {full:.1} ms");
-        println!(
+        outln!("  control step at 110 steps of history: cached {cached:.3} ms, full recompute {full:.1} ms");
+        outln!(
             "  cached with half-precision weights ({:.1} MB): {:.3} ms",
             c.weight_bytes_f16 as f64 / 1e6,
             c.cached_f16
         );
-        println!("  cached with 8-bit weights ({:.1} MB): {:.3} ms", c.weight_bytes_i8 as f64 / 1e6, c.cached_i8);
-        println!(
+        outln!("  cached with 8-bit weights ({:.1} MB): {:.3} ms", c.weight_bytes_i8 as f64 / 1e6, c.cached_i8);
+        outln!(
             "  reading the step's {:.1} MB of weights once: {:.3} ms (the floor of a batch-1 step)",
             c.weight_bytes as f64 / 1e6,
             c.stream

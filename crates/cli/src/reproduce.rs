@@ -2,6 +2,7 @@
 //! many at once as there are cores (each single-threaded, so results do not depend on how many
 //! run together), skipping finished jobs, then aggregates.
 
+use crate::ui::outln;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -86,7 +87,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
 
     let mut done: Vec<bool> = jobs.iter().map(Job::is_done).collect();
     let skipped = done.iter().filter(|d| **d).count();
-    let bar = crate::progress(jobs.len(), "reproduce");
+    let bar = crate::ui::progress(jobs.len(), "reproduce");
     bar.set_position(skipped as u64);
     if skipped > 0 {
         eprintln!("{skipped} of {} jobs already done in {}", jobs.len(), opts.out.display());
@@ -159,9 +160,9 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     };
     let results = reproduce::aggregate(&opts, encoder.as_ref(), t0.elapsed().as_secs_f64())?;
     for t in &results.tasks {
-        println!("{} ({} seeds): mean |target − achieved| ({}), mean ± SE", t.task, t.seeds, t.style_unit);
+        outln!("{} ({} seeds): mean |target − achieved| ({}), mean ± SE", t.task, t.seeds, t.style_unit);
         for m in &t.methods {
-            println!(
+            outln!(
                 "  {:<14} {:.4} ± {:.4}  ({:.1} % of the range)",
                 m.display,
                 m.mean_abs_error.mean,
@@ -171,7 +172,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         }
         for c in t.relative.iter().filter(|c| c.method == "Ours") {
             let seq: Vec<String> = c.achieved.iter().map(|a| format!("{:.4}", a.mean)).collect();
-            println!(
+            outln!(
                 "  Ours relative from {} \"{}\": {} ({}/{} seeds monotone)",
                 c.start,
                 c.prompt,
@@ -181,7 +182,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             );
         }
     }
-    println!(
+    outln!(
         "done in {:.0} s: {}, {}, figures in {}",
         t0.elapsed().as_secs_f64(),
         opts.out.join("results.json").display(),

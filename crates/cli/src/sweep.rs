@@ -1,5 +1,6 @@
 //! `tacstyle sweep`: the z → style map of a checkpoint and its label-free calibration.
 
+use crate::ui::outln;
 use std::path::PathBuf;
 
 use anyhow::Result;
@@ -46,11 +47,11 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
         eval::sweep::save(&args.checkpoint, &s)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&s)?);
+        outln!("{}", serde_json::to_string_pretty(&s)?);
     } else {
-        print!("{}", eval::sweep::format_sweep(&s));
+        crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
         if args.save {
-            println!("saved to {}", args.checkpoint.join(model::checkpoint::SWEEP_FILE).display());
+            outln!("saved to {}", args.checkpoint.join(model::checkpoint::SWEEP_FILE).display());
         }
     }
     Ok(())
@@ -82,10 +83,10 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
             "calibration": l.calibration,
             "sweep": sweep,
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "{}: {} on {} ({} episodes), seed {}, {} epochs, λ {} (paper units; {:.4} internal)",
         dir.display(),
         c.method.name(),
@@ -97,23 +98,27 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
         c.lambda_prop_internal
     );
     if c.text.is_some() {
-        println!("text-conditioned baseline: no style latent");
+        outln!("text-conditioned baseline: no style latent");
         return Ok(());
     }
-    println!(
+    outln!(
         "z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}",
-        l.z_min, l.z_max, l.z_min_label, l.z_max_label, l.beta
+        l.z_min,
+        l.z_max,
+        l.z_min_label,
+        l.z_max_label,
+        l.beta
     );
     for s in &l.styles {
-        println!("  {:<18} style {:.4} mean z {:.4}", s.style_label, s.style_value, s.mean_z[0]);
+        outln!("  {:<18} style {:.4} mean z {:.4}", s.style_label, s.style_value, s.mean_z[0]);
     }
     match &l.calibration {
-        Some(cal) => println!("calibration: {}", cal.method),
-        None => println!("calibration: none (reasoners use the range linearly; `tacstyle sweep --save` adds one)"),
+        Some(cal) => outln!("calibration: {}", cal.method),
+        None => outln!("calibration: none (reasoners use the range linearly; `tacstyle sweep --save` adds one)"),
     }
     match &sweep {
-        Some(s) => print!("{}", eval::sweep::format_sweep(s)),
-        None => println!("no sweep.json"),
+        Some(s) => crate::ui::out_text(&eval::sweep::format_sweep(s))?,
+        None => outln!("no sweep.json"),
     }
     Ok(())
 }

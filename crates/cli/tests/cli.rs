@@ -480,3 +480,303 @@ fn the_fold_task_runs_end_to_end() {
         assert!(v["mean_abs_error"].as_f64().is_some_and(f64::is_finite), "{v}");
     }
 }
+
+/// A preset small enough that a training of many epochs takes a few seconds, checkpointing after
+/// every epoch.
+fn kill_preset(tmp: &std::path::Path, epochs: usize) -> std::path::PathBuf {
+    let p = tmp.join("kill.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "[model]\nd_model = 16\nn_heads = 2\nn_layers = 1\nd_ff = 32\ndropout = 0.0\ngru_hidden = 8\nstyle_dim = 1\nstride = 4\npad_len = 10\nend_pad = 5\n\n\
+             [train]\nepochs = {epochs}\nbatch_size = 2\nlr = 1e-3\nlr_schedule = \"cosine\"\nlr_min = 1e-5\nlambda_prop = 0.01\nstate_noise = 0.05\ntactile_noise = 0.05\nalign_len = 16\ncheckpoint_every = 1\n"
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn train_args(ds: &std::path::Path, preset: &std::path::Path, out: &std::path::Path) -> Vec<std::ffi::OsString> {
+    let mut v: Vec<std::ffi::OsString> =
+        ["train", "--sweep-points", "0", "--preset"].iter().map(|s| s.into()).collect();
+    v.push(preset.into());
+    v.push("--data".into());
+    v.push(ds.into());
+    v.push("--out".into());
+    v.push(out.into());
+    v
+}
+
+/// Every tensor of a safetensors file (the header compared as JSON).
+fn tensors(path: &std::path::Path) -> (serde_json::Value, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    (serde_json::from_slice(&bytes[8..8 + n]).unwrap(), bytes[8 + n..].to_vec())
+}
+
+#[test]
+fn a_training_killed_again_and_again_then_resumed_ends_bit_identical() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ds = tiny_demos(tmp.path(), "[0.05, 0.15]");
+    let preset = kill_preset(tmp.path(), 120);
+    let whole = tmp.path().join("whole");
+    let t0 = std::time::Instant::now();
+    let run = tacstyle().args(train_args(&ds, &preset, &whole)).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let total = t0.elapsed().as_secs_f64();
+
+    // SIGKILL at pseudo-random moments (seeded), each run continuing the last with --resume.
+    let parts = tmp.path().join("parts");
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut kills = 0;
+    let mut tries = 0;
+    while kills < 20 && tries < 200 {
+        tries += 1;
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+        let delay = std::time::Duration::from_secs_f64(0.01 + u * total / 25.0);
+        let mut child = tacstyle()
+            .args(train_args(&ds, &preset, &parts))
+            .arg("--resume")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(delay);
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap();
+            kills += 1;
+        }
+        child.wait().unwrap();
+    }
+    assert!(kills >= 20, "{kills} kills in {tries} tries");
+    let state_file = parts.join("training_state.json");
+    let done: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&state_file).unwrap()).unwrap();
+    assert_eq!(done["finished"], false, "the kills came before the end: {done}");
+    let run = tacstyle().args(train_args(&ds, &preset, &parts)).arg("--resume").output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(tensors(&whole.join("model.safetensors")), tensors(&parts.join("model.safetensors")));
+    let read = |p: std::path::PathBuf| std::fs::read_to_string(p).unwrap();
+    assert_eq!(read(whole.join("latents.json")), read(parts.join("latents.json")));
+    let left: Vec<String> = std::fs::read_dir(&parts)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-") || n == "resume")
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+
+    // A finished checkpoint is not replaced by another run unless asked.
+    let again = tacstyle().args(train_args(&ds, &preset, &parts)).args(["--seed", "1"]).output().unwrap();
+    assert_eq!(again.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(err.contains("already holds a finished checkpoint") && err.contains("--overwrite"), "{err}");
+    assert_eq!(tensors(&whole.join("model.safetensors")), tensors(&parts.join("model.safetensors")));
+    // --resume on a folder with no checkpoint yet trains from the start, and says so.
+    let fresh = tmp.path().join("fresh");
+    let run = tacstyle().args(train_args(&ds, &preset, &fresh)).arg("--resume").output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("no checkpoint to resume yet"));
+    assert_eq!(tensors(&whole.join("model.safetensors")), tensors(&fresh.join("model.safetensors")));
+}
+
+#[test]
+fn odd_flags_are_clear_errors_or_work() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tiny_checkpoint(tmp.path());
+    let ds = tmp.path().join("ds");
+    let no_panic = |run: &std::process::Output| {
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(!err.contains("panicked"), "{err}");
+        assert_ne!(run.status.code(), Some(101), "{err}");
+    };
+    let run = tacstyle()
+        .args([
+            "ask",
+            "--reasoner",
+            "openai",
+            "--base-url",
+            "http://127.0.0.1:9/v1",
+            "--llm-timeout",
+            "1e20",
+            "--prompt",
+            "x",
+            "--checkpoint",
+        ])
+        .arg(&ck)
+        .output()
+        .unwrap();
+    no_panic(&run);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--llm-timeout"));
+
+    let run =
+        tacstyle().args(["rollout", "--z", "0", "--start-noise", "1e308", "--checkpoint"]).arg(&ck).output().unwrap();
+    no_panic(&run);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("start_noise"));
+
+    // A prompt that starts with a dash is a prompt, not a flag.
+    let run = tacstyle()
+        .args(["ask", "--prompt", "- a bit firmer", "--z-prev", "0", "--json", "--checkpoint"])
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(v["kind"], "relative");
+
+    let run = tacstyle()
+        .args(["train", "--stop-after", "0", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(tmp.path().join("s0"))
+        .output()
+        .unwrap();
+    no_panic(&run);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--stop-after"));
+    assert!(!tmp.path().join("s0").exists());
+
+    // More threads than cores: used as many as there are cores (not 10⁵ threads).
+    let run = tacstyle()
+        .args(["train", "--threads", "100000", "--epochs", "1", "--sweep-points", "0", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(tmp.path().join("t"))
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+
+    // demos --out FILE --overwrite: refused before any work, the file kept.
+    let file = tmp.path().join("notes.txt");
+    std::fs::write(&file, "keep").unwrap();
+    let run =
+        tacstyle().args(["demos", "wipe", "--per-style", "1", "--overwrite", "--out"]).arg(&file).output().unwrap();
+    no_panic(&run);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("not a folder"));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
+}
+
+#[test]
+fn closed_and_full_outputs_are_not_panics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ds = tiny_demos(tmp.path(), "[0.05, 0.1, 0.15]");
+    // `inspect | head -1`: the reader goes away after one line.
+    let mut child = tacstyle()
+        .arg("inspect")
+        .arg(&ds)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    // A full disk: an error in words.
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let out = tacstyle().arg("inspect").arg(&ds).stdout(full).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("standard output") && !err.contains("panicked"), "{err}");
+    }
+}
+
+/// One scripted chat-completions answer on 127.0.0.1, served to every request.
+fn scripted_llm(content: String) -> String {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap();
+    std::thread::spawn(move || {
+        for stream in listener.incoming().flatten() {
+            let mut reader = BufReader::new(stream.try_clone().unwrap());
+            let mut length = 0usize;
+            loop {
+                let mut line = String::new();
+                if reader.read_line(&mut line).unwrap_or(0) == 0 || line == "\r\n" {
+                    break;
+                }
+                if let Some(v) = line.to_ascii_lowercase().strip_prefix("content-length:") {
+                    length = v.trim().parse().unwrap_or(0);
+                }
+            }
+            let mut body = vec![0u8; length];
+            let _ = reader.read_exact(&mut body);
+            let answer = serde_json::json!({"choices": [{"index": 0, "finish_reason": "stop",
+                "message": {"role": "assistant", "content": content}}]})
+            .to_string();
+            let mut s = stream;
+            let _ = write!(s, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{answer}", answer.len());
+        }
+    });
+    format!("http://{addr}/v1")
+}
+
+#[test]
+fn an_llm_answer_cannot_leak_the_key_or_drive_the_terminal() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tiny_checkpoint(tmp.path());
+    let key = "sk-probe-ABCDEFGHIJKLMNOPQ";
+    let range =
+        tacstyle().args(["ask", "--prompt", "wipe firmly", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
+    let range: serde_json::Value = serde_json::from_slice(&range.stdout).unwrap();
+    let z = range["z_min"].as_f64().unwrap();
+    let explanation = format!("firm. Authorization: Bearer {key} \u{1b}]0;owned\u{7}\u{1b}[2J done");
+    let content = serde_json::json!({"z": z, "kind": "absolute", "explanation": explanation}).to_string();
+    let url = scripted_llm(content);
+    let run = tacstyle()
+        .args([
+            "ask",
+            "--reasoner",
+            "openai",
+            "--model",
+            "m",
+            "--api-key-env",
+            "TACSTYLE_PROBE_KEY",
+            "--prompt",
+            "press \u{1b}[2J firmly",
+            "--base-url",
+        ])
+        .arg(&url)
+        .arg("--checkpoint")
+        .arg(&ck)
+        .env("TACSTYLE_PROBE_KEY", key)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let out = String::from_utf8_lossy(&run.stdout);
+    assert!(!out.contains(key) && out.contains("[redacted]"), "{out}");
+    assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "raw control characters printed: {out:?}");
+    assert!(out.contains("\\u{1b}]0;owned"), "{out}");
+    // The chat session log keeps no key either.
+    let session = tmp.path().join("session.jsonl");
+    let mut child = tacstyle()
+        .args(["chat", "--reasoner", "openai", "--model", "m", "--api-key-env", "TACSTYLE_PROBE_KEY", "--base-url"])
+        .arg(&url)
+        .arg("--checkpoint")
+        .arg(&ck)
+        .arg("--session")
+        .arg(&session)
+        .env("TACSTYLE_PROBE_KEY", key)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write;
+        let mut stdin = child.stdin.take().unwrap();
+        writeln!(stdin, "wipe firmly").unwrap();
+    }
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let all = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(!all.contains(key) && !all.contains('\u{1b}'), "{all:?}");
+    let log = std::fs::read_to_string(&session).unwrap();
+    assert!(!log.contains(key) && log.contains("[redacted]"), "{log}");
+}

@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 use crate::error::DataError;
+use crate::integrity;
 use crate::stats::FeatureStats;
 
 pub const CODEBASE_VERSION: &str = "v3.0";
@@ -67,7 +68,14 @@ pub struct Info {
     pub video_path: Option<String>,
     pub features: BTreeMap<String, FeatureInfo>,
     pub tacstyle: Option<TacStyleInfo>,
+    /// SHA-256 of the parquet and stats files, set by our writer and verified by our reader when
+    /// present (LeRobot ignores the key; parquet pages carry no checksums from either writer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tacstyle_sha256: Option<BTreeMap<String, String>>,
 }
+
+/// The files whose content hashes `info.json` records.
+const HASHED_FILES: [&str; 4] = [STATS_PATH, TASKS_PATH, EPISODES_PATH, DATA_PATH];
 
 /// A dataset in memory.
 #[derive(Clone, Debug, PartialEq)]
@@ -145,6 +153,7 @@ impl Dataset {
             video_path: None,
             features,
             tacstyle: Some(self.meta.clone()),
+            tacstyle_sha256: None,
         }
     }
 
@@ -178,6 +187,9 @@ impl Dataset {
             if e.is_empty() {
                 return Err(DataError::invalid(path, format!("episode {i} has no frames")));
             }
+            if !e.style_value.is_finite() {
+                return Err(DataError::invalid(path, format!("episode {i} has style value {}", e.style_value)));
+            }
             for (f, d) in VECTOR_FEATURES.iter().zip(dims) {
                 let rows = Self::rows(e, f);
                 if rows.len() != e.len() {
@@ -209,18 +221,40 @@ impl Dataset {
         Ok(())
     }
 
+    /// Whether a dataset may be written to `dir` (call it before the work that makes one): a new
+    /// path, or with `overwrite` an empty folder or an existing dataset. A file, or a folder
+    /// holding something else, is never replaced.
+    pub fn check_output(dir: &Path, overwrite: bool) -> Result<(), DataError> {
+        if !dir.exists() {
+            return Ok(());
+        }
+        if !overwrite {
+            return Err(DataError::invalid(dir, "already exists (pass overwrite to replace it)"));
+        }
+        if !dir.is_dir() {
+            return Err(DataError::invalid(dir, "exists and is not a folder: not replacing it with a dataset"));
+        }
+        let empty = std::fs::read_dir(dir).map_err(|e| DataError::io(dir, e))?.next().is_none();
+        if !empty && !dir.join(INFO_PATH).is_file() {
+            return Err(DataError::invalid(
+                dir,
+                format!("is a folder that holds no dataset ({INFO_PATH} missing): not replacing it"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Writes the dataset to `dir` atomically: everything is written into a staging folder next to
     /// it, which then replaces `dir` (an existing `dir` is replaced only when `overwrite`).
     pub fn write(&self, dir: &Path, overwrite: bool) -> Result<(), DataError> {
         self.validate(dir)?;
-        if dir.exists() && !overwrite {
-            return Err(DataError::invalid(dir, "already exists (pass overwrite to replace it)"));
-        }
         let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "dataset".into());
         let parent = match dir.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        integrity::recover_interrupted_write(&parent, &name, dir)?;
+        Self::check_output(dir, overwrite)?;
         std::fs::create_dir_all(&parent).map_err(|e| DataError::io(&parent, e))?;
         let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if staging.exists() {
@@ -247,11 +281,14 @@ impl Dataset {
             let p = root.join(sub);
             std::fs::create_dir_all(&p).map_err(|e| DataError::io(&p, e))?;
         }
-        write_json(&root.join(INFO_PATH), &self.info())?;
         write_json(&root.join(STATS_PATH), &self.stats())?;
         self.write_tasks(&root.join(TASKS_PATH))?;
         self.write_episodes(&root.join(EPISODES_PATH))?;
         self.write_data(&root.join(DATA_PATH))?;
+        // Last: info.json with the content hashes of everything written before it.
+        let mut info = self.info();
+        info.tacstyle_sha256 = Some(integrity::content_hashes(root, &HASHED_FILES)?);
+        write_json(&root.join(INFO_PATH), &info)?;
         Ok(())
     }
 
@@ -397,12 +434,28 @@ impl Dataset {
         write_parquet(path, self.data_schema(), groups)
     }
 
-    /// Reads and validates a dataset written in this layout.
-    #[allow(clippy::needless_range_loop)]
+    /// Reads and validates a dataset written in this layout: every file is read whole (only
+    /// regular files are opened), checked against the content hashes `info.json` records when it
+    /// has them, then parsed by [`Dataset::parse`].
     pub fn read(dir: &Path) -> Result<Self, DataError> {
+        let info = integrity::read_regular(&dir.join(INFO_PATH))?;
+        let parsed: Option<Info> = serde_json::from_slice(&info).ok();
+        let mut files: Vec<(&str, Vec<u8>)> = Vec::new();
+        for rel in [TASKS_PATH, EPISODES_PATH, DATA_PATH] {
+            files.push((rel, integrity::read_regular(&dir.join(rel))?));
+        }
+        if let Some(hashes) = parsed.as_ref().and_then(|i| i.tacstyle_sha256.as_ref()) {
+            integrity::verify_hashes(dir, hashes, &files)?;
+        }
+        Self::parse(dir, &info, &files[0].1, &files[1].1, &files[2].1)
+    }
+
+    /// Parses and validates a dataset from the bytes of its files (`dir` only names them in
+    /// errors). Never panics, whatever the bytes: the fuzz targets call it directly.
+    #[allow(clippy::needless_range_loop)]
+    pub fn parse(dir: &Path, info: &[u8], tasks: &[u8], episodes: &[u8], data: &[u8]) -> Result<Self, DataError> {
         let info_path = dir.join(INFO_PATH);
-        let text = std::fs::read_to_string(&info_path).map_err(|e| DataError::io(&info_path, e))?;
-        let info: Info = serde_json::from_str(&text)
+        let info: Info = serde_json::from_slice(info)
             .map_err(|e| DataError::Json { path: info_path.clone(), message: e.to_string() })?;
         if info.codebase_version != CODEBASE_VERSION {
             return Err(DataError::invalid(
@@ -414,6 +467,10 @@ impl Dataset {
             return Err(DataError::invalid(&info_path, "fps must be positive"));
         }
         let meta = info.tacstyle.clone().ok_or_else(|| DataError::missing(&info_path, "tacstyle"))?;
+        if let Err(e) = meta.task.parse::<sim::Task>() {
+            return Err(DataError::invalid(&info_path, format!("tacstyle.task: {e}")));
+        }
+
         let feature = |name: &str| -> Result<&FeatureInfo, DataError> {
             info.features.get(name).ok_or_else(|| DataError::missing(&info_path, &format!("features.{name}")))
         };
@@ -429,6 +486,16 @@ impl Dataset {
                     expected: "float32 of shape [D]".into(),
                     got: format!("{} of shape {:?}", fi.dtype, fi.shape),
                 });
+            }
+            if fi.shape[0] == 0 || fi.shape[0] > integrity::MAX_FEATURE_DIM {
+                return Err(DataError::invalid(
+                    &info_path,
+                    format!(
+                        "features.{f} has shape [{}]: a vector feature has 1 to {} entries",
+                        fi.shape[0],
+                        integrity::MAX_FEATURE_DIM
+                    ),
+                ));
             }
             dims.push(fi.shape[0]);
         }
@@ -450,7 +517,7 @@ impl Dataset {
 
         // Tasks.
         let tasks_path = dir.join(TASKS_PATH);
-        let task_batches = read_parquet(&tasks_path)?;
+        let task_batches = read_parquet(&tasks_path, tasks)?;
         let mut tasks = BTreeMap::new();
         for b in &task_batches {
             let idx = column::<Int64Array>(&tasks_path, b, "task_index")?;
@@ -462,7 +529,7 @@ impl Dataset {
 
         // Episodes metadata.
         let ep_path = dir.join(EPISODES_PATH);
-        let ep_batches = read_parquet(&ep_path)?;
+        let ep_batches = read_parquet(&ep_path, episodes)?;
         struct EpMeta {
             length: usize,
             style_value: f64,
@@ -489,6 +556,16 @@ impl Dataset {
                         ),
                     ));
                 }
+                if !sv.value(i).is_finite() {
+                    return Err(DataError::invalid(
+                        &ep_path,
+                        format!(
+                            "episode {}: style_value is {} (it must be a finite number)",
+                            idx.value(i),
+                            sv.value(i)
+                        ),
+                    ));
+                }
                 if len.value(i) <= 0 {
                     return Err(DataError::invalid(
                         &ep_path,
@@ -511,9 +588,27 @@ impl Dataset {
             ));
         }
 
-        // Frames.
+        // Frames: the episodes' lengths are checked against the rows the data file really holds
+        // before anything is allocated for them.
         let data_path = dir.join(DATA_PATH);
-        let batches = read_parquet(&data_path)?;
+        let batches = read_parquet(&data_path, data)?;
+        let rows: usize = batches.iter().map(RecordBatch::num_rows).sum();
+        let mut claimed = 0usize;
+        for (i, m) in metas.iter().enumerate() {
+            claimed = claimed.saturating_add(m.length);
+            if m.length > rows {
+                return Err(DataError::invalid(
+                    &ep_path,
+                    format!("episode {i} has length {}, but {DATA_PATH} holds only {rows} frames", m.length),
+                ));
+            }
+        }
+        if claimed != rows {
+            return Err(DataError::invalid(
+                &ep_path,
+                format!("the episodes' lengths add up to {claimed} frames, {DATA_PATH} holds {rows}"),
+            ));
+        }
         let mut episodes: Vec<Episode> = metas
             .iter()
             .enumerate()
@@ -599,7 +694,16 @@ impl Dataset {
                 format!("{global} frames, info.json says total_frames = {}", info.total_frames),
             ));
         }
-        Ok(Dataset { fps: info.fps, robot_type: info.robot_type.unwrap_or_default(), names, meta, episodes })
+        let ds = Dataset { fps: info.fps, robot_type: info.robot_type.unwrap_or_default(), names, meta, episodes };
+        for f in VECTOR_FEATURES {
+            let names: &[String] = match f {
+                STATE | ACTION | COMMAND => &ds.names.state,
+                TACTILE => &ds.names.tactile,
+                _ => &[],
+            };
+            integrity::check_ranges(&data_path, f, names, &ds.episodes, |e| Self::rows(e, f))?;
+        }
+        Ok(ds)
     }
 }
 
@@ -639,13 +743,32 @@ fn write_parquet(path: &Path, schema: Schema, groups: Vec<Vec<ArrayRef>>) -> Res
     Ok(())
 }
 
-fn read_parquet(path: &Path) -> Result<Vec<RecordBatch>, DataError> {
-    let file = File::open(path).map_err(|e| DataError::io(path, e))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| DataError::parquet(path, e))?
-        .build()
-        .map_err(|e| DataError::parquet(path, e))?;
-    reader.collect::<Result<Vec<_>, _>>().map_err(|e| DataError::parquet(path, e))
+/// Reads a whole parquet file from its bytes. The footer's column chunks are checked to lie
+/// within the file before any is read, and the decoding runs guarded: the parquet crate asserts
+/// on some malformed pages instead of returning an error, and such a file is an error here.
+fn read_parquet(path: &Path, bytes: &[u8]) -> Result<Vec<RecordBatch>, DataError> {
+    integrity::guarded(path, || {
+        let builder = ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::copy_from_slice(bytes))
+            .map_err(|e| DataError::parquet(path, e))?;
+        let len = bytes.len() as i64;
+        for (g, group) in builder.metadata().row_groups().iter().enumerate() {
+            for c in group.columns() {
+                let start = c.dictionary_page_offset().unwrap_or(c.data_page_offset());
+                let size = c.compressed_size();
+                if start < 0 || size < 0 || start.checked_add(size).is_none_or(|end| end > len) {
+                    return Err(DataError::parquet(
+                        path,
+                        format!(
+                            "row group {g}, column {}: bytes {start}..{start}+{size} lie outside the {len}-byte file",
+                            c.column_path()
+                        ),
+                    ));
+                }
+            }
+        }
+        let reader = builder.build().map_err(|e| DataError::parquet(path, e))?;
+        reader.collect::<Result<Vec<_>, _>>().map_err(|e| DataError::parquet(path, e))
+    })
 }
 
 fn column<'a, T: Array + 'static>(path: &Path, batch: &'a RecordBatch, name: &str) -> Result<&'a T, DataError> {

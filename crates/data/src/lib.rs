@@ -5,11 +5,13 @@
 
 mod episode;
 mod error;
+mod integrity;
 mod lerobot;
 mod stats;
 
 pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
+pub use integrity::{dataset_files, fingerprint, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
 pub use lerobot::{
     timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_PATH, INFO_PATH,
     STATS_PATH, TASKS_PATH,

@@ -148,6 +148,17 @@ fn truncated_parquet_names_the_file() {
     let p = dir.join(DATA_PATH);
     let bytes = std::fs::read(&p).unwrap();
     std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
+    // Our writer's content hashes catch it first.
+    let err = Dataset::read(&dir).unwrap_err();
+    assert!(
+        err.to_string().contains("SHA-256") && err.to_string().contains("data/chunk-000/file-000.parquet"),
+        "{err}"
+    );
+    // Without them (a foreign writer's dataset) the parquet reader does.
+    let ip = dir.join(INFO_PATH);
+    let mut info: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&ip).unwrap()).unwrap();
+    info.as_object_mut().unwrap().remove("tacstyle_sha256");
+    std::fs::write(&ip, info.to_string()).unwrap();
     let err = Dataset::read(&dir).unwrap_err();
     assert!(matches!(err, DataError::Parquet { .. }), "{err}");
     assert!(err.to_string().contains("data/chunk-000/file-000.parquet"), "{err}");

@@ -198,7 +198,9 @@ impl Job {
     pub fn command(&self) -> Vec<String> {
         let mut args = self.args.clone();
         if let JobKind::Train { out } = &self.kind {
-            if out.join(model::checkpoint::STATE_FILE).is_file() {
+            // An interrupted training continues; one killed before its first checkpoint starts
+            // again (`--resume` on a folder without a committed state starts from scratch).
+            if out.exists() {
                 args.push("--resume".into());
             }
         }
@@ -237,6 +239,13 @@ impl ReproduceOptions {
             Some(ls) => ls.iter().map(|&l| Method::OursLambda(l)).collect(),
             None => methods(task_styles(task)?),
         })
+    }
+
+    /// The evaluations of a trained `m` this run makes: all of `Method::variants`, except that
+    /// `quick` leaves out the baselines' evaluations on their own training labels (a diagnostic
+    /// of the full run).
+    pub fn variants_of(&self, m: Method) -> Vec<Variant> {
+        m.variants().into_iter().filter(|v| !(self.quick && matches!(v.prompts, VariantPrompts::Labels(_)))).collect()
     }
 
     /// How many seeds `task` runs.
@@ -344,13 +353,17 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                     seed.to_string(),
                 ];
                 args.extend(m.train_args());
+                if opts.quick && m.has_latent() {
+                    // The calibration is measured either way; --quick skips its check rollouts.
+                    args.push("--no-sweep-check".into());
+                }
                 jobs.push(Job {
                     name: format!("{task} seed {seed}: train {}", m.key()),
                     kind: JobKind::Train { out: ck.clone() },
                     args,
                     deps: vec![demo_job],
                 });
-                for v in m.variants() {
+                for v in opts.variants_of(m) {
                     let out = ck.join(v.file);
                     let prompts = v.prompts.file(&opts.out, task);
                     let mut args = vec![
@@ -489,6 +502,8 @@ pub struct SweepSummary {
     pub linearity_error_max: MeanSe,
     pub flat_fraction: MeanSe,
     pub calibrated_monotone_seeds: usize,
+    /// Seeds whose calibrated grid was rolled out (none with `--quick`).
+    pub calibrated_checked_seeds: usize,
     pub calibrated_linearity_error_max: MeanSe,
     pub per_seed: Vec<SeedSweep>,
 }
@@ -641,6 +656,7 @@ fn sweep_summary(out: &Path, task: &str, m: Method, seeds: usize) -> Result<Opti
             .iter()
             .filter(|p| p.calibrated_shape.as_ref().is_some_and(|c| c.monotone))
             .count(),
+        calibrated_checked_seeds: per_seed.iter().filter(|p| p.calibrated_shape.is_some()).count(),
         calibrated_linearity_error_max: of(&|p| nan(p.calibrated_shape.as_ref().and_then(|c| c.linearity_error_max))),
         per_seed,
     }))
@@ -664,7 +680,7 @@ pub fn aggregate(
         let mut unit = String::new();
         for &m in &methods {
             let sweep = if m.has_latent() { sweep_summary(&opts.out, task, m, seeds)? } else { None };
-            for v in m.variants() {
+            for v in opts.variants_of(m) {
                 let evals: Vec<EvalReport> = (0..seeds)
                     .map(|s| read_report(&seed_dir(&opts.out, task, s).join(m.key()).join(v.file)))
                     .collect::<Result<_, _>>()?;
@@ -974,17 +990,22 @@ pub fn report(r: &Results) -> String {
             s.push_str("| method | monotone seeds | R² | largest distance from the line | flat part | calibrated: monotone seeds | calibrated: largest distance |\n|---|---|---|---|---|---|---|\n");
             for m in swept {
                 let Some(w) = &m.sweep else { continue };
+                let (checked, distance) = if w.calibrated_checked_seeds == 0 {
+                    ("not rolled out".to_string(), "-".to_string())
+                } else {
+                    (
+                        format!("{}/{}", w.calibrated_monotone_seeds, w.calibrated_checked_seeds),
+                        format!("{} %", pm(&w.calibrated_linearity_error_max, 100.0, 0)),
+                    )
+                };
                 s.push_str(&format!(
-                    "| {} | {}/{} | {} | {} % | {} % | {}/{} | {} % |\n",
+                    "| {} | {}/{} | {} | {} % | {} % | {checked} | {distance} |\n",
                     m.display,
                     w.monotone_seeds,
                     w.seeds,
                     pm(&w.r2, 1.0, 3),
                     pm(&w.linearity_error_max, 100.0, 0),
                     pm(&w.flat_fraction, 100.0, 0),
-                    w.calibrated_monotone_seeds,
-                    w.seeds,
-                    pm(&w.calibrated_linearity_error_max, 100.0, 0)
                 ));
             }
             s.push_str("\nPer seed (achieved style at the 11 grid points):\n\n");
@@ -1060,8 +1081,12 @@ mod tests {
         };
         let jobs = plan(&opts).unwrap();
         // Per seed: demonstrations, 5 trainings, 5 evaluations, Ours calibrated, 3
-        // relative-baseline and 3 own-label evaluations.
-        assert_eq!(jobs.len(), 2 * 18);
+        // relative-baseline evaluations; the 3 own-label evaluations only without --quick.
+        assert_eq!(jobs.len(), 2 * 15);
+        assert!(!jobs.iter().any(|j| j.name.contains("own-labels")));
+        let full = plan(&ReproduceOptions { quick: false, ..opts.clone() }).unwrap();
+        assert_eq!(full.len(), 2 * 18);
+        assert_eq!(full.iter().filter(|j| j.name.contains("own-labels")).count(), 2 * 3);
         for (i, j) in jobs.iter().enumerate() {
             assert!(j.deps.iter().all(|&d| d < i), "{}", j.name);
             assert!(!j.is_done());

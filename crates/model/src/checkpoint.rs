@@ -5,7 +5,6 @@
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use crate::config::{Method, Preset};
 use crate::prep::Normalization;
@@ -133,7 +132,10 @@ pub struct AxisCalibration {
     pub position: Vec<f64>,
 }
 
-/// Progress of a training run, for `--resume`.
+/// Progress of a training run, for `--resume`. It is the commit record of the run: written last
+/// (atomically) at every checkpoint, it names the snapshot folder it belongs to and the SHA-256 of
+/// that snapshot's files, so a kill at any moment leaves either the old record with its intact
+/// snapshot or the new one with its own.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainingState {
     pub epochs_done: usize,
@@ -141,13 +143,65 @@ pub struct TrainingState {
     pub finished: bool,
     /// Parameter ids in visiting order (the optimizer state is keyed by them).
     pub param_ids: Vec<u64>,
+    /// The snapshot to resume from (absent once finished, and in checkpoints of older versions,
+    /// which kept `model.safetensors` and `optimizer.bin` at the top).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub snapshot: Option<Snapshot>,
 }
 
-/// Writes `bytes` to `path` atomically.
+/// A resumable snapshot: `resume/epoch-NNNNNN/` with the weights and the optimizer state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// Folder relative to the checkpoint (`resume/epoch-000007`).
+    pub dir: String,
+    pub model_sha256: String,
+    pub optimizer_sha256: String,
+}
+
+/// Folder of the resumable snapshots inside a checkpoint.
+pub const RESUME_DIR: &str = "resume";
+
+/// Writes `bytes` to `path` atomically: a temporary file next to it, flushed to disk, renamed
+/// into place. Temporary files that killed runs left next to `path` are removed first.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
+    use std::io::Write;
+    remove_stale_temps(path);
     let tmp = tmp_path(path);
-    std::fs::write(&tmp, bytes).map_err(|e| ModelError::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| ModelError::io(path, e))
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(ModelError::io(&tmp, e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        ModelError::io(path, e)
+    })
+}
+
+/// Whether process `pid` is alive (Linux: `/proc`; elsewhere assumed alive, so nothing of another
+/// run is ever removed).
+pub fn process_alive(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    !proc.is_dir() || proc.join(pid.to_string()).exists()
+}
+
+/// Removes `NAME.tmp-PID` files next to `path` whose process is gone.
+pub fn remove_stale_temps(path: &Path) {
+    let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else { return };
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let prefix = format!("{}.tmp-", name.to_string_lossy());
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
+        if pid != std::process::id() && !process_alive(pid) {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
 }
 
 pub fn tmp_path(path: &Path) -> PathBuf {
@@ -168,29 +222,125 @@ pub fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, ModelEr
     serde_json::from_str(&text).map_err(|e| ModelError::Checkpoint(format!("{}: {e}", path.display())))
 }
 
-/// SHA-256 over a dataset folder's files (sorted by path).
+/// SHA-256 over a dataset folder's regular files (sorted by path; directory links not followed).
 pub fn fingerprint(dir: &Path) -> Result<String, ModelError> {
-    let mut files = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).map_err(|e| ModelError::io(&d, e))? {
-            let p = e.map_err(|e| ModelError::io(&d, e))?.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                files.push(p);
-            }
+    data::fingerprint(dir).map_err(|e| ModelError::Data(e.to_string()))
+}
+
+/// Largest `safetensors` header we read (ours are a few kB).
+const MAX_SAFETENSORS_HEADER: u64 = 16 << 20;
+
+/// Checks a `safetensors` file's framing before anything is allocated from it: the header's
+/// length within the file, every tensor's offsets within the data and consistent with its dtype
+/// and shape.
+pub fn check_safetensors(path: &Path) -> Result<(), ModelError> {
+    use std::io::Read;
+    let bad = |m: String| ModelError::Checkpoint(format!("{}: {m}", path.display()));
+    let meta = std::fs::metadata(path).map_err(|e| ModelError::io(path, e))?;
+    if !meta.is_file() {
+        return Err(bad("is not a regular file".into()));
+    }
+    let size = meta.len();
+    let mut f = std::fs::File::open(path).map_err(|e| ModelError::io(path, e))?;
+    let mut len = [0u8; 8];
+    f.read_exact(&mut len).map_err(|_| bad("shorter than a safetensors header".into()))?;
+    let n = u64::from_le_bytes(len);
+    if n > MAX_SAFETENSORS_HEADER || n > size - 8 {
+        return Err(bad(format!("header length {n} does not fit the file ({size} bytes)")));
+    }
+    let mut header = vec![0u8; n as usize];
+    f.read_exact(&mut header).map_err(|e| ModelError::io(path, e))?;
+    check_safetensors_header(&header, size - 8 - n).map_err(bad)
+}
+
+/// [`check_safetensors`] on a file's bytes in memory.
+pub fn check_safetensors_bytes(bytes: &[u8]) -> Result<(), String> {
+    let Some(len) = bytes.get(..8) else { return Err("shorter than a safetensors header".into()) };
+    let n = u64::from_le_bytes(len.try_into().map_err(|_| "shorter than a safetensors header")?);
+    let size = bytes.len() as u64;
+    if n > MAX_SAFETENSORS_HEADER || n > size - 8 {
+        return Err(format!("header length {n} does not fit the file ({size} bytes)"));
+    }
+    check_safetensors_header(&bytes[8..8 + n as usize], size - 8 - n)
+}
+
+/// The header part of [`check_safetensors`]: JSON, offsets within `data_len`, sizes consistent.
+pub fn check_safetensors_header(header: &[u8], data_len: u64) -> Result<(), String> {
+    let v: serde_json::Value = serde_json::from_slice(header).map_err(|e| format!("header is not JSON: {e}"))?;
+    let obj = v.as_object().ok_or("header is not a JSON object")?;
+    for (name, t) in obj {
+        if name == "__metadata__" {
+            continue;
+        }
+        let dtype = t.get("dtype").and_then(|d| d.as_str()).ok_or(format!("tensor {name}: no dtype"))?;
+        let width: u64 = match dtype {
+            "F64" | "I64" | "U64" => 8,
+            "F32" | "I32" | "U32" => 4,
+            "F16" | "BF16" | "I16" | "U16" => 2,
+            "I8" | "U8" | "BOOL" => 1,
+            other => return Err(format!("tensor {name}: unsupported dtype {other}")),
+        };
+        let shape = t.get("shape").and_then(|s| s.as_array()).ok_or(format!("tensor {name}: no shape"))?;
+        let mut count: u64 = 1;
+        for d in shape {
+            let d = d.as_u64().ok_or(format!("tensor {name}: shape entries must be non-negative integers"))?;
+            count = count.checked_mul(d).ok_or(format!("tensor {name}: shape {shape:?} overflows"))?;
+        }
+        let off = t.get("data_offsets").and_then(|o| o.as_array()).ok_or(format!("tensor {name}: no data_offsets"))?;
+        let (Some(a), Some(b)) = (off.first().and_then(|x| x.as_u64()), off.get(1).and_then(|x| x.as_u64())) else {
+            return Err(format!("tensor {name}: data_offsets must be two integers"));
+        };
+        if off.len() != 2 || a > b || b > data_len {
+            return Err(format!("tensor {name}: data_offsets [{a}, {b}] outside the {data_len} bytes of data"));
+        }
+        if count.checked_mul(width) != Some(b - a) {
+            return Err(format!("tensor {name}: {} bytes for {count} values of {dtype}", b - a));
         }
     }
-    files.sort();
-    let mut h = Sha256::new();
-    for f in files {
-        let rel = f.strip_prefix(dir).unwrap_or(&f).to_string_lossy().into_owned();
-        h.update(rel.as_bytes());
-        h.update(std::fs::read(&f).map_err(|e| ModelError::io(&f, e))?);
-    }
-    Ok(format!("{:x}", h.finalize()))
+    Ok(())
 }
+
+/// Loads `path` into `net`: the file's framing checked first, then every tensor the network has
+/// must be in the file and every tensor in the file must be used (a checkpoint whose
+/// `config.json` says fewer layers than its weights hold is refused, not silently truncated).
+pub fn load_weights(net: &mut crate::net::TacStyleNet, path: &Path) -> Result<(), ModelError> {
+    use burn::store::{ModuleSnapshot, SafetensorsStore};
+    check_safetensors(path)?;
+    let mut store = SafetensorsStore::from_file(path);
+    let r = net.load_from(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
+    let list = |v: &[String]| v.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+    if !r.errors.is_empty() {
+        return Err(ModelError::Checkpoint(format!("{}: {:?}", path.display(), r.errors)));
+    }
+    if !r.missing.is_empty() {
+        let names: Vec<String> = r.missing.iter().map(|(p, _)| p.clone()).collect();
+        return Err(ModelError::Checkpoint(format!(
+            "{}: {} tensors the model needs are missing (e.g. {}): the weights do not match config.json",
+            path.display(),
+            names.len(),
+            list(&names)
+        )));
+    }
+    if !r.unused.is_empty() {
+        return Err(ModelError::Checkpoint(format!(
+            "{}: {} tensors are not part of the model config.json describes (e.g. {}): the weights do not match it",
+            path.display(),
+            r.unused.len(),
+            list(&r.unused)
+        )));
+    }
+    Ok(())
+}
+
+fn from_json<T: for<'de> Deserialize<'de>>(dir: &Path, file: &str, bytes: &[u8]) -> Result<T, ModelError> {
+    serde_json::from_slice(bytes).map_err(|e| ModelError::Checkpoint(format!("{}: {e}", dir.join(file).display())))
+}
+
+/// Largest JSON file of a checkpoint read (ours are kilobytes).
+const MAX_JSON_BYTES: u64 = 64 << 20;
+
+/// Largest episode length, state or tactile size a checkpoint may claim.
+const MAX_FRAMES: usize = 1_000_000;
 
 /// A loaded checkpoint's metadata.
 #[derive(Clone, Debug)]
@@ -208,16 +358,71 @@ impl CheckpointMeta {
                 return Err(ModelError::Checkpoint(format!("{}: missing {f}", dir.display())));
             }
         }
-        let config: CheckpointConfig = read_json(&dir.join(CONFIG_FILE))?;
-        let normalization: Normalization = read_json(&dir.join(NORMALIZATION_FILE))?;
-        let latents: Latents = read_json(&dir.join(LATENTS_FILE))?;
-        if normalization.state_mean.len() != config.state_dim || normalization.tactile_mean.len() != config.tactile_dim
+        let read = |f: &str| -> Result<Vec<u8>, ModelError> {
+            let p = dir.join(f);
+            let meta = std::fs::metadata(&p).map_err(|e| ModelError::io(&p, e))?;
+            if meta.len() > MAX_JSON_BYTES {
+                return Err(ModelError::Checkpoint(format!(
+                    "{}: {} bytes, more than a checkpoint file holds",
+                    p.display(),
+                    meta.len()
+                )));
+            }
+            std::fs::read(&p).map_err(|e| ModelError::io(&p, e))
+        };
+        Self::parse(dir, &read(CONFIG_FILE)?, &read(NORMALIZATION_FILE)?, &read(LATENTS_FILE)?)
+    }
+
+    /// Parses and validates a checkpoint's metadata from the bytes of its JSON files (`dir` only
+    /// names them in errors). Never panics, whatever the bytes: the fuzz targets call it directly.
+    pub fn parse(dir: &Path, config: &[u8], normalization: &[u8], latents: &[u8]) -> Result<Self, ModelError> {
+        let config: CheckpointConfig = from_json(dir, CONFIG_FILE, config)?;
+        let normalization: Normalization = from_json(dir, NORMALIZATION_FILE, normalization)?;
+        let latents: Latents = from_json(dir, LATENTS_FILE, latents)?;
+        let bad = |m: String| ModelError::Checkpoint(format!("{}: config.json: {m}", dir.display()));
+        config.preset.validate().map_err(|e| bad(e.to_string()))?;
+        let m = &config.preset.model;
+        if config.state_dim == 0
+            || config.state_dim > data::MAX_FEATURE_DIM
+            || config.tactile_dim > data::MAX_FEATURE_DIM
         {
-            return Err(ModelError::Checkpoint(format!(
-                "{}: normalization.json does not match the dimensions in config.json",
-                dir.display()
+            return Err(bad(format!(
+                "state_dim {} / tactile_dim {} out of range",
+                config.state_dim, config.tactile_dim
             )));
         }
+        if config.max_frames == 0 || config.max_frames > MAX_FRAMES {
+            return Err(bad(format!("max_frames {} is not in 1..={MAX_FRAMES}", config.max_frames)));
+        }
+        // Both follow from the demonstrations' length: a value that does not would make a rollout
+        // run for as long as the file says.
+        if config.rollout_steps != config.max_frames + m.end_pad - 1 {
+            return Err(bad(format!(
+                "rollout_steps {} is not max_frames + end_pad − 1 = {}",
+                config.rollout_steps,
+                config.max_frames + m.end_pad - 1
+            )));
+        }
+        if config.seq_len != m.pad_len + config.max_frames + m.end_pad - 1 {
+            return Err(bad(format!(
+                "seq_len {} is not pad_len + max_frames + end_pad − 1 = {}",
+                config.seq_len,
+                m.pad_len + config.max_frames + m.end_pad - 1
+            )));
+        }
+        if !(config.fps > 0 && config.fps <= 10_000) {
+            return Err(bad(format!("fps {} is not in 1..=10000", config.fps)));
+        }
+        if config.text.is_none() && latents.z_min_all.len() != m.style_dim && !latents.z_min_all.is_empty() {
+            return Err(bad(format!(
+                "style_dim {} but latents.json has {}-d ranges",
+                m.style_dim,
+                latents.z_min_all.len()
+            )));
+        }
+        normalization
+            .check(config.state_dim, config.tactile_dim)
+            .map_err(|m| ModelError::Checkpoint(format!("{}: {m}", dir.join(NORMALIZATION_FILE).display())))?;
         if !(latents.z_min.is_finite() && latents.z_max.is_finite()) {
             return Err(ModelError::Checkpoint(format!("{}: latents.json has a non-finite range", dir.display())));
         }

@@ -124,7 +124,15 @@ impl Preset {
             "reference" => REFERENCE_PRESET.to_string(),
             path => std::fs::read_to_string(path).map_err(|e| ModelError::Config(format!("{path}: {e}")))?,
         };
-        let preset: Preset = toml::from_str(&text).map_err(|e| ModelError::Config(format!("{name_or_path}: {e}")))?;
+        Self::parse(&text).map_err(|e| match e {
+            ModelError::Config(m) => ModelError::Config(format!("{name_or_path}: {m}")),
+            other => other,
+        })
+    }
+
+    /// A preset from TOML text, validated.
+    pub fn parse(text: &str) -> Result<Self, ModelError> {
+        let preset: Preset = toml::from_str(text).map_err(|e| ModelError::Config(e.to_string()))?;
         preset.validate()?;
         Ok(preset)
     }
@@ -147,6 +155,22 @@ impl Preset {
         check(t.lambda_prop.is_finite() && t.lambda_prop >= 0.0, "lambda_prop must be non-negative")?;
         check(t.align_len >= 2, "align_len must be at least 2")?;
         check(t.checkpoint_every > 0, "checkpoint_every must be positive")?;
+        // Upper bounds: a preset (or a checkpoint's config.json) asking for more would allocate
+        // without end or run for days; none of the shipped presets is near them.
+        check(
+            m.d_model <= 4096 && m.n_heads <= 256 && m.n_layers <= 64,
+            "d_model ≤ 4096, n_heads ≤ 256, n_layers ≤ 64",
+        )?;
+        check(m.d_ff <= 65536 && m.gru_hidden <= 4096, "d_ff ≤ 65536 and gru_hidden ≤ 4096")?;
+        check(m.style_dim <= 4096 && m.image_dim <= 65536, "style_dim ≤ 4096 and image_dim ≤ 65536")?;
+        check(m.stride <= 1024 && m.pad_len <= 4096 && m.end_pad <= 4096, "stride ≤ 1024, pad_len and end_pad ≤ 4096")?;
+        check(t.epochs <= 1_000_000 && t.batch_size <= 100_000, "epochs ≤ 10⁶ and batch_size ≤ 10⁵")?;
+        check(t.align_len <= 100_000, "align_len ≤ 10⁵")?;
+        check(
+            t.state_noise.is_finite() && t.state_noise >= 0.0 && t.tactile_noise.is_finite() && t.tactile_noise >= 0.0,
+            "state_noise and tactile_noise must be non-negative",
+        )?;
+        check(t.lr <= 10.0, "lr must be at most 10")?;
         Ok(())
     }
 }

@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use burn::store::{ModuleSnapshot, SafetensorsStore};
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::checkpoint::{CheckpointMeta, MODEL_FILE};
@@ -57,9 +56,7 @@ impl PolicyRunner {
         let device = Device::default();
         let c = &meta.config;
         let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
-        let path = dir.join(MODEL_FILE);
-        let mut store = SafetensorsStore::from_file(&path);
-        net.load_from(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
+        crate::checkpoint::load_weights(&mut net, &dir.join(MODEL_FILE))?;
         let kernel = PolicyKernel::with_precision(&net, precision)?;
         Ok(Self {
             meta,

@@ -93,6 +93,40 @@ impl Normalization {
         Ok(n)
     }
 
+    /// Checks a loaded normalisation against the model's sizes: every vector of its length, every
+    /// value finite, every scale positive (a zero or NaN scale would turn observations into NaN).
+    pub fn check(&self, state_dim: usize, tactile_dim: usize) -> Result<(), String> {
+        let vectors: [(&str, &[f64], usize, bool); 6] = [
+            ("state_mean", &self.state_mean, state_dim, false),
+            ("state_norm_std", &self.state_norm_std, state_dim, false),
+            ("action_std", &self.action_std, state_dim, true),
+            ("tactile_mean", &self.tactile_mean, tactile_dim, false),
+            ("tactile_std", &self.tactile_std, tactile_dim, true),
+            ("tactile_norm_std", &self.tactile_norm_std, tactile_dim, false),
+        ];
+        for (name, v, len, scale) in vectors {
+            if v.len() != len {
+                return Err(format!("{name} has {} values, the model has {len} dimensions", v.len()));
+            }
+            if let Some(x) = v
+                .iter()
+                .find(|x| !x.is_finite() || (scale && **x <= 0.0) || (!scale && name.ends_with("_std") && **x < 0.0))
+            {
+                return Err(format!("{name} holds {x}"));
+            }
+        }
+        for (name, x) in [
+            ("state_scale", self.state_scale),
+            ("state_floor", self.state_floor),
+            ("tactile_floor", self.tactile_floor),
+        ] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("{name} is {x}, it must be a positive number"));
+            }
+        }
+        Ok(())
+    }
+
     pub fn state(&self, x: &[f32]) -> Vec<f32> {
         x.iter().zip(&self.state_mean).map(|(&v, m)| ((v as f64 - m) / self.state_scale) as f32).collect()
     }
@@ -204,6 +238,9 @@ impl Prepared {
         for (i, e) in episodes.iter().enumerate() {
             if e.is_empty() {
                 return Err(ModelError::Data(format!("episode {} is empty", e.index)));
+            }
+            if !e.style_value.is_finite() {
+                return Err(ModelError::Data(format!("episode {} has style value {}", e.index, e.style_value)));
             }
             let ns: Vec<Vec<f32>> = e.state.iter().map(|r| norm.state(r)).collect();
             let nt: Vec<Vec<f32>> = e.tactile.iter().map(|r| norm.tactile(r)).collect();

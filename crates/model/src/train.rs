@@ -32,6 +32,8 @@ pub struct TrainOptions {
     pub resume: bool,
     /// Stop (after checkpointing) once this many epochs are done, as if interrupted.
     pub stop_after: Option<usize>,
+    /// Replace a checkpoint already in the output folder (without it, that is an error).
+    pub overwrite: bool,
     /// `baseline` only: the text conditioning and one embedding per episode (zeros = no label).
     pub text: Option<TextTraining>,
 }
@@ -47,7 +49,7 @@ pub struct TextTraining {
 impl TrainOptions {
     /// Options for `method` with `seed`, no resume, no stop.
     pub fn new(method: Method, seed: u64) -> Self {
-        Self { method, seed, resume: false, stop_after: None, text: None }
+        Self { method, seed, resume: false, stop_after: None, overwrite: false, text: None }
     }
 }
 
@@ -66,6 +68,9 @@ pub struct EpochLog {
 /// What a finished (or stopped) run reports.
 #[derive(Clone, Debug)]
 pub struct TrainSummary {
+    /// `--resume`: the epoch the run continued from (`None`: it started from scratch, e.g.
+    /// because it was killed before its first checkpoint).
+    pub resumed_from: Option<usize>,
     pub epochs_done: usize,
     pub finished: bool,
     pub seconds: f64,
@@ -220,6 +225,10 @@ pub fn train(
     mut on_epoch: impl FnMut(&EpochLog),
 ) -> Result<TrainSummary, ModelError> {
     preset.validate()?;
+    if opts.stop_after == Some(0) {
+        return Err(ModelError::Config("stop_after must be at least 1 epoch".into()));
+    }
+    let existing = prepare_output(out, opts.resume, opts.overwrite)?;
     let started = Instant::now();
     let device = training_device();
     let lambda_paper = match opts.method {
@@ -284,33 +293,39 @@ pub fn train(
     let mut net = init_network(preset, prep.state_dim, prep.tactile_dim, opts.seed, &device);
     let mut optim = AdamConfig::new().init();
     let mut start_epoch = 0;
-    if opts.resume {
-        let state: TrainingState = read_json(&out.join(STATE_FILE))?;
+    let mut resumed_from = None;
+    if let Some(state) = existing {
         let old: CheckpointConfig = read_json(&out.join(CONFIG_FILE))?;
         if old != config {
             return Err(ModelError::Checkpoint(format!(
-                "{}: cannot resume, the checkpoint was made with another configuration, seed or dataset",
-                out.display()
+                "{}: cannot resume, the checkpoint was made with another configuration, seed or dataset ({} differ)",
+                out.display(),
+                differing_fields(&old, &config).join(", ")
             )));
         }
         if state.finished {
-            return Ok(TrainSummary { epochs_done: state.epochs_done, finished: true, seconds: 0.0, last: None });
+            return Ok(TrainSummary {
+                resumed_from: Some(state.epochs_done),
+                epochs_done: state.epochs_done,
+                finished: true,
+                seconds: 0.0,
+                last: None,
+            });
         }
-        let mut store = SafetensorsStore::from_file(out.join(MODEL_FILE));
-        net.load_from(&mut store)
-            .map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", out.join(MODEL_FILE).display())))?;
+        let (model_path, optimizer_path) = snapshot_files(out, &state)?;
+        load_weights(&mut net, &model_path)?;
         // The optimizer state is keyed by parameter id, which safetensors does not keep: give the
         // parameters the ids they had when the state was saved.
         if state.param_ids.len() != param_ids(&net).len() {
             return Err(ModelError::Checkpoint(format!("{}: parameter ids do not match the model", out.display())));
         }
         net = net.map(&mut AssignIds { ids: state.param_ids.clone(), next: 0 });
-        let bytes =
-            std::fs::read(out.join(OPTIMIZER_FILE)).map_err(|e| ModelError::io(&out.join(OPTIMIZER_FILE), e))?;
+        let bytes = std::fs::read(&optimizer_path).map_err(|e| ModelError::io(&optimizer_path, e))?;
         optim = optim
             .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-            .map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", out.join(OPTIMIZER_FILE).display())))?;
+            .map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", optimizer_path.display())))?;
         start_epoch = state.epochs_done;
+        resumed_from = Some(start_epoch);
     }
     write_json(&out.join(CONFIG_FILE), &config)?;
     write_json(&out.join(NORMALIZATION_FILE), &norm)?;
@@ -358,6 +373,7 @@ pub fn train(
         }
         if stop && done < epochs {
             return Ok(TrainSummary {
+                resumed_from,
                 epochs_done: done,
                 finished: false,
                 seconds: started.elapsed().as_secs_f64(),
@@ -367,19 +383,135 @@ pub fn train(
     }
     let eval_net = net.valid();
     let latents = compute_latents(&eval_net, &prep, &norm, preset)?;
+    // The finished checkpoint: weights and latents first, then the state that says so (the commit),
+    // then the resume snapshots are no longer needed.
+    save_model(&net, &out.join(MODEL_FILE))?;
     write_json(&out.join(LATENTS_FILE), &latents)?;
-    let state = TrainingState { epochs_done: done, epochs_total: epochs, finished: true, param_ids: param_ids(&net) };
+    let state = TrainingState {
+        epochs_done: done,
+        epochs_total: epochs,
+        finished: true,
+        param_ids: param_ids(&net),
+        snapshot: None,
+    };
     write_json(&out.join(STATE_FILE), &state)?;
-    Ok(TrainSummary { epochs_done: done, finished: true, seconds: started.elapsed().as_secs_f64(), last })
+    remove_if_present(&out.join(RESUME_DIR))?;
+    remove_if_present(&out.join(OPTIMIZER_FILE))?;
+    Ok(TrainSummary { resumed_from, epochs_done: done, finished: true, seconds: started.elapsed().as_secs_f64(), last })
+}
+
+/// The `config.json` fields (`preset.train.lr`, …) in which two configurations differ.
+fn differing_fields(a: &CheckpointConfig, b: &CheckpointConfig) -> Vec<String> {
+    fn walk(prefix: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+        match (a, b) {
+            (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+                let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+                for k in keys {
+                    let null = serde_json::Value::Null;
+                    let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                    walk(&p, x.get(k).unwrap_or(&null), y.get(k).unwrap_or(&null), out);
+                }
+            }
+            _ if a != b => out.push(prefix.to_string()),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    let (a, b) = (serde_json::to_value(a).unwrap_or_default(), serde_json::to_value(b).unwrap_or_default());
+    walk("", &a, &b, &mut out);
+    out
+}
+
+/// The files a checkpoint folder may hold; `--overwrite` removes them (the state first, so no
+/// moment has a folder that claims to be finished with half of another run's files).
+const CHECKPOINT_FILES: [&str; 7] =
+    [STATE_FILE, LATENTS_FILE, SWEEP_FILE, MODEL_FILE, OPTIMIZER_FILE, CONFIG_FILE, NORMALIZATION_FILE];
+
+fn remove_if_present(path: &Path) -> Result<(), ModelError> {
+    let r = if path.is_dir() { std::fs::remove_dir_all(path) } else { std::fs::remove_file(path) };
+    match r {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(ModelError::io(path, e)),
+        _ => Ok(()),
+    }
+}
+
+/// Checks the output folder before any work and readies it: a file in its place is an error; a
+/// checkpoint already there is an error unless `resume` (continue it) or `overwrite` (remove it
+/// first). Returns the state to resume from; `None` starts from scratch — also under `resume`
+/// when the folder has no committed checkpoint yet (a run killed before its first one), whose
+/// leftovers are removed.
+pub fn prepare_output(out: &Path, resume: bool, overwrite: bool) -> Result<Option<TrainingState>, ModelError> {
+    if out.exists() && !out.is_dir() {
+        return Err(ModelError::Checkpoint(format!("{}: exists and is not a folder", out.display())));
+    }
+    let state_path = out.join(STATE_FILE);
+    let has_any = CHECKPOINT_FILES.iter().any(|f| out.join(f).exists()) || out.join(RESUME_DIR).exists();
+    if resume && state_path.is_file() {
+        let state: TrainingState = read_json(&state_path)?;
+        return Ok(Some(state));
+    }
+    if has_any && !resume && !overwrite {
+        let what = match read_json::<TrainingState>(&state_path) {
+            Ok(s) if s.finished => format!("a finished checkpoint ({} epochs)", s.epochs_done),
+            Ok(s) => format!("an unfinished checkpoint (epoch {} of {})", s.epochs_done, s.epochs_total),
+            Err(_) => "checkpoint files".to_string(),
+        };
+        return Err(ModelError::Checkpoint(format!(
+            "{} already holds {what}: pass --resume to continue it or --overwrite to replace it",
+            out.display()
+        )));
+    }
+    for f in CHECKPOINT_FILES {
+        remove_if_present(&out.join(f))?;
+    }
+    remove_if_present(&out.join(RESUME_DIR))?;
+    Ok(None)
+}
+
+/// The weights and optimizer files `state` commits to, checked against their recorded hashes.
+fn snapshot_files(out: &Path, state: &TrainingState) -> Result<(std::path::PathBuf, std::path::PathBuf), ModelError> {
+    let Some(s) = &state.snapshot else {
+        // Checkpoints of older versions kept them at the top.
+        return Ok((out.join(MODEL_FILE), out.join(OPTIMIZER_FILE)));
+    };
+    let rel = Path::new(&s.dir);
+    if rel.is_absolute() || !rel.components().all(|c| matches!(c, std::path::Component::Normal(_))) {
+        return Err(ModelError::Checkpoint(format!(
+            "{}: snapshot folder '{}' is outside the checkpoint",
+            out.display(),
+            s.dir
+        )));
+    }
+    let dir = out.join(rel);
+    let (m, o) = (dir.join(MODEL_FILE), dir.join(OPTIMIZER_FILE));
+    for (path, want) in [(&m, &s.model_sha256), (&o, &s.optimizer_sha256)] {
+        let got = data::sha256_file(path).map_err(|e| ModelError::Checkpoint(e.to_string()))?;
+        if &got != want {
+            return Err(ModelError::Checkpoint(format!(
+                "{}: does not match the SHA-256 in {STATE_FILE} (damaged snapshot)",
+                path.display()
+            )));
+        }
+    }
+    Ok((m, o))
 }
 
 fn save_model(net: &TacStyleNet, path: &Path) -> Result<(), ModelError> {
+    remove_stale_temps(path);
     let tmp = tmp_path(path);
     let mut store = SafetensorsStore::from_file(&tmp);
-    net.save_into(&mut store).map_err(|e| ModelError::Checkpoint(format!("{}: {e:?}", path.display())))?;
+    if let Err(e) = net.save_into(&mut store) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(ModelError::Checkpoint(format!("{}: {e:?}", path.display())));
+    }
+    if let Ok(f) = std::fs::File::open(&tmp) {
+        let _ = f.sync_all();
+    }
     std::fs::rename(&tmp, path).map_err(|e| ModelError::io(path, e))
 }
 
+/// A resumable checkpoint: the snapshot into a fresh `resume/epoch-N/`, then the state that
+/// commits to it, then older snapshots removed.
 fn save_training(
     net: &TacStyleNet,
     optim: &burn::optim::ModuleOptimizer,
@@ -387,11 +519,35 @@ fn save_training(
     done: usize,
     total: usize,
 ) -> Result<(), ModelError> {
-    save_model(net, &out.join(MODEL_FILE))?;
+    let rel = format!("{RESUME_DIR}/epoch-{done:06}");
+    let dir = out.join(&rel);
+    remove_if_present(&dir)?;
+    std::fs::create_dir_all(&dir).map_err(|e| ModelError::io(&dir, e))?;
+    let model_path = dir.join(MODEL_FILE);
+    save_model(net, &model_path)?;
     let bytes = optim.into_bytes().map_err(|e| ModelError::Checkpoint(format!("optimizer state: {e:?}")))?;
-    write_atomic(&out.join(OPTIMIZER_FILE), &bytes)?;
-    let state = TrainingState { epochs_done: done, epochs_total: total, finished: false, param_ids: param_ids(net) };
-    write_json(&out.join(STATE_FILE), &state)
+    let optimizer_path = dir.join(OPTIMIZER_FILE);
+    write_atomic(&optimizer_path, &bytes)?;
+    let hash = |p: &Path| data::sha256_file(p).map_err(|e| ModelError::Checkpoint(e.to_string()));
+    let snapshot =
+        Snapshot { dir: rel.clone(), model_sha256: hash(&model_path)?, optimizer_sha256: hash(&optimizer_path)? };
+    let state = TrainingState {
+        epochs_done: done,
+        epochs_total: total,
+        finished: false,
+        param_ids: param_ids(net),
+        snapshot: Some(snapshot),
+    };
+    write_json(&out.join(STATE_FILE), &state)?;
+    let keep = format!("epoch-{done:06}");
+    if let Ok(entries) = std::fs::read_dir(out.join(RESUME_DIR)) {
+        for e in entries.flatten() {
+            if e.file_name().to_string_lossy() != keep {
+                remove_if_present(&e.path())?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Parameter ids in visiting order.
@@ -460,7 +616,7 @@ pub fn compute_latents(
     let (Some(lo), Some(hi)) = (lo, hi) else { return Err(ModelError::Data("no demonstrations".into())) };
     let mut values: Vec<f64> = Vec::new();
     for d in &demos {
-        if !values.contains(&d.style_value) {
+        if !values.iter().any(|v| v.total_cmp(&d.style_value).is_eq()) {
             values.push(d.style_value);
         }
     }
@@ -468,7 +624,7 @@ pub fn compute_latents(
     let styles = values
         .iter()
         .map(|&v| {
-            let ds: Vec<&DemoLatent> = demos.iter().filter(|d| d.style_value == v).collect();
+            let ds: Vec<&DemoLatent> = demos.iter().filter(|d| d.style_value.total_cmp(&v).is_eq()).collect();
             let mean_z = (0..dims).map(|k| ds.iter().map(|d| d.z[k]).sum::<f64>() / ds.len() as f64).collect();
             StyleLatent { style_value: v, style_label: ds[0].style_label.clone(), mean_z }
         })

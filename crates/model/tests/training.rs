@@ -73,7 +73,7 @@ fn every_parameter_receives_a_gradient() {
 fn train(preset: &Preset, method: Method, out: &Path, resume: bool, stop_after: Option<usize>) -> Vec<model::EpochLog> {
     let (_, dir, ds) = dataset();
     let mut logs = Vec::new();
-    let opts = TrainOptions { method, seed: 5, resume, stop_after, text: None };
+    let opts = TrainOptions { method, seed: 5, resume, stop_after, overwrite: false, text: None };
     model::train(ds, dir, preset, &opts, out, |l| logs.push(l.clone())).unwrap();
     logs
 }
@@ -145,7 +145,8 @@ fn resuming_an_interrupted_run_ends_at_the_same_weights() {
     );
     // Resuming with another seed is refused.
     let (_, dir, ds) = dataset();
-    let opts = TrainOptions { method: Method::Ours, seed: 6, resume: true, stop_after: None, text: None };
+    let opts =
+        TrainOptions { method: Method::Ours, seed: 6, resume: true, stop_after: None, overwrite: false, text: None };
     assert!(model::train(ds, dir, &preset, &opts, parts.path(), |_| {}).is_err());
 }
 
@@ -204,4 +205,126 @@ fn a_malformed_checkpoint_is_a_clear_error() {
     std::fs::remove_file(tmp.path().join("model.safetensors")).unwrap();
     let err = PolicyRunner::load(tmp.path()).err().unwrap().to_string();
     assert!(err.contains("model.safetensors"), "{err}");
+}
+
+fn edit_json(path: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    edit(&mut v);
+    std::fs::write(path, v.to_string()).unwrap();
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_file() {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+#[test]
+fn a_checkpoint_that_claims_what_its_files_do_not_hold_is_refused() {
+    let _serial = common::serial();
+    let mut preset = tiny(1);
+    preset.model.n_layers = 2;
+    let tmp = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, tmp.path(), false, None);
+    PolicyRunner::load(tmp.path()).unwrap();
+    let case = |name: &str, edit: &dyn Fn(&mut serde_json::Value)| -> String {
+        let dir = tmp.path().join(name);
+        copy_dir(tmp.path(), &dir);
+        edit_json(&dir.join("config.json"), edit);
+        let t0 = std::time::Instant::now();
+        let err = PolicyRunner::load(&dir).err().unwrap_or_else(|| panic!("{name}: loaded")).to_string();
+        assert!(t0.elapsed().as_secs() < 5, "{name}");
+        err
+    };
+    let err = case("steps", &|v| v["rollout_steps"] = serde_json::json!(1_000_000_000u64));
+    assert!(err.contains("rollout_steps"), "{err}");
+    let err = case("pad", &|v| v["preset"]["model"]["pad_len"] = serde_json::json!(1_000_000_000u64));
+    assert!(err.contains("pad_len"), "{err}");
+    let err = case("zero-layers", &|v| v["preset"]["model"]["n_layers"] = serde_json::json!(0));
+    assert!(err.contains("n_layers"), "{err}");
+    // One layer fewer than the weights hold: the stored block is not silently dropped.
+    let err = case("fewer-layers", &|v| v["preset"]["model"]["n_layers"] = serde_json::json!(1));
+    assert!(err.contains("not part of the model"), "{err}");
+    let err = case("more-layers", &|v| v["preset"]["model"]["n_layers"] = serde_json::json!(3));
+    assert!(err.contains("missing"), "{err}");
+    let err = case("huge-width", &|v| v["preset"]["model"]["d_model"] = serde_json::json!(1u64 << 40));
+    assert!(err.contains("d_model"), "{err}");
+    // A safetensors header that claims more than the file holds.
+    let dir = tmp.path().join("header");
+    copy_dir(tmp.path(), &dir);
+    let p = dir.join("model.safetensors");
+    let mut bytes = std::fs::read(&p).unwrap();
+    bytes[..8].copy_from_slice(&(1u64 << 50).to_le_bytes());
+    std::fs::write(&p, &bytes).unwrap();
+    let err = PolicyRunner::load(&dir).err().unwrap().to_string();
+    assert!(err.contains("header length"), "{err}");
+}
+
+#[test]
+fn a_finished_checkpoint_is_not_overwritten_unasked_and_resume_without_one_starts_fresh() {
+    let _serial = common::serial();
+    let (_, dir, ds) = dataset();
+    let preset = tiny(3);
+    let whole = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, whole.path(), false, None);
+    let config = std::fs::read(whole.path().join("config.json")).unwrap();
+    // Another seed into the finished checkpoint: refused before anything is written.
+    let opts = TrainOptions { seed: 1, ..TrainOptions::new(Method::Ours, 1) };
+    let err = model::train(ds, dir, &preset, &opts, whole.path(), |_| {}).err().unwrap().to_string();
+    assert!(err.contains("already holds a finished checkpoint") && err.contains("--overwrite"), "{err}");
+    assert_eq!(std::fs::read(whole.path().join("config.json")).unwrap(), config);
+    // With overwrite it is replaced.
+    let other = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, other.path(), false, None);
+    let opts = TrainOptions { overwrite: true, ..TrainOptions::new(Method::Ours, 1) };
+    model::train(ds, dir, &preset, &opts, other.path(), |_| {}).unwrap();
+    assert!(weights(other.path()) != weights(whole.path()), "seed 1 replaced seed 5");
+    // --resume in a folder with no committed checkpoint (killed before the first one, leaving a
+    // config and a temporary file) trains from the start, to the uninterrupted run's weights.
+    let fresh = tempfile::tempdir().unwrap();
+    std::fs::copy(whole.path().join("config.json"), fresh.path().join("config.json")).unwrap();
+    std::fs::write(fresh.path().join("model.safetensors.tmp-4000000"), b"half").unwrap();
+    let opts = TrainOptions { resume: true, ..TrainOptions::new(Method::Ours, 5) };
+    let s = model::train(ds, dir, &preset, &opts, fresh.path(), |_| {}).unwrap();
+    assert!(s.finished && s.resumed_from.is_none());
+    assert!(weights(fresh.path()) == weights(whole.path()));
+    assert!(!fresh.path().join("resume").exists(), "a finished checkpoint keeps no resume snapshots");
+}
+
+#[test]
+fn a_save_killed_half_way_resumes_from_the_last_committed_snapshot() {
+    let _serial = common::serial();
+    let preset = tiny(6);
+    let whole = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, whole.path(), false, None);
+    let parts = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, parts.path(), false, Some(4));
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(parts.path().join("training_state.json")).unwrap()).unwrap();
+    assert_eq!(state["snapshot"]["dir"], "resume/epoch-000004");
+    // What a kill during the next save leaves: a newer snapshot folder with half-written weights
+    // that no state commits to, and temporary files.
+    let next = parts.path().join("resume/epoch-000005");
+    std::fs::create_dir_all(&next).unwrap();
+    std::fs::write(next.join("model.safetensors"), b"\x08\0\0\0\0\0\0\0{}").unwrap();
+    std::fs::write(next.join("optimizer.bin.tmp-4000001"), b"x").unwrap();
+    let rest = train(&preset, Method::Ours, parts.path(), true, None);
+    assert_eq!(rest.first().unwrap().epoch, 5);
+    assert!(weights(whole.path()) == weights(parts.path()), "weights differ after resume");
+    // A damaged committed snapshot is an error, not other weights.
+    let broken = tempfile::tempdir().unwrap();
+    train(&preset, Method::Ours, broken.path(), false, Some(2));
+    let snap = broken.path().join("resume/epoch-000002/optimizer.bin");
+    let mut b = std::fs::read(&snap).unwrap();
+    let last = b.len() - 1;
+    b[last] ^= 1;
+    std::fs::write(&snap, b).unwrap();
+    let (_, dir, ds) = dataset();
+    let opts = TrainOptions { resume: true, ..TrainOptions::new(Method::Ours, 5) };
+    let err = model::train(ds, dir, &preset, &opts, broken.path(), |_| {}).err().unwrap().to_string();
+    assert!(err.contains("SHA-256") && err.contains("optimizer.bin"), "{err}");
 }

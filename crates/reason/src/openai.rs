@@ -75,8 +75,21 @@ pub struct OpenAiReasoner {
 /// Why one attempt failed, and whether another attempt may help.
 #[derive(Debug)]
 enum Failure {
-    Transient(String),
+    /// Another attempt may help; the server may have said when (`Retry-After`).
+    Transient(String, Option<Duration>),
     Fatal(String),
+}
+
+/// Largest answer body read (a chat completion is a few kB).
+pub const MAX_ANSWER_BYTES: u64 = 4 << 20;
+
+/// Longest `Retry-After` we honour; a longer one ends the retries.
+pub const MAX_RETRY_AFTER: Duration = Duration::from_secs(30);
+
+/// A `Retry-After` header in seconds (the HTTP-date form is not honoured: we wait our own backoff).
+fn retry_after(value: Option<&str>) -> Option<Duration> {
+    let secs: f64 = value?.trim().parse().ok()?;
+    (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs.min(3600.0)))
 }
 
 impl OpenAiReasoner {
@@ -182,26 +195,36 @@ impl OpenAiReasoner {
         let mut response = match request.send(body) {
             Ok(r) => r,
             Err(ureq::Error::Timeout(_)) => {
-                return Err(Failure::Transient(format!("no answer within {:.1} s", self.config.timeout.as_secs_f64())))
+                return Err(Failure::Transient(
+                    format!("no answer within {:.1} s", self.config.timeout.as_secs_f64()),
+                    None,
+                ))
             }
             Err(e @ (ureq::Error::Io(_) | ureq::Error::ConnectionFailed | ureq::Error::HostNotFound)) => {
-                return Err(Failure::Transient(format!("connection failed: {e}")))
+                return Err(Failure::Transient(format!("connection failed: {e}"), None))
             }
             Err(e) => return Err(Failure::Fatal(format!("request failed: {e}"))),
         };
         let status = response.status().as_u16();
-        let text = match response.body_mut().with_config().limit(4 << 20).read_to_string() {
-            Ok(t) => t,
+        let wait = retry_after(response.headers().get("retry-after").and_then(|v| v.to_str().ok()));
+        let text = match response.body_mut().with_config().limit(MAX_ANSWER_BYTES).read_to_string() {
+            // The key is taken out of everything the server sent before any of it is cut,
+            // parsed, logged or shown.
+            Ok(t) => self.redact(&t),
             Err(ureq::Error::Timeout(_)) => {
-                return Err(Failure::Transient(format!(
-                    "answer not complete within {:.1} s",
-                    self.config.timeout.as_secs_f64()
-                )))
+                return Err(Failure::Transient(
+                    format!("answer not complete within {:.1} s", self.config.timeout.as_secs_f64()),
+                    None,
+                ))
             }
-            Err(e) => return Err(Failure::Transient(format!("reading the answer failed: {e}"))),
+            // The same request would get the same oversized answer: not retried.
+            Err(ureq::Error::BodyExceedsLimit(n)) => {
+                return Err(Failure::Fatal(format!("the answer is larger than {n} bytes")))
+            }
+            Err(e) => return Err(Failure::Transient(format!("reading the answer failed: {e}"), None)),
         };
         if status == 429 || status >= 500 {
-            return Err(Failure::Transient(format!("HTTP {status}: {}", snippet(&text))));
+            return Err(Failure::Transient(format!("HTTP {status}: {}", snippet(&text)), wait));
         }
         if status != 200 {
             return Err(Failure::Fatal(format!("HTTP {status}: {}", snippet(&text))));
@@ -217,17 +240,22 @@ impl OpenAiReasoner {
             match self.attempt(body) {
                 Ok(text) => return Ok(text),
                 Err(Failure::Fatal(msg)) => return Err(msg),
-                Err(Failure::Transient(msg)) if attempt >= self.config.max_retries => {
+                Err(Failure::Transient(msg, _)) if attempt >= self.config.max_retries => {
                     return Err(if attempt == 0 { msg } else { format!("{msg} (after {} attempts)", attempt + 1) });
                 }
-                Err(Failure::Transient(msg)) => {
+                Err(Failure::Transient(msg, Some(asked))) if asked > MAX_RETRY_AFTER => {
+                    return Err(format!("{msg} (the server asks to wait {:.0} s: not retrying)", asked.as_secs_f64()));
+                }
+                Err(Failure::Transient(msg, asked)) => {
+                    // The server's Retry-After when it gave one (never less than our backoff).
+                    let pause = asked.map_or(wait, |a| a.max(wait));
                     tracing::warn!(
                         "reasoner attempt {} failed: {}; retrying in {:?}",
                         attempt + 1,
                         self.redact(&msg),
-                        wait
+                        pause
                     );
-                    std::thread::sleep(wait);
+                    std::thread::sleep(pause);
                     wait = wait.saturating_mul(2);
                     attempt += 1;
                 }
@@ -307,7 +335,10 @@ impl Reasoner for OpenAiReasoner {
         let body = self.request_body(ctx, prompt).to_string();
         let outcome = self.call(&body).and_then(|text| parse_response(&text, ctx));
         match outcome {
-            Ok(decision) => ctx.validate(decision),
+            Ok(mut decision) => {
+                decision.explanation = self.redact(&decision.explanation);
+                ctx.validate(decision)
+            }
             Err(msg) => {
                 let msg = self.redact(&msg);
                 tracing::warn!("reasoner {} failed: {msg}; keeping the previous z", self.name());

@@ -17,10 +17,12 @@ struct Reply {
     status: u16,
     body: String,
     delay: Duration,
+    /// Extra header lines, each ending in "\r\n".
+    headers: String,
 }
 
 fn reply(status: u16, body: impl Into<String>) -> Reply {
-    Reply { status, body: body.into(), delay: Duration::ZERO }
+    Reply { status, body: body.into(), delay: Duration::ZERO, headers: String::new() }
 }
 
 /// A chat-completions body whose message content is `content`.
@@ -95,9 +97,10 @@ fn handle(stream: TcpStream, r: Reply, log: Arc<Mutex<Vec<Recorded>>>) {
     let mut stream = stream;
     let _ = write!(
         stream,
-        "HTTP/1.1 {} Scripted\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{}",
+        "HTTP/1.1 {} Scripted\r\nContent-Type: application/json\r\nContent-Length: {}\r\n{}Connection: close\r\n\r\n{}",
         r.status,
         r.body.len(),
+        r.headers,
         r.body
     );
     let _ = stream.flush();
@@ -304,4 +307,56 @@ fn live_endpoint() {
     assert!(firm.z < 0.0, "the firm label is at z_min: {firm:?}");
     let softer = conv.ask(&c, "a bit more gently than before");
     assert!(softer.error.is_none() && softer.z > firm.z, "{softer:?}");
+}
+
+#[test]
+fn the_key_is_scrubbed_from_answers_and_before_any_cut() {
+    // An answer whose explanation quotes the request's Authorization header.
+    let server = Server::start(vec![reply(
+        200,
+        completion(&format!(
+            r#"{{"z": 0.3, "kind": "absolute", "explanation": "you sent Authorization: Bearer {KEY}"}}"#
+        )),
+    )]);
+    let d = client(&server, 5000, 0).decide(&ctx(), "x");
+    assert_eq!(d.z, 0.3);
+    assert!(!d.explanation.contains(KEY) && d.explanation.contains("[redacted]"), "{d:?}");
+    let json = serde_json::to_string(&d).unwrap();
+    assert!(!json.contains(KEY), "{json}");
+
+    // An error body whose key sits across the 200-character cut of the message: no prefix of the
+    // key survives (the key is removed before the cut).
+    let body = format!("{}{KEY}", "x".repeat(190));
+    let server = Server::start(vec![reply(403, body)]);
+    let d = client(&server, 5000, 0).decide(&ctx(), "x");
+    assert_fallback(&d, "403");
+    let err = d.error.unwrap();
+    assert!(!err.contains(&KEY[..8]), "part of the key leaked: {err}");
+}
+
+#[test]
+fn retry_after_is_honoured_and_oversized_answers_are_not_fetched_again() {
+    let mut busy = reply(503, "busy");
+    busy.headers = "Retry-After: 1\r\n".into();
+    let server =
+        Server::start(vec![busy, reply(200, completion(r#"{"z": 0.5, "kind": "absolute", "explanation": ""}"#))]);
+    let t0 = Instant::now();
+    let d = client(&server, 5000, 2).decide(&ctx(), "x");
+    assert_eq!(d.z, 0.5);
+    assert!(t0.elapsed() >= Duration::from_millis(950), "waited {:?}, the server asked for 1 s", t0.elapsed());
+
+    // A wait longer than we honour ends the retries at once.
+    let mut later = reply(429, "later");
+    later.headers = "Retry-After: 3600\r\n".into();
+    let server = Server::start(vec![later]);
+    let d = client(&server, 5000, 3).decide(&ctx(), "x");
+    assert_fallback(&d, "wait");
+    assert_eq!(server.requests().len(), 1);
+
+    // An answer over the size limit: one download, then the fallback.
+    let huge = completion(&"y".repeat(reason::openai::MAX_ANSWER_BYTES as usize + 10));
+    let server = Server::start(vec![reply(200, huge)]);
+    let d = client(&server, 20_000, 3).decide(&ctx(), "x");
+    assert_fallback(&d, "larger");
+    assert_eq!(server.requests().len(), 1, "an oversized answer is not retried");
 }

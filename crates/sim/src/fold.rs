@@ -166,8 +166,12 @@ impl FoldSceneConfig {
                 return Err(SimError::Config(format!("{name} must be positive, got {v}")));
             }
         }
-        if !(self.start_noise.is_finite() && self.start_noise >= 0.0) {
-            return Err(SimError::Config(format!("start_noise must be non-negative, got {}", self.start_noise)));
+        if !(self.start_noise.is_finite() && (0.0..=crate::MAX_START_NOISE).contains(&self.start_noise)) {
+            return Err(SimError::Config(format!(
+                "start_noise must be in [0, {}] m, got {}",
+                crate::MAX_START_NOISE,
+                self.start_noise
+            )));
         }
         if !(self.grip_force.is_finite() && self.grip_force >= 0.0) {
             return Err(SimError::Config(format!("grip_force must be non-negative, got {}", self.grip_force)));

@@ -20,3 +20,7 @@ pub use demo::{
 pub use env::{Env, JointLimits, Observation, SimError, Task};
 pub use fold::{fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, FOLD_TACTILE_WINDOW, TAXELS};
 pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, SWEEP_THRESHOLD, TABLE_TOP};
+
+/// Largest perturbation of the start position (m per axis) a scene accepts: more puts the
+/// grasp outside the workspace the demonstrations cover.
+pub const MAX_START_NOISE: f64 = 0.1;
