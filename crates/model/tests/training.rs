@@ -292,6 +292,7 @@ fn a_finished_checkpoint_is_not_overwritten_unasked_and_resume_without_one_start
     let s = model::train(ds, dir, &preset, &opts, fresh.path(), |_| {}).unwrap();
     assert!(s.finished && s.resumed_from.is_none());
     assert!(weights(fresh.path()) == weights(whole.path()));
+    assert!(!fresh.path().join("model.safetensors.tmp-4000000").exists(), "a dead run's temporary file is removed");
     assert!(!fresh.path().join("resume").exists(), "a finished checkpoint keeps no resume snapshots");
 }
 

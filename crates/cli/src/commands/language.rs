@@ -197,7 +197,7 @@ pub struct ChatArgs {
 }
 
 pub fn chat(args: ChatArgs) -> Result<()> {
-    crate::set_threads(1)?;
+    super::set_threads(1)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
     require_latent(&runner.meta)?;
     let labels = args.reasoner.labels()?;
@@ -316,7 +316,7 @@ pub struct EvalArgs {
 }
 
 pub fn eval_cmd(args: EvalArgs) -> Result<()> {
-    crate::set_threads(1)?;
+    super::set_threads(1)?;
     let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
     let task = runner.meta.config.task.clone();
     let lines = match &args.prompts {

@@ -40,7 +40,7 @@ pub fn run_sweep(
 }
 
 pub fn sweep(args: SweepArgs) -> Result<()> {
-    crate::set_threads(1)?;
+    super::set_threads(1)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
     let s = run_sweep(&mut runner, args.points, args.seed, !args.no_check)?;
     if args.save {

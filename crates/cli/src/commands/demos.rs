@@ -1,0 +1,206 @@
+//! `tacstyle demos wipe|fold`: scripted demonstrations written as a LeRobot v3 dataset, and the
+//! per-style summary it prints (also used by `inspect`).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand};
+use serde::{Deserialize, Serialize};
+use sim::{FoldDemoConfig, FoldDemonstrator, FoldSceneConfig, WipeDemoConfig, WipeDemonstrator, WipeSceneConfig};
+
+use crate::ui::{outln, progress};
+
+#[derive(Subcommand)]
+pub(crate) enum DemosTask {
+    /// The wiping task: five heights, six demonstrations each by default.
+    Wipe(DemosArgs),
+    /// The folding task: tightness 0.0, 0.5 and 1.0, five demonstrations each by default.
+    Fold(DemosArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct DemosArgs {
+    /// Output dataset folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Demonstrations per style (default from the config: wipe 6, fold 5).
+    #[arg(long)]
+    pub per_style: Option<usize>,
+    /// TOML file with [scene] and [demo] tables overriding the defaults.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Replace an existing dataset folder.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// `[scene]` and `[demo]` of a wiping config file.
+#[derive(Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub(crate) struct WipeConfigFile {
+    pub scene: WipeSceneConfig,
+    pub demo: WipeDemoConfig,
+}
+
+/// `[scene]` and `[demo]` of a folding config file.
+#[derive(Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub(crate) struct FoldConfigFile {
+    pub scene: FoldSceneConfig,
+    pub demo: FoldDemoConfig,
+}
+
+pub(crate) fn load_config<T: Default + serde::de::DeserializeOwned>(path: Option<&Path>) -> Result<T> {
+    let Some(path) = path else {
+        return Ok(T::default());
+    };
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading config {}", path.display()))?;
+    toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))
+}
+
+pub(crate) fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
+    let demonstrator = WipeDemonstrator::new(cfg.demo.clone());
+    let total = cfg.demo.heights.len() * cfg.demo.per_style;
+    write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
+}
+
+pub(crate) fn generate_fold(cfg: &FoldConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
+    let demonstrator = FoldDemonstrator::new(cfg.demo.clone());
+    let total = cfg.demo.levels.len() * cfg.demo.per_style;
+    write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
+}
+
+/// Runs a demonstrator (with a progress bar over `total` episodes) and writes the dataset.
+pub(crate) fn write_demos(
+    total: usize,
+    seed: u64,
+    out: &Path,
+    overwrite: bool,
+    generate: impl FnOnce(&mut dyn FnMut(usize, usize)) -> Result<Vec<sim::Recording>, sim::SimError>,
+) -> Result<data::Dataset> {
+    data::Dataset::check_output(out, overwrite)?;
+    let bar = progress(total, "demonstrations");
+    let t0 = Instant::now();
+    let recordings = generate(&mut |done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    tracing::info!(episodes = recordings.len(), seconds = t0.elapsed().as_secs_f64(), "generated");
+    let dataset = data::dataset_from_recordings(&recordings, seed)?;
+    dataset.write(out, overwrite).with_context(|| format!("writing dataset {}", out.display()))?;
+    Ok(dataset)
+}
+
+/// Per-style summary rows: style value, label, episodes, mean length, mean measured style, the
+/// task's tactile summary (`sim::Task::tactile_summary`) and the mean normal force over whole
+/// episodes.
+#[derive(Serialize)]
+pub(crate) struct StyleSummary {
+    pub style_value: f64,
+    pub label: String,
+    pub episodes: usize,
+    pub mean_length: f64,
+    pub mean_measured_style: f64,
+    pub tactile_summary: f64,
+    pub mean_tactile_normal_episode: f64,
+}
+
+/// The dataset's task (datasets store its name).
+pub(crate) fn dataset_task(ds: &data::Dataset) -> Result<sim::Task> {
+    ds.meta.task.parse::<sim::Task>().map_err(|e| anyhow::anyhow!("dataset task: {e}"))
+}
+
+pub(crate) fn episode_normal(task: sim::Task, e: &data::Episode) -> f64 {
+    if e.tactile.is_empty() {
+        return 0.0;
+    }
+    let rows = e.tactile.iter().map(|r| task.frame_normal(&r.iter().map(|&v| v as f64).collect::<Vec<_>>()));
+    rows.sum::<f64>() / e.tactile.len() as f64
+}
+
+pub(crate) fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary> {
+    let mut styles: Vec<f64> = Vec::new();
+    for e in &ds.episodes {
+        if !styles.iter().any(|s| s.total_cmp(&e.style_value).is_eq()) {
+            styles.push(e.style_value);
+        }
+    }
+    styles.sort_by(f64::total_cmp);
+    styles
+        .iter()
+        .map(|&s| {
+            // total_cmp: every style value (even a NaN one) finds its own episodes.
+            let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| e.style_value.total_cmp(&s).is_eq()).collect();
+            let n = eps.len() as f64;
+            StyleSummary {
+                style_value: s,
+                label: eps.first().map(|e| e.style_label.clone()).unwrap_or_default(),
+                episodes: eps.len(),
+                mean_length: eps.iter().map(|e| e.len() as f64).sum::<f64>() / n,
+                mean_measured_style: eps.iter().map(|e| e.style_measured).sum::<f64>() / n,
+                tactile_summary: eps.iter().map(|e| e.tactile_summary(task)).sum::<f64>() / n,
+                mean_tactile_normal_episode: eps.iter().map(|e| episode_normal(task, e)).sum::<f64>() / n,
+            }
+        })
+        .collect()
+}
+
+pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
+    let task = dataset_task(ds)?;
+    outln!(
+        "{}: task {}, {} episodes, {} frames at {} Hz, style unit {}",
+        dir.display(),
+        ds.meta.task,
+        ds.episodes.len(),
+        ds.total_frames(),
+        ds.fps,
+        ds.meta.style_unit
+    );
+    outln!("tactile summary: {}", task.tactile_summary_name());
+    outln!(
+        "{:>8}  {:<18} {:>4} {:>7} {:>10} {:>14} {:>14}",
+        "style",
+        "label",
+        "eps",
+        "length",
+        "measured",
+        "tactile N",
+        "normal all N"
+    );
+    for s in summarize(ds, task) {
+        outln!(
+            "{:>8.3}  {:<18} {:>4} {:>7.1} {:>10.4} {:>14.3} {:>14.3}",
+            s.style_value,
+            s.label,
+            s.episodes,
+            s.mean_length,
+            s.mean_measured_style,
+            s.tactile_summary,
+            s.mean_tactile_normal_episode
+        );
+    }
+    Ok(())
+}
+
+/// Runs `demos wipe|fold`.
+pub(crate) fn run(task: DemosTask) -> Result<()> {
+    match task {
+        DemosTask::Wipe(args) => {
+            let mut cfg: WipeConfigFile = load_config(args.config.as_deref())?;
+            if let Some(k) = args.per_style {
+                cfg.demo.per_style = k;
+            }
+            let ds = generate_wipe(&cfg, args.seed, &args.out, args.overwrite)?;
+            print_summary(&ds, &args.out)
+        }
+        DemosTask::Fold(args) => {
+            let mut cfg: FoldConfigFile = load_config(args.config.as_deref())?;
+            if let Some(k) = args.per_style {
+                cfg.demo.per_style = k;
+            }
+            let ds = generate_fold(&cfg, args.seed, &args.out, args.overwrite)?;
+            print_summary(&ds, &args.out)
+        }
+    }
+}

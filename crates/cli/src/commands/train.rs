@@ -1,0 +1,196 @@
+//! `tacstyle train`: the style encoder and policy on a dataset, then the checkpoint's sweep.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+
+use crate::ui::{outln, progress};
+
+#[derive(Args)]
+pub(crate) struct TrainArgs {
+    /// Dataset folder (LeRobot v3, from `tacstyle demos`).
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Checkpoint folder to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// `ours` (λ from the preset), `ours-p` (λ = 0) or `baseline` (style token from a frozen text
+    /// embedding of each trajectory's preference label).
+    #[arg(long, default_value = "ours")]
+    pub method: model::Method,
+    /// `baseline`: how many styles carry preference labels (2: the extremes, 3: + the middle, 5: all).
+    #[arg(long)]
+    pub labels: Option<usize>,
+    /// `baseline`: preference labels (JSON lines {task, style, label}); default: prompts/labels.jsonl.
+    #[arg(long)]
+    pub label_file: Option<PathBuf>,
+    /// `baseline`: Hugging Face text-encoder folder (default: $TACSTYLE_TEXT_ENCODER or
+    /// .deps/text-encoder/all-MiniLM-L6-v2 from scripts/fetch_text_encoder.sh).
+    #[arg(long)]
+    pub text_encoder: Option<PathBuf>,
+    /// `default`, `reference`, or a TOML file with [model] and [train].
+    #[arg(long, default_value = "default")]
+    pub preset: String,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Override the preset's number of epochs.
+    #[arg(long)]
+    pub epochs: Option<usize>,
+    /// Override the preset's λ of the proportionality loss (the paper's units; `ours` only).
+    #[arg(long)]
+    pub lambda: Option<f64>,
+    /// After training a z-conditioned model, roll out this many even z points (and as many at
+    /// the calibrated z) and store `sweep.json` and the calibration; 0 skips it.
+    #[arg(long, default_value_t = 11)]
+    pub sweep_points: usize,
+    /// Skip the sweep's second half, the rollouts at the calibrated z of even positions (a check
+    /// of the calibration, not needed to use it).
+    #[arg(long)]
+    pub no_sweep_check: bool,
+    /// Continue an interrupted run in --out (a folder with no checkpoint yet starts from scratch).
+    #[arg(long)]
+    pub resume: bool,
+    /// Replace a checkpoint already in --out (without it, that is an error).
+    #[arg(long, conflicts_with = "resume")]
+    pub overwrite: bool,
+    /// Stop after this many epochs (checkpointed, resumable).
+    #[arg(long)]
+    pub stop_after: Option<usize>,
+    /// Write one JSON line per epoch to this file.
+    #[arg(long)]
+    pub log_json: Option<PathBuf>,
+    /// CPU threads (default 1).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+}
+
+pub(crate) fn run(args: TrainArgs) -> Result<()> {
+    super::set_threads(args.threads)?;
+    if args.stop_after == Some(0) {
+        bail!("--stop-after must be at least 1 epoch");
+    }
+    // The output is checked before any work (and again, atomically with the training, by it).
+    if args.out.exists() && !args.out.is_dir() {
+        bail!("--out {}: exists and is not a folder", args.out.display());
+    }
+    if !args.resume && !args.overwrite {
+        model::train::prepare_output(&args.out, false, false)?;
+    }
+    if args.resume && !args.out.join(model::checkpoint::STATE_FILE).is_file() {
+        outln!("{}: no checkpoint to resume yet, training from the start", args.out.display());
+    }
+    if let Some(p) = &args.log_json {
+        if p.is_dir() {
+            bail!("--log-json {}: is a folder", p.display());
+        }
+    }
+    let mut preset = model::Preset::load(&args.preset)?;
+    if let Some(e) = args.epochs {
+        preset.train.epochs = e;
+    }
+    if let Some(l) = args.lambda {
+        if args.method != model::Method::Ours {
+            bail!("--lambda is for --method ours (ours-p and the baselines use λ = 0)");
+        }
+        preset.train.lambda_prop = l;
+        preset.validate()?;
+    }
+    if args.sweep_points == 1 || args.sweep_points == 2 {
+        bail!("--sweep-points must be 0 (no sweep) or at least 3");
+    }
+    let ds = data::Dataset::read(&args.data)?;
+    let text = match (args.method, args.labels) {
+        (model::Method::Baseline, Some(k)) => {
+            let labels = match &args.label_file {
+                Some(p) => reason::Labels::read(p)?,
+                None => reason::Labels::builtin(),
+            };
+            let encoder = text::TextEncoder::load(&text::resolve_dir(args.text_encoder.as_deref())?)?;
+            Some(eval::baseline::text_training(&ds, &labels, k, &encoder)?)
+        }
+        (model::Method::Baseline, None) => bail!("--method baseline needs --labels 5|3|2"),
+        (_, Some(_)) => bail!("--labels is only for --method baseline"),
+        (_, None) => None,
+    };
+    let opts = model::TrainOptions {
+        method: args.method,
+        seed: args.seed,
+        resume: args.resume,
+        stop_after: args.stop_after,
+        overwrite: args.overwrite,
+        text,
+    };
+    let bar = progress(preset.train.epochs, "training");
+    let mut log_file = match &args.log_json {
+        Some(p) => Some(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?,
+        )),
+        None => None,
+    };
+    let mut log_error = None;
+    let summary = model::train(&ds, &args.data, &preset, &opts, &args.out, |log| {
+        bar.set_position(log.epoch as u64);
+        bar.set_message(format!("loss {:.4} bc {:.4} prop {:.4} β {:.3}", log.loss, log.bc, log.prop, log.beta));
+        if let Some(f) = log_file.as_mut() {
+            use std::io::Write;
+            let line = serde_json::to_string(log).unwrap_or_default();
+            if let Err(e) = writeln!(f, "{line}").and_then(|_| f.flush()) {
+                log_error = Some(e);
+            }
+        }
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = log_error {
+        bail!("writing the JSON log: {e}");
+    }
+    if !summary.finished {
+        outln!("stopped after {} epochs; continue with --resume", summary.epochs_done);
+        return Ok(());
+    }
+    let meta = model::CheckpointMeta::load(&args.out)?;
+    if let Some(t) = &meta.config.text {
+        outln!(
+            "trained baseline ({} labelled styles, {}) for {} epochs in {:.1} s → {}",
+            t.labels,
+            t.encoder,
+            summary.epochs_done,
+            summary.seconds,
+            args.out.display()
+        );
+        for s in &t.labelled {
+            outln!("  style {:.3}: {}", s.style_value, s.labels.join(" | "));
+        }
+        return Ok(());
+    }
+    let l = &meta.latents;
+    outln!(
+        "trained {} ({}) for {} epochs in {:.1} s → {}",
+        meta.config.method.name(),
+        args.preset,
+        summary.epochs_done,
+        summary.seconds,
+        args.out.display()
+    );
+    if let Some(last) = &summary.last {
+        outln!("final loss {:.5} (bc {:.5}, prop {:.5}, β {:.3})", last.loss, last.bc, last.prop, last.beta);
+    }
+    outln!(
+        "λ {} (paper units; {:.4} in ours, BC scale {:.3e})",
+        meta.config.lambda_prop,
+        meta.config.lambda_prop_internal,
+        meta.config.bc_scale
+    );
+    outln!("z range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}", l.z_min, l.z_max, l.z_min_label, l.z_max_label);
+    for s in &l.styles {
+        outln!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
+    }
+    if args.sweep_points > 0 {
+        let mut runner = model::PolicyRunner::load(&args.out)?;
+        let s = super::sweep::run_sweep(&mut runner, args.sweep_points, 0, !args.no_sweep_check)?;
+        eval::sweep::save(&args.out, &s)?;
+        outln!("sweep ({} points, stored in sweep.json; calibration in latents.json):", args.sweep_points);
+        crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
+    }
+    Ok(())
+}
