@@ -780,3 +780,106 @@ fn an_llm_answer_cannot_leak_the_key_or_drive_the_terminal() {
     let log = std::fs::read_to_string(&session).unwrap();
     assert!(!log.contains(key) && log.contains("[redacted]"), "{log}");
 }
+
+fn lerobot_fixture(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/tests/fixtures/lerobot").join(name)
+}
+
+#[test]
+fn a_dataset_recorded_with_lerobot_trains_and_its_checkpoint_is_used() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tmp.path().join("ck");
+    let run = tacstyle()
+        .args(["train", "--style-from", "task", "--task", "wipe", "--epochs", "3", "--sweep-points", "3", "--data"])
+        .arg(lerobot_fixture("wipe-tasks"))
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("wipe the table with firm pressure") && text.contains("sweep"), "{text}");
+    // ask: the reasoner sees the task sentences at the two ends.
+    let ask = tacstyle().args(["ask", "--prompt", "wipe firmly", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert!(ask.status.success(), "{}", String::from_utf8_lossy(&ask.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&ask.stdout).unwrap();
+    let ends = [v["label_min"].as_str().unwrap(), v["label_max"].as_str().unwrap()];
+    assert!(ends.iter().all(|l| l.starts_with("wipe the table")), "{ends:?}");
+    let run = tacstyle()
+        .args(["rollout", "--json", "--z"])
+        .arg(v["z"].to_string())
+        .arg("--checkpoint")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    // eval on the wipe scene: the error is in metres, as a fraction of the task's range.
+    let prompts = tmp.path().join("p.jsonl");
+    std::fs::write(
+        &prompts,
+        "{\"task\": \"wipe\", \"prompt\": \"wipe firmly\", \"target\": 0.0667}\n{\"task\": \"wipe\", \"start\": \"max\", \"prompt\": \"a bit more firmly than before\", \"steps\": 1, \"direction\": \"down\"}\n",
+    )
+    .unwrap();
+    let run = tacstyle()
+        .args(["eval", "--rollouts", "1", "--format", "json", "--prompts"])
+        .arg(&prompts)
+        .arg("--checkpoint")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(r["style_unit"], "m (grasp height above the table)");
+    assert_eq!(r["style_range"], serde_json::json!([0.05, 0.15]));
+    // (A 3-epoch model is far from the target; what matters here is that the range is the task's.)
+    let (e, f) = (r["mean_abs_error"].as_f64().unwrap(), r["mean_abs_error_fraction"].as_f64().unwrap());
+    assert!(e.is_finite() && (f - e / 0.1).abs() < 1e-9, "{e} {f}");
+    // The other layouts lerobot writes train too.
+    for name in ["wipe-multi", "wipe-merged"] {
+        let run = tacstyle()
+            .args(["train", "--style-from", "task", "--task", "wipe", "--epochs", "1", "--sweep-points", "0", "--data"])
+            .arg(lerobot_fixture(name))
+            .arg("--out")
+            .arg(tmp.path().join(name))
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{name}: {}", String::from_utf8_lossy(&run.stderr));
+    }
+}
+
+#[test]
+fn the_same_frames_from_lerobot_and_from_our_layout_train_to_the_same_losses() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ours = tmp.path().join("ours");
+    let run = tacstyle().args(["demos", "wipe", "--seed", "0", "--out"]).arg(&ours).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let train = |data: &std::path::Path, extra: &[&str], name: &str| -> Vec<serde_json::Value> {
+        let log = tmp.path().join(format!("{name}.jsonl"));
+        let run = tacstyle()
+            .args(["train", "--epochs", "3", "--sweep-points", "0", "--data"])
+            .arg(data)
+            .args(extra)
+            .arg("--out")
+            .arg(tmp.path().join(name))
+            .arg("--log-json")
+            .arg(&log)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{name}: {}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read_to_string(&log)
+            .unwrap()
+            .lines()
+            .map(|l| {
+                let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+                v.as_object_mut().unwrap().remove("seconds");
+                v
+            })
+            .collect()
+    };
+    let a = train(&ours, &[], "a");
+    let style_file = lerobot_fixture("styles.csv");
+    let b =
+        train(&lerobot_fixture("wipe-tasks"), &["--task", "wipe", "--style-file", style_file.to_str().unwrap()], "b");
+    assert_eq!(a.len(), 3);
+    assert_eq!(a, b, "the same frames must give the same losses");
+}

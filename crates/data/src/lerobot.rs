@@ -30,6 +30,8 @@ pub const STATS_PATH: &str = "meta/stats.json";
 pub const TASKS_PATH: &str = "meta/tasks.parquet";
 pub const EPISODES_PATH: &str = "meta/episodes/chunk-000/file-000.parquet";
 pub const DATA_PATH: &str = "data/chunk-000/file-000.parquet";
+/// Folder of the episode metadata files (one or more chunks and files).
+pub const EPISODES_DIR: &str = "meta/episodes";
 pub const DATA_PATH_TEMPLATE: &str = "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet";
 
 /// One entry of `info.json`'s `features`.
@@ -741,6 +743,11 @@ fn write_parquet(path: &Path, schema: Schema, groups: Vec<Vec<ArrayRef>>) -> Res
     }
     writer.close().map_err(|e| DataError::parquet(path, e))?;
     Ok(())
+}
+
+/// Reads a whole parquet file (a regular file only).
+pub(crate) fn read_parquet_file(path: &Path) -> Result<Vec<RecordBatch>, DataError> {
+    read_parquet(path, &integrity::read_regular(path)?)
 }
 
 /// Reads a whole parquet file from its bytes. The footer's column chunks are checked to lie

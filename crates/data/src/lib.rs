@@ -5,16 +5,18 @@
 
 mod episode;
 mod error;
+mod foreign;
 mod integrity;
 mod lerobot;
 mod stats;
 
 pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
+pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
 pub use integrity::{dataset_files, fingerprint, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
 pub use lerobot::{
-    timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_PATH, INFO_PATH,
-    STATS_PATH, TASKS_PATH,
+    timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
+    INFO_PATH, STATS_PATH, TASKS_PATH,
 };
 pub use stats::FeatureStats;
 
@@ -43,3 +45,22 @@ pub fn write_unvalidated(dataset: &Dataset, dir: &std::path::Path) -> Result<(),
 
 /// One seed per item from one run seed (the same splitter the demonstrator uses).
 pub use sim::derive_seed;
+
+/// Opens a dataset for training: one in our layout (with its `tacstyle` metadata) is read with the
+/// strict reader when `opts` asks for nothing else; any other LeRobot v3 dataset (lerobot's own
+/// writer, its edit tools) with [`read_lerobot`].
+pub fn open(dir: &std::path::Path, opts: &ForeignOptions) -> Result<Dataset, DataError> {
+    let info_path = dir.join(INFO_PATH);
+    let ours = std::fs::read(&info_path)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|v| v.get("tacstyle").is_some_and(|t| t.is_object()));
+    let default = ForeignOptions::default();
+    let plain = opts.state_key == default.state_key
+        && opts.tactile_key == default.tactile_key
+        && opts.style == StyleSource::Columns;
+    if ours && plain && opts.task.is_none() {
+        return Dataset::read(dir);
+    }
+    read_lerobot(dir, opts)
+}

@@ -226,6 +226,12 @@ pub fn calibration_of(
 
 /// The reasoner's view of a checkpoint: its range, the preference labels of its two ends, and
 /// (with `CalibrationChoice::Auto`) the calibration of its style axis.
+/// Whether the checkpoint's style values are in the unit its simulated task measures (ours, or a
+/// side file of values); `false` for categories such as task sentences (`--style-from task`).
+pub fn physical_styles(meta: &model::CheckpointMeta) -> bool {
+    meta.config.task.parse::<sim::Task>().is_ok_and(|t| t.style_unit() == meta.config.style_unit)
+}
+
 pub fn style_context(
     meta: &model::CheckpointMeta,
     labels: &Labels,
@@ -236,8 +242,11 @@ pub fn style_context(
     let styles: Vec<f64> = l.styles.iter().map(|s| s.style_value).collect();
     let spacing = styles.windows(2).map(|w| (w[1] - w[0]).abs()).fold(f64::INFINITY, f64::min);
     let tolerance = if spacing.is_finite() { 0.25 * spacing } else { 1e-6 };
+    let physical = physical_styles(meta);
     let label = |style: f64, fallback: &str| {
-        labels.first_for_style(task, style, tolerance).map(str::to_string).unwrap_or_else(|| fallback.to_string())
+        // Category styles (task sentences) are their own labels.
+        let shipped = if physical { labels.first_for_style(task, style, tolerance) } else { None };
+        shipped.map(str::to_string).unwrap_or_else(|| fallback.to_string())
     };
     let ctx = StyleContext::new(
         reason::task_description(task),
@@ -311,10 +320,19 @@ pub fn evaluate(
     let meta = runner.meta.clone();
     let task = meta.config.task.clone();
     let l = &meta.latents;
-    // The demonstrated styles' range (not the styles at the ends of z: a baseline's z is unused).
-    let smin = l.styles.iter().map(|s| s.style_value).fold(f64::INFINITY, f64::min);
-    let smax = l.styles.iter().map(|s| s.style_value).fold(f64::NEG_INFINITY, f64::max);
-    if !(smin.is_finite() && smax.is_finite()) {
+    let physical = physical_styles(&meta);
+    // The demonstrated styles' range (not the styles at the ends of z: a baseline's z is unused);
+    // styles that are categories (task sentences) have none: then the task's own demonstrated range.
+    let (smin, smax) = if physical {
+        (
+            l.styles.iter().map(|s| s.style_value).fold(f64::INFINITY, f64::min),
+            l.styles.iter().map(|s| s.style_value).fold(f64::NEG_INFINITY, f64::max),
+        )
+    } else {
+        let v = crate::reproduce::task_style_values(&task)?;
+        (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+    };
+    if !(smin.is_finite() && smax.is_finite()) || l.styles.is_empty() {
         return Err(EvalError::Unsupported("the checkpoint lists no demonstrated styles".into()));
     }
     let width = (smax - smin).abs().max(f64::EPSILON);
@@ -350,6 +368,18 @@ pub fn evaluate(
                     Start::Max => smax,
                 };
                 let (start_z, start_text, start_condition) = match conditioner {
+                    Conditioner::Latent { .. } if !physical => {
+                        // Category styles say nothing of which end is which: the end of the axis
+                        // whose rollout achieves the lower (higher) style is the start.
+                        let lo = measure(runner, env, &[l.z_min], opts, &mut memo)?.mean_style;
+                        let hi = measure(runner, env, &[l.z_max], opts, &mut memo)?.mean_style;
+                        let min_at_low_end = match (lo, hi) {
+                            (Some(a), Some(b)) => a <= b,
+                            _ => true,
+                        };
+                        let z = if (r.start == Start::Min) == min_at_low_end { l.z_min } else { l.z_max };
+                        (Some(z), None, vec![z])
+                    }
                     Conditioner::Latent { .. } => {
                         // `l.styles` is not empty (checked above, for the style range).
                         let z = nearest(&l.styles, start_style, |s| s.style_value).map_or(l.z_min, |s| s.mean_z[0]);
@@ -413,7 +443,10 @@ pub fn evaluate(
         relative.iter().flat_map(|r| r.steps.iter().map(|s| if s.right_direction { 1.0 } else { 0.0 })).collect();
     Ok(EvalReport {
         task: task.clone(),
-        style_unit: meta.config.style_unit.clone(),
+        // What the rollouts were measured in (the task's unit, also for category styles).
+        style_unit: task
+            .parse::<sim::Task>()
+            .map_or_else(|_| meta.config.style_unit.clone(), |t| t.style_unit().to_string()),
         method: meta.config.method.name().to_string(),
         conditioner: conditioner.name(),
         checkpoint: meta.dir.display().to_string(),

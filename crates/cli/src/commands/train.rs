@@ -63,6 +63,61 @@ pub(crate) struct TrainArgs {
     /// CPU threads (default 1).
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
+    #[command(flatten)]
+    pub source: DatasetArgs,
+}
+
+/// How to read a dataset recorded elsewhere (lerobot's own writer, its edit tools): which
+/// features, where each episode's style comes from, and which simulated task the frames belong to.
+/// Datasets in our layout need none of it.
+#[derive(clap::Args, Clone, Debug)]
+pub struct DatasetArgs {
+    /// The state feature.
+    #[arg(long, default_value = data::STATE)]
+    pub state_key: String,
+    /// The tactile feature.
+    #[arg(long, default_value = data::TACTILE)]
+    pub tactile_key: String,
+    /// Each episode's style: `columns` (our `style_value`/`style_label` episode columns) or `task`
+    /// (each episode's task sentence is its style label; the latent orders the styles).
+    #[arg(long, value_enum, default_value = "columns")]
+    pub style_from: StyleFrom,
+    /// Styles from a side file: CSV with a header naming `episode_index` and `style_value`
+    /// and/or `style_label`, or JSON lines with those keys.
+    #[arg(long, conflicts_with_all = ["style_column"])]
+    pub style_file: Option<PathBuf>,
+    /// Styles from a numeric column of the episodes files.
+    #[arg(long)]
+    pub style_column: Option<String>,
+    /// The simulated task the frames belong to (`wipe`, `fold`), for the sweep, rollouts and
+    /// evaluation; our datasets name it themselves.
+    #[arg(long)]
+    pub task: Option<sim::Task>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StyleFrom {
+    Columns,
+    Task,
+}
+
+impl DatasetArgs {
+    /// Reads `dir` as these flags say.
+    pub fn open(&self, dir: &std::path::Path) -> Result<data::Dataset> {
+        let style = match (&self.style_file, &self.style_column, self.style_from) {
+            (Some(f), _, _) => data::StyleSource::File(f.clone()),
+            (None, Some(c), _) => data::StyleSource::Column(c.clone()),
+            (None, None, StyleFrom::Task) => data::StyleSource::Task,
+            (None, None, StyleFrom::Columns) => data::StyleSource::Columns,
+        };
+        let opts = data::ForeignOptions {
+            state_key: self.state_key.clone(),
+            tactile_key: Some(self.tactile_key.clone()),
+            style,
+            task: self.task.map(|t| t.name().to_string()),
+        };
+        Ok(data::open(dir, &opts)?)
+    }
 }
 
 pub(crate) fn run(args: TrainArgs) -> Result<()> {
@@ -99,7 +154,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     if args.sweep_points == 1 || args.sweep_points == 2 {
         bail!("--sweep-points must be 0 (no sweep) or at least 3");
     }
-    let ds = data::Dataset::read(&args.data)?;
+    let ds = args.source.open(&args.data)?;
     let text = match (args.method, args.labels) {
         (model::Method::Baseline, Some(k)) => {
             let labels = match &args.label_file {
@@ -185,7 +240,9 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     for s in &l.styles {
         outln!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
     }
-    if args.sweep_points > 0 {
+    if args.sweep_points > 0 && meta.config.task.parse::<sim::Task>().is_err() {
+        outln!("no sweep: the dataset names no simulated task (pass --task wipe|fold to roll out in one)");
+    } else if args.sweep_points > 0 {
         let mut runner = model::PolicyRunner::load(&args.out)?;
         let s = super::sweep::run_sweep(&mut runner, args.sweep_points, 0, !args.no_sweep_check)?;
         eval::sweep::save(&args.out, &s)?;

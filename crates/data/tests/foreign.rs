@@ -1,0 +1,115 @@
+//! Datasets written by lerobot 0.6.1 itself (fixtures): one data file, 14 data files and 3
+//! episode files, and a merge with variable-length list vectors — read with the styles from the
+//! task sentences or from a side file, and the same frames as our own demonstrations.
+
+use std::path::PathBuf;
+
+use data::{Dataset, ForeignOptions, StyleSource};
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lerobot").join(name)
+}
+
+fn by_task() -> ForeignOptions {
+    ForeignOptions { style: StyleSource::Task, task: Some("wipe".into()), ..Default::default() }
+}
+
+#[test]
+fn every_layout_lerobot_writes_reads_to_the_same_episodes() {
+    let tasks = data::open(&fixture("wipe-tasks"), &by_task()).unwrap();
+    assert_eq!(tasks.episodes.len(), 30);
+    assert_eq!(tasks.total_frames(), 2083);
+    assert_eq!(tasks.fps, 20);
+    assert_eq!(tasks.names.state.len(), 7);
+    assert_eq!(tasks.names.tactile, ["normal_n", "shear_tool_n", "shear_lateral_n"]);
+    let labels: std::collections::BTreeSet<&str> = tasks.episodes.iter().map(|e| e.style_label.as_str()).collect();
+    assert_eq!(labels.len(), 5, "{labels:?}");
+    assert!(labels.contains("wipe the table with firm pressure"));
+    // 14 data files and 3 episode files: the same episodes, value for value.
+    let multi = data::open(&fixture("wipe-multi"), &by_task()).unwrap();
+    assert_eq!(multi.episodes.len(), tasks.episodes.len());
+    for (a, b) in multi.episodes.iter().zip(&tasks.episodes) {
+        assert_eq!(
+            (&a.state, &a.tactile, &a.action, &a.style_label),
+            (&b.state, &b.tactile, &b.action, &b.style_label)
+        );
+    }
+    // Merged by lerobot (even and odd halves; vectors as variable-length lists): the same
+    // episodes, in the merge's order.
+    let merged = data::open(&fixture("wipe-merged"), &by_task()).unwrap();
+    assert_eq!(merged.episodes.len(), 30);
+    let key = |d: &Dataset| {
+        let mut v: Vec<(Vec<u32>, String)> = d
+            .episodes
+            .iter()
+            .map(|e| {
+                (
+                    e.state.iter().flatten().chain(e.tactile.iter().flatten()).map(|x| x.to_bits()).collect(),
+                    e.style_label.clone(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(key(&merged), key(&tasks));
+}
+
+#[test]
+fn a_side_file_of_styles_gives_values_and_keeps_the_sentences_as_labels() {
+    let opts = ForeignOptions {
+        style: StyleSource::File(fixture("styles.csv")),
+        task: Some("wipe".into()),
+        ..Default::default()
+    };
+    let ds = data::open(&fixture("wipe-tasks"), &opts).unwrap();
+    let tasks = data::open(&fixture("wipe-tasks"), &by_task()).unwrap();
+    let values: std::collections::BTreeSet<u64> = ds.episodes.iter().map(|e| e.style_value.to_bits()).collect();
+    assert_eq!(values.len(), 5);
+    assert_eq!(ds.meta.style_unit, sim::Task::Wipe.style_unit(), "values from a file are in the task's unit");
+    assert_ne!(tasks.meta.style_unit, sim::Task::Wipe.style_unit(), "task sentences are categories");
+    // One value per sentence, firmer sentences lower: the file and the sentences agree.
+    for (a, b) in ds.episodes.iter().zip(&tasks.episodes) {
+        assert_eq!(a.style_label, b.style_label);
+        assert_eq!(a.state, b.state);
+    }
+    let firm = ds.episodes.iter().find(|e| e.style_label == "wipe the table with firm pressure").unwrap();
+    let light = ds.episodes.iter().find(|e| e.style_label == "wipe the table with a very light touch").unwrap();
+    assert_eq!((firm.style_value, light.style_value), (0.05, 0.15));
+}
+
+#[test]
+fn the_frames_are_those_of_our_own_demonstrations() {
+    let ds = data::open(&fixture("wipe-tasks"), &by_task()).unwrap();
+    let recs = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default())
+        .generate(&sim::WipeSceneConfig::default(), 0, |_, _| {})
+        .unwrap();
+    let ours = data::dataset_from_recordings(&recs, 0).unwrap();
+    assert_eq!(ours.episodes.len(), ds.episodes.len());
+    for (a, b) in ours.episodes.iter().zip(&ds.episodes) {
+        assert_eq!(a.state, b.state, "episode {}", a.index);
+        assert_eq!(a.tactile, b.tactile, "episode {}", a.index);
+        assert_eq!(a.action, b.action, "episode {}: actions as next-state deltas", a.index);
+    }
+}
+
+#[test]
+fn what_a_foreign_dataset_lacks_is_said_in_words() {
+    // No style columns and no other source named.
+    let err = data::open(&fixture("wipe-tasks"), &ForeignOptions::default()).unwrap_err().to_string();
+    assert!(err.contains("--style-from task") && err.contains("--style-file"), "{err}");
+    // A feature that is not there: the error lists the ones that are.
+    let opts = ForeignOptions { state_key: "observation.joints".into(), ..by_task() };
+    let err = data::open(&fixture("wipe-tasks"), &opts).unwrap_err().to_string();
+    assert!(err.contains("observation.joints") && err.contains("observation.state"), "{err}");
+    // A side file missing an episode.
+    let tmp = tempfile::tempdir().unwrap();
+    let f = tmp.path().join("s.csv");
+    std::fs::write(&f, "episode_index,style_value\n0,0.05\n").unwrap();
+    let opts = ForeignOptions { style: StyleSource::File(f), ..by_task() };
+    let err = data::open(&fixture("wipe-tasks"), &opts).unwrap_err().to_string();
+    assert!(err.contains("no style for episode 1"), "{err}");
+    // The strict reader of our own layout still refuses a dataset without our metadata.
+    let err = Dataset::read(&fixture("wipe-tasks")).unwrap_err().to_string();
+    assert!(err.contains("tacstyle"), "{err}");
+}
