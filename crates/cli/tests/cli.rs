@@ -883,3 +883,17 @@ fn the_same_frames_from_lerobot_and_from_our_layout_train_to_the_same_losses() {
     assert_eq!(a.len(), 3);
     assert_eq!(a, b, "the same frames must give the same losses");
 }
+
+#[test]
+fn inspect_shows_what_a_lerobot_dataset_holds_and_what_training_would_use() {
+    let run = tacstyle().arg("inspect").arg(lerobot_fixture("wipe-multi")).arg("--json").output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(v["total_episodes"], 30);
+    assert_eq!(v["total_frames"], 2083);
+    assert_eq!(v["tasks"].as_array().unwrap().len(), 5);
+    assert!(v["features"].as_array().unwrap().iter().any(|f| f["name"] == "observation.tactile"));
+    let run = tacstyle().arg("inspect").arg(lerobot_fixture("wipe-tasks")).output().unwrap();
+    assert!(run.status.success());
+    assert!(String::from_utf8_lossy(&run.stdout).contains("--style-from task"));
+}

@@ -12,6 +12,13 @@ pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
     if dir.join(model::checkpoint::CONFIG_FILE).is_file() && dir.join(model::checkpoint::LATENTS_FILE).is_file() {
         return super::sweep::inspect_checkpoint(dir, json);
     }
+    let ours = std::fs::read(dir.join(data::INFO_PATH))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|v| v.get("tacstyle").is_some());
+    if !ours && dir.join(data::INFO_PATH).is_file() {
+        return foreign(dir, json);
+    }
     let ds = data::Dataset::read(dir)?;
     let task = dataset_task(&ds)?;
     if json {
@@ -53,6 +60,72 @@ pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
             e.style_measured,
             e.tactile_summary(task)
         );
+    }
+    Ok(())
+}
+
+/// A dataset recorded elsewhere (no TacStyle metadata): its features, episodes and task
+/// sentences, read as `train --style-from task` would read it.
+fn foreign(dir: &Path, json: bool) -> Result<()> {
+    let info: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join(data::INFO_PATH))?)?;
+    let features: Vec<(String, String, serde_json::Value)> = info
+        .get("features")
+        .and_then(|f| f.as_object())
+        .map(|f| {
+            f.iter()
+                .map(|(k, v)| {
+                    (k.clone(), v.get("dtype").and_then(|d| d.as_str()).unwrap_or("").to_string(), v["shape"].clone())
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let opts = data::ForeignOptions { style: data::StyleSource::Task, ..Default::default() };
+    let read = data::open(dir, &opts);
+    let mut tasks: Vec<(String, usize, usize)> = Vec::new();
+    if let Ok(ds) = &read {
+        for e in &ds.episodes {
+            match tasks.iter_mut().find(|t| t.0 == e.style_label) {
+                Some(t) => {
+                    t.1 += 1;
+                    t.2 += e.len();
+                }
+                None => tasks.push((e.style_label.clone(), 1, e.len())),
+            }
+        }
+    }
+    if json {
+        let v = serde_json::json!({
+            "layout": "lerobot v3, no TacStyle metadata",
+            "features": features.iter().map(|(k, d, s)| serde_json::json!({"name": k, "dtype": d, "shape": s})).collect::<Vec<_>>(),
+            "total_episodes": read.as_ref().map(|d| d.episodes.len()).ok(),
+            "total_frames": read.as_ref().map(|d| d.total_frames()).ok(),
+            "tasks": tasks.iter().map(|(t, n, f)| serde_json::json!({"task": t, "episodes": n, "frames": f})).collect::<Vec<_>>(),
+            "trainable": read.as_ref().err().map(|e| e.to_string()).unwrap_or_else(|| "yes, with --style-from task (or --style-file / --style-column)".into()),
+        });
+        outln!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    outln!("{}: a LeRobot v3 dataset without TacStyle metadata (fps {})", dir.display(), info["fps"]);
+    outln!("features:");
+    for (k, d, s) in &features {
+        outln!("  {k:<28} {d:<8} {s}");
+    }
+    match &read {
+        Ok(ds) => {
+            outln!("{} episodes, {} frames; task sentences:", ds.episodes.len(), ds.total_frames());
+            for (t, n, f) in &tasks {
+                outln!("  {n:>4} episodes {f:>7} frames  {}", crate::ui::untrusted(t));
+            }
+            outln!(
+                "training would use {} [{}] and {} [{}], styles from the task sentences (--style-from task), or \
+                 --style-file / --style-column; add --task wipe|fold to roll out in simulation",
+                data::STATE,
+                ds.names.state.len(),
+                data::TACTILE,
+                ds.names.tactile.len()
+            );
+        }
+        Err(e) => outln!("not trainable as it is: {e}"),
     }
     Ok(())
 }
