@@ -649,6 +649,18 @@ fn odd_flags_are_clear_errors_or_work() {
         .unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
 
+    // An output file in a folder that does not exist: refused before the evaluation runs.
+    let run = tacstyle()
+        .args(["eval", "--rollouts", "1", "--out"])
+        .arg(tmp.path().join("no/such/folder/eval.json"))
+        .arg("--checkpoint")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    no_panic(&run);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("does not exist"));
+
     // demos --out FILE --overwrite: refused before any work, the file kept.
     let file = tmp.path().join("notes.txt");
     std::fs::write(&file, "keep").unwrap();

@@ -379,7 +379,18 @@ impl Dataset {
             })
             .collect();
         for f in VECTOR_FEATURES {
-            for stat in ["min", "max", "mean", "std", "count"] {
+            for stat in ["min", "max", "mean", "std", "count", "q01", "q10", "q50", "q90", "q99"] {
+                if stat == "count" {
+                    // As lerobot writes it: a list of int64.
+                    let item = Arc::new(Field::new("item", DataType::Int64, true));
+                    let values = per_episode
+                        .iter()
+                        .map(|m| Some(m[f].count.iter().map(|&x| Some(x as i64)).collect::<Vec<_>>()));
+                    let list = ListArray::from_iter_primitive::<arrow_array::types::Int64Type, _, _>(values);
+                    fields.push(Field::new(format!("stats/{f}/{stat}"), DataType::List(item), true));
+                    columns.push(Arc::new(list));
+                    continue;
+                }
                 let item = Arc::new(Field::new("item", DataType::Float64, true));
                 let values = per_episode.iter().map(|m| {
                     let s = &m[f];
@@ -388,7 +399,11 @@ impl Dataset {
                         "max" => s.max.iter().map(|&x| Some(x)).collect(),
                         "mean" => s.mean.iter().map(|&x| Some(x)).collect(),
                         "std" => s.std.iter().map(|&x| Some(x)).collect(),
-                        _ => s.count.iter().map(|&x| Some(x as f64)).collect(),
+                        "q01" => s.q01.iter().map(|&x| Some(x)).collect(),
+                        "q10" => s.q10.iter().map(|&x| Some(x)).collect(),
+                        "q50" => s.q50.iter().map(|&x| Some(x)).collect(),
+                        "q90" => s.q90.iter().map(|&x| Some(x)).collect(),
+                        _ => s.q99.iter().map(|&x| Some(x)).collect(),
                     };
                     Some(v)
                 });

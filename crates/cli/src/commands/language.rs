@@ -317,6 +317,9 @@ pub struct EvalArgs {
 
 pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     super::set_threads(1)?;
+    if let Some(p) = &args.out {
+        super::check_output_file(p, "--out")?;
+    }
     let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
     let task = runner.meta.config.task.clone();
     let lines = match &args.prompts {
@@ -358,7 +361,8 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     }
     match args.format {
         Format::Json => outln!("{text}"),
-        Format::Table => crate::ui::out_text(&eval::experiment::format_table(&report))?,
+        // The table repeats the prompts of the file: shown with control characters escaped.
+        Format::Table => crate::ui::out_text(&untrusted(&eval::experiment::format_table(&report)))?,
     }
     Ok(())
 }

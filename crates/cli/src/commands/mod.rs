@@ -30,3 +30,16 @@ pub(crate) fn set_threads(n: usize) -> Result<()> {
     let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
     Ok(())
 }
+
+/// Checks, before any work, that a result can be written to `path`: not a folder, and in a
+/// folder that exists.
+pub(crate) fn check_output_file(path: &std::path::Path, flag: &str) -> Result<()> {
+    if path.is_dir() {
+        bail!("{flag} {}: is a folder, not a file", path.display());
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !parent.is_dir() {
+        bail!("{flag} {}: the folder {} does not exist", path.display(), parent.display());
+    }
+    Ok(())
+}

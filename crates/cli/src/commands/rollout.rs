@@ -45,6 +45,9 @@ pub(crate) fn parse_z(text: &str) -> Result<Vec<f64>> {
 }
 
 pub(crate) fn run(args: RolloutArgs) -> Result<()> {
+    if let Some(p) = &args.out {
+        super::check_output_file(p, "--out")?;
+    }
     super::set_threads(1)?;
     let z = parse_z(&args.z)?;
     let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;

@@ -136,9 +136,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         outln!("{}: no checkpoint to resume yet, training from the start", args.out.display());
     }
     if let Some(p) = &args.log_json {
-        if p.is_dir() {
-            bail!("--log-json {}: is a folder", p.display());
-        }
+        super::check_output_file(p, "--log-json")?;
     }
     let mut preset = model::Preset::load(&args.preset)?;
     if let Some(e) = args.epochs {
