@@ -793,12 +793,33 @@ fn read_parquet(path: &Path, bytes: &[u8]) -> Result<Vec<RecordBatch>, DataError
     })
 }
 
+/// What an array type holds, in words (errors name no Rust types).
+fn type_in_words<T: 'static>() -> &'static str {
+    use std::any::TypeId;
+    let t = TypeId::of::<T>();
+    if t == TypeId::of::<Int64Array>() {
+        "64-bit integers"
+    } else if t == TypeId::of::<UInt64Array>() {
+        "unsigned 64-bit integers"
+    } else if t == TypeId::of::<Float64Array>() {
+        "64-bit floats"
+    } else if t == TypeId::of::<Float32Array>() {
+        "32-bit floats"
+    } else if t == TypeId::of::<StringArray>() {
+        "text"
+    } else if t == TypeId::of::<FixedSizeListArray>() {
+        "a fixed-size list of 32-bit floats"
+    } else {
+        "another type"
+    }
+}
+
 fn column<'a, T: Array + 'static>(path: &Path, batch: &'a RecordBatch, name: &str) -> Result<&'a T, DataError> {
     let col = batch.column_by_name(name).ok_or_else(|| DataError::missing(path, name))?;
     col.as_any().downcast_ref::<T>().ok_or_else(|| DataError::Type {
         path: path.into(),
         field: name.into(),
-        expected: std::any::type_name::<T>().rsplit("::").next().unwrap_or("array").to_string(),
+        expected: type_in_words::<T>().to_string(),
         got: col.data_type().to_string(),
     })
 }

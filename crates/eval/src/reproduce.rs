@@ -264,11 +264,8 @@ impl ReproduceOptions {
 /// corpus order) and the two canonical relative sequences (the corpus's first sequence from each
 /// extreme: 5 steps from the min style, 3 from the max style, as the paper).
 pub fn experiment_prompts(task: &str, phrasings: Option<usize>) -> Result<String, EvalError> {
-    let text = match task {
-        "wipe" => reason::corpus::BUILTIN_WIPE_PROMPTS,
-        "fold" => reason::corpus::BUILTIN_FOLD_PROMPTS,
-        other => return Err(EvalError::Unsupported(format!("no prompts for task {other}"))),
-    };
+    let text = reason::corpus::builtin_prompts(task)
+        .ok_or_else(|| EvalError::Unsupported(format!("no prompts for task {task}")))?;
     let lines = reason::corpus::parse_prompts(text, task).map_err(|e| EvalError::Unsupported(e.to_string()))?;
     let mut per_target = std::collections::BTreeMap::<i64, usize>::new();
     let mut seen_start = Vec::new();

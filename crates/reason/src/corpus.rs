@@ -13,6 +13,15 @@ pub const BUILTIN_LABELS: &str = include_str!("../../../prompts/labels.jsonl");
 pub const BUILTIN_WIPE_PROMPTS: &str = include_str!("../../../prompts/wipe.jsonl");
 pub const BUILTIN_FOLD_PROMPTS: &str = include_str!("../../../prompts/fold.jsonl");
 
+/// The shipped evaluation prompts of a task (`None`: the task has none).
+pub fn builtin_prompts(task: &str) -> Option<&'static str> {
+    match task {
+        "wipe" => Some(BUILTIN_WIPE_PROMPTS),
+        "fold" => Some(BUILTIN_FOLD_PROMPTS),
+        _ => None,
+    }
+}
+
 /// An absolute evaluation prompt: the style the prompter had in mind, in the task's physical
 /// unit (wipe: grasp height above the table in m; fold: tightness 0–1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

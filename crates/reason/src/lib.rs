@@ -12,6 +12,7 @@ pub mod builtin;
 pub mod calibration;
 pub mod context;
 pub mod corpus;
+mod error;
 pub mod lexicon;
 pub mod openai;
 
@@ -19,19 +20,9 @@ pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;
 pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
 pub use corpus::{AbsolutePrompt, Labels, PromptLine, RelativePrompt};
+pub use error::ReasonError;
 pub use lexicon::Lexicon;
 pub use openai::{OpenAiConfig, OpenAiReasoner};
-
-/// Errors of this crate (reasoners themselves never fail; they fall back).
-#[derive(Debug, thiserror::Error)]
-pub enum ReasonError {
-    #[error("lexicon: {0}")]
-    Lexicon(String),
-    #[error("style context: {0}")]
-    Context(String),
-    #[error("prompt corpus: {0}")]
-    Corpus(String),
-}
 
 /// One-sentence descriptions of the tasks, for reasoners.
 pub fn task_description(task: &str) -> String {

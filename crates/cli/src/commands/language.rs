@@ -325,10 +325,8 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     let lines = match &args.prompts {
         Some(p) => reason::corpus::read_prompts(p)?,
         None => {
-            let text = match task.as_str() {
-                "wipe" => reason::corpus::BUILTIN_WIPE_PROMPTS,
-                "fold" => reason::corpus::BUILTIN_FOLD_PROMPTS,
-                other => bail!("no shipped prompts for task `{other}`; pass --prompts"),
+            let Some(text) = reason::corpus::builtin_prompts(&task) else {
+                bail!("no shipped prompts for task `{task}`; pass --prompts");
             };
             reason::corpus::parse_prompts(text, "prompts")?
         }
