@@ -13,6 +13,7 @@ pub mod infer;
 pub mod kernel;
 pub mod net;
 pub mod prep;
+mod rows;
 pub mod train;
 
 pub use checkpoint::{AxisCalibration, CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};

@@ -1,6 +1,6 @@
 //! Attention of a step's queries over the keys and values in the cache: portable and AVX2.
 
-use crate::fused::{dot, softmax_row};
+use crate::rows::{dot, softmax_row};
 
 /// One layer's cached keys and values ([token][d] each), as attention reads them.
 pub(super) struct Context<'a> {

@@ -4,8 +4,8 @@ use burn::nn::LayerNorm;
 
 use super::dense::{Dense, WeightPrecision};
 use super::{values, LN_EPS};
-use crate::fused::gelu_in_place;
 use crate::net::{Block, InputMlp};
+use crate::rows::gelu_in_place;
 use crate::ModelError;
 
 pub(super) struct Norm {

@@ -18,8 +18,8 @@
 use burn::module::Param;
 use burn::tensor::Tensor;
 
-use crate::fused::gelu_in_place;
 use crate::net::{time_row, TacStyleNet};
+use crate::rows::gelu_in_place;
 use crate::ModelError;
 
 mod attention;
@@ -299,9 +299,9 @@ impl PolicyKernel {
 #[cfg(test)]
 mod tests {
     use super::attention::*;
-    use crate::fused::dot;
     use super::dense::*;
     use super::*;
+    use crate::rows::dot;
 
     fn dense(n_in: usize, n_out: usize, precision: WeightPrecision) -> Dense {
         // A fixed pseudo-random fill: values of mixed sign and magnitude.
