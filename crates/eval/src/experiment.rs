@@ -219,7 +219,7 @@ pub fn calibration_of(
     match (choice, &meta.latents.calibration) {
         (CalibrationChoice::Auto, Some(c)) => reason::Calibration::new(c.z.clone(), c.position.clone())
             .map(Some)
-            .map_err(|e| EvalError::Unsupported(format!("{}: latents.json: {e}", meta.dir.display()))),
+            .map_err(|e| EvalError::Invalid(format!("{}: latents.json: {e}", meta.dir.display()))),
         _ => Ok(None),
     }
 }
@@ -257,7 +257,7 @@ pub fn style_context(
     )
     .map_err(|e| EvalError::Unsupported(e.to_string()))?
     .with_calibration(calibration_of(meta, calibration)?)
-    .map_err(|e| EvalError::Unsupported(format!("{}: {e}", meta.dir.display())))?;
+    .map_err(|e| EvalError::Invalid(format!("{}: {e}", meta.dir.display())))?;
     Ok(ctx)
 }
 

@@ -19,8 +19,12 @@ pub enum EvalError {
     Sim(#[from] SimError),
     #[error(transparent)]
     Model(#[from] model::ModelError),
+    /// What this evaluation cannot do (a task without a scene, a baseline asked for a sweep, …).
     #[error("{0}")]
     Unsupported(String),
+    /// Malformed input: a prompt file, a report, a calibration, a JSON document.
+    #[error("{0}")]
+    Invalid(String),
     #[error("{path}: {source}")]
     Io { path: std::path::PathBuf, source: std::io::Error },
 }

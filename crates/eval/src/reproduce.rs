@@ -266,7 +266,7 @@ impl ReproduceOptions {
 pub fn experiment_prompts(task: &str, phrasings: Option<usize>) -> Result<String, EvalError> {
     let text = reason::corpus::builtin_prompts(task)
         .ok_or_else(|| EvalError::Unsupported(format!("no prompts for task {task}")))?;
-    let lines = reason::corpus::parse_prompts(text, task).map_err(|e| EvalError::Unsupported(e.to_string()))?;
+    let lines = reason::corpus::parse_prompts(text, task).map_err(|e| EvalError::Invalid(e.to_string()))?;
     let mut per_target = std::collections::BTreeMap::<i64, usize>::new();
     let mut seen_start = Vec::new();
     let mut out = String::new();
@@ -287,7 +287,7 @@ pub fn experiment_prompts(task: &str, phrasings: Option<usize>) -> Result<String
             }
         };
         if keep {
-            out.push_str(&serde_json::to_string(&line).map_err(|e| EvalError::Unsupported(e.to_string()))?);
+            out.push_str(&serde_json::to_string(&line).map_err(|e| EvalError::Invalid(e.to_string()))?);
             out.push('\n');
         }
     }
@@ -444,7 +444,7 @@ pub fn mean_se(v: &[f64]) -> MeanSe {
 
 fn read_report(p: &Path) -> Result<EvalReport, EvalError> {
     let text = std::fs::read_to_string(p).map_err(|e| EvalError::Io { path: p.to_path_buf(), source: e })?;
-    serde_json::from_str(&text).map_err(|e| EvalError::Unsupported(format!("{}: {e}", p.display())))
+    serde_json::from_str(&text).map_err(|e| EvalError::Invalid(format!("{}: {e}", p.display())))
 }
 
 /// A relative sequence aggregated over seeds: mean ± SE of the achieved style per iteration.
@@ -868,7 +868,7 @@ pub fn aggregate(
         });
     }
     let results = Results { options: opts.clone(), tasks, seconds };
-    let json = serde_json::to_string_pretty(&results).map_err(|e| EvalError::Unsupported(e.to_string()))?;
+    let json = serde_json::to_string_pretty(&results).map_err(|e| EvalError::Invalid(e.to_string()))?;
     model::checkpoint::write_atomic(&opts.out.join("results.json"), json.as_bytes())?;
     model::checkpoint::write_atomic(&opts.out.join("report.md"), report(&results).as_bytes())?;
     Ok(results)

@@ -261,7 +261,7 @@ pub fn sweep(
     let calibration = calibration_from(&points, &format!("an even {n}-point z grid"));
     let (calibrated_points, calibrated_shape) = if opts.check_calibration {
         let c = reason::Calibration::new(calibration.z.clone(), calibration.position.clone())
-            .map_err(|e| EvalError::Unsupported(e.to_string()))?;
+            .map_err(|e| EvalError::Invalid(e.to_string()))?;
         let mut cal = Vec::with_capacity(n);
         let mut prev: Option<Trajectory> = None;
         for &position in &positions {
