@@ -25,7 +25,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// The tour: demonstrations, training, closed-loop rollouts at several styles, a scripted
-    /// conversation with the built-in reasoner, figures.
+    /// conversation with the built-in reasoner, figures (also `tacstyle tour`).
+    #[command(visible_alias = "tour")]
     Demo(tour::DemoArgs),
     /// Generate scripted demonstrations of a task as a LeRobot v3 dataset.
     Demos {
