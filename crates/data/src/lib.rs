@@ -13,7 +13,7 @@ mod stats;
 pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
 pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
-pub use integrity::{dataset_files, fingerprint, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
+pub use integrity::{dataset_files, fingerprint, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
 pub use lerobot::{
     timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
     INFO_PATH, STATS_PATH, TASKS_PATH,
@@ -51,7 +51,7 @@ pub use sim::derive_seed;
 /// writer, its edit tools) with [`read_lerobot`].
 pub fn open(dir: &std::path::Path, opts: &ForeignOptions) -> Result<Dataset, DataError> {
     let info_path = dir.join(INFO_PATH);
-    let ours = std::fs::read(&info_path)
+    let ours = integrity::read_regular(&info_path)
         .ok()
         .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
         .is_some_and(|v| v.get("tacstyle").is_some_and(|t| t.is_object()));

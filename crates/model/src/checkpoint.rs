@@ -361,6 +361,9 @@ impl CheckpointMeta {
         let read = |f: &str| -> Result<Vec<u8>, ModelError> {
             let p = dir.join(f);
             let meta = std::fs::metadata(&p).map_err(|e| ModelError::io(&p, e))?;
+            if !meta.is_file() {
+                return Err(ModelError::Checkpoint(format!("{}: is not a regular file", p.display())));
+            }
             if meta.len() > MAX_JSON_BYTES {
                 return Err(ModelError::Checkpoint(format!(
                     "{}: {} bytes, more than a checkpoint file holds",

@@ -12,7 +12,7 @@ pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
     if dir.join(model::checkpoint::CONFIG_FILE).is_file() && dir.join(model::checkpoint::LATENTS_FILE).is_file() {
         return super::sweep::inspect_checkpoint(dir, json);
     }
-    let ours = std::fs::read(dir.join(data::INFO_PATH))
+    let ours = data::read_regular(&dir.join(data::INFO_PATH))
         .ok()
         .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
         .is_some_and(|v| v.get("tacstyle").is_some());
@@ -67,7 +67,7 @@ pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
 /// A dataset recorded elsewhere (no TacStyle metadata): its features, episodes and task
 /// sentences, read as `train --style-from task` would read it.
 fn foreign(dir: &Path, json: bool) -> Result<()> {
-    let info: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join(data::INFO_PATH))?)?;
+    let info: serde_json::Value = serde_json::from_slice(&data::read_regular(&dir.join(data::INFO_PATH))?)?;
     let features: Vec<(String, String, serde_json::Value)> = info
         .get("features")
         .and_then(|f| f.as_object())
