@@ -286,6 +286,25 @@ impl Corpus {
     }
 }
 
+/// A temporary copy of a folder tree (regular files only).
+fn copy_tree(from: &Path) -> std::io::Result<tempfile::TempDir> {
+    let tmp = tempfile::tempdir()?;
+    let mut stack = vec![from.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d)? {
+            let e = e?;
+            let rel = e.path().strip_prefix(from).map(Path::to_path_buf).unwrap_or_default();
+            if e.file_type()?.is_dir() {
+                std::fs::create_dir_all(tmp.path().join(&rel))?;
+                stack.push(e.path());
+            } else {
+                std::fs::copy(e.path(), tmp.path().join(&rel))?;
+            }
+        }
+    }
+    Ok(tmp)
+}
+
 /// Every target, on `corpus`.
 pub fn targets(corpus: &Corpus) -> Vec<Target> {
     let dir = corpus.dataset_dir.clone();
@@ -356,6 +375,30 @@ pub fn targets(corpus: &Corpus) -> Vec<Target> {
                 }
             }),
         });
+    }
+    // The reader of datasets recorded elsewhere, on a copy of a lerobot-written fixture whose
+    // episodes or data file is replaced by each input.
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/tests/fixtures/lerobot/wipe-tasks");
+    if let Ok(copy) = copy_tree(&fixture) {
+        let copy = std::sync::Arc::new(copy);
+        for (name, rel) in
+            [("lerobot-episodes-parquet", data::EPISODES_PATH), ("lerobot-data-parquet", data::DATA_PATH)]
+        {
+            let Ok(seed) = std::fs::read(copy.path().join(rel)) else { continue };
+            let copy = std::sync::Arc::clone(&copy);
+            out.push(Target {
+                name,
+                seeds: vec![seed.clone()],
+                run: Box::new(move |b| {
+                    let path = copy.path().join(rel);
+                    if std::fs::write(&path, b).is_ok() {
+                        let opts = data::ForeignOptions { style: data::StyleSource::Task, ..Default::default() };
+                        let _ = data::read_lerobot(copy.path(), &opts);
+                    }
+                    let _ = std::fs::write(&path, &seed);
+                }),
+            });
+        }
     }
     out.push(Target {
         name: "safetensors-header",

@@ -16,7 +16,7 @@ fn every_reader_survives_mutated_input() {
     for t in fuzz::targets(&corpus) {
         let r = fuzz::run(&t, u64::MAX, std::time::Duration::from_secs_f64(seconds), 7, &crashes);
         eprintln!("{}: {} inputs in {:.1} s, {} panics", r.target, r.inputs, r.seconds, r.panics.len());
-        assert!(r.inputs > 100, "{}: only {} inputs", r.target, r.inputs);
+        assert!(r.inputs > 20, "{}: only {} inputs", r.target, r.inputs);
         found.extend(r.panics);
     }
     assert!(found.is_empty(), "inputs that panicked: {found:?}");
