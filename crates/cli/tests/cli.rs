@@ -846,6 +846,17 @@ fn a_dataset_recorded_with_lerobot_trains_and_its_checkpoint_is_used() {
     // (A 3-epoch model is far from the target; what matters here is that the range is the task's.)
     let (e, f) = (r["mean_abs_error"].as_f64().unwrap(), r["mean_abs_error_fraction"].as_f64().unwrap());
     assert!(e.is_finite() && (f - e / 0.1).abs() < 1e-9, "{e} {f}");
+    // A baseline takes the task sentences as its preference labels.
+    let run = tacstyle()
+        .args(["train", "--method", "baseline", "--labels", "5", "--style-from", "task", "--task", "wipe"])
+        .args(["--epochs", "1", "--sweep-points", "0", "--data"])
+        .arg(lerobot_fixture("wipe-tasks"))
+        .arg("--out")
+        .arg(tmp.path().join("baseline"))
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("wipe the table with a very light touch"));
     // The other layouts lerobot writes train too.
     for name in ["wipe-multi", "wipe-merged"] {
         let run = tacstyle()

@@ -41,10 +41,15 @@ pub fn episode_labels(
             out.push(None);
             continue;
         }
-        let candidates = labels.for_style(task, e.style_value, 1e-6);
+        let mut candidates = labels.for_style(task, e.style_value, 1e-6);
+        if candidates.is_empty() && !e.style_label.trim().is_empty() {
+            // A dataset recorded elsewhere: its own label of the episode (the task sentence with
+            // `--style-from task`) is the preference label.
+            candidates = vec![e.style_label.as_str()];
+        }
         if candidates.is_empty() {
             return Err(EvalError::Unsupported(format!(
-                "no preference label for {task} style {} in the label file",
+                "no preference label for {task} style {} in the label file, and the episode has none",
                 e.style_value
             )));
         }
