@@ -159,7 +159,7 @@ pub fn verify_hashes(
 
 /// Whether process `pid` is alive (Linux: `/proc`; elsewhere assumed alive, so nothing of another
 /// run is touched).
-fn process_alive(pid: u32) -> bool {
+pub fn process_alive(pid: u32) -> bool {
     let proc = Path::new("/proc");
     !proc.is_dir() || proc.join(pid.to_string()).exists()
 }

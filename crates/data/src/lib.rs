@@ -13,7 +13,9 @@ mod stats;
 pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
 pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
-pub use integrity::{dataset_files, fingerprint, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
+pub use integrity::{
+    dataset_files, fingerprint, process_alive, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR,
+};
 pub use lerobot::{
     timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
     INFO_PATH, STATS_PATH, TASKS_PATH,
@@ -46,15 +48,19 @@ pub fn write_unvalidated(dataset: &Dataset, dir: &std::path::Path) -> Result<(),
 /// One seed per item from one run seed (the same splitter the demonstrator uses).
 pub use sim::derive_seed;
 
+/// Whether `dir` is a dataset in our layout (its `info.json` carries the `tacstyle` metadata).
+pub fn is_own_layout(dir: &std::path::Path) -> bool {
+    read_regular(&dir.join(INFO_PATH))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|v| v.get("tacstyle").is_some_and(|t| t.is_object()))
+}
+
 /// Opens a dataset for training: one in our layout (with its `tacstyle` metadata) is read with the
 /// strict reader when `opts` asks for nothing else; any other LeRobot v3 dataset (lerobot's own
 /// writer, its edit tools) with [`read_lerobot`].
 pub fn open(dir: &std::path::Path, opts: &ForeignOptions) -> Result<Dataset, DataError> {
-    let info_path = dir.join(INFO_PATH);
-    let ours = integrity::read_regular(&info_path)
-        .ok()
-        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-        .is_some_and(|v| v.get("tacstyle").is_some_and(|t| t.is_object()));
+    let ours = is_own_layout(dir);
     let default = ForeignOptions::default();
     let plain = opts.state_key == default.state_key
         && opts.tactile_key == default.tactile_key

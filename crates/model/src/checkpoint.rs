@@ -182,13 +182,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
     })
 }
 
-/// Whether process `pid` is alive (Linux: `/proc`; elsewhere assumed alive, so nothing of another
-/// run is ever removed).
-pub fn process_alive(pid: u32) -> bool {
-    let proc = Path::new("/proc");
-    !proc.is_dir() || proc.join(pid.to_string()).exists()
-}
-
 /// Removes `NAME.tmp-PID` files next to `path` whose process is gone.
 pub fn remove_stale_temps(path: &Path) {
     let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else { return };
@@ -198,7 +191,7 @@ pub fn remove_stale_temps(path: &Path) {
     for e in entries.flatten() {
         let file = e.file_name().to_string_lossy().into_owned();
         let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
-        if pid != std::process::id() && !process_alive(pid) {
+        if pid != std::process::id() && !data::process_alive(pid) {
             let _ = std::fs::remove_file(e.path());
         }
     }
@@ -245,12 +238,18 @@ pub fn check_safetensors(path: &Path) -> Result<(), ModelError> {
     let mut len = [0u8; 8];
     f.read_exact(&mut len).map_err(|_| bad("shorter than a safetensors header".into()))?;
     let n = u64::from_le_bytes(len);
-    if n > MAX_SAFETENSORS_HEADER || n > size - 8 {
-        return Err(bad(format!("header length {n} does not fit the file ({size} bytes)")));
-    }
+    header_fits(n, size).map_err(bad)?;
     let mut header = vec![0u8; n as usize];
     f.read_exact(&mut header).map_err(|e| ModelError::io(path, e))?;
     check_safetensors_header(&header, size - 8 - n).map_err(bad)
+}
+
+/// A header of `n` bytes fits a file of `size` bytes (which holds at least the 8-byte length).
+fn header_fits(n: u64, size: u64) -> Result<(), String> {
+    if n > MAX_SAFETENSORS_HEADER || n > size - 8 {
+        return Err(format!("header length {n} does not fit the file ({size} bytes)"));
+    }
+    Ok(())
 }
 
 /// [`check_safetensors`] on a file's bytes in memory.
@@ -258,9 +257,7 @@ pub fn check_safetensors_bytes(bytes: &[u8]) -> Result<(), String> {
     let Some(len) = bytes.get(..8) else { return Err("shorter than a safetensors header".into()) };
     let n = u64::from_le_bytes(len.try_into().map_err(|_| "shorter than a safetensors header")?);
     let size = bytes.len() as u64;
-    if n > MAX_SAFETENSORS_HEADER || n > size - 8 {
-        return Err(format!("header length {n} does not fit the file ({size} bytes)"));
-    }
+    header_fits(n, size)?;
     check_safetensors_header(&bytes[8..8 + n as usize], size - 8 - n)
 }
 

@@ -12,10 +12,7 @@ pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
     if dir.join(model::checkpoint::CONFIG_FILE).is_file() && dir.join(model::checkpoint::LATENTS_FILE).is_file() {
         return super::sweep::inspect_checkpoint(dir, json);
     }
-    let ours = data::read_regular(&dir.join(data::INFO_PATH))
-        .ok()
-        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-        .is_some_and(|v| v.get("tacstyle").is_some());
+    let ours = data::is_own_layout(dir);
     if !ours && dir.join(data::INFO_PATH).is_file() {
         return foreign(dir, json);
     }
