@@ -905,6 +905,31 @@ fn the_same_frames_from_lerobot_and_from_our_layout_train_to_the_same_losses() {
         train(&lerobot_fixture("wipe-tasks"), &["--task", "wipe", "--style-file", style_file.to_str().unwrap()], "b");
     assert_eq!(a.len(), 3);
     assert_eq!(a, b, "the same frames must give the same losses");
+    let config = |name: &str| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(tmp.path().join(name).join("config.json")).unwrap()).unwrap()
+    };
+    assert!(config("a").get("features").is_none(), "our own names are not spelled out");
+    // The recorded `action` learnt as a step: from lerobot's files and from ours, the same losses;
+    // not those of the next-state target (its last frame's "stop" counts in the action scale
+    // here), and the checkpoint says what it learnt.
+    let delta = ["--action-key", "action", "--action-kind", "delta"];
+    let c = train(
+        &lerobot_fixture("wipe-tasks"),
+        &[&["--task", "wipe", "--style-file", style_file.to_str().unwrap()][..], &delta[..]].concat(),
+        "c",
+    );
+    let c_ours = train(&ours, &delta, "c-ours");
+    assert_eq!(c, c_ours, "the same frames and actions must give the same losses");
+    let loss = |v: &[serde_json::Value]| v.iter().map(|e| e["bc"].as_f64().unwrap()).collect::<Vec<_>>();
+    assert_ne!(loss(&a), loss(&c));
+    assert_eq!(config("c")["features"]["action"], serde_json::json!({"kind": "delta", "key": "action"}));
+    // The commanded joint targets as absolute targets: another thing to learn, and said so.
+    let d = train(&ours, &["--action-key", "command.joint_targets"], "d");
+    assert_ne!(loss(&a), loss(&d));
+    assert_eq!(
+        config("d")["features"]["action"],
+        serde_json::json!({"kind": "absolute", "key": "command.joint_targets"})
+    );
 }
 
 #[test]

@@ -25,6 +25,60 @@ pub struct Episode {
     pub action: Vec<Vec<f32>>,
     /// The joint targets sent to the robot at each frame.
     pub command: Vec<Vec<f32>>,
+    /// The state each frame's recorded action commands, when the policy learns from recorded
+    /// actions (a dataset recorded elsewhere, [`ActionSource::Delta`]/[`ActionSource::Absolute`]);
+    /// `None`: the target is the next recorded state (the reference's). Not stored on disk.
+    pub commanded: Option<Vec<Vec<f32>>>,
+}
+
+/// Which recorded features a dataset's policy reads and learns from.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FeatureKeys {
+    pub state: String,
+    pub tactile: String,
+    #[serde(default)]
+    pub action: ActionSource,
+}
+
+impl Default for FeatureKeys {
+    fn default() -> Self {
+        Self { state: STATE.into(), tactile: TACTILE.into(), action: ActionSource::NextState }
+    }
+}
+
+impl FeatureKeys {
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// What the policy learns to predict at each frame, always as a step from the current state.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "key", rename_all = "snake_case")]
+pub enum ActionSource {
+    /// The next recorded state (the reference's target; our own datasets).
+    #[default]
+    NextState,
+    /// A recorded feature holding the step itself (state units, added to the current state).
+    Delta(String),
+    /// A recorded feature holding the commanded state itself (lerobot's usual `action`: the
+    /// position sent to the robot).
+    Absolute(String),
+}
+
+impl ActionSource {
+    pub fn is_next_state(&self) -> bool {
+        *self == Self::NextState
+    }
+
+    /// In words, for `inspect` and logs.
+    pub fn describe(&self) -> String {
+        match self {
+            Self::NextState => "next-state deltas (from the recorded states)".into(),
+            Self::Delta(k) => format!("'{k}' as a step added to the state"),
+            Self::Absolute(k) => format!("'{k}' as the commanded state"),
+        }
+    }
 }
 
 impl Episode {
@@ -34,6 +88,18 @@ impl Episode {
 
     pub fn is_empty(&self) -> bool {
         self.state.is_empty()
+    }
+
+    /// The state frame `t`'s action aims at: the commanded state when the episode has one, else
+    /// the next recorded state (the last frame repeats: "stop"). `t` past the end is the last
+    /// frame at rest.
+    pub fn target_state(&self, t: usize) -> &[f32] {
+        let last = self.len().saturating_sub(1);
+        match &self.commanded {
+            Some(c) if t <= last => &c[t],
+            Some(_) => &self.state[last],
+            None => &self.state[(t + 1).min(last)],
+        }
     }
 
     /// Converts a simulator recording (f64, physical units) into a stored episode.
@@ -52,6 +118,7 @@ impl Episode {
             grasp_pos: f(&grasp),
             action: f(&rec.actions()),
             command: f(&rec.commands),
+            commanded: None,
         }
     }
 

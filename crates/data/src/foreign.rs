@@ -14,7 +14,7 @@ use arrow_array::{
     UInt64Array, UInt8Array,
 };
 
-use crate::episode::{Episode, FeatureNames};
+use crate::episode::{ActionSource, Episode, FeatureKeys, FeatureNames};
 use crate::error::DataError;
 use crate::integrity::{self, MAX_FEATURE_DIM};
 use crate::lerobot::{read_parquet_file, Dataset, TacStyleInfo, EPISODES_DIR, INFO_PATH, TASKS_PATH};
@@ -41,6 +41,8 @@ pub struct ForeignOptions {
     /// `None`: the dataset has no tactile feature (not supported for training yet).
     pub tactile_key: Option<String>,
     pub style: StyleSource,
+    /// What the policy learns to predict: the next recorded state (default) or a recorded action.
+    pub action: ActionSource,
     /// The simulated task the frames belong to (`wipe`, `fold`), for rollouts and evaluation;
     /// `None` leaves it unknown (training works, `rollout` says what is missing).
     pub task: Option<String>,
@@ -52,6 +54,7 @@ impl Default for ForeignOptions {
             state_key: crate::STATE.into(),
             tactile_key: Some(crate::TACTILE.into()),
             style: StyleSource::Columns,
+            action: ActionSource::NextState,
             task: None,
         }
     }
@@ -124,9 +127,23 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         return Err(DataError::invalid(&info_path, "a dataset without a tactile feature cannot be trained on yet"));
     };
     let (tactile_dim, tactile_names) = feature(tactile_key)?;
-    // The recorded action, when it is a vector of the state's size (kept as it is: training
-    // regresses next-state deltas computed from the states whatever it holds).
-    let action_key = feature(crate::ACTION).ok().filter(|(d, _)| *d == state_dim).map(|_| crate::ACTION);
+    // The recorded action the policy learns from, when asked for: a vector of the state's size.
+    let action_key = match &opts.action {
+        ActionSource::NextState => None,
+        ActionSource::Delta(k) | ActionSource::Absolute(k) => {
+            let (d, _) = feature(k)?;
+            if d != state_dim {
+                return Err(DataError::invalid(
+                    &info_path,
+                    format!(
+                        "features.{k} has {d} entries, the state '{}' {state_dim}: an action must be a step or a target of the state",
+                        opts.state_key
+                    ),
+                ));
+            }
+            Some(k.as_str())
+        }
+    };
 
     // Tasks.
     let tasks_path = dir.join(TASKS_PATH);
@@ -286,17 +303,16 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         let recorded: Option<Vec<Vec<f32>>> = rows.iter().map(|r| r.4.clone()).collect();
         let (state, tactile): (Vec<Vec<f32>>, Vec<Vec<f32>>) = rows.into_iter().map(|r| (r.1, r.2)).unzip();
         let n = state.len();
-        let action = recorded.unwrap_or_else(|| {
-            (0..n)
-                .map(|t| {
-                    if t + 1 < n {
-                        state[t + 1].iter().zip(&state[t]).map(|(a, b)| a - b).collect()
-                    } else {
-                        vec![0.0; state_dim]
-                    }
-                })
-                .collect()
-        });
+        // The step each frame learns, and the state it commands when a recorded action says so.
+        let step = |target: &[f32], s: &[f32]| -> Vec<f32> { target.iter().zip(s).map(|(a, b)| a - b).collect() };
+        let (action, commanded): (Vec<Vec<f32>>, Option<Vec<Vec<f32>>>) = match (recorded, &opts.action) {
+            (Some(a), ActionSource::Delta(_)) => {
+                let c = a.iter().zip(&state).map(|(a, s)| a.iter().zip(s).map(|(a, s)| s + a).collect()).collect();
+                (a, Some(c))
+            }
+            (Some(a), _) => (a.iter().zip(&state).map(|(a, s)| step(a, s)).collect(), Some(a)),
+            (None, _) => ((0..n).map(|t| step(&state[(t + 1).min(n - 1)], &state[t])).collect(), None),
+        };
         episodes.push(Episode {
             index: position,
             task: task_text,
@@ -304,11 +320,12 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             style_label,
             style_measured: f64::NAN,
             seed: index as u64,
-            command: state.clone(),
+            command: commanded.clone().unwrap_or_else(|| state.clone()),
             grasp_pos: Vec::new(),
             state,
             tactile,
             action,
+            commanded,
         });
     }
     // With a simulated task, the unit rollouts are measured in (what `sweep` and `eval` report).
@@ -329,12 +346,18 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         fps: fps as u32,
         robot_type: info.get("robot_type").and_then(|r| r.as_str()).unwrap_or("").to_string(),
         names: FeatureNames { state: state_names, tactile: tactile_names },
+        keys: FeatureKeys { state: opts.state_key.clone(), tactile: tactile_key.clone(), action: opts.action.clone() },
         meta: TacStyleInfo { task: opts.task.clone().unwrap_or_else(|| "unknown".into()), style_unit, seed: 0 },
         episodes,
     };
     let data_dir = dir.join("data");
     integrity::check_ranges(&data_dir, &opts.state_key, &ds.names.state, &ds.episodes, |e| &e.state)?;
     integrity::check_ranges(&data_dir, tactile_key, &ds.names.tactile, &ds.episodes, |e| &e.tactile)?;
+    if let Some(k) = action_key {
+        integrity::check_ranges(&data_dir, k, &ds.names.state, &ds.episodes, |e| {
+            e.commanded.as_deref().unwrap_or(&[])
+        })?;
+    }
     Ok(ds)
 }
 

@@ -19,7 +19,7 @@ use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 use serde::{Deserialize, Serialize};
 
-use crate::episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
+use crate::episode::{Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 use crate::error::DataError;
 use crate::integrity;
 use crate::stats::FeatureStats;
@@ -85,6 +85,8 @@ pub struct Dataset {
     pub fps: u32,
     pub robot_type: String,
     pub names: FeatureNames,
+    /// The features read (our names for our own layout).
+    pub keys: FeatureKeys,
     pub meta: TacStyleInfo,
     pub episodes: Vec<Episode>,
 }
@@ -641,6 +643,7 @@ impl Dataset {
                 grasp_pos: Vec::with_capacity(m.length),
                 action: Vec::with_capacity(m.length),
                 command: Vec::with_capacity(m.length),
+                commanded: None,
             })
             .collect();
         let mut global = 0i64;
@@ -711,7 +714,14 @@ impl Dataset {
                 format!("{global} frames, info.json says total_frames = {}", info.total_frames),
             ));
         }
-        let ds = Dataset { fps: info.fps, robot_type: info.robot_type.unwrap_or_default(), names, meta, episodes };
+        let ds = Dataset {
+            fps: info.fps,
+            robot_type: info.robot_type.unwrap_or_default(),
+            names,
+            keys: FeatureKeys::default(),
+            meta,
+            episodes,
+        };
         for f in VECTOR_FEATURES {
             let names: &[String] = match f {
                 STATE | ACTION | COMMAND => &ds.names.state,

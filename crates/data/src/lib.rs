@@ -10,7 +10,7 @@ mod integrity;
 mod lerobot;
 mod stats;
 
-pub use episode::{Episode, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
+pub use episode::{ActionSource, Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
 pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
 pub use integrity::{
@@ -33,6 +33,7 @@ pub fn dataset_from_recordings(recordings: &[sim::Recording], seed: u64) -> Resu
         fps,
         robot_type: "fairino_fr5_sim".into(),
         names: FeatureNames { state: first.state_names.clone(), tactile: first.tactile_names.clone() },
+        keys: FeatureKeys::default(),
         meta: TacStyleInfo { task: first.task.name().into(), style_unit: first.task.style_unit().into(), seed },
         episodes: recordings.iter().enumerate().map(|(i, r)| Episode::from_recording(i, r)).collect(),
     })
@@ -64,7 +65,8 @@ pub fn open(dir: &std::path::Path, opts: &ForeignOptions) -> Result<Dataset, Dat
     let default = ForeignOptions::default();
     let plain = opts.state_key == default.state_key
         && opts.tactile_key == default.tactile_key
-        && opts.style == StyleSource::Columns;
+        && opts.style == StyleSource::Columns
+        && opts.action.is_next_state();
     if ours && plain && opts.task.is_none() {
         return Dataset::read(dir);
     }

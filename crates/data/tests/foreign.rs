@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use data::{Dataset, ForeignOptions, StyleSource};
+use data::{ActionSource, Dataset, ForeignOptions, StyleSource};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lerobot").join(name)
@@ -80,7 +80,8 @@ fn a_side_file_of_styles_gives_values_and_keeps_the_sentences_as_labels() {
 
 #[test]
 fn the_frames_are_those_of_our_own_demonstrations() {
-    let ds = data::open(&fixture("wipe-tasks"), &by_task()).unwrap();
+    let opts = ForeignOptions { action: ActionSource::Delta("action".into()), ..by_task() };
+    let ds = data::open(&fixture("wipe-tasks"), &opts).unwrap();
     let recs = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default())
         .generate(&sim::WipeSceneConfig::default(), 0, |_, _| {})
         .unwrap();
@@ -91,6 +92,46 @@ fn the_frames_are_those_of_our_own_demonstrations() {
         assert_eq!(a.tactile, b.tactile, "episode {}", a.index);
         assert_eq!(a.action, b.action, "episode {}: actions as next-state deltas", a.index);
     }
+}
+
+#[test]
+fn the_policy_learns_the_recorded_action_when_asked_as_a_step_or_as_a_target() {
+    let path = fixture("wipe-tasks");
+    let plain = data::open(&path, &by_task()).unwrap();
+    assert!(plain.episodes.iter().all(|e| e.commanded.is_none()));
+    // The fixture's `action` is the step to the next state: read as a step it commands (to
+    // float rounding) the next recorded state, and the last frame stays where it is.
+    let delta = data::open(&path, &ForeignOptions { action: ActionSource::Delta("action".into()), ..by_task() }).unwrap();
+    assert_eq!(delta.keys.action, ActionSource::Delta("action".into()));
+    for e in &delta.episodes {
+        let c = e.commanded.as_ref().unwrap();
+        let n = e.len();
+        for t in 0..n {
+            let next = &e.state[(t + 1).min(n - 1)];
+            let worst = c[t].iter().zip(next).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            assert!(worst < 1e-5, "episode {} frame {t}: {worst}", e.index);
+            assert_eq!(e.target_state(t), c[t].as_slice());
+        }
+        assert_eq!(e.target_state(n + 5), e.state[n - 1].as_slice(), "past the end: at rest");
+    }
+    // Read as an absolute target, the same numbers are positions near zero: the step to them is
+    // minus the state, which is what a policy trained that way learns.
+    let abs = data::open(&path, &ForeignOptions { action: ActionSource::Absolute("action".into()), ..by_task() }).unwrap();
+    let (e, d) = (&abs.episodes[0], &delta.episodes[0]);
+    assert_eq!(e.commanded.as_ref().unwrap(), &d.action);
+    for (k, v) in e.action[3].iter().enumerate() {
+        assert_eq!(*v, d.action[3][k] - e.state[3][k]);
+    }
+    // A key that is not there, or a vector that is not of the state's size, in words.
+    let err = data::open(&path, &ForeignOptions { action: ActionSource::Absolute("action.ee".into()), ..by_task() })
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no feature 'action.ee'") && err.contains("\"action\""), "{err}");
+    let err =
+        data::open(&path, &ForeignOptions { action: ActionSource::Delta("observation.tactile".into()), ..by_task() })
+            .unwrap_err()
+            .to_string();
+    assert!(err.contains("observation.tactile has 3 entries") && err.contains("7"), "{err}");
 }
 
 #[test]

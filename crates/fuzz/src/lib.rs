@@ -215,6 +215,7 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
                 state,
                 tactile,
                 action,
+                commanded: None,
             }
         })
         .collect();
@@ -222,6 +223,7 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
         fps: 20,
         robot_type: "fuzz".into(),
         names: data::FeatureNames { state: state_names, tactile: tactile_names },
+        keys: data::FeatureKeys::default(),
         meta: data::TacStyleInfo { task: "wipe".into(), style_unit: "m".into(), seed: 0 },
         episodes: eps,
     }

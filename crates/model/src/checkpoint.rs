@@ -42,6 +42,10 @@ pub struct CheckpointConfig {
     pub tactile_dim: usize,
     pub state_names: Vec<String>,
     pub tactile_names: Vec<String>,
+    /// The dataset features the policy reads and learns from (left out for our own names: the
+    /// observation `observation.state`/`observation.tactile`, the target the next state).
+    #[serde(default, skip_serializing_if = "data::FeatureKeys::is_default")]
+    pub features: data::FeatureKeys,
     /// Padded training sequence length and the longest demonstration.
     pub seq_len: usize,
     pub max_frames: usize,

@@ -75,9 +75,17 @@ impl Normalization {
             .iter()
             .flat_map(|e| {
                 let ns: Vec<Vec<f32>> = e.state.iter().map(|r| n.state(r)).collect();
-                (1..ns.len())
-                    .map(move |t| ns[t].iter().zip(&ns[t - 1]).map(|(a, b)| a - b).collect::<Vec<f32>>())
-                    .collect::<Vec<_>>()
+                match &e.commanded {
+                    // The steps to the next recorded state (the last frame's "stop" left out).
+                    None => (1..ns.len())
+                        .map(|t| ns[t].iter().zip(&ns[t - 1]).map(|(a, b)| a - b).collect::<Vec<f32>>())
+                        .collect::<Vec<_>>(),
+                    Some(c) => c
+                        .iter()
+                        .zip(&ns)
+                        .map(|(c, s)| n.state(c).iter().zip(s).map(|(a, b)| a - b).collect::<Vec<f32>>())
+                        .collect(),
+                }
             })
             .collect();
         n.action_std = if deltas.is_empty() {
@@ -247,7 +255,11 @@ impl Prepared {
             let at = |v: &Vec<Vec<f32>>, t: usize| v[t.min(v.len() - 1)].clone();
             for t in 0..body - 1 {
                 let row = cfg.pad_len + t;
-                let (s, s_next, tac) = (at(&ns, t), at(&ns, t + 1), at(&nt, t));
+                let (s, tac) = (at(&ns, t), at(&nt, t));
+                let s_next = match &e.commanded {
+                    None => at(&ns, t + 1),
+                    Some(_) => norm.state(e.target_state(t)),
+                };
                 let so = (i * len + row) * state_dim;
                 let to = (i * len + row) * tactile_dim;
                 for k in 0..state_dim {

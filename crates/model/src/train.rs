@@ -280,6 +280,7 @@ pub fn train(
         tactile_dim: prep.tactile_dim,
         state_names: dataset.names.state.clone(),
         tactile_names: dataset.names.tactile.clone(),
+        features: dataset.keys.clone(),
         seq_len: prep.len,
         max_frames: prep.max_frames,
         rollout_steps: prep.max_frames + preset.model.end_pad - 1,

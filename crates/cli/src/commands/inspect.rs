@@ -116,10 +116,22 @@ fn foreign(dir: &Path, json: bool) -> Result<()> {
             outln!(
                 "training would use {} [{}] and {} [{}], styles from the task sentences (--style-from task), or \
                  --style-file / --style-column; add --task wipe|fold to roll out in simulation",
-                data::STATE,
+                ds.keys.state,
                 ds.names.state.len(),
-                data::TACTILE,
+                ds.keys.tactile,
                 ds.names.tactile.len()
+            );
+            let action = features.iter().any(|(k, _, s)| {
+                k == data::ACTION && s.as_array().is_some_and(|s| s.len() == 1 && s[0] == ds.names.state.len())
+            });
+            outln!(
+                "the policy learns {}{}",
+                ds.keys.action.describe(),
+                if action {
+                    "; --action-key action --action-kind absolute|delta learns the recorded action instead"
+                } else {
+                    ""
+                }
             );
         }
         Err(e) => outln!("not trainable as it is: {e}"),

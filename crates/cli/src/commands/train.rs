@@ -78,6 +78,14 @@ pub struct DatasetArgs {
     /// The tactile feature.
     #[arg(long, default_value = data::TACTILE)]
     pub tactile_key: String,
+    /// Learn from this recorded action feature (a vector of the state's size) instead of the
+    /// steps between recorded states.
+    #[arg(long)]
+    pub action_key: Option<String>,
+    /// What `--action-key` holds: `absolute` (the commanded state, lerobot's usual `action`) or
+    /// `delta` (the step added to the state). The policy predicts the step either way.
+    #[arg(long, value_enum, default_value = "absolute", requires = "action_key")]
+    pub action_kind: ActionKind,
     /// Each episode's style: `columns` (our `style_value`/`style_label` episode columns) or `task`
     /// (each episode's task sentence is its style label; the latent orders the styles).
     #[arg(long, value_enum, default_value = "columns")]
@@ -93,6 +101,12 @@ pub struct DatasetArgs {
     /// evaluation; our datasets name it themselves.
     #[arg(long)]
     pub task: Option<sim::Task>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActionKind {
+    Absolute,
+    Delta,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,6 +128,11 @@ impl DatasetArgs {
             state_key: self.state_key.clone(),
             tactile_key: Some(self.tactile_key.clone()),
             style,
+            action: match (&self.action_key, self.action_kind) {
+                (None, _) => data::ActionSource::NextState,
+                (Some(k), ActionKind::Absolute) => data::ActionSource::Absolute(k.clone()),
+                (Some(k), ActionKind::Delta) => data::ActionSource::Delta(k.clone()),
+            },
             task: self.task.map(|t| t.name().to_string()),
         };
         Ok(data::open(dir, &opts)?)
