@@ -94,7 +94,7 @@ fn main() {
             // The reader of our output went away (`| head`): nothing left to say, not a failure.
             std::process::exit(0);
         }
-        let _ = writeln!(std::io::stderr(), "error: {e:#}");
+        let _ = writeln!(std::io::stderr(), "error: {}", ui::error_chain(&e));
         std::process::exit(1);
     }
 }

@@ -81,6 +81,23 @@ pub fn untrusted(text: &str) -> String {
     out
 }
 
+/// An error and its causes on one line, each cause once: a cause whose text the message above it
+/// already ends with (an I/O error shown in its file's message) is not repeated.
+pub fn error_chain(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.ends_with(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -91,5 +108,14 @@ mod tests {
         assert_eq!(s, "a\\u{1b}]0;owned\\u{7}\\u{1b}[2Jb\\u{d}\nc\\u{9b}d");
         assert!(!s.chars().any(|c| c.is_control() && c != '\n'));
         assert_eq!(untrusted("press firmly — 0.5\tok"), "press firmly — 0.5\tok");
+    }
+
+    #[test]
+    fn an_io_cause_already_in_the_message_is_said_once() {
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file or directory");
+        let e = anyhow::Error::new(data::DataError::Io { path: "/x/info.json".into(), source: io });
+        assert_eq!(error_chain(&e), "/x/info.json: No such file or directory");
+        let e = anyhow::anyhow!("inner").context("outer");
+        assert_eq!(error_chain(&e), "outer: inner");
     }
 }

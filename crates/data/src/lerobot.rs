@@ -92,6 +92,7 @@ pub struct Dataset {
 }
 
 const VECTOR_FEATURES: [&str; 5] = [STATE, TACTILE, GRASP_POS, ACTION, COMMAND];
+const SCALAR_COLUMNS: [&str; 5] = ["timestamp", "frame_index", "episode_index", "index", "task_index"];
 
 impl Dataset {
     pub fn total_frames(&self) -> usize {
@@ -170,12 +171,31 @@ impl Dataset {
                 out.insert(f.to_string(), s);
             }
         }
-        let ts: Vec<[f32; 1]> =
-            self.episodes.iter().flat_map(|e| (0..e.len()).map(|t| [timestamp(t, self.fps)])).collect();
-        if let Some(s) = FeatureStats::compute(ts.iter()) {
-            out.insert("timestamp".into(), s);
+        for (name, per_episode) in self.scalar_rows() {
+            if let Some(s) = FeatureStats::compute(per_episode.iter().flatten()) {
+                out.insert(name.to_string(), s);
+            }
         }
         out
+    }
+
+    /// The scalar columns of the data file, per episode, as lerobot keeps statistics of them:
+    /// timestamp, frame_index, episode_index, index, task_index.
+    fn scalar_rows(&self) -> [(&'static str, Vec<Vec<[f32; 1]>>); 5] {
+        let tasks = self.tasks();
+        let mut global = 0usize;
+        let mut cols: [(&'static str, Vec<Vec<[f32; 1]>>); 5] = SCALAR_COLUMNS.map(|n| (n, Vec::new()));
+        for e in &self.episodes {
+            let n = e.len();
+            let ti = tasks.iter().position(|t| *t == e.task).unwrap_or(0);
+            cols[0].1.push((0..n).map(|t| [timestamp(t, self.fps)]).collect());
+            cols[1].1.push((0..n).map(|t| [t as f32]).collect());
+            cols[2].1.push(vec![[e.index as f32]; n]);
+            cols[3].1.push((global..global + n).map(|i| [i as f32]).collect());
+            cols[4].1.push(vec![[ti as f32]; n]);
+            global += n;
+        }
+        cols
     }
 
     /// Checks the in-memory dataset before writing: shapes, finiteness, indices.
@@ -310,8 +330,8 @@ impl Dataset {
             "pandas_version": "2.2.0"
         });
         let schema = Schema::new(vec![
-            Field::new("task_index", DataType::Int64, false),
-            Field::new("task", DataType::Utf8, false),
+            Field::new("task_index", DataType::Int64, true),
+            Field::new("task", DataType::Utf8, true),
         ])
         .with_metadata(HashMap::from([("pandas".to_string(), pandas.to_string())]));
         let columns: Vec<ArrayRef> = vec![
@@ -331,26 +351,26 @@ impl Dataset {
             acc += e.len() as i64;
             to.push(acc);
         }
-        let mut tasks = ListBuilder::new(StringBuilder::new());
+        let mut tasks = ListBuilder::new(StringBuilder::new()).with_field(element(DataType::Utf8));
         for e in &self.episodes {
             tasks.values().append_value(&e.task);
             tasks.append(true);
         }
         let zeros = || Arc::new(Int64Array::from(vec![0i64; n])) as ArrayRef;
         let mut fields = vec![
-            Field::new("episode_index", DataType::Int64, false),
-            Field::new("tasks", DataType::List(Arc::new(Field::new("item", DataType::Utf8, true))), false),
-            Field::new("length", DataType::Int64, false),
-            Field::new("dataset_from_index", DataType::Int64, false),
-            Field::new("dataset_to_index", DataType::Int64, false),
-            Field::new("data/chunk_index", DataType::Int64, false),
-            Field::new("data/file_index", DataType::Int64, false),
-            Field::new("meta/episodes/chunk_index", DataType::Int64, false),
-            Field::new("meta/episodes/file_index", DataType::Int64, false),
-            Field::new("style_value", DataType::Float64, false),
-            Field::new("style_label", DataType::Utf8, false),
+            Field::new("episode_index", DataType::Int64, true),
+            Field::new("tasks", DataType::List(element(DataType::Utf8)), true),
+            Field::new("length", DataType::Int64, true),
+            Field::new("dataset_from_index", DataType::Int64, true),
+            Field::new("dataset_to_index", DataType::Int64, true),
+            Field::new("data/chunk_index", DataType::Int64, true),
+            Field::new("data/file_index", DataType::Int64, true),
+            Field::new("meta/episodes/chunk_index", DataType::Int64, true),
+            Field::new("meta/episodes/file_index", DataType::Int64, true),
+            Field::new("style_value", DataType::Float64, true),
+            Field::new("style_label", DataType::Utf8, true),
             Field::new("style_measured", DataType::Float64, true),
-            Field::new("seed", DataType::UInt64, false),
+            Field::new("seed", DataType::UInt64, true),
         ];
         let mut columns: Vec<ArrayRef> = vec![
             Arc::new(Int64Array::from_iter_values(0..n as i64)),
@@ -370,30 +390,35 @@ impl Dataset {
             Arc::new(UInt64Array::from_iter_values(self.episodes.iter().map(|e| e.seed))),
         ];
         // Per-episode statistics, flattened as LeRobot does: stats/<feature>/<stat>.
+        let scalars = self.scalar_rows();
         let per_episode: Vec<BTreeMap<&str, FeatureStats>> = self
             .episodes
             .iter()
-            .map(|e| {
-                VECTOR_FEATURES
+            .enumerate()
+            .map(|(i, e)| {
+                let vectors = VECTOR_FEATURES
                     .iter()
-                    .filter_map(|f| FeatureStats::compute(Self::rows(e, f).iter()).map(|s| (*f, s)))
-                    .collect()
+                    .filter_map(|f| FeatureStats::compute(Self::rows(e, f).iter()).map(|s| (*f, s)));
+                let scalars =
+                    scalars.iter().filter_map(|(f, rows)| FeatureStats::compute(rows[i].iter()).map(|s| (*f, s)));
+                vectors.chain(scalars).collect()
             })
             .collect();
-        for f in VECTOR_FEATURES {
+        for f in VECTOR_FEATURES.iter().chain(&SCALAR_COLUMNS) {
             for stat in ["min", "max", "mean", "std", "count", "q01", "q10", "q50", "q90", "q99"] {
                 if stat == "count" {
                     // As lerobot writes it: a list of int64.
-                    let item = Arc::new(Field::new("item", DataType::Int64, true));
+                    let item = element(DataType::Int64);
                     let values = per_episode
                         .iter()
                         .map(|m| Some(m[f].count.iter().map(|&x| Some(x as i64)).collect::<Vec<_>>()));
                     let list = ListArray::from_iter_primitive::<arrow_array::types::Int64Type, _, _>(values);
+                    let list = renamed_child(list, item.clone());
                     fields.push(Field::new(format!("stats/{f}/{stat}"), DataType::List(item), true));
                     columns.push(Arc::new(list));
                     continue;
                 }
-                let item = Arc::new(Field::new("item", DataType::Float64, true));
+                let item = element(DataType::Float64);
                 let values = per_episode.iter().map(|m| {
                     let s = &m[f];
                     let v: Vec<Option<f64>> = match stat {
@@ -410,6 +435,7 @@ impl Dataset {
                     Some(v)
                 });
                 let list = ListArray::from_iter_primitive::<arrow_array::types::Float64Type, _, _>(values);
+                let list = renamed_child(list, item.clone());
                 fields.push(Field::new(format!("stats/{f}/{stat}"), DataType::List(item), true));
                 columns.push(Arc::new(list));
             }
@@ -419,12 +445,26 @@ impl Dataset {
 
     fn data_schema(&self) -> Schema {
         let mut fields: Vec<Field> =
-            VECTOR_FEATURES.iter().zip(self.dims()).map(|(f, d)| Field::new(*f, fsl_type(d), false)).collect();
-        fields.push(Field::new("timestamp", DataType::Float32, false));
+            VECTOR_FEATURES.iter().zip(self.dims()).map(|(f, d)| Field::new(*f, fsl_type(d), true)).collect();
+        fields.push(Field::new("timestamp", DataType::Float32, true));
         for k in ["frame_index", "episode_index", "index", "task_index"] {
-            fields.push(Field::new(k, DataType::Int64, false));
+            fields.push(Field::new(k, DataType::Int64, true));
         }
-        Schema::new(fields)
+        // The feature types Hugging Face `datasets` reads a parquet file's columns as, stored
+        // the way lerobot's writer stores them.
+        let mut hf = serde_json::Map::new();
+        for (f, d) in VECTOR_FEATURES.iter().zip(self.dims()) {
+            hf.insert(
+                f.to_string(),
+                serde_json::json!({"feature": {"dtype": "float32", "_type": "Value"}, "length": d, "_type": "List"}),
+            );
+        }
+        hf.insert("timestamp".into(), serde_json::json!({"dtype": "float32", "_type": "Value"}));
+        for k in ["frame_index", "episode_index", "index", "task_index"] {
+            hf.insert(k.into(), serde_json::json!({"dtype": "int64", "_type": "Value"}));
+        }
+        let hf = serde_json::json!({"info": {"features": hf}});
+        Schema::new(fields).with_metadata(HashMap::from([("huggingface".to_string(), hf.to_string())]))
     }
 
     fn write_data(&self, path: &Path) -> Result<(), DataError> {
@@ -562,7 +602,7 @@ impl Dataset {
             let len = column::<Int64Array>(&ep_path, b, "length")?;
             let sv = column::<Float64Array>(&ep_path, b, "style_value")?;
             let sl = column::<StringArray>(&ep_path, b, "style_label")?;
-            let sm = column::<Float64Array>(&ep_path, b, "style_measured")?;
+            let sm = column_with_nulls::<Float64Array>(&ep_path, b, "style_measured")?;
             let seed = column::<UInt64Array>(&ep_path, b, "seed")?;
             for i in 0..b.num_rows() {
                 if idx.value(i) != metas.len() as i64 {
@@ -739,8 +779,19 @@ pub fn timestamp(t: usize, fps: u32) -> f32 {
     (t as f64 / fps as f64) as f32
 }
 
+/// A list's child field as lerobot (pyarrow, Hugging Face `datasets`) names it.
+fn element(t: DataType) -> Arc<Field> {
+    Arc::new(Field::new("element", t, true))
+}
+
+/// The same list with its child field named as `field` is.
+fn renamed_child(list: ListArray, field: Arc<Field>) -> ListArray {
+    let (_, offsets, values, nulls) = list.into_parts();
+    ListArray::new(field, offsets, values, nulls)
+}
+
 fn item_field() -> Arc<Field> {
-    Arc::new(Field::new("item", DataType::Float32, true))
+    element(DataType::Float32)
 }
 
 fn fsl_type(d: usize) -> DataType {
@@ -824,7 +875,21 @@ fn type_in_words<T: 'static>() -> &'static str {
     }
 }
 
+/// A column that must hold a value in every row (the fields are nullable, as lerobot writes them;
+/// a null is an error, never a silent zero).
 fn column<'a, T: Array + 'static>(path: &Path, batch: &'a RecordBatch, name: &str) -> Result<&'a T, DataError> {
+    let col = column_with_nulls::<T>(path, batch, name)?;
+    if col.null_count() > 0 {
+        return Err(DataError::invalid(path, format!("field '{name}' has {} missing values", col.null_count())));
+    }
+    Ok(col)
+}
+
+fn column_with_nulls<'a, T: Array + 'static>(
+    path: &Path,
+    batch: &'a RecordBatch,
+    name: &str,
+) -> Result<&'a T, DataError> {
     let col = batch.column_by_name(name).ok_or_else(|| DataError::missing(path, name))?;
     col.as_any().downcast_ref::<T>().ok_or_else(|| DataError::Type {
         path: path.into(),
@@ -852,6 +917,9 @@ fn vector_column(
         expected: "fixed_size_list<float32>".into(),
         got: list.data_type().to_string(),
     })?;
+    if values.null_count() > 0 {
+        return Err(DataError::invalid(path, format!("field '{name}' has {} missing entries", values.null_count())));
+    }
     let mut out = Vec::with_capacity(list.len());
     for r in 0..list.len() {
         if list.is_null(r) {

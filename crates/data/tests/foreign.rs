@@ -101,7 +101,8 @@ fn the_policy_learns_the_recorded_action_when_asked_as_a_step_or_as_a_target() {
     assert!(plain.episodes.iter().all(|e| e.commanded.is_none()));
     // The fixture's `action` is the step to the next state: read as a step it commands (to
     // float rounding) the next recorded state, and the last frame stays where it is.
-    let delta = data::open(&path, &ForeignOptions { action: ActionSource::Delta("action".into()), ..by_task() }).unwrap();
+    let delta =
+        data::open(&path, &ForeignOptions { action: ActionSource::Delta("action".into()), ..by_task() }).unwrap();
     assert_eq!(delta.keys.action, ActionSource::Delta("action".into()));
     for e in &delta.episodes {
         let c = e.commanded.as_ref().unwrap();
@@ -116,7 +117,8 @@ fn the_policy_learns_the_recorded_action_when_asked_as_a_step_or_as_a_target() {
     }
     // Read as an absolute target, the same numbers are positions near zero: the step to them is
     // minus the state, which is what a policy trained that way learns.
-    let abs = data::open(&path, &ForeignOptions { action: ActionSource::Absolute("action".into()), ..by_task() }).unwrap();
+    let abs =
+        data::open(&path, &ForeignOptions { action: ActionSource::Absolute("action".into()), ..by_task() }).unwrap();
     let (e, d) = (&abs.episodes[0], &delta.episodes[0]);
     assert_eq!(e.commanded.as_ref().unwrap(), &d.action);
     for (k, v) in e.action[3].iter().enumerate() {
@@ -153,4 +155,50 @@ fn what_a_foreign_dataset_lacks_is_said_in_words() {
     // The strict reader of our own layout still refuses a dataset without our metadata.
     let err = Dataset::read(&fixture("wipe-tasks")).unwrap_err().to_string();
     assert!(err.contains("tacstyle"), "{err}");
+}
+
+/// The arrow schema of a parquet file and its key/value metadata.
+fn schema_of(path: &std::path::Path) -> arrow_schema::Schema {
+    let file = std::fs::File::open(path).unwrap();
+    let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+    builder.schema().as_ref().clone()
+}
+
+#[test]
+fn our_files_match_lerobots_own_column_for_column() {
+    // Our own demonstrations written by us, then compared key by key with lerobot's own files:
+    // every column both have is of the same type (list child names and nullability included),
+    // and the data file carries the Hugging Face feature types lerobot stores.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ours");
+    let recs = sim::WipeDemonstrator::new(sim::WipeDemoConfig { per_style: 1, ..Default::default() })
+        .generate(&sim::WipeSceneConfig::default(), 0, |_, _| {})
+        .unwrap();
+    data::dataset_from_recordings(&recs, 0).unwrap().write(&dir, false).unwrap();
+    for rel in [data::DATA_PATH, data::EPISODES_PATH, data::TASKS_PATH] {
+        let ours = schema_of(&dir.join(rel));
+        let theirs = schema_of(&fixture("wipe-tasks").join(rel));
+        let mut shared = 0;
+        for f in theirs.fields() {
+            if let Ok(o) = ours.field_with_name(f.name()) {
+                assert_eq!(o, f.as_ref(), "{rel}: column {}", f.name());
+                shared += 1;
+            }
+        }
+        assert!(shared >= 2, "{rel}: {shared} shared columns");
+        let hf = |s: &arrow_schema::Schema| -> Option<serde_json::Value> {
+            s.metadata().get("huggingface").map(|m| serde_json::from_str::<serde_json::Value>(m).unwrap())
+        };
+        match (hf(&ours), hf(&theirs)) {
+            (Some(o), Some(t)) => {
+                for (k, v) in t["info"]["features"].as_object().unwrap() {
+                    assert_eq!(&o["info"]["features"][k], v, "{rel}: huggingface feature {k}");
+                }
+            }
+            (None, None) => {}
+            (o, t) => panic!("{rel}: huggingface metadata ours {o:?}, lerobot's {t:?}"),
+        }
+    }
+    // And our reader takes the nullable, `element`-named columns it now writes.
+    assert_eq!(Dataset::read(&dir).unwrap().episodes.len(), recs.len());
 }
