@@ -107,11 +107,11 @@ fn the_policy_learns_the_recorded_action_when_asked_as_a_step_or_as_a_target() {
     for e in &delta.episodes {
         let c = e.commanded.as_ref().unwrap();
         let n = e.len();
-        for t in 0..n {
+        for (t, ct) in c.iter().enumerate() {
             let next = &e.state[(t + 1).min(n - 1)];
-            let worst = c[t].iter().zip(next).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            let worst = ct.iter().zip(next).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
             assert!(worst < 1e-5, "episode {} frame {t}: {worst}", e.index);
-            assert_eq!(e.target_state(t), c[t].as_slice());
+            assert_eq!(e.target_state(t), ct.as_slice());
         }
         assert_eq!(e.target_state(n + 5), e.state[n - 1].as_slice(), "past the end: at rest");
     }
