@@ -945,3 +945,43 @@ fn inspect_shows_what_a_lerobot_dataset_holds_and_what_training_would_use() {
     assert!(run.status.success());
     assert!(String::from_utf8_lossy(&run.stdout).contains("--style-from task"));
 }
+
+#[test]
+fn a_policy_without_tactile_readings_trains_from_a_lerobot_dataset_and_runs_in_the_scene() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tmp.path().join("ck");
+    let run = tacstyle()
+        .args(["train", "--style-from", "task", "--task", "wipe", "--tactile-key", "none"])
+        .args(["--epochs", "2", "--sweep-points", "0", "--data"])
+        .arg(lerobot_fixture("wipe-tasks"))
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let config: serde_json::Value = serde_json::from_slice(&std::fs::read(ck.join("config.json")).unwrap()).unwrap();
+    assert_eq!(config["tactile_dim"], 0);
+    assert_eq!(config["features"]["tactile"], serde_json::Value::Null);
+    // No tactile encoder among the weights.
+    let weights = std::fs::read(ck.join("model.safetensors")).unwrap();
+    let header_len = u64::from_le_bytes(weights[..8].try_into().unwrap()) as usize;
+    let header = String::from_utf8_lossy(&weights[8..8 + header_len]);
+    assert!(header.contains("state_enc") && !header.contains("tactile_enc"), "{header}");
+    // The scene still measures its tactile summary; the policy ignores the readings.
+    let run = tacstyle().args(["rollout", "--json", "--z", "0.0", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(v["achieved_style"].as_f64().is_some_and(f64::is_finite), "{v}");
+    let ask = tacstyle().args(["ask", "--prompt", "wipe firmly", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert!(ask.status.success(), "{}", String::from_utf8_lossy(&ask.stderr));
+    // Without `none`, a missing tactile feature says how to go on.
+    let err = tacstyle()
+        .args(["train", "--style-from", "task", "--tactile-key", "observation.touch", "--data"])
+        .arg(lerobot_fixture("wipe-tasks"))
+        .arg("--out")
+        .arg(tmp.path().join("x"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&err.stderr);
+    assert!(!err.status.success() && text.contains("--tactile-key none"), "{text}");
+}

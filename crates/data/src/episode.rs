@@ -35,14 +35,15 @@ pub struct Episode {
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct FeatureKeys {
     pub state: String,
-    pub tactile: String,
+    /// `None`: the dataset is read without tactile readings (the policy has no tactile token).
+    pub tactile: Option<String>,
     #[serde(default)]
     pub action: ActionSource,
 }
 
 impl Default for FeatureKeys {
     fn default() -> Self {
-        Self { state: STATE.into(), tactile: TACTILE.into(), action: ActionSource::NextState }
+        Self { state: STATE.into(), tactile: Some(TACTILE.into()), action: ActionSource::NextState }
     }
 }
 

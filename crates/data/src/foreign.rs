@@ -38,7 +38,7 @@ pub enum StyleSource {
 #[derive(Clone, Debug)]
 pub struct ForeignOptions {
     pub state_key: String,
-    /// `None`: the dataset has no tactile feature (not supported for training yet).
+    /// `None`: read without tactile readings (a policy without tactile tokens).
     pub tactile_key: Option<String>,
     pub style: StyleSource,
     /// What the policy learns to predict: the next recorded state (default) or a recorded action.
@@ -123,10 +123,16 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         Ok((d, names))
     };
     let (state_dim, state_names) = feature(&opts.state_key)?;
-    let Some(tactile_key) = &opts.tactile_key else {
-        return Err(DataError::invalid(&info_path, "a dataset without a tactile feature cannot be trained on yet"));
+    let (tactile_dim, tactile_names) = match &opts.tactile_key {
+        Some(k) => feature(k).map_err(|e| match e {
+            DataError::Invalid { path, message } => DataError::Invalid {
+                path,
+                message: format!("{message}; --tactile-key none trains a policy without tactile readings"),
+            },
+            e => e,
+        })?,
+        None => (0, Vec::new()),
     };
-    let (tactile_dim, tactile_names) = feature(tactile_key)?;
     // The recorded action the policy learns from, when asked for: a vector of the state's size.
     let action_key = match &opts.action {
         ActionSource::NextState => None,
@@ -213,7 +219,10 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             let fi = ints(&path, b, "frame_index")?;
             let ti = ints(&path, b, "task_index").unwrap_or_else(|_| vec![-1; b.num_rows()]);
             let states = vectors(&path, b, &opts.state_key, state_dim, rows_total)?;
-            let tactile = vectors(&path, b, tactile_key, tactile_dim, rows_total)?;
+            let tactile = match &opts.tactile_key {
+                Some(k) => vectors(&path, b, k, tactile_dim, rows_total)?,
+                None => vec![Vec::new(); b.num_rows()],
+            };
             let mut actions = match action_key {
                 Some(k) => vectors(&path, b, k, state_dim, rows_total)?.into_iter().map(Some).collect(),
                 None => vec![None; b.num_rows()],
@@ -346,13 +355,19 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         fps: fps as u32,
         robot_type: info.get("robot_type").and_then(|r| r.as_str()).unwrap_or("").to_string(),
         names: FeatureNames { state: state_names, tactile: tactile_names },
-        keys: FeatureKeys { state: opts.state_key.clone(), tactile: tactile_key.clone(), action: opts.action.clone() },
+        keys: FeatureKeys {
+            state: opts.state_key.clone(),
+            tactile: opts.tactile_key.clone(),
+            action: opts.action.clone(),
+        },
         meta: TacStyleInfo { task: opts.task.clone().unwrap_or_else(|| "unknown".into()), style_unit, seed: 0 },
         episodes,
     };
     let data_dir = dir.join("data");
     integrity::check_ranges(&data_dir, &opts.state_key, &ds.names.state, &ds.episodes, |e| &e.state)?;
-    integrity::check_ranges(&data_dir, tactile_key, &ds.names.tactile, &ds.episodes, |e| &e.tactile)?;
+    if let Some(k) = &opts.tactile_key {
+        integrity::check_ranges(&data_dir, k, &ds.names.tactile, &ds.episodes, |e| &e.tactile)?;
+    }
     if let Some(k) = action_key {
         integrity::check_ranges(&data_dir, k, &ds.names.state, &ds.episodes, |e| {
             e.commanded.as_deref().unwrap_or(&[])

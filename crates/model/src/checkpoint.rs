@@ -395,6 +395,12 @@ impl CheckpointMeta {
                 config.state_dim, config.tactile_dim
             )));
         }
+        if config.features.tactile.is_none() != (config.tactile_dim == 0) {
+            return Err(bad(format!(
+                "tactile_dim {} does not match the tactile feature {:?}",
+                config.tactile_dim, config.features.tactile
+            )));
+        }
         if config.max_frames == 0 || config.max_frames > MAX_FRAMES {
             return Err(bad(format!("max_frames {} is not in 1..={MAX_FRAMES}", config.max_frames)));
         }

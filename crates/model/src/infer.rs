@@ -8,7 +8,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::checkpoint::{CheckpointMeta, MODEL_FILE};
 use crate::kernel::{KvCache, PolicyKernel, WeightPrecision};
-use crate::net::{block_causal_mask, TacStyleNet};
+use crate::net::{block_causal_mask_k, TacStyleNet};
 use crate::ModelError;
 
 /// A policy ready to run: checkpoint, network and the state of the current rollout.
@@ -20,7 +20,8 @@ pub struct PolicyRunner {
     device: Device,
     cache: Option<KvCache>,
     z: Vec<f32>,
-    /// Joint targets, integrated from the predicted deltas (physical units).
+    /// Joint targets (physical units): integrated from the predicted steps, or the observed state
+    /// plus the step for a policy trained on recorded actions.
     target: Vec<f64>,
     /// Normalised history, for the full-recompute path.
     history_states: Vec<f32>,
@@ -107,16 +108,24 @@ impl PolicyRunner {
     fn inputs(&self, state: &[f64], tactile: &[f64]) -> Result<(Vec<f32>, Vec<f32>), ModelError> {
         let c = &self.meta.config;
         check("state", state, c.state_dim)?;
+        // A policy trained without tactile readings ignores those it is given.
+        let tactile: &[f64] = if c.tactile_dim == 0 { &[] } else { tactile };
         check("tactile", tactile, c.tactile_dim)?;
         let n = &self.meta.normalization;
         Ok((n.state_f64(state), n.tactile_f64(tactile)))
     }
 
-    fn apply(&mut self, a: Vec<f32>) -> Result<Vec<f64>, ModelError> {
+    fn apply(&mut self, state: &[f64], a: Vec<f32>) -> Result<Vec<f64>, ModelError> {
         if a.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFiniteAction { step: self.steps });
         }
         let delta = self.meta.normalization.action_to_physical(&a);
+        if !self.meta.config.features.action.is_next_state() {
+            // Trained on recorded actions (steps from the observed state to the commanded one):
+            // the target is the observed state plus the step.
+            self.target = state.to_vec();
+        }
+        // Trained on next-state steps: the targets integrate them, as the reference does.
         for (t, d) in self.target.iter_mut().zip(delta) {
             *t += d;
         }
@@ -124,14 +133,15 @@ impl PolicyRunner {
         Ok(self.target.clone())
     }
 
-    /// One control step with the cache: observation in, absolute joint targets out.
+    /// One control step with the cache: observation in, absolute joint targets out. A policy
+    /// trained without tactile readings ignores `tactile`.
     pub fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
         let (s, t) = self.inputs(state, tactile)?;
         let cache = self.cache.as_mut().ok_or_else(|| ModelError::Checkpoint("act() before reset()".into()))?;
         self.history_states.extend_from_slice(&s);
         self.history_tactile.extend_from_slice(&t);
         let a = self.kernel.step(cache, &s, &t, None)?;
-        self.apply(a)
+        self.apply(state, a)
     }
 
     /// The same step without the cache: re-encodes the whole history, as the reference does.
@@ -145,9 +155,9 @@ impl PolicyRunner {
         let st = Tensor::<3>::from_data(TensorData::new(self.history_states.clone(), [1, l, ds]), &self.device);
         let tt = Tensor::<3>::from_data(TensorData::new(self.history_tactile.clone(), [1, l, dt]), &self.device);
         let z = Tensor::<2>::from_data(TensorData::new(self.z.clone(), [1, self.z.len()]), &self.device);
-        let mask = block_causal_mask(l, &self.device);
+        let mask = block_causal_mask_k(l, self.net.tokens_per_step(), &self.device);
         let out = self.net.forward(st, tt, z, &mask);
         let a = out.narrow(1, l - 1, 1).into_data().try_to_vec::<f32>();
-        self.apply(a.map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?)
+        self.apply(state, a.map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?)
     }
 }

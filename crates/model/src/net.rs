@@ -96,7 +96,8 @@ impl Block {
 #[derive(Module, Debug)]
 pub struct TacStyleNet {
     pub(crate) state_enc: InputMlp,
-    pub(crate) tactile_enc: InputMlp,
+    /// The tactile token's encoder (absent for a policy trained without tactile readings).
+    pub(crate) tactile_enc: Option<InputMlp>,
     pub(crate) action_fc: Linear,
     pub(crate) action_norm: LayerNorm,
     pub(crate) fuse_fc: Linear,
@@ -186,10 +187,10 @@ impl TacStyleNet {
         };
         let mut net = Self {
             state_enc: InputMlp::new(state_dim, d, cfg.dropout, device),
-            tactile_enc: InputMlp::new(tactile_dim, d, cfg.dropout, device),
+            tactile_enc: (tactile_dim > 0).then(|| InputMlp::new(tactile_dim, d, cfg.dropout, device)),
             action_fc: lin(state_dim, d),
             action_norm: ln(d),
-            fuse_fc: lin(3 * d, d),
+            fuse_fc: lin(if tactile_dim > 0 { 3 * d } else { 2 * d }, d),
             fuse_norm: ln(d),
             gru: GruConfig::new(d, cfg.gru_hidden, true).init(device),
             z_norm: ln(cfg.gru_hidden),
@@ -219,13 +220,10 @@ impl TacStyleNet {
         net
     }
 
-    /// Tokens per time step: state and tactile, plus image features when the model has them.
+    /// Tokens per time step: state, tactile (when the model reads it) and image features (when
+    /// the model has them).
     pub fn tokens_per_step(&self) -> usize {
-        if self.image_enc.is_some() {
-            3
-        } else {
-            2
-        }
+        1 + usize::from(self.tactile_enc.is_some()) + usize::from(self.image_enc.is_some())
     }
 
     /// z of whole demonstrations: states, tactile and actions [B, L, ·] → [B, style_dim].
@@ -236,9 +234,13 @@ impl TacStyleNet {
         let n = idx.len();
         let idx = Tensor::<1, Int>::from_data(TensorData::new(idx, [n]), &device);
         let s = self.state_enc.forward(states.select(1, idx.clone()));
-        let t = self.tactile_enc.forward(tactile.select(1, idx.clone()));
+        let t = self.tactile_enc.as_ref().map(|enc| enc.forward(tactile.select(1, idx.clone())));
         let a = self.action_norm.forward(gelu(self.action_fc.forward(actions.select(1, idx))));
-        let fused = self.fuse_norm.forward(gelu(self.fuse_fc.forward(Tensor::cat(vec![s, t, a], 2))));
+        let parts = match t {
+            Some(t) => vec![s, t, a],
+            None => vec![s, a],
+        };
+        let fused = self.fuse_norm.forward(gelu(self.fuse_fc.forward(Tensor::cat(parts, 2))));
         let hidden = self.gru.forward(fused, None);
         let [_, _, hd] = hidden.dims();
         let last = hidden.narrow(1, n - 1, 1).reshape([b, hd]);
@@ -264,8 +266,10 @@ impl TacStyleNet {
         let time = time_embedding(0, l, d, &device).reshape([1, l, d]);
         let ty = self.type_embed.val();
         let s = self.state_enc.forward(states) + ty.clone().narrow(0, 1, 1).reshape([1, 1, d]) + time.clone();
-        let t = self.tactile_enc.forward(tactile) + ty.narrow(0, 2, 1).reshape([1, 1, d]) + time.clone();
-        let mut tokens = vec![s, t];
+        let mut tokens = vec![s];
+        if let Some(enc) = &self.tactile_enc {
+            tokens.push(enc.forward(tactile) + ty.narrow(0, 2, 1).reshape([1, 1, d]) + time.clone());
+        }
         if let (Some(enc), Some(image_type)) = (&self.image_enc, &self.image_type) {
             let features = match images {
                 Some(i) => enc.forward(i),

@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::checkpoint::*;
 use crate::config::{Method, Preset};
-use crate::net::{block_causal_mask, TacStyleNet};
+use crate::net::{block_causal_mask_k, TacStyleNet};
 use crate::prep::{Normalization, Prepared};
 use crate::ModelError;
 
@@ -331,7 +331,7 @@ pub fn train(
     write_json(&out.join(CONFIG_FILE), &config)?;
     write_json(&out.join(NORMALIZATION_FILE), &norm)?;
 
-    let mask = block_causal_mask(prep.len, &device);
+    let mask = block_causal_mask_k(prep.len, net.tokens_per_step(), &device);
     let epochs = preset.train.epochs;
     let mut last = None;
     let mut done = start_epoch;

@@ -64,3 +64,39 @@ fn every_incremental_step_equals_the_full_pass_on_an_odd_shaped_network() {
     let other = PolicyKernel::new(&model::train::init_network(&wider, ds, dt, 5, &device)).unwrap();
     assert!(matches!(other.step(&mut cache, &[0.0; 7], &[0.0; 3], None), Err(model::ModelError::Checkpoint(_))));
 }
+
+#[test]
+fn a_policy_without_tactile_readings_has_one_token_per_step_and_the_kernel_still_equals_the_full_pass() {
+    let _serial = common::serial();
+    let device = Device::default();
+    let preset = common::tiny(1);
+    let (ds, l) = (7, 9);
+    let net = model::train::init_network(&preset, ds, 0, 5, &device);
+    let with = model::train::init_network(&preset, ds, 3, 5, &device);
+    assert_eq!((net.tokens_per_step(), with.tokens_per_step()), (1, 2));
+    use burn::module::Module;
+    assert!(net.num_params() < with.num_params(), "no tactile encoder");
+    let kernel = PolicyKernel::new(&net).unwrap();
+    assert_eq!(kernel.tokens_per_step(), 1);
+    let states = Tensor::<3>::random([1, l, ds], Distribution::Normal(0.0, 1.0), &device);
+    let none = Tensor::<3>::from_data(TensorData::new(Vec::<f32>::new(), [1, l, 0]), &device);
+    let zt = Tensor::<2>::from_data(TensorData::new(vec![0.3f32], [1, 1]), &device);
+    let mask = model::net::block_causal_mask_k(l, 1, &device);
+    let full = rows(net.forward(states.clone(), none, zt, &mask));
+    let sv = rows(states);
+    let mut cache = kernel.start(&[0.3]).unwrap();
+    let mut worst = 0.0f32;
+    for t in 0..l {
+        let a = kernel.step(&mut cache, &sv[t * ds..(t + 1) * ds], &[], None).unwrap();
+        for (k, v) in a.iter().enumerate() {
+            worst = worst.max((v - full[t * ds + k]).abs());
+        }
+    }
+    assert!(worst < 1e-5, "largest difference {worst}");
+    assert_eq!(cache.tokens(), 1 + l);
+    // Readings given to it are a size error at the kernel (the runner drops them first).
+    assert!(matches!(
+        kernel.step(&mut cache, &sv[..ds], &[0.0; 3], None),
+        Err(model::ModelError::Dimension { field: "tactile", .. })
+    ));
+}

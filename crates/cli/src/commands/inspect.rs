@@ -118,7 +118,7 @@ fn foreign(dir: &Path, json: bool) -> Result<()> {
                  --style-file / --style-column; add --task wipe|fold to roll out in simulation",
                 ds.keys.state,
                 ds.names.state.len(),
-                ds.keys.tactile,
+                ds.keys.tactile.as_deref().unwrap_or("no tactile feature"),
                 ds.names.tactile.len()
             );
             let action = features.iter().any(|(k, _, s)| {

@@ -74,6 +74,7 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
             "lambda_prop_internal": c.lambda_prop_internal,
             "bc_scale": c.bc_scale,
             "dataset_episodes": c.dataset_episodes,
+            "features": c.features,
             "z_min": l.z_min,
             "z_max": l.z_max,
             "z_min_label": l.z_min_label,
@@ -96,6 +97,16 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
         c.preset.train.epochs,
         c.lambda_prop,
         c.lambda_prop_internal
+    );
+    outln!(
+        "reads {} [{}] and {}; learns {}",
+        c.features.state,
+        c.state_dim,
+        match &c.features.tactile {
+            Some(t) => format!("{t} [{}]", c.tactile_dim),
+            None => "no tactile readings".to_string(),
+        },
+        c.features.action.describe()
     );
     if c.text.is_some() {
         outln!("text-conditioned baseline: no style latent");

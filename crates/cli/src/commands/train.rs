@@ -75,7 +75,8 @@ pub struct DatasetArgs {
     /// The state feature.
     #[arg(long, default_value = data::STATE)]
     pub state_key: String,
-    /// The tactile feature.
+    /// The tactile feature; `none` trains a policy without tactile tokens (it ignores the
+    /// readings it is given when it runs).
     #[arg(long, default_value = data::TACTILE)]
     pub tactile_key: String,
     /// Learn from this recorded action feature (a vector of the state's size) instead of the
@@ -126,7 +127,7 @@ impl DatasetArgs {
         };
         let opts = data::ForeignOptions {
             state_key: self.state_key.clone(),
-            tactile_key: Some(self.tactile_key.clone()),
+            tactile_key: (self.tactile_key != "none").then(|| self.tactile_key.clone()),
             style,
             action: match (&self.action_key, self.action_kind) {
                 (None, _) => data::ActionSource::NextState,

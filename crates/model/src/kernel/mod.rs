@@ -86,7 +86,8 @@ pub struct PolicyKernel {
     tactile_dim: usize,
     image_dim: usize,
     state_enc: Mlp,
-    tactile_enc: Mlp,
+    /// Absent for a policy trained without tactile readings (no tactile token).
+    tactile_enc: Option<Mlp>,
     image_enc: Option<Mlp>,
     image_type: Vec<f32>,
     style_fc1: Dense,
@@ -122,10 +123,10 @@ impl PolicyKernel {
             d,
             n_heads,
             state_dim: net.state_enc.fc1.weight.val().dims()[0],
-            tactile_dim: net.tactile_enc.fc1.weight.val().dims()[0],
+            tactile_dim: net.tactile_enc.as_ref().map_or(0, |m| m.fc1.weight.val().dims()[0]),
             image_dim: net.image_enc.as_ref().map_or(0, |m| m.fc1.weight.val().dims()[0]),
             state_enc: Mlp::from(&net.state_enc, "state encoder", precision)?,
-            tactile_enc: Mlp::from(&net.tactile_enc, "tactile encoder", precision)?,
+            tactile_enc: net.tactile_enc.as_ref().map(|m| Mlp::from(m, "tactile encoder", precision)).transpose()?,
             image_enc,
             image_type,
             style_fc1: Dense::from(&net.style_fc1, "style token", WeightPrecision::F32)?,
@@ -143,13 +144,10 @@ impl PolicyKernel {
         Ok(kernel)
     }
 
-    /// Tokens per time step: state and tactile, plus image features when the model has them.
+    /// Tokens per time step: state, tactile (when the model reads it) and image features (when
+    /// the model has them).
     pub fn tokens_per_step(&self) -> usize {
-        if self.image_enc.is_some() {
-            3
-        } else {
-            2
-        }
+        1 + usize::from(self.tactile_enc.is_some()) + usize::from(self.image_enc.is_some())
     }
 
     pub fn style_dim(&self) -> usize {
@@ -164,7 +162,7 @@ impl PolicyKernel {
             self.layers.iter().map(|l| dense(&l.qkv) + dense(&l.out) + dense(&l.ff1) + dense(&l.ff2)).sum();
         layers
             + mlp(&self.state_enc)
-            + mlp(&self.tactile_enc)
+            + self.tactile_enc.as_ref().map_or(0, mlp)
             + self.image_enc.as_ref().map_or(0, mlp)
             + mlp(&self.head)
     }
@@ -234,13 +232,22 @@ impl PolicyKernel {
         let mut x = vec![0.0; k * d];
         let buf = &mut cache.scratch.mlp;
         self.state_enc.apply(state, &mut x[..d], buf);
-        self.tactile_enc.apply(tactile, &mut x[d..2 * d], buf);
-        if let (Some(enc), Some(img)) = (&self.image_enc, image) {
-            // Without features the token is its type and time embedding alone.
-            enc.apply(img, &mut x[2 * d..], buf);
+        // Token rows: state, then tactile when the model reads it, then image features.
+        let mut types: [&[f32]; 3] = [&self.type_embed[d..2 * d], &[], &[]];
+        let mut rows = 1;
+        if let Some(enc) = &self.tactile_enc {
+            enc.apply(tactile, &mut x[d..2 * d], buf);
+            types[rows] = &self.type_embed[2 * d..3 * d];
+            rows += 1;
         }
-        for (j, row) in x.chunks_exact_mut(d).enumerate() {
-            let ty: &[f32] = if j < 2 { &self.type_embed[(j + 1) * d..(j + 2) * d] } else { &self.image_type };
+        if let Some(enc) = &self.image_enc {
+            if let Some(img) = image {
+                // Without features the token is its type and time embedding alone.
+                enc.apply(img, &mut x[rows * d..(rows + 1) * d], buf);
+            }
+            types[rows] = &self.image_type;
+        }
+        for (row, ty) in x.chunks_exact_mut(d).zip(types) {
             for ((v, t), e) in row.iter_mut().zip(ty).zip(&time) {
                 *v = *v + t + e;
             }
