@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 
-use commands::{bench, demos, inspect, language, reproduce, rollout, sweep, tour, train};
+use commands::{bench, demos, inspect, language, reproduce, rollout, serve, sweep, tour, train};
 
 #[derive(Parser)]
 #[command(name = "tacstyle", version, about = "Tune how a tactile robot policy does its task, in plain language")]
@@ -55,6 +55,9 @@ enum Command {
     Chat(language::ChatArgs),
     /// Evaluate a checkpoint on a prompt set: decide, roll out, measure the style error.
     Eval(language::EvalArgs),
+    /// Serve the policy and the language loop over openpi's websocket protocol (a robot process
+    /// connects with `openpi-client`), with /healthz, /metadata and POST /style.
+    Serve(serve::ServeArgs),
     /// The paper's experiments: per seed, demonstrations, Ours, Ours−P and the baselines,
     /// evaluated on the prompt corpus; results.json, report.md and figures. Resumable.
     Reproduce(reproduce::ReproduceArgs),
@@ -111,6 +114,7 @@ fn run(command: Command) -> Result<()> {
         Command::Ask(args) => language::ask(args),
         Command::Chat(args) => language::chat(args),
         Command::Eval(args) => language::eval_cmd(args),
+        Command::Serve(args) => serve::run(args),
         Command::Reproduce(args) => reproduce::reproduce(args),
     }
 }

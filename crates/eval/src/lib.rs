@@ -72,9 +72,34 @@ pub fn env_for(task: &str, start_noise: f64) -> Result<Box<dyn Env>, EvalError> 
     }
 }
 
+/// Whatever turns observations into joint targets during a rollout: a [`model::PolicyRunner`] in
+/// this process, or a policy served by another (`serve::RemotePolicy`).
+pub trait Controller {
+    /// Starts an episode with style `z` from the robot's current state.
+    fn reset(&mut self, z: &[f64], state: &[f64]) -> Result<(), EvalError>;
+    /// One control step: observation in, absolute joint targets out.
+    fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, EvalError>;
+    /// Policy steps an episode runs (the training horizon).
+    fn rollout_steps(&self) -> usize;
+}
+
+impl Controller for model::PolicyRunner {
+    fn reset(&mut self, z: &[f64], state: &[f64]) -> Result<(), EvalError> {
+        Ok(model::PolicyRunner::reset(self, z, state)?)
+    }
+
+    fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, EvalError> {
+        Ok(model::PolicyRunner::act(self, state, tactile)?)
+    }
+
+    fn rollout_steps(&self) -> usize {
+        model::PolicyRunner::rollout_steps(self)
+    }
+}
+
 /// Runs the policy with style `z` in `env` from `reset(seed)` for its training horizon.
 pub fn rollout(
-    runner: &mut model::PolicyRunner,
+    runner: &mut dyn Controller,
     env: &mut dyn Env,
     z: &[f64],
     seed: u64,

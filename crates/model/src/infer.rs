@@ -3,6 +3,7 @@
 //! re-encoding of the whole history; see `kernel`).
 
 use std::path::Path;
+use std::sync::Arc;
 
 use burn::tensor::{Device, Tensor, TensorData};
 
@@ -11,22 +12,178 @@ use crate::kernel::{KvCache, PolicyKernel, WeightPrecision};
 use crate::net::{block_causal_mask_k, TacStyleNet};
 use crate::ModelError;
 
-/// A policy ready to run: checkpoint, network and the state of the current rollout.
-pub struct PolicyRunner {
+/// What every control step of a checkpoint reads: its metadata and the kernel's weights. Shared
+/// (behind an `Arc`) by any number of [`PolicySession`]s — a server's sessions, a runner.
+pub struct Policy {
     pub meta: CheckpointMeta,
-    net: TacStyleNet,
     kernel: PolicyKernel,
     precision: WeightPrecision,
-    device: Device,
+}
+
+impl Policy {
+    /// Loads a checkpoint folder with the kernel's per-step weights at `precision`.
+    pub fn load(dir: &Path, precision: WeightPrecision) -> Result<Arc<Self>, ModelError> {
+        let (policy, _) = Self::load_with_net(dir, precision)?;
+        Ok(Arc::new(policy))
+    }
+
+    fn load_with_net(dir: &Path, precision: WeightPrecision) -> Result<(Self, TacStyleNet), ModelError> {
+        let meta = CheckpointMeta::load(dir)?;
+        if meta.config.preset.model.image_dim > 0 {
+            return Err(ModelError::Checkpoint(format!(
+                "{}: the policy takes image features, which the runner does not feed yet",
+                dir.display()
+            )));
+        }
+        let device = Device::default();
+        let c = &meta.config;
+        let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
+        crate::checkpoint::load_weights(&mut net, &dir.join(MODEL_FILE))?;
+        let kernel = PolicyKernel::with_precision(&net, precision)?;
+        Ok((Self { meta, kernel, precision }, net))
+    }
+
+    /// How the kernel stores its per-step weights.
+    pub fn weight_precision(&self) -> WeightPrecision {
+        self.precision
+    }
+
+    /// Checks and normalises one observation. A policy trained without tactile readings ignores
+    /// those it is given.
+    fn inputs(&self, state: &[f64], tactile: &[f64]) -> Result<(Vec<f32>, Vec<f32>), ModelError> {
+        let c = &self.meta.config;
+        check("state", state, c.state_dim)?;
+        let tactile: &[f64] = if c.tactile_dim == 0 { &[] } else { tactile };
+        check("tactile", tactile, c.tactile_dim)?;
+        let n = &self.meta.normalization;
+        Ok((n.state_f64(state), n.tactile_f64(tactile)))
+    }
+}
+
+/// One rollout over a shared [`Policy`]: the style, the cache of past steps and the joint targets.
+pub struct PolicySession {
+    policy: Arc<Policy>,
     cache: Option<KvCache>,
     z: Vec<f32>,
     /// Joint targets (physical units): integrated from the predicted steps, or the observed state
     /// plus the step for a policy trained on recorded actions.
     target: Vec<f64>,
-    /// Normalised history, for the full-recompute path.
-    history_states: Vec<f32>,
-    history_tactile: Vec<f32>,
     steps: usize,
+    /// The normalised observations since the reset (state, tactile), to restyle from.
+    history: Vec<(Vec<f32>, Vec<f32>)>,
+}
+
+impl PolicySession {
+    pub fn new(policy: Arc<Policy>) -> Self {
+        Self { policy, cache: None, z: Vec::new(), target: Vec::new(), steps: 0, history: Vec::new() }
+    }
+
+    pub fn policy(&self) -> &Arc<Policy> {
+        &self.policy
+    }
+
+    /// Whether `reset` has started a rollout.
+    pub fn started(&self) -> bool {
+        self.cache.is_some()
+    }
+
+    /// Control steps since the last reset.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The style of the current rollout (empty before the first reset).
+    pub fn z(&self) -> Vec<f64> {
+        self.z.iter().map(|&v| v as f64).collect()
+    }
+
+    /// Starts a rollout with style `z` from the robot's current state.
+    pub fn reset(&mut self, z: &[f64], state: &[f64]) -> Result<(), ModelError> {
+        let p = &self.policy;
+        let c = &p.meta.config;
+        check("z", z, c.preset.model.style_dim)?;
+        check("state", state, c.state_dim)?;
+        let z: Vec<f32> = z.iter().map(|&v| v as f32).collect();
+        self.cache = Some(self.started_cache(&z)?);
+        self.z = z;
+        self.target = state.to_vec();
+        self.steps = 0;
+        self.history.clear();
+        Ok(())
+    }
+
+    /// A cache holding the style token of `z` and the front pad: zero steps in normalised space,
+    /// as in training.
+    fn started_cache(&self, z: &[f32]) -> Result<KvCache, ModelError> {
+        let p = &self.policy;
+        let c = &p.meta.config;
+        let mut cache = p.kernel.start(z)?;
+        let (zs, zt) = (vec![0.0; c.state_dim], vec![0.0; c.tactile_dim]);
+        for _ in 0..c.preset.model.pad_len {
+            p.kernel.step(&mut cache, &zs, &zt, None)?;
+        }
+        Ok(cache)
+    }
+
+    /// Changes the style in the middle of an episode: the cache is rebuilt as if the episode had
+    /// run with `z` from its start (the observations replayed), and the joint targets go on from
+    /// where they are. Costs one kernel step per step so far.
+    pub fn restyle(&mut self, z: &[f64]) -> Result<(), ModelError> {
+        if !self.started() {
+            return Err(ModelError::Checkpoint("restyle() before reset()".into()));
+        }
+        check("z", z, self.policy.meta.config.preset.model.style_dim)?;
+        let z: Vec<f32> = z.iter().map(|&v| v as f32).collect();
+        let mut cache = self.started_cache(&z)?;
+        for (s, t) in &self.history {
+            self.policy.kernel.step(&mut cache, s, t, None)?;
+        }
+        self.cache = Some(cache);
+        self.z = z;
+        Ok(())
+    }
+
+    /// One control step with the cache: observation in, absolute joint targets out. A policy
+    /// trained without tactile readings ignores `tactile`.
+    pub fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
+        let (s, t) = self.policy.inputs(state, tactile)?;
+        self.act_normalised(state, &s, &t)
+    }
+
+    fn act_normalised(&mut self, state: &[f64], s: &[f32], t: &[f32]) -> Result<Vec<f64>, ModelError> {
+        let cache = self.cache.as_mut().ok_or_else(|| ModelError::Checkpoint("act() before reset()".into()))?;
+        let a = self.policy.kernel.step(cache, s, t, None)?;
+        self.history.push((s.to_vec(), t.to_vec()));
+        self.apply(state, a)
+    }
+
+    fn apply(&mut self, state: &[f64], a: Vec<f32>) -> Result<Vec<f64>, ModelError> {
+        if a.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFiniteAction { step: self.steps });
+        }
+        let meta = &self.policy.meta;
+        let delta = meta.normalization.action_to_physical(&a);
+        if !meta.config.features.action.is_next_state() {
+            // Trained on recorded actions (steps from the observed state to the commanded one):
+            // the target is the observed state plus the step.
+            self.target = state.to_vec();
+        }
+        // Trained on next-state steps: the targets integrate them, as the reference does.
+        for (t, d) in self.target.iter_mut().zip(delta) {
+            *t += d;
+        }
+        self.steps += 1;
+        Ok(self.target.clone())
+    }
+}
+
+/// A policy ready to run in one process: a [`PolicySession`] over its own [`Policy`], plus the
+/// network for the full-recompute path (`act_full`).
+pub struct PolicyRunner {
+    pub meta: CheckpointMeta,
+    net: TacStyleNet,
+    device: Device,
+    session: PolicySession,
 }
 
 fn check(field: &'static str, values: &[f64], expected: usize) -> Result<(), ModelError> {
@@ -47,36 +204,23 @@ impl PolicyRunner {
 
     /// The same with the kernel's per-step weights at `precision` (`act_full` keeps `f32`).
     pub fn load_with(dir: &Path, precision: WeightPrecision) -> Result<Self, ModelError> {
-        let meta = CheckpointMeta::load(dir)?;
-        if meta.config.preset.model.image_dim > 0 {
-            return Err(ModelError::Checkpoint(format!(
-                "{}: the policy takes image features, which the runner does not feed yet",
-                dir.display()
-            )));
-        }
-        let device = Device::default();
-        let c = &meta.config;
-        let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
-        crate::checkpoint::load_weights(&mut net, &dir.join(MODEL_FILE))?;
-        let kernel = PolicyKernel::with_precision(&net, precision)?;
+        let (policy, net) = Policy::load_with_net(dir, precision)?;
         Ok(Self {
-            meta,
+            meta: policy.meta.clone(),
             net,
-            kernel,
-            precision,
-            device,
-            cache: None,
-            z: Vec::new(),
-            target: Vec::new(),
-            history_states: Vec::new(),
-            history_tactile: Vec::new(),
-            steps: 0,
+            device: Device::default(),
+            session: PolicySession::new(Arc::new(policy)),
         })
+    }
+
+    /// The shared weights, for more sessions over them.
+    pub fn policy(&self) -> &Arc<Policy> {
+        self.session.policy()
     }
 
     /// How the kernel stores its per-step weights.
     pub fn weight_precision(&self) -> WeightPrecision {
-        self.precision
+        self.session.policy.precision
     }
 
     /// Policy steps a rollout should run (the training horizon).
@@ -86,78 +230,40 @@ impl PolicyRunner {
 
     /// Starts a rollout with style `z` from the robot's current state.
     pub fn reset(&mut self, z: &[f64], state: &[f64]) -> Result<(), ModelError> {
-        let c = &self.meta.config;
-        check("z", z, c.preset.model.style_dim)?;
-        check("state", state, c.state_dim)?;
-        self.z = z.iter().map(|&v| v as f32).collect();
-        let mut cache = self.kernel.start(&self.z)?;
-        // The front pad: zero steps in normalised space, as in training.
-        let pad = c.preset.model.pad_len;
-        let (zs, zt) = (vec![0.0; c.state_dim], vec![0.0; c.tactile_dim]);
-        for _ in 0..pad {
-            self.kernel.step(&mut cache, &zs, &zt, None)?;
-        }
-        self.cache = Some(cache);
-        self.history_states = vec![0.0; pad * c.state_dim];
-        self.history_tactile = vec![0.0; pad * c.tactile_dim];
-        self.target = state.to_vec();
-        self.steps = 0;
-        Ok(())
-    }
-
-    fn inputs(&self, state: &[f64], tactile: &[f64]) -> Result<(Vec<f32>, Vec<f32>), ModelError> {
-        let c = &self.meta.config;
-        check("state", state, c.state_dim)?;
-        // A policy trained without tactile readings ignores those it is given.
-        let tactile: &[f64] = if c.tactile_dim == 0 { &[] } else { tactile };
-        check("tactile", tactile, c.tactile_dim)?;
-        let n = &self.meta.normalization;
-        Ok((n.state_f64(state), n.tactile_f64(tactile)))
-    }
-
-    fn apply(&mut self, state: &[f64], a: Vec<f32>) -> Result<Vec<f64>, ModelError> {
-        if a.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::NonFiniteAction { step: self.steps });
-        }
-        let delta = self.meta.normalization.action_to_physical(&a);
-        if !self.meta.config.features.action.is_next_state() {
-            // Trained on recorded actions (steps from the observed state to the commanded one):
-            // the target is the observed state plus the step.
-            self.target = state.to_vec();
-        }
-        // Trained on next-state steps: the targets integrate them, as the reference does.
-        for (t, d) in self.target.iter_mut().zip(delta) {
-            *t += d;
-        }
-        self.steps += 1;
-        Ok(self.target.clone())
+        self.session.reset(z, state)
     }
 
     /// One control step with the cache: observation in, absolute joint targets out. A policy
     /// trained without tactile readings ignores `tactile`.
     pub fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
-        let (s, t) = self.inputs(state, tactile)?;
-        let cache = self.cache.as_mut().ok_or_else(|| ModelError::Checkpoint("act() before reset()".into()))?;
-        self.history_states.extend_from_slice(&s);
-        self.history_tactile.extend_from_slice(&t);
-        let a = self.kernel.step(cache, &s, &t, None)?;
-        self.apply(state, a)
+        self.session.act(state, tactile)
     }
 
     /// The same step without the cache: re-encodes the whole history, as the reference does.
     /// Kept for benchmarks and to check the cache against.
     pub fn act_full(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {
-        let (s, t) = self.inputs(state, tactile)?;
+        let (s, t) = self.session.policy.inputs(state, tactile)?;
+        if !self.session.started() {
+            return Err(ModelError::Checkpoint("act_full() before reset()".into()));
+        }
         let (ds, dt) = (s.len(), t.len());
-        self.history_states.extend_from_slice(&s);
-        self.history_tactile.extend_from_slice(&t);
-        let l = self.history_states.len() / ds;
-        let st = Tensor::<3>::from_data(TensorData::new(self.history_states.clone(), [1, l, ds]), &self.device);
-        let tt = Tensor::<3>::from_data(TensorData::new(self.history_tactile.clone(), [1, l, dt]), &self.device);
-        let z = Tensor::<2>::from_data(TensorData::new(self.z.clone(), [1, self.z.len()]), &self.device);
+        self.session.history.push((s, t));
+        // The front pad (zero steps), then every step of the episode.
+        let pad = self.meta.config.preset.model.pad_len;
+        let l = pad + self.session.history.len();
+        let mut states = vec![0.0f32; pad * ds];
+        let mut tactile = vec![0.0f32; pad * dt];
+        for (s, t) in &self.session.history {
+            states.extend_from_slice(s);
+            tactile.extend_from_slice(t);
+        }
+        let st = Tensor::<3>::from_data(TensorData::new(states, [1, l, ds]), &self.device);
+        let tt = Tensor::<3>::from_data(TensorData::new(tactile, [1, l, dt]), &self.device);
+        let z =
+            Tensor::<2>::from_data(TensorData::new(self.session.z.clone(), [1, self.session.z.len()]), &self.device);
         let mask = block_causal_mask_k(l, self.net.tokens_per_step(), &self.device);
         let out = self.net.forward(st, tt, z, &mask);
         let a = out.narrow(1, l - 1, 1).into_data().try_to_vec::<f32>();
-        self.apply(state, a.map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?)
+        self.session.apply(state, a.map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?)
     }
 }

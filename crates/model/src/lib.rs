@@ -19,7 +19,7 @@ pub mod train;
 pub use checkpoint::{AxisCalibration, CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
 pub use config::{Method, ModelConfig, Preset, TrainConfig};
 pub use error::ModelError;
-pub use infer::PolicyRunner;
+pub use infer::{Policy, PolicyRunner, PolicySession};
 pub use kernel::{KvCache, PolicyKernel, WeightPrecision};
 pub use prep::{Normalization, Prepared};
 pub use train::{train, EpochLog, TextTraining, TrainOptions, TrainSummary};

@@ -246,6 +246,14 @@ impl Conversation {
         decision
     }
 
+    /// Records a z the user set directly (not through a prompt) as the previous one, so that the
+    /// next relative prompt starts from it. Clamped into the range; a non-finite z is ignored.
+    pub fn set_z(&mut self, z: f64) {
+        if z.is_finite() {
+            self.context.z_prev = Some(self.context.to_axis(self.context.clamp(z)));
+        }
+    }
+
     /// The policy's z now (the previous decision's, or the middle of the axis).
     pub fn current_z(&self) -> f64 {
         self.context.to_policy(self.context.current())

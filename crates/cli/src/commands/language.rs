@@ -72,7 +72,7 @@ impl CalibrationArg {
 }
 
 impl ReasonerArgs {
-    pub fn build(&self) -> Result<Box<dyn Reasoner>> {
+    pub fn build(&self) -> Result<Box<dyn Reasoner + Send + Sync>> {
         match self.reasoner {
             ReasonerKind::Builtin => {
                 let r = BuiltinReasoner::default();

@@ -7,6 +7,7 @@ pub(crate) mod inspect;
 pub(crate) mod language;
 pub(crate) mod reproduce;
 pub(crate) mod rollout;
+pub(crate) mod serve;
 pub(crate) mod sweep;
 pub(crate) mod tour;
 pub(crate) mod train;

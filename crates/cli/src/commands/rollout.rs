@@ -9,8 +9,10 @@ use crate::ui::outln;
 
 #[derive(Args)]
 pub(crate) struct RolloutArgs {
-    #[arg(long)]
-    pub checkpoint: PathBuf,
+    #[arg(long, required_unless_present = "remote", conflicts_with = "remote")]
+    pub checkpoint: Option<PathBuf>,
+    #[command(flatten)]
+    pub remote: super::serve::RemoteArgs,
     /// Style latent (comma-separated for a multi-dimensional latent).
     #[arg(long, allow_hyphen_values = true)]
     pub z: String,
@@ -50,14 +52,33 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
     }
     super::set_threads(1)?;
     let z = parse_z(&args.z)?;
-    let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
-    let mut env = eval::env_for(&runner.meta.config.task, args.start_noise)?;
-    let result = eval::rollout(&mut runner, env.as_mut(), &z, args.seed, args.out.is_some())?;
+    // The policy: a local checkpoint, or a server's (the scene runs here either way).
+    let (mut local, mut remote) = (None, args.remote.connect()?);
+    let (task, lo, hi) = match &remote {
+        Some(r) => {
+            let m = &r.metadata;
+            let task = m["task"].as_str().unwrap_or("").to_string();
+            (task, m["z_min"].as_f64().unwrap_or(f64::NAN), m["z_max"].as_f64().unwrap_or(f64::NAN))
+        }
+        None => {
+            let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
+            let runner = model::PolicyRunner::load_with(ck, args.kernel_weights)?;
+            let l = (runner.meta.config.task.clone(), runner.meta.latents.z_min, runner.meta.latents.z_max);
+            local = Some(runner);
+            l
+        }
+    };
+    let controller: &mut dyn eval::Controller = match (&mut local, &mut remote) {
+        (Some(r), _) => r,
+        (None, Some(r)) => r,
+        (None, None) => bail!("--checkpoint or --remote is needed"),
+    };
+    let mut env = eval::env_for(&task, args.start_noise)?;
+    let result = eval::rollout(controller, env.as_mut(), &z, args.seed, args.out.is_some())?;
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&result)?;
         model::checkpoint::write_atomic(path, text.as_bytes())?;
     }
-    let (lo, hi) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
     let in_range = z[0] >= lo && z[0] <= hi;
     if args.json {
         let mut v = serde_json::to_value(&result)?;
@@ -67,6 +88,9 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
             o.insert("z_max".into(), hi.into());
             o.insert("z_in_range".into(), in_range.into());
             o.insert("kernel_weights".into(), args.kernel_weights.to_string().into());
+            if let Some(url) = &args.remote.remote {
+                o.insert("remote".into(), url.clone().into());
+            }
         }
         outln!("{}", serde_json::to_string(&v)?);
         return Ok(());
@@ -78,7 +102,7 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         Some(s) => outln!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
         None => outln!("no style measured: the rollout never reached the sweep ({} steps)", result.steps),
     }
-    let task: sim::Task = runner.meta.config.task.parse().map_err(|e: String| anyhow::anyhow!(e))?;
+    let task: sim::Task = task.parse().map_err(|e: String| anyhow::anyhow!(e))?;
     outln!(
         "tactile: {} {:.3} N, max {:.3} N, means per channel {:?} N",
         task.tactile_summary_name().trim_end_matches(" (N)"),

@@ -1,0 +1,48 @@
+//! `serve` owns the policy as a network service: openpi's websocket protocol (binary msgpack
+//! frames, numpy arrays as `__ndarray__` maps, a metadata frame on connect, one reply per
+//! request), one session per connection (its own cache, step count and style conversation), the
+//! small HTTP side (`/healthz`, `/metadata`, `POST /style`), the Rust client that `rollout
+//! --remote` and `chat --remote` use, and the load test behind `tacstyle bench serve`. No frame
+//! can carry code: msgpack only, no pickle.
+
+pub mod bench;
+pub mod client;
+pub mod server;
+pub mod session;
+pub mod wire;
+
+use std::path::Path;
+use std::sync::Arc;
+
+pub use client::{ClientError, RemotePolicy, Reply};
+pub use server::{ServeError, ServeOptions, Server};
+pub use session::{Request, Session, Shared};
+
+/// Everything a server shares, built from a checkpoint: the weights at `precision`, the style
+/// axis (with `labels` and the calibration choice, as `ask` builds it), the reasoner, and the
+/// safety filter of the checkpoint's simulated task when it has one.
+pub fn shared_from_checkpoint(
+    checkpoint: &Path,
+    precision: model::WeightPrecision,
+    reasoner: Arc<dyn reason::Reasoner + Send + Sync>,
+    labels: &reason::Labels,
+    calibration: eval::experiment::CalibrationChoice,
+) -> Result<Shared, String> {
+    let policy = model::Policy::load(checkpoint, precision).map_err(|e| e.to_string())?;
+    let meta = &policy.meta;
+    if meta.config.text.is_some() {
+        return Err(format!(
+            "{} is a text-conditioned baseline: it has no style latent to serve",
+            checkpoint.display()
+        ));
+    }
+    let context = eval::experiment::style_context(meta, labels, calibration).map_err(|e| e.to_string())?;
+    let (limits, control_dt) = match eval::env_for(&meta.config.task, 0.0) {
+        Ok(env) => match env.task().name() == meta.config.task && env.limits().dim() == meta.config.state_dim {
+            true => (Some((env.task(), env.limits().clone())), env.control_dt()),
+            false => (None, 1.0 / meta.config.fps.max(1) as f64),
+        },
+        Err(_) => (None, 1.0 / meta.config.fps.max(1) as f64),
+    };
+    Ok(Shared { policy, reasoner, context, limits, control_dt })
+}

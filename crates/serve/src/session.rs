@@ -1,0 +1,329 @@
+//! One robot's conversation with the server: its policy session (key/value cache, step count,
+//! joint targets), its style conversation (previous z for relative prompts) and the safety
+//! filter's previous command. Requests are parsed here from decoded frames, and answered, with
+//! no socket in sight (the tests drive sessions directly).
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use rmpv::Value;
+
+use crate::wire::{self, WireError};
+
+/// What every session of a server shares: the checkpoint's weights, the reasoner, the style
+/// axis and the safety filter.
+pub struct Shared {
+    pub policy: Arc<model::Policy>,
+    pub reasoner: Arc<dyn reason::Reasoner + Send + Sync>,
+    /// The style axis with no previous z; each session starts its conversation from it.
+    pub context: reason::StyleContext,
+    /// Joint position and velocity limits of the simulated task's robot; `None` for a task the
+    /// server has no robot description of (commands are then only checked to be finite).
+    pub limits: Option<(sim::Task, sim::JointLimits)>,
+    /// Seconds per control step (the rate limit of the safety filter).
+    pub control_dt: f64,
+}
+
+impl Shared {
+    pub fn state_key(&self) -> &str {
+        &self.policy.meta.config.features.state
+    }
+
+    pub fn tactile_key(&self) -> Option<&str> {
+        self.policy.meta.config.features.tactile.as_deref()
+    }
+
+    /// The metadata frame sent on connect (and served at `GET /metadata`).
+    pub fn metadata(&self, session: Option<&str>) -> serde_json::Value {
+        let meta = &self.policy.meta;
+        let c = &meta.config;
+        let l = &meta.latents;
+        let ctx = &self.context;
+        let mut observation = serde_json::Map::new();
+        observation.insert(
+            self.state_key().to_string(),
+            serde_json::json!({"shape": [c.state_dim], "names": c.state_names, "unit": "as recorded (joint angles in rad, gripper opening in m)"}),
+        );
+        if let Some(k) = self.tactile_key() {
+            observation.insert(
+                k.to_string(),
+                serde_json::json!({"shape": [c.tactile_dim], "names": c.tactile_names, "unit": "N"}),
+            );
+        }
+        serde_json::json!({
+            "server": "tacstyle",
+            "version": env!("CARGO_PKG_VERSION"),
+            "protocol": "openpi websocket: binary msgpack frames, numpy arrays as __ndarray__ maps",
+            "session": session,
+            "task": c.task,
+            "method": c.method.name(),
+            "style_unit": c.style_unit,
+            "observation": observation,
+            "action": {
+                "key": "actions",
+                "shape": [1, c.state_dim],
+                "names": c.state_names,
+                "meaning": "absolute joint targets for the next control step, after the safety filter",
+            },
+            "control_rate_hz": c.fps,
+            "rollout_steps": c.rollout_steps,
+            "z_dim": c.preset.model.style_dim,
+            "z_min": l.z_min,
+            "z_max": l.z_max,
+            "z_min_label": ctx.label_min,
+            "z_max_label": ctx.label_max,
+            "z_start": reason::Conversation::new(ctx.clone()).current_z(),
+            "calibration": l.calibration,
+            "safety_filter": match &self.limits {
+                Some((task, _)) => format!("joint position and velocity limits of the {} robot", task.name()),
+                None => "none known for this task: commands are only checked to be finite".to_string(),
+            },
+            "requests": {
+                "observation": "the observation features above, as numpy arrays or lists (float32 or float64)",
+                "prompt": "optional: a style request for the reasoner, applied before this step",
+                "z": "optional: the style latent set directly",
+                "reset": "optional: true starts a new episode at this observation (so does {\"__ctrl__\": \"episode_start\"})",
+            },
+        })
+    }
+}
+
+/// What a request frame asks for.
+#[derive(Debug, Default, PartialEq)]
+pub struct Request {
+    pub state: Option<Vec<f64>>,
+    pub tactile: Option<Vec<f64>>,
+    pub prompt: Option<String>,
+    pub z: Option<Vec<f64>>,
+    pub reset: bool,
+    /// openpi's control frames: `episode_start`, `episode_end`.
+    pub ctrl: Option<String>,
+}
+
+/// Longest prompt accepted, in characters.
+pub const MAX_PROMPT_CHARS: usize = 2000;
+
+/// The same feature name with `.` or `/` (openpi's examples write `observation/state`).
+fn same_key(a: &str, b: &str) -> bool {
+    a.len() == b.len()
+        && a.bytes().zip(b.bytes()).all(|(x, y)| x == y || (x == b'.' && y == b'/') || (x == b'/' && y == b'.'))
+}
+
+/// A vector feature of the observation: 1-D of `dim`, or (1, dim).
+fn vector(v: &Value, field: &str, dim: usize) -> Result<Vec<f64>, WireError> {
+    let (vals, shape) = wire::numbers(v, field)?;
+    let ok = match shape.as_slice() {
+        [d] => *d == dim,
+        [1, d] => *d == dim,
+        _ => false,
+    };
+    if !ok {
+        return Err(WireError(format!("{field} has shape {shape:?}, expected [{dim}] or [1, {dim}]")));
+    }
+    Ok(vals)
+}
+
+impl Request {
+    /// Reads a decoded frame against the policy's feature names. Unknown keys are errors (a typo
+    /// in a feature name must not silently drop an observation).
+    pub fn parse(v: &Value, shared: &Shared) -> Result<Self, WireError> {
+        let c = &shared.policy.meta.config;
+        let entries = wire::entries(v, "a request")?;
+        let mut r = Request::default();
+        for (k, v) in entries {
+            if same_key(&k, shared.state_key()) {
+                r.state = Some(vector(v, &k, c.state_dim)?);
+            } else if shared.tactile_key().is_some_and(|t| same_key(&k, t)) {
+                r.tactile = Some(vector(v, &k, c.tactile_dim)?);
+            } else {
+                match k.as_str() {
+                    "prompt" => match v {
+                        Value::String(s) => {
+                            let s = s.as_str().ok_or_else(|| WireError("prompt is not valid UTF-8".into()))?;
+                            if s.chars().count() > MAX_PROMPT_CHARS {
+                                return Err(WireError(format!("prompt longer than {MAX_PROMPT_CHARS} characters")));
+                            }
+                            r.prompt = Some(s.to_string());
+                        }
+                        other => return Err(WireError(format!("prompt must be a string, got {}", wire::kind(other)))),
+                    },
+                    "z" => {
+                        let (z, _) = wire::numbers(v, "z")?;
+                        if z.len() != c.preset.model.style_dim {
+                            return Err(WireError(format!(
+                                "z has {} values, the style latent {}",
+                                z.len(),
+                                c.preset.model.style_dim
+                            )));
+                        }
+                        r.z = Some(z);
+                    }
+                    "reset" => match v {
+                        Value::Boolean(b) => r.reset = *b,
+                        other => {
+                            return Err(WireError(format!("reset must be true or false, got {}", wire::kind(other))))
+                        }
+                    },
+                    "__ctrl__" => match v.as_str() {
+                        Some(s @ ("episode_start" | "episode_end")) => r.ctrl = Some(s.to_string()),
+                        _ => return Err(WireError("__ctrl__ must be \"episode_start\" or \"episode_end\"".into())),
+                    },
+                    _ => {
+                        let mut known = vec![shared.state_key().to_string()];
+                        known.extend(shared.tactile_key().map(String::from));
+                        known.extend(["prompt", "z", "reset", "__ctrl__"].map(String::from));
+                        return Err(WireError(format!("unknown key '{k}' (this policy reads {known:?})")));
+                    }
+                }
+            }
+        }
+        if r.tactile.is_some() && r.state.is_none() {
+            return Err(WireError(format!("{} without {}", shared.tactile_key().unwrap_or(""), shared.state_key())));
+        }
+        if r.state.is_some() && r.tactile.is_none() && c.tactile_dim > 0 {
+            return Err(WireError(format!(
+                "{} without {}: this policy reads touch",
+                shared.state_key(),
+                shared.tactile_key().unwrap_or("")
+            )));
+        }
+        Ok(r)
+    }
+}
+
+/// A robot's session.
+pub struct Session {
+    pub id: String,
+    shared: Arc<Shared>,
+    run: model::PolicySession,
+    conversation: reason::Conversation,
+    z: Vec<f64>,
+    /// The style changed since the episode's cache was built.
+    restyle: bool,
+    /// The next observation starts a new episode.
+    reset_next: bool,
+    previous_command: Option<Vec<f64>>,
+    pub requests: u64,
+    pub errors: u64,
+}
+
+impl Session {
+    pub fn new(id: String, shared: Arc<Shared>) -> Self {
+        let conversation = reason::Conversation::new(shared.context.clone());
+        let dim = shared.policy.meta.config.preset.model.style_dim;
+        let mut z = vec![0.0; dim];
+        if let Some(first) = z.first_mut() {
+            *first = conversation.current_z();
+        }
+        Self {
+            id,
+            run: model::PolicySession::new(shared.policy.clone()),
+            shared,
+            conversation,
+            z,
+            restyle: false,
+            reset_next: true,
+            previous_command: None,
+            requests: 0,
+            errors: 0,
+        }
+    }
+
+    /// The style in use.
+    pub fn z(&self) -> &[f64] {
+        &self.z
+    }
+
+    /// Control steps of the current episode.
+    pub fn steps(&self) -> usize {
+        self.run.steps()
+    }
+
+    /// Asks the reasoner (a relative prompt starts from the session's z); the new z applies from
+    /// the next step. Returns the decision as JSON.
+    pub fn prompt(&mut self, prompt: &str) -> Result<serde_json::Value, String> {
+        if self.z.len() != 1 {
+            return Err(format!("prompts need a one-dimensional style; this policy's has {}", self.z.len()));
+        }
+        let d = self.conversation.ask(self.shared.reasoner.as_ref(), prompt);
+        self.z = vec![d.z];
+        self.restyle = true;
+        serde_json::to_value(&d).map_err(|e| e.to_string())
+    }
+
+    /// Sets z directly; it applies from the next step.
+    pub fn set_z(&mut self, z: Vec<f64>) -> Result<(), String> {
+        if z.len() != self.z.len() || z.iter().any(|v| !v.is_finite()) {
+            return Err(format!("z must be {} finite value(s)", self.z.len()));
+        }
+        if let Some(&first) = z.first() {
+            self.conversation.set_z(first);
+        }
+        self.z = z;
+        self.restyle = true;
+        Ok(())
+    }
+
+    /// Answers one request.
+    pub fn handle(&mut self, req: Request) -> Result<Value, String> {
+        let t0 = Instant::now();
+        self.requests += 1;
+        if req.ctrl.is_some() || req.reset {
+            self.reset_next = true;
+        }
+        if let Some(z) = req.z {
+            self.set_z(z)?;
+        }
+        let decision = match &req.prompt {
+            Some(p) => Some(self.prompt(p)?),
+            None => None,
+        };
+        let mut reply = vec![("session", Value::String(self.id.as_str().into()))];
+        reply.push(("z", Value::Array(self.z.iter().map(|&v| Value::F64(v)).collect())));
+        if let Some(d) = &decision {
+            reply.push(("decision", wire::from_json(d)));
+        }
+        let Some(state) = req.state else {
+            if let Some(c) = req.ctrl {
+                reply.push(("__ack__", Value::String(c.into())));
+            }
+            reply.push(("step", Value::from(self.run.steps() as u64)));
+            return Ok(wire::map(reply));
+        };
+        let tactile = req.tactile.unwrap_or_default();
+        let started_episode = self.reset_next || !self.run.started();
+        if started_episode {
+            self.run.reset(&self.z, &state).map_err(|e| e.to_string())?;
+            self.previous_command = Some(state.clone());
+            self.reset_next = false;
+            self.restyle = false;
+        } else if self.restyle {
+            self.run.restyle(&self.z).map_err(|e| e.to_string())?;
+            self.restyle = false;
+        }
+        let t_policy = Instant::now();
+        let command = self.run.act(&state, &tactile).map_err(|e| e.to_string())?;
+        let policy_ms = t_policy.elapsed().as_secs_f64() * 1e3;
+        let filtered = match (&self.shared.limits, &self.previous_command) {
+            (Some((task, limits)), Some(prev)) => {
+                limits.filter(*task, prev, &command, self.shared.control_dt).map_err(|e| e.to_string())?
+            }
+            _ => {
+                if command.iter().any(|v| !v.is_finite()) {
+                    return Err("the policy produced a non-finite command".into());
+                }
+                command.clone()
+            }
+        };
+        let clipped = filtered != command;
+        self.previous_command = Some(filtered.clone());
+        reply.push(("actions", wire::ndarray_f64(&filtered, &[1, filtered.len()])));
+        reply.push(("step", Value::from(self.run.steps() as u64)));
+        reply.push(("episode_start", Value::Boolean(started_episode)));
+        reply.push(("filtered", Value::Boolean(clipped)));
+        reply.push(("policy_timing", wire::map(vec![("infer_ms", Value::F64(policy_ms))])));
+        let total_ms = t0.elapsed().as_secs_f64() * 1e3;
+        reply.push(("server_timing", wire::map(vec![("infer_ms", Value::F64(total_ms))])));
+        Ok(wire::map(reply))
+    }
+}
