@@ -36,6 +36,7 @@ pub struct Frame {
     pub state: Vec<f64>,
     pub tactile: Vec<f64>,
     pub grasp_pos: [f64; 3],
+    /// The joint targets applied at this frame (the policy's, after the safety filter).
     pub command: Vec<f64>,
 }
 
@@ -119,10 +120,14 @@ pub fn rollout(
                 state: obs.state.clone(),
                 tactile: obs.tactile.clone(),
                 grasp_pos: obs.grasp_pos,
-                command: command.clone(),
+                command: Vec::new(),
             });
         }
         obs = env.step(&command)?;
+        if let Some(f) = frames.last_mut() {
+            // What the robot was sent: the policy's targets after the safety filter.
+            f.command = env.last_command().to_vec();
+        }
         positions.push(obs.grasp_pos);
         tactile.push(obs.tactile.clone());
     }

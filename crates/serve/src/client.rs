@@ -42,6 +42,8 @@ pub struct RemotePolicy {
     /// A reset (and the z to start with) for the next observation.
     pending: Option<Vec<f64>>,
     rollout_steps: usize,
+    /// The session's z as of the last reply (at first, the server's starting z).
+    pub last_z: Vec<f64>,
 }
 
 impl RemotePolicy {
@@ -70,7 +72,8 @@ impl RemotePolicy {
             .ok_or_else(|| ClientError::Protocol("the metadata names no state feature".into()))?;
         let tactile_key = keys.into_iter().find(|k| *k != state_key);
         let rollout_steps = metadata.get("rollout_steps").and_then(|v| v.as_u64()).unwrap_or(0) as usize;
-        Ok(Self { ws, metadata, state_key, tactile_key, pending: None, rollout_steps })
+        let last_z = metadata.get("z_start").and_then(|z| z.as_f64()).into_iter().collect();
+        Ok(Self { ws, metadata, state_key, tactile_key, pending: None, rollout_steps, last_z })
     }
 
     /// The session id the server gave this connection (for `POST /style`).
@@ -88,7 +91,22 @@ impl RemotePolicy {
     /// Sends a prompt (no observation): the server's reasoner decides the session's next z.
     pub fn prompt(&mut self, prompt: &str) -> Result<Reply, ClientError> {
         let v = self.infer(&wire::map(vec![("prompt", Value::String(prompt.into()))]))?;
-        reply(&v)
+        self.record(reply(&v))
+    }
+
+    /// Sets the session's z directly (no observation).
+    pub fn set_z(&mut self, z: &[f64]) -> Result<Reply, ClientError> {
+        let v = self.infer(&wire::map(vec![("z", Value::Array(z.iter().map(|&v| Value::F64(v)).collect()))]))?;
+        self.record(reply(&v))
+    }
+
+    fn record(&mut self, r: Result<Reply, ClientError>) -> Result<Reply, ClientError> {
+        if let Ok(r) = &r {
+            if !r.z.is_empty() {
+                self.last_z = r.z.clone();
+            }
+        }
+        r
     }
 
     /// One observation (sent as float64, so the server sees exactly these values), with `extra`
@@ -101,7 +119,7 @@ impl RemotePolicy {
         entries.extend(extra);
         let frame = wire::map(entries);
         let v = self.infer(&frame)?;
-        reply(&v)
+        self.record(reply(&v))
     }
 }
 

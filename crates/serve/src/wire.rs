@@ -8,7 +8,7 @@ use rmpv::Value;
 /// Largest number of elements an array may hold (a state or tactile vector is far smaller).
 pub const MAX_ELEMENTS: usize = 65_536;
 /// Deepest nesting of maps and arrays a frame may have.
-pub const MAX_DEPTH: usize = 8;
+pub const MAX_DEPTH: usize = 16;
 
 /// What is wrong with a frame, in words a robot integrator can act on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -298,10 +298,12 @@ mod tests {
         assert!(bad(base(vec![], "<f4", vec![1 << 40, 1 << 40])).contains("more than"));
         assert!(bad(base(f64::NAN.to_le_bytes().to_vec(), "<f8", vec![1])).contains("finite"));
         assert!(bad(Value::String("1.0".into())).contains("numbers"));
-        assert!(decode(&[0xc1]).is_err(), "reserved byte");
+        // (rmpv reads the reserved byte 0xc1 as nil, which no request field accepts.)
+        assert!(entries(&decode(&[0xc1]).unwrap(), "a request").is_err());
         assert!(decode(&[0x92, 0x01]).is_err(), "truncated");
         assert!(decode(&[0x01, 0x02]).unwrap_err().0.contains("after"));
         // Nesting past the limit.
         assert!(decode(&[0x91; 64]).is_err());
+        assert!(decode(&[0x91, 0x91, 0x91, 0x01]).is_ok());
     }
 }

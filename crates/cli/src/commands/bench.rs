@@ -1,5 +1,6 @@
-//! `tacstyle bench sim|text|train|reason`: physics steps per second, text-embedding time,
-//! train-step and control-step time, and the built-in reasoner's start-up and decision time.
+//! `tacstyle bench sim|text|train|reason|serve`: physics steps per second, text-embedding time,
+//! train-step and control-step time, the built-in reasoner's start-up and decision time, and the
+//! policy server under load.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -109,6 +110,107 @@ pub(crate) enum BenchWhat {
         #[arg(long)]
         control_only: bool,
     },
+    /// Load on `tacstyle serve`: N clients (each a session, in this process) stepping at the
+    /// control rate or flat out against a server on loopback (started here from --checkpoint, in
+    /// a process of its own, unless --url names one); latency at the client, throughput, errors
+    /// and the server's memory before and after.
+    Serve {
+        /// Start a server for this checkpoint on a free loopback port.
+        #[arg(long, required_unless_present = "url")]
+        checkpoint: Option<PathBuf>,
+        /// Or load a running server (`ws://HOST:PORT`).
+        #[arg(long, conflicts_with = "checkpoint")]
+        url: Option<String>,
+        /// Environment variable with the server's token.
+        #[arg(long)]
+        token_env: Option<String>,
+        #[arg(long, default_value_t = 32)]
+        clients: usize,
+        /// Requests per second per client; 0 sends flat out.
+        #[arg(long, default_value_t = 20.0)]
+        rate: f64,
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Starts `tacstyle serve` for `checkpoint` on a free loopback port; returns it and its URL.
+fn start_server(checkpoint: &Path) -> Result<(std::process::Child, String)> {
+    use std::io::BufRead;
+    let exe = std::env::current_exe()?;
+    let mut child = std::process::Command::new(exe)
+        .args(["serve", "--port", "0", "--max-sessions", "4096", "--checkpoint"])
+        .arg(checkpoint)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::inherit())
+        .spawn()?;
+    let Some(stdout) = child.stdout.take() else { bail!("no output from the server") };
+    let mut line = String::new();
+    std::io::BufReader::new(stdout).read_line(&mut line)?;
+    let Some(url) = line.split_whitespace().find(|w| w.starts_with("ws://")) else {
+        let _ = child.kill();
+        bail!("the server did not start: {}", line.trim());
+    };
+    Ok((child, url.to_string()))
+}
+
+pub(crate) fn bench_serve(
+    checkpoint: Option<&Path>,
+    url: Option<&str>,
+    token_env: Option<&str>,
+    opts: (usize, f64, f64),
+    json: bool,
+) -> Result<()> {
+    let (clients, rate, seconds) = opts;
+    let token = super::serve::token_from_env(token_env)?;
+    let (mut child, url) = match (checkpoint, url) {
+        (_, Some(u)) => (None, u.to_string()),
+        (Some(c), None) => {
+            let (child, url) = start_server(c)?;
+            (Some(child), url)
+        }
+        (None, None) => bail!("--checkpoint or --url is needed"),
+    };
+    let pid = child.as_ref().map(|c| c.id());
+    let memory_before = pid.and_then(serve::bench::resident_bytes);
+    let load = serve::bench::LoadOptions { url: url.clone(), token, clients, rate_hz: rate, seconds };
+    let report = serve::bench::run(&load);
+    let memory_after = pid.and_then(serve::bench::resident_bytes);
+    if let Some(c) = child.as_mut() {
+        let _ = c.kill();
+        let _ = c.wait();
+    }
+    let report = report.map_err(anyhow::Error::msg)?;
+    let mib = |b: Option<u64>| b.map(|b| b as f64 / (1024.0 * 1024.0));
+    if json {
+        let mut v = serde_json::to_value(&report)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("url".into(), url.into());
+            o.insert("server_rss_mib_before".into(), mib(memory_before).into());
+            o.insert("server_rss_mib_after".into(), mib(memory_after).into());
+            o.insert("checkpoint".into(), checkpoint.map(|c| c.display().to_string()).into());
+        }
+        outln!("{}", serde_json::to_string(&v)?);
+        return Ok(());
+    }
+    let rate_text = if rate > 0.0 { format!("{rate} Hz each") } else { "flat out".to_string() };
+    outln!("{clients} clients, {rate_text}, {seconds} s against {url}");
+    outln!(
+        "  {} requests, {} errors, {:.0} replies/s; latency p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms; {} late steps",
+        report.requests,
+        report.errors,
+        report.throughput_per_s,
+        report.p50_ms,
+        report.p99_ms,
+        report.max_ms,
+        report.late
+    );
+    if let (Some(a), Some(b)) = (mib(memory_before), mib(memory_after)) {
+        outln!("  server memory {a:.1} MiB before, {b:.1} MiB after");
+    }
+    Ok(())
 }
 
 pub(crate) fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result<()> {
@@ -294,6 +396,9 @@ pub(crate) fn run(what: BenchWhat) -> Result<()> {
             bench_text(text_encoder.as_deref(), reps, json)
         }
         BenchWhat::Reason { reps, json } => bench_reason(reps, json),
+        BenchWhat::Serve { checkpoint, url, token_env, clients, rate, seconds, json } => {
+            bench_serve(checkpoint.as_deref(), url.as_deref(), token_env.as_deref(), (clients, rate, seconds), json)
+        }
         BenchWhat::Train { json, preset, reps, control_only } => {
             super::set_threads(1)?;
             bench_train(&preset, json, reps, control_only)

@@ -180,8 +180,11 @@ pub fn ask(args: AskArgs) -> Result<()> {
 
 #[derive(Args)]
 pub struct ChatArgs {
-    #[arg(long)]
-    pub checkpoint: PathBuf,
+    #[arg(long, required_unless_present = "remote", conflicts_with = "remote")]
+    pub checkpoint: Option<PathBuf>,
+    /// Ask a policy server's reasoner and take every action from it (the scene runs here).
+    #[command(flatten)]
+    pub remote: super::serve::RemoteArgs,
     #[command(flatten)]
     pub reasoner: ReasonerArgs,
     /// First rollout's environment seed (each turn adds one).
@@ -196,21 +199,81 @@ pub struct ChatArgs {
     pub z_prev: Option<f64>,
 }
 
+/// Who answers in a chat: a reasoner and a policy here, or a server's.
+enum ChatPolicy {
+    Local { runner: Box<model::PolicyRunner>, conv: Box<Conversation>, reasoner: Box<dyn Reasoner + Send + Sync> },
+    Remote(Box<serve::RemotePolicy>),
+}
+
+impl ChatPolicy {
+    /// The decision for `prompt`, and the z before it.
+    fn decide(&mut self, prompt: &str) -> Result<(f64, serde_json::Value, f64)> {
+        match self {
+            Self::Local { conv, reasoner, .. } => {
+                let before = conv.current_z();
+                let d = conv.ask(reasoner.as_ref(), prompt);
+                Ok((before, serde_json::to_value(&d)?, d.z))
+            }
+            Self::Remote(r) => {
+                let before = r.last_z.first().copied().unwrap_or(f64::NAN);
+                let reply = r.prompt(prompt)?;
+                let d = reply.decision.unwrap_or_default();
+                let z = reply.z.first().copied().context("the server sent no z")?;
+                Ok((before, d, z))
+            }
+        }
+    }
+
+    fn controller(&mut self) -> &mut dyn eval::Controller {
+        match self {
+            Self::Local { runner, .. } => runner.as_mut(),
+            Self::Remote(r) => r.as_mut(),
+        }
+    }
+}
+
 pub fn chat(args: ChatArgs) -> Result<()> {
     super::set_threads(1)?;
-    let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
-    require_latent(&runner.meta)?;
-    let labels = args.reasoner.labels()?;
-    let ctx = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?
-        .with_previous(args.z_prev);
-    let reasoner = args.reasoner.build()?;
-    let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
+    // The policy and reasoner: here, or the server's.
+    let (mut policy, task, unit, ends, name, log_dir) = match args.remote.connect()? {
+        Some(r) => {
+            let m = r.metadata.clone();
+            let s = |k: &str| m[k].as_str().unwrap_or("").to_string();
+            let ends = (
+                m["z_min"].as_f64().unwrap_or(f64::NAN),
+                m["z_max"].as_f64().unwrap_or(f64::NAN),
+                s("z_min_label"),
+                s("z_max_label"),
+            );
+            let name = format!("server {}", args.remote.remote.clone().unwrap_or_default());
+            (ChatPolicy::Remote(Box::new(r)), s("task"), s("style_unit"), ends, name, PathBuf::from("."))
+        }
+        None => {
+            let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
+            let runner = model::PolicyRunner::load(ck)?;
+            require_latent(&runner.meta)?;
+            let labels = args.reasoner.labels()?;
+            let ctx = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?
+                .with_previous(args.z_prev);
+            let reasoner = args.reasoner.build()?;
+            let ends = (ctx.z_min, ctx.z_max, ctx.label_min.clone(), ctx.label_max.clone());
+            let (task, unit) = (runner.meta.config.task.clone(), runner.meta.config.style_unit.clone());
+            let name = format!("{} ({})", ck.display(), reasoner.name());
+            let dir = ck.parent().unwrap_or(Path::new(".")).to_path_buf();
+            let conv = Box::new(Conversation::new(ctx));
+            (ChatPolicy::Local { runner: Box::new(runner), conv, reasoner }, task, unit, ends, name, dir)
+        }
+    };
+    if let (ChatPolicy::Remote(r), Some(z)) = (&mut policy, args.z_prev) {
+        r.set_z(&[z])?;
+    }
+    let mut env = eval::env_for(&task, 0.0)?;
     let session = match &args.session {
         Some(p) => p.clone(),
         None => {
             let t =
                 std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
-            args.checkpoint.parent().unwrap_or(Path::new(".")).join(format!("chat-{t}.jsonl"))
+            log_dir.join(format!("chat-{t}.jsonl"))
         }
     };
     let mut log = std::fs::OpenOptions::new()
@@ -218,16 +281,12 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         .append(true)
         .open(&session)
         .with_context(|| format!("opening the session log {}", session.display()))?;
-    let mut conv = Conversation::new(ctx);
-    let unit = runner.meta.config.style_unit.clone();
     eprintln!(
-        "chat with {} ({}): z in [{:.4}, {:.4}], z_min = \"{}\", z_max = \"{}\". Empty line or Ctrl-D ends; log: {}",
-        args.checkpoint.display(),
-        reasoner.name(),
-        conv.context.z_min,
-        conv.context.z_max,
-        untrusted(&conv.context.label_min),
-        untrusted(&conv.context.label_max),
+        "chat with {name}: z in [{:.4}, {:.4}], z_min = \"{}\", z_max = \"{}\". Empty line or Ctrl-D ends; log: {}",
+        ends.0,
+        ends.1,
+        untrusted(&ends.2),
+        untrusted(&ends.3),
         session.display()
     );
     let stdin = std::io::stdin();
@@ -243,19 +302,18 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         if prompt.is_empty() || prompt == "quit" || prompt == "exit" {
             break;
         }
-        let z_before = conv.current_z();
-        let d = conv.ask(reasoner.as_ref(), prompt);
+        let (z_before, d, z) = policy.decide(prompt)?;
         let seed = args.seed + turn;
-        let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], seed, false)?;
+        let r = eval::rollout(policy.controller(), env.as_mut(), &[z], seed, false)?;
         let achieved = r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"));
+        let text = |k: &str| d.get(k).and_then(|v| v.as_str()).unwrap_or("").to_string();
         outln!(
-            "z {:.4} ({}) → achieved {achieved}, tactile {:.3} N — {}",
-            d.z,
-            d.kind.name(),
+            "z {z:.4} ({}) → achieved {achieved}, tactile {:.3} N — {}",
+            text("kind"),
             r.mean_tactile_normal,
-            untrusted(&d.explanation)
+            untrusted(&text("explanation"))
         );
-        if let Some(e) = &d.error {
+        if let Some(e) = d.get("error").and_then(|e| e.as_str()) {
             eprintln!("warning: {}", untrusted(e));
         }
         let record = serde_json::json!({
@@ -267,7 +325,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             "achieved_style": r.achieved_style,
             "style_unit": unit,
             "mean_tactile_normal": r.mean_tactile_normal,
-            "reasoner": reasoner.name(),
+            "reasoner": name,
         });
         writeln!(log, "{record}").and_then(|_| log.flush()).context("writing the session log")?;
         turn += 1;
