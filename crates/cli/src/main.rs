@@ -15,9 +15,10 @@ use commands::{bench, demos, inspect, language, reproduce, rollout, serve, sweep
 #[derive(Parser)]
 #[command(name = "tacstyle", version, about = "Tune how a tactile robot policy does its task, in plain language")]
 struct Cli {
-    /// Log level filter (also RUST_LOG), e.g. info, debug.
-    #[arg(long, global = true, default_value = "warn")]
-    log: String,
+    /// Log level filter (also RUST_LOG), e.g. info, debug; default `warn` (`info` for `serve`:
+    /// one line per connection and per refused request).
+    #[arg(long, global = true)]
+    log: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -89,9 +90,13 @@ fn main() {
     tune_allocator();
     let cli = Cli::parse();
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .or_else(|_| tracing_subscriber::EnvFilter::try_new(&cli.log))
+        .or_else(|_| {
+            let default = if matches!(cli.command, Command::Serve(_)) { "info" } else { "warn" };
+            tracing_subscriber::EnvFilter::try_new(cli.log.as_deref().unwrap_or(default))
+        })
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
-    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
+    let ansi = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_ansi(ansi).init();
     if let Err(e) = run(cli.command) {
         if e.downcast_ref::<ui::StdoutClosed>().is_some() {
             // The reader of our output went away (`| head`): nothing left to say, not a failure.

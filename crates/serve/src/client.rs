@@ -123,6 +123,14 @@ impl RemotePolicy {
     }
 }
 
+impl Drop for RemotePolicy {
+    /// Ends the session with a closing handshake (the server logs a clean end).
+    fn drop(&mut self) {
+        let _ = self.ws.close(None);
+        let _ = self.ws.flush();
+    }
+}
+
 fn read_binary(ws: &mut tungstenite::WebSocket<MaybeTlsStream<TcpStream>>) -> Result<Vec<u8>, ClientError> {
     loop {
         match ws.read().map_err(|e| ClientError::Protocol(format!("reading from the server: {e}")))? {

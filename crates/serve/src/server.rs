@@ -411,10 +411,8 @@ impl Connection {
     /// Returns (requests, errors, why it ended).
     fn session_loop(&self, ws: &mut tungstenite::WebSocket<Prefixed>, session: &Mutex<Session>) -> (u64, u64, String) {
         let (mut requests, mut errors) = (0u64, 0u64);
-        let metadata = {
-            let s = session.lock().map(|s| s.id.clone()).unwrap_or_default();
-            wire::encode(&wire::from_json(&self.shared.metadata(Some(&s))))
-        };
+        let id = session.lock().map(|s| s.id.clone()).unwrap_or_default();
+        let metadata = wire::encode(&wire::from_json(&self.shared.metadata(Some(&id))));
         if let Err(e) = ws.send(Message::binary(metadata)) {
             return (0, 1, format!("sending the metadata: {e}"));
         }
@@ -438,12 +436,15 @@ impl Connection {
                     continue
                 }
                 Err(tungstenite::Error::Capacity(e)) => {
-                    tracing::warn!(peer = %self.peer, error = %e, "frame too large");
+                    tracing::warn!(session = %id, peer = %self.peer, error = %e, "frame too large");
                     close(ws, CloseCode::Size, "frame too large");
                     return (requests, errors + 1, format!("frame too large: {e}"));
                 }
                 Err(tungstenite::Error::ConnectionClosed | tungstenite::Error::AlreadyClosed) => {
                     return (requests, errors, "client closed".into())
+                }
+                Err(tungstenite::Error::Protocol(tungstenite::error::ProtocolError::ResetWithoutClosingHandshake)) => {
+                    return (requests, errors, "client went away without closing".into())
                 }
                 Err(e) => return (requests, errors + 1, format!("connection error: {e}")),
             };
@@ -452,7 +453,7 @@ impl Connection {
                 Message::Text(_) => {
                     errors += 1;
                     let m = "error: a text frame is not a request; send binary msgpack (openpi's encoding)";
-                    tracing::warn!(peer = %self.peer, "text frame");
+                    tracing::warn!(session = %id, peer = %self.peer, "text frame");
                     if ws.send(Message::text(m)).is_err() {
                         return (requests, errors, "closed while answering".into());
                     }
@@ -481,7 +482,7 @@ impl Connection {
                 Ok(v) => ws.send(Message::binary(wire::encode(&v))),
                 Err(e) => {
                     errors += 1;
-                    tracing::warn!(peer = %self.peer, error = %e, "request refused");
+                    tracing::warn!(session = %id, peer = %self.peer, error = %e, "request refused");
                     ws.send(Message::text(format!("error: {e}")))
                 }
             };

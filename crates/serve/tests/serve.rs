@@ -6,30 +6,14 @@ use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::Ordering;
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
+mod common;
+
+use common::checkpoint;
 use rmpv::Value;
 use serve::wire;
 use tungstenite::Message;
-
-/// A small wipe dataset and a checkpoint trained on it, made once per test binary.
-fn checkpoint() -> &'static (PathBuf, data::Dataset) {
-    static CK: OnceLock<(PathBuf, data::Dataset)> = OnceLock::new();
-    CK.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("tacstyle-serve-test-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        let cfg = sim::WipeDemoConfig { heights: vec![0.05, 0.15], per_style: 2, ..Default::default() };
-        let recs = sim::WipeDemonstrator::new(cfg).generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
-        let ds = data::dataset_from_recordings(&recs, 0).unwrap();
-        ds.write(&dir.join("demos"), false).unwrap();
-        let mut preset = model::Preset::load("default").unwrap();
-        preset.train.epochs = 3;
-        let ck = dir.join("ck");
-        let opts = model::TrainOptions::new(model::Method::Ours, 0);
-        model::train(&ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
-        (ck, ds)
-    })
-}
 
 struct Running {
     url: String,
@@ -48,17 +32,7 @@ impl Drop for Running {
 }
 
 fn start(opts: serve::ServeOptions) -> Running {
-    let (ck, _) = checkpoint();
-    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
-    let shared = serve::shared_from_checkpoint(
-        ck,
-        model::WeightPrecision::F32,
-        reasoner,
-        &reason::Labels::builtin(),
-        eval::experiment::CalibrationChoice::Auto,
-    )
-    .unwrap();
-    let server = serve::Server::bind(Arc::new(shared), serve::ServeOptions { port: 0, ..opts }).unwrap();
+    let server = serve::Server::bind(common::shared(), serve::ServeOptions { port: 0, ..opts }).unwrap();
     let addr = server.local_addr().unwrap();
     let stop = server.stopper();
     let thread = std::thread::spawn(move || server.run());
@@ -343,18 +317,7 @@ fn http(addr: std::net::SocketAddr, request: &str) -> (u16, String) {
 #[test]
 fn tokens_health_metadata_and_the_style_endpoint() {
     // Anything but loopback needs a token.
-    let (ck, _) = checkpoint();
-    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
-    let shared = Arc::new(
-        serve::shared_from_checkpoint(
-            ck,
-            model::WeightPrecision::F32,
-            reasoner,
-            &reason::Labels::builtin(),
-            eval::experiment::CalibrationChoice::Auto,
-        )
-        .unwrap(),
-    );
+    let shared = common::shared();
     let open = serve::ServeOptions { host: "0.0.0.0".into(), port: 0, ..Default::default() };
     let err = serve::Server::bind(shared, open).err().unwrap().to_string();
     assert!(err.contains("token"), "{err}");
