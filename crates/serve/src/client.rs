@@ -33,6 +33,19 @@ pub struct Reply {
 }
 
 /// A session on a policy server.
+///
+/// ```no_run
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// # let (state, tactile) = (vec![0.0; 7], vec![0.0; 3]);
+/// let mut policy = serve::RemotePolicy::connect("ws://127.0.0.1:8000", None)?;
+/// let first = policy.step(&state, &tactile, vec![("reset", true.into()), ("prompt", "wipe firmly".into())])?;
+/// let next = policy.step(&state, &tactile, vec![])?; // next.actions: joint targets
+/// let mut env = eval::env_for("wipe", 0.0)?; // or a whole rollout through it:
+/// let result = eval::rollout(&mut policy, env.as_mut(), &[0.1], 0, false)?;
+/// # let _ = (first, next, result);
+/// # Ok(())
+/// # }
+/// ```
 pub struct RemotePolicy {
     ws: tungstenite::WebSocket<MaybeTlsStream<TcpStream>>,
     /// The metadata frame the server sent on connect.

@@ -15,6 +15,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 pub use client::{ClientError, RemotePolicy, Reply};
+/// The msgpack value type requests and replies are made of.
+pub use rmpv::Value;
 pub use server::{ServeError, ServeOptions, Server};
 pub use session::{Request, Session, Shared};
 
