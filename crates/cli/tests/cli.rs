@@ -985,3 +985,49 @@ fn a_policy_without_tactile_readings_trains_from_a_lerobot_dataset_and_runs_in_t
     let text = String::from_utf8_lossy(&err.stderr);
     assert!(!err.status.success() && text.contains("--tactile-key none"), "{text}");
 }
+
+#[test]
+fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
+    use std::io::BufRead;
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tmp.path().join("ck");
+    let run = tacstyle()
+        .args(["train", "--style-from", "task", "--task", "wipe", "--epochs", "2", "--sweep-points", "0", "--data"])
+        .arg(lerobot_fixture("wipe-tasks"))
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    // Not on a reachable address without a token.
+    let refused =
+        tacstyle().args(["serve", "--host", "0.0.0.0", "--port", "0", "--checkpoint"]).arg(&ck).output().unwrap();
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--token-env"));
+    let mut server = tacstyle()
+        .args(["serve", "--port", "0", "--checkpoint"])
+        .arg(&ck)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(server.stdout.take().unwrap()).read_line(&mut line).unwrap();
+    let url = line.split_whitespace().find(|w| w.starts_with("ws://")).unwrap().to_string();
+    let local = tacstyle().args(["rollout", "--json", "--z", "0.1", "--checkpoint"]).arg(&ck).output().unwrap();
+    let remote = tacstyle().args(["rollout", "--json", "--z", "0.1", "--remote", &url]).output().unwrap();
+    assert!(remote.status.success(), "{}", String::from_utf8_lossy(&remote.stderr));
+    let strip = |out: &[u8]| {
+        let mut v: serde_json::Value = serde_json::from_slice(out).unwrap();
+        v.as_object_mut().unwrap().remove("remote");
+        v
+    };
+    assert_eq!(strip(&local.stdout), strip(&remote.stdout));
+    // SIGTERM: the sessions are closed and the server exits 0.
+    let status = Command::new("kill").args(["-TERM", &server.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let out = server.wait_with_output().unwrap();
+    assert!(out.status.success(), "{:?}", out.status);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(log.contains("session opened") && log.contains("session closed") && log.contains("stopped"), "{log}");
+}
