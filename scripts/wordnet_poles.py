@@ -19,7 +19,7 @@ Words the hand lexicon already knows, multi-word entries and words reached with 
 are left out. Output columns: word, pos (a/v/n), direction (+1 more intense, -1 less), strength
 (of the pole word it came from, scaled by the relation), relation, source pole word.
 
-With --generalisation it instead writes prompts/generalisation.jsonl: the same WordNet relations
+With --generalisation it instead writes crates/reason/prompts/generalisation.jsonl: the same WordNet relations
 of every pole word (synonyms, satellites, antonyms, derivations) put into the prompt corpus's
 frames, as the test set of the reasoner's generalisation (see the README).
 """
@@ -231,7 +231,7 @@ def write_table():
     print(f"{len(rows)} words -> {path}")
 
 
-# Prompt frames of the corpus (prompts/*.jsonl), with the direction the frame gives the word.
+# Prompt frames of the corpus (crates/reason/prompts/*.jsonl), with the direction the frame gives the word.
 ADJ_RELATIVE = [
     ("a bit more {w} than before", 1),
     ("make it {w}er than before", 1),
@@ -266,7 +266,7 @@ def comparative(w):
 
 
 def generalisation():
-    labels = [json.loads(l) for l in open(os.path.join(ROOT, "prompts/labels.jsonl"), encoding="utf-8") if l.strip()]
+    labels = [json.loads(l) for l in open(os.path.join(ROOT, "crates/reason/prompts/labels.jsonl"), encoding="utf-8") if l.strip()]
     # Words with one direction only: a word WordNet relates to both ends (phonetics' "sonant"
     # is soft as opposed to hard, and hard as opposed to soft) has no direction to expect. Words
     # the hand lexicon gives another role ("moderate" is its midpoint word) are left out too.
@@ -309,7 +309,7 @@ def generalisation():
                 for fr in frames:
                     fr.update(task=task, word=w, pos=pos, relation=rel, source=word)
                     out.append(fr)
-    path = os.path.join(ROOT, "prompts/generalisation.jsonl")
+    path = os.path.join(ROOT, "crates/reason/prompts/generalisation.jsonl")
     with open(path + ".tmp", "w", encoding="utf-8") as f:
         for fr in out:
             f.write(json.dumps(fr, ensure_ascii=False) + "\n")

@@ -104,7 +104,7 @@ impl Episode {
     }
 
     /// Converts a simulator recording (f64, physical units) into a stored episode.
-    pub fn from_recording(index: usize, rec: &sim::Recording) -> Self {
+    pub fn from_recording(index: usize, rec: &base::Recording) -> Self {
         let f = |rows: &[Vec<f64>]| rows.iter().map(|r| r.iter().map(|&v| v as f32).collect()).collect();
         let grasp: Vec<Vec<f64>> = rec.grasp_pos.iter().map(|p| p.to_vec()).collect();
         Self {
@@ -123,8 +123,8 @@ impl Episode {
         }
     }
 
-    /// The task's tactile summary of this episode ([`sim::Task::tactile_summary`]), in newtons.
-    pub fn tactile_summary(&self, task: sim::Task) -> f64 {
+    /// The task's tactile summary of this episode ([`base::Task::tactile_summary`]), in newtons.
+    pub fn tactile_summary(&self, task: base::Task) -> f64 {
         let tactile: Vec<Vec<f64>> = self.tactile.iter().map(|r| r.iter().map(|&v| v as f64).collect()).collect();
         let grasp: Vec<[f64; 3]> =
             self.grasp_pos.iter().map(|p| [0, 1, 2].map(|i| p.get(i).copied().unwrap_or(f32::NAN) as f64)).collect();

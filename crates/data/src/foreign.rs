@@ -342,7 +342,7 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
     let sim_unit = opts
         .task
         .as_deref()
-        .and_then(|t| t.parse::<sim::Task>().ok())
+        .and_then(|t| t.parse::<base::Task>().ok())
         .filter(|_| opts.style != StyleSource::Task)
         .map(|t| t.style_unit().to_string());
     let style_unit = sim_unit.unwrap_or_else(|| match &opts.style {

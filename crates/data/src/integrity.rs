@@ -157,13 +157,6 @@ pub fn verify_hashes(
     Ok(())
 }
 
-/// Whether process `pid` is alive (Linux: `/proc`; elsewhere assumed alive, so nothing of another
-/// run is touched).
-pub fn process_alive(pid: u32) -> bool {
-    let proc = Path::new("/proc");
-    !proc.is_dir() || proc.join(pid.to_string()).exists()
-}
-
 /// Cleans up after a dataset write into `parent/name` that was killed: its staging folder
 /// (`.NAME.partial-PID`) is removed; a replaced dataset set aside (`.NAME.old-PID`) goes back in
 /// place if the new one never arrived, and is removed if it did. Only folders of processes that
@@ -175,11 +168,11 @@ pub fn recover_interrupted_write(parent: &Path, name: &str, dir: &Path) -> Resul
         let file = e.file_name().to_string_lossy().into_owned();
         let pid_of = |prefix: &str| file.strip_prefix(prefix).and_then(|p| p.parse::<u32>().ok());
         if let Some(pid) = pid_of(&partial) {
-            if pid != std::process::id() && !process_alive(pid) {
+            if pid != std::process::id() && !base::process_alive(pid) {
                 std::fs::remove_dir_all(e.path()).map_err(|err| DataError::io(&e.path(), err))?;
             }
         } else if let Some(pid) = pid_of(&old) {
-            if pid != std::process::id() && !process_alive(pid) {
+            if pid != std::process::id() && !base::process_alive(pid) {
                 if dir.exists() {
                     std::fs::remove_dir_all(e.path()).map_err(|err| DataError::io(&e.path(), err))?;
                 } else {

@@ -526,7 +526,7 @@ impl Dataset {
             return Err(DataError::invalid(&info_path, "fps must be positive"));
         }
         let meta = info.tacstyle.clone().ok_or_else(|| DataError::missing(&info_path, "tacstyle"))?;
-        if let Err(e) = meta.task.parse::<sim::Task>() {
+        if let Err(e) = meta.task.parse::<base::Task>() {
             return Err(DataError::invalid(&info_path, format!("tacstyle.task: {e}")));
         }
 

@@ -13,9 +13,7 @@ mod stats;
 pub use episode::{ActionSource, Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 pub use error::DataError;
 pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
-pub use integrity::{
-    dataset_files, fingerprint, process_alive, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR,
-};
+pub use integrity::{dataset_files, fingerprint, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
 pub use lerobot::{
     timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
     INFO_PATH, STATS_PATH, TASKS_PATH,
@@ -23,7 +21,7 @@ pub use lerobot::{
 pub use stats::FeatureStats;
 
 /// Builds a dataset from simulator recordings of one task.
-pub fn dataset_from_recordings(recordings: &[sim::Recording], seed: u64) -> Result<Dataset, DataError> {
+pub fn dataset_from_recordings(recordings: &[base::Recording], seed: u64) -> Result<Dataset, DataError> {
     let first = recordings.first().ok_or_else(|| DataError::Invalid {
         path: std::path::PathBuf::from("<recordings>"),
         message: "no recordings".into(),
@@ -47,7 +45,7 @@ pub fn write_unvalidated(dataset: &Dataset, dir: &std::path::Path) -> Result<(),
 }
 
 /// One seed per item from one run seed (the same splitter the demonstrator uses).
-pub use sim::derive_seed;
+pub use base::derive_seed;
 
 /// Whether `dir` is a dataset in our layout (its `info.json` carries the `tacstyle` metadata).
 pub fn is_own_layout(dir: &std::path::Path) -> bool {

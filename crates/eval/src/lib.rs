@@ -64,11 +64,23 @@ pub struct RolloutResult {
     pub frames: Vec<Frame>,
 }
 
+// This crate's task table (a new task is one more arm in each): the scene of a checkpoint's task
+// and its default demonstrator's styles.
+
 /// A simulator for the checkpoint's task.
 pub fn env_for(task: &str, start_noise: f64) -> Result<Box<dyn Env>, EvalError> {
     match task.parse::<Task>() {
         Ok(Task::Wipe) => Ok(Box::new(WipeEnv::new(WipeSceneConfig { start_noise, ..Default::default() })?)),
         Ok(Task::Fold) => Ok(Box::new(FoldEnv::new(FoldSceneConfig { start_noise, ..Default::default() })?)),
+        Err(e) => Err(EvalError::Unsupported(e)),
+    }
+}
+
+/// The demonstrated style values of a task's default demonstrator.
+pub fn task_style_values(task: &str) -> Result<Vec<f64>, EvalError> {
+    match task.parse::<Task>() {
+        Ok(Task::Wipe) => Ok(sim::WipeDemoConfig::default().heights),
+        Ok(Task::Fold) => Ok(sim::FoldDemoConfig::default().levels),
         Err(e) => Err(EvalError::Unsupported(e)),
     }
 }

@@ -10,6 +10,11 @@ use crate::experiment::EvalReport;
 use crate::figures::{self, Bar, Curve, Point};
 use crate::EvalError;
 
+/// An atomic write of one of the experiment's files, the error naming it.
+fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), EvalError> {
+    base::write_atomic(path, bytes).map_err(|e| EvalError::Io { path: path.to_path_buf(), source: e })
+}
+
 /// The methods compared on a task with `n_styles` demonstrated styles: Ours, Ours−P, and
 /// Baseline (k) for k = 5, 3, 2 (those with k ≤ n_styles).
 pub fn methods(n_styles: usize) -> Vec<Method> {
@@ -304,14 +309,7 @@ pub fn task_styles(task: &str) -> Result<usize, EvalError> {
     Ok(task_style_values(task)?.len())
 }
 
-/// The demonstrated style values of a task's default demonstrator.
-pub fn task_style_values(task: &str) -> Result<Vec<f64>, EvalError> {
-    match task {
-        "wipe" => Ok(sim::WipeDemoConfig::default().heights),
-        "fold" => Ok(sim::FoldDemoConfig::default().levels),
-        other => Err(EvalError::Unsupported(format!("unknown task {other}"))),
-    }
-}
+pub use crate::task_style_values;
 
 /// Every job of a reproduction, in dependency order.
 pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
@@ -398,10 +396,10 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
     for task in &opts.tasks {
         let text = experiment_prompts(task, opts.phrasings)?;
         let p = opts.out.join(format!("prompts-{task}.jsonl"));
-        model::checkpoint::write_atomic(&p, text.as_bytes())?;
+        write_file(&p, text.as_bytes())?;
         let relative: String = text.lines().filter(|l| l.contains("\"start\"")).map(|l| format!("{l}\n")).collect();
         let p = opts.out.join(format!("prompts-{task}-relative.jsonl"));
-        model::checkpoint::write_atomic(&p, relative.as_bytes())?;
+        write_file(&p, relative.as_bytes())?;
         let styles = task_style_values(task)?;
         let labels = reason::Labels::builtin();
         for m in opts.methods_for(task)? {
@@ -413,7 +411,7 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
                     text.push_str(&format!("{line}\n"));
                 }
             }
-            model::checkpoint::write_atomic(&VariantPrompts::Labels(k).file(&opts.out, task), text.as_bytes())?;
+            write_file(&VariantPrompts::Labels(k).file(&opts.out, task), text.as_bytes())?;
         }
     }
     Ok(())
@@ -869,8 +867,8 @@ pub fn aggregate(
     }
     let results = Results { options: opts.clone(), tasks, seconds };
     let json = serde_json::to_string_pretty(&results).map_err(|e| EvalError::Invalid(e.to_string()))?;
-    model::checkpoint::write_atomic(&opts.out.join("results.json"), json.as_bytes())?;
-    model::checkpoint::write_atomic(&opts.out.join("report.md"), report(&results).as_bytes())?;
+    write_file(&opts.out.join("results.json"), json.as_bytes())?;
+    write_file(&opts.out.join("report.md"), report(&results).as_bytes())?;
     Ok(results)
 }
 

@@ -165,46 +165,9 @@ pub struct Snapshot {
 /// Folder of the resumable snapshots inside a checkpoint.
 pub const RESUME_DIR: &str = "resume";
 
-/// Writes `bytes` to `path` atomically: a temporary file next to it, flushed to disk, renamed
-/// into place. Temporary files that killed runs left next to `path` are removed first.
+/// [`base::write_atomic`] with the error in this crate's terms.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ModelError> {
-    use std::io::Write;
-    remove_stale_temps(path);
-    let tmp = tmp_path(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(ModelError::io(&tmp, e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        ModelError::io(path, e)
-    })
-}
-
-/// Removes `NAME.tmp-PID` files next to `path` whose process is gone.
-pub fn remove_stale_temps(path: &Path) {
-    let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else { return };
-    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
-    let prefix = format!("{}.tmp-", name.to_string_lossy());
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    for e in entries.flatten() {
-        let file = e.file_name().to_string_lossy().into_owned();
-        let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else { continue };
-        if pid != std::process::id() && !data::process_alive(pid) {
-            let _ = std::fs::remove_file(e.path());
-        }
-    }
-}
-
-pub fn tmp_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
-    name.push(format!(".tmp-{}", std::process::id()));
-    path.with_file_name(name)
+    base::write_atomic(path, bytes).map_err(|e| ModelError::io(path, e))
 }
 
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), ModelError> {

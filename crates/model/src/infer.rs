@@ -3,7 +3,7 @@
 //! re-encoding of the whole history; see `kernel`).
 
 use std::path::Path;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use burn::tensor::{Device, Tensor, TensorData};
 
@@ -18,7 +18,13 @@ pub struct Policy {
     pub meta: CheckpointMeta,
     kernel: PolicyKernel,
     precision: WeightPrecision,
+    /// Caches after the style token and the front pad, for the styles started last: a reset
+    /// copies one instead of running `pad_len` kernel steps (the same numbers either way).
+    starts: Mutex<Vec<(Vec<u32>, KvCache)>>,
 }
+
+/// Styles whose started cache a policy keeps.
+const STARTS_KEPT: usize = 32;
 
 impl Policy {
     /// Loads a checkpoint folder with the kernel's per-step weights at `precision`.
@@ -40,7 +46,7 @@ impl Policy {
         let mut net = TacStyleNet::new(&c.preset.model, c.state_dim, c.tactile_dim, &device);
         crate::checkpoint::load_weights(&mut net, &dir.join(MODEL_FILE))?;
         let kernel = PolicyKernel::with_precision(&net, precision)?;
-        Ok((Self { meta, kernel, precision }, net))
+        Ok((Self { meta, kernel, precision, starts: Mutex::new(Vec::new()) }, net))
     }
 
     /// How the kernel stores its per-step weights.
@@ -116,11 +122,23 @@ impl PolicySession {
     /// as in training.
     fn started_cache(&self, z: &[f32]) -> Result<KvCache, ModelError> {
         let p = &self.policy;
+        let key: Vec<u32> = z.iter().map(|v| v.to_bits()).collect();
+        if let Ok(starts) = p.starts.lock() {
+            if let Some((_, cache)) = starts.iter().find(|(k, _)| *k == key) {
+                return Ok(cache.clone());
+            }
+        }
         let c = &p.meta.config;
         let mut cache = p.kernel.start(z)?;
         let (zs, zt) = (vec![0.0; c.state_dim], vec![0.0; c.tactile_dim]);
         for _ in 0..c.preset.model.pad_len {
             p.kernel.step(&mut cache, &zs, &zt, None)?;
+        }
+        if let Ok(mut starts) = p.starts.lock() {
+            if starts.len() >= STARTS_KEPT {
+                starts.remove(0);
+            }
+            starts.push((key, cache.clone()));
         }
         Ok(cache)
     }

@@ -498,8 +498,8 @@ fn snapshot_files(out: &Path, state: &TrainingState) -> Result<(std::path::PathB
 }
 
 fn save_model(net: &TacStyleNet, path: &Path) -> Result<(), ModelError> {
-    remove_stale_temps(path);
-    let tmp = tmp_path(path);
+    base::remove_stale_temps(path);
+    let tmp = base::tmp_path(path);
     let mut store = SafetensorsStore::from_file(&tmp);
     if let Err(e) = net.save_into(&mut store) {
         let _ = std::fs::remove_file(&tmp);

@@ -1,4 +1,4 @@
-//! The prompt corpus (`prompts/*.jsonl`): evaluation prompts with physical targets, relative
+//! The prompt corpus (this crate's `prompts/*.jsonl`): evaluation prompts with physical targets, relative
 //! prompt sequences, and the preference labels of the demonstrated styles.
 
 use std::path::Path;
@@ -8,18 +8,34 @@ use serde::{Deserialize, Serialize};
 use crate::ReasonError;
 
 /// The label file shipped in the repository (`prompts/labels.jsonl`), compiled in.
-pub const BUILTIN_LABELS: &str = include_str!("../../../prompts/labels.jsonl");
+pub const BUILTIN_LABELS: &str = include_str!("../prompts/labels.jsonl");
 /// The evaluation prompts shipped in the repository, compiled in.
-pub const BUILTIN_WIPE_PROMPTS: &str = include_str!("../../../prompts/wipe.jsonl");
-pub const BUILTIN_FOLD_PROMPTS: &str = include_str!("../../../prompts/fold.jsonl");
+pub const BUILTIN_WIPE_PROMPTS: &str = include_str!("../prompts/wipe.jsonl");
+pub const BUILTIN_FOLD_PROMPTS: &str = include_str!("../prompts/fold.jsonl");
+
+/// What this crate knows of each task, in one table (a new task is one more row): its name, the
+/// sentence reasoners are given, and its shipped evaluation prompts.
+const TASKS: [(&str, &str, &str); 2] = [
+    (
+        "wipe",
+        "wipe a table with a cloth held in the robot's gripper; the style is the wiping pressure",
+        BUILTIN_WIPE_PROMPTS,
+    ),
+    (
+        "fold",
+        "fold a t-shirt together with a person, each holding one shoulder; the style is how tight the fold is",
+        BUILTIN_FOLD_PROMPTS,
+    ),
+];
 
 /// The shipped evaluation prompts of a task (`None`: the task has none).
 pub fn builtin_prompts(task: &str) -> Option<&'static str> {
-    match task {
-        "wipe" => Some(BUILTIN_WIPE_PROMPTS),
-        "fold" => Some(BUILTIN_FOLD_PROMPTS),
-        _ => None,
-    }
+    TASKS.iter().find(|t| t.0 == task).map(|t| t.2)
+}
+
+/// One sentence on the task, for reasoners (an unknown task is described by its name).
+pub fn task_description(task: &str) -> String {
+    TASKS.iter().find(|t| t.0 == task).map_or_else(|| task.to_string(), |t| t.1.to_string())
 }
 
 /// An absolute evaluation prompt: the style the prompter had in mind, in the task's physical

@@ -6,7 +6,7 @@
 //! the next previous z. Two reasoners: [`BuiltinReasoner`] (deterministic, offline, driven by
 //! the documented `lexicon.toml`) and [`OpenAiReasoner`] (any OpenAI-compatible
 //! chat-completions server, JSON-schema output, safe fallback on every failure). [`corpus`]
-//! reads the prompt corpus and preference labels in `prompts/`.
+//! reads the prompt corpus and preference labels in its `prompts/` folder.
 
 pub mod builtin;
 pub mod calibration;
@@ -19,19 +19,7 @@ pub mod openai;
 pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;
 pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
-pub use corpus::{AbsolutePrompt, Labels, PromptLine, RelativePrompt};
+pub use corpus::{task_description, AbsolutePrompt, Labels, PromptLine, RelativePrompt};
 pub use error::ReasonError;
 pub use lexicon::Lexicon;
 pub use openai::{OpenAiConfig, OpenAiReasoner};
-
-/// One-sentence descriptions of the tasks, for reasoners.
-pub fn task_description(task: &str) -> String {
-    match task {
-        "wipe" => "wipe a table with a cloth held in the robot's gripper; the style is the wiping pressure".into(),
-        "fold" => {
-            "fold a t-shirt together with a person, each holding one shoulder; the style is how tight the fold is"
-                .into()
-        }
-        other => other.to_string(),
-    }
-}

@@ -135,7 +135,7 @@ struct Generated {
 
 #[test]
 fn generalisation_set_from_wordnet_relations() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../prompts/generalisation.jsonl"))
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/prompts/generalisation.jsonl"))
         .expect("prompts/generalisation.jsonl (scripts/wordnet_poles.py --generalisation)");
     let lines: Vec<Generated> = text.lines().map(|l| serde_json::from_str(l).expect("a line")).collect();
     assert!(lines.len() > 1000, "{} prompts", lines.len());

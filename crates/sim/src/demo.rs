@@ -3,61 +3,10 @@
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use crate::env::{Env, Observation, SimError, Task};
+pub use base::{derive_seed, Recording};
+
+use crate::env::{Env, Observation, SimError};
 use crate::wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
-
-/// One recorded demonstration or rollout, in physical units.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Recording {
-    pub task: Task,
-    /// The style this episode was asked to show (wipe: base height in m, without noise).
-    pub style_value: f64,
-    /// Human-readable label of that style.
-    pub style_label: String,
-    /// The style the episode actually showed, by the task's style measure.
-    pub style_measured: f64,
-    /// Seed that produced this episode.
-    pub seed: u64,
-    pub fps: f64,
-    pub state_names: Vec<String>,
-    pub tactile_names: Vec<String>,
-    /// Per frame: state, tactile, grasp position, and the command sent at that frame.
-    pub states: Vec<Vec<f64>>,
-    pub tactile: Vec<Vec<f64>>,
-    pub grasp_pos: Vec<[f64; 3]>,
-    pub commands: Vec<Vec<f64>>,
-}
-
-impl Recording {
-    pub fn len(&self) -> usize {
-        self.states.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.states.is_empty()
-    }
-
-    /// The reference's action: the next-state delta (zero at the last frame, "stop").
-    pub fn actions(&self) -> Vec<Vec<f64>> {
-        (0..self.len())
-            .map(|t| {
-                if t + 1 < self.len() {
-                    self.states[t + 1].iter().zip(&self.states[t]).map(|(a, b)| a - b).collect()
-                } else {
-                    vec![0.0; self.states[t].len()]
-                }
-            })
-            .collect()
-    }
-
-    /// Mean of one tactile channel over all frames.
-    pub fn mean_tactile(&self, channel: usize) -> f64 {
-        if self.tactile.is_empty() {
-            return 0.0;
-        }
-        self.tactile.iter().map(|t| t[channel]).sum::<f64>() / self.tactile.len() as f64
-    }
-}
 
 /// Records observations and commands of a running episode.
 pub struct Recorder {
@@ -132,14 +81,6 @@ impl Default for WipeDemoConfig {
             sweep_threshold: 0.01,
         }
     }
-}
-
-/// Derives independent per-episode seeds from one dataset seed (SplitMix64).
-pub fn derive_seed(seed: u64, index: u64) -> u64 {
-    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(index.wrapping_add(1)));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// Runs `one(style, episode seed)` `per_style` times for each style, in style order; episode `i`

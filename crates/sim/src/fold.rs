@@ -48,9 +48,6 @@ pub const TAXELS: usize = TAXEL_ROWS * TAXEL_COLS;
 /// Tightness of the three demonstrated styles.
 pub const FOLD_LEVELS: [f64; 3] = [0.0, 0.5, 1.0];
 
-/// Frames at the end of an episode over which the fold's tactile summary is taken (0.5 s at 20 Hz).
-pub const FOLD_TACTILE_WINDOW: usize = 10;
-
 /// Physical and numerical parameters of the folding scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

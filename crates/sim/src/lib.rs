@@ -14,12 +14,13 @@ pub mod ik;
 pub mod math;
 pub mod wipe;
 
+pub use base::{FOLD_TACTILE_WINDOW, SWEEP_THRESHOLD};
 pub use demo::{
     derive_seed, fold_label, FoldDemoConfig, FoldDemonstrator, Recorder, Recording, WipeDemoConfig, WipeDemonstrator,
 };
 pub use env::{Env, JointLimits, Observation, SimError, Task};
-pub use fold::{fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, FOLD_TACTILE_WINDOW, TAXELS};
-pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, SWEEP_THRESHOLD, TABLE_TOP};
+pub use fold::{fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, TAXELS};
+pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
 
 /// Largest perturbation of the start position (m per axis) a scene accepts: more puts the
 /// grasp outside the workspace the demonstrations cover.

@@ -427,12 +427,9 @@ impl Env for WipeEnv {
 
     fn episode_style(&self) -> Option<f64> {
         let x0 = self.track.first()?[0];
-        wipe_style(&self.track, x0, SWEEP_THRESHOLD)
+        wipe_style(&self.track, x0, crate::SWEEP_THRESHOLD)
     }
 }
-
-/// A rollout sweeps once its grasp x has moved this far (m) from where it started.
-pub const SWEEP_THRESHOLD: f64 = 0.01;
 
 /// The wiping style of a rollout: the mean grasp-frame height above the table (m) over the
 /// sweep, i.e. over the frames whose grasp x has moved at least `sweep_threshold` past

@@ -141,7 +141,8 @@ fn start_server(checkpoint: &Path) -> Result<(std::process::Child, String)> {
     use std::io::BufRead;
     let exe = std::env::current_exe()?;
     let mut child = std::process::Command::new(exe)
-        .args(["serve", "--port", "0", "--max-sessions", "4096", "--checkpoint"])
+        // No request-rate limit (flat out is a load test) and only warnings in the log.
+        .args(["serve", "--log", "warn", "--port", "0", "--max-sessions", "4096", "--max-rate", "1e9", "--checkpoint"])
         .arg(checkpoint)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::inherit())

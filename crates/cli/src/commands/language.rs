@@ -39,7 +39,7 @@ pub struct ReasonerArgs {
     /// Retries for timeouts, refused connections, 429 and 5xx.
     #[arg(long, default_value_t = 2)]
     pub llm_retries: u32,
-    /// Preference-label file (JSON lines {task, style, label}); default: the shipped prompts/labels.jsonl.
+    /// Preference-label file (JSON lines {task, style, label}); default: the shipped crates/reason/prompts/labels.jsonl.
     #[arg(long)]
     pub labels: Option<PathBuf>,
     /// `auto`: reason on the checkpoint's calibrated style axis when it has one (`sweep.json`);
@@ -413,7 +413,7 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     bar.finish_and_clear();
     let text = serde_json::to_string_pretty(&report)?;
     if let Some(p) = &args.out {
-        model::checkpoint::write_atomic(p, text.as_bytes())?;
+        base::write_atomic(p, text.as_bytes()).with_context(|| format!("writing {}", p.display()))?;
     }
     match args.format {
         Format::Json => outln!("{text}"),

@@ -147,10 +147,9 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     }
     let timing_json: serde_json::Value =
         timings.iter().map(|(n, s)| (n.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>().into();
-    model::checkpoint::write_atomic(
-        &opts.out.join("timings.json"),
-        serde_json::to_string_pretty(&timing_json)?.as_bytes(),
-    )?;
+    let timings = opts.out.join("timings.json");
+    base::write_atomic(&timings, serde_json::to_string_pretty(&timing_json)?.as_bytes())
+        .with_context(|| format!("writing {}", timings.display()))?;
     let encoder = match text::TextEncoder::load(&encoder_dir) {
         Ok(e) => Some(e),
         Err(e) => {

@@ -77,7 +77,7 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
     let result = eval::rollout(controller, env.as_mut(), &z, args.seed, args.out.is_some())?;
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&result)?;
-        model::checkpoint::write_atomic(path, text.as_bytes())?;
+        base::write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
     }
     let in_range = z[0] >= lo && z[0] <= hi;
     if args.json {

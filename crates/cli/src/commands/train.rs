@@ -22,7 +22,7 @@ pub(crate) struct TrainArgs {
     /// `baseline`: how many styles carry preference labels (2: the extremes, 3: + the middle, 5: all).
     #[arg(long)]
     pub labels: Option<usize>,
-    /// `baseline`: preference labels (JSON lines {task, style, label}); default: prompts/labels.jsonl.
+    /// `baseline`: preference labels (JSON lines {task, style, label}); default: the shipped crates/reason/prompts/labels.jsonl.
     #[arg(long)]
     pub label_file: Option<PathBuf>,
     /// `baseline`: Hugging Face text-encoder folder (default: $TACSTYLE_TEXT_ENCODER or

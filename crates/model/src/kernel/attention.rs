@@ -11,7 +11,7 @@ pub(super) struct Context<'a> {
 }
 
 /// Attention's work buffers: one score per cached token, one scaled query head.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(super) struct AttnScratch {
     pub(super) scores: Vec<f32>,
     pub(super) query: Vec<f32>,

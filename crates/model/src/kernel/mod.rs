@@ -46,6 +46,7 @@ pub(super) fn values<const D: usize>(p: &Param<Tensor<D>>, what: &str) -> Result
 
 /// The keys and values of every token fed so far, per layer ([token][d_model] each), and the
 /// work buffers of a step.
+#[derive(Clone)]
 pub struct KvCache {
     keys: Vec<Vec<f32>>,
     values: Vec<Vec<f32>>,
@@ -54,7 +55,7 @@ pub struct KvCache {
     d: usize,
 }
 
-#[derive(Default)]
+#[derive(Clone, Default)]
 struct Scratch {
     norm: Vec<f32>,
     qkv: Vec<f32>,
