@@ -32,7 +32,8 @@ impl Conditioner<'_> {
 
 /// What a condition was made from.
 struct Condition {
-    z: Vec<f64>,
+    /// The policy's style input: the reasoner's z, or a baseline's text embedding.
+    style_input: Vec<f64>,
     decision: Option<Decision>,
     text: Option<String>,
 }
@@ -66,7 +67,7 @@ impl Conditioner<'_> {
         match (self, dialogue) {
             (Self::Latent { reasoner, .. }, Dialogue::Latent(conv)) => {
                 let d = conv.ask(*reasoner, prompt);
-                Ok(Condition { z: vec![d.z], decision: Some(d), text: None })
+                Ok(Condition { style_input: vec![d.z], decision: Some(d), text: None })
             }
             (Self::Text { encoder, describe }, Dialogue::Text { previous }) => {
                 let text = match (describe, previous, relative) {
@@ -76,7 +77,7 @@ impl Conditioner<'_> {
                     },
                     _ => prompt.to_string(),
                 };
-                Ok(Condition { z: embed(encoder, &text)?, decision: None, text: Some(text) })
+                Ok(Condition { style_input: embed(encoder, &text)?, decision: None, text: Some(text) })
             }
             _ => Err(EvalError::Unsupported("conditioner and dialogue do not match".into())),
         }
@@ -119,7 +120,9 @@ pub struct Achieved {
     pub styles: Vec<Option<f64>>,
     /// Mean over the rollouts that measured a style (`None` if none did).
     pub mean_style: Option<f64>,
-    pub mean_tactile_normal: f64,
+    /// Mean of the rollouts' tactile summaries (N). (Stored as `mean_tactile_normal`.)
+    #[serde(rename = "mean_tactile_normal")]
+    pub tactile_summary: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -298,11 +301,11 @@ fn measure_uncached(
     for k in 0..opts.rollouts {
         let r = &runs[k.min(distinct - 1)];
         styles.push(r.achieved_style);
-        tactile += r.mean_tactile_normal;
+        tactile += r.tactile_summary;
     }
     let measured: Vec<f64> = styles.iter().flatten().copied().collect();
     let mean_style = (!measured.is_empty()).then(|| measured.iter().sum::<f64>() / measured.len() as f64);
-    Ok(Achieved { styles, mean_style, mean_tactile_normal: tactile / opts.rollouts.max(1) as f64 })
+    Ok(Achieved { styles, mean_style, tactile_summary: tactile / opts.rollouts.max(1) as f64 })
 }
 
 /// Evaluates `lines` (lines of other tasks are counted and skipped), calling `progress(done, total)`.
@@ -348,7 +351,7 @@ pub fn evaluate(
             PromptLine::Absolute(a) => {
                 let mut dialogue = conditioner.start(None);
                 let c = conditioner.condition(&mut dialogue, &a.prompt, &task, false)?;
-                let achieved = measure(runner, env, &c.z, opts, &mut memo)?;
+                let achieved = measure(runner, env, &c.style_input, opts, &mut memo)?;
                 let abs_error = achieved.mean_style.map_or(width, |s| (a.target - s).abs());
                 absolute.push(AbsoluteResult {
                     prompt: a.prompt.clone(),
@@ -408,7 +411,7 @@ pub fn evaluate(
                 let mut steps = Vec::new();
                 for step in 1..=r.steps {
                     let c = conditioner.condition(&mut dialogue, &r.prompt, &task, true)?;
-                    let achieved = measure(runner, env, &c.z, opts, &mut memo)?;
+                    let achieved = measure(runner, env, &c.style_input, opts, &mut memo)?;
                     let right_direction = match (last, achieved.mean_style) {
                         (Some(a), Some(b)) => match r.direction {
                             Direction::Up => b > a,

@@ -53,8 +53,9 @@ pub struct RolloutResult {
     pub style_unit: String,
     /// The task's tactile summary (N), [`Task::tactile_summary`]: wipe, the mean pad normal force
     /// over the sweep (the whole rollout if there was none); fold, the mean taxel force over the
-    /// last 0.5 s.
-    pub mean_tactile_normal: f64,
+    /// last 0.5 s. (Stored as `mean_tactile_normal`, its name in earlier reports.)
+    #[serde(rename = "mean_tactile_normal")]
+    pub tactile_summary: f64,
     /// Mean of each tactile channel over the whole rollout (N).
     pub mean_tactile: Vec<f64>,
     /// Largest per-frame normal force ([`Task::frame_normal`]) of the rollout (N).
@@ -154,7 +155,7 @@ pub fn rollout(
     }
     let task = env.task();
     let achieved_style = env.episode_style();
-    let mean_tactile_normal = task.tactile_summary(&tactile, &positions);
+    let tactile_summary = task.tactile_summary(&tactile, &positions);
     let dims = tactile[0].len();
     let mean_tactile = (0..dims).map(|k| tactile.iter().map(|r| r[k]).sum::<f64>() / tactile.len() as f64).collect();
     let max_tactile_normal = tactile.iter().map(|r| task.frame_normal(r)).fold(f64::NEG_INFINITY, f64::max);
@@ -164,7 +165,7 @@ pub fn rollout(
         seed,
         achieved_style,
         style_unit: env.task().style_unit().into(),
-        mean_tactile_normal,
+        tactile_summary,
         mean_tactile,
         max_tactile_normal,
         steps,

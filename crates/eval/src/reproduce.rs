@@ -17,19 +17,20 @@ fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), EvalError> {
 
 /// The methods compared on a task with `n_styles` demonstrated styles: Ours, Ours−P, and
 /// Baseline (k) for k = 5, 3, 2 (those with k ≤ n_styles).
-pub fn methods(n_styles: usize) -> Vec<Method> {
-    let mut m = vec![Method::Ours, Method::OursP];
+pub fn methods(n_styles: usize) -> Vec<Arm> {
+    let mut m = vec![Arm::Ours, Arm::OursP];
     for k in [5, 3, 2] {
         if k <= n_styles {
-            m.push(Method::Baseline(k));
+            m.push(Arm::Baseline(k));
         }
     }
     m
 }
 
-/// A trained method: what `tacstyle train` is asked for.
+/// An arm of the comparison: a training method (`model::Method`) with its settings — the
+/// baselines' label count, the λ of the study — as `tacstyle train` is asked for it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Method {
+pub enum Arm {
     Ours,
     OursP,
     Baseline(usize),
@@ -42,7 +43,7 @@ pub fn lambda_text(l: f64) -> String {
     format!("{l}")
 }
 
-impl Method {
+impl Arm {
     pub fn key(self) -> String {
         match self {
             Self::Ours => "ours".into(),
@@ -239,17 +240,17 @@ pub struct ReproduceOptions {
 
 impl ReproduceOptions {
     /// The trained methods of `task`.
-    pub fn methods_for(&self, task: &str) -> Result<Vec<Method>, EvalError> {
+    pub fn methods_for(&self, task: &str) -> Result<Vec<Arm>, EvalError> {
         Ok(match &self.lambdas {
-            Some(ls) => ls.iter().map(|&l| Method::OursLambda(l)).collect(),
+            Some(ls) => ls.iter().map(|&l| Arm::OursLambda(l)).collect(),
             None => methods(task_styles(task)?),
         })
     }
 
-    /// The evaluations of a trained `m` this run makes: all of `Method::variants`, except that
+    /// The evaluations of a trained `m` this run makes: all of `Arm::variants`, except that
     /// `quick` leaves out the baselines' evaluations on their own training labels (a diagnostic
     /// of the full run).
-    pub fn variants_of(&self, m: Method) -> Vec<Variant> {
+    pub fn variants_of(&self, m: Arm) -> Vec<Variant> {
         m.variants().into_iter().filter(|v| !(self.quick && matches!(v.prompts, VariantPrompts::Labels(_)))).collect()
     }
 
@@ -403,7 +404,7 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
         let styles = task_style_values(task)?;
         let labels = reason::Labels::builtin();
         for m in opts.methods_for(task)? {
-            let Method::Baseline(k) = m else { continue };
+            let Arm::Baseline(k) = m else { continue };
             let mut text = String::new();
             for s in crate::baseline::labelled_styles(&styles, k)? {
                 for label in labels.for_style(task, s, 1e-6) {
@@ -626,7 +627,7 @@ fn per_target(evals: &[EvalReport]) -> Vec<TargetSummary> {
         .collect()
 }
 
-fn sweep_summary(out: &Path, task: &str, m: Method, seeds: usize) -> Result<Option<SweepSummary>, EvalError> {
+fn sweep_summary(out: &Path, task: &str, m: Arm, seeds: usize) -> Result<Option<SweepSummary>, EvalError> {
     let mut per_seed = Vec::new();
     for s in 0..seeds {
         let Some(sw) = crate::sweep::load(&seed_dir(out, task, s).join(m.key()))? else { return Ok(None) };
@@ -713,7 +714,7 @@ pub fn aggregate(
         let mut pairs: Vec<(String, String)> =
             vec![("ours".into(), "ours-p".into()), ("ours-calibrated".into(), "ours".into())];
         for &m in &methods {
-            if let Method::OursLambda(_) = m {
+            if let Arm::OursLambda(_) = m {
                 pairs.push((format!("{}-calibrated", m.key()), m.key()));
             }
         }
@@ -896,7 +897,7 @@ fn lambda_figure(
         label: label.to_string(),
         points: lambdas.iter().map(|&l| (lambda_x(l, lambdas), f(l).unwrap_or(f64::NAN))).collect(),
     };
-    let key = |l: f64| Method::OursLambda(l).key();
+    let key = |l: f64| Arm::OursLambda(l).key();
     let mut files = figures::lines(
         &fig_dir.join(format!("lambda_{task}")),
         &format!("{task}: error, linearity and monotone seeds against λ (λ = 0 one decade left)"),

@@ -189,7 +189,7 @@ fn roll(
             z,
             position,
             achieved_style: r.achieved_style,
-            tactile_summary: r.mean_tactile_normal,
+            tactile_summary: r.tactile_summary,
             max_tactile_normal: r.max_tactile_normal,
             state_distance,
             tactile_distance,

@@ -310,7 +310,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         outln!(
             "z {z:.4} ({}) → achieved {achieved}, tactile {:.3} N — {}",
             text("kind"),
-            r.mean_tactile_normal,
+            r.tactile_summary,
             untrusted(&text("explanation"))
         );
         if let Some(e) = d.get("error").and_then(|e| e.as_str()) {
@@ -324,7 +324,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             "seed": seed,
             "achieved_style": r.achieved_style,
             "style_unit": unit,
-            "mean_tactile_normal": r.mean_tactile_normal,
+            "mean_tactile_normal": r.tactile_summary,
             "reasoner": name,
         });
         writeln!(log, "{record}").and_then(|_| log.flush()).context("writing the session log")?;

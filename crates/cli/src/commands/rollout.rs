@@ -106,7 +106,7 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
     outln!(
         "tactile: {} {:.3} N, max {:.3} N, means per channel {:?} N",
         task.tactile_summary_name().trim_end_matches(" (N)"),
-        result.mean_tactile_normal,
+        result.tactile_summary,
         result.max_tactile_normal,
         result.mean_tactile.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>()
     );

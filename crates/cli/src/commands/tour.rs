@@ -68,7 +68,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
     for (z, what) in rows {
         let r = eval::rollout(&mut runner, env.as_mut(), &[z], args.seed, false)?;
         let achieved = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
-        outln!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.mean_tactile_normal);
+        outln!("{z:>9.4}  {what:<22} {achieved:>12} {:>16.3}", r.tactile_summary);
     }
     outln!("\n4. a conversation with the built-in reasoner (it sees only the range and the two end labels)");
     let ctx = eval::experiment::style_context(
@@ -85,7 +85,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
         let d = conv.ask(&reasoner, prompt);
         let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], args.seed, false)?;
         let a = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
-        outln!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.mean_tactile_normal);
+        outln!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.tactile_summary);
         achieved.push(r.achieved_style.unwrap_or(f64::NAN));
     }
     let fig_dir = args.out.join("figures");
