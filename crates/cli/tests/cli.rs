@@ -797,18 +797,26 @@ fn lerobot_fixture(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/tests/fixtures/lerobot").join(name)
 }
 
+/// Trains on the `wipe-tasks` fixture (styles from the task sentences) into `out`; asserts it ran.
+fn train_on_lerobot_fixture(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let run = tacstyle()
+        .args(["train", "--style-from", "task", "--task", "wipe"])
+        .args(extra)
+        .arg("--data")
+        .arg(lerobot_fixture("wipe-tasks"))
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    run
+}
+
 #[test]
 fn a_dataset_recorded_with_lerobot_trains_and_its_checkpoint_is_used() {
     let tmp = tempfile::tempdir().unwrap();
     let ck = tmp.path().join("ck");
-    let run = tacstyle()
-        .args(["train", "--style-from", "task", "--task", "wipe", "--epochs", "3", "--sweep-points", "3", "--data"])
-        .arg(lerobot_fixture("wipe-tasks"))
-        .arg("--out")
-        .arg(&ck)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = train_on_lerobot_fixture(&ck, &["--epochs", "3", "--sweep-points", "3"]);
     let text = String::from_utf8_lossy(&run.stdout);
     assert!(text.contains("wipe the table with firm pressure") && text.contains("sweep"), "{text}");
     // ask: the reasoner sees the task sentences at the two ends.
@@ -908,6 +916,23 @@ fn the_same_frames_from_lerobot_and_from_our_layout_train_to_the_same_losses() {
     let config = |name: &str| -> serde_json::Value {
         serde_json::from_slice(&std::fs::read(tmp.path().join(name).join("config.json")).unwrap()).unwrap()
     };
+    // Styles from the task sentences order the latent as the side file's values do: the labels
+    // sorted by their mean z are the same list.
+    train(&lerobot_fixture("wipe-tasks"), &["--task", "wipe", "--style-from", "task"], "t");
+    let order = |name: &str| -> Vec<String> {
+        let l: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(tmp.path().join(name).join("latents.json")).unwrap()).unwrap();
+        let mut styles: Vec<(f64, String)> = l["styles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| (s["mean_z"][0].as_f64().unwrap(), s["style_label"].as_str().unwrap().to_string()))
+            .collect();
+        styles.sort_by(|a, b| a.0.total_cmp(&b.0));
+        styles.into_iter().map(|s| s.1).collect()
+    };
+    assert_eq!(order("t").len(), 5);
+    assert_eq!(order("t"), order("b"), "the same latent ordering from task sentences and from styles.csv");
     assert!(config("a").get("features").is_none(), "our own names are not spelled out");
     // The recorded `action` learnt as a step: from lerobot's files and from ours, the same losses;
     // not those of the next-state target (its last frame's "stop" counts in the action scale
@@ -950,15 +975,7 @@ fn inspect_shows_what_a_lerobot_dataset_holds_and_what_training_would_use() {
 fn a_policy_without_tactile_readings_trains_from_a_lerobot_dataset_and_runs_in_the_scene() {
     let tmp = tempfile::tempdir().unwrap();
     let ck = tmp.path().join("ck");
-    let run = tacstyle()
-        .args(["train", "--style-from", "task", "--task", "wipe", "--tactile-key", "none"])
-        .args(["--epochs", "2", "--sweep-points", "0", "--data"])
-        .arg(lerobot_fixture("wipe-tasks"))
-        .arg("--out")
-        .arg(&ck)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    train_on_lerobot_fixture(&ck, &["--tactile-key", "none", "--epochs", "2", "--sweep-points", "0"]);
     let config: serde_json::Value = serde_json::from_slice(&std::fs::read(ck.join("config.json")).unwrap()).unwrap();
     assert_eq!(config["tactile_dim"], 0);
     assert_eq!(config["features"]["tactile"], serde_json::Value::Null);
@@ -991,14 +1008,7 @@ fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
     use std::io::BufRead;
     let tmp = tempfile::tempdir().unwrap();
     let ck = tmp.path().join("ck");
-    let run = tacstyle()
-        .args(["train", "--style-from", "task", "--task", "wipe", "--epochs", "2", "--sweep-points", "0", "--data"])
-        .arg(lerobot_fixture("wipe-tasks"))
-        .arg("--out")
-        .arg(&ck)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    train_on_lerobot_fixture(&ck, &["--epochs", "2", "--sweep-points", "0"]);
     // Not on a reachable address without a token.
     let refused =
         tacstyle().args(["serve", "--host", "0.0.0.0", "--port", "0", "--checkpoint"]).arg(&ck).output().unwrap();
@@ -1023,6 +1033,29 @@ fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
         v
     };
     assert_eq!(strip(&local.stdout), strip(&remote.stdout));
+    // chat --remote: the server's reasoner decides, the scene runs here; the lines are those of
+    // the local chat.
+    let chat = |args: &[&str], log: &str| {
+        use std::io::Write;
+        let mut child = tacstyle()
+            .arg("chat")
+            .args(args)
+            .arg("--session")
+            .arg(tmp.path().join(log))
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(b"wipe firmly\na bit more gently than before\n").unwrap();
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let here = chat(&["--checkpoint", ck.to_str().unwrap()], "local.jsonl");
+    let there = chat(&["--remote", &url], "remote.jsonl");
+    assert_eq!(here.lines().count(), 2, "{here}");
+    assert_eq!(here, there);
     // SIGTERM: the sessions are closed and the server exits 0.
     let status = Command::new("kill").args(["-TERM", &server.id().to_string()]).status().unwrap();
     assert!(status.success());
