@@ -14,8 +14,8 @@ pub struct LoadOptions {
     pub url: String,
     pub token: Option<String>,
     pub clients: usize,
-    /// Requests per second per client; 0 sends flat out.
-    pub rate_hz: f64,
+    /// Requests per second per client; 0 sends flat out; `None`: the server's control rate.
+    pub rate_hz: Option<f64>,
     pub seconds: f64,
 }
 
@@ -47,13 +47,15 @@ pub fn run(opts: &LoadOptions) -> Result<LoadReport, String> {
     if opts.clients == 0 || !(opts.seconds > 0.0 && opts.seconds.is_finite()) {
         return Err("at least one client for a positive number of seconds".into());
     }
-    if !(opts.rate_hz >= 0.0 && opts.rate_hz.is_finite()) {
-        return Err(format!("the rate must be 0 (flat out) or positive, got {}", opts.rate_hz));
-    }
     // Connect every client first, so that the measured period has them all.
     let mut policies = Vec::with_capacity(opts.clients);
     for _ in 0..opts.clients {
         policies.push(RemotePolicy::connect(&opts.url, opts.token.as_deref()).map_err(|e| e.to_string())?);
+    }
+    let control_rate = policies[0].metadata["control_rate_hz"].as_f64().unwrap_or(20.0);
+    let rate_hz = opts.rate_hz.unwrap_or(control_rate);
+    if !(rate_hz >= 0.0 && rate_hz.is_finite()) {
+        return Err(format!("the rate must be 0 (flat out) or positive, got {rate_hz}"));
     }
     let start = Instant::now() + Duration::from_millis(100);
     let end = start + Duration::from_secs_f64(opts.seconds);
@@ -61,7 +63,7 @@ pub fn run(opts: &LoadOptions) -> Result<LoadReport, String> {
         .into_iter()
         .enumerate()
         .map(|(i, mut p)| {
-            let rate = opts.rate_hz;
+            let rate = rate_hz;
             std::thread::spawn(move || client_loop(&mut p, i, rate, start, end))
         })
         .collect();
@@ -81,7 +83,7 @@ pub fn run(opts: &LoadOptions) -> Result<LoadReport, String> {
     let requests = latencies.len() as u64 + errors;
     Ok(LoadReport {
         clients: opts.clients,
-        rate_hz: opts.rate_hz,
+        rate_hz,
         seconds: opts.seconds,
         requests,
         errors,

@@ -126,9 +126,9 @@ pub(crate) enum BenchWhat {
         token_env: Option<String>,
         #[arg(long, default_value_t = 32)]
         clients: usize,
-        /// Requests per second per client; 0 sends flat out.
-        #[arg(long, default_value_t = 20.0)]
-        rate: f64,
+        /// Requests per second per client; 0 sends flat out (default: the server's control rate).
+        #[arg(long)]
+        rate: Option<f64>,
         #[arg(long, default_value_t = 60.0)]
         seconds: f64,
         #[arg(long)]
@@ -161,7 +161,7 @@ pub(crate) fn bench_serve(
     checkpoint: Option<&Path>,
     url: Option<&str>,
     token_env: Option<&str>,
-    opts: (usize, f64, f64),
+    opts: (usize, Option<f64>, f64),
     json: bool,
 ) -> Result<()> {
     let (clients, rate, seconds) = opts;
@@ -196,7 +196,7 @@ pub(crate) fn bench_serve(
         outln!("{}", serde_json::to_string(&v)?);
         return Ok(());
     }
-    let rate_text = if rate > 0.0 { format!("{rate} Hz each") } else { "flat out".to_string() };
+    let rate_text = if report.rate_hz > 0.0 { format!("{} Hz each", report.rate_hz) } else { "flat out".to_string() };
     outln!("{clients} clients, {rate_text}, {seconds} s against {url}");
     outln!(
         "  {} requests, {} errors, {:.0} replies/s; latency p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms; {} late steps",
