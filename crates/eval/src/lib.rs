@@ -119,6 +119,19 @@ pub fn rollout(
     seed: u64,
     keep_frames: bool,
 ) -> Result<RolloutResult, EvalError> {
+    rollout_watched(runner, env, z, seed, keep_frames, &mut |_| Ok(()))
+}
+
+/// [`rollout`] that hands every frame to `watch` as soon as it is complete (its command applied),
+/// for a display that follows the rollout as it runs; an error from `watch` ends the rollout.
+pub fn rollout_watched(
+    runner: &mut dyn Controller,
+    env: &mut dyn Env,
+    z: &[f64],
+    seed: u64,
+    keep_frames: bool,
+    watch: &mut dyn FnMut(&Frame) -> Result<(), EvalError>,
+) -> Result<RolloutResult, EvalError> {
     let mut obs: Observation = env.reset(seed)?;
     runner.reset(z, &obs.state)?;
     let mut positions = vec![obs.grasp_pos];
@@ -127,31 +140,33 @@ pub fn rollout(
     let steps = runner.rollout_steps();
     for t in 0..steps {
         let command = runner.act(&obs.state, &obs.tactile)?;
-        if keep_frames {
-            frames.push(Frame {
-                t,
-                state: obs.state.clone(),
-                tactile: obs.tactile.clone(),
-                grasp_pos: obs.grasp_pos,
-                command: Vec::new(),
-            });
-        }
+        let mut frame = Frame {
+            t,
+            state: obs.state.clone(),
+            tactile: obs.tactile.clone(),
+            grasp_pos: obs.grasp_pos,
+            command: Vec::new(),
+        };
         obs = env.step(&command)?;
-        if let Some(f) = frames.last_mut() {
-            // What the robot was sent: the policy's targets after the safety filter.
-            f.command = env.last_command().to_vec();
+        // What the robot was sent: the policy's targets after the safety filter.
+        frame.command = env.last_command().to_vec();
+        watch(&frame)?;
+        if keep_frames {
+            frames.push(frame);
         }
         positions.push(obs.grasp_pos);
         tactile.push(obs.tactile.clone());
     }
+    let last = Frame {
+        t: steps,
+        state: obs.state.clone(),
+        tactile: obs.tactile.clone(),
+        grasp_pos: obs.grasp_pos,
+        command: env.last_command().to_vec(),
+    };
+    watch(&last)?;
     if keep_frames {
-        frames.push(Frame {
-            t: steps,
-            state: obs.state.clone(),
-            tactile: obs.tactile.clone(),
-            grasp_pos: obs.grasp_pos,
-            command: env.last_command().to_vec(),
-        });
+        frames.push(last);
     }
     let task = env.task();
     let achieved_style = env.episode_style();

@@ -1,4 +1,4 @@
-//! `serve` owns the policy as a network service: openpi's websocket protocol (binary msgpack
+//! `serve` owns the policy as a network service and its web console: openpi's websocket protocol (binary msgpack
 //! frames, numpy arrays as `__ndarray__` maps, a metadata frame on connect, one reply per
 //! request), one session per connection (its own cache, step count and style conversation), the
 //! small HTTP side (`/healthz`, `/metadata`, `POST /style`), the Rust client that `rollout
@@ -7,6 +7,7 @@
 
 pub mod bench;
 pub mod client;
+pub mod console;
 pub mod server;
 pub mod session;
 pub mod wire;

@@ -30,6 +30,8 @@ pub struct ServeOptions {
     pub max_rate_hz: f64,
     /// Largest websocket message, in bytes.
     pub max_frame_bytes: usize,
+    /// Serve the web console at `/` (its websocket at `/console`).
+    pub ui: bool,
 }
 
 impl Default for ServeOptions {
@@ -41,6 +43,7 @@ impl Default for ServeOptions {
             max_sessions: 64,
             max_rate_hz: 1000.0,
             max_frame_bytes: 1 << 20,
+            ui: false,
         }
     }
 }
@@ -220,13 +223,17 @@ fn same_secret(a: &str, b: &str) -> bool {
 }
 
 impl Connection {
+    /// openpi's `Authorization: Api-Key TOKEN`, or `?token=TOKEN` in the path (a browser cannot
+    /// set headers on a websocket, so the console passes its page's query on).
     fn authorised(&self, head: &Head) -> bool {
         match &self.opts.token {
             None => true,
-            Some(token) => head
-                .header("authorization")
-                .and_then(|v| v.strip_prefix("Api-Key "))
-                .is_some_and(|given| same_secret(given.trim(), token)),
+            Some(token) => {
+                let header = head.header("authorization").and_then(|v| v.strip_prefix("Api-Key ")).map(str::trim);
+                let query =
+                    head.path.split_once('?').and_then(|(_, q)| q.split('&').find_map(|kv| kv.strip_prefix("token=")));
+                header.or(query).is_some_and(|given| same_secret(given, token))
+            }
         }
     }
 
@@ -285,18 +292,26 @@ impl Connection {
         let upgrade = head.header("upgrade").is_some_and(|u| u.eq_ignore_ascii_case("websocket"));
         match (head.method.as_str(), path.as_str(), upgrade) {
             ("GET", "/healthz", false) => response(&mut stream, "200 OK", "text/plain", b"OK"),
+            // The console's static files hold nothing secret; its websocket needs the token.
+            ("GET", "/", false) if self.opts.ui => {
+                response(&mut stream, "200 OK", "text/html; charset=utf-8", crate::console::INDEX_HTML.as_bytes())
+            }
+            ("GET", "/console.js", false) if self.opts.ui => {
+                response(&mut stream, "200 OK", "text/javascript; charset=utf-8", crate::console::CONSOLE_JS.as_bytes())
+            }
             (_, _, _) if !self.authorised(&head) => {
                 tracing::warn!(peer = %self.peer, path, "refused: no valid Api-Key");
                 response(&mut stream, "401 Unauthorized", "text/plain", b"an Authorization: Api-Key header is needed");
             }
             ("GET", "/metadata", false) => json_response(&mut stream, "200 OK", &self.shared.metadata(None)),
+            ("GET", "/console", true) if self.opts.ui => self.console(stream, head),
             ("POST", "/style", false) => self.post_style(&mut stream, &head),
             ("GET", _, true) => self.websocket(stream, head),
             _ => response(
                 &mut stream,
                 "404 Not Found",
                 "text/plain",
-                b"GET /healthz, GET /metadata, POST /style, or a websocket upgrade",
+                b"GET /healthz, GET /metadata, POST /style, a websocket upgrade, or GET / with --ui",
             ),
         }
     }
@@ -361,6 +376,22 @@ impl Connection {
             }
             Err(e) => bad(stream, e),
         }
+    }
+
+    fn console(self, stream: TcpStream, head: Head) {
+        let config = WebSocketConfig::default()
+            .max_message_size(Some(self.opts.max_frame_bytes))
+            .max_frame_size(Some(self.opts.max_frame_bytes));
+        let prefixed = Prefixed { head: head.buf, pos: 0, inner: stream };
+        let started = Instant::now();
+        let (prompts, errors, why) = match tungstenite::accept_with_config(prefixed, Some(config)) {
+            Ok(mut ws) => {
+                tracing::info!(peer = %self.peer, "console opened");
+                crate::console::run(&mut ws, &self.shared, &self.stop)
+            }
+            Err(e) => (0, 1, format!("websocket handshake failed: {e}")),
+        };
+        tracing::info!(peer = %self.peer, prompts, errors, seconds = started.elapsed().as_secs_f64(), end = %why, "console closed");
     }
 
     fn new_id(&self) -> String {

@@ -34,6 +34,10 @@ pub(crate) struct ServeArgs {
     /// Largest websocket message in bytes.
     #[arg(long, default_value_t = 1 << 20)]
     pub max_frame_bytes: usize,
+    /// Also serve the web console at `/`: prompts, decisions, rollouts streamed from the
+    /// server's simulator of the checkpoint's task.
+    #[arg(long)]
+    pub ui: bool,
     /// How the policy kernel stores its per-step weights (`f32`, `f16`, `i8`).
     #[arg(long, default_value = "f32")]
     pub kernel_weights: model::WeightPrecision,
@@ -72,6 +76,7 @@ pub(crate) fn run(args: ServeArgs) -> Result<()> {
         max_sessions: args.max_sessions,
         max_rate_hz: args.max_rate,
         max_frame_bytes: args.max_frame_bytes,
+        ui: args.ui,
     };
     let server = serve::Server::bind(Arc::new(shared), opts)?;
     let addr = server.local_addr()?;
@@ -82,6 +87,9 @@ pub(crate) fn run(args: ServeArgs) -> Result<()> {
     // The first line is for programs that start the server (`bench serve`, tests): the address.
     let mut out = std::io::stdout();
     let _ = writeln!(out, "listening on ws://{addr} ({}, reasoner {})", args.checkpoint.display(), reasoner.name());
+    if args.ui {
+        let _ = writeln!(out, "console: http://{addr}/");
+    }
     let _ = out.flush();
     tracing::info!(%addr, "serving");
     server.run();

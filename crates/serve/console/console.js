@@ -1,0 +1,318 @@
+// The TacStyle console: prompts go to the server over a websocket (JSON text frames), which
+// decides a style, rolls the policy out in its simulator and streams every frame back. Nothing is
+// fetched from anywhere else.
+"use strict";
+
+const state = { hello: null, turns: [], playing: null };
+window.tacstyle = state;
+
+const $ = (id) => document.getElementById(id);
+const status = (text, error) => {
+  const s = $("status");
+  s.textContent = text;
+  s.classList.toggle("error", !!error);
+};
+
+const COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
+
+function canvas(id) {
+  const c = $(id);
+  const g = c.getContext("2d");
+  g.clearRect(0, 0, c.width, c.height);
+  g.font = "11px system-ui, sans-serif";
+  return [c, g];
+}
+
+// Maps [lo, hi] onto [a, b] (a degenerate range maps to the middle).
+function scale(lo, hi, a, b) {
+  const span = hi - lo || 1;
+  return (v) => a + ((v - lo) / span) * (b - a);
+}
+
+function extent(values, pad) {
+  let lo = Math.min(...values), hi = Math.max(...values);
+  if (!isFinite(lo) || !isFinite(hi)) { lo = 0; hi = 1; }
+  if (hi - lo < 1e-9) { lo -= 0.5; hi += 0.5; }
+  const p = (hi - lo) * (pad || 0.05);
+  return [lo - p, hi + p];
+}
+
+function normal(tactile) {
+  if (!tactile.length) return 0;
+  if (state.hello && state.hello.task === "fold") return tactile.reduce((a, b) => a + b, 0) / tactile.length;
+  return tactile[0];
+}
+
+// Side view: x (along the sweep) against height; the table for the wiping task; the grasp path,
+// red where the pad or the taxels feel a force.
+function drawSide(frames) {
+  const [c, g] = canvas("side");
+  if (!frames.length) return;
+  const xs = frames.map((f) => f.grasp[0]), zs = frames.map((f) => f.grasp[2]);
+  const table = state.hello.table_top;
+  const [x0, x1] = extent(xs, 0.1);
+  const [z0, z1] = extent(table != null ? zs.concat([table]) : zs, 0.1);
+  const X = scale(x0, x1, 40, c.width - 10), Z = scale(z0, z1, c.height - 25, 10);
+  if (table != null) {
+    g.fillStyle = "#c9b79c";
+    g.fillRect(0, Z(table), c.width, c.height - Z(table));
+    g.fillStyle = "#555";
+    g.fillText("table", 6, Z(table) + 14);
+  }
+  g.lineWidth = 2;
+  for (let i = 1; i < frames.length; i++) {
+    const touching = normal(frames[i].tactile) > 0.02;
+    g.strokeStyle = touching ? "#d62728" : "#1f77b4";
+    g.beginPath();
+    g.moveTo(X(xs[i - 1]), Z(zs[i - 1]));
+    g.lineTo(X(xs[i]), Z(zs[i]));
+    g.stroke();
+  }
+  const last = frames[frames.length - 1];
+  g.fillStyle = "#222";
+  g.beginPath();
+  g.arc(X(last.grasp[0]), Z(last.grasp[2]), 5, 0, 2 * Math.PI);
+  g.fill();
+  g.fillText(`grasp x ${last.grasp[0].toFixed(3)} m, z ${last.grasp[2].toFixed(3)} m (blue: free, red: touching)`, 40, c.height - 6);
+}
+
+// Touch over time: a line per channel (wipe), or the taxels as a heat map (fold).
+function drawTactile(frames) {
+  const [c, g] = canvas("tactile");
+  c.dataset.points = "0";
+  if (!frames.length) return;
+  const names = state.hello.tactile_names || [];
+  const dims = frames[0].tactile.length;
+  let points = 0;
+  if (state.hello.task === "fold" && dims > 3) {
+    const all = frames.flatMap((f) => f.tactile);
+    const [lo, hi] = extent(all, 0);
+    const w = (c.width - 40) / frames.length, h = (c.height - 30) / dims;
+    frames.forEach((f, t) => f.tactile.forEach((v, k) => {
+      const a = Math.max(0, Math.min(1, (v - lo) / (hi - lo || 1)));
+      g.fillStyle = `rgb(${Math.round(255 * a)}, ${Math.round(80 + 100 * (1 - a))}, ${Math.round(255 * (1 - a))})`;
+      g.fillRect(40 + t * w, 10 + k * h, Math.ceil(w), Math.ceil(h));
+      points++;
+    }));
+    g.fillStyle = "#222";
+    g.fillText(`${dims} taxels × ${frames.length} frames, ${lo.toFixed(2)}…${hi.toFixed(2)} N`, 40, c.height - 6);
+  } else {
+    const all = frames.flatMap((f) => f.tactile);
+    const [lo, hi] = extent(all, 0.1);
+    const T = scale(0, Math.max(1, frames.length - 1), 40, c.width - 10), V = scale(lo, hi, c.height - 25, 10);
+    for (let k = 0; k < dims; k++) {
+      g.strokeStyle = COLORS[k % COLORS.length];
+      g.lineWidth = 1.5;
+      g.beginPath();
+      frames.forEach((f, t) => {
+        const p = [T(t), V(f.tactile[k])];
+        if (t === 0) g.moveTo(...p); else g.lineTo(...p);
+        points++;
+      });
+      g.stroke();
+      g.fillStyle = COLORS[k % COLORS.length];
+      g.fillText(names[k] || `channel ${k}`, 44 + k * 120, 20);
+    }
+    g.fillStyle = "#222";
+    g.fillText(`${lo.toFixed(2)} … ${hi.toFixed(2)} N over ${frames.length} frames`, 40, c.height - 6);
+  }
+  c.dataset.points = String(points);
+}
+
+// The z of every turn on the [z_min, z_max] axis with the labels of its two ends.
+function drawAxis() {
+  const [c, g] = canvas("axis");
+  const h = state.hello;
+  if (!h) return;
+  const X = scale(h.z_min, h.z_max, 30, c.width - 30);
+  const y = c.height / 2;
+  g.strokeStyle = "#444";
+  g.lineWidth = 2;
+  g.beginPath(); g.moveTo(X(h.z_min), y); g.lineTo(X(h.z_max), y); g.stroke();
+  g.fillStyle = "#222";
+  g.fillText(`z_min ${h.z_min.toFixed(3)}: ${h.label_min}`, 10, y + 40);
+  const right = `z_max ${h.z_max.toFixed(3)}: ${h.label_max}`;
+  g.fillText(right, c.width - 10 - g.measureText(right).width, y - 30);
+  state.turns.forEach((t, i) => {
+    if (!t.decision) return;
+    const x = X(t.decision.z);
+    g.fillStyle = COLORS[i % COLORS.length];
+    g.beginPath(); g.arc(x, y, 6, 0, 2 * Math.PI); g.fill();
+    g.fillText(String(i + 1), x - 3, y - 10);
+  });
+}
+
+// The style each turn achieved, in the task's unit, in turn order.
+function drawStyles() {
+  const [c, g] = canvas("styles");
+  const done = state.turns.map((t, i) => [i, t.done && t.done.achieved_style]).filter((p) => p[1] != null);
+  if (!done.length) return;
+  // The demonstrated range is always in view, so that small differences look small.
+  const [lo, hi] = extent(done.map((p) => p[1]).concat(state.hello.style_range || []), 0.1);
+  const T = scale(0, Math.max(1, state.turns.length - 1), 40, c.width - 20), V = scale(lo, hi, c.height - 30, 15);
+  g.strokeStyle = "#555";
+  g.beginPath();
+  done.forEach(([i, v], k) => { if (k === 0) g.moveTo(T(i), V(v)); else g.lineTo(T(i), V(v)); });
+  g.stroke();
+  done.forEach(([i, v]) => {
+    g.fillStyle = COLORS[i % COLORS.length];
+    g.beginPath(); g.arc(T(i), V(v), 5, 0, 2 * Math.PI); g.fill();
+    g.fillStyle = "#222";
+    const label = `${i + 1}: ${v.toFixed(4)}`;
+    const w = g.measureText(label).width;
+    g.fillText(label, T(i) + 7 + w > c.width ? T(i) - 7 - w : T(i) + 7, V(v) - 6);
+  });
+  const r = state.hello.style_range;
+  if (r) {
+    g.strokeStyle = "#bbb";
+    g.setLineDash([4, 4]);
+    for (const v of r) { g.beginPath(); g.moveTo(30, V(v)); g.lineTo(c.width - 10, V(v)); g.stroke(); }
+    g.setLineDash([]);
+  }
+  g.fillText(`${state.hello.style_unit}; dashed: the demonstrated range`, 40, c.height - 8);
+}
+
+function renderTurns() {
+  const list = $("turns");
+  list.textContent = "";
+  state.turns.forEach((t, i) => {
+    const li = document.createElement("li");
+    li.className = "turn";
+    li.dataset.turn = String(i + 1);
+    const p = document.createElement("div");
+    p.className = "p";
+    p.textContent = `${i + 1}. ${t.prompt}`;
+    li.appendChild(p);
+    if (t.decision) {
+      li.dataset.z = String(t.decision.z);
+      li.dataset.kind = t.decision.kind;
+      const d = document.createElement("div");
+      const kind = document.createElement("span");
+      kind.className = "kind";
+      kind.textContent = t.decision.kind;
+      d.appendChild(kind);
+      d.appendChild(document.createTextNode(` z = ${t.decision.z.toFixed(4)} — ${t.decision.explanation}`));
+      li.appendChild(d);
+      if (t.decision.error) {
+        const e = document.createElement("div");
+        e.className = "err";
+        e.textContent = t.decision.error;
+        li.appendChild(e);
+      }
+    }
+    const a = document.createElement("div");
+    if (t.done) {
+      li.dataset.achieved = String(t.done.achieved_style);
+      li.dataset.done = "1";
+      const v = t.done.achieved_style;
+      a.textContent = `achieved ${v == null ? "no sweep" : v.toFixed(4) + " " + state.hello.style_unit}, touch ${t.done.tactile_summary.toFixed(3)} N, ${t.done.steps} steps`;
+    } else if (t.error) {
+      a.className = "err";
+      a.textContent = t.error;
+    } else {
+      a.textContent = `rolling out… ${t.frames.length} frames`;
+    }
+    li.appendChild(a);
+    list.appendChild(li);
+  });
+}
+
+function render(frames) {
+  renderTurns();
+  drawAxis();
+  drawStyles();
+  if (frames) { drawSide(frames); drawTactile(frames); }
+}
+
+// Plays a rollout's frames back at the control rate.
+function play(turn) {
+  if (state.playing) clearInterval(state.playing);
+  const fps = (state.hello && state.hello.fps) || 20;
+  let n = 1;
+  state.playing = setInterval(() => {
+    drawSide(turn.frames.slice(0, n));
+    drawTactile(turn.frames.slice(0, n));
+    if (n >= turn.frames.length) { clearInterval(state.playing); state.playing = null; }
+    n++;
+  }, 1000 / fps);
+}
+
+function sessionLines() {
+  return state.turns.filter((t) => t.done).map((t, i) => JSON.stringify({
+    turn: i, prompt: t.prompt, z_before: t.z_before, decision: t.decision, seed: t.done.seed,
+    achieved_style: t.done.achieved_style, style_unit: state.hello.style_unit,
+    mean_tactile_normal: t.done.tactile_summary, reasoner: state.hello.reasoner,
+  })).join("\n") + "\n";
+}
+
+const url = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/console${location.search}`;
+const ws = new WebSocket(url);
+ws.onopen = () => status("connected, waiting for the policy…");
+ws.onclose = () => { status("disconnected from the server", true); $("send").disabled = true; $("prompt").disabled = true; };
+ws.onerror = () => status("cannot reach the server", true);
+ws.onmessage = (event) => {
+  let m;
+  try { m = JSON.parse(event.data); } catch (e) { status(`the server sent something unreadable: ${e}`, true); return; }
+  const turn = state.turns[state.turns.length - 1];
+  switch (m.type) {
+    case "hello":
+      state.hello = m;
+      $("task").textContent = `— ${m.task} (${m.checkpoint})`;
+      status(`ready: z in [${m.z_min.toFixed(3)}, ${m.z_max.toFixed(3)}], reasoner ${m.reasoner}`);
+      $("status").dataset.ready = "1";
+      $("send").disabled = false;
+      $("prompt").disabled = false;
+      render();
+      break;
+    case "decision":
+      if (turn) { turn.decision = m.decision; turn.z_before = m.z_before; }
+      render();
+      break;
+    case "frame":
+      if (turn) { turn.frames.push(m); if (turn.frames.length % 5 === 0) render(turn.frames); }
+      break;
+    case "done":
+      if (turn) { turn.done = m; }
+      $("send").disabled = false;
+      render(turn ? turn.frames : null);
+      if (turn) play(turn);
+      break;
+    case "reset":
+      state.turns = [];
+      render([]);
+      status("conversation reset");
+      break;
+    case "error":
+      if (turn && !turn.done) { turn.error = m.message; }
+      $("send").disabled = false;
+      status(`error: ${m.message}`, true);
+      render();
+      break;
+    default:
+      break;
+  }
+};
+
+$("ask").addEventListener("submit", (e) => {
+  e.preventDefault();
+  const prompt = $("prompt").value.trim();
+  if (!prompt || ws.readyState !== WebSocket.OPEN) return;
+  state.turns.push({ prompt, decision: null, frames: [], done: null });
+  $("prompt").value = "";
+  $("send").disabled = true;
+  render();
+  ws.send(JSON.stringify({ prompt }));
+});
+$("reset").addEventListener("click", () => { if (ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify({ reset: true })); });
+$("replay").addEventListener("click", () => {
+  const last = [...state.turns].reverse().find((t) => t.done);
+  if (last) play(last);
+});
+$("download").addEventListener("click", () => {
+  const blob = new Blob([sessionLines()], { type: "application/jsonl" });
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = "tacstyle-session.jsonl";
+  a.click();
+  URL.revokeObjectURL(a.href);
+});

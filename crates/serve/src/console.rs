@@ -1,0 +1,169 @@
+//! The web console (`tacstyle serve --ui`): a page embedded in the binary, and its websocket
+//! (`/console`, JSON text frames). Each prompt is decided by the server's reasoner and rolled out
+//! in the server's own simulator of the checkpoint's task; every frame is streamed to the page as
+//! the rollout runs.
+
+use std::io::{Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use tungstenite::Message;
+
+use crate::session::Shared;
+
+pub const INDEX_HTML: &str = include_str!("../console/index.html");
+pub const CONSOLE_JS: &str = include_str!("../console/console.js");
+
+/// A [`model::PolicySession`] over the server's shared policy, as a rollout's controller.
+struct Local(model::PolicySession);
+
+impl eval::Controller for Local {
+    fn reset(&mut self, z: &[f64], state: &[f64]) -> Result<(), eval::EvalError> {
+        Ok(self.0.reset(z, state)?)
+    }
+
+    fn act(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, eval::EvalError> {
+        Ok(self.0.act(state, tactile)?)
+    }
+
+    fn rollout_steps(&self) -> usize {
+        self.0.policy().meta.config.rollout_steps
+    }
+}
+
+fn send<S: Read + Write>(ws: &mut tungstenite::WebSocket<S>, v: &serde_json::Value) -> Result<(), String> {
+    ws.send(Message::text(v.to_string())).map_err(|e| format!("sending to the page: {e}"))
+}
+
+fn error<S: Read + Write>(ws: &mut tungstenite::WebSocket<S>, message: &str) -> Result<(), String> {
+    send(ws, &serde_json::json!({"type": "error", "message": message}))
+}
+
+/// Serves one console page until it closes; returns (prompts, errors, why it ended).
+pub fn run<S: Read + Write>(
+    ws: &mut tungstenite::WebSocket<S>,
+    shared: &Shared,
+    stop: &AtomicBool,
+) -> (u64, u64, String) {
+    let (mut prompts, mut errors) = (0u64, 0u64);
+    let meta = &shared.policy.meta;
+    let c = &meta.config;
+    let mut env = match eval::env_for(&c.task, 0.0) {
+        Ok(env) => env,
+        Err(e) => {
+            let _ = error(
+                ws,
+                &format!("the console rolls the policy out in a simulated scene, and task '{}' has none: {e}", c.task),
+            );
+            return (0, 1, "no scene for the task".into());
+        }
+    };
+    let table_top = (c.task == "wipe").then_some(sim::TABLE_TOP);
+    let ctx = &shared.context;
+    let styles: Vec<f64> = meta.latents.styles.iter().map(|s| s.style_value).collect();
+    let style_range = [
+        styles.iter().copied().fold(f64::INFINITY, f64::min),
+        styles.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    ];
+    let hello = serde_json::json!({
+        "type": "hello",
+        "task": c.task,
+        "checkpoint": meta.dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        "style_unit": c.style_unit,
+        "style_range": style_range.iter().all(|v| v.is_finite()).then_some(style_range),
+        "z_min": ctx.z_min,
+        "z_max": ctx.z_max,
+        "label_min": ctx.label_min,
+        "label_max": ctx.label_max,
+        "tactile_names": env.tactile_names(),
+        "fps": c.fps,
+        "rollout_steps": c.rollout_steps,
+        "table_top": table_top,
+        "reasoner": shared.reasoner.name(),
+    });
+    if let Err(e) = send(ws, &hello) {
+        return (0, 1, e);
+    }
+    let mut conversation = reason::Conversation::new(shared.context.clone());
+    let mut controller = Local(model::PolicySession::new(shared.policy.clone()));
+    let mut turn = 0u64;
+    loop {
+        if stop.load(Ordering::Relaxed) {
+            let _ = ws.close(None);
+            let _ = ws.flush();
+            return (prompts, errors, "server shutdown".into());
+        }
+        let text = match ws.read() {
+            Ok(Message::Text(t)) => t.to_string(),
+            Ok(Message::Close(_)) => return (prompts, errors, "page closed".into()),
+            Ok(_) => continue,
+            Err(tungstenite::Error::Io(e))
+                if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) =>
+            {
+                continue
+            }
+            Err(e) => return (prompts, errors, format!("connection: {e}")),
+        };
+        let request: serde_json::Value = match serde_json::from_str(&text) {
+            Ok(v) => v,
+            Err(e) => {
+                errors += 1;
+                let _ = error(ws, &format!("not JSON: {e}"));
+                continue;
+            }
+        };
+        if request.get("reset").and_then(|r| r.as_bool()) == Some(true) {
+            conversation = reason::Conversation::new(shared.context.clone());
+            turn = 0;
+            if send(ws, &serde_json::json!({"type": "reset"})).is_err() {
+                return (prompts, errors, "page gone".into());
+            }
+            continue;
+        }
+        let Some(prompt) = request.get("prompt").and_then(|p| p.as_str()).map(str::trim).filter(|p| !p.is_empty())
+        else {
+            errors += 1;
+            let _ = error(ws, "send {\"prompt\": TEXT} or {\"reset\": true}");
+            continue;
+        };
+        if prompt.chars().count() > crate::session::MAX_PROMPT_CHARS {
+            errors += 1;
+            let _ = error(ws, "the prompt is too long");
+            continue;
+        }
+        prompts += 1;
+        let z_before = conversation.current_z();
+        let decision = conversation.ask(shared.reasoner.as_ref(), prompt);
+        let d = serde_json::to_value(&decision).unwrap_or_default();
+        if send(ws, &serde_json::json!({"type": "decision", "turn": turn, "prompt": prompt, "z_before": z_before, "decision": d})).is_err() {
+            return (prompts, errors, "page gone".into());
+        }
+        let seed = turn;
+        let mut watch = |f: &eval::Frame| -> Result<(), eval::EvalError> {
+            let m = serde_json::json!({"type": "frame", "turn": turn, "t": f.t, "grasp": f.grasp_pos, "tactile": f.tactile});
+            send(ws, &m).map_err(eval::EvalError::Invalid)
+        };
+        let result = eval::rollout_watched(&mut controller, env.as_mut(), &[decision.z], seed, false, &mut watch);
+        let sent = match result {
+            Ok(r) => send(
+                ws,
+                &serde_json::json!({
+                    "type": "done",
+                    "turn": turn,
+                    "seed": seed,
+                    "achieved_style": r.achieved_style,
+                    "tactile_summary": r.tactile_summary,
+                    "steps": r.steps,
+                }),
+            ),
+            Err(e) => {
+                errors += 1;
+                tracing::warn!(error = %e, "console rollout failed");
+                error(ws, &format!("the rollout failed: {e}"))
+            }
+        };
+        if sent.is_err() {
+            return (prompts, errors, "page gone".into());
+        }
+        turn += 1;
+    }
+}

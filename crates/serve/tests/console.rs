@@ -1,0 +1,259 @@
+//! The web console in a real headless Chromium (Debian's package; `.ci/run` installs it), driven
+//! over the DevTools protocol: two prompts typed, both rollouts awaited, the DOM checked against
+//! what the policy does locally, any JavaScript error or failed request a failure, and a
+//! screenshot written as a test artefact (`target/tmp/console-*.png`).
+
+mod common;
+
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use base64::Engine;
+use serde_json::{json, Value};
+use tungstenite::stream::MaybeTlsStream;
+use tungstenite::Message;
+
+/// A headless Chromium with one page, spoken to over the DevTools protocol.
+struct Browser {
+    child: Child,
+    ws: tungstenite::WebSocket<MaybeTlsStream<TcpStream>>,
+    session: String,
+    next_id: u64,
+    /// Every event received (console messages, exceptions, log entries).
+    events: Vec<Value>,
+    _profile: tempfile::TempDir,
+}
+
+fn chromium() -> PathBuf {
+    let path =
+        std::env::var("TACSTYLE_CHROMIUM").map(PathBuf::from).unwrap_or_else(|_| PathBuf::from("/usr/bin/chromium"));
+    assert!(
+        path.is_file(),
+        "the console test needs Chromium at {} (Debian: apt-get install chromium; .ci/run installs it)",
+        path.display()
+    );
+    path
+}
+
+impl Browser {
+    fn launch() -> Self {
+        let profile = tempfile::tempdir().unwrap();
+        let child = Command::new(chromium())
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-dev-shm-usage",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--disable-quic",
+                "--no-first-run",
+                "--window-size=1280,900",
+                "--remote-debugging-port=0",
+            ])
+            .arg(format!("--user-data-dir={}", profile.path().display()))
+            .arg("about:blank")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Chromium starts");
+        // Chromium writes the port it chose (and the browser's websocket path) into the profile.
+        let port_file = profile.path().join("DevToolsActivePort");
+        let deadline = Instant::now() + Duration::from_secs(30);
+        let text = loop {
+            if let Ok(t) = std::fs::read_to_string(&port_file) {
+                if t.lines().count() >= 2 {
+                    break t;
+                }
+            }
+            assert!(Instant::now() < deadline, "Chromium did not open its DevTools port");
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        let mut lines = text.lines();
+        let (port, path) = (lines.next().unwrap().trim().to_string(), lines.next().unwrap().trim().to_string());
+        let (ws, _) = tungstenite::connect(format!("ws://127.0.0.1:{port}{path}")).unwrap();
+        let mut b = Browser { child, ws, session: String::new(), next_id: 0, events: Vec::new(), _profile: profile };
+        let target = b.call("Target.createTarget", json!({"url": "about:blank"}), false);
+        let id = target["targetId"].as_str().unwrap().to_string();
+        let attached = b.call("Target.attachToTarget", json!({"targetId": id, "flatten": true}), false);
+        b.session = attached["sessionId"].as_str().unwrap().to_string();
+        for domain in ["Runtime.enable", "Page.enable", "Log.enable"] {
+            b.call(domain, json!({}), true);
+        }
+        b
+    }
+
+    /// One DevTools command; events arriving meanwhile are kept.
+    fn call(&mut self, method: &str, params: Value, on_page: bool) -> Value {
+        self.next_id += 1;
+        let id = self.next_id;
+        let mut msg = json!({"id": id, "method": method, "params": params});
+        if on_page {
+            msg["sessionId"] = json!(self.session);
+        }
+        self.ws.send(Message::text(msg.to_string())).unwrap();
+        loop {
+            let Message::Text(t) = self.ws.read().unwrap() else { continue };
+            let v: Value = serde_json::from_str(&t).unwrap();
+            if v["id"].as_u64() == Some(id) {
+                assert!(v.get("error").is_none(), "{method}: {}", v["error"]);
+                return v["result"].clone();
+            }
+            if v.get("method").is_some() {
+                self.events.push(v);
+            }
+        }
+    }
+
+    fn eval(&mut self, expression: &str) -> Value {
+        let r = self.call("Runtime.evaluate", json!({"expression": expression, "returnByValue": true}), true);
+        assert!(r.get("exceptionDetails").is_none(), "{expression}: {}", r["exceptionDetails"]);
+        r["result"]["value"].clone()
+    }
+
+    fn wait_for(&mut self, expression: &str, seconds: u64) {
+        let deadline = Instant::now() + Duration::from_secs(seconds);
+        while self.eval(expression) != json!(true) {
+            assert!(Instant::now() < deadline, "waited {seconds} s for {expression}; errors: {:?}", self.errors());
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// JavaScript exceptions, console errors and failed loads seen so far.
+    fn errors(&self) -> Vec<String> {
+        self.events
+            .iter()
+            .filter_map(|e| match e["method"].as_str() {
+                Some("Runtime.exceptionThrown") => Some(e["params"]["exceptionDetails"].to_string()),
+                Some("Runtime.consoleAPICalled") if e["params"]["type"] == "error" => {
+                    Some(e["params"]["args"].to_string())
+                }
+                Some("Log.entryAdded") if e["params"]["entry"]["level"] == "error" => {
+                    Some(e["params"]["entry"].to_string())
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn screenshot(&mut self, path: &Path) {
+        let r = self.call("Page.captureScreenshot", json!({"format": "png"}), true);
+        let png = base64::engine::general_purpose::STANDARD.decode(r["data"].as_str().unwrap()).unwrap();
+        std::fs::write(path, png).unwrap();
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Serves `shared` with the console on a free port; the guard stops it.
+fn serve(shared: Arc<serve::Shared>) -> (String, impl Drop) {
+    struct Stop(Arc<std::sync::atomic::AtomicBool>, Option<std::thread::JoinHandle<()>>);
+    impl Drop for Stop {
+        fn drop(&mut self) {
+            self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+            if let Some(t) = self.1.take() {
+                let _ = t.join();
+            }
+        }
+    }
+    let server = serve::Server::bind(shared, serve::ServeOptions { port: 0, ui: true, ..Default::default() }).unwrap();
+    let url = format!("http://{}/", server.local_addr().unwrap());
+    let stop = server.stopper();
+    let thread = std::thread::spawn(move || server.run());
+    (url, Stop(stop, Some(thread)))
+}
+
+/// Two prompts through the page; checks the DOM and returns the turns it shows.
+fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
+    let (url, _server) = serve(shared.clone());
+    let mut b = Browser::launch();
+    b.call("Page.navigate", json!({"url": url}), true);
+    b.wait_for("document.getElementById('status')?.dataset.ready === '1'", 30);
+    let prompts = match task {
+        "wipe" => ["wipe firmly", "a bit more gently than before"],
+        _ => ["fold it tightly", "a bit looser than before"],
+    };
+    for (i, p) in prompts.iter().enumerate() {
+        b.eval(&format!(
+            "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
+            json!(p)
+        ));
+        b.wait_for(&format!("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === {}", i + 1), 120);
+    }
+    // Let the playback of the last rollout run a little, then look.
+    std::thread::sleep(Duration::from_millis(600));
+    let shown = b.eval(
+        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, hello: window.tacstyle.hello})",
+    );
+    let shown: Value = serde_json::from_str(shown.as_str().unwrap()).unwrap();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    b.screenshot(&dir.join(format!("console-{task}.png")));
+    let errors = b.errors();
+    assert!(errors.is_empty(), "JavaScript errors: {errors:?}");
+
+    let turns = shown["turns"].as_array().unwrap();
+    assert_eq!(turns.len(), 2, "{shown}");
+    let (lo, hi) = (shown["hello"]["z_min"].as_f64().unwrap(), shown["hello"]["z_max"].as_f64().unwrap());
+    for t in turns {
+        let z = t["z"].as_f64().unwrap();
+        assert!(z >= lo && z <= hi, "z {z} outside [{lo}, {hi}]");
+    }
+    assert_eq!(turns[1]["kind"], "relative", "{shown}");
+    assert!(shown["points"].as_u64().unwrap() > 0, "the tactile plot has data");
+    // The achieved styles are those the policy reaches locally with the same z and seed (the
+    // turn's index), in turn order.
+    let mut runner = model::PolicyRunner::load(checkpoint).unwrap();
+    let mut env = eval::env_for(task, 0.0).unwrap();
+    for (i, t) in turns.iter().enumerate() {
+        let z = t["z"].as_f64().unwrap();
+        let local = eval::rollout(&mut runner, env.as_mut(), &[z], i as u64, false).unwrap();
+        let here = local.achieved_style.map(|s| s.to_string()).unwrap_or_else(|| "null".into());
+        assert_eq!(t["achieved"].as_str().unwrap(), here, "turn {}", i + 1);
+    }
+}
+
+#[test]
+fn the_console_in_chromium_shows_two_decisions_their_rollouts_and_no_error() {
+    let (ck, _) = common::checkpoint();
+    converse(common::shared(), ck, "wipe");
+}
+
+/// A fold dataset (one demonstration per tightness) and a checkpoint trained on it.
+fn fold_checkpoint() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("console-fold-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = sim::FoldDemoConfig { per_style: 1, ..Default::default() };
+    let recs = sim::FoldDemonstrator::new(cfg).generate(&sim::FoldSceneConfig::default(), 0, |_, _| {}).unwrap();
+    let ds = data::dataset_from_recordings(&recs, 0).unwrap();
+    ds.write(&dir.join("demos"), false).unwrap();
+    let mut preset = model::Preset::load("default").unwrap();
+    preset.train.epochs = 3;
+    let ck = dir.join("ck");
+    model::train(&ds, &dir.join("demos"), &preset, &model::TrainOptions::new(model::Method::Ours, 0), &ck, |_| {})
+        .unwrap();
+    ck
+}
+
+#[test]
+fn the_console_works_for_a_fold_checkpoint_too() {
+    let ck = fold_checkpoint();
+    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
+    let shared = serve::shared_from_checkpoint(
+        &ck,
+        model::WeightPrecision::F32,
+        reasoner,
+        &reason::Labels::builtin(),
+        eval::experiment::CalibrationChoice::Auto,
+    )
+    .unwrap();
+    converse(Arc::new(shared), &ck, "fold");
+}
