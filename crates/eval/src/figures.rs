@@ -221,6 +221,60 @@ pub fn relative(stem: &Path, title: &str, y_label: &str, curves: &[Curve]) -> Re
     })
 }
 
+/// One turn of a conversation: the prompt and the style its rollout achieved.
+pub struct Turn {
+    pub prompt: String,
+    pub achieved: Option<f64>,
+}
+
+/// The achieved style after each prompt of a conversation, each point labelled with its prompt.
+pub fn conversation(stem: &Path, title: &str, y_label: &str, turns: &[Turn]) -> Result<Vec<PathBuf>, EvalError> {
+    let values: Vec<f64> = turns.iter().filter_map(|t| t.achieved).filter(|v| v.is_finite()).collect();
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let (lo, hi) = if lo.is_finite() && hi > lo { (lo - 0.15 * (hi - lo), hi + 0.15 * (hi - lo)) } else { (0.0, 1.0) };
+    let n = turns.len().max(2);
+    on_both!(stem, |root| {
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.5..n as f64 + 0.5, lo..hi)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("turn")
+            .y_desc(y_label)
+            .x_labels(n)
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .label_style(("sans-serif", 15))
+            .draw()
+            .map_err(err)?;
+        let pts: Vec<(f64, f64)> = turns
+            .iter()
+            .enumerate()
+            .filter_map(|(k, t)| t.achieved.filter(|v| v.is_finite()).map(|v| ((k + 1) as f64, v)))
+            .collect();
+        let color = COLORS[0];
+        chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2))).map_err(err)?;
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 5, color.filled()))).map_err(err)?;
+        // Each point's prompt, alternately above and below it so that neighbours do not overlap.
+        for (k, t) in turns.iter().enumerate() {
+            let Some(v) = t.achieved.filter(|v| v.is_finite()) else { continue };
+            let dy = if k % 2 == 0 { -22 } else { 10 };
+            let label = format!("{}. {}", k + 1, t.prompt);
+            // The last labels end at their point, so that they stay inside the plot.
+            let dx = if k + 1 == turns.len() && k > 0 { -(7 * label.chars().count() as i32) } else { -30 };
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at(((k + 1) as f64, v)) + Text::new(label, (dx, dy), ("sans-serif", 13)),
+                ))
+                .map_err(err)?;
+        }
+    })
+}
+
 /// A labelled point of a scatter figure.
 #[derive(Clone, Debug)]
 pub struct Point {
@@ -337,6 +391,23 @@ mod tests {
                 assert!(text.contains("<svg") && text.contains("Ours") || text.contains("scatter"));
             }
         }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_conversation_figure_labels_each_point_with_its_prompt() {
+        let dir = std::env::temp_dir().join(format!("tacstyle-conv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let turns = vec![
+            Turn { prompt: "wipe firmly".into(), achieved: Some(0.06) },
+            Turn { prompt: "a bit more gently than before".into(), achieved: Some(0.08) },
+            Turn { prompt: "never reached the sweep".into(), achieved: None },
+        ];
+        let files = conversation(&dir.join("conv"), "conversation", "m", &turns).unwrap();
+        let svg = files.iter().find(|f| f.extension().is_some_and(|e| e == "svg")).unwrap();
+        let text = std::fs::read_to_string(svg).unwrap();
+        assert!(text.contains("1. wipe firmly") && text.contains("2. a bit more gently than before"), "{text}");
+        assert!(!text.contains("never reached"), "a turn without a style has no point to label");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

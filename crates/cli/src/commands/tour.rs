@@ -80,23 +80,21 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
     let mut conv = reason::Conversation::new(ctx);
     let reasoner = reason::BuiltinReasoner::default();
     outln!("{:<36} {:>9} {:<9} {:>12} {:>16}", "prompt", "z", "kind", "achieved m", "normal force N");
-    let mut achieved = Vec::new();
+    let mut turns = Vec::new();
     for prompt in DEMO_CONVERSATION {
         let d = conv.ask(&reasoner, prompt);
         let r = eval::rollout(&mut runner, env.as_mut(), &[d.z], args.seed, false)?;
         let a = r.achieved_style.map(|v| format!("{v:.4}")).unwrap_or_else(|| "no sweep".into());
         outln!("{prompt:<36} {:>9.4} {:<9} {a:>12} {:>16.3}", d.z, d.kind.name(), r.tactile_summary);
-        achieved.push(r.achieved_style.unwrap_or(f64::NAN));
+        turns.push(eval::figures::Turn { prompt: prompt.to_string(), achieved: r.achieved_style });
     }
     let fig_dir = args.out.join("figures");
     std::fs::create_dir_all(&fig_dir).with_context(|| format!("creating {}", fig_dir.display()))?;
-    let curve =
-        eval::figures::Curve { label: "achieved grasp height".into(), se: vec![0.0; achieved.len()], mean: achieved };
-    let mut files = eval::figures::relative(
+    let mut files = eval::figures::conversation(
         &fig_dir.join("conversation"),
         "demo conversation: achieved style after each prompt",
         "grasp height above the table (m)",
-        &[curve],
+        &turns,
     )?;
     let points: Vec<eval::figures::Point> = l
         .demos
