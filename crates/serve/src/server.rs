@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream, ToSocketAddrs};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -66,7 +66,11 @@ pub struct Server {
     sessions: Arc<Sessions>,
     stop: Arc<AtomicBool>,
     counter: Arc<AtomicU64>,
+    consoles: Arc<AtomicUsize>,
 }
+
+/// Console pages open at once (each runs its own simulator).
+const MAX_CONSOLES: usize = 8;
 
 /// Longest HTTP request head, and the body of `POST /style`.
 const MAX_HEAD: usize = 16 * 1024;
@@ -105,6 +109,7 @@ impl Server {
             sessions: Arc::new(Mutex::new(HashMap::new())),
             stop: Arc::new(AtomicBool::new(false)),
             counter: Arc::new(AtomicU64::new(0)),
+            consoles: Arc::new(AtomicUsize::new(0)),
         })
     }
 
@@ -129,6 +134,7 @@ impl Server {
                         sessions: self.sessions.clone(),
                         stop: self.stop.clone(),
                         counter: self.counter.clone(),
+                        consoles: self.consoles.clone(),
                         peer,
                     };
                     match std::thread::Builder::new().name(format!("conn-{peer}")).spawn(move || conn.serve(stream)) {
@@ -157,6 +163,7 @@ struct Connection {
     sessions: Arc<Sessions>,
     stop: Arc<AtomicBool>,
     counter: Arc<AtomicU64>,
+    consoles: Arc<AtomicUsize>,
     peer: SocketAddr,
 }
 
@@ -378,19 +385,31 @@ impl Connection {
         }
     }
 
-    fn console(self, stream: TcpStream, head: Head) {
+    /// The websocket handshake on the already-read head, with this server's message limits.
+    fn accept(&self, stream: TcpStream, head: Head) -> Result<tungstenite::WebSocket<Prefixed>, String> {
         let config = WebSocketConfig::default()
             .max_message_size(Some(self.opts.max_frame_bytes))
             .max_frame_size(Some(self.opts.max_frame_bytes));
         let prefixed = Prefixed { head: head.buf, pos: 0, inner: stream };
+        tungstenite::accept_with_config(prefixed, Some(config)).map_err(|e| format!("websocket handshake failed: {e}"))
+    }
+
+    fn console(self, mut stream: TcpStream, head: Head) {
+        // Each console page runs a simulator of its own: a few at a time.
+        if self.consoles.fetch_add(1, Ordering::SeqCst) >= MAX_CONSOLES {
+            self.consoles.fetch_sub(1, Ordering::SeqCst);
+            tracing::warn!(peer = %self.peer, "refused: {MAX_CONSOLES} console pages open already");
+            return response(&mut stream, "503 Service Unavailable", "text/plain", b"too many console pages");
+        }
         let started = Instant::now();
-        let (prompts, errors, why) = match tungstenite::accept_with_config(prefixed, Some(config)) {
+        let (prompts, errors, why) = match self.accept(stream, head) {
             Ok(mut ws) => {
                 tracing::info!(peer = %self.peer, "console opened");
                 crate::console::run(&mut ws, &self.shared, &self.stop)
             }
-            Err(e) => (0, 1, format!("websocket handshake failed: {e}")),
+            Err(e) => (0, 1, e),
         };
+        self.consoles.fetch_sub(1, Ordering::SeqCst);
         tracing::info!(peer = %self.peer, prompts, errors, seconds = started.elapsed().as_secs_f64(), end = %why, "console closed");
     }
 
@@ -413,17 +432,13 @@ impl Connection {
             }
             all.insert(id.clone(), session.clone());
         }
-        let config = WebSocketConfig::default()
-            .max_message_size(Some(self.opts.max_frame_bytes))
-            .max_frame_size(Some(self.opts.max_frame_bytes));
-        let prefixed = Prefixed { head: head.buf, pos: 0, inner: stream };
         let started = Instant::now();
-        let (requests, errors, why) = match tungstenite::accept_with_config(prefixed, Some(config)) {
+        let (requests, errors, why) = match self.accept(stream, head) {
             Ok(mut ws) => {
                 tracing::info!(session = %id, peer = %self.peer, "session opened");
                 self.session_loop(&mut ws, &session)
             }
-            Err(e) => (0, 1, format!("websocket handshake failed: {e}")),
+            Err(e) => (0, 1, e),
         };
         if let Ok(mut all) = self.sessions.lock() {
             all.remove(&id);
