@@ -203,6 +203,9 @@ pub struct Session {
     /// The next observation starts a new episode.
     reset_next: bool,
     previous_command: Option<Vec<f64>>,
+    /// The last prompt a request carried: the same text again is the standing instruction, not a
+    /// new request (openpi clients send their prompt with every observation).
+    last_prompt: Option<String>,
     pub requests: u64,
     pub errors: u64,
 }
@@ -224,6 +227,7 @@ impl Session {
             restyle: false,
             reset_next: true,
             previous_command: None,
+            last_prompt: None,
             requests: 0,
             errors: 0,
         }
@@ -274,9 +278,13 @@ impl Session {
         if let Some(z) = req.z {
             self.set_z(z)?;
         }
-        let decision = match &req.prompt {
-            Some(p) => Some(self.prompt(p)?),
-            None => None,
+        let decision = match req.prompt {
+            Some(p) if self.last_prompt.as_deref() != Some(p.as_str()) => {
+                let d = self.prompt(&p)?;
+                self.last_prompt = Some(p);
+                Some(d)
+            }
+            _ => None,
         };
         let mut reply = vec![("session", Value::String(self.id.as_str().into()))];
         reply.push(("z", Value::Array(self.z.iter().map(|&v| Value::F64(v)).collect())));

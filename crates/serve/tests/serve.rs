@@ -139,6 +139,11 @@ fn a_prompt_over_the_socket_moves_the_sessions_z_as_ask_does() {
         assert_eq!(reply.z, vec![here.z], "{prompt}");
         assert_eq!(reply.decision.as_ref().unwrap()["kind"], here.kind.name());
     }
+    // The same prompt again, as openpi clients send their instruction with every observation, is
+    // not a new request: a relative one does not keep moving z.
+    let again = remote.step(&s, &t, vec![("prompt", Value::String("a little lighter still".into()))]).unwrap();
+    assert!(again.decision.is_none());
+    assert_eq!(again.z, vec![conv.current_z()]);
     // A prompt with no observation answers the decision alone.
     let r = remote.prompt("wipe very lightly").unwrap();
     assert!(r.actions.is_empty());
