@@ -124,6 +124,12 @@ function drawAxis() {
   const [c, g] = canvas("axis");
   const h = state.hello;
   if (!h) return;
+  if (h.conditioning === "text") {
+    g.fillStyle = "#222";
+    g.fillText("A text-conditioned baseline: each prompt's own embedding is the policy's input;", 20, c.height / 2 - 8);
+    g.fillText("there is no latent axis for a reasoner to move along.", 20, c.height / 2 + 10);
+    return;
+  }
   const X = scale(h.z_min, h.z_max, 30, c.width - 30);
   const y = c.height / 2;
   g.strokeStyle = "#444";
@@ -134,7 +140,7 @@ function drawAxis() {
   const right = `z_max ${h.z_max.toFixed(3)}: ${h.label_max}`;
   g.fillText(right, c.width - 10 - g.measureText(right).width, y - 30);
   state.turns.forEach((t, i) => {
-    if (!t.decision) return;
+    if (!t.decision || typeof t.decision.z !== "number") return;
     const x = X(t.decision.z);
     g.fillStyle = COLORS[i % COLORS.length];
     g.beginPath(); g.arc(x, y, 6, 0, 2 * Math.PI); g.fill();
@@ -184,14 +190,16 @@ function renderTurns() {
     p.textContent = `${i + 1}. ${t.prompt}`;
     li.appendChild(p);
     if (t.decision) {
-      li.dataset.z = String(t.decision.z);
+      const hasZ = typeof t.decision.z === "number";
+      if (hasZ) li.dataset.z = String(t.decision.z);
       li.dataset.kind = t.decision.kind;
       const d = document.createElement("div");
       const kind = document.createElement("span");
       kind.className = "kind";
       kind.textContent = t.decision.kind;
       d.appendChild(kind);
-      d.appendChild(document.createTextNode(` z = ${t.decision.z.toFixed(4)} — ${t.decision.explanation}`));
+      const zText = hasZ ? ` z = ${t.decision.z.toFixed(4)} —` : "";
+      d.appendChild(document.createTextNode(`${zText} ${t.decision.explanation}`));
       li.appendChild(d);
       if (t.decision.error) {
         const e = document.createElement("div");
@@ -258,7 +266,9 @@ ws.onmessage = (event) => {
     case "hello":
       state.hello = m;
       $("task").textContent = `— ${m.task} (${m.checkpoint})`;
-      status(`ready: z in [${m.z_min.toFixed(3)}, ${m.z_max.toFixed(3)}], reasoner ${m.reasoner}`);
+      status(m.conditioning === "text"
+        ? `ready: text-conditioned baseline, ${m.reasoner}`
+        : `ready: z in [${m.z_min.toFixed(3)}, ${m.z_max.toFixed(3)}], reasoner ${m.reasoner}`);
       $("status").dataset.ready = "1";
       $("send").disabled = false;
       $("prompt").disabled = false;

@@ -78,7 +78,11 @@ pub fn run<S: Read + Write>(
         "fps": c.fps,
         "rollout_steps": c.rollout_steps,
         "table_top": table_top,
-        "reasoner": shared.reasoner.name(),
+        "reasoner": match &shared.text {
+            Some(e) => format!("no reasoner, text encoder {}", e.name()),
+            None => shared.reasoner.name(),
+        },
+        "conditioning": if shared.text.is_some() { "text" } else { "latent" },
     });
     if let Err(e) = send(ws, &hello) {
         return (0, 1, e);
@@ -131,9 +135,15 @@ pub fn run<S: Read + Write>(
             continue;
         }
         prompts += 1;
-        let z_before = conversation.current_z();
-        let decision = conversation.ask(shared.reasoner.as_ref(), prompt);
-        let d = serde_json::to_value(&decision).unwrap_or_default();
+        let z_before = shared.text.is_none().then(|| conversation.current_z());
+        let (style_input, d) = match crate::session::decide(shared, &mut conversation, prompt) {
+            Ok(x) => x,
+            Err(e) => {
+                errors += 1;
+                let _ = error(ws, &e);
+                continue;
+            }
+        };
         if send(ws, &serde_json::json!({"type": "decision", "turn": turn, "prompt": prompt, "z_before": z_before, "decision": d})).is_err() {
             return (prompts, errors, "page gone".into());
         }
@@ -142,7 +152,7 @@ pub fn run<S: Read + Write>(
             let m = serde_json::json!({"type": "frame", "turn": turn, "t": f.t, "grasp": f.grasp_pos, "tactile": f.tactile});
             send(ws, &m).map_err(eval::EvalError::Invalid)
         };
-        let result = eval::rollout_watched(&mut controller, env.as_mut(), &[decision.z], seed, false, &mut watch);
+        let result = eval::rollout_watched(&mut controller, env.as_mut(), &style_input, seed, false, &mut watch);
         let sent = match result {
             Ok(r) => send(
                 ws,

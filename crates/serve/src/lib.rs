@@ -22,23 +22,31 @@ pub use server::{ServeError, ServeOptions, Server};
 pub use session::{Request, Session, Shared};
 
 /// Everything a server shares, built from a checkpoint: the weights at `precision`, the style
-/// axis (with `labels` and the calibration choice, as `ask` builds it), the reasoner, and the
-/// safety filter of the checkpoint's simulated task when it has one.
+/// axis (with `labels` and the calibration choice, as `ask` builds it), the reasoner, the safety
+/// filter of the checkpoint's simulated task when it has one, and for a text-conditioned baseline
+/// `text_encoder`, which embeds each prompt.
 pub fn shared_from_checkpoint(
     checkpoint: &Path,
     precision: model::WeightPrecision,
     reasoner: Arc<dyn reason::Reasoner + Send + Sync>,
     labels: &reason::Labels,
     calibration: eval::experiment::CalibrationChoice,
+    text_encoder: Option<Arc<dyn reason::Embedder>>,
 ) -> Result<Shared, String> {
     let policy = model::Policy::load(checkpoint, precision).map_err(|e| e.to_string())?;
     let meta = &policy.meta;
-    if meta.config.text.is_some() {
-        return Err(format!(
-            "{} is a text-conditioned baseline: it has no style latent to serve",
-            checkpoint.display()
-        ));
-    }
+    // A text-conditioned baseline takes each prompt's embedding; a latent policy never needs one.
+    let text = match (&meta.config.text, text_encoder) {
+        (Some(_), Some(e)) => Some(e),
+        (Some(t), None) => {
+            return Err(format!(
+                "{} is a text-conditioned baseline ({}): it needs the text encoder to embed prompts",
+                checkpoint.display(),
+                t.encoder
+            ))
+        }
+        (None, _) => None,
+    };
     let context = eval::experiment::style_context(meta, labels, calibration).map_err(|e| e.to_string())?;
     let (limits, control_dt) = match eval::env_for(&meta.config.task, 0.0) {
         Ok(env) => match env.task().name() == meta.config.task && env.limits().dim() == meta.config.state_dim {
@@ -47,5 +55,5 @@ pub fn shared_from_checkpoint(
         },
         Err(_) => (None, 1.0 / meta.config.fps.max(1) as f64),
     };
-    Ok(Shared { policy, reasoner, context, limits, control_dt })
+    Ok(Shared { policy, reasoner, context, limits, control_dt, text })
 }

@@ -22,6 +22,33 @@ pub struct Shared {
     pub limits: Option<(sim::Task, sim::JointLimits)>,
     /// Seconds per control step (the rate limit of the safety filter).
     pub control_dt: f64,
+    /// For a text-conditioned baseline: the frozen text encoder that embeds each prompt (the
+    /// embedding is the policy's style input; there is no latent for a reasoner to choose).
+    pub text: Option<Arc<dyn reason::Embedder>>,
+}
+
+/// What a prompt becomes: the policy's style input and the decision as JSON.
+pub fn decide(
+    shared: &Shared,
+    conversation: &mut reason::Conversation,
+    prompt: &str,
+) -> Result<(Vec<f64>, serde_json::Value), String> {
+    match &shared.text {
+        Some(encoder) => {
+            let e = encoder.embed(prompt).map_err(|e| format!("embedding the prompt: {e}"))?;
+            let decision = serde_json::json!({
+                "kind": "text",
+                "z": null,
+                "explanation": format!("the policy is conditioned on the prompt's own embedding ({}, a text baseline)", encoder.name()),
+            });
+            Ok((e.into_iter().map(f64::from).collect(), decision))
+        }
+        None => {
+            let d = conversation.ask(shared.reasoner.as_ref(), prompt);
+            let z = vec![d.z];
+            Ok((z, serde_json::to_value(&d).map_err(|e| e.to_string())?))
+        }
+    }
 }
 
 impl Shared {
@@ -73,6 +100,7 @@ impl Shared {
             "z_min_label": ctx.label_min,
             "z_max_label": ctx.label_max,
             "z_start": reason::Conversation::new(ctx.clone()).current_z(),
+            "conditioning": if self.text.is_some() { "text" } else { "latent" },
             "calibration": l.calibration,
             "safety_filter": match &self.limits {
                 Some((task, _)) => format!("joint position and velocity limits of the {} robot", task.name()),
@@ -200,6 +228,8 @@ pub struct Session {
     z: Vec<f64>,
     /// The style changed since the episode's cache was built.
     restyle: bool,
+    /// Whether the style input is known (a text-conditioned policy has none before a prompt).
+    z_set: bool,
     /// The next observation starts a new episode.
     reset_next: bool,
     previous_command: Option<Vec<f64>>,
@@ -218,11 +248,13 @@ impl Session {
         if let Some(first) = z.first_mut() {
             *first = conversation.current_z();
         }
+        let z_set = shared.text.is_none();
         Self {
             id,
             run: model::PolicySession::new(shared.policy.clone()),
             shared,
             conversation,
+            z_set,
             z,
             restyle: false,
             reset_next: true,
@@ -246,13 +278,14 @@ impl Session {
     /// Asks the reasoner (a relative prompt starts from the session's z); the new z applies from
     /// the next step. Returns the decision as JSON.
     pub fn prompt(&mut self, prompt: &str) -> Result<serde_json::Value, String> {
-        if self.z.len() != 1 {
+        if self.shared.text.is_none() && self.z.len() != 1 {
             return Err(format!("prompts need a one-dimensional style; this policy's has {}", self.z.len()));
         }
-        let d = self.conversation.ask(self.shared.reasoner.as_ref(), prompt);
-        self.z = vec![d.z];
+        let (z, decision) = decide(&self.shared, &mut self.conversation, prompt)?;
+        self.z = z;
+        self.z_set = true;
         self.restyle = true;
-        serde_json::to_value(&d).map_err(|e| e.to_string())
+        Ok(decision)
     }
 
     /// Sets z directly; it applies from the next step.
@@ -264,6 +297,7 @@ impl Session {
             self.conversation.set_z(first);
         }
         self.z = z;
+        self.z_set = true;
         self.restyle = true;
         Ok(())
     }
@@ -287,7 +321,9 @@ impl Session {
             _ => None,
         };
         let mut reply = vec![("session", Value::String(self.id.as_str().into()))];
-        reply.push(("z", Value::Array(self.z.iter().map(|&v| Value::F64(v)).collect())));
+        if self.shared.text.is_none() {
+            reply.push(("z", Value::Array(self.z.iter().map(|&v| Value::F64(v)).collect())));
+        }
         if let Some(d) = &decision {
             reply.push(("decision", wire::from_json(d)));
         }
@@ -298,6 +334,9 @@ impl Session {
             reply.push(("step", Value::from(self.run.steps() as u64)));
             return Ok(wire::map(reply));
         };
+        if !self.z_set {
+            return Err("a text-conditioned policy needs a prompt before its first step".into());
+        }
         let tactile = req.tactile.unwrap_or_default();
         let started_episode = self.reset_next || !self.run.started();
         if started_episode {

@@ -172,8 +172,9 @@ fn serve(shared: Arc<serve::Shared>) -> (String, impl Drop) {
     (url, Stop(stop, Some(thread)))
 }
 
-/// Two prompts through the page; checks the DOM and returns the turns it shows.
+/// Two prompts through the page; checks the DOM against local rollouts.
 fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
+    let text = shared.text.clone();
     let (url, _server) = serve(shared.clone());
     let mut b = Browser::launch();
     b.call("Page.navigate", json!({"url": url}), true);
@@ -192,30 +193,40 @@ fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
     // Let the playback of the last rollout run a little, then look.
     std::thread::sleep(Duration::from_millis(600));
     let shown = b.eval(
-        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, hello: window.tacstyle.hello})",
+        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, hello: window.tacstyle.hello})",
     );
     let shown: Value = serde_json::from_str(shown.as_str().unwrap()).unwrap();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
-    b.screenshot(&dir.join(format!("console-{task}.png")));
+    let name = if text.is_some() { format!("{task}-baseline") } else { task.to_string() };
+    b.screenshot(&dir.join(format!("console-{name}.png")));
     let errors = b.errors();
     assert!(errors.is_empty(), "JavaScript errors: {errors:?}");
 
     let turns = shown["turns"].as_array().unwrap();
     assert_eq!(turns.len(), 2, "{shown}");
     let (lo, hi) = (shown["hello"]["z_min"].as_f64().unwrap(), shown["hello"]["z_max"].as_f64().unwrap());
-    for t in turns {
-        let z = t["z"].as_f64().unwrap();
-        assert!(z >= lo && z <= hi, "z {z} outside [{lo}, {hi}]");
+    match &text {
+        None => {
+            for t in turns {
+                let z = t["z"].as_f64().unwrap();
+                assert!(z >= lo && z <= hi, "z {z} outside [{lo}, {hi}]");
+            }
+            assert_eq!(turns[1]["kind"], "relative", "{shown}");
+        }
+        // A baseline has no z: each prompt's embedding is its input.
+        Some(_) => assert!(turns.iter().all(|t| t["kind"] == "text" && t["z"].is_null()), "{shown}"),
     }
-    assert_eq!(turns[1]["kind"], "relative", "{shown}");
     assert!(shown["points"].as_u64().unwrap() > 0, "the tactile plot has data");
-    // The achieved styles are those the policy reaches locally with the same z and seed (the
-    // turn's index), in turn order.
+    // The achieved styles are those the policy reaches locally with the same style input and seed
+    // (the turn's index), in turn order.
     let mut runner = model::PolicyRunner::load(checkpoint).unwrap();
     let mut env = eval::env_for(task, 0.0).unwrap();
     for (i, t) in turns.iter().enumerate() {
-        let z = t["z"].as_f64().unwrap();
-        let local = eval::rollout(&mut runner, env.as_mut(), &[z], i as u64, false).unwrap();
+        let input: Vec<f64> = match &text {
+            None => vec![t["z"].as_f64().unwrap()],
+            Some(e) => e.embed(prompts[i]).unwrap().into_iter().map(f64::from).collect(),
+        };
+        let local = eval::rollout(&mut runner, env.as_mut(), &input, i as u64, false).unwrap();
         let here = local.achieved_style.map(|s| s.to_string()).unwrap_or_else(|| "null".into());
         assert_eq!(t["achieved"].as_str().unwrap(), here, "turn {}", i + 1);
     }
@@ -253,7 +264,61 @@ fn the_console_works_for_a_fold_checkpoint_too() {
         reasoner,
         &reason::Labels::builtin(),
         eval::experiment::CalibrationChoice::Auto,
+        None,
     )
     .unwrap();
     converse(Arc::new(shared), &ck, "fold");
+}
+
+#[test]
+fn the_console_runs_a_text_conditioned_baseline_on_the_prompts_themselves() {
+    // Baseline (2) on the shared wipe demonstrations, with the frozen text encoder the test
+    // command fetches.
+    let (_, ds) = common::checkpoint();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("console-baseline-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    ds.write(&dir.join("demos"), false).unwrap();
+    let encoder = text::TextEncoder::load(&text::resolve_dir(None).unwrap()).unwrap();
+    let training = eval::baseline::text_training(ds, &reason::Labels::builtin(), 2, &encoder).unwrap();
+    let mut preset = model::Preset::load("default").unwrap();
+    preset.train.epochs = 3;
+    let ck = dir.join("ck");
+    let opts = model::TrainOptions { text: Some(training), ..model::TrainOptions::new(model::Method::Baseline, 0) };
+    model::train(ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
+    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
+    let embedder: Arc<dyn reason::Embedder> = Arc::new(eval::embedder::LazyTextEncoder::new(None));
+    // Without the encoder it is refused in words; with it, the console runs.
+    let refused = serve::shared_from_checkpoint(
+        &ck,
+        model::WeightPrecision::F32,
+        reasoner.clone(),
+        &reason::Labels::builtin(),
+        eval::experiment::CalibrationChoice::Auto,
+        None,
+    );
+    assert!(refused.err().is_some_and(|e| e.contains("text encoder")));
+    let shared = serve::shared_from_checkpoint(
+        &ck,
+        model::WeightPrecision::F32,
+        reasoner,
+        &reason::Labels::builtin(),
+        eval::experiment::CalibrationChoice::Auto,
+        Some(embedder),
+    )
+    .unwrap();
+    // Over the robot protocol too: no step before a prompt, then the prompt's embedding.
+    let shared = Arc::new(shared);
+    let mut session = serve::Session::new("b".into(), shared.clone());
+    let (s, t) = (ds.episodes[0].state[0].iter().map(|&v| v as f64).collect::<Vec<_>>(), vec![0.0; 3]);
+    let early =
+        session.handle(serve::Request { state: Some(s.clone()), tactile: Some(t.clone()), ..Default::default() });
+    assert!(early.err().is_some_and(|e| e.contains("needs a prompt")));
+    let ok = session.handle(serve::Request {
+        state: Some(s),
+        tactile: Some(t),
+        prompt: Some("wipe firmly".into()),
+        ..Default::default()
+    });
+    assert!(ok.is_ok(), "{:?}", ok.err());
+    converse(shared, &ck, "wipe");
 }

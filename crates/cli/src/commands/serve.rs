@@ -67,6 +67,8 @@ pub(crate) fn run(args: ServeArgs) -> Result<()> {
         reasoner.clone(),
         &labels,
         args.reasoner.calibration.choice(),
+        // Loaded only if the checkpoint is a text-conditioned baseline and a prompt comes.
+        Some(Arc::new(eval::embedder::LazyTextEncoder::new(args.reasoner.text_encoder.clone()))),
     )
     .map_err(anyhow::Error::msg)?;
     let opts = serve::ServeOptions {

@@ -34,6 +34,7 @@ pub fn shared() -> Arc<serve::Shared> {
             reasoner,
             &reason::Labels::builtin(),
             eval::experiment::CalibrationChoice::Auto,
+            None,
         )
         .unwrap(),
     )
