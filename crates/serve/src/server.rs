@@ -61,12 +61,19 @@ type Sessions = Mutex<HashMap<String, Arc<Mutex<Session>>>>;
 /// A bound server; [`Server::run`] serves until [`Server::stopper`] is set.
 pub struct Server {
     listener: TcpListener,
+    common: Arc<Common>,
+}
+
+/// What the server and every connection thread share.
+struct Common {
     shared: Arc<Shared>,
     opts: ServeOptions,
-    sessions: Arc<Sessions>,
+    sessions: Sessions,
     stop: Arc<AtomicBool>,
-    counter: Arc<AtomicU64>,
-    consoles: Arc<AtomicUsize>,
+    /// Sessions opened so far (part of each new session id).
+    counter: AtomicU64,
+    /// Console pages open now.
+    consoles: AtomicUsize,
 }
 
 /// Console pages open at once (each runs its own simulator).
@@ -102,15 +109,15 @@ impl Server {
         let listener = TcpListener::bind(addrs.as_slice())
             .map_err(|e| ServeError::Io { what: format!("binding {}:{}", opts.host, opts.port), source: e })?;
         listener.set_nonblocking(true).map_err(|e| ServeError::Io { what: "listener".into(), source: e })?;
-        Ok(Self {
-            listener,
+        let common = Common {
             shared,
             opts,
-            sessions: Arc::new(Mutex::new(HashMap::new())),
+            sessions: Mutex::new(HashMap::new()),
             stop: Arc::new(AtomicBool::new(false)),
-            counter: Arc::new(AtomicU64::new(0)),
-            consoles: Arc::new(AtomicUsize::new(0)),
-        })
+            counter: AtomicU64::new(0),
+            consoles: AtomicUsize::new(0),
+        };
+        Ok(Self { listener, common: Arc::new(common) })
     }
 
     pub fn local_addr(&self) -> Result<SocketAddr, ServeError> {
@@ -119,24 +126,16 @@ impl Server {
 
     /// Setting this flag ends [`Server::run`]: sessions are closed with "going away".
     pub fn stopper(&self) -> Arc<AtomicBool> {
-        self.stop.clone()
+        self.common.stop.clone()
     }
 
     /// Serves until stopped; returns once every connection has ended.
     pub fn run(&self) {
         let mut workers: Vec<std::thread::JoinHandle<()>> = Vec::new();
-        while !self.stop.load(Ordering::Relaxed) {
+        while !self.common.stop.load(Ordering::Relaxed) {
             match self.listener.accept() {
                 Ok((stream, peer)) => {
-                    let conn = Connection {
-                        shared: self.shared.clone(),
-                        opts: self.opts.clone(),
-                        sessions: self.sessions.clone(),
-                        stop: self.stop.clone(),
-                        counter: self.counter.clone(),
-                        consoles: self.consoles.clone(),
-                        peer,
-                    };
+                    let conn = Connection { common: self.common.clone(), peer };
                     match std::thread::Builder::new().name(format!("conn-{peer}")).spawn(move || conn.serve(stream)) {
                         Ok(h) => workers.push(h),
                         Err(e) => tracing::warn!(%peer, error = %e, "cannot start a connection thread"),
@@ -158,12 +157,7 @@ impl Server {
 }
 
 struct Connection {
-    shared: Arc<Shared>,
-    opts: ServeOptions,
-    sessions: Arc<Sessions>,
-    stop: Arc<AtomicBool>,
-    counter: Arc<AtomicU64>,
-    consoles: Arc<AtomicUsize>,
+    common: Arc<Common>,
     peer: SocketAddr,
 }
 
@@ -233,7 +227,7 @@ impl Connection {
     /// openpi's `Authorization: Api-Key TOKEN`, or `?token=TOKEN` in the path (a browser cannot
     /// set headers on a websocket, so the console passes its page's query on).
     fn authorised(&self, head: &Head) -> bool {
-        match &self.opts.token {
+        match &self.common.opts.token {
             None => true,
             Some(token) => {
                 let header = head.header("authorization").and_then(|v| v.strip_prefix("Api-Key ")).map(str::trim);
@@ -249,7 +243,7 @@ impl Connection {
         let mut buf = Vec::with_capacity(1024);
         let mut chunk = [0u8; 4096];
         loop {
-            if Instant::now() > deadline || self.stop.load(Ordering::Relaxed) {
+            if Instant::now() > deadline || self.common.stop.load(Ordering::Relaxed) {
                 return Err("no complete request head within 10 s".into());
             }
             match stream.read(&mut chunk) {
@@ -300,18 +294,18 @@ impl Connection {
         match (head.method.as_str(), path.as_str(), upgrade) {
             ("GET", "/healthz", false) => response(&mut stream, "200 OK", "text/plain", b"OK"),
             // The console's static files hold nothing secret; its websocket needs the token.
-            ("GET", "/", false) if self.opts.ui => {
+            ("GET", "/", false) if self.common.opts.ui => {
                 response(&mut stream, "200 OK", "text/html; charset=utf-8", crate::console::INDEX_HTML.as_bytes())
             }
-            ("GET", "/console.js", false) if self.opts.ui => {
+            ("GET", "/console.js", false) if self.common.opts.ui => {
                 response(&mut stream, "200 OK", "text/javascript; charset=utf-8", crate::console::CONSOLE_JS.as_bytes())
             }
             (_, _, _) if !self.authorised(&head) => {
                 tracing::warn!(peer = %self.peer, path, "refused: no valid Api-Key");
                 response(&mut stream, "401 Unauthorized", "text/plain", b"an Authorization: Api-Key header is needed");
             }
-            ("GET", "/metadata", false) => json_response(&mut stream, "200 OK", &self.shared.metadata(None)),
-            ("GET", "/console", true) if self.opts.ui => self.console(stream, head),
+            ("GET", "/metadata", false) => json_response(&mut stream, "200 OK", &self.common.shared.metadata(None)),
+            ("GET", "/console", true) if self.common.opts.ui => self.console(stream, head),
             ("POST", "/style", false) => self.post_style(&mut stream, &head),
             ("GET", _, true) => self.websocket(stream, head),
             _ => response(
@@ -353,7 +347,7 @@ impl Connection {
         let Some(id) = v.get("session").and_then(|s| s.as_str()) else {
             return bad(stream, "no \"session\" (the id sent in the metadata frame)".into());
         };
-        let session = self.sessions.lock().ok().and_then(|s| s.get(id).cloned());
+        let session = self.common.sessions.lock().ok().and_then(|s| s.get(id).cloned());
         let Some(session) = session else {
             return json_response(stream, "404 Not Found", &serde_json::json!({ "error": format!("no session {id}") }));
         };
@@ -388,16 +382,16 @@ impl Connection {
     /// The websocket handshake on the already-read head, with this server's message limits.
     fn accept(&self, stream: TcpStream, head: Head) -> Result<tungstenite::WebSocket<Prefixed>, String> {
         let config = WebSocketConfig::default()
-            .max_message_size(Some(self.opts.max_frame_bytes))
-            .max_frame_size(Some(self.opts.max_frame_bytes));
+            .max_message_size(Some(self.common.opts.max_frame_bytes))
+            .max_frame_size(Some(self.common.opts.max_frame_bytes));
         let prefixed = Prefixed { head: head.buf, pos: 0, inner: stream };
         tungstenite::accept_with_config(prefixed, Some(config)).map_err(|e| format!("websocket handshake failed: {e}"))
     }
 
     fn console(self, mut stream: TcpStream, head: Head) {
         // Each console page runs a simulator of its own: a few at a time.
-        if self.consoles.fetch_add(1, Ordering::SeqCst) >= MAX_CONSOLES {
-            self.consoles.fetch_sub(1, Ordering::SeqCst);
+        if self.common.consoles.fetch_add(1, Ordering::SeqCst) >= MAX_CONSOLES {
+            self.common.consoles.fetch_sub(1, Ordering::SeqCst);
             tracing::warn!(peer = %self.peer, "refused: {MAX_CONSOLES} console pages open already");
             return response(&mut stream, "503 Service Unavailable", "text/plain", b"too many console pages");
         }
@@ -405,16 +399,16 @@ impl Connection {
         let (prompts, errors, why) = match self.accept(stream, head) {
             Ok(mut ws) => {
                 tracing::info!(peer = %self.peer, "console opened");
-                crate::console::run(&mut ws, &self.shared, &self.stop)
+                crate::console::run(&mut ws, &self.common.shared, &self.common.stop)
             }
             Err(e) => (0, 1, e),
         };
-        self.consoles.fetch_sub(1, Ordering::SeqCst);
+        self.common.consoles.fetch_sub(1, Ordering::SeqCst);
         tracing::info!(peer = %self.peer, prompts, errors, seconds = started.elapsed().as_secs_f64(), end = %why, "console closed");
     }
 
     fn new_id(&self) -> String {
-        let n = self.counter.fetch_add(1, Ordering::Relaxed);
+        let n = self.common.counter.fetch_add(1, Ordering::Relaxed);
         let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
         let h = sha2::Sha256::digest(format!("{n}:{now}:{}:{}", self.peer, std::process::id()).as_bytes());
         h.iter().take(8).map(|b| format!("{b:02x}")).collect()
@@ -422,12 +416,12 @@ impl Connection {
 
     fn websocket(self, mut stream: TcpStream, head: Head) {
         let id = self.new_id();
-        let session = Arc::new(Mutex::new(Session::new(id.clone(), self.shared.clone())));
+        let session = Arc::new(Mutex::new(Session::new(id.clone(), self.common.shared.clone())));
         {
-            let Ok(mut all) = self.sessions.lock() else { return };
-            if all.len() >= self.opts.max_sessions {
+            let Ok(mut all) = self.common.sessions.lock() else { return };
+            if all.len() >= self.common.opts.max_sessions {
                 drop(all);
-                tracing::warn!(peer = %self.peer, "refused: {} sessions already", self.opts.max_sessions);
+                tracing::warn!(peer = %self.peer, "refused: {} sessions already", self.common.opts.max_sessions);
                 return response(&mut stream, "503 Service Unavailable", "text/plain", b"too many sessions");
             }
             all.insert(id.clone(), session.clone());
@@ -440,7 +434,7 @@ impl Connection {
             }
             Err(e) => (0, 1, e),
         };
-        if let Ok(mut all) = self.sessions.lock() {
+        if let Ok(mut all) = self.common.sessions.lock() {
             all.remove(&id);
         }
         tracing::info!(
@@ -458,19 +452,19 @@ impl Connection {
     fn session_loop(&self, ws: &mut tungstenite::WebSocket<Prefixed>, session: &Mutex<Session>) -> (u64, u64, String) {
         let (mut requests, mut errors) = (0u64, 0u64);
         let id = session.lock().map(|s| s.id.clone()).unwrap_or_default();
-        let metadata = wire::encode(&wire::from_json(&self.shared.metadata(Some(&id))));
+        let metadata = wire::encode(&wire::from_json(&self.common.shared.metadata(Some(&id))));
         if let Err(e) = ws.send(Message::binary(metadata)) {
             return (0, 1, format!("sending the metadata: {e}"));
         }
         // Token bucket: one second's worth of requests may come at once.
-        let rate = self.opts.max_rate_hz;
+        let rate = self.common.opts.max_rate_hz;
         let (mut tokens, mut refilled) = (rate, Instant::now());
         let close = |ws: &mut tungstenite::WebSocket<Prefixed>, code: CloseCode, reason: &str| {
             let _ = ws.close(Some(CloseFrame { code, reason: reason.to_string().into() }));
             let _ = ws.flush();
         };
         loop {
-            if self.stop.load(Ordering::Relaxed) {
+            if self.common.stop.load(Ordering::Relaxed) {
                 close(ws, CloseCode::Away, "server shutting down");
                 return (requests, errors, "server shutdown".into());
             }
@@ -518,7 +512,7 @@ impl Connection {
                 tokens -= 1.0;
                 match session.lock() {
                     Ok(mut s) => wire::decode(&bytes)
-                        .and_then(|v| Request::parse(&v, &self.shared))
+                        .and_then(|v| Request::parse(&v, &self.common.shared))
                         .map_err(|e| e.0)
                         .and_then(|r| s.handle(r)),
                     Err(_) => Err("the session was lost to an earlier failure".into()),
