@@ -254,20 +254,18 @@ fn fold_checkpoint() -> PathBuf {
     ck
 }
 
+/// What a server of `ck` shares, with the built-in reasoner and, for a baseline, `text`.
+fn shared_for(ck: &Path, text: Option<Arc<dyn reason::Embedder>>) -> Result<serve::Shared, String> {
+    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
+    let labels = reason::Labels::builtin();
+    let auto = eval::experiment::CalibrationChoice::Auto;
+    serve::shared_from_checkpoint(ck, model::WeightPrecision::F32, reasoner, &labels, auto, text)
+}
+
 #[test]
 fn the_console_works_for_a_fold_checkpoint_too() {
     let ck = fold_checkpoint();
-    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
-    let shared = serve::shared_from_checkpoint(
-        &ck,
-        model::WeightPrecision::F32,
-        reasoner,
-        &reason::Labels::builtin(),
-        eval::experiment::CalibrationChoice::Auto,
-        None,
-    )
-    .unwrap();
-    converse(Arc::new(shared), &ck, "fold");
+    converse(Arc::new(shared_for(&ck, None).unwrap()), &ck, "fold");
 }
 
 #[test]
@@ -285,27 +283,10 @@ fn the_console_runs_a_text_conditioned_baseline_on_the_prompts_themselves() {
     let ck = dir.join("ck");
     let opts = model::TrainOptions { text: Some(training), ..model::TrainOptions::new(model::Method::Baseline, 0) };
     model::train(ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
-    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
     let embedder: Arc<dyn reason::Embedder> = Arc::new(eval::embedder::LazyTextEncoder::new(None));
     // Without the encoder it is refused in words; with it, the console runs.
-    let refused = serve::shared_from_checkpoint(
-        &ck,
-        model::WeightPrecision::F32,
-        reasoner.clone(),
-        &reason::Labels::builtin(),
-        eval::experiment::CalibrationChoice::Auto,
-        None,
-    );
-    assert!(refused.err().is_some_and(|e| e.contains("text encoder")));
-    let shared = serve::shared_from_checkpoint(
-        &ck,
-        model::WeightPrecision::F32,
-        reasoner,
-        &reason::Labels::builtin(),
-        eval::experiment::CalibrationChoice::Auto,
-        Some(embedder),
-    )
-    .unwrap();
+    assert!(shared_for(&ck, None).err().is_some_and(|e| e.contains("text encoder")));
+    let shared = shared_for(&ck, Some(embedder)).unwrap();
     // Over the robot protocol too: no step before a prompt, then the prompt's embedding.
     let shared = Arc::new(shared);
     let mut session = serve::Session::new("b".into(), shared.clone());
