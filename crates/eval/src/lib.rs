@@ -119,7 +119,7 @@ pub fn rollout(
     seed: u64,
     keep_frames: bool,
 ) -> Result<RolloutResult, EvalError> {
-    rollout_watched(runner, env, z, seed, keep_frames, &mut |_| Ok(()))
+    run_rollout(runner, env, z, seed, keep_frames, None)
 }
 
 /// [`rollout`] that hands every frame to `watch` as soon as it is complete (its command applied),
@@ -130,8 +130,24 @@ pub fn rollout_watched(
     z: &[f64],
     seed: u64,
     keep_frames: bool,
-    watch: &mut dyn FnMut(&Frame) -> Result<(), EvalError>,
+    watch: &mut Watcher<'_>,
 ) -> Result<RolloutResult, EvalError> {
+    run_rollout(runner, env, z, seed, keep_frames, Some(watch))
+}
+
+/// What follows a rollout frame by frame; an error ends the rollout.
+pub type Watcher<'a> = dyn FnMut(&Frame) -> Result<(), EvalError> + 'a;
+
+/// The rollout loop; frames are only built when someone keeps or watches them.
+fn run_rollout(
+    runner: &mut dyn Controller,
+    env: &mut dyn Env,
+    z: &[f64],
+    seed: u64,
+    keep_frames: bool,
+    mut watch: Option<&mut Watcher<'_>>,
+) -> Result<RolloutResult, EvalError> {
+    let framed = keep_frames || watch.is_some();
     let mut obs: Observation = env.reset(seed)?;
     runner.reset(z, &obs.state)?;
     let mut positions = vec![obs.grasp_pos];
@@ -140,33 +156,35 @@ pub fn rollout_watched(
     let steps = runner.rollout_steps();
     for t in 0..steps {
         let command = runner.act(&obs.state, &obs.tactile)?;
-        let mut frame = Frame {
-            t,
-            state: obs.state.clone(),
-            tactile: obs.tactile.clone(),
-            grasp_pos: obs.grasp_pos,
-            command: Vec::new(),
-        };
+        let before = framed.then(|| (obs.state.clone(), obs.tactile.clone(), obs.grasp_pos));
         obs = env.step(&command)?;
-        // What the robot was sent: the policy's targets after the safety filter.
-        frame.command = env.last_command().to_vec();
-        watch(&frame)?;
-        if keep_frames {
-            frames.push(frame);
+        if let Some((state, tactile, grasp_pos)) = before {
+            // What the robot was sent: the policy's targets after the safety filter.
+            let frame = Frame { t, state, tactile, grasp_pos, command: env.last_command().to_vec() };
+            if let Some(w) = watch.as_mut() {
+                w(&frame)?;
+            }
+            if keep_frames {
+                frames.push(frame);
+            }
         }
         positions.push(obs.grasp_pos);
         tactile.push(obs.tactile.clone());
     }
-    let last = Frame {
-        t: steps,
-        state: obs.state.clone(),
-        tactile: obs.tactile.clone(),
-        grasp_pos: obs.grasp_pos,
-        command: env.last_command().to_vec(),
-    };
-    watch(&last)?;
-    if keep_frames {
-        frames.push(last);
+    if framed {
+        let last = Frame {
+            t: steps,
+            state: obs.state.clone(),
+            tactile: obs.tactile.clone(),
+            grasp_pos: obs.grasp_pos,
+            command: env.last_command().to_vec(),
+        };
+        if let Some(w) = watch.as_mut() {
+            w(&last)?;
+        }
+        if keep_frames {
+            frames.push(last);
+        }
     }
     let task = env.task();
     let achieved_style = env.episode_style();
