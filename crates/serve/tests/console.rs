@@ -303,3 +303,39 @@ fn the_console_runs_a_text_conditioned_baseline_on_the_prompts_themselves() {
     assert!(ok.is_ok(), "{:?}", ok.err());
     converse(shared, &ck, "wipe");
 }
+
+#[test]
+fn the_console_answers_malformed_messages_with_errors_and_goes_on() {
+    let (url, _server) = serve(common::shared());
+    let ws_url = url.replace("http://", "ws://") + "console";
+    let (mut ws, _) = tungstenite::connect(ws_url.as_str()).unwrap();
+    let next = |ws: &mut tungstenite::WebSocket<MaybeTlsStream<TcpStream>>| -> Value {
+        loop {
+            if let Message::Text(t) = ws.read().unwrap() {
+                return serde_json::from_str(&t).unwrap();
+            }
+        }
+    };
+    assert_eq!(next(&mut ws)["type"], "hello");
+    let long = "a".repeat(serve::session::MAX_PROMPT_CHARS + 1);
+    for bad in
+        ["not json".to_string(), json!({"prompt": "  "}).to_string(), json!({"prompt": long}).to_string(), "{}".into()]
+    {
+        ws.send(Message::text(bad.clone())).unwrap();
+        let m = next(&mut ws);
+        assert_eq!(m["type"], "error", "{bad:.40}: {m}");
+    }
+    // Still working: a prompt gets its decision, its frames and its end.
+    ws.send(Message::text(json!({"prompt": "wipe firmly"}).to_string())).unwrap();
+    assert_eq!(next(&mut ws)["type"], "decision");
+    let mut frames = 0;
+    loop {
+        let m = next(&mut ws);
+        match m["type"].as_str() {
+            Some("frame") => frames += 1,
+            Some("done") => break,
+            other => panic!("{other:?}: {m}"),
+        }
+    }
+    assert!(frames > 10);
+}
