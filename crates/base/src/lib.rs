@@ -10,7 +10,7 @@ mod task;
 
 pub use files::{process_alive, remove_stale_temps, tmp_path, write_atomic};
 pub use recording::Recording;
-pub use task::{Task, FOLD_TACTILE_WINDOW, SWEEP_THRESHOLD};
+pub use task::{optional_task, task_name, Task, FOLD_TACTILE_WINDOW, NO_TASK, SWEEP_THRESHOLD};
 
 /// Derives independent per-episode seeds from one dataset seed (SplitMix64).
 pub fn derive_seed(seed: u64, index: u64) -> u64 {

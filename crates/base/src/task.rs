@@ -18,6 +18,9 @@ pub enum Task {
 }
 
 impl Task {
+    /// Every task, in the order commands list them.
+    pub const ALL: [Task; 2] = [Task::Wipe, Task::Fold];
+
     pub fn name(self) -> &'static str {
         match self {
             Task::Wipe => "wipe",
@@ -87,10 +90,66 @@ impl Task {
 impl std::str::FromStr for Task {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "wipe" => Ok(Task::Wipe),
-            "fold" => Ok(Task::Fold),
-            other => Err(format!("unknown task '{other}' (expected wipe or fold)")),
+        Task::ALL.into_iter().find(|t| t.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+            format!("unknown task '{s}' (expected {})", names.join(" or "))
+        })
+    }
+}
+
+impl std::fmt::Display for Task {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The name written where a dataset or model belongs to no simulated task (frames recorded on a
+/// robot whose task has no scene here).
+pub const NO_TASK: &str = "unknown";
+
+/// The name of an optional task: the task's own name, [`NO_TASK`] for none.
+pub fn task_name(task: Option<Task>) -> &'static str {
+    task.map(Task::name).unwrap_or(NO_TASK)
+}
+
+/// Serde for an `Option<Task>` written as one string, as `config.json` and `info.json` have always
+/// held it: `wipe`, `fold`, or [`NO_TASK`]. Any other name is an error that names it.
+pub mod optional_task {
+    use super::Task;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(task: &Option<Task>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(super::task_name(*task))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Task>, D::Error> {
+        let name = String::deserialize(d)?;
+        match name.as_str() {
+            super::NO_TASK => Ok(None),
+            other => other.parse().map(Some).map_err(serde::de::Error::custom),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize, Deserialize, PartialEq, Debug)]
+    struct Holder {
+        #[serde(with = "optional_task")]
+        task: Option<Task>,
+    }
+
+    #[test]
+    fn an_optional_task_is_written_as_its_name_and_read_back() {
+        for task in [Some(Task::Wipe), Some(Task::Fold), None] {
+            let json = serde_json::to_string(&Holder { task }).unwrap();
+            assert_eq!(json, format!("{{\"task\":\"{}\"}}", task_name(task)));
+            assert_eq!(serde_json::from_str::<Holder>(&json).unwrap(), Holder { task });
+        }
+        let err = serde_json::from_str::<Holder>(r#"{"task":"pour"}"#).unwrap_err().to_string();
+        assert!(err.contains("unknown task 'pour' (expected wipe or fold)"), "{err}");
+        assert_eq!(Task::Fold.to_string(), "fold");
     }
 }

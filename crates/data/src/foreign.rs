@@ -45,7 +45,7 @@ pub struct ForeignOptions {
     pub action: ActionSource,
     /// The simulated task the frames belong to (`wipe`, `fold`), for rollouts and evaluation;
     /// `None` leaves it unknown (training works, `rollout` says what is missing).
-    pub task: Option<String>,
+    pub task: Option<base::Task>,
 }
 
 impl Default for ForeignOptions {
@@ -339,12 +339,7 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
     }
     // With a simulated task, the unit rollouts are measured in (what `sweep` and `eval` report).
     // Task sentences stay categories whatever the task.
-    let sim_unit = opts
-        .task
-        .as_deref()
-        .and_then(|t| t.parse::<base::Task>().ok())
-        .filter(|_| opts.style != StyleSource::Task)
-        .map(|t| t.style_unit().to_string());
+    let sim_unit = opts.task.filter(|_| opts.style != StyleSource::Task).map(|t| t.style_unit().to_string());
     let style_unit = sim_unit.unwrap_or_else(|| match &opts.style {
         StyleSource::Columns => "style_value".to_string(),
         StyleSource::Column(c) => c.clone(),
@@ -360,7 +355,7 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             tactile: opts.tactile_key.clone(),
             action: opts.action.clone(),
         },
-        meta: TacStyleInfo { task: opts.task.clone().unwrap_or_else(|| "unknown".into()), style_unit, seed: 0 },
+        meta: TacStyleInfo { task: opts.task, style_unit, seed: 0 },
         episodes,
     };
     let data_dir = dir.join("data");

@@ -45,8 +45,9 @@ pub struct FeatureInfo {
 /// TacStyle's own keys in `info.json` (LeRobot ignores unknown keys).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TacStyleInfo {
-    /// `wipe` or `fold`.
-    pub task: String,
+    /// The simulated task (`wipe`, `fold`); `unknown` (none) for a dataset read from elsewhere.
+    #[serde(with = "base::optional_task")]
+    pub task: Option<base::Task>,
     /// Unit of the episodes' `style_value`.
     pub style_unit: String,
     /// Seed the demonstrations were generated with.
@@ -526,8 +527,9 @@ impl Dataset {
             return Err(DataError::invalid(&info_path, "fps must be positive"));
         }
         let meta = info.tacstyle.clone().ok_or_else(|| DataError::missing(&info_path, "tacstyle"))?;
-        if let Err(e) = meta.task.parse::<base::Task>() {
-            return Err(DataError::invalid(&info_path, format!("tacstyle.task: {e}")));
+        if meta.task.is_none() {
+            let names = base::Task::ALL.map(base::Task::name).join(" or ");
+            return Err(DataError::invalid(&info_path, format!("tacstyle.task names no task (expected {names})")));
         }
 
         let feature = |name: &str| -> Result<&FeatureInfo, DataError> {

@@ -32,7 +32,7 @@ pub fn dataset_from_recordings(recordings: &[base::Recording], seed: u64) -> Res
         robot_type: "fairino_fr5_sim".into(),
         names: FeatureNames { state: first.state_names.clone(), tactile: first.tactile_names.clone() },
         keys: FeatureKeys::default(),
-        meta: TacStyleInfo { task: first.task.name().into(), style_unit: first.task.style_unit().into(), seed },
+        meta: TacStyleInfo { task: Some(first.task), style_unit: first.task.style_unit().into(), seed },
         episodes: recordings.iter().enumerate().map(|(i, r)| Episode::from_recording(i, r)).collect(),
     })
 }

@@ -11,7 +11,7 @@ fn fixture(name: &str) -> PathBuf {
 }
 
 fn by_task() -> ForeignOptions {
-    ForeignOptions { style: StyleSource::Task, task: Some("wipe".into()), ..Default::default() }
+    ForeignOptions { style: StyleSource::Task, task: Some(sim::Task::Wipe), ..Default::default() }
 }
 
 #[test]
@@ -59,7 +59,7 @@ fn every_layout_lerobot_writes_reads_to_the_same_episodes() {
 fn a_side_file_of_styles_gives_values_and_keeps_the_sentences_as_labels() {
     let opts = ForeignOptions {
         style: StyleSource::File(fixture("styles.csv")),
-        task: Some("wipe".into()),
+        task: Some(sim::Task::Wipe),
         ..Default::default()
     };
     let ds = data::open(&fixture("wipe-tasks"), &opts).unwrap();

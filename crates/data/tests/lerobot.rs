@@ -52,7 +52,7 @@ fn dataset_round_trips() {
     let back = Dataset::read(&dir).unwrap();
     assert_eq!(back, ds);
     assert_eq!(back.episodes.len(), 4);
-    assert_eq!(back.meta.task, "wipe");
+    assert_eq!(back.meta.task, Some(base::Task::Wipe));
     assert!(matches!(ds.write(&dir, false), Err(DataError::Invalid { .. })), "no silent overwrite");
     ds.write(&dir, true).unwrap();
     assert_eq!(Dataset::read(&dir).unwrap(), ds);

@@ -33,7 +33,7 @@ pub fn episode_labels(
 ) -> Result<(Vec<f64>, Vec<Option<String>>), EvalError> {
     let styles: Vec<f64> = ds.episodes.iter().map(|e| e.style_value).collect();
     let chosen = labelled_styles(&styles, k)?;
-    let task = &ds.meta.task;
+    let task = base::task_name(ds.meta.task);
     let mut seen = std::collections::BTreeMap::<i64, usize>::new();
     let mut out = Vec::with_capacity(ds.episodes.len());
     for e in &ds.episodes {

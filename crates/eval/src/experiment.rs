@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use reason::corpus::{Direction, Start};
 use reason::{Conversation, Decision, Labels, PromptLine, Reasoner, StyleContext};
+use reason::{Direction, Start};
 
 use crate::{rollout, EvalError, RolloutResult};
 
@@ -172,7 +172,7 @@ pub struct RelativeResult {
 /// `results.json` of `tacstyle eval`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EvalReport {
-    pub task: String,
+    pub task: base::Task,
     pub style_unit: String,
     pub method: String,
     pub conditioner: String,
@@ -232,7 +232,7 @@ pub fn calibration_of(
 /// Whether the checkpoint's style values are in the unit its simulated task measures (ours, or a
 /// side file of values); `false` for categories such as task sentences (`--style-from task`).
 pub fn physical_styles(meta: &model::CheckpointMeta) -> bool {
-    meta.config.task.parse::<sim::Task>().is_ok_and(|t| t.style_unit() == meta.config.style_unit)
+    meta.config.task.is_some_and(|t| t.style_unit() == meta.config.style_unit)
 }
 
 pub fn style_context(
@@ -241,7 +241,7 @@ pub fn style_context(
     calibration: CalibrationChoice,
 ) -> Result<StyleContext, EvalError> {
     let l = &meta.latents;
-    let task = &meta.config.task;
+    let task = base::task_name(meta.config.task);
     let styles: Vec<f64> = l.styles.iter().map(|s| s.style_value).collect();
     let spacing = styles.windows(2).map(|w| (w[1] - w[0]).abs()).fold(f64::INFINITY, f64::min);
     let tolerance = if spacing.is_finite() { 0.25 * spacing } else { 1e-6 };
@@ -321,7 +321,7 @@ pub fn evaluate(
         return Err(EvalError::Unsupported("at least one rollout per prompt is needed".into()));
     }
     let meta = runner.meta.clone();
-    let task = meta.config.task.clone();
+    let task = crate::scene_task(meta.config.task)?;
     let l = &meta.latents;
     let physical = physical_styles(&meta);
     // The demonstrated styles' range (not the styles at the ends of z: a baseline's z is unused);
@@ -332,14 +332,14 @@ pub fn evaluate(
             l.styles.iter().map(|s| s.style_value).fold(f64::NEG_INFINITY, f64::max),
         )
     } else {
-        let v = crate::reproduce::task_style_values(&task)?;
+        let v = crate::task_style_values(task);
         (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(f64::NEG_INFINITY, f64::max))
     };
     if !(smin.is_finite() && smax.is_finite()) || l.styles.is_empty() {
         return Err(EvalError::Unsupported("the checkpoint lists no demonstrated styles".into()));
     }
     let width = (smax - smin).abs().max(f64::EPSILON);
-    let mine: Vec<&PromptLine> = lines.iter().filter(|p| p.task() == task).collect();
+    let mine: Vec<&PromptLine> = lines.iter().filter(|p| p.task() == task.name()).collect();
     let skipped = lines.len() - mine.len();
     let total: usize = mine.iter().map(|p| if let PromptLine::Relative(r) = p { r.steps + 1 } else { 1 }).sum();
     let mut done = 0;
@@ -350,7 +350,7 @@ pub fn evaluate(
         match line {
             PromptLine::Absolute(a) => {
                 let mut dialogue = conditioner.start(None);
-                let c = conditioner.condition(&mut dialogue, &a.prompt, &task, false)?;
+                let c = conditioner.condition(&mut dialogue, &a.prompt, task.name(), false)?;
                 let achieved = measure(runner, env, &c.style_input, opts, &mut memo)?;
                 let abs_error = achieved.mean_style.map_or(width, |s| (a.target - s).abs());
                 absolute.push(AbsoluteResult {
@@ -410,7 +410,7 @@ pub fn evaluate(
                 let mut last = start_achieved.mean_style;
                 let mut steps = Vec::new();
                 for step in 1..=r.steps {
-                    let c = conditioner.condition(&mut dialogue, &r.prompt, &task, true)?;
+                    let c = conditioner.condition(&mut dialogue, &r.prompt, task.name(), true)?;
                     let achieved = measure(runner, env, &c.style_input, opts, &mut memo)?;
                     let right_direction = match (last, achieved.mean_style) {
                         (Some(a), Some(b)) => match r.direction {
@@ -445,11 +445,9 @@ pub fn evaluate(
     let all_steps: Vec<f64> =
         relative.iter().flat_map(|r| r.steps.iter().map(|s| if s.right_direction { 1.0 } else { 0.0 })).collect();
     Ok(EvalReport {
-        task: task.clone(),
+        task,
         // What the rollouts were measured in (the task's unit, also for category styles).
-        style_unit: task
-            .parse::<sim::Task>()
-            .map_or_else(|_| meta.config.style_unit.clone(), |t| t.style_unit().to_string()),
+        style_unit: task.style_unit().to_string(),
         method: meta.config.method.name().to_string(),
         conditioner: conditioner.name(),
         checkpoint: meta.dir.display().to_string(),

@@ -11,7 +11,7 @@ pub mod reproduce;
 pub mod sweep;
 
 use serde::Serialize;
-use sim::{Env, FoldEnv, FoldSceneConfig, Observation, SimError, Task, WipeEnv, WipeSceneConfig};
+use sim::{Env, FoldEnv, FoldSceneConfig, Observation, SceneView, SimError, Task, WipeEnv, WipeSceneConfig};
 
 #[derive(Debug, thiserror::Error)]
 pub enum EvalError {
@@ -68,21 +68,31 @@ pub struct RolloutResult {
 // This crate's task table (a new task is one more arm in each): the scene of a checkpoint's task
 // and its default demonstrator's styles.
 
-/// A simulator for the checkpoint's task.
-pub fn env_for(task: &str, start_noise: f64) -> Result<Box<dyn Env>, EvalError> {
-    match task.parse::<Task>() {
-        Ok(Task::Wipe) => Ok(Box::new(WipeEnv::new(WipeSceneConfig { start_noise, ..Default::default() })?)),
-        Ok(Task::Fold) => Ok(Box::new(FoldEnv::new(FoldSceneConfig { start_noise, ..Default::default() })?)),
-        Err(e) => Err(EvalError::Unsupported(e)),
+/// The scene of a task (a `Task`, or a checkpoint's `Option<Task>`), starting from the default
+/// pose plus `start_noise`.
+pub fn env_for(task: impl Into<Option<Task>>, start_noise: f64) -> Result<Box<dyn Env>, EvalError> {
+    match scene_task(task.into())? {
+        Task::Wipe => Ok(Box::new(WipeEnv::new(WipeSceneConfig { start_noise, ..Default::default() })?)),
+        Task::Fold => Ok(Box::new(FoldEnv::new(FoldSceneConfig { start_noise, ..Default::default() })?)),
     }
 }
 
+/// The task of a checkpoint or dataset that has a simulated scene, or why there is none.
+pub fn scene_task(task: Option<Task>) -> Result<Task, EvalError> {
+    task.ok_or_else(|| {
+        EvalError::Unsupported(format!(
+            "the task is {}: there is no simulated scene for it (train with --task wipe or --task fold \
+             to roll out in one)",
+            base::NO_TASK
+        ))
+    })
+}
+
 /// The demonstrated style values of a task's default demonstrator.
-pub fn task_style_values(task: &str) -> Result<Vec<f64>, EvalError> {
-    match task.parse::<Task>() {
-        Ok(Task::Wipe) => Ok(sim::WipeDemoConfig::default().heights),
-        Ok(Task::Fold) => Ok(sim::FoldDemoConfig::default().levels),
-        Err(e) => Err(EvalError::Unsupported(e)),
+pub fn task_style_values(task: Task) -> Vec<f64> {
+    match task {
+        Task::Wipe => sim::WipeDemoConfig::default().heights,
+        Task::Fold => sim::FoldDemoConfig::default().levels,
     }
 }
 
@@ -135,8 +145,9 @@ pub fn rollout_watched(
     run_rollout(runner, env, z, seed, keep_frames, Some(watch))
 }
 
-/// What follows a rollout frame by frame; an error ends the rollout.
-pub type Watcher<'a> = dyn FnMut(&Frame) -> Result<(), EvalError> + 'a;
+/// What follows a rollout frame by frame, given the frame and where the scene's bodies were at
+/// the same moment ([`Env::view`]); an error ends the rollout.
+pub type Watcher<'a> = dyn FnMut(&Frame, &SceneView) -> Result<(), EvalError> + 'a;
 
 /// The rollout loop; frames are only built when someone keeps or watches them.
 fn run_rollout(
@@ -157,12 +168,13 @@ fn run_rollout(
     for t in 0..steps {
         let command = runner.act(&obs.state, &obs.tactile)?;
         let before = framed.then(|| (obs.state.clone(), obs.tactile.clone(), obs.grasp_pos));
+        let view = watch.is_some().then(|| env.view());
         obs = env.step(&command)?;
         if let Some((state, tactile, grasp_pos)) = before {
             // What the robot was sent: the policy's targets after the safety filter.
             let frame = Frame { t, state, tactile, grasp_pos, command: env.last_command().to_vec() };
-            if let Some(w) = watch.as_mut() {
-                w(&frame)?;
+            if let (Some(w), Some(view)) = (watch.as_mut(), &view) {
+                w(&frame, view)?;
             }
             if keep_frames {
                 frames.push(frame);
@@ -180,7 +192,7 @@ fn run_rollout(
             command: env.last_command().to_vec(),
         };
         if let Some(w) = watch.as_mut() {
-            w(&last)?;
+            w(&last, &env.view())?;
         }
         if keep_frames {
             frames.push(last);

@@ -146,7 +146,7 @@ pub enum VariantPrompts {
 }
 
 impl VariantPrompts {
-    pub fn file(self, out: &Path, task: &str) -> PathBuf {
+    pub fn file(self, out: &Path, task: Task) -> PathBuf {
         match self {
             Self::Experiment => out.join(format!("prompts-{task}.jsonl")),
             Self::Relative => out.join(format!("prompts-{task}-relative.jsonl")),
@@ -179,11 +179,8 @@ impl Job {
         match &self.kind {
             JobKind::Demos { dir } => dir.join("meta/info.json").is_file(),
             JobKind::Train { out } => {
-                out.join(model::checkpoint::LATENTS_FILE).is_file()
-                    && model::checkpoint::read_json::<model::checkpoint::TrainingState>(
-                        &out.join(model::checkpoint::STATE_FILE),
-                    )
-                    .is_ok_and(|s| s.finished)
+                out.join(model::LATENTS_FILE).is_file()
+                    && model::read_json::<model::TrainingState>(&out.join(model::STATE_FILE)).is_ok_and(|s| s.finished)
             }
             JobKind::Eval { out } => out.is_file(),
         }
@@ -225,7 +222,7 @@ pub fn next_ready(jobs: &[Job], done: &[bool], started: &[bool]) -> Option<usize
 /// Settings of a reproduction.
 #[derive(Clone, Debug, Serialize)]
 pub struct ReproduceOptions {
-    pub tasks: Vec<String>,
+    pub tasks: Vec<Task>,
     /// Seeds per task; `None`: the paper's (10 for wipe, 5 for fold), or 3 with `quick`.
     pub seeds: Option<usize>,
     pub quick: bool,
@@ -240,10 +237,10 @@ pub struct ReproduceOptions {
 
 impl ReproduceOptions {
     /// The trained methods of `task`.
-    pub fn methods_for(&self, task: &str) -> Result<Vec<Arm>, EvalError> {
+    pub fn methods_for(&self, task: Task) -> Result<Vec<Arm>, EvalError> {
         Ok(match &self.lambdas {
             Some(ls) => ls.iter().map(|&l| Arm::OursLambda(l)).collect(),
-            None => methods(task_styles(task)?),
+            None => methods(task_styles(task)),
         })
     }
 
@@ -255,12 +252,12 @@ impl ReproduceOptions {
     }
 
     /// How many seeds `task` runs.
-    pub fn seeds_for(&self, task: &str) -> usize {
+    pub fn seeds_for(&self, task: Task) -> usize {
         match (self.seeds, self.quick, task) {
             (Some(n), _, _) => n,
             (None, _, _) if self.lambdas.is_some() => 3,
             (None, true, _) => 3,
-            (None, false, "fold") => 5,
+            (None, false, Task::Fold) => 5,
             (None, false, _) => 10,
         }
     }
@@ -269,10 +266,10 @@ impl ReproduceOptions {
 /// The prompt file of a task's experiment: absolute prompts (the first `phrasings` per target, in
 /// corpus order) and the two canonical relative sequences (the corpus's first sequence from each
 /// extreme: 5 steps from the min style, 3 from the max style, as the paper).
-pub fn experiment_prompts(task: &str, phrasings: Option<usize>) -> Result<String, EvalError> {
-    let text = reason::corpus::builtin_prompts(task)
+pub fn experiment_prompts(task: Task, phrasings: Option<usize>) -> Result<String, EvalError> {
+    let text = reason::builtin_prompts(task.name())
         .ok_or_else(|| EvalError::Unsupported(format!("no prompts for task {task}")))?;
-    let lines = reason::corpus::parse_prompts(text, task).map_err(|e| EvalError::Invalid(e.to_string()))?;
+    let lines = reason::parse_prompts(text, task.name()).map_err(|e| EvalError::Invalid(e.to_string()))?;
     let mut per_target = std::collections::BTreeMap::<i64, usize>::new();
     let mut seen_start = Vec::new();
     let mut out = String::new();
@@ -301,22 +298,23 @@ pub fn experiment_prompts(task: &str, phrasings: Option<usize>) -> Result<String
 }
 
 /// Folder of one task and seed.
-pub fn seed_dir(out: &Path, task: &str, seed: usize) -> PathBuf {
-    out.join(task).join(format!("seed-{seed}"))
+pub fn seed_dir(out: &Path, task: Task, seed: usize) -> PathBuf {
+    out.join(task.name()).join(format!("seed-{seed}"))
 }
 
 /// The demonstrated styles of a task (for the method list).
-pub fn task_styles(task: &str) -> Result<usize, EvalError> {
-    Ok(task_style_values(task)?.len())
+pub fn task_styles(task: Task) -> usize {
+    task_style_values(task).len()
 }
 
-pub use crate::task_style_values;
+use crate::task_style_values;
+use base::Task;
 
 /// Every job of a reproduction, in dependency order.
 pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
     let mut jobs: Vec<Job> = Vec::new();
     let path = |p: &Path| p.display().to_string();
-    for task in &opts.tasks {
+    for &task in &opts.tasks {
         let methods = opts.methods_for(task)?;
         for seed in 0..opts.seeds_for(task) {
             let dir = seed_dir(&opts.out, task, seed);
@@ -327,7 +325,7 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                 kind: JobKind::Demos { dir: demos.clone() },
                 args: vec![
                     "demos".into(),
-                    task.clone(),
+                    task.name().into(),
                     "--seed".into(),
                     seed.to_string(),
                     "--out".into(),
@@ -394,20 +392,20 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
 /// Writes the experiment prompt files into the output folder (atomically).
 pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
     std::fs::create_dir_all(&opts.out).map_err(|e| EvalError::Io { path: opts.out.clone(), source: e })?;
-    for task in &opts.tasks {
+    for &task in &opts.tasks {
         let text = experiment_prompts(task, opts.phrasings)?;
         let p = opts.out.join(format!("prompts-{task}.jsonl"));
         write_file(&p, text.as_bytes())?;
         let relative: String = text.lines().filter(|l| l.contains("\"start\"")).map(|l| format!("{l}\n")).collect();
         let p = opts.out.join(format!("prompts-{task}-relative.jsonl"));
         write_file(&p, relative.as_bytes())?;
-        let styles = task_style_values(task)?;
+        let styles = task_style_values(task);
         let labels = reason::Labels::builtin();
         for m in opts.methods_for(task)? {
             let Arm::Baseline(k) = m else { continue };
             let mut text = String::new();
             for s in crate::baseline::labelled_styles(&styles, k)? {
-                for label in labels.for_style(task, s, 1e-6) {
+                for label in labels.for_style(task.name(), s, 1e-6) {
                     let line = serde_json::json!({"task": task, "prompt": label, "target": s});
                     text.push_str(&format!("{line}\n"));
                 }
@@ -529,7 +527,7 @@ pub struct PairedDifference {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct TaskSummary {
-    pub task: String,
+    pub task: Task,
     pub style_unit: String,
     pub seeds: usize,
     pub methods: Vec<MethodSummary>,
@@ -627,7 +625,7 @@ fn per_target(evals: &[EvalReport]) -> Vec<TargetSummary> {
         .collect()
 }
 
-fn sweep_summary(out: &Path, task: &str, m: Arm, seeds: usize) -> Result<Option<SweepSummary>, EvalError> {
+fn sweep_summary(out: &Path, task: Task, m: Arm, seeds: usize) -> Result<Option<SweepSummary>, EvalError> {
     let mut per_seed = Vec::new();
     for s in 0..seeds {
         let Some(sw) = crate::sweep::load(&seed_dir(out, task, s).join(m.key()))? else { return Ok(None) };
@@ -667,7 +665,7 @@ pub fn aggregate(
     let mut tasks = Vec::new();
     let fig_dir = opts.out.join("figures");
     std::fs::create_dir_all(&fig_dir).map_err(|e| EvalError::Io { path: fig_dir.clone(), source: e })?;
-    for task in &opts.tasks {
+    for &task in &opts.tasks {
         let methods = opts.methods_for(task)?;
         let seeds = opts.seeds_for(task);
         let mut methods_out = Vec::new();
@@ -800,9 +798,8 @@ pub fn aggregate(
         let mut pts = Vec::new();
         for m in methods.iter().copied().filter(|m| m.has_latent()) {
             for s in 0..seeds {
-                let l: model::Latents = model::checkpoint::read_json(
-                    &seed_dir(&opts.out, task, s).join(m.key()).join(model::checkpoint::LATENTS_FILE),
-                )?;
+                let l: model::Latents =
+                    model::read_json(&seed_dir(&opts.out, task, s).join(m.key()).join(model::LATENTS_FILE))?;
                 let width = (l.z_max - l.z_min).max(f64::EPSILON);
                 // Oriented so that the min style is at 0.
                 let flip = l.z_min_style > l.z_max_style;
@@ -821,7 +818,7 @@ pub fn aggregate(
         )?);
         // PCA of the text embeddings the baselines condition on.
         if let Some(enc) = encoder {
-            let prompts = reason::corpus::parse_prompts(&experiment_prompts(task, None)?, task)
+            let prompts = reason::parse_prompts(&experiment_prompts(task, None)?, task.name())
                 .map_err(|e| EvalError::Unsupported(e.to_string()))?;
             let mut texts = Vec::new();
             let mut groups = Vec::new();
@@ -834,8 +831,8 @@ pub fn aggregate(
                     reason::PromptLine::Relative(r) => {
                         texts.push(r.prompt.clone());
                         let dir = match r.direction {
-                            reason::corpus::Direction::Up => "up",
-                            reason::corpus::Direction::Down => "down",
+                            reason::Direction::Up => "up",
+                            reason::Direction::Down => "down",
                         };
                         groups.push(format!("relative ({dir})"));
                     }
@@ -857,7 +854,7 @@ pub fn aggregate(
             )?);
         }
         tasks.push(TaskSummary {
-            task: task.clone(),
+            task,
             style_unit: unit,
             seeds,
             methods: methods_out,
@@ -887,7 +884,7 @@ fn lambda_x(l: f64, lambdas: &[f64]) -> f64 {
 
 fn lambda_figure(
     fig_dir: &Path,
-    task: &str,
+    task: Task,
     lambdas: &[f64],
     methods: &[MethodSummary],
     unit: &str,
@@ -1067,7 +1064,7 @@ mod tests {
     fn the_plan_has_every_job_once_in_dependency_order() {
         let out = std::env::temp_dir().join(format!("tacstyle-plan-{}", std::process::id()));
         let opts = ReproduceOptions {
-            tasks: vec!["wipe".into()],
+            tasks: vec![Task::Wipe],
             seeds: Some(2),
             quick: true,
             rollouts: 1,
@@ -1094,7 +1091,7 @@ mod tests {
         assert!(!train.command().contains(&"--resume".to_string()));
         let JobKind::Train { out: ck } = &train.kind else { unreachable!() };
         std::fs::create_dir_all(ck).unwrap();
-        std::fs::write(ck.join(model::checkpoint::STATE_FILE), "{}").unwrap();
+        std::fs::write(ck.join(model::STATE_FILE), "{}").unwrap();
         assert!(train.command().contains(&"--resume".to_string()));
         assert!(!train.is_done(), "an unreadable or unfinished state is not done");
         std::fs::remove_dir_all(&out).unwrap();
@@ -1122,15 +1119,15 @@ mod tests {
 
     #[test]
     fn experiment_prompts_take_the_first_phrasings_and_two_sequences() {
-        let text = experiment_prompts("wipe", Some(4)).unwrap();
-        let lines = reason::corpus::parse_prompts(&text, "x").unwrap();
+        let text = experiment_prompts(Task::Wipe, Some(4)).unwrap();
+        let lines = reason::parse_prompts(&text, "x").unwrap();
         let abs = lines.iter().filter(|l| matches!(l, reason::PromptLine::Absolute(_))).count();
         let rel: Vec<_> =
             lines.iter().filter_map(|l| if let reason::PromptLine::Relative(r) = l { Some(r) } else { None }).collect();
         assert_eq!(abs, 28);
         assert_eq!(rel.len(), 2);
         assert_eq!((rel[0].steps, rel[1].steps), (5, 3));
-        let all = reason::corpus::parse_prompts(&experiment_prompts("wipe", None).unwrap(), "x").unwrap();
+        let all = reason::parse_prompts(&experiment_prompts(Task::Wipe, None).unwrap(), "x").unwrap();
         assert_eq!(all.len(), 56 + 2);
     }
 

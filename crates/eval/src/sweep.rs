@@ -66,7 +66,7 @@ pub struct MapShape {
 /// `sweep.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Sweep {
-    pub task: String,
+    pub task: base::Task,
     pub style_unit: String,
     pub seed: u64,
     pub z_min: f64,
@@ -226,6 +226,80 @@ pub fn calibration_from(points: &[SweepPoint], points_desc: &str) -> model::Axis
     }
 }
 
+/// The demonstrated style groups of `latents` as they lie on the z axis: each group's mean z and
+/// the z span of its demonstrations, in increasing z. `None` unless there are at least three
+/// groups of at least two demonstrations each whose spans do not overlap (the encoder separated
+/// them): only then do the groups say where along z the styles are.
+fn separated_groups(latents: &model::Latents) -> Option<Vec<f64>> {
+    let mut groups: Vec<(f64, f64, f64)> = Vec::new();
+    for s in &latents.styles {
+        let z: Vec<f64> = latents
+            .demos
+            .iter()
+            .filter(|d| d.style_label == s.style_label && d.style_value.to_bits() == s.style_value.to_bits())
+            .filter_map(|d| d.z.first().copied())
+            .collect();
+        let mean = *s.mean_z.first()?;
+        if z.len() < 2 || !mean.is_finite() {
+            return None;
+        }
+        let lo = z.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        groups.push((mean, lo, hi));
+    }
+    if groups.len() < 3 {
+        return None;
+    }
+    groups.sort_by(|a, b| a.0.total_cmp(&b.0));
+    groups.windows(2).all(|w| w[0].2 < w[1].1).then(|| groups.iter().map(|g| g.0).collect())
+}
+
+/// Puts the demonstrated style groups of `latents` at even positions of the axis: the groups'
+/// mean z become knots at 0, 1/(K−1), …, 1 (the axis now ends at the two extreme styles'
+/// typical z, not at the most extreme single demonstration), and between two neighbouring groups
+/// `distance` (the sweep's trajectory-distance calibration) decides how the position advances.
+/// This uses which demonstrations share a style — not the styles' values, labels or the style
+/// measure — and assumes the demonstrated styles are evenly spaced, as a person recording
+/// "several styles" of one task spaces them. Without separated groups (see `separated_groups`)
+/// `distance` is returned unchanged.
+pub fn with_style_knots(distance: model::AxisCalibration, latents: &model::Latents) -> model::AxisCalibration {
+    let Some(means) = separated_groups(latents) else { return distance };
+    let Ok(c) = reason::Calibration::new(distance.z.clone(), distance.position.clone()) else { return distance };
+    let (first, last) = (means[0], means[means.len() - 1]);
+    if !(first >= c.z_min() && last <= c.z_max()) {
+        return distance;
+    }
+    let q: Vec<f64> = means.iter().map(|&m| c.position_of(m)).collect();
+    let step = 1.0 / (means.len() - 1) as f64;
+    let mut z = means.clone();
+    let mut position: Vec<f64> = (0..means.len()).map(|k| k as f64 * step).collect();
+    for (&zk, &pk) in distance.z.iter().zip(&distance.position) {
+        // A knot of the distance calibration strictly between two groups keeps its share of
+        // that stretch's trajectory distance.
+        let Some(k) = (0..means.len() - 1).find(|&k| zk > means[k] && zk < means[k + 1]) else { continue };
+        if q[k + 1] > q[k] {
+            z.push(zk);
+            position.push((k as f64 + (pk - q[k]) / (q[k + 1] - q[k])) * step);
+        }
+    }
+    let mut knots: Vec<(f64, f64)> = z.into_iter().zip(position).collect();
+    knots.sort_by(|a, b| a.0.total_cmp(&b.0));
+    knots.dedup_by(|a, b| a.0 == b.0);
+    let (z, position): (Vec<f64>, Vec<f64>) = knots.into_iter().unzip();
+    if reason::Calibration::new(z.clone(), position.clone()).is_err() {
+        return distance;
+    }
+    model::AxisCalibration {
+        method: format!(
+            "the {} demonstrated style groups' mean z at even positions, and between them {}",
+            means.len(),
+            distance.method
+        ),
+        z,
+        position,
+    }
+}
+
 /// Sweeps `runner`'s checkpoint (a z-conditioned one).
 pub fn sweep(
     runner: &mut model::PolicyRunner,
@@ -258,7 +332,8 @@ pub fn sweep(
     }
     let positions: Vec<f64> = points.iter().map(|p| p.position).collect();
     let shape = map_shape(&positions, &points.iter().map(|p| p.achieved_style).collect::<Vec<_>>());
-    let calibration = calibration_from(&points, &format!("an even {n}-point z grid"));
+    let calibration =
+        with_style_knots(calibration_from(&points, &format!("an even {n}-point z grid")), &runner.meta.latents);
     let (calibrated_points, calibrated_shape) = if opts.check_calibration {
         let c = reason::Calibration::new(calibration.z.clone(), calibration.position.clone())
             .map_err(|e| EvalError::Invalid(e.to_string()))?;
@@ -275,7 +350,7 @@ pub fn sweep(
         (None, None)
     };
     Ok(Sweep {
-        task: runner.meta.config.task.clone(),
+        task: crate::scene_task(runner.meta.config.task)?,
         style_unit: runner.meta.config.style_unit.clone(),
         seed: opts.seed,
         z_min,
@@ -341,7 +416,7 @@ pub fn describe_shape(m: &MapShape) -> String {
 /// `latents.json` (both written atomically; `latents.json` last, so a checkpoint never has a
 /// calibration without the sweep it came from).
 pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
-    use model::checkpoint::{read_json, write_json, LATENTS_FILE, SWEEP_FILE};
+    use model::{read_json, write_json, LATENTS_FILE, SWEEP_FILE};
     let mut latents: model::Latents = read_json(&dir.join(LATENTS_FILE))?;
     if latents.z_min != sweep.z_min || latents.z_max != sweep.z_max {
         return Err(EvalError::Unsupported(format!(
@@ -361,11 +436,11 @@ pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
 
 /// The checkpoint's `sweep.json`, if it has one.
 pub fn load(dir: &std::path::Path) -> Result<Option<Sweep>, EvalError> {
-    let p = dir.join(model::checkpoint::SWEEP_FILE);
+    let p = dir.join(model::SWEEP_FILE);
     if !p.is_file() {
         return Ok(None);
     }
-    Ok(Some(model::checkpoint::read_json(&p)?))
+    Ok(Some(model::read_json(&p)?))
 }
 
 #[cfg(test)]
@@ -417,5 +492,72 @@ mod tests {
         // No difference anywhere: the linear map.
         let flat = calibration_from(&pts(&[0.0, 0.0, 0.0]), "test");
         assert_eq!(flat.position, vec![0.0, 0.5, 1.0]);
+    }
+
+    /// Latents with demonstrations at `groups` (style value, the z of each demonstration).
+    fn latents(groups: &[(f64, &[f64])]) -> model::Latents {
+        let mut demos = Vec::new();
+        let mut styles = Vec::new();
+        for (value, zs) in groups {
+            let label = format!("style {value}");
+            for &z in *zs {
+                demos.push(model::DemoLatent {
+                    episode: demos.len(),
+                    style_value: *value,
+                    style_label: label.clone(),
+                    z: vec![z],
+                });
+            }
+            styles.push(model::StyleLatent {
+                style_value: *value,
+                style_label: label,
+                mean_z: vec![zs.iter().sum::<f64>() / zs.len() as f64],
+            });
+        }
+        let all: Vec<f64> = demos.iter().map(|d| d.z[0]).collect();
+        let (lo, hi) =
+            (all.iter().copied().fold(f64::INFINITY, f64::min), all.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        model::Latents {
+            z_min: lo,
+            z_max: hi,
+            z_min_label: String::new(),
+            z_max_label: String::new(),
+            z_min_style: 0.0,
+            z_max_style: 1.0,
+            z_min_all: vec![lo],
+            z_max_all: vec![hi],
+            styles,
+            demos,
+            beta: 1.0,
+            calibration: None,
+        }
+    }
+
+    #[test]
+    fn the_demonstrated_style_groups_sit_at_even_positions_with_the_distance_between_them() {
+        // Groups at mean z 0, 3 and 4 (the middle one nearer the top end), on a 0..4 grid whose
+        // neighbour distances are 1, 1, 2, 1 (z = 0, 1, 2, 3, 4).
+        let l = latents(&[(0.0, &[-0.1, 0.1]), (0.5, &[2.9, 3.1]), (1.0, &[3.9, 4.1])]);
+        let distance = calibration_from(&pts(&[0.0, 1.0, 1.0, 2.0, 1.0]), "test");
+        let c = with_style_knots(distance, &l);
+        let r = reason::Calibration::new(c.z.clone(), c.position.clone()).unwrap();
+        assert!(c.method.starts_with("the 3 demonstrated style groups"), "{}", c.method);
+        // The axis ends at the extreme groups' means, the middle group is its middle.
+        assert_eq!((r.z_min(), r.z_max()), (0.0, 4.0));
+        assert!((r.z_at(0.5) - 3.0).abs() < 1e-12);
+        // Between the first two groups the distance calibration keeps its proportions: the
+        // distance from z 0 to 1, 2, 3 is 1, 2, 4 of 4, so z 1 and 2 are at 1/8 and 1/4.
+        assert!((r.position_of(1.0) - 0.125).abs() < 1e-12 && (r.position_of(2.0) - 0.25).abs() < 1e-12);
+        assert!(c.position.windows(2).all(|w| w[1] > w[0]) && c.z.windows(2).all(|w| w[1] > w[0]));
+
+        // Groups the encoder did not separate, two groups, or a group of one: unchanged.
+        let distance = calibration_from(&pts(&[0.0, 1.0, 1.0, 2.0, 1.0]), "test");
+        for l in [
+            latents(&[(0.0, &[0.0, 2.5]), (0.5, &[2.0, 3.0]), (1.0, &[3.9, 4.0])]),
+            latents(&[(0.0, &[0.0, 0.1]), (1.0, &[3.9, 4.0])]),
+            latents(&[(0.0, &[0.0, 0.1]), (0.5, &[2.0]), (1.0, &[3.9, 4.0])]),
+        ] {
+            assert_eq!(with_style_knots(distance.clone(), &l), distance);
+        }
     }
 }

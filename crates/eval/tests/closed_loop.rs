@@ -11,7 +11,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     let demos = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default());
     let recs = demos.generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
     let (_tmp, mut runner) = common::train_default(&recs);
-    let mut env = eval::env_for("wipe", 0.0).unwrap();
+    let mut env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
 
     let (mean, errors) = common::error_at_demonstrated_styles(&mut runner, env.as_mut());
     assert!(mean < 0.01, "mean |achieved − demonstrated| = {mean:.4} m, per style {errors:?}");
@@ -29,7 +29,7 @@ fn default_model_reproduces_demonstrated_wiping_heights_in_closed_loop() {
     use eval::experiment::CalibrationChoice;
     for choice in [CalibrationChoice::None, CalibrationChoice::Auto] {
         let (absolute, err, right) =
-            common::corpus_eval(&mut runner, env.as_mut(), reason::corpus::BUILTIN_WIPE_PROMPTS, choice);
+            common::corpus_eval(&mut runner, env.as_mut(), reason::BUILTIN_WIPE_PROMPTS, choice);
         println!(
             "{choice:?}: mean error {:.1} % of the range, relative steps right {:.0} %",
             err * 100.0,
@@ -49,7 +49,7 @@ fn a_seed_whose_firm_end_once_turned_back_is_monotone() {
     let demos = sim::WipeDemonstrator::new(sim::WipeDemoConfig::default());
     let recs = demos.generate(&sim::WipeSceneConfig::default(), 11, |_, _| {}).unwrap();
     let (_tmp, mut runner) = common::train_default_seed(&recs, 11, 1);
-    let mut env = eval::env_for("wipe", 0.0).unwrap();
+    let mut env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
     let opts = eval::sweep::SweepOptions { points: 7, seed: 0, check_calibration: false };
     let s = eval::sweep::sweep(&mut runner, env.as_mut(), &opts).unwrap();
     let styles: Vec<Option<f64>> = s.points.iter().map(|p| p.achieved_style).collect();

@@ -224,7 +224,7 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
         robot_type: "fuzz".into(),
         names: data::FeatureNames { state: state_names, tactile: tactile_names },
         keys: data::FeatureKeys::default(),
-        meta: data::TacStyleInfo { task: "wipe".into(), style_unit: "m".into(), seed: 0 },
+        meta: data::TacStyleInfo { task: Some(sim::Task::Wipe), style_unit: "m".into(), seed: 0 },
         episodes: eps,
     }
 }
@@ -266,7 +266,7 @@ impl Corpus {
         preset.model.n_layers = 1;
         preset.model.d_ff = 32;
         preset.model.gru_hidden = 8;
-        preset.train.epochs = 1;
+        preset.train.set_epochs(1);
         preset.train.batch_size = 2;
         preset.train.align_len = 8;
         let ck = tmp.path().join("ck");
@@ -278,10 +278,10 @@ impl Corpus {
             episodes: read(dir.join(data::EPISODES_PATH))?,
             data: read(dir.join(data::DATA_PATH))?,
             dataset_dir: dir,
-            config: read(ck.join(model::checkpoint::CONFIG_FILE))?,
-            normalization: read(ck.join(model::checkpoint::NORMALIZATION_FILE))?,
-            latents: read(ck.join(model::checkpoint::LATENTS_FILE))?,
-            safetensors: read(ck.join(model::checkpoint::MODEL_FILE))?,
+            config: read(ck.join(model::CONFIG_FILE))?,
+            normalization: read(ck.join(model::NORMALIZATION_FILE))?,
+            latents: read(ck.join(model::LATENTS_FILE))?,
+            safetensors: read(ck.join(model::MODEL_FILE))?,
             checkpoint_dir: ck,
             _tmp: tmp,
         })
@@ -405,7 +405,7 @@ pub fn targets(corpus: &Corpus) -> Vec<Target> {
     out.push(Target {
         name: "safetensors-header",
         seeds: vec![corpus.safetensors.clone()],
-        run: Box::new(|b| drop(model::checkpoint::check_safetensors_bytes(b))),
+        run: Box::new(|b| drop(model::check_safetensors_bytes(b))),
     });
     out.push(Target {
         name: "preset-toml",
@@ -453,7 +453,7 @@ pub fn targets(corpus: &Corpus) -> Vec<Target> {
             let Ok(text) = std::str::from_utf8(b) else { return };
             let Ok(ctx) = reason::StyleContext::new("wipe", -1.0, 1.0, "firm", "light") else { return };
             let ctx = ctx.with_previous(Some(0.2));
-            if let Ok(d) = reason::openai::parse_response(text, &ctx) {
+            if let Ok(d) = reason::parse_response(text, &ctx) {
                 let d = ctx.validate(d);
                 assert!(d.z.is_finite() && d.z >= -1.0 && d.z <= 1.0, "a validated z out of range: {}", d.z);
             }

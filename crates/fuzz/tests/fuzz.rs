@@ -9,7 +9,7 @@ fn every_reader_survives_mutated_input() {
         .expect("the seed dataset reads");
     model::CheckpointMeta::parse(&corpus.checkpoint_dir, &corpus.config, &corpus.normalization, &corpus.latents)
         .expect("the seed checkpoint reads");
-    model::checkpoint::check_safetensors_bytes(&corpus.safetensors).expect("the seed weights are well framed");
+    model::check_safetensors_bytes(&corpus.safetensors).expect("the seed weights are well framed");
     let seconds: f64 = std::env::var("TACSTYLE_FUZZ_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(3.0);
     let crashes = std::env::temp_dir().join(format!("tacstyle-fuzz-crashes-{}", std::process::id()));
     let mut found = Vec::new();

@@ -36,7 +36,9 @@ pub struct CheckpointConfig {
     /// action scale, since our actions are divided by their per-dimension std).
     #[serde(default = "one")]
     pub bc_scale: f64,
-    pub task: String,
+    /// The simulated task the policy acts in; `unknown` (none) for frames from elsewhere.
+    #[serde(with = "base::optional_task")]
+    pub task: Option<base::Task>,
     pub style_unit: String,
     pub state_dim: usize,
     pub tactile_dim: usize,
@@ -130,7 +132,8 @@ pub struct Latents {
 pub struct AxisCalibration {
     /// How it was measured (e.g. "trajectory distance along an 11-point z sweep").
     pub method: String,
-    /// Strictly increasing, from z_min to z_max.
+    /// Strictly increasing, within [z_min, z_max] (from one end to the other, or from the
+    /// extreme styles' mean z when the demonstrated style groups are knots).
     pub z: Vec<f64>,
     /// Strictly increasing, from 0 to 1.
     pub position: Vec<f64>,

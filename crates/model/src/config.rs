@@ -65,6 +65,10 @@ impl Method {
 #[serde(deny_unknown_fields)]
 pub struct TrainConfig {
     pub epochs: usize,
+    /// The least number of optimizer steps: a dataset with fewer demonstrations trains for more
+    /// epochs (see [`TrainConfig::epochs_for`]). `None`: exactly `epochs`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_steps: Option<usize>,
     pub batch_size: usize,
     pub lr: f64,
     /// `constant`, or `cosine`: from `lr` down to `lr_min` over the run.
@@ -93,6 +97,22 @@ pub enum LrSchedule {
 }
 
 impl TrainConfig {
+    /// Epochs for a dataset of `episodes` demonstrations: `epochs`, or more when that gives fewer
+    /// than `min_steps` optimizer steps (one step per batch of `batch_size`).
+    pub fn epochs_for(&self, episodes: usize) -> usize {
+        let batches = episodes.div_ceil(self.batch_size.max(1)).max(1);
+        match self.min_steps {
+            Some(steps) => self.epochs.max(steps.div_ceil(batches)),
+            None => self.epochs,
+        }
+    }
+
+    /// Train for exactly `epochs` epochs (no `min_steps`).
+    pub fn set_epochs(&mut self, epochs: usize) {
+        self.epochs = epochs;
+        self.min_steps = None;
+    }
+
     /// Learning rate of epoch `epoch` (0-based).
     pub fn lr_at(&self, epoch: usize) -> f64 {
         match self.lr_schedule {
@@ -165,6 +185,7 @@ impl Preset {
         check(m.style_dim <= 4096 && m.image_dim <= 65536, "style_dim ≤ 4096 and image_dim ≤ 65536")?;
         check(m.stride <= 1024 && m.pad_len <= 4096 && m.end_pad <= 4096, "stride ≤ 1024, pad_len and end_pad ≤ 4096")?;
         check(t.epochs <= 1_000_000 && t.batch_size <= 100_000, "epochs ≤ 10⁶ and batch_size ≤ 10⁵")?;
+        check(t.min_steps.is_none_or(|s| s <= 100_000_000), "min_steps ≤ 10⁸")?;
         check(t.align_len <= 100_000, "align_len ≤ 10⁵")?;
         check(
             t.state_noise.is_finite() && t.state_noise >= 0.0 && t.tactile_noise.is_finite() && t.tactile_noise >= 0.0,
@@ -187,5 +208,23 @@ mod tests {
         assert_eq!((r.train.lr, r.train.lambda_prop), (1e-4, 0.1));
         Preset::load("default").unwrap();
         assert!(Preset::load("nonexistent.toml").is_err());
+    }
+
+    #[test]
+    fn a_smaller_dataset_trains_more_epochs_for_the_same_number_of_steps() {
+        let mut t = Preset::load("default").unwrap().train;
+        t.epochs = 150;
+        t.batch_size = 5;
+        t.min_steps = Some(900);
+        // 30 demonstrations: 6 batches an epoch, 150 epochs are 900 steps already.
+        assert_eq!(t.epochs_for(30), 150);
+        // 15 demonstrations (fold): 3 batches an epoch, 300 epochs; 14 rounds up the same way.
+        assert_eq!(t.epochs_for(15), 300);
+        assert_eq!(t.epochs_for(14), 300);
+        // More demonstrations never train fewer epochs than asked.
+        assert_eq!(t.epochs_for(1000), 150);
+        assert_eq!(t.epochs_for(0), 900);
+        t.set_epochs(3);
+        assert_eq!(t.epochs_for(15), 3);
     }
 }

@@ -5,21 +5,29 @@
 //! is a caller looping `Env::step(PolicyRunner::act(obs))`.
 
 pub mod bench;
-pub mod checkpoint;
-pub mod config;
+mod checkpoint;
+mod config;
 mod error;
 pub mod fused;
-pub mod infer;
-pub mod kernel;
-pub mod net;
-pub mod prep;
+mod infer;
+mod kernel;
+mod net;
+mod prep;
 mod rows;
-pub mod train;
+mod train;
 
-pub use checkpoint::{AxisCalibration, CheckpointConfig, CheckpointMeta, LabelledStyle, Latents, TextConditioning};
-pub use config::{Method, ModelConfig, Preset, TrainConfig};
+pub use checkpoint::{
+    check_safetensors_bytes, read_json, write_json, AxisCalibration, CheckpointConfig, CheckpointMeta, DemoLatent,
+    LabelledStyle, Latents, Snapshot, StyleLatent, TextConditioning, TrainingState, CONFIG_FILE, LATENTS_FILE,
+    MODEL_FILE, NORMALIZATION_FILE, STATE_FILE, SWEEP_FILE,
+};
+pub use config::{LrSchedule, Method, ModelConfig, Preset, TrainConfig};
 pub use error::ModelError;
 pub use infer::{Policy, PolicyRunner, PolicySession};
 pub use kernel::{KvCache, PolicyKernel, WeightPrecision};
+pub use net::{block_causal_mask, block_causal_mask_k, Block, InputMlp, TacStyleNet};
 pub use prep::{Normalization, Prepared};
-pub use train::{train, EpochLog, TextTraining, TrainOptions, TrainSummary};
+pub use train::{
+    init_network, losses, prepare_output, train, Batch, EpochLog, TextTraining, TrainOptions, TrainSummary,
+    STATE_FLOOR, TACTILE_FLOOR,
+};

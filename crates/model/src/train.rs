@@ -260,6 +260,8 @@ pub fn train(
             preset.model.image_dim
         )));
     }
+    // The epochs this dataset gets (`min_steps`); the checkpoint records them.
+    preset.train.epochs = preset.train.epochs_for(dataset.episodes.len());
     let preset = &preset;
     let norm = Normalization::fit(&dataset.episodes, STATE_FLOOR, TACTILE_FLOOR)?;
     // λ is given in the paper's units; our BC term is on actions divided by their std.
@@ -274,7 +276,7 @@ pub fn train(
         lambda_prop: lambda_paper,
         lambda_prop_internal: lambda,
         bc_scale: norm.bc_scale(),
-        task: dataset.meta.task.clone(),
+        task: dataset.meta.task,
         style_unit: dataset.meta.style_unit.clone(),
         state_dim: prep.state_dim,
         tactile_dim: prep.tactile_dim,

@@ -3,8 +3,8 @@
 
 use burn::tensor::activation::{gelu, softmax};
 use burn::tensor::{Device, Tensor, TensorData};
+use model::block_causal_mask;
 use model::fused;
-use model::net::block_causal_mask;
 
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
     t.into_data().try_to_vec::<f32>().unwrap()

@@ -6,7 +6,7 @@ mod common;
 
 use burn::tensor::{Device, Tensor};
 use common::{net_values, tiny};
-use model::net::block_causal_mask;
+use model::block_causal_mask;
 
 #[test]
 fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
@@ -16,8 +16,8 @@ fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
     let plain = tiny(1);
     let mut with_images = tiny(1);
     with_images.model.image_dim = 4;
-    let a = model::train::init_network(&plain, 7, 3, 11, &device);
-    let b = model::train::init_network(&with_images, 7, 3, 11, &device);
+    let a = model::init_network(&plain, 7, 3, 11, &device);
+    let b = model::init_network(&with_images, 7, 3, 11, &device);
     // Absent: two tokens per step, and not a single extra (or different) parameter.
     assert_eq!(a.tokens_per_step(), 2);
     assert_eq!(b.tokens_per_step(), 3);
@@ -35,7 +35,7 @@ fn the_image_slot_costs_nothing_when_absent_and_is_used_when_present() {
     let tactile = Tensor::<3>::random([1, l, 3], Distribution::Normal(0.0, 1.0), &device);
     let images = Tensor::<3>::random([1, l, 4], Distribution::Normal(0.0, 1.0), &device);
     let z = Tensor::<2>::from_data(TensorData::new(vec![0.3f32], [1, 1]), &device);
-    let mask = model::net::block_causal_mask_k(l, 3, &device);
+    let mask = model::block_causal_mask_k(l, 3, &device);
     let full = b.forward_with_images(states.clone(), tactile.clone(), Some(images.clone()), z.clone(), &mask);
     let full = full.into_data().try_to_vec::<f32>().unwrap();
     let kernel = model::PolicyKernel::new(&b).unwrap();

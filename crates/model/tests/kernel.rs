@@ -5,7 +5,7 @@
 mod common;
 
 use burn::tensor::{Device, Distribution, Tensor, TensorData};
-use model::net::block_causal_mask;
+use model::block_causal_mask;
 use model::PolicyKernel;
 
 fn rows(t: Tensor<3>) -> Vec<f32> {
@@ -24,7 +24,7 @@ fn every_incremental_step_equals_the_full_pass_on_an_odd_shaped_network() {
     preset.model.n_layers = 3;
     preset.model.d_ff = 72;
     let (ds, dt, l) = (7, 3, 12);
-    let net = model::train::init_network(&preset, ds, dt, 5, &device);
+    let net = model::init_network(&preset, ds, dt, 5, &device);
     let kernel = PolicyKernel::new(&net).unwrap();
     let states = Tensor::<3>::random([1, l, ds], Distribution::Normal(0.0, 1.0), &device);
     let tactile = Tensor::<3>::random([1, l, dt], Distribution::Normal(0.0, 1.0), &device);
@@ -61,7 +61,7 @@ fn every_incremental_step_equals_the_full_pass_on_an_odd_shaped_network() {
     // A cache belongs to the kernel that started it.
     let mut wider = preset.clone();
     wider.model.d_model = 48;
-    let other = PolicyKernel::new(&model::train::init_network(&wider, ds, dt, 5, &device)).unwrap();
+    let other = PolicyKernel::new(&model::init_network(&wider, ds, dt, 5, &device)).unwrap();
     assert!(matches!(other.step(&mut cache, &[0.0; 7], &[0.0; 3], None), Err(model::ModelError::Checkpoint(_))));
 }
 
@@ -71,8 +71,8 @@ fn a_policy_without_tactile_readings_has_one_token_per_step_and_the_kernel_still
     let device = Device::default();
     let preset = common::tiny(1);
     let (ds, l) = (7, 9);
-    let net = model::train::init_network(&preset, ds, 0, 5, &device);
-    let with = model::train::init_network(&preset, ds, 3, 5, &device);
+    let net = model::init_network(&preset, ds, 0, 5, &device);
+    let with = model::init_network(&preset, ds, 3, 5, &device);
     assert_eq!((net.tokens_per_step(), with.tokens_per_step()), (1, 2));
     use burn::module::Module;
     assert!(net.num_params() < with.num_params(), "no tactile encoder");
@@ -81,7 +81,7 @@ fn a_policy_without_tactile_readings_has_one_token_per_step_and_the_kernel_still
     let states = Tensor::<3>::random([1, l, ds], Distribution::Normal(0.0, 1.0), &device);
     let none = Tensor::<3>::from_data(TensorData::new(Vec::<f32>::new(), [1, l, 0]), &device);
     let zt = Tensor::<2>::from_data(TensorData::new(vec![0.3f32], [1, 1]), &device);
-    let mask = model::net::block_causal_mask_k(l, 1, &device);
+    let mask = model::block_causal_mask_k(l, 1, &device);
     let full = rows(net.forward(states.clone(), none, zt, &mask));
     let sv = rows(states);
     let mut cache = kernel.start(&[0.3]).unwrap();

@@ -10,8 +10,8 @@ use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
 use common::{net_values, tiny};
-use model::net::{block_causal_mask, TacStyleNet};
-use model::train::{losses, STATE_FLOOR, TACTILE_FLOOR};
+use model::{block_causal_mask, TacStyleNet};
+use model::{losses, STATE_FLOOR, TACTILE_FLOOR};
 use model::{Method, Normalization, PolicyRunner, Prepared, Preset, TrainOptions};
 
 /// A small wiping dataset (2 heights × 3 demonstrations), written once per test binary. Also

@@ -116,14 +116,15 @@ impl StyleContext {
         })
     }
 
-    /// Reason on a calibrated axis: `calibration` must span this context's range (its ends are
-    /// the range's ends within 1e-9 of the width). Call before `with_previous`.
+    /// Reason on a calibrated axis: `calibration` must lie within this context's range (within
+    /// 1e-9 of the width); its ends are where the axis's two ends take the policy (a calibration
+    /// may end short of the range, at the extreme styles' typical z). Call before `with_previous`.
     pub fn with_calibration(mut self, calibration: Option<Calibration>) -> Result<Self, ReasonError> {
         if let Some(c) = &calibration {
             let tol = 1e-9 * self.range();
-            if (c.z_min() - self.z_min).abs() > tol || (c.z_max() - self.z_max).abs() > tol {
+            if c.z_min() < self.z_min - tol || c.z_max() > self.z_max + tol {
                 return Err(ReasonError::Context(format!(
-                    "the calibration spans [{}, {}], the latent range is [{}, {}]",
+                    "the calibration spans [{}, {}], outside the latent range [{}, {}]",
                     c.z_min(),
                     c.z_max(),
                     self.z_min,
@@ -257,5 +258,30 @@ impl Conversation {
     /// The policy's z now (the previous decision's, or the middle of the axis).
     pub fn current_z(&self) -> f64 {
         self.context.to_policy(self.context.current())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_calibration_must_lie_within_the_range_and_its_ends_are_where_the_axis_ends() {
+        let ctx = || StyleContext::new("wipe", -1.0, 1.0, "light", "firm").unwrap();
+        // Past either end of the latent range (a damaged or foreign latents.json): refused.
+        for (z0, z1) in [(-1.5, 1.0), (-1.0, 1.2)] {
+            let c = Calibration::new(vec![z0, 0.0, z1], vec![0.0, 0.5, 1.0]).unwrap();
+            let err = ctx().with_calibration(Some(c)).unwrap_err().to_string();
+            assert!(err.contains("outside the latent range"), "{err}");
+        }
+        // Ending short of the range (the extreme styles' mean z): the axis's ends map there, and a
+        // previous z beyond them sits at the end of the axis.
+        let c = Calibration::new(vec![-0.8, 0.2, 0.6], vec![0.0, 0.5, 1.0]).unwrap();
+        let ctx = ctx().with_calibration(Some(c)).unwrap();
+        assert_eq!(ctx.to_policy(ctx.z_min), -0.8);
+        assert_eq!(ctx.to_policy(ctx.z_max), 0.6);
+        assert!((ctx.to_policy(0.0) - 0.2).abs() < 1e-12, "the middle of the axis is the middle knot");
+        assert_eq!(ctx.to_axis(-1.0), ctx.z_min);
+        assert_eq!(ctx.with_previous(Some(0.9)).z_prev, Some(1.0));
     }
 }

@@ -8,18 +8,21 @@
 //! chat-completions server, JSON-schema output, safe fallback on every failure). [`corpus`]
 //! reads the prompt corpus and preference labels in its `prompts/` folder.
 
-pub mod builtin;
-pub mod calibration;
-pub mod context;
-pub mod corpus;
+mod builtin;
+mod calibration;
+mod context;
+mod corpus;
 mod error;
-pub mod lexicon;
-pub mod openai;
+mod lexicon;
+mod openai;
 
 pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;
 pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
-pub use corpus::{task_description, AbsolutePrompt, Labels, PromptLine, RelativePrompt};
+pub use corpus::{
+    builtin_prompts, parse_prompts, read_prompts, task_description, AbsolutePrompt, Direction, LabelLine, Labels,
+    PromptLine, RelativePrompt, Start, BUILTIN_FOLD_PROMPTS, BUILTIN_WIPE_PROMPTS,
+};
 pub use error::ReasonError;
-pub use lexicon::Lexicon;
-pub use openai::{OpenAiConfig, OpenAiReasoner};
+pub use lexicon::{Form, Lexicon, PartOfSpeech, Pole, Related};
+pub use openai::{parse_response, OpenAiConfig, OpenAiReasoner, MAX_ANSWER_BYTES};

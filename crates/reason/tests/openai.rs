@@ -354,7 +354,7 @@ fn retry_after_is_honoured_and_oversized_answers_are_not_fetched_again() {
     assert_eq!(server.requests().len(), 1);
 
     // An answer over the size limit: one download, then the fallback.
-    let huge = completion(&"y".repeat(reason::openai::MAX_ANSWER_BYTES as usize + 10));
+    let huge = completion(&"y".repeat(reason::MAX_ANSWER_BYTES as usize + 10));
     let server = Server::start(vec![reply(200, huge)]);
     let d = client(&server, 20_000, 3).decide(&ctx(), "x");
     assert_fallback(&d, "larger");

@@ -37,31 +37,98 @@ function extent(values, pad) {
   return [lo - p, hi + p];
 }
 
-function normal(tactile) {
-  if (!tactile.length) return 0;
-  if (state.hello && state.hello.task === "fold") return tactile.reduce((a, b) => a + b, 0) / tactile.length;
-  return tactile[0];
+
+// The table top at canvas height y, and what lies below it.
+function drawTable(c, g, y) {
+  g.fillStyle = "#c9b79c";
+  g.fillRect(0, y, c.width, c.height - y);
+  g.fillStyle = "#555";
+  g.fillText("table", 6, y + 14);
 }
 
-// Side view: x (along the sweep) against height; the table for the wiping task; the grasp path,
-// red where the pad or the taxels feel a force.
-function drawSide(frames) {
+// The scene from the side, to scale: across the task's side axis (wiping: x, along the sweep;
+// folding: y, robot to partner) against height. The table, the arm from its base to the grasp
+// (joints as dots), the cloth's edges (red where it touches: the pad or taxels feel a force), the
+// partner's hand, and the grasp path so far.
+function drawScene(frames) {
   const [c, g] = canvas("side");
+  c.dataset.arm = "0"; c.dataset.cloth = "0"; c.dataset.partners = "0"; c.dataset.frames = "0";
   if (!frames.length) return;
-  const xs = frames.map((f) => f.grasp[0]), zs = frames.map((f) => f.grasp[2]);
+  const a = state.hello.side_axis || 0, axisName = a === 1 ? "y" : "x";
+  const last = frames[frames.length - 1];
+  const arm = last.arm || [], cloth = last.cloth || [], partners = last.partners || [];
+  const edges = state.hello.cloth_edges || [];
+  const table = state.hello.table_top;
+  // Extents over what is drawn in the first and the latest frame, one scale for both axes.
+  const pts = [frames[0], last].flatMap((f) => [f.grasp].concat(f.arm || [], f.cloth || [], f.partners || []));
+  const hs = pts.map((p) => p[a]), vs = pts.map((p) => p[2]).concat(table != null ? [table] : []);
+  let [h0, h1] = extent(hs, 0.08), [v0, v1] = extent(vs, 0.08);
+  const left = 40, right = c.width - 10, top = 10, bottom = c.height - 25;
+  const mpp = Math.max((h1 - h0) / (right - left), (v1 - v0) / (bottom - top));
+  const hc = (h0 + h1) / 2, vc = (v0 + v1) / 2, xc = (left + right) / 2, yc = (top + bottom) / 2;
+  const H = (h) => xc + (h - hc) / mpp, V = (v) => yc - (v - vc) / mpp;
+  if (table != null) drawTable(c, g, V(table));
+  // Grasp path so far.
+  g.lineWidth = 1;
+  g.strokeStyle = "#9ab";
+  g.beginPath();
+  frames.forEach((f, i) => { if (i === 0) g.moveTo(H(f.grasp[a]), V(f.grasp[2])); else g.lineTo(H(f.grasp[a]), V(f.grasp[2])); });
+  g.stroke();
+  // Cloth.
+  // Contact with the table shows on the wiping cloth; the folding cloth is always gripped.
+  const touching = table != null && last.normal > 0.02;
+  g.strokeStyle = touching ? "#d62728" : "#6a8d73";
+  g.lineWidth = 1;
+  g.beginPath();
+  for (const [i, j] of edges) {
+    if (!cloth[i] || !cloth[j]) continue;
+    g.moveTo(H(cloth[i][a]), V(cloth[i][2]));
+    g.lineTo(H(cloth[j][a]), V(cloth[j][2]));
+  }
+  g.stroke();
+  g.fillStyle = g.strokeStyle;
+  for (const p of cloth) g.fillRect(H(p[a]) - 1, V(p[2]) - 1, 2, 2);
+  // Arm.
+  g.strokeStyle = "#3d4b55";
+  g.lineWidth = 5;
+  g.lineCap = "round";
+  g.beginPath();
+  arm.forEach((p, i) => { if (i === 0) g.moveTo(H(p[a]), V(p[2])); else g.lineTo(H(p[a]), V(p[2])); });
+  g.stroke();
+  g.lineCap = "butt";
+  g.fillStyle = "#f2a541";
+  for (const p of arm.slice(0, -1)) { g.beginPath(); g.arc(H(p[a]), V(p[2]), 3.5, 0, 2 * Math.PI); g.fill(); }
+  // The grasp and the partner's hand.
+  g.fillStyle = "#222";
+  g.beginPath();
+  g.arc(H(last.grasp[a]), V(last.grasp[2]), 5, 0, 2 * Math.PI);
+  g.fill();
+  g.fillStyle = "#7b2cbf";
+  for (const p of partners) {
+    g.beginPath(); g.arc(H(p[a]), V(p[2]), 6, 0, 2 * Math.PI); g.fill();
+    g.fillText("partner", H(p[a]) + 8, V(p[2]) - 6);
+  }
+  g.fillStyle = "#222";
+  g.fillText(`side view along ${axisName}, to scale; grasp ${axisName} ${last.grasp[a].toFixed(3)} m, z ${last.grasp[2].toFixed(3)} m; ${table != null ? (touching ? "cloth on the table (red)" : "cloth off the table") : "purple: the partner's hand"}`, 40, c.height - 6);
+  c.dataset.arm = String(arm.length); c.dataset.cloth = String(cloth.length); c.dataset.partners = String(partners.length);
+  c.dataset.frames = String(frames.length);
+}
+
+// Close-up of the grasp path: the side axis against height, the table for the wiping task; red
+// where the pad or the taxels feel a force.
+function drawPath(frames) {
+  const [c, g] = canvas("path");
+  if (!frames.length) return;
+  const a = state.hello.side_axis || 0;
+  const xs = frames.map((f) => f.grasp[a]), zs = frames.map((f) => f.grasp[2]);
   const table = state.hello.table_top;
   const [x0, x1] = extent(xs, 0.1);
   const [z0, z1] = extent(table != null ? zs.concat([table]) : zs, 0.1);
   const X = scale(x0, x1, 40, c.width - 10), Z = scale(z0, z1, c.height - 25, 10);
-  if (table != null) {
-    g.fillStyle = "#c9b79c";
-    g.fillRect(0, Z(table), c.width, c.height - Z(table));
-    g.fillStyle = "#555";
-    g.fillText("table", 6, Z(table) + 14);
-  }
+  if (table != null) drawTable(c, g, Z(table));
   g.lineWidth = 2;
   for (let i = 1; i < frames.length; i++) {
-    const touching = normal(frames[i].tactile) > 0.02;
+    const touching = frames[i].normal > 0.02;
     g.strokeStyle = touching ? "#d62728" : "#1f77b4";
     g.beginPath();
     g.moveTo(X(xs[i - 1]), Z(zs[i - 1]));
@@ -71,12 +138,13 @@ function drawSide(frames) {
   const last = frames[frames.length - 1];
   g.fillStyle = "#222";
   g.beginPath();
-  g.arc(X(last.grasp[0]), Z(last.grasp[2]), 5, 0, 2 * Math.PI);
+  g.arc(X(last.grasp[a]), Z(last.grasp[2]), 5, 0, 2 * Math.PI);
   g.fill();
-  g.fillText(`grasp x ${last.grasp[0].toFixed(3)} m, z ${last.grasp[2].toFixed(3)} m (blue: free, red: touching)`, 40, c.height - 6);
+  const n = a === 1 ? "y" : "x";
+  g.fillText(`grasp ${n} ${last.grasp[a].toFixed(3)} m, z ${last.grasp[2].toFixed(3)} m (blue: free, red: touching)`, 40, c.height - 6);
 }
 
-// Touch over time: a line per channel (wipe), or the taxels as a heat map (fold).
+// Touch over time: a line per channel, or a grid of taxels as a heat map (one row per taxel).
 function drawTactile(frames) {
   const [c, g] = canvas("tactile");
   c.dataset.points = "0";
@@ -84,7 +152,7 @@ function drawTactile(frames) {
   const names = state.hello.tactile_names || [];
   const dims = frames[0].tactile.length;
   let points = 0;
-  if (state.hello.task === "fold" && dims > 3) {
+  if (state.hello.tactile_grid) {
     const all = frames.flatMap((f) => f.tactile);
     const [lo, hi] = extent(all, 0);
     const w = (c.width - 40) / frames.length, h = (c.height - 30) / dims;
@@ -229,7 +297,7 @@ function render(frames) {
   renderTurns();
   drawAxis();
   drawStyles();
-  if (frames) { drawSide(frames); drawTactile(frames); }
+  if (frames) { drawScene(frames); drawPath(frames); drawTactile(frames); }
 }
 
 // Plays a rollout's frames back at the control rate.
@@ -238,7 +306,8 @@ function play(turn) {
   const fps = (state.hello && state.hello.fps) || 20;
   let n = 1;
   state.playing = setInterval(() => {
-    drawSide(turn.frames.slice(0, n));
+    drawScene(turn.frames.slice(0, n));
+    drawPath(turn.frames.slice(0, n));
     drawTactile(turn.frames.slice(0, n));
     if (n >= turn.frames.length) { clearInterval(state.playing); state.playing = null; }
     n++;
@@ -324,5 +393,6 @@ $("download").addEventListener("click", () => {
   a.href = URL.createObjectURL(blob);
   a.download = "tacstyle-session.jsonl";
   a.click();
-  URL.revokeObjectURL(a.href);
+  // Revoked once the browser has started the download, not before.
+  setTimeout(() => URL.revokeObjectURL(a.href), 10000);
 });

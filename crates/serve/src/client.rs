@@ -40,7 +40,7 @@ pub struct Reply {
 /// let mut policy = serve::RemotePolicy::connect("ws://127.0.0.1:8000", None)?;
 /// let first = policy.step(&state, &tactile, vec![("reset", true.into()), ("prompt", "wipe firmly".into())])?;
 /// let next = policy.step(&state, &tactile, vec![])?; // next.actions: joint targets
-/// let mut env = eval::env_for("wipe", 0.0)?; // or a whole rollout through it:
+/// let mut env = eval::env_for(sim::Task::Wipe, 0.0)?; // or a whole rollout through it:
 /// let result = eval::rollout(&mut policy, env.as_mut(), &[0.1], 0, false)?;
 /// # let _ = (first, next, result);
 /// # Ok(())

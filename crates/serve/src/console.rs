@@ -47,17 +47,14 @@ pub fn run<S: Read + Write>(
     let (mut prompts, mut errors) = (0u64, 0u64);
     let meta = &shared.policy.meta;
     let c = &meta.config;
-    let mut env = match eval::env_for(&c.task, 0.0) {
+    let mut env = match eval::env_for(c.task, 0.0) {
         Ok(env) => env,
         Err(e) => {
-            let _ = error(
-                ws,
-                &format!("the console rolls the policy out in a simulated scene, and task '{}' has none: {e}", c.task),
-            );
+            let _ = error(ws, &format!("the console rolls the policy out in a simulated scene: {e}"));
             return (0, 1, "no scene for the task".into());
         }
     };
-    let table_top = (c.task == "wipe").then_some(sim::TABLE_TOP);
+    let task = env.task();
     let ctx = &shared.context;
     let styles: Vec<f64> = meta.latents.styles.iter().map(|s| s.style_value).collect();
     let style_range = [
@@ -66,7 +63,7 @@ pub fn run<S: Read + Write>(
     ];
     let hello = serde_json::json!({
         "type": "hello",
-        "task": c.task,
+        "task": base::task_name(c.task),
         "checkpoint": meta.dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
         "style_unit": c.style_unit,
         "style_range": style_range.iter().all(|v| v.is_finite()).then_some(style_range),
@@ -77,7 +74,10 @@ pub fn run<S: Read + Write>(
         "tactile_names": env.tactile_names(),
         "fps": c.fps,
         "rollout_steps": c.rollout_steps,
-        "table_top": table_top,
+        "table_top": env.table_top(),
+        "tactile_grid": env.tactile_grid(),
+        "side_axis": env.side_axis(),
+        "cloth_edges": env.cloth_edges(),
         "reasoner": match &shared.text {
             Some(e) => format!("no reasoner, text encoder {}", e.name()),
             None => shared.reasoner.name(),
@@ -148,8 +148,18 @@ pub fn run<S: Read + Write>(
             return (prompts, errors, "page gone".into());
         }
         let seed = turn;
-        let mut watch = |f: &eval::Frame| -> Result<(), eval::EvalError> {
-            let m = serde_json::json!({"type": "frame", "turn": turn, "t": f.t, "grasp": f.grasp_pos, "tactile": f.tactile});
+        let mut watch = |f: &eval::Frame, view: &sim::SceneView| -> Result<(), eval::EvalError> {
+            let m = serde_json::json!({
+                "type": "frame",
+                "turn": turn,
+                "t": f.t,
+                "grasp": f.grasp_pos,
+                "tactile": f.tactile,
+                "normal": task.frame_normal(&f.tactile),
+                "arm": points(&view.arm),
+                "cloth": points(&view.cloth),
+                "partners": points(&view.partners),
+            });
             send(ws, &m).map_err(eval::EvalError::Invalid)
         };
         let result = eval::rollout_watched(&mut controller, env.as_mut(), &style_input, seed, false, &mut watch);
@@ -176,4 +186,9 @@ pub fn run<S: Read + Write>(
         }
         turn += 1;
     }
+}
+
+/// Positions for drawing, to 0.1 mm (a frame of the folding cloth stays under 2 kB).
+fn points(p: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    p.iter().map(|v| v.map(|x| (x * 1e4).round() / 1e4)).collect()
 }

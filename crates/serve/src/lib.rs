@@ -6,10 +6,10 @@
 //! can carry code: msgpack only, no pickle.
 
 pub mod bench;
-pub mod client;
-pub mod console;
-pub mod server;
-pub mod session;
+mod client;
+mod console;
+mod server;
+mod session;
 pub mod wire;
 
 use std::path::Path;
@@ -19,7 +19,7 @@ pub use client::{ClientError, RemotePolicy, Reply};
 /// The msgpack value type requests and replies are made of.
 pub use rmpv::Value;
 pub use server::{ServeError, ServeOptions, Server};
-pub use session::{Request, Session, Shared};
+pub use session::{Request, Session, Shared, MAX_PROMPT_CHARS};
 
 /// Everything a server shares, built from a checkpoint: the weights at `precision`, the style
 /// axis (with `labels` and the calibration choice, as `ask` builds it), the reasoner, the safety
@@ -48,8 +48,8 @@ pub fn shared_from_checkpoint(
         (None, _) => None,
     };
     let context = eval::experiment::style_context(meta, labels, calibration).map_err(|e| e.to_string())?;
-    let (limits, control_dt) = match eval::env_for(&meta.config.task, 0.0) {
-        Ok(env) => match env.task().name() == meta.config.task && env.limits().dim() == meta.config.state_dim {
+    let (limits, control_dt) = match eval::env_for(meta.config.task, 0.0) {
+        Ok(env) => match Some(env.task()) == meta.config.task && env.limits().dim() == meta.config.state_dim {
             true => (Some((env.task(), env.limits().clone())), env.control_dt()),
             false => (None, 1.0 / meta.config.fps.max(1) as f64),
         },

@@ -82,7 +82,7 @@ impl Shared {
             "version": env!("CARGO_PKG_VERSION"),
             "protocol": "openpi websocket: binary msgpack frames, numpy arrays as __ndarray__ maps",
             "session": session,
-            "task": c.task,
+            "task": base::task_name(c.task),
             "method": c.method.name(),
             "style_unit": c.style_unit,
             "observation": observation,

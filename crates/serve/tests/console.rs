@@ -172,6 +172,57 @@ fn serve(shared: Arc<serve::Shared>) -> (String, impl Drop) {
     (url, Stop(stop, Some(thread)))
 }
 
+/// The three buttons after a conversation `shown`: download gives the session as JSON lines (one
+/// per turn, the page's prompts and decisions), replay plays the last rollout again from its first
+/// frame to its last, reset empties the conversation so the first prompt decides as it did at first.
+fn buttons(b: &mut Browser, shown: &Value, first_prompt: &str) {
+    let downloads = tempfile::tempdir().unwrap();
+    b.call(
+        "Browser.setDownloadBehavior",
+        json!({"behavior": "allow", "downloadPath": downloads.path().display().to_string()}),
+        false,
+    );
+    b.eval("document.getElementById('download').click(), true");
+    let file = downloads.path().join("tacstyle-session.jsonl");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let text = loop {
+        match std::fs::read_to_string(&file) {
+            Ok(t) if t.ends_with('\n') => break t,
+            _ => assert!(Instant::now() < deadline, "no download in {}", downloads.path().display()),
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let lines: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let turns = shown["turns"].as_array().unwrap();
+    assert_eq!(lines.len(), turns.len(), "{text}");
+    for (line, turn) in lines.iter().zip(turns) {
+        assert!(turn["text"].as_str().unwrap().contains(line["prompt"].as_str().unwrap()), "{line} vs {turn}");
+        assert_eq!(line["decision"]["z"].as_f64(), turn["z"].as_f64(), "{line} vs {turn}");
+        assert!(line["achieved_style"].is_number() && line["seed"].is_number(), "{line}");
+    }
+
+    let frames = b.eval("window.tacstyle.turns[window.tacstyle.turns.length - 1].frames.length").as_u64().unwrap();
+    assert!(frames > 1);
+    b.eval("document.getElementById('replay').click(), true");
+    b.wait_for(&format!("+document.getElementById('side').dataset.frames < {frames}"), 10);
+    b.wait_for(
+        &format!("+document.getElementById('side').dataset.frames === {frames} && window.tacstyle.playing === null"),
+        30,
+    );
+
+    b.eval("document.getElementById('reset').click(), true");
+    b.wait_for("document.querySelectorAll('#turns .turn').length === 0 && window.tacstyle.turns.length === 0", 10);
+    b.eval(&format!(
+        "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
+        json!(first_prompt)
+    ));
+    b.wait_for("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === 1", 120);
+    let again = b.eval("JSON.stringify([...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind})))");
+    let again: Value = serde_json::from_str(again.as_str().unwrap()).unwrap();
+    assert_eq!(again[0]["kind"], turns[0]["kind"], "{again}");
+    assert_eq!(again[0]["z"], turns[0]["z"], "after a reset the first prompt decides as at first: {again}");
+}
+
 /// Two prompts through the page; checks the DOM against local rollouts.
 fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
     let text = shared.text.clone();
@@ -193,12 +244,13 @@ fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
     // Let the playback of the last rollout run a little, then look.
     std::thread::sleep(Duration::from_millis(600));
     let shown = b.eval(
-        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, hello: window.tacstyle.hello})",
+        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, side: {...document.getElementById('side').dataset}, hello: window.tacstyle.hello})",
     );
     let shown: Value = serde_json::from_str(shown.as_str().unwrap()).unwrap();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let name = if text.is_some() { format!("{task}-baseline") } else { task.to_string() };
     b.screenshot(&dir.join(format!("console-{name}.png")));
+    buttons(&mut b, &shown, prompts[0]);
     let errors = b.errors();
     assert!(errors.is_empty(), "JavaScript errors: {errors:?}");
 
@@ -217,10 +269,21 @@ fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
         Some(_) => assert!(turns.iter().all(|t| t["kind"] == "text" && t["z"].is_null()), "{shown}"),
     }
     assert!(shown["points"].as_u64().unwrap() > 0, "the tactile plot has data");
+    // The side view drew the arm (8 links and the grasp), the whole cloth, and for folding the
+    // partner's hand.
+    let side = |k: &str| shown["side"][k].as_str().and_then(|v| v.parse::<usize>().ok()).unwrap_or(0);
+    assert_eq!(side("arm"), 9, "{shown}");
+    let vertices = match task {
+        "wipe" => sim::WipeSceneConfig::default().cloth_count.pow(2),
+        _ => sim::FoldSceneConfig::default().cloth_count.iter().product::<u32>(),
+    };
+    assert_eq!(side("cloth"), vertices as usize, "{shown}");
+    assert_eq!(side("partners"), usize::from(task == "fold"), "{shown}");
+    assert!(!shown["hello"]["cloth_edges"].as_array().unwrap().is_empty(), "{shown}");
     // The achieved styles are those the policy reaches locally with the same style input and seed
     // (the turn's index), in turn order.
     let mut runner = model::PolicyRunner::load(checkpoint).unwrap();
-    let mut env = eval::env_for(task, 0.0).unwrap();
+    let mut env = eval::env_for(task.parse::<sim::Task>().unwrap(), 0.0).unwrap();
     for (i, t) in turns.iter().enumerate() {
         let input: Vec<f64> = match &text {
             None => vec![t["z"].as_f64().unwrap()],
@@ -247,7 +310,7 @@ fn fold_checkpoint() -> PathBuf {
     let ds = data::dataset_from_recordings(&recs, 0).unwrap();
     ds.write(&dir.join("demos"), false).unwrap();
     let mut preset = model::Preset::load("default").unwrap();
-    preset.train.epochs = 3;
+    preset.train.set_epochs(3);
     let ck = dir.join("ck");
     model::train(&ds, &dir.join("demos"), &preset, &model::TrainOptions::new(model::Method::Ours, 0), &ck, |_| {})
         .unwrap();
@@ -279,7 +342,7 @@ fn the_console_runs_a_text_conditioned_baseline_on_the_prompts_themselves() {
     let encoder = text::TextEncoder::load(&text::resolve_dir(None).unwrap()).unwrap();
     let training = eval::baseline::text_training(ds, &reason::Labels::builtin(), 2, &encoder).unwrap();
     let mut preset = model::Preset::load("default").unwrap();
-    preset.train.epochs = 3;
+    preset.train.set_epochs(3);
     let ck = dir.join("ck");
     let opts = model::TrainOptions { text: Some(training), ..model::TrainOptions::new(model::Method::Baseline, 0) };
     model::train(ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
@@ -317,7 +380,7 @@ fn the_console_answers_malformed_messages_with_errors_and_goes_on() {
         }
     };
     assert_eq!(next(&mut ws)["type"], "hello");
-    let long = "a".repeat(serve::session::MAX_PROMPT_CHARS + 1);
+    let long = "a".repeat(serve::MAX_PROMPT_CHARS + 1);
     for bad in
         ["not json".to_string(), json!({"prompt": "  "}).to_string(), json!({"prompt": long}).to_string(), "{}".into()]
     {

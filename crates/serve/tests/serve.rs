@@ -56,7 +56,7 @@ fn episode_observations(episode: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
 fn local_actions(z: f64, obs: &[(Vec<f64>, Vec<f64>)]) -> Vec<Vec<f64>> {
     let (ck, _) = checkpoint();
     let mut runner = model::PolicyRunner::load(ck).unwrap();
-    let env = eval::env_for("wipe", 0.0).unwrap();
+    let env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
     runner.reset(&[z], &obs[0].0).unwrap();
     let mut prev = obs[0].0.clone();
     obs.iter()
@@ -109,7 +109,7 @@ fn a_remote_rollout_is_the_local_rollout() {
     let mut runner = model::PolicyRunner::load(ck).unwrap();
     let mut remote = serve::RemotePolicy::connect(&server.url, None).unwrap();
     for z in [-0.1, 0.15] {
-        let mut env = eval::env_for("wipe", 0.01).unwrap();
+        let mut env = eval::env_for(sim::Task::Wipe, 0.01).unwrap();
         let local = eval::rollout(&mut runner, env.as_mut(), &[z], 3, true).unwrap();
         let there = eval::rollout(&mut remote, env.as_mut(), &[z], 3, true).unwrap();
         assert_eq!(local.achieved_style, there.achieved_style);

@@ -8,6 +8,18 @@ use mujoco_rs::prelude::*;
 use crate::env::{JointLimits, SimError};
 use crate::ik::Ik;
 
+/// The arm's links from its base to the gripper, in chain order (for drawing it).
+pub const ARM_LINKS: [&str; 8] = [
+    "base_link",
+    "shoulder_link",
+    "upperarm_link",
+    "forearm_link",
+    "wrist1_link",
+    "wrist2_link",
+    "wrist3_link",
+    "gripper_base",
+];
+
 /// Arm joint names in command order.
 pub const ARM_JOINTS: [&str; 6] = ["j1", "j2", "j3", "j4", "j5", "j6"];
 
@@ -16,6 +28,23 @@ pub const ARM_VELOCITY_LIMITS: [f64; 6] = [3.15, 3.15, 3.15, 3.2, 3.2, 3.2];
 
 /// Speed limit of the gripper opening (m/s).
 pub const GRIPPER_VELOCITY_LIMIT: f64 = 0.1;
+
+/// The checks every scene configuration shares: each named value finite and positive, the start
+/// noise within [0, `MAX_START_NOISE`] m.
+pub(crate) fn check_scene_values(positive: &[(&str, f64)], start_noise: f64) -> Result<(), SimError> {
+    for &(name, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(SimError::Config(format!("{name} must be positive, got {v}")));
+        }
+    }
+    if !(start_noise.is_finite() && (0.0..=crate::MAX_START_NOISE).contains(&start_noise)) {
+        return Err(SimError::Config(format!(
+            "start_noise must be in [0, {}] m, got {start_noise}",
+            crate::MAX_START_NOISE
+        )));
+    }
+    Ok(())
+}
 
 /// Looks an element up by name.
 pub(crate) fn id(model: &MjModel, kind: MjtObjBase, kind_name: &'static str, name: &str) -> Result<usize, SimError> {
@@ -30,6 +59,8 @@ pub(crate) struct Arm {
     /// The opening (m) at which both finger joints are at zero.
     pub grip_opening: f64,
     pub limits: JointLimits,
+    /// Body ids of [`ARM_LINKS`].
+    pub links: [usize; 8],
 }
 
 impl Arm {
@@ -54,7 +85,11 @@ impl Arm {
         upper.push(grip_opening + model.jnt_range()[f2][1] - model.jnt_range()[f1][0]);
         let mut velocity: Vec<f64> = ARM_VELOCITY_LIMITS.to_vec();
         velocity.push(GRIPPER_VELOCITY_LIMIT);
-        Ok(Self { joints, qpos, finger_qpos, grip_opening, limits: JointLimits { lower, upper, velocity } })
+        let mut links = [0usize; 8];
+        for (k, name) in ARM_LINKS.iter().enumerate() {
+            links[k] = id(model, MjtObjBase::mjOBJ_BODY, "body", name)?;
+        }
+        Ok(Self { joints, qpos, finger_qpos, grip_opening, limits: JointLimits { lower, upper, velocity }, links })
     }
 
     /// Inverse kinematics of the site `site` over the arm's joints.
@@ -70,6 +105,12 @@ impl Arm {
     pub fn gripper_opening(&self, data: &MjData<Arc<MjModel>>) -> f64 {
         let q = data.qpos();
         self.grip_opening + q[self.finger_qpos[1]] - q[self.finger_qpos[0]]
+    }
+
+    /// The link origins in chain order, then `grasp` (for drawing the arm).
+    pub fn chain(&self, data: &MjData<Arc<MjModel>>, grasp: [f64; 3]) -> Vec<[f64; 3]> {
+        let x = data.xpos();
+        self.links.iter().map(|&b| x[b]).chain(std::iter::once(grasp)).collect()
     }
 
     /// Joint-position command that holds the current pose.

@@ -3,7 +3,7 @@
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-pub use base::{derive_seed, Recording};
+use base::{derive_seed, Recording};
 
 use crate::env::{Env, Observation, SimError};
 use crate::wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};

@@ -1,6 +1,6 @@
 //! The interface every task (simulated or, later, a real robot) offers to demonstrators and policies.
 
-pub use base::Task;
+use base::Task;
 
 /// Errors of the simulation layer. Every message names what was wrong.
 #[derive(Debug, thiserror::Error)]
@@ -92,6 +92,19 @@ impl JointLimits {
     }
 }
 
+/// Where a scene's bodies are at one moment, for drawing it (world positions, m). Cheap to take:
+/// copies of positions MuJoCo has already computed, nothing simulated.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneView {
+    /// The arm as a chain from its base to the grasp frame: the origin of each link in order, then
+    /// the grasp point.
+    pub arm: Vec<[f64; 3]>,
+    /// The cloth's vertices (indices as in [`Env::cloth_edges`]).
+    pub cloth: Vec<[f64; 3]>,
+    /// Hands other than the robot's that hold the cloth (folding: the partner's).
+    pub partners: Vec<[f64; 3]>,
+}
+
 /// A task environment: reset with a seed, then step with absolute joint-target commands at the
 /// control rate. Implemented by the simulated tasks and, later, by real robots.
 pub trait Env {
@@ -118,6 +131,29 @@ pub trait Env {
     /// evaluation need not repeat it.
     fn reset_depends_on_seed(&self) -> bool {
         true
+    }
+    /// Where the arm, the cloth and any partner are now (empty for an environment that cannot
+    /// say, such as a real robot without tracking).
+    fn view(&self) -> SceneView {
+        SceneView::default()
+    }
+    /// The cloth's edges as pairs of indices into [`SceneView::cloth`]; fixed for a scene.
+    fn cloth_edges(&self) -> Vec<[usize; 2]> {
+        Vec::new()
+    }
+    /// The world axis (0: x, 1: y) a side view draws across, with height up: the one along which
+    /// the task's motion shows (wiping: the sweep along x; folding: robot to partner along y).
+    fn side_axis(&self) -> usize {
+        0
+    }
+    /// Height of the table top (m), for a scene with a table.
+    fn table_top(&self) -> Option<f64> {
+        None
+    }
+    /// Rows × columns when the tactile readings are a grid of taxels (drawn as a heat map), `None`
+    /// for separate channels.
+    fn tactile_grid(&self) -> Option<[usize; 2]> {
+        None
     }
 }
 

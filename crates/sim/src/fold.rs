@@ -28,10 +28,11 @@ use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{check_physics, id, Arm, Settled};
-use crate::env::{Env, JointLimits, Observation, SimError, Task};
+use crate::env::{Env, JointLimits, Observation, SceneView, SimError};
 use crate::ik::Ik;
 use crate::math::{Mat3, Vec3};
 use crate::wipe::WIPE_ORIENTATION;
+use base::Task;
 
 /// The scene template; `{{name}}` placeholders are filled from [`FoldSceneConfig`].
 pub const FOLD_XML: &str = include_str!("../assets/fold.xml");
@@ -158,18 +159,7 @@ impl FoldSceneConfig {
             ("taxel_pitch[1]", self.taxel_pitch[1]),
             ("partner_distance", self.partner_distance),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(SimError::Config(format!("{name} must be positive, got {v}")));
-            }
-        }
-        if !(self.start_noise.is_finite() && (0.0..=crate::MAX_START_NOISE).contains(&self.start_noise)) {
-            return Err(SimError::Config(format!(
-                "start_noise must be in [0, {}] m, got {}",
-                crate::MAX_START_NOISE,
-                self.start_noise
-            )));
-        }
+        crate::arm::check_scene_values(&positive, self.start_noise)?;
         if !(self.grip_force.is_finite() && self.grip_force >= 0.0) {
             return Err(SimError::Config(format!("grip_force must be non-negative, got {}", self.grip_force)));
         }
@@ -468,11 +458,6 @@ impl FoldEnv {
         self.data.mocap_pos()[0]
     }
 
-    /// World positions of the cloth's vertices.
-    pub fn cloth_vertices(&self) -> Vec<[f64; 3]> {
-        self.data.flexvert_xpos().to_vec()
-    }
-
     /// The grasp position a reset with `seed` starts from.
     pub fn start_position(&self, seed: u64) -> Vec3 {
         let [x, y, z] = self.config.start;
@@ -619,6 +604,22 @@ impl Env for FoldEnv {
 
     fn reset_depends_on_seed(&self) -> bool {
         self.config.start_noise > 0.0
+    }
+
+    fn view(&self) -> SceneView {
+        crate::view::scene_view(&self.arm, &self.data, self.grasp_site, vec![self.partner_pos()])
+    }
+
+    fn cloth_edges(&self) -> Vec<[usize; 2]> {
+        crate::view::flex_edges(&self.model, 0)
+    }
+
+    fn side_axis(&self) -> usize {
+        1
+    }
+
+    fn tactile_grid(&self) -> Option<[usize; 2]> {
+        Some([TAXEL_ROWS, TAXEL_COLS])
     }
 
     fn episode_style(&self) -> Option<f64> {

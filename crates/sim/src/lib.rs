@@ -6,21 +6,21 @@
 // Index loops read better than iterator chains in the small fixed-size numerics here.
 #![allow(clippy::needless_range_loop)]
 
-pub mod arm;
-pub mod demo;
-pub mod env;
-pub mod fold;
-pub mod ik;
-pub mod math;
-pub mod wipe;
+mod arm;
+mod demo;
+mod env;
+mod fold;
+mod ik;
+mod math;
+mod view;
+mod wipe;
 
-pub use base::{FOLD_TACTILE_WINDOW, SWEEP_THRESHOLD};
-pub use demo::{
-    derive_seed, fold_label, FoldDemoConfig, FoldDemonstrator, Recorder, Recording, WipeDemoConfig, WipeDemonstrator,
-};
-pub use env::{Env, JointLimits, Observation, SimError, Task};
-pub use fold::{fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, TAXELS};
-pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
+pub use base::{derive_seed, Recording, Task, FOLD_TACTILE_WINDOW, SWEEP_THRESHOLD};
+pub use demo::{each_style, fold_label, FoldDemoConfig, FoldDemonstrator, Recorder, WipeDemoConfig, WipeDemonstrator};
+pub use env::{Env, JointLimits, Observation, SceneView, SimError};
+pub use fold::{fold_orientation, fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, TAXELS, TAXEL_COLS, TAXEL_ROWS};
+pub use math::{Mat3, Vec3};
+pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, HOME_JOINTS_DEG, TABLE_TOP, WIPE_ORIENTATION};
 
 /// Largest perturbation of the start position (m per axis) a scene accepts: more puts the
 /// grasp outside the workspace the demonstrations cover.

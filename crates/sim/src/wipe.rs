@@ -17,17 +17,16 @@ use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::arm::{check_physics, id, Arm, Settled};
-use crate::env::{Env, JointLimits, Observation, SimError, Task};
+use crate::env::{Env, JointLimits, Observation, SceneView, SimError};
 use crate::ik::Ik;
 use crate::math::{mul, transpose_mul, Mat3, Vec3};
+use base::Task;
 
 /// The scene template; `{{name}}` placeholders are filled from [`WipeSceneConfig`].
 pub const WIPE_XML: &str = include_str!("../assets/wipe.xml");
 
 /// Height of the table top above the floor (m), from the reference scene.
 pub const TABLE_TOP: f64 = 0.8636;
-
-pub use crate::arm::{ARM_JOINTS, ARM_VELOCITY_LIMITS};
 
 /// The reference's home pose (deg). It puts the grasp frame at about (1.433, 0.102, 1.001) m.
 pub const HOME_JOINTS_DEG: [f64; 6] = [0.0, -70.0, 90.0, -110.0, -90.0, 30.0];
@@ -122,18 +121,7 @@ impl WipeSceneConfig {
             ("kp", self.kp),
             ("kp_wrist", self.kp_wrist),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(SimError::Config(format!("{name} must be positive, got {v}")));
-            }
-        }
-        if !(self.start_noise.is_finite() && (0.0..=crate::MAX_START_NOISE).contains(&self.start_noise)) {
-            return Err(SimError::Config(format!(
-                "start_noise must be in [0, {}] m, got {}",
-                crate::MAX_START_NOISE,
-                self.start_noise
-            )));
-        }
+        crate::arm::check_scene_values(&positive, self.start_noise)?;
         if self.cloth_count < 2 {
             return Err(SimError::Config("cloth_count must be at least 2".into()));
         }
@@ -425,6 +413,18 @@ impl Env for WipeEnv {
         self.config.start_noise > 0.0
     }
 
+    fn view(&self) -> SceneView {
+        crate::view::scene_view(&self.arm, &self.data, self.grasp_site, Vec::new())
+    }
+
+    fn table_top(&self) -> Option<f64> {
+        Some(TABLE_TOP)
+    }
+
+    fn cloth_edges(&self) -> Vec<[usize; 2]> {
+        crate::view::flex_edges(&self.model, self.cloth_flex.max(0) as usize)
+    }
+
     fn episode_style(&self) -> Option<f64> {
         let x0 = self.track.first()?[0];
         wipe_style(&self.track, x0, crate::SWEEP_THRESHOLD)
@@ -441,12 +441,5 @@ pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
         None
     } else {
         Some(heights.iter().sum::<f64>() / heights.len() as f64)
-    }
-}
-
-impl WipeEnv {
-    /// World positions of the cloth's vertices.
-    pub fn data_flex(&self) -> Vec<[f64; 3]> {
-        self.data.flexvert_xpos().to_vec()
     }
 }

@@ -1,6 +1,6 @@
 //! The folding scene: kinematics, the partner, the taxels, the demonstrator and the style measure.
 
-use sim::fold::{fold_orientation, TAXEL_COLS, TAXEL_ROWS};
+use sim::{fold_orientation, TAXEL_COLS, TAXEL_ROWS};
 use sim::{
     fold_style, Env, FoldDemoConfig, FoldDemonstrator, FoldEnv, FoldSceneConfig, Recording, FOLD_TACTILE_WINDOW, TAXELS,
 };
@@ -25,7 +25,7 @@ fn at_rest_the_taxels_carry_the_grip_and_the_partner_holds_the_far_corner() {
     // The grip spring presses the clamp with 1 N; the slack cloth adds little.
     assert!((total - config.grip_force).abs() < 0.3 * config.grip_force, "taxel sum {total} N: {:?}", obs.tactile);
     assert!(obs.tactile.iter().all(|&f| f > 0.0), "every taxel touches the clamp: {:?}", obs.tactile);
-    let corner = env.cloth_vertices()[config.partner_vertex()];
+    let corner = env.view().cloth[config.partner_vertex()];
     let partner = env.partner_pos();
     let gap =
         ((corner[0] - partner[0]).powi(2) + (corner[1] - partner[1]).powi(2) + (corner[2] - partner[2]).powi(2)).sqrt();

@@ -1,7 +1,7 @@
 //! The wiping scene against the robot description, the physics and the demonstrator's contract.
 
-use sim::wipe::{HOME_JOINTS_DEG, WIPE_ORIENTATION};
 use sim::{wipe_style, Env, SimError, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig, TABLE_TOP};
+use sim::{HOME_JOINTS_DEG, WIPE_ORIENTATION};
 
 fn env() -> WipeEnv {
     WipeEnv::new(WipeSceneConfig::default()).expect("the default scene compiles")

@@ -31,13 +31,12 @@ pub(crate) fn bench_reason(reps: usize, json: bool) -> Result<()> {
     let labels = reason::Labels::builtin();
     let mut prompts = Vec::new();
     let mut contexts = Vec::new();
-    for (task, text, lo, hi) in [
-        ("wipe", reason::corpus::BUILTIN_WIPE_PROMPTS, 0.15, 0.05),
-        ("fold", reason::corpus::BUILTIN_FOLD_PROMPTS, 0.0, 1.0),
-    ] {
+    for (task, text, lo, hi) in
+        [("wipe", reason::BUILTIN_WIPE_PROMPTS, 0.15, 0.05), ("fold", reason::BUILTIN_FOLD_PROMPTS, 0.0, 1.0)]
+    {
         let label = |s: f64| labels.first_for_style(task, s, 1e-6).unwrap_or(task).to_string();
         let ctx = StyleContext::new(task, -1.0, 1.0, label(lo), label(hi))?.with_previous(Some(0.0));
-        for line in reason::corpus::parse_prompts(text, task)? {
+        for line in reason::parse_prompts(text, task)? {
             let p = match line {
                 reason::PromptLine::Absolute(a) => a.prompt,
                 reason::PromptLine::Relative(r) => r.prompt,
@@ -230,7 +229,7 @@ pub(crate) fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result
             let demo = WipeDemoConfig { per_style, ..Default::default() };
             let demonstrator = WipeDemonstrator::new(demo.clone());
             let mut env = WipeEnv::new(WipeSceneConfig::default())?;
-            sim::demo::each_style(&demo.heights, per_style, 0, &mut ignore, |h, seed| {
+            sim::each_style(&demo.heights, per_style, 0, &mut ignore, |h, seed| {
                 let before = env.physics_counters();
                 let r = demonstrator.demonstrate(&mut env, h, seed)?;
                 timed(h, before, env.physics_counters());
@@ -242,7 +241,7 @@ pub(crate) fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result
             let demo = FoldDemoConfig { per_style, ..Default::default() };
             let demonstrator = FoldDemonstrator::new(demo.clone());
             let mut env = sim::FoldEnv::new(FoldSceneConfig::default())?;
-            sim::demo::each_style(&demo.levels, per_style, 0, &mut ignore, |t, seed| {
+            sim::each_style(&demo.levels, per_style, 0, &mut ignore, |t, seed| {
                 let before = env.physics_counters();
                 let r = demonstrator.demonstrate(&mut env, t, seed)?;
                 timed(t, before, env.physics_counters());

@@ -108,7 +108,7 @@ pub(crate) struct StyleSummary {
 
 /// The dataset's task (datasets store its name).
 pub(crate) fn dataset_task(ds: &data::Dataset) -> Result<sim::Task> {
-    ds.meta.task.parse::<sim::Task>().map_err(|e| anyhow::anyhow!("dataset task: {e}"))
+    ds.meta.task.ok_or_else(|| anyhow::anyhow!("the dataset names no simulated task"))
 }
 
 pub(crate) fn episode_normal(task: sim::Task, e: &data::Episode) -> f64 {
@@ -151,7 +151,7 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
     outln!(
         "{}: task {}, {} episodes, {} frames at {} Hz, style unit {}",
         dir.display(),
-        ds.meta.task,
+        base::task_name(ds.meta.task),
         ds.episodes.len(),
         ds.total_frames(),
         ds.fps,

@@ -9,7 +9,7 @@ use super::demos::{dataset_task, print_summary, summarize};
 use crate::ui::outln;
 
 pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
-    if dir.join(model::checkpoint::CONFIG_FILE).is_file() && dir.join(model::checkpoint::LATENTS_FILE).is_file() {
+    if dir.join(model::CONFIG_FILE).is_file() && dir.join(model::LATENTS_FILE).is_file() {
         return super::sweep::inspect_checkpoint(dir, json);
     }
     let ours = data::is_own_layout(dir);
@@ -34,7 +34,7 @@ pub(crate) fn run(dir: &Path, json: bool) -> Result<()> {
             })
             .collect();
         let out = serde_json::json!({
-            "task": ds.meta.task,
+            "task": base::task_name(ds.meta.task),
             "fps": ds.fps,
             "total_episodes": ds.episodes.len(),
             "total_frames": ds.total_frames(),

@@ -246,7 +246,8 @@ pub fn chat(args: ChatArgs) -> Result<()> {
                 s("z_max_label"),
             );
             let name = format!("server {}", args.remote.remote.clone().unwrap_or_default());
-            (ChatPolicy::Remote(Box::new(r)), s("task"), s("style_unit"), ends, name, PathBuf::from("."))
+            let task: Option<sim::Task> = m["task"].as_str().and_then(|t| t.parse().ok());
+            (ChatPolicy::Remote(Box::new(r)), task, s("style_unit"), ends, name, PathBuf::from("."))
         }
         None => {
             let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
@@ -257,7 +258,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
                 .with_previous(args.z_prev);
             let reasoner = args.reasoner.build()?;
             let ends = (ctx.z_min, ctx.z_max, ctx.label_min.clone(), ctx.label_max.clone());
-            let (task, unit) = (runner.meta.config.task.clone(), runner.meta.config.style_unit.clone());
+            let (task, unit) = (runner.meta.config.task, runner.meta.config.style_unit.clone());
             let name = format!("{} ({})", ck.display(), reasoner.name());
             let dir = ck.parent().unwrap_or(Path::new(".")).to_path_buf();
             let conv = Box::new(Conversation::new(ctx));
@@ -267,7 +268,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
     if let (ChatPolicy::Remote(r), Some(z)) = (&mut policy, args.z_prev) {
         r.set_z(&[z])?;
     }
-    let mut env = eval::env_for(&task, 0.0)?;
+    let mut env = eval::env_for(task, 0.0)?;
     let session = match &args.session {
         Some(p) => p.clone(),
         None => {
@@ -379,18 +380,18 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         super::check_output_file(p, "--out")?;
     }
     let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
-    let task = runner.meta.config.task.clone();
+    let task = runner.meta.config.task;
     let lines = match &args.prompts {
-        Some(p) => reason::corpus::read_prompts(p)?,
+        Some(p) => reason::read_prompts(p)?,
         None => {
-            let Some(text) = reason::corpus::builtin_prompts(&task) else {
-                bail!("no shipped prompts for task `{task}`; pass --prompts");
+            let Some(text) = reason::builtin_prompts(base::task_name(task)) else {
+                bail!("no shipped prompts for task `{}`; pass --prompts", base::task_name(task));
             };
-            reason::corpus::parse_prompts(text, "prompts")?
+            reason::parse_prompts(text, "prompts")?
         }
     };
     let labels = args.reasoner.labels()?;
-    let mut env = eval::env_for(&task, args.start_noise)?;
+    let mut env = eval::env_for(task, args.start_noise)?;
     let reasoner = args.reasoner.build()?;
     let encoder;
     let conditioner = if runner.meta.config.text.is_some() {

@@ -50,11 +50,9 @@ struct Running {
 
 pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     let t0 = Instant::now();
-    let tasks: Vec<String> = match args.task.as_str() {
-        "wipe" => vec!["wipe".into()],
-        "fold" => vec!["fold".into()],
-        "all" => vec!["wipe".into(), "fold".into()],
-        other => bail!("--task {other}: expected wipe, fold or all"),
+    let tasks: Vec<sim::Task> = match args.task.as_str() {
+        "all" => sim::Task::ALL.to_vec(),
+        one => vec![one.parse::<sim::Task>().map_err(|e| anyhow::anyhow!("--task: {e}, or all"))?],
     };
     if args.seeds == Some(0) {
         bail!("--seeds must be at least 1");

@@ -57,13 +57,13 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
     let (task, lo, hi) = match &remote {
         Some(r) => {
             let m = &r.metadata;
-            let task = m["task"].as_str().unwrap_or("").to_string();
+            let task: Option<sim::Task> = m["task"].as_str().and_then(|t| t.parse().ok());
             (task, m["z_min"].as_f64().unwrap_or(f64::NAN), m["z_max"].as_f64().unwrap_or(f64::NAN))
         }
         None => {
             let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
             let runner = model::PolicyRunner::load_with(ck, args.kernel_weights)?;
-            let l = (runner.meta.config.task.clone(), runner.meta.latents.z_min, runner.meta.latents.z_max);
+            let l = (runner.meta.config.task, runner.meta.latents.z_min, runner.meta.latents.z_max);
             local = Some(runner);
             l
         }
@@ -73,7 +73,7 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         (None, Some(r)) => r,
         (None, None) => bail!("--checkpoint or --remote is needed"),
     };
-    let mut env = eval::env_for(&task, args.start_noise)?;
+    let mut env = eval::env_for(task, args.start_noise)?;
     let result = eval::rollout(controller, env.as_mut(), &z, args.seed, args.out.is_some())?;
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&result)?;
@@ -102,7 +102,7 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         Some(s) => outln!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
         None => outln!("no style measured: the rollout never reached the sweep ({} steps)", result.steps),
     }
-    let task: sim::Task = task.parse().map_err(|e: String| anyhow::anyhow!(e))?;
+    let task = eval::scene_task(task)?;
     outln!(
         "tactile: {} {:.3} N, max {:.3} N, means per channel {:?} N",
         task.tactile_summary_name().trim_end_matches(" (N)"),

@@ -34,7 +34,7 @@ pub fn run_sweep(
     seed: u64,
     check: bool,
 ) -> Result<eval::sweep::Sweep> {
-    let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
+    let mut env = eval::env_for(runner.meta.config.task, 0.0)?;
     let opts = eval::sweep::SweepOptions { points, seed, check_calibration: check };
     Ok(eval::sweep::sweep(runner, env.as_mut(), &opts)?)
 }
@@ -51,7 +51,7 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     } else {
         crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
         if args.save {
-            outln!("saved to {}", args.checkpoint.join(model::checkpoint::SWEEP_FILE).display());
+            outln!("saved to {}", args.checkpoint.join(model::SWEEP_FILE).display());
         }
     }
     Ok(())
@@ -66,7 +66,7 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
     if json {
         let out = serde_json::json!({
             "checkpoint": dir.display().to_string(),
-            "task": c.task,
+            "task": base::task_name(c.task),
             "method": c.method.name(),
             "seed": c.seed,
             "epochs": c.preset.train.epochs,
@@ -91,7 +91,7 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
         "{}: {} on {} ({} episodes), seed {}, {} epochs, λ {} (paper units; {:.4} internal)",
         dir.display(),
         c.method.name(),
-        c.task,
+        base::task_name(c.task),
         c.dataset_episodes,
         c.seed,
         c.preset.train.epochs,

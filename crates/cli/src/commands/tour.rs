@@ -35,7 +35,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
     let ckpt = args.out.join("ours");
     // The tour's own folder: a second tour replaces the first one's model.
     let opts = model::TrainOptions { overwrite: true, ..model::TrainOptions::new(model::Method::Ours, args.seed) };
-    let bar = progress(preset.train.epochs, "training");
+    let bar = progress(preset.train.epochs_for(ds.episodes.len()), "training");
     let summary = model::train(&ds, &data_dir, &preset, &opts, &ckpt, |log| {
         bar.set_position(log.epoch as u64);
         bar.set_message(format!("loss {:.4} bc {:.4} prop {:.4}", log.loss, log.bc, log.prop));
@@ -58,7 +58,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
     );
     outln!("\n3. closed-loop rollouts: the demonstrated styles' z, and z values between them");
     outln!("{:>9}  {:<22} {:>12} {:>16}", "z", "asked for", "achieved m", "normal force N");
-    let mut env = eval::env_for(&runner.meta.config.task, 0.0)?;
+    let mut env = eval::env_for(runner.meta.config.task, 0.0)?;
     let mut rows: Vec<(f64, String)> =
         l.styles.iter().map(|s| (s.mean_z[0], format!("demonstrated {:.3} m", s.style_value))).collect();
     for w in l.styles.windows(2) {

@@ -134,7 +134,7 @@ impl DatasetArgs {
                 (Some(k), ActionKind::Absolute) => data::ActionSource::Absolute(k.clone()),
                 (Some(k), ActionKind::Delta) => data::ActionSource::Delta(k.clone()),
             },
-            task: self.task.map(|t| t.name().to_string()),
+            task: self.task,
         };
         Ok(data::open(dir, &opts)?)
     }
@@ -150,9 +150,9 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         bail!("--out {}: exists and is not a folder", args.out.display());
     }
     if !args.resume && !args.overwrite {
-        model::train::prepare_output(&args.out, false, false)?;
+        model::prepare_output(&args.out, false, false)?;
     }
-    if args.resume && !args.out.join(model::checkpoint::STATE_FILE).is_file() {
+    if args.resume && !args.out.join(model::STATE_FILE).is_file() {
         outln!("{}: no checkpoint to resume yet, training from the start", args.out.display());
     }
     if let Some(p) = &args.log_json {
@@ -160,7 +160,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     }
     let mut preset = model::Preset::load(&args.preset)?;
     if let Some(e) = args.epochs {
-        preset.train.epochs = e;
+        preset.train.set_epochs(e);
     }
     if let Some(l) = args.lambda {
         if args.method != model::Method::Ours {
@@ -194,7 +194,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         overwrite: args.overwrite,
         text,
     };
-    let bar = progress(preset.train.epochs, "training");
+    let bar = progress(preset.train.epochs_for(ds.episodes.len()), "training");
     let mut log_file = match &args.log_json {
         Some(p) => Some(std::io::BufWriter::new(
             std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?,
@@ -258,7 +258,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     for s in &l.styles {
         outln!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
     }
-    if args.sweep_points > 0 && meta.config.task.parse::<sim::Task>().is_err() {
+    if args.sweep_points > 0 && meta.config.task.is_none() {
         outln!("no sweep: the dataset names no simulated task (pass --task wipe|fold to roll out in one)");
     } else if args.sweep_points > 0 {
         let mut runner = model::PolicyRunner::load(&args.out)?;

@@ -60,7 +60,7 @@ pub fn corpus_eval(
     corpus: &str,
     calibration: eval::experiment::CalibrationChoice,
 ) -> (usize, f64, f64) {
-    let lines = reason::corpus::parse_prompts(corpus, "corpus").unwrap();
+    let lines = reason::parse_prompts(corpus, "corpus").unwrap();
     let context = eval::experiment::style_context(&runner.meta, &reason::Labels::builtin(), calibration).unwrap();
     let reasoner = reason::BuiltinReasoner::default();
     let conditioner = eval::experiment::Conditioner::Latent { reasoner: &reasoner, context };

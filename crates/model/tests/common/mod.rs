@@ -2,8 +2,8 @@
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::Tensor;
-use model::net::TacStyleNet;
 use model::Preset;
+use model::TacStyleNet;
 
 /// The default preset, shrunk for fast tests.
 pub fn tiny(epochs: usize) -> Preset {
@@ -12,7 +12,7 @@ pub fn tiny(epochs: usize) -> Preset {
     p.model.n_layers = 1;
     p.model.d_ff = 64;
     p.model.gru_hidden = 16;
-    p.train.epochs = epochs;
+    p.train.set_epochs(epochs);
     p.train.checkpoint_every = 2;
     p
 }

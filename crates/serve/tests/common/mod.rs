@@ -15,7 +15,7 @@ pub fn checkpoint() -> &'static (PathBuf, data::Dataset) {
         let ds = data::dataset_from_recordings(&recs, 0).unwrap();
         ds.write(&dir.join("demos"), false).unwrap();
         let mut preset = model::Preset::load("default").unwrap();
-        preset.train.epochs = 3;
+        preset.train.set_epochs(3);
         let ck = dir.join("ck");
         let opts = model::TrainOptions::new(model::Method::Ours, 0);
         model::train(&ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
