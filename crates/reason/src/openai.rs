@@ -94,7 +94,20 @@ fn retry_after(value: Option<&str>) -> Option<Duration> {
 
 impl OpenAiReasoner {
     pub fn new(config: OpenAiConfig) -> Self {
+        // The crypto provider is named here: ureq would otherwise look for a process-wide one
+        // and panic at the first HTTPS request when there is none. `ring` rather than rustls's
+        // default aws-lc-rs, whose C build is minutes of a two-core machine's clean build; the
+        // price is no post-quantum key exchange (rustls deprecates ring's provider for that
+        // reason): TLS 1.3 and 1.2 with X25519 and the P-curves, certificates checked against
+        // the webpki roots as before.
+        #[allow(deprecated)]
+        let provider = rustls::crypto::ring::default_provider();
+        let tls = ureq::tls::TlsConfig::builder()
+            .provider(ureq::tls::TlsProvider::Rustls)
+            .unversioned_rustls_crypto_provider(std::sync::Arc::new(provider))
+            .build();
         let agent: ureq::Agent = ureq::Agent::config_builder()
+            .tls_config(tls)
             .timeout_global(Some(config.timeout))
             .http_status_as_error(false)
             .user_agent(concat!("tacstyle/", env!("CARGO_PKG_VERSION")))

@@ -360,3 +360,36 @@ fn retry_after_is_honoured_and_oversized_answers_are_not_fetched_again() {
     assert_fallback(&d, "larger");
     assert_eq!(server.requests().len(), 1, "an oversized answer is not retried");
 }
+
+/// An `https://` endpoint gets a TLS handshake from the client's own crypto provider (nothing is
+/// installed process-wide): the listener reads a TLS ClientHello, and when it hangs up the
+/// decision falls back with an error instead of a panic.
+#[test]
+fn https_endpoints_get_a_tls_handshake_and_a_failed_one_falls_back() {
+    let listener = TcpListener::bind("127.0.0.1:0").expect("bind");
+    let addr = listener.local_addr().expect("addr");
+    let first_record = thread::spawn(move || -> Result<[u8; 6], String> {
+        let (mut s, _) = listener.accept().map_err(|e| e.to_string())?;
+        let mut head = [0u8; 6];
+        s.read_exact(&mut head).map_err(|e| e.to_string())?;
+        Ok(head)
+    });
+    let mut config = OpenAiConfig::new(format!("https://{addr}/v1"), "m");
+    config.api_key = Some(KEY.to_string());
+    config.max_retries = 0;
+    config.timeout = Duration::from_secs(5);
+    let d = OpenAiReasoner::new(config).decide(&ctx(), "x");
+    if !first_record.is_finished() {
+        // The client never connected: let the listener go, the assertion below says why.
+        let _ = TcpStream::connect(addr);
+    }
+    let head = first_record.join().expect("listener thread");
+    let head = head.expect("the client connected and sent a first record");
+    assert_eq!(head[0], 0x16, "a TLS handshake record: {head:?}");
+    assert_eq!(head[1], 0x03, "TLS record version: {head:?}");
+    assert_eq!(head[5], 0x01, "a ClientHello: {head:?}");
+    assert_eq!(d.kind, DecisionKind::Unchanged, "{d:?}");
+    assert_eq!(d.z, 0.2, "{d:?}");
+    let err = d.error.as_deref().expect("error set");
+    assert!(!err.contains(KEY), "key leaked: {err}");
+}
