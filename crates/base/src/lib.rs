@@ -9,7 +9,7 @@ mod recording;
 mod task;
 
 pub use files::{process_alive, remove_stale_temps, tmp_path, write_atomic};
-pub use recording::Recording;
+pub use recording::{Recording, StyleAxis};
 pub use task::{optional_task, task_name, Task, FOLD_TACTILE_WINDOW, NO_TASK, SWEEP_THRESHOLD};
 
 /// Derives independent per-episode seeds from one dataset seed (SplitMix64).

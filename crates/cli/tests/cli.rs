@@ -47,6 +47,38 @@ fn demos_then_inspect_json() {
 }
 
 #[test]
+fn demos_over_height_and_speed_from_the_shipped_config() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/wipe-height-speed.toml");
+    let out = tmp.path().join("ds");
+    let run = tacstyle()
+        .args(["demos", "wipe", "--per-style", "1", "--seed", "2", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("9 episodes") && text.contains("style axes: height (m), speed (m/s)"), "{text}");
+
+    let run = tacstyle().arg("inspect").arg(&out).arg("--json").output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let styles = v["styles"].as_array().unwrap();
+    assert_eq!(styles.len(), 9, "one row per (height, speed) cell");
+    for s in styles {
+        let axes = s["axes"].as_array().unwrap();
+        assert_eq!(axes[0]["value"], s["style_value"]);
+        for a in axes {
+            let (asked, got) = (a["value"].as_f64().unwrap(), a["mean_measured"].as_f64().unwrap());
+            // The demonstrator's noise: ± 0.01 on either axis.
+            assert!((got - asked).abs() < 0.015, "{}: asked {asked}, measured {got}", a["name"]);
+        }
+    }
+}
+
+#[test]
 fn bad_inputs_give_clear_errors() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tacstyle().arg("inspect").arg(tmp.path().join("nothing")).output().unwrap();

@@ -18,6 +18,8 @@ pub struct Episode {
     /// The style it showed, by the task's style measure.
     pub style_measured: f64,
     pub seed: u64,
+    /// Per style axis of a dataset over several styles (height and speed); empty for one style.
+    pub axes: Vec<base::StyleAxis>,
     pub state: Vec<Vec<f32>>,
     pub tactile: Vec<Vec<f32>>,
     pub grasp_pos: Vec<Vec<f32>>,
@@ -114,6 +116,7 @@ impl Episode {
             style_label: rec.style_label.clone(),
             style_measured: rec.style_measured,
             seed: rec.seed,
+            axes: rec.axes.clone(),
             state: f(&rec.states),
             tactile: f(&rec.tactile),
             grasp_pos: f(&grasp),

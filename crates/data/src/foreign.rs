@@ -329,6 +329,7 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             style_label,
             style_measured: f64::NAN,
             seed: index as u64,
+            axes: Vec::new(),
             command: commanded.clone().unwrap_or_else(|| state.clone()),
             grasp_pos: Vec::new(),
             state,
@@ -355,7 +356,7 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             tactile: opts.tactile_key.clone(),
             action: opts.action.clone(),
         },
-        meta: TacStyleInfo { task: opts.task, style_unit, seed: 0 },
+        meta: TacStyleInfo { task: opts.task, style_unit, seed: 0, style_axes: Vec::new() },
         episodes,
     };
     let data_dir = dir.join("data");

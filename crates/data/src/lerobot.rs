@@ -52,6 +52,18 @@ pub struct TacStyleInfo {
     pub style_unit: String,
     /// Seed the demonstrations were generated with.
     pub seed: u64,
+    /// The style axes of demonstrations over several styles (each episode then stores a value,
+    /// label and measured value per axis); empty for one style.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub style_axes: Vec<StyleAxisInfo>,
+}
+
+/// One style axis of a dataset: its name (the episodes' columns `style_<name>_value`, `_label`,
+/// `_measured`) and unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StyleAxisInfo {
+    pub name: String,
+    pub unit: String,
 }
 
 /// `meta/info.json`.
@@ -205,6 +217,7 @@ impl Dataset {
             return Err(DataError::invalid(path, "fps must be positive"));
         }
         let dims = self.dims();
+        check_axis_names(path, &self.meta.style_axes)?;
         for (i, e) in self.episodes.iter().enumerate() {
             if e.index != i {
                 return Err(DataError::invalid(path, format!("episode {i} has index {}", e.index)));
@@ -215,6 +228,7 @@ impl Dataset {
             if !e.style_value.is_finite() {
                 return Err(DataError::invalid(path, format!("episode {i} has style value {}", e.style_value)));
             }
+            self.check_axes(path, i, e)?;
             for (f, d) in VECTOR_FEATURES.iter().zip(dims) {
                 let rows = Self::rows(e, f);
                 if rows.len() != e.len() {
@@ -242,6 +256,28 @@ impl Dataset {
                     }
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// Episode `i`'s style axes against `meta.style_axes`: the same names and units in the same
+    /// order, finite values (measured values may be NaN: not measured).
+    fn check_axes(&self, path: &Path, i: usize, e: &Episode) -> Result<(), DataError> {
+        let want = &self.meta.style_axes;
+        let names = |v: Vec<&str>| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+        let same = e.axes.len() == want.len() && e.axes.iter().zip(want).all(|(a, w)| a.name == w.name && a.unit == w.unit);
+        if !same {
+            return Err(DataError::invalid(
+                path,
+                format!(
+                    "episode {i} has style axes [{}] where the dataset has [{}]",
+                    names(e.axes.iter().map(|a| a.name.as_str()).collect()),
+                    names(want.iter().map(|a| a.name.as_str()).collect())
+                ),
+            ));
+        }
+        if let Some(a) = e.axes.iter().find(|a| !a.value.is_finite()) {
+            return Err(DataError::invalid(path, format!("episode {i}: style axis '{}' has value {}", a.name, a.value)));
         }
         Ok(())
     }
@@ -390,6 +426,19 @@ impl Dataset {
             )),
             Arc::new(UInt64Array::from_iter_values(self.episodes.iter().map(|e| e.seed))),
         ];
+        // The style axes of a dataset over several styles (`validate` checked that every episode
+        // has them, in the order `meta.style_axes` names).
+        for (a, axis) in self.meta.style_axes.iter().enumerate() {
+            let name = &axis.name;
+            fields.push(Field::new(format!("style_{name}_value"), DataType::Float64, true));
+            fields.push(Field::new(format!("style_{name}_label"), DataType::Utf8, true));
+            fields.push(Field::new(format!("style_{name}_measured"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from_iter_values(self.episodes.iter().map(|e| e.axes[a].value))));
+            columns.push(Arc::new(StringArray::from_iter_values(self.episodes.iter().map(|e| e.axes[a].label.as_str()))));
+            columns.push(Arc::new(Float64Array::from_iter(
+                self.episodes.iter().map(|e| e.axes[a].measured).map(|m| m.is_finite().then_some(m)),
+            )));
+        }
         // Per-episode statistics, flattened as LeRobot does: stats/<feature>/<stat>.
         let scalars = self.scalar_rows();
         let per_episode: Vec<BTreeMap<&str, FeatureStats>> = self
@@ -531,6 +580,7 @@ impl Dataset {
             let names = base::Task::ALL.map(base::Task::name).join(" or ");
             return Err(DataError::invalid(&info_path, format!("tacstyle.task names no task (expected {names})")));
         }
+        check_axis_names(&info_path, &meta.style_axes)?;
 
         let feature = |name: &str| -> Result<&FeatureInfo, DataError> {
             info.features.get(name).ok_or_else(|| DataError::missing(&info_path, &format!("features.{name}")))
@@ -597,7 +647,9 @@ impl Dataset {
             style_label: String,
             style_measured: f64,
             seed: u64,
+            axes: Vec<base::StyleAxis>,
         }
+        let axes_info = meta.style_axes.clone();
         let mut metas = Vec::new();
         for b in &ep_batches {
             let idx = column::<Int64Array>(&ep_path, b, "episode_index")?;
@@ -606,6 +658,15 @@ impl Dataset {
             let sl = column::<StringArray>(&ep_path, b, "style_label")?;
             let sm = column_with_nulls::<Float64Array>(&ep_path, b, "style_measured")?;
             let seed = column::<UInt64Array>(&ep_path, b, "seed")?;
+            let mut axis_columns = Vec::with_capacity(axes_info.len());
+            for a in &axes_info {
+                let name = &a.name;
+                axis_columns.push((
+                    column::<Float64Array>(&ep_path, b, &format!("style_{name}_value"))?,
+                    column::<StringArray>(&ep_path, b, &format!("style_{name}_label"))?,
+                    column_with_nulls::<Float64Array>(&ep_path, b, &format!("style_{name}_measured"))?,
+                ));
+            }
             for i in 0..b.num_rows() {
                 if idx.value(i) != metas.len() as i64 {
                     return Err(DataError::invalid(
@@ -633,12 +694,29 @@ impl Dataset {
                         format!("episode {} has length {}", idx.value(i), len.value(i)),
                     ));
                 }
+                if let Some((a, (v, _, _))) = axes_info.iter().zip(&axis_columns).find(|(_, c)| !c.0.value(i).is_finite()) {
+                    return Err(DataError::invalid(
+                        &ep_path,
+                        format!("episode {}: style_{}_value is {} (it must be a finite number)", idx.value(i), a.name, v.value(i)),
+                    ));
+                }
                 metas.push(EpMeta {
                     length: len.value(i) as usize,
                     style_value: sv.value(i),
                     style_label: sl.value(i).to_string(),
                     style_measured: if sm.is_null(i) { f64::NAN } else { sm.value(i) },
                     seed: seed.value(i),
+                    axes: axes_info
+                        .iter()
+                        .zip(&axis_columns)
+                        .map(|(a, (v, l, m))| base::StyleAxis {
+                            name: a.name.clone(),
+                            unit: a.unit.clone(),
+                            value: v.value(i),
+                            label: l.value(i).to_string(),
+                            measured: if m.is_null(i) { f64::NAN } else { m.value(i) },
+                        })
+                        .collect(),
                 });
             }
         }
@@ -680,6 +758,7 @@ impl Dataset {
                 style_label: m.style_label.clone(),
                 style_measured: m.style_measured,
                 seed: m.seed,
+                axes: m.axes.clone(),
                 state: Vec::with_capacity(m.length),
                 tactile: Vec::with_capacity(m.length),
                 grasp_pos: Vec::with_capacity(m.length),
@@ -879,6 +958,22 @@ fn type_in_words<T: 'static>() -> &'static str {
 
 /// A column that must hold a value in every row (the fields are nullable, as lerobot writes them;
 /// a null is an error, never a silent zero).
+/// The names of a dataset's style axes: each usable in a column name, none twice.
+fn check_axis_names(path: &Path, axes: &[StyleAxisInfo]) -> Result<(), DataError> {
+    for (k, a) in axes.iter().enumerate() {
+        if !base::StyleAxis::valid_name(&a.name) {
+            return Err(DataError::invalid(
+                path,
+                format!("style axis name '{}': lowercase letters, digits and '_', a letter first", a.name),
+            ));
+        }
+        if axes[..k].iter().any(|b| b.name == a.name) {
+            return Err(DataError::invalid(path, format!("style axis '{}' is named twice", a.name)));
+        }
+    }
+    Ok(())
+}
+
 fn column<'a, T: Array + 'static>(path: &Path, batch: &'a RecordBatch, name: &str) -> Result<&'a T, DataError> {
     let col = column_with_nulls::<T>(path, batch, name)?;
     if col.null_count() > 0 {

@@ -15,7 +15,7 @@ pub use error::DataError;
 pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
 pub use integrity::{dataset_files, fingerprint, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
 pub use lerobot::{
-    timestamp, Dataset, FeatureInfo, Info, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
+    timestamp, Dataset, FeatureInfo, Info, StyleAxisInfo, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
     INFO_PATH, STATS_PATH, TASKS_PATH,
 };
 pub use stats::FeatureStats;
@@ -32,7 +32,12 @@ pub fn dataset_from_recordings(recordings: &[base::Recording], seed: u64) -> Res
         robot_type: "fairino_fr5_sim".into(),
         names: FeatureNames { state: first.state_names.clone(), tactile: first.tactile_names.clone() },
         keys: FeatureKeys::default(),
-        meta: TacStyleInfo { task: Some(first.task), style_unit: first.task.style_unit().into(), seed },
+        meta: TacStyleInfo {
+            task: Some(first.task),
+            style_unit: first.task.style_unit().into(),
+            seed,
+            style_axes: first.axes.iter().map(|a| StyleAxisInfo { name: a.name.clone(), unit: a.unit.clone() }).collect(),
+        },
         episodes: recordings.iter().enumerate().map(|(i, r)| Episode::from_recording(i, r)).collect(),
     })
 }

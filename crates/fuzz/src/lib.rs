@@ -210,6 +210,7 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
                 style_label: format!("height {style:.2}"),
                 style_measured: style,
                 seed: i as u64,
+                axes: Vec::new(),
                 grasp_pos: (0..frames).map(|t| vec![0.4, 0.0, style as f32 + 0.001 * t as f32]).collect(),
                 command: state.clone(),
                 state,
@@ -224,7 +225,7 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
         robot_type: "fuzz".into(),
         names: data::FeatureNames { state: state_names, tactile: tactile_names },
         keys: data::FeatureKeys::default(),
-        meta: data::TacStyleInfo { task: Some(sim::Task::Wipe), style_unit: "m".into(), seed: 0 },
+        meta: data::TacStyleInfo { task: Some(sim::Task::Wipe), style_unit: "m".into(), seed: 0, style_axes: Vec::new() },
         episodes: eps,
     }
 }

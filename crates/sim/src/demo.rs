@@ -3,10 +3,10 @@
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use base::{derive_seed, Recording};
+use base::{derive_seed, Recording, StyleAxis};
 
 use crate::env::{Env, Observation, SimError};
-use crate::wipe::{wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
+use crate::wipe::{wipe_speed, wipe_style, WipeEnv, WipeSceneConfig, TABLE_TOP};
 
 /// Records observations and commands of a running episode.
 pub struct Recorder {
@@ -29,6 +29,7 @@ impl Recorder {
                 tactile: Vec::new(),
                 grasp_pos: Vec::new(),
                 commands: Vec::new(),
+                axes: Vec::new(),
             },
         }
     }
@@ -62,6 +63,12 @@ pub struct WipeDemoConfig {
     pub sweep_length: f64,
     /// Tool speed (m/s) of the descent and the sweep.
     pub speed: f64,
+    /// Sweep speeds (m/s) of a demonstration over two styles: with any, every height is
+    /// demonstrated at every speed (`per_style` each), the sweep runs at that speed (the descent
+    /// at `speed`), and each episode records both axes, `height` and `speed`. Empty: one style.
+    pub speeds: Vec<f64>,
+    /// Uniform noise (± m/s) on each demonstration's sweep speed (with `speeds`).
+    pub speed_noise: f64,
     /// Fewest control steps of one straight-line move (the reference's 10).
     pub min_steps: usize,
     /// How far past the start the grasp must be for a frame to count as sweeping (m).
@@ -77,6 +84,8 @@ impl Default for WipeDemoConfig {
             approach_dx: 0.0,
             sweep_length: 0.25,
             speed: 0.1,
+            speeds: Vec::new(),
+            speed_noise: 0.0,
             min_steps: 10,
             sweep_threshold: 0.01,
         }
@@ -108,6 +117,11 @@ pub fn wipe_label(height: f64) -> String {
     format!("height {height:.3} m")
 }
 
+/// Label of a sweep speed.
+pub fn wipe_speed_label(speed: f64) -> String {
+    format!("speed {speed:.3} m/s")
+}
+
 /// The scripted wiping demonstrator: from the start pose, descend in a straight line to the
 /// wiping height, then sweep `sweep_length` along +x at constant height, with joint targets
 /// from inverse kinematics at every control step.
@@ -122,9 +136,14 @@ impl WipeDemonstrator {
 
     /// Waypoints (world) of one demonstration at height `h` above the table, starting at `start`.
     pub fn waypoints(&self, env: &WipeEnv, start: [f64; 3], h: f64) -> Vec<[f64; 3]> {
-        let step = self.config.speed * env.control_dt();
+        self.waypoints_at(env, start, h, self.config.speed)
+    }
+
+    /// [`Self::waypoints`] with the sweep at `sweep_speed` (m/s); the descent keeps `speed`.
+    pub fn waypoints_at(&self, env: &WipeEnv, start: [f64; 3], h: f64, sweep_speed: f64) -> Vec<[f64; 3]> {
         let mut points = Vec::new();
-        let line = |from: [f64; 3], to: [f64; 3], points: &mut Vec<[f64; 3]>| {
+        let line = |from: [f64; 3], to: [f64; 3], speed: f64, points: &mut Vec<[f64; 3]>| {
+            let step = speed * env.control_dt();
             let d = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2)).sqrt();
             let n = ((d / step).floor() as usize).max(self.config.min_steps);
             for k in 1..=n {
@@ -134,23 +153,47 @@ impl WipeDemonstrator {
         };
         let low = [start[0] + self.config.approach_dx, start[1], TABLE_TOP + h];
         let end = [low[0] + self.config.sweep_length, start[1], TABLE_TOP + h];
-        line(start, low, &mut points);
-        line(low, end, &mut points);
+        line(start, low, self.config.speed, &mut points);
+        line(low, end, sweep_speed, &mut points);
         points
     }
 
     /// One demonstration at base height `base` (noise drawn from `seed`).
     pub fn demonstrate(&self, env: &mut WipeEnv, base: f64, seed: u64) -> Result<Recording, SimError> {
+        self.demonstrate_styles(env, base, None, seed)
+    }
+
+    /// One demonstration at base height `base` and, with `base_speed`, that sweep speed (both
+    /// axes recorded); noise drawn from `seed`.
+    pub fn demonstrate_styles(
+        &self,
+        env: &mut WipeEnv,
+        base: f64,
+        base_speed: Option<f64>,
+        seed: u64,
+    ) -> Result<Recording, SimError> {
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let noise = self.config.height_noise;
         let h = if noise > 0.0 { base + rng.random_range(-noise..=noise) } else { base };
         let reset_seed = rng.random::<u64>();
+        let sweep_speed = match base_speed {
+            Some(v) if self.config.speed_noise > 0.0 => {
+                let n = self.config.speed_noise;
+                v + rng.random_range(-n..=n)
+            }
+            Some(v) => v,
+            None => self.config.speed,
+        };
         let mut obs = env.reset(reset_seed)?;
         let start = obs.grasp_pos;
-        let mut recorder = Recorder::new(env, seed, base, wipe_label(base));
+        let label = match base_speed {
+            Some(v) => format!("{}, {}", wipe_label(base), wipe_speed_label(v)),
+            None => wipe_label(base),
+        };
+        let mut recorder = Recorder::new(env, seed, base, label);
         let mut q = env.arm_joints();
         let grip = env.config().grip_opening;
-        for p in self.waypoints(env, start, h) {
+        for p in self.waypoints_at(env, start, h, sweep_speed) {
             q = env.solve_ik(&q, p)?;
             let mut command = q.to_vec();
             command.push(grip);
@@ -160,8 +203,27 @@ impl WipeDemonstrator {
         let hold = env.last_command().to_vec();
         recorder.push(&obs, &hold);
         let positions = &recorder.rec.grasp_pos;
-        let measured =
-            wipe_style(positions, start[0] + self.config.approach_dx, self.config.sweep_threshold).unwrap_or(f64::NAN);
+        let x_start = start[0] + self.config.approach_dx;
+        let measured = wipe_style(positions, x_start, self.config.sweep_threshold).unwrap_or(f64::NAN);
+        if let Some(v) = base_speed {
+            let speed = wipe_speed(positions, x_start, self.config.sweep_threshold, env.control_dt());
+            recorder.rec.axes = vec![
+                StyleAxis {
+                    name: "height".into(),
+                    unit: "m".into(),
+                    value: base,
+                    label: wipe_label(base),
+                    measured,
+                },
+                StyleAxis {
+                    name: "speed".into(),
+                    unit: "m/s".into(),
+                    value: v,
+                    label: wipe_speed_label(v),
+                    measured: speed.unwrap_or(f64::NAN),
+                },
+            ];
+        }
         Ok(recorder.finish(measured))
     }
 
@@ -175,10 +237,35 @@ impl WipeDemonstrator {
         if self.config.heights.is_empty() || self.config.per_style == 0 {
             return Err(SimError::Config("no heights or zero demonstrations per style".into()));
         }
+        let c = &self.config;
+        if let Some(v) = c.speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(SimError::Config(format!("sweep speed {v} m/s: speeds must be positive")));
+        }
+        if !(c.speed_noise.is_finite() && c.speed_noise >= 0.0)
+            || c.speeds.iter().any(|v| v - c.speed_noise <= 0.0)
+        {
+            return Err(SimError::Config(format!(
+                "speed noise {} m/s: it must be at least 0 and leave every speed positive",
+                c.speed_noise
+            )));
+        }
         let mut env = WipeEnv::new(scene.clone())?;
-        each_style(&self.config.heights, self.config.per_style, seed, &mut progress, |h, s| {
-            self.demonstrate(&mut env, h, s)
+        if c.speeds.is_empty() {
+            return each_style(&c.heights, c.per_style, seed, &mut progress, |h, s| self.demonstrate(&mut env, h, s));
+        }
+        // Every (height, speed) cell is one style, heights outermost: episode `i` still gets
+        // `derive_seed(seed, i)`.
+        let cells: Vec<(f64, f64)> = c.heights.iter().flat_map(|&h| c.speeds.iter().map(move |&v| (h, v))).collect();
+        let index: Vec<f64> = (0..cells.len()).map(|i| i as f64).collect();
+        each_style(&index, c.per_style, seed, &mut progress, |i, s| {
+            let (h, v) = cells[i as usize];
+            self.demonstrate_styles(&mut env, h, Some(v), s)
         })
+    }
+
+    /// How many demonstrations [`Self::generate`] makes.
+    pub fn total(&self) -> usize {
+        self.config.heights.len() * self.config.speeds.len().max(1) * self.config.per_style
     }
 }
 

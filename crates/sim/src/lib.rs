@@ -16,11 +16,11 @@ mod view;
 mod wipe;
 
 pub use base::{derive_seed, Recording, Task, FOLD_TACTILE_WINDOW, SWEEP_THRESHOLD};
-pub use demo::{each_style, fold_label, FoldDemoConfig, FoldDemonstrator, Recorder, WipeDemoConfig, WipeDemonstrator};
+pub use demo::{each_style, fold_label, wipe_speed_label, FoldDemoConfig, FoldDemonstrator, Recorder, WipeDemoConfig, WipeDemonstrator};
 pub use env::{Env, JointLimits, Observation, SceneView, SimError};
 pub use fold::{fold_orientation, fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, TAXELS, TAXEL_COLS, TAXEL_ROWS};
 pub use math::{Mat3, Vec3};
-pub use wipe::{wipe_style, WipeEnv, WipeSceneConfig, HOME_JOINTS_DEG, TABLE_TOP, WIPE_ORIENTATION};
+pub use wipe::{wipe_speed, wipe_style, WipeEnv, WipeSceneConfig, HOME_JOINTS_DEG, TABLE_TOP, WIPE_ORIENTATION};
 
 /// Largest perturbation of the start position (m per axis) a scene accepts: more puts the
 /// grasp outside the workspace the demonstrations cover.

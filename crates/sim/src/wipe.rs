@@ -443,3 +443,20 @@ pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
         Some(heights.iter().sum::<f64>() / heights.len() as f64)
     }
 }
+
+/// The wiping speed measure: the grasp's mean speed along the sweep (m/s), from the frame where it
+/// first passes `sweep_threshold` beyond `x_start` to the frame where it is furthest along +x
+/// (frames `dt` apart). `None` when it never sweeps or reaches no further than its first sweeping
+/// frame.
+pub fn wipe_speed(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f64, dt: f64) -> Option<f64> {
+    let first = grasp_positions.iter().position(|p| p[0] - x_start >= sweep_threshold)?;
+    let (last, far) = grasp_positions
+        .iter()
+        .enumerate()
+        .skip(first)
+        .max_by(|a, b| a.1[0].total_cmp(&b.1[0]).then(b.0.cmp(&a.0)))?;
+    if last <= first || !(dt > 0.0) {
+        return None;
+    }
+    Some((far[0] - grasp_positions[first][0]) / ((last - first) as f64 * dt))
+}

@@ -63,7 +63,7 @@ pub(crate) fn load_config<T: Default + serde::de::DeserializeOwned>(path: Option
 
 pub(crate) fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
     let demonstrator = WipeDemonstrator::new(cfg.demo.clone());
-    let total = cfg.demo.heights.len() * cfg.demo.per_style;
+    let total = demonstrator.total();
     write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
 }
 
@@ -104,6 +104,17 @@ pub(crate) struct StyleSummary {
     pub mean_measured_style: f64,
     pub tactile_summary: f64,
     pub mean_tactile_normal_episode: f64,
+    /// Per style axis of a dataset over several styles: what was asked and the mean measured.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub axes: Vec<AxisSummary>,
+}
+
+#[derive(Serialize)]
+pub(crate) struct AxisSummary {
+    pub name: String,
+    pub unit: String,
+    pub value: f64,
+    pub mean_measured: f64,
 }
 
 /// The dataset's task (datasets store its name).
@@ -119,23 +130,39 @@ pub(crate) fn episode_normal(task: sim::Task, e: &data::Episode) -> f64 {
     rows.sum::<f64>() / e.tactile.len() as f64
 }
 
+/// One row per demonstrated style: episodes of the same style value and label (a dataset over
+/// two styles has one row per (height, speed) cell), in increasing style value.
 pub(crate) fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary> {
-    let mut styles: Vec<f64> = Vec::new();
+    // total_cmp: every style value (even a NaN one) finds its own episodes.
+    let same = |e: &data::Episode, (v, l): &(f64, &str)| e.style_value.total_cmp(v).is_eq() && e.style_label == *l;
+    let mut styles: Vec<(f64, &str)> = Vec::new();
     for e in &ds.episodes {
-        if !styles.iter().any(|s| s.total_cmp(&e.style_value).is_eq()) {
-            styles.push(e.style_value);
+        if !styles.iter().any(|s| same(e, s)) {
+            styles.push((e.style_value, e.style_label.as_str()));
         }
     }
-    styles.sort_by(f64::total_cmp);
+    styles.sort_by(|a, b| a.0.total_cmp(&b.0));
     styles
         .iter()
-        .map(|&s| {
-            // total_cmp: every style value (even a NaN one) finds its own episodes.
-            let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| e.style_value.total_cmp(&s).is_eq()).collect();
+        .map(|s| {
+            let eps: Vec<&data::Episode> = ds.episodes.iter().filter(|e| same(e, s)).collect();
             let n = eps.len() as f64;
+            let axes = ds
+                .meta
+                .style_axes
+                .iter()
+                .enumerate()
+                .map(|(a, info)| AxisSummary {
+                    name: info.name.clone(),
+                    unit: info.unit.clone(),
+                    value: eps.first().and_then(|e| e.axes.get(a)).map_or(f64::NAN, |x| x.value),
+                    mean_measured: eps.iter().filter_map(|e| e.axes.get(a)).map(|x| x.measured).sum::<f64>() / n,
+                })
+                .collect();
             StyleSummary {
-                style_value: s,
-                label: eps.first().map(|e| e.style_label.clone()).unwrap_or_default(),
+                style_value: s.0,
+                label: s.1.to_string(),
+                axes,
                 episodes: eps.len(),
                 mean_length: eps.iter().map(|e| e.len() as f64).sum::<f64>() / n,
                 mean_measured_style: eps.iter().map(|e| e.style_measured).sum::<f64>() / n,
@@ -158,6 +185,10 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
         ds.meta.style_unit
     );
     outln!("tactile summary: {}", task.tactile_summary_name());
+    if !ds.meta.style_axes.is_empty() {
+        let axes: Vec<String> = ds.meta.style_axes.iter().map(|a| format!("{} ({})", a.name, a.unit)).collect();
+        outln!("style axes: {} (per style: asked → mean measured)", axes.join(", "));
+    }
     outln!(
         "{:>8}  {:<18} {:>4} {:>7} {:>10} {:>14} {:>14}",
         "style",
@@ -179,6 +210,11 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
             s.tactile_summary,
             s.mean_tactile_normal_episode
         );
+        if !s.axes.is_empty() {
+            let axes: Vec<String> =
+                s.axes.iter().map(|a| format!("{} {:.3} → {:.4} {}", a.name, a.value, a.mean_measured, a.unit)).collect();
+            outln!("{:>10}{}", "", axes.join(", "));
+        }
     }
     Ok(())
 }
