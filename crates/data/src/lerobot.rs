@@ -265,7 +265,8 @@ impl Dataset {
     fn check_axes(&self, path: &Path, i: usize, e: &Episode) -> Result<(), DataError> {
         let want = &self.meta.style_axes;
         let names = |v: Vec<&str>| if v.is_empty() { "none".to_string() } else { v.join(", ") };
-        let same = e.axes.len() == want.len() && e.axes.iter().zip(want).all(|(a, w)| a.name == w.name && a.unit == w.unit);
+        let same =
+            e.axes.len() == want.len() && e.axes.iter().zip(want).all(|(a, w)| a.name == w.name && a.unit == w.unit);
         if !same {
             return Err(DataError::invalid(
                 path,
@@ -277,7 +278,10 @@ impl Dataset {
             ));
         }
         if let Some(a) = e.axes.iter().find(|a| !a.value.is_finite()) {
-            return Err(DataError::invalid(path, format!("episode {i}: style axis '{}' has value {}", a.name, a.value)));
+            return Err(DataError::invalid(
+                path,
+                format!("episode {i}: style axis '{}' has value {}", a.name, a.value),
+            ));
         }
         Ok(())
     }
@@ -434,7 +438,8 @@ impl Dataset {
             fields.push(Field::new(format!("style_{name}_label"), DataType::Utf8, true));
             fields.push(Field::new(format!("style_{name}_measured"), DataType::Float64, true));
             columns.push(Arc::new(Float64Array::from_iter_values(self.episodes.iter().map(|e| e.axes[a].value))));
-            columns.push(Arc::new(StringArray::from_iter_values(self.episodes.iter().map(|e| e.axes[a].label.as_str()))));
+            columns
+                .push(Arc::new(StringArray::from_iter_values(self.episodes.iter().map(|e| e.axes[a].label.as_str()))));
             columns.push(Arc::new(Float64Array::from_iter(
                 self.episodes.iter().map(|e| e.axes[a].measured).map(|m| m.is_finite().then_some(m)),
             )));
@@ -694,10 +699,17 @@ impl Dataset {
                         format!("episode {} has length {}", idx.value(i), len.value(i)),
                     ));
                 }
-                if let Some((a, (v, _, _))) = axes_info.iter().zip(&axis_columns).find(|(_, c)| !c.0.value(i).is_finite()) {
+                if let Some((a, (v, _, _))) =
+                    axes_info.iter().zip(&axis_columns).find(|(_, c)| !c.0.value(i).is_finite())
+                {
                     return Err(DataError::invalid(
                         &ep_path,
-                        format!("episode {}: style_{}_value is {} (it must be a finite number)", idx.value(i), a.name, v.value(i)),
+                        format!(
+                            "episode {}: style_{}_value is {} (it must be a finite number)",
+                            idx.value(i),
+                            a.name,
+                            v.value(i)
+                        ),
                     ));
                 }
                 metas.push(EpMeta {

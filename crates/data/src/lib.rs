@@ -15,8 +15,8 @@ pub use error::DataError;
 pub use foreign::{read_lerobot, read_style_file, ForeignOptions, StyleSource};
 pub use integrity::{dataset_files, fingerprint, read_regular, sha256_file, MAX_FEATURE_DIM, RANGE_FACTOR};
 pub use lerobot::{
-    timestamp, Dataset, FeatureInfo, Info, StyleAxisInfo, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR, EPISODES_PATH,
-    INFO_PATH, STATS_PATH, TASKS_PATH,
+    timestamp, Dataset, FeatureInfo, Info, StyleAxisInfo, TacStyleInfo, CODEBASE_VERSION, DATA_PATH, EPISODES_DIR,
+    EPISODES_PATH, INFO_PATH, STATS_PATH, TASKS_PATH,
 };
 pub use stats::FeatureStats;
 
@@ -36,7 +36,11 @@ pub fn dataset_from_recordings(recordings: &[base::Recording], seed: u64) -> Res
             task: Some(first.task),
             style_unit: first.task.style_unit().into(),
             seed,
-            style_axes: first.axes.iter().map(|a| StyleAxisInfo { name: a.name.clone(), unit: a.unit.clone() }).collect(),
+            style_axes: first
+                .axes
+                .iter()
+                .map(|a| StyleAxisInfo { name: a.name.clone(), unit: a.unit.clone() })
+                .collect(),
         },
         episodes: recordings.iter().enumerate().map(|(i, r)| Episode::from_recording(i, r)).collect(),
     })

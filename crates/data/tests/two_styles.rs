@@ -36,7 +36,8 @@ fn both_axes_round_trip_and_info_json_names_them() {
     let speeds: Vec<f64> = back.episodes.iter().map(|e| e.axes[1].value).collect();
     assert_eq!(speeds, vec![0.05, 0.15, 0.05, 0.15]);
     assert!(back.episodes.iter().all(|e| e.axes[1].measured.is_finite()));
-    let info: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join(INFO_PATH)).expect("info")).expect("json");
+    let info: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join(INFO_PATH)).expect("info")).expect("json");
     assert_eq!(info["tacstyle"]["style_axes"][1]["name"], "speed");
 }
 
@@ -73,7 +74,10 @@ fn malformed_axes_are_refused_in_words() {
     let dir = tmp.path().join("ds");
     ds.write(&dir, false).expect("write");
     edit_info(&dir, |v| {
-        v["tacstyle"]["style_axes"].as_array_mut().expect("axes").push(serde_json::json!({"name": "pace", "unit": "1/s"}))
+        v["tacstyle"]["style_axes"]
+            .as_array_mut()
+            .expect("axes")
+            .push(serde_json::json!({"name": "pace", "unit": "1/s"}))
     });
     let err = Dataset::read(&dir).expect_err("missing axis columns");
     assert!(matches!(err, DataError::MissingField { .. }), "{err:?}");

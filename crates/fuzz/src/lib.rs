@@ -225,7 +225,12 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
         robot_type: "fuzz".into(),
         names: data::FeatureNames { state: state_names, tactile: tactile_names },
         keys: data::FeatureKeys::default(),
-        meta: data::TacStyleInfo { task: Some(sim::Task::Wipe), style_unit: "m".into(), seed: 0, style_axes: Vec::new() },
+        meta: data::TacStyleInfo {
+            task: Some(sim::Task::Wipe),
+            style_unit: "m".into(),
+            seed: 0,
+            style_axes: Vec::new(),
+        },
         episodes: eps,
     }
 }

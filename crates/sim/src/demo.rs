@@ -208,13 +208,7 @@ impl WipeDemonstrator {
         if let Some(v) = base_speed {
             let speed = wipe_speed(positions, x_start, self.config.sweep_threshold, env.control_dt());
             recorder.rec.axes = vec![
-                StyleAxis {
-                    name: "height".into(),
-                    unit: "m".into(),
-                    value: base,
-                    label: wipe_label(base),
-                    measured,
-                },
+                StyleAxis { name: "height".into(), unit: "m".into(), value: base, label: wipe_label(base), measured },
                 StyleAxis {
                     name: "speed".into(),
                     unit: "m/s".into(),
@@ -241,9 +235,7 @@ impl WipeDemonstrator {
         if let Some(v) = c.speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
             return Err(SimError::Config(format!("sweep speed {v} m/s: speeds must be positive")));
         }
-        if !(c.speed_noise.is_finite() && c.speed_noise >= 0.0)
-            || c.speeds.iter().any(|v| v - c.speed_noise <= 0.0)
-        {
+        if !(c.speed_noise.is_finite() && c.speed_noise >= 0.0) || c.speeds.iter().any(|v| v - c.speed_noise <= 0.0) {
             return Err(SimError::Config(format!(
                 "speed noise {} m/s: it must be at least 0 and leave every speed positive",
                 c.speed_noise

@@ -450,11 +450,8 @@ pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
 /// frame.
 pub fn wipe_speed(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f64, dt: f64) -> Option<f64> {
     let first = grasp_positions.iter().position(|p| p[0] - x_start >= sweep_threshold)?;
-    let (last, far) = grasp_positions
-        .iter()
-        .enumerate()
-        .skip(first)
-        .max_by(|a, b| a.1[0].total_cmp(&b.1[0]).then(b.0.cmp(&a.0)))?;
+    let (last, far) =
+        grasp_positions.iter().enumerate().skip(first).max_by(|a, b| a.1[0].total_cmp(&b.1[0]).then(b.0.cmp(&a.0)))?;
     if last <= first || !(dt > 0.0) {
         return None;
     }

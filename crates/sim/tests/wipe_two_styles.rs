@@ -19,7 +19,10 @@ fn a_height_by_speed_grid_records_both_axes_and_each_follows_its_own_request() {
     assert_eq!(cells, vec![(0.05, 0.05), (0.05, 0.15), (0.15, 0.05), (0.15, 0.15)], "heights outermost");
     for r in &recs {
         let [h, v] = [&r.axes[0], &r.axes[1]];
-        assert_eq!((h.name.as_str(), h.unit.as_str(), v.name.as_str(), v.unit.as_str()), ("height", "m", "speed", "m/s"));
+        assert_eq!(
+            (h.name.as_str(), h.unit.as_str(), v.name.as_str(), v.unit.as_str()),
+            ("height", "m", "speed", "m/s")
+        );
         assert_eq!(r.style_value, h.value, "the first axis is the one style_value holds");
         assert_eq!(r.style_measured, h.measured);
         assert!(r.style_label.contains(&h.label) && r.style_label.contains(&v.label), "{}", r.style_label);
@@ -42,7 +45,8 @@ fn one_style_demonstrations_have_no_axes_and_bad_speeds_are_clear_errors() {
     let one = WipeDemoConfig { heights: vec![0.1], per_style: 1, ..Default::default() };
     let recs = WipeDemonstrator::new(one.clone()).generate(&WipeSceneConfig::default(), 0, |_, _| {}).expect("demo");
     assert!(recs[0].axes.is_empty());
-    for (speeds, noise) in [(vec![0.1, -0.1], 0.0), (vec![0.1, f64::NAN], 0.0), (vec![0.05], 0.05), (vec![0.1], -0.01)] {
+    for (speeds, noise) in [(vec![0.1, -0.1], 0.0), (vec![0.1, f64::NAN], 0.0), (vec![0.05], 0.05), (vec![0.1], -0.01)]
+    {
         let bad = WipeDemoConfig { speeds: speeds.clone(), speed_noise: noise, ..one.clone() };
         let err = WipeDemonstrator::new(bad).generate(&WipeSceneConfig::default(), 0, |_, _| {});
         let msg = err.expect_err("a bad speed is refused").to_string();

@@ -189,8 +189,10 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
         let axes: Vec<String> = ds.meta.style_axes.iter().map(|a| format!("{} ({})", a.name, a.unit)).collect();
         outln!("style axes: {} (per style: asked → mean measured)", axes.join(", "));
     }
+    let rows = summarize(ds, task);
+    let w = rows.iter().map(|s| s.label.chars().count()).max().unwrap_or(0).max(18);
     outln!(
-        "{:>8}  {:<18} {:>4} {:>7} {:>10} {:>14} {:>14}",
+        "{:>8}  {:<w$} {:>4} {:>7} {:>10} {:>14} {:>14}",
         "style",
         "label",
         "eps",
@@ -199,9 +201,9 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
         "tactile N",
         "normal all N"
     );
-    for s in summarize(ds, task) {
+    for s in rows {
         outln!(
-            "{:>8.3}  {:<18} {:>4} {:>7.1} {:>10.4} {:>14.3} {:>14.3}",
+            "{:>8.3}  {:<w$} {:>4} {:>7.1} {:>10.4} {:>14.3} {:>14.3}",
             s.style_value,
             s.label,
             s.episodes,
@@ -211,8 +213,11 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
             s.mean_tactile_normal_episode
         );
         if !s.axes.is_empty() {
-            let axes: Vec<String> =
-                s.axes.iter().map(|a| format!("{} {:.3} → {:.4} {}", a.name, a.value, a.mean_measured, a.unit)).collect();
+            let axes: Vec<String> = s
+                .axes
+                .iter()
+                .map(|a| format!("{} {:.3} → {:.4} {}", a.name, a.value, a.mean_measured, a.unit))
+                .collect();
             outln!("{:>10}{}", "", axes.join(", "));
         }
     }
