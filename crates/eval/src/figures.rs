@@ -24,11 +24,20 @@ fn err(e: impl std::fmt::Display) -> EvalError {
     EvalError::Unsupported(format!("drawing a figure: {e}"))
 }
 
+/// `stem` with `.ext` appended: a stem may itself hold dots (`ours-lambda-0.01`), which
+/// `Path::with_extension` would take for an extension and replace.
+fn with_suffix(stem: &Path, ext: &str) -> PathBuf {
+    let mut name = stem.as_os_str().to_owned();
+    name.push(".");
+    name.push(ext);
+    PathBuf::from(name)
+}
+
 macro_rules! on_both {
     ($stem:expr, |$root:ident| $body:block) => {{
         register_font();
-        let png = $stem.with_extension("png");
-        let svg = $stem.with_extension("svg");
+        let png = with_suffix(&$stem, "png");
+        let svg = with_suffix(&$stem, "svg");
         {
             let $root = BitMapBackend::new(&png, SIZE).into_drawing_area();
             $body
@@ -391,6 +400,20 @@ mod tests {
                 assert!(text.contains("<svg") && text.contains("Ours") || text.contains("scatter"));
             }
         }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn stems_with_dots_keep_them_and_get_their_own_files() {
+        let dir = std::env::temp_dir().join(format!("tacstyle-dots-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bars = vec![Bar { label: "Ours".into(), mean: 0.01, se: 0.002 }];
+        let a = style_error(&dir.join("sweep_fold_ours-lambda-0"), "a", "m", &bars).unwrap();
+        let b = style_error(&dir.join("sweep_fold_ours-lambda-0.01"), "b", "m", &bars).unwrap();
+        let names = |v: &[PathBuf]| v.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect::<Vec<_>>();
+        assert_eq!(names(&a), ["sweep_fold_ours-lambda-0.png", "sweep_fold_ours-lambda-0.svg"]);
+        assert_eq!(names(&b), ["sweep_fold_ours-lambda-0.01.png", "sweep_fold_ours-lambda-0.01.svg"]);
+        assert!(a.iter().chain(&b).all(|f| f.is_file()));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
