@@ -410,7 +410,8 @@ mod tests {
         let bars = vec![Bar { label: "Ours".into(), mean: 0.01, se: 0.002 }];
         let a = style_error(&dir.join("sweep_fold_ours-lambda-0"), "a", "m", &bars).unwrap();
         let b = style_error(&dir.join("sweep_fold_ours-lambda-0.01"), "b", "m", &bars).unwrap();
-        let names = |v: &[PathBuf]| v.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect::<Vec<_>>();
+        let names =
+            |v: &[PathBuf]| v.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect::<Vec<_>>();
         assert_eq!(names(&a), ["sweep_fold_ours-lambda-0.png", "sweep_fold_ours-lambda-0.svg"]);
         assert_eq!(names(&b), ["sweep_fold_ours-lambda-0.01.png", "sweep_fold_ours-lambda-0.01.svg"]);
         assert!(a.iter().chain(&b).all(|f| f.is_file()));
