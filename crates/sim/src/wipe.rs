@@ -452,7 +452,7 @@ pub fn wipe_speed(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
     let first = grasp_positions.iter().position(|p| p[0] - x_start >= sweep_threshold)?;
     let (last, far) =
         grasp_positions.iter().enumerate().skip(first).max_by(|a, b| a.1[0].total_cmp(&b.1[0]).then(b.0.cmp(&a.0)))?;
-    if last <= first || !(dt > 0.0) {
+    if last <= first || dt.is_nan() || dt <= 0.0 {
         return None;
     }
     Some((far[0] - grasp_positions[first][0]) / ((last - first) as f64 * dt))
