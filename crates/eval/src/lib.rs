@@ -65,8 +65,8 @@ pub struct RolloutResult {
     pub frames: Vec<Frame>,
 }
 
-// This crate's task table (a new task is one more arm in each): the scene of a checkpoint's task
-// and its default demonstrator's styles.
+// This crate's task table (a new task is one more arm in each): the scene of a checkpoint's task,
+// its default demonstrator's styles and the paper's seed count.
 
 /// The scene of a task (a `Task`, or a checkpoint's `Option<Task>`), starting from the default
 /// pose plus `start_noise`.
@@ -93,6 +93,14 @@ pub fn task_style_values(task: Task) -> Vec<f64> {
     match task {
         Task::Wipe => sim::WipeDemoConfig::default().heights,
         Task::Fold => sim::FoldDemoConfig::default().levels,
+    }
+}
+
+/// Seeds per task of the full reproduction, as the paper has them.
+pub fn paper_seeds(task: Task) -> usize {
+    match task {
+        Task::Wipe => 10,
+        Task::Fold => 5,
     }
 }
 

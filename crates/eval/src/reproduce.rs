@@ -257,8 +257,7 @@ impl ReproduceOptions {
             (Some(n), _, _) => n,
             (None, _, _) if self.lambdas.is_some() => 3,
             (None, true, _) => 3,
-            (None, false, Task::Fold) => 5,
-            (None, false, _) => 10,
+            (None, false, task) => crate::paper_seeds(task),
         }
     }
 }
