@@ -371,3 +371,51 @@ impl FoldDemonstrator {
         })
     }
 }
+
+/// What a task's scene holds, in words (for benchmarks and logs).
+pub fn scene_summary(task: base::Task) -> &'static str {
+    match task {
+        base::Task::Wipe => "wipe (arm + gripper + 5x5 flexcomp cloth + table)",
+        base::Task::Fold => "fold (arm + gripper + clamp on 15 taxels + 7x5 flexcomp cloth + partner)",
+    }
+}
+
+/// Runs `task`'s default demonstrator in its default scene, `per_style` demonstrations for each
+/// default style with the episode seeds of a dataset with seed `seed`, and calls
+/// `each(style, physics steps, physics time)` after every episode with what the scene's own
+/// counters say it spent on the physics (`tacstyle bench sim`).
+pub fn time_default_demonstrations(
+    task: base::Task,
+    per_style: usize,
+    seed: u64,
+    mut each: impl FnMut(f64, u64, std::time::Duration),
+) -> Result<(), SimError> {
+    let mut ignore = |_: usize, _: usize| {};
+    match task {
+        base::Task::Wipe => {
+            let demo = WipeDemoConfig { per_style, ..Default::default() };
+            let demonstrator = WipeDemonstrator::new(demo.clone());
+            let mut env = WipeEnv::new(WipeSceneConfig::default())?;
+            each_style(&demo.heights, per_style, seed, &mut ignore, |h, s| {
+                let (steps, time) = env.physics_counters();
+                let r = demonstrator.demonstrate(&mut env, h, s)?;
+                let (steps_after, time_after) = env.physics_counters();
+                each(h, steps_after - steps, time_after - time);
+                Ok(r)
+            })?;
+        }
+        base::Task::Fold => {
+            let demo = FoldDemoConfig { per_style, ..Default::default() };
+            let demonstrator = FoldDemonstrator::new(demo.clone());
+            let mut env = crate::FoldEnv::new(crate::FoldSceneConfig::default())?;
+            each_style(&demo.levels, per_style, seed, &mut ignore, |t, s| {
+                let (steps, time) = env.physics_counters();
+                let r = demonstrator.demonstrate(&mut env, t, s)?;
+                let (steps_after, time_after) = env.physics_counters();
+                each(t, steps_after - steps, time_after - time);
+                Ok(r)
+            })?;
+        }
+    }
+    Ok(())
+}

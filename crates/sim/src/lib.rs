@@ -17,8 +17,8 @@ mod wipe;
 
 pub use base::{derive_seed, Recording, Task, FOLD_TACTILE_WINDOW, SWEEP_THRESHOLD};
 pub use demo::{
-    each_style, fold_label, wipe_speed_label, FoldDemoConfig, FoldDemonstrator, Recorder, WipeDemoConfig,
-    WipeDemonstrator,
+    each_style, fold_label, scene_summary, time_default_demonstrations, wipe_speed_label, FoldDemoConfig,
+    FoldDemonstrator, Recorder, WipeDemoConfig, WipeDemonstrator,
 };
 pub use env::{Env, JointLimits, Observation, SceneView, SimError};
 pub use fold::{fold_orientation, fold_style, FoldEnv, FoldSceneConfig, FOLD_LEVELS, TAXELS, TAXEL_COLS, TAXEL_ROWS};

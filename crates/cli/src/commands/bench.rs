@@ -7,9 +7,6 @@ use std::time::Instant;
 
 use anyhow::{bail, Result};
 use clap::Subcommand;
-use sim::{
-    FoldDemoConfig, FoldDemonstrator, FoldSceneConfig, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig,
-};
 
 use crate::ui::outln;
 use reason::{BuiltinReasoner, Reasoner, StyleContext};
@@ -220,36 +217,10 @@ pub(crate) fn bench_sim(task: sim::Task, per_style: usize, json: bool) -> Result
     // Per style: (style value, physics steps, seconds), from the scene's own counters. The
     // episode seeds are those of a dataset with seed 0.
     let mut rows: Vec<(f64, u64, f64)> = Vec::new();
-    let mut timed = |style: f64, before: (u64, std::time::Duration), after: (u64, std::time::Duration)| {
-        rows.push((style, after.0 - before.0, (after.1 - before.1).as_secs_f64()));
-    };
-    let mut ignore = |_: usize, _: usize| {};
-    let scene_name = match task {
-        sim::Task::Wipe => {
-            let demo = WipeDemoConfig { per_style, ..Default::default() };
-            let demonstrator = WipeDemonstrator::new(demo.clone());
-            let mut env = WipeEnv::new(WipeSceneConfig::default())?;
-            sim::each_style(&demo.heights, per_style, 0, &mut ignore, |h, seed| {
-                let before = env.physics_counters();
-                let r = demonstrator.demonstrate(&mut env, h, seed)?;
-                timed(h, before, env.physics_counters());
-                Ok(r)
-            })?;
-            "wipe (arm + gripper + 5x5 flexcomp cloth + table)"
-        }
-        sim::Task::Fold => {
-            let demo = FoldDemoConfig { per_style, ..Default::default() };
-            let demonstrator = FoldDemonstrator::new(demo.clone());
-            let mut env = sim::FoldEnv::new(FoldSceneConfig::default())?;
-            sim::each_style(&demo.levels, per_style, 0, &mut ignore, |t, seed| {
-                let before = env.physics_counters();
-                let r = demonstrator.demonstrate(&mut env, t, seed)?;
-                timed(t, before, env.physics_counters());
-                Ok(r)
-            })?;
-            "fold (arm + gripper + clamp on 15 taxels + 7x5 flexcomp cloth + partner)"
-        }
-    };
+    sim::time_default_demonstrations(task, per_style, 0, |style, steps, time| {
+        rows.push((style, steps, time.as_secs_f64()))
+    })?;
+    let scene_name = sim::scene_summary(task);
     // One row per style: the sums over its demonstrations.
     let mut per: Vec<(f64, u64, f64)> = Vec::new();
     for (style, steps, secs) in rows {
