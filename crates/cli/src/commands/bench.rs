@@ -28,9 +28,13 @@ pub(crate) fn bench_reason(reps: usize, json: bool) -> Result<()> {
     let labels = reason::Labels::builtin();
     let mut prompts = Vec::new();
     let mut contexts = Vec::new();
-    for (task, text, lo, hi) in
-        [("wipe", reason::BUILTIN_WIPE_PROMPTS, 0.15, 0.05), ("fold", reason::BUILTIN_FOLD_PROMPTS, 0.0, 1.0)]
-    {
+    for t in base::Task::ALL {
+        let task = t.name();
+        let Some(text) = reason::builtin_prompts(task) else { continue };
+        // The ends of the axis: the task's extreme demonstrated styles.
+        let styles = eval::task_style_values(t);
+        let lo = styles.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = styles.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let label = |s: f64| labels.first_for_style(task, s, 1e-6).unwrap_or(task).to_string();
         let ctx = StyleContext::new(task, -1.0, 1.0, label(lo), label(hi))?.with_previous(Some(0.0));
         for line in reason::parse_prompts(text, task)? {
