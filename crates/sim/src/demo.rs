@@ -232,6 +232,10 @@ impl WipeDemonstrator {
             return Err(SimError::Config("no heights or zero demonstrations per style".into()));
         }
         let c = &self.config;
+        // A zero or non-finite speed would make a straight-line move of unbounded length.
+        if !(c.speed.is_finite() && c.speed > 0.0) {
+            return Err(SimError::Config(format!("speed {} m/s: it must be positive", c.speed)));
+        }
         if let Some(v) = c.speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
             return Err(SimError::Config(format!("sweep speed {v} m/s: speeds must be positive")));
         }

@@ -64,3 +64,13 @@ fn the_speed_measure_runs_from_the_sweep_to_its_furthest_point() {
     assert_eq!(wipe_speed(&p[..1], 0.4, 0.01, 0.1), None, "never sweeps");
     assert_eq!(wipe_speed(&[[0.5, 0.0, 0.1]], 0.4, 0.01, 0.1), None, "one sweeping frame");
 }
+
+#[test]
+fn a_zero_or_nan_descent_speed_is_a_clear_error_not_an_endless_move() {
+    for speed in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        let cfg = WipeDemoConfig { heights: vec![0.1], per_style: 1, speed, ..Default::default() };
+        let err = WipeDemonstrator::new(cfg).generate(&WipeSceneConfig::default(), 0, |_, _| {});
+        let msg = err.expect_err("a bad speed is refused").to_string();
+        assert!(msg.contains("speed") && msg.contains("positive"), "{speed}: {msg}");
+    }
+}
