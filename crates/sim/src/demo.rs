@@ -394,31 +394,53 @@ pub fn time_default_demonstrations(
     seed: u64,
     mut each: impl FnMut(f64, u64, std::time::Duration),
 ) -> Result<(), SimError> {
-    let mut ignore = |_: usize, _: usize| {};
+    // One episode at a time, bracketed by the scene's physics counters.
+    fn timed<E>(
+        env: &mut E,
+        styles: &[f64],
+        per_style: usize,
+        seed: u64,
+        counters: fn(&E) -> (u64, std::time::Duration),
+        mut demonstrate: impl FnMut(&mut E, f64, u64) -> Result<Recording, SimError>,
+        each: &mut impl FnMut(f64, u64, std::time::Duration),
+    ) -> Result<(), SimError> {
+        each_style(styles, per_style, seed, &mut |_, _| {}, |style, s| {
+            let (steps, time) = counters(env);
+            let r = demonstrate(env, style, s)?;
+            let (steps_after, time_after) = counters(env);
+            each(style, steps_after - steps, time_after - time);
+            Ok(r)
+        })?;
+        Ok(())
+    }
     match task {
         base::Task::Wipe => {
-            let demo = WipeDemoConfig { per_style, ..Default::default() };
-            let demonstrator = WipeDemonstrator::new(demo.clone());
+            let demo = WipeDemonstrator::new(WipeDemoConfig { per_style, ..Default::default() });
             let mut env = WipeEnv::new(WipeSceneConfig::default())?;
-            each_style(&demo.heights, per_style, seed, &mut ignore, |h, s| {
-                let (steps, time) = env.physics_counters();
-                let r = demonstrator.demonstrate(&mut env, h, s)?;
-                let (steps_after, time_after) = env.physics_counters();
-                each(h, steps_after - steps, time_after - time);
-                Ok(r)
-            })?;
+            let styles = demo.config.heights.clone();
+            timed(
+                &mut env,
+                &styles,
+                per_style,
+                seed,
+                WipeEnv::physics_counters,
+                |e, h, s| demo.demonstrate(e, h, s),
+                &mut each,
+            )?;
         }
         base::Task::Fold => {
-            let demo = FoldDemoConfig { per_style, ..Default::default() };
-            let demonstrator = FoldDemonstrator::new(demo.clone());
+            let demo = FoldDemonstrator::new(FoldDemoConfig { per_style, ..Default::default() });
             let mut env = crate::FoldEnv::new(crate::FoldSceneConfig::default())?;
-            each_style(&demo.levels, per_style, seed, &mut ignore, |t, s| {
-                let (steps, time) = env.physics_counters();
-                let r = demonstrator.demonstrate(&mut env, t, s)?;
-                let (steps_after, time_after) = env.physics_counters();
-                each(t, steps_after - steps, time_after - time);
-                Ok(r)
-            })?;
+            let styles = demo.config.levels.clone();
+            timed(
+                &mut env,
+                &styles,
+                per_style,
+                seed,
+                crate::FoldEnv::physics_counters,
+                |e, t, s| demo.demonstrate(e, t, s),
+                &mut each,
+            )?;
         }
     }
     Ok(())
