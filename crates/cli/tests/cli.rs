@@ -78,6 +78,131 @@ fn demos_over_height_and_speed_from_the_shipped_config() {
     }
 }
 
+/// The product path of a latent over two named styles: demonstrations over height × speed, a
+/// two-dimensional training with a sweep per axis, `ask` with composite and relative prompts, and
+/// the composite evaluation.
+#[test]
+fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("grid.toml");
+    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\nspeeds = [0.05, 0.15]\nper_style = 2\n").unwrap();
+    let data = tmp.path().join("ds");
+    let run = tacstyle()
+        .args(["demos", "wipe", "--seed", "3", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&data)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let ckpt = tmp.path().join("ckpt");
+    let run = tacstyle()
+        .args(["train", "--epochs", "30", "--lambda", "1", "--sweep-points", "3", "--no-sweep-check", "--data"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&ckpt)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("axis height (z[0])") && text.contains("axis speed (z[1])"), "{text}");
+    let latents: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ckpt.join("latents.json")).unwrap()).unwrap();
+    let axes = latents["axes"].as_array().unwrap();
+    assert_eq!(axes.len(), 2);
+    for (a, name) in axes.iter().zip(["height", "speed"]) {
+        assert_eq!(a["name"], name);
+        assert!(a["calibration"]["z"].as_array().is_some_and(|z| z.len() >= 3), "{a}");
+        let sweep: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(ckpt.join(format!("sweep-{name}.json"))).unwrap()).unwrap();
+        assert_eq!(sweep["axis"], name);
+        assert_eq!(sweep["points"][0]["axis_styles"].as_array().map(Vec::len), Some(2), "{sweep}");
+    }
+
+    let ask = |prompt: &str, z_prev: Option<&str>| -> serde_json::Value {
+        let mut cmd = tacstyle();
+        cmd.args(["ask", "--json", "--checkpoint"]).arg(&ckpt).args(["--prompt", prompt]);
+        if let Some(z) = z_prev {
+            cmd.args(["--z-prev", z]);
+        }
+        let run = cmd.output().unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice(&run.stdout).unwrap()
+    };
+    // The low and high end of each axis, as the labels say.
+    let low_end = |a: &serde_json::Value| -> f64 {
+        let lo = a["label_min"].as_str().unwrap().starts_with("low ");
+        let (zmin, zmax) = (a["z_min"].as_f64().unwrap(), a["z_max"].as_f64().unwrap());
+        if lo {
+            zmin
+        } else {
+            zmax
+        }
+    };
+    let v = ask("wipe firmly but slowly", None);
+    for a in v["axes"].as_array().unwrap() {
+        // firm = the lowest height; slow = the lowest speed
+        let (z, low) = (a["z"].as_f64().unwrap(), low_end(a));
+        let width = (a["z_max"].as_f64().unwrap() - a["z_min"].as_f64().unwrap()).abs();
+        assert!((z - low).abs() < 0.4 * width, "{}: z {z}, low end {low}: {v}", a["name"]);
+        assert_eq!(a["kind"], "absolute");
+    }
+    let start = v["z"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>();
+    let prev = format!("{},{}", start[0], start[1]);
+    let v = ask("a bit faster, same pressure", Some(&prev));
+    let axes = v["axes"].as_array().unwrap();
+    assert_eq!(axes[0]["z"].as_f64().unwrap(), start[0], "the height stays: {v}");
+    let (z1, low1) = (axes[1]["z"].as_f64().unwrap(), low_end(&axes[1]));
+    assert!((z1 - low1).abs() > (start[1] - low1).abs(), "faster moves away from the slow end: {v}");
+    let bad = tacstyle()
+        .args(["ask", "--checkpoint"])
+        .arg(&ckpt)
+        .args(["--prompt", "faster", "--z-prev", "0.1"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("2 style axes"), "{}", String::from_utf8_lossy(&bad.stderr));
+
+    let prompts = tmp.path().join("composite.jsonl");
+    std::fs::write(
+        &prompts,
+        concat!(
+            r#"{"task": "wipe", "prompt": "wipe gently and quickly", "target": {"height": 0.1333, "speed": 0.1333}}"#,
+            "\n",
+            r#"{"task": "wipe", "start": {"height": 0.05, "speed": 0.05}, "steps": [{"prompt": "a lot faster", "expect": {"speed": "up", "height": "same"}}]}"#,
+            "\n",
+            r#"{"task": "fold", "prompt": "fold tightly", "target": {"tightness": 1.0}}"#,
+            "\n"
+        ),
+    )
+    .unwrap();
+    let report = tmp.path().join("eval.json");
+    let run = tacstyle()
+        .args(["eval", "--rollouts", "1", "--checkpoint"])
+        .arg(&ckpt)
+        .arg("--prompts")
+        .arg(&prompts)
+        .arg("--out")
+        .arg(&report)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("height: mean |error|") && text.contains("speed: mean |error|"), "{text}");
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(r["skipped"], 1, "the fold line");
+    assert_eq!(r["absolute"].as_array().map(Vec::len), Some(1));
+    let step = &r["sequences"][0]["steps"][0];
+    assert_eq!(step["expect"], serde_json::json!(["same", "up"]));
+    assert!(step["right_direction"][0].is_null() && step["right_direction"][1].is_boolean(), "{step}");
+    for a in r["axes"].as_array().unwrap() {
+        let e = a["mean_abs_error_fraction"].as_f64().unwrap();
+        assert!(e.is_finite() && e >= 0.0, "{a}");
+    }
+    assert_eq!(r["axes"][1]["relative_steps"], 1);
+    assert_eq!(r["axes"][0]["unasked_steps"], 1);
+}
+
 #[test]
 fn bad_inputs_give_clear_errors() {
     let tmp = tempfile::tempdir().unwrap();

@@ -328,6 +328,60 @@ pub fn scatter(
     })
 }
 
+/// One target of a two-style figure and what was achieved for it.
+#[derive(Clone, Debug)]
+pub struct Displacement {
+    pub target: (f64, f64),
+    pub achieved: (f64, f64),
+    /// Achievements of a group share a colour and a legend entry (a method, a seed).
+    pub group: String,
+}
+
+/// Targets (black crosses) and what was achieved for each (a dot, joined to its target by a
+/// thin line), one colour per group: the achieved (height, speed) of a two-style evaluation.
+pub fn displacements(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    items: &[Displacement],
+) -> Result<Vec<PathBuf>, EvalError> {
+    let xs = items.iter().flat_map(|d| [d.target.0, d.achieved.0]);
+    let ys = items.iter().flat_map(|d| [d.target.1, d.achieved.1]);
+    let (x0, x1) = padded_range(xs, 0.08, (0.0, 1.0));
+    let (y0, y1) = padded_range(ys, 0.08, (0.0, 1.0));
+    let mut groups: Vec<String> = Vec::new();
+    for d in items {
+        if !groups.contains(&d.group) {
+            groups.push(d.group.clone());
+        }
+    }
+    let finite = |p: (f64, f64)| p.0.is_finite() && p.1.is_finite();
+    on_both!(stem, |root| {
+        let mut chart = xy_chart(&root, title, x_label, y_label, x0..x1, y0..y1)?;
+        for (i, g) in groups.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            let mine = || items.iter().filter(|d| &d.group == g && finite(d.target) && finite(d.achieved));
+            chart
+                .draw_series(mine().map(|d| PathElement::new(vec![d.target, d.achieved], color.mix(0.35))))
+                .map_err(err)?;
+            chart
+                .draw_series(mine().map(|d| Circle::new(d.achieved, 4, color.filled())))
+                .map_err(err)?
+                .label(g.clone())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+        }
+        chart
+            .draw_series(
+                items.iter().filter(|d| finite(d.target)).map(|d| Cross::new(d.target, 6, BLACK.stroke_width(2))),
+            )
+            .map_err(err)?
+            .label("target")
+            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
+        draw_legend(&mut chart, 14)?;
+    })
+}
+
 /// The first two principal components of `rows` (power iteration on the covariance).
 pub fn pca2(rows: &[Vec<f32>]) -> Vec<(f64, f64)> {
     let n = rows.len();

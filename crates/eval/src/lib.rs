@@ -8,6 +8,8 @@ pub mod embedder;
 pub mod experiment;
 pub mod figures;
 pub mod reproduce;
+pub mod reproduce_space;
+pub mod space;
 pub mod sweep;
 
 use serde::Serialize;

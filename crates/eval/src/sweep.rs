@@ -40,6 +40,10 @@ pub struct SweepPoint {
     pub state_distance: f64,
     /// RMS distance of the normalised tactile readings to the previous grid point.
     pub tactile_distance: f64,
+    /// A latent over several named styles: every axis's style at this point, in the latent's
+    /// order (the swept one is `achieved_style`; the others show how independent they are).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub axis_styles: Vec<Option<f64>>,
 }
 
 /// How the achieved style follows the position along a grid.
@@ -69,6 +73,10 @@ pub struct Sweep {
     pub task: base::Task,
     pub style_unit: String,
     pub seed: u64,
+    /// A latent over several named styles: the axis swept (its z dimension runs over the grid,
+    /// every other one stays at the middle of its range); its range is `z_min`..`z_max`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<String>,
     pub z_min: f64,
     pub z_max: f64,
     /// The even z grid.
@@ -93,11 +101,13 @@ pub struct SweepOptions {
     pub seed: u64,
     /// Also roll out the calibrated grid.
     pub check_calibration: bool,
+    /// A latent over several named styles: the index of the axis to sweep (default the first).
+    pub axis: Option<usize>,
 }
 
 impl Default for SweepOptions {
     fn default() -> Self {
-        Self { points: 11, seed: 0, check_calibration: true }
+        Self { points: 11, seed: 0, check_calibration: true, axis: None }
     }
 }
 
@@ -173,26 +183,47 @@ fn distances(a: &[(Vec<f32>, Vec<f32>)], b: &[(Vec<f32>, Vec<f32>)]) -> (f64, f6
     (ds / t, dt / t)
 }
 
+/// Which z a sweep moves: the whole (one-style) z, or one dimension of a latent over several
+/// named styles with the others held.
+struct Line<'a> {
+    /// The z every point starts from, and the dimension the grid replaces.
+    base: Vec<f64>,
+    dim: usize,
+    /// The named axes (empty for one style) and the index of the swept one.
+    names: &'a [String],
+}
+
+impl Line<'_> {
+    fn z(&self, value: f64) -> Vec<f64> {
+        let mut z = self.base.clone();
+        z[self.dim] = value;
+        z
+    }
+}
+
 fn roll(
     runner: &mut model::PolicyRunner,
     env: &mut dyn sim::Env,
+    line: &Line<'_>,
     z: f64,
     position: f64,
     seed: u64,
     previous: Option<&[(Vec<f32>, Vec<f32>)]>,
 ) -> Result<(SweepPoint, Trajectory), EvalError> {
-    let r = rollout(runner, env, &[z], seed, true)?;
+    let r = rollout(runner, env, &line.z(z), seed, true)?;
     let traj = normalised(&runner.meta, &r.frames);
     let (state_distance, tactile_distance) = previous.map_or((0.0, 0.0), |p| distances(p, &traj));
+    let axis_styles: Vec<Option<f64>> = line.names.iter().map(|n| env.episode_axis_style(n)).collect();
     Ok((
         SweepPoint {
             z,
             position,
-            achieved_style: r.achieved_style,
+            achieved_style: if line.names.is_empty() { r.achieved_style } else { axis_styles[line.dim] },
             tactile_summary: r.tactile_summary,
             max_tactile_normal: r.max_tactile_normal,
             state_distance,
             tactile_distance,
+            axis_styles,
         },
         traj,
     ))
@@ -230,16 +261,23 @@ pub fn calibration_from(points: &[SweepPoint], points_desc: &str) -> model::Axis
 /// the z span of its demonstrations, in increasing z. `None` unless there are at least three
 /// groups of at least two demonstrations each whose spans do not overlap (the encoder separated
 /// them): only then do the groups say where along z the styles are.
-fn separated_groups(latents: &model::Latents) -> Option<Vec<f64>> {
+fn separated_groups(latents: &model::Latents, axis: Option<usize>) -> Option<Vec<f64>> {
     let mut groups: Vec<(f64, f64, f64)> = Vec::new();
-    for s in &latents.styles {
+    let (styles, dim) = match axis {
+        Some(a) => (&latents.axes.get(a)?.styles, a),
+        None => (&latents.styles, 0),
+    };
+    for s in styles {
         let z: Vec<f64> = latents
             .demos
             .iter()
-            .filter(|d| d.style_label == s.style_label && d.style_value.to_bits() == s.style_value.to_bits())
-            .filter_map(|d| d.z.first().copied())
+            .filter(|d| match axis {
+                Some(a) => d.axes.get(a).is_some_and(|v| v.to_bits() == s.style_value.to_bits()),
+                None => d.style_label == s.style_label && d.style_value.to_bits() == s.style_value.to_bits(),
+            })
+            .filter_map(|d| d.z.get(dim).copied())
             .collect();
-        let mean = *s.mean_z.first()?;
+        let mean = *s.mean_z.get(dim)?;
         if z.len() < 2 || !mean.is_finite() {
             return None;
         }
@@ -263,7 +301,17 @@ fn separated_groups(latents: &model::Latents) -> Option<Vec<f64>> {
 /// "several styles" of one task spaces them. Without separated groups (see `separated_groups`)
 /// `distance` is returned unchanged.
 pub fn with_style_knots(distance: model::AxisCalibration, latents: &model::Latents) -> model::AxisCalibration {
-    let Some(means) = separated_groups(latents) else { return distance };
+    with_style_knots_on(distance, latents, None)
+}
+
+/// [`with_style_knots`] on one named axis of a latent over several styles (`None`: the
+/// one-style latent), its groups being the demonstrations that share a value on that axis.
+pub fn with_style_knots_on(
+    distance: model::AxisCalibration,
+    latents: &model::Latents,
+    axis: Option<usize>,
+) -> model::AxisCalibration {
+    let Some(means) = separated_groups(latents, axis) else { return distance };
     let Ok(c) = reason::Calibration::new(distance.z.clone(), distance.position.clone()) else { return distance };
     let (first, last) = (means[0], means[means.len() - 1]);
     if !(first >= c.z_min() && last <= c.z_max()) {
@@ -315,7 +363,21 @@ pub fn sweep(
             runner.meta.dir.display()
         )));
     }
-    let (z_min, z_max) = (runner.meta.latents.z_min, runner.meta.latents.z_max);
+    let latents = runner.meta.latents.clone();
+    let names: Vec<String> = latents.axes.iter().map(|a| a.name.clone()).collect();
+    let (axis, line, z_min, z_max) = if names.is_empty() {
+        if opts.axis.is_some_and(|a| a > 0) {
+            return Err(EvalError::Unsupported("the checkpoint's latent has one style axis".into()));
+        }
+        (None, Line { base: vec![0.0], dim: 0, names: &names }, latents.z_min, latents.z_max)
+    } else {
+        let a = opts.axis.unwrap_or(0);
+        let Some(ax) = latents.axes.get(a) else {
+            return Err(EvalError::Unsupported(format!("the latent has {} style axes, not {}", names.len(), a + 1)));
+        };
+        let base = latents.axes.iter().map(|x| 0.5 * (x.z_min + x.z_max)).collect();
+        (Some(a), Line { base, dim: a, names: &names }, ax.z_min, ax.z_max)
+    };
     if z_max.partial_cmp(&z_min) != Some(std::cmp::Ordering::Greater) {
         return Err(EvalError::Unsupported(format!("the latent range [{z_min}, {z_max}] is empty")));
     }
@@ -326,21 +388,21 @@ pub fn sweep(
         let position = k as f64 / (n - 1) as f64;
         // The ends exactly, in between the even grid.
         let z = if k == n - 1 { z_max } else { z_min + position * (z_max - z_min) };
-        let (p, traj) = roll(runner, env, z, position, opts.seed, prev.as_deref())?;
+        let (p, traj) = roll(runner, env, &line, z, position, opts.seed, prev.as_deref())?;
         points.push(p);
         prev = Some(traj);
     }
     let positions: Vec<f64> = points.iter().map(|p| p.position).collect();
     let shape = map_shape(&positions, &points.iter().map(|p| p.achieved_style).collect::<Vec<_>>());
     let calibration =
-        with_style_knots(calibration_from(&points, &format!("an even {n}-point z grid")), &runner.meta.latents);
+        with_style_knots_on(calibration_from(&points, &format!("an even {n}-point z grid")), &latents, axis);
     let (calibrated_points, calibrated_shape) = if opts.check_calibration {
         let c = reason::Calibration::new(calibration.z.clone(), calibration.position.clone())
             .map_err(|e| EvalError::Invalid(e.to_string()))?;
         let mut cal = Vec::with_capacity(n);
         let mut prev: Option<Trajectory> = None;
         for &position in &positions {
-            let (p, traj) = roll(runner, env, c.z_at(position), position, opts.seed, prev.as_deref())?;
+            let (p, traj) = roll(runner, env, &line, c.z_at(position), position, opts.seed, prev.as_deref())?;
             prev = Some(traj);
             cal.push(p);
         }
@@ -353,6 +415,7 @@ pub fn sweep(
         task: crate::scene_task(runner.meta.config.task)?,
         style_unit: runner.meta.config.style_unit.clone(),
         seed: opts.seed,
+        axis: axis.map(|a| names[a].clone()),
         z_min,
         z_max,
         points,
@@ -418,6 +481,27 @@ pub fn describe_shape(m: &MapShape) -> String {
 pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
     use model::{read_json, write_json, LATENTS_FILE, SWEEP_FILE};
     let mut latents: model::Latents = read_json(&dir.join(LATENTS_FILE))?;
+    if let Some(name) = &sweep.axis {
+        // One axis of a latent over several named styles: `sweep-<axis>.json`, and that axis's
+        // calibration.
+        let Some(a) = latents.axes.iter_mut().find(|a| &a.name == name) else {
+            return Err(EvalError::Unsupported(format!("{}: latents.json has no style axis {name}", dir.display())));
+        };
+        if a.z_min != sweep.z_min || a.z_max != sweep.z_max {
+            return Err(EvalError::Unsupported(format!(
+                "{}: the sweep of {name} spans [{}, {}], latents.json [{}, {}]",
+                dir.display(),
+                sweep.z_min,
+                sweep.z_max,
+                a.z_min,
+                a.z_max
+            )));
+        }
+        a.calibration = Some(sweep.calibration.clone());
+        write_json(&dir.join(axis_sweep_file(name)), sweep)?;
+        write_json(&dir.join(LATENTS_FILE), &latents)?;
+        return Ok(());
+    }
     if latents.z_min != sweep.z_min || latents.z_max != sweep.z_max {
         return Err(EvalError::Unsupported(format!(
             "{}: the sweep spans [{}, {}], latents.json [{}, {}]",
@@ -436,11 +520,24 @@ pub fn save(dir: &std::path::Path, sweep: &Sweep) -> Result<(), EvalError> {
 
 /// The checkpoint's `sweep.json`, if it has one.
 pub fn load(dir: &std::path::Path) -> Result<Option<Sweep>, EvalError> {
-    let p = dir.join(model::SWEEP_FILE);
+    load_file(&dir.join(model::SWEEP_FILE))
+}
+
+/// The file of the sweep along one named axis of a latent over several styles.
+pub fn axis_sweep_file(axis: &str) -> String {
+    format!("sweep-{axis}.json")
+}
+
+/// The checkpoint's sweep along the named axis `axis`, if it has one.
+pub fn load_axis(dir: &std::path::Path, axis: &str) -> Result<Option<Sweep>, EvalError> {
+    load_file(&dir.join(axis_sweep_file(axis)))
+}
+
+fn load_file(p: &std::path::Path) -> Result<Option<Sweep>, EvalError> {
     if !p.is_file() {
         return Ok(None);
     }
-    Ok(Some(model::read_json(&p)?))
+    Ok(Some(model::read_json(p)?))
 }
 
 #[cfg(test)]
@@ -458,6 +555,7 @@ mod tests {
                 max_tactile_normal: 0.0,
                 state_distance: dist,
                 tactile_distance: 0.0,
+                axis_styles: Vec::new(),
             })
             .collect()
     }
@@ -506,6 +604,7 @@ mod tests {
                     style_value: *value,
                     style_label: label.clone(),
                     z: vec![z],
+                    axes: Vec::new(),
                 });
             }
             styles.push(model::StyleLatent {
@@ -530,6 +629,7 @@ mod tests {
             demos,
             beta: 1.0,
             calibration: None,
+            axes: Vec::new(),
         }
     }
 

@@ -48,6 +48,7 @@ impl Bench {
                 tactile: random(&mut rng, [batch, t, self.tactile_dim], &device),
                 targets: random(&mut rng, [batch, t, self.state_dim], &device),
                 distances: Tensor::ones([batch, batch], &device),
+                axis_distances: None,
                 cond: None,
             };
             let t0 = Instant::now();

@@ -92,6 +92,9 @@ pub struct DemoLatent {
     pub style_value: f64,
     pub style_label: String,
     pub z: Vec<f64>,
+    /// A dataset over several styles: the value asked on each axis (`Latents::axes`' order).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub axes: Vec<f64>,
 }
 
 /// Per-style mean latent.
@@ -122,6 +125,35 @@ pub struct Latents {
     pub beta: f64,
     /// The label-free calibration of the style axis measured on this model (`tacstyle sweep`),
     /// used by every reasoner unless `--calibration none`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<AxisCalibration>,
+    /// A latent over several named styles: one axis per dimension of z, in order (empty for one
+    /// style; then the fields above describe the one axis).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub axes: Vec<LatentAxis>,
+}
+
+/// One named style axis of a latent over several styles: z's dimension `dim`, its range over
+/// the training demonstrations and the demonstrations at its two ends, as `Latents` gives them
+/// for a one-style latent.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LatentAxis {
+    /// The style's name in the dataset (`height`, `speed`) and its unit.
+    pub name: String,
+    pub unit: String,
+    pub dim: usize,
+    pub z_min: f64,
+    pub z_max: f64,
+    /// Label and value on this axis of the demonstrations with the lowest and highest z here.
+    pub z_min_label: String,
+    pub z_max_label: String,
+    pub z_min_style: f64,
+    pub z_max_style: f64,
+    /// Per value demonstrated on this axis: its label and the mean z (every dimension).
+    pub styles: Vec<StyleLatent>,
+    /// Learned β of this axis's proportionality term.
+    pub beta: f64,
+    /// The label-free calibration of this axis, when one was measured.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<AxisCalibration>,
 }

@@ -26,6 +26,11 @@ pub struct ModelConfig {
     /// default) means no image input: no token, no parameters, no cost.
     #[serde(default)]
     pub image_dim: usize,
+    /// The named style axes the latent's dimensions follow, one per dimension in order (`train`
+    /// fills it in from a dataset over several styles, `data::StyleAxisInfo`); empty for one
+    /// style, the paper's case, where z follows the trajectory distance.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub style_axes: Vec<String>,
 }
 
 /// `ours`: behaviour cloning + λ·L_prop; `ours-p`: λ = 0; `baseline`: the style token comes from
@@ -167,6 +172,10 @@ impl Preset {
         )?;
         check(m.n_layers > 0 && m.d_ff > 0 && m.gru_hidden > 0, "n_layers, d_ff and gru_hidden must be positive")?;
         check(m.style_dim > 0, "style_dim must be positive")?;
+        check(
+            m.style_axes.is_empty() || m.style_axes.len() == m.style_dim,
+            "style_axes must name every latent dimension (as many names as style_dim) or none",
+        )?;
         check(m.stride > 0, "stride must be positive")?;
         check((0.0..1.0).contains(&m.dropout), "dropout must be in [0, 1)")?;
         check(t.epochs > 0 && t.batch_size > 0, "epochs and batch_size must be positive")?;

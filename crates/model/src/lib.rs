@@ -18,15 +18,15 @@ mod train;
 
 pub use checkpoint::{
     check_safetensors_bytes, read_json, write_json, AxisCalibration, CheckpointConfig, CheckpointMeta, DemoLatent,
-    LabelledStyle, Latents, Snapshot, StyleLatent, TextConditioning, TrainingState, CONFIG_FILE, LATENTS_FILE,
-    MODEL_FILE, NORMALIZATION_FILE, STATE_FILE, SWEEP_FILE,
+    LabelledStyle, LatentAxis, Latents, Snapshot, StyleLatent, TextConditioning, TrainingState, CONFIG_FILE,
+    LATENTS_FILE, MODEL_FILE, NORMALIZATION_FILE, STATE_FILE, SWEEP_FILE,
 };
 pub use config::{LrSchedule, Method, ModelConfig, Preset, TrainConfig};
 pub use error::ModelError;
 pub use infer::{Policy, PolicyRunner, PolicySession};
 pub use kernel::{KvCache, PolicyKernel, WeightPrecision};
 pub use net::{block_causal_mask, block_causal_mask_k, Block, InputMlp, TacStyleNet};
-pub use prep::{Normalization, Prepared};
+pub use prep::{Normalization, Prepared, PreparedAxis};
 pub use train::{
     init_network, losses, prepare_output, train, Batch, EpochLog, TextTraining, TrainOptions, TrainSummary,
     STATE_FLOOR, TACTILE_FLOOR,

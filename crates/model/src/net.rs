@@ -116,7 +116,8 @@ pub struct TacStyleNet {
     pub(crate) head_fc1: Linear,
     pub(crate) head_fc2: Linear,
     pub(crate) input_dropout: Dropout,
-    /// log β of the proportionality loss.
+    /// log β of the proportionality loss: one per named style axis (`ModelConfig::style_axes`),
+    /// else one.
     pub log_beta: Param<Tensor<1>>,
     /// The optional image-feature token: encoder and type embedding (absent when image_dim = 0).
     pub(crate) image_enc: Option<InputMlp>,
@@ -206,7 +207,7 @@ impl TacStyleNet {
             head_fc1: lin(d, d),
             head_fc2: lin(d, state_dim),
             input_dropout: DropoutConfig::new(cfg.dropout).init(),
-            log_beta: Param::from_tensor(Tensor::zeros([1], device)),
+            log_beta: Param::from_tensor(Tensor::zeros([cfg.style_axes.len().max(1)], device)),
             image_enc: None,
             image_type: None,
             stride: cfg.stride,

@@ -202,6 +202,11 @@ pub struct Prepared {
     pub max_frames: usize,
     /// Baselines: one text embedding per demonstration (replaces z).
     pub cond: Option<Vec<Vec<f32>>>,
+    /// A dataset over several styles ([`Prepared::with_axes`]): the named axes z follows.
+    pub axes: Vec<PreparedAxis>,
+    /// [n, n, k]: per-axis L_prop distances, |v_a,i − v_a,j| over the axis's span in the
+    /// dataset (empty for one style, where `distances` is L_prop's d).
+    pub axis_distances: Vec<f32>,
 }
 
 /// Linear resampling of a sequence of vectors to `len` steps.
@@ -296,8 +301,92 @@ impl Prepared {
             labels: episodes.iter().map(|e| e.style_label.clone()).collect(),
             max_frames,
             cond: None,
+            axes: Vec::new(),
+            axis_distances: Vec::new(),
         })
     }
+
+    /// The number of named style axes L_prop follows (0: one style, the trajectory distance).
+    pub fn axes(&self) -> usize {
+        self.axes.len()
+    }
+
+    /// Makes L_prop follow each of the dataset's named style axes (`names`, as in the dataset's
+    /// `style_axes`) on its own latent dimension: d_a(i, j) = |v_a,i − v_a,j| / span_a, where
+    /// v_a is what the episode showed on axis a (its measured value where every episode has
+    /// one, else the value it was asked for) and span_a that axis's spread in the dataset.
+    ///
+    /// Why not the trajectory distance per axis: it is taken between time-aligned trajectories,
+    /// and resampling every demonstration to the same length removes exactly what a speed axis
+    /// is — and no per-axis split of one distance says which dimension carries which style. The
+    /// per-axis values the dataset records do, and an axis then follows its own style
+    /// proportionally while the others stay put.
+    pub fn with_axes(mut self, episodes: &[data::Episode], names: &[String]) -> Result<Self, ModelError> {
+        if names.is_empty() || episodes.len() != self.n {
+            return Err(ModelError::Data("style axes: no axis named, or episodes of another dataset".into()));
+        }
+        let mut axes = Vec::with_capacity(names.len());
+        for name in names {
+            let mut found = Vec::with_capacity(episodes.len());
+            for e in episodes {
+                match e.axes.iter().find(|x| &x.name == name) {
+                    None => {
+                        return Err(ModelError::Data(format!(
+                            "episode {} has no value on the style axis '{name}'",
+                            e.index
+                        )))
+                    }
+                    Some(x) if !x.value.is_finite() => {
+                        return Err(ModelError::Data(format!("episode {} has style {name} = {}", e.index, x.value)))
+                    }
+                    Some(x) => found.push(x),
+                }
+            }
+            let measured = found.iter().all(|x| x.measured.is_finite());
+            let values: Vec<f64> = found.iter().map(|x| if measured { x.measured } else { x.value }).collect();
+            let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {
+                return Err(ModelError::Data(format!(
+                    "the style axis '{name}' does not vary in this dataset (every episode at {lo}): it cannot be learned"
+                )));
+            }
+            axes.push(PreparedAxis {
+                name: name.clone(),
+                unit: found[0].unit.clone(),
+                asked: found.iter().map(|x| x.value).collect(),
+                labels: found.iter().map(|x| x.label.clone()).collect(),
+                values,
+                span: hi - lo,
+            });
+        }
+        let (n, k) = (self.n, axes.len());
+        let mut d = vec![0.0f32; n * n * k];
+        for i in 0..n {
+            for j in 0..n {
+                for (a, x) in axes.iter().enumerate() {
+                    d[(i * n + j) * k + a] = ((x.values[i] - x.values[j]).abs() / x.span) as f32;
+                }
+            }
+        }
+        self.axes = axes;
+        self.axis_distances = d;
+        Ok(self)
+    }
+}
+
+/// One named style axis of the training set, as L_prop and the latents see it.
+#[derive(Clone, Debug)]
+pub struct PreparedAxis {
+    pub name: String,
+    pub unit: String,
+    /// Per demonstration: the value it was asked to show, and its label.
+    pub asked: Vec<f64>,
+    pub labels: Vec<String>,
+    /// Per demonstration: what L_prop compares (measured where every episode has a measure).
+    pub values: Vec<f64>,
+    /// max − min of `values`.
+    pub span: f64,
 }
 
 #[cfg(test)]

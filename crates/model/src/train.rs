@@ -87,6 +87,8 @@ pub struct Batch {
     pub tactile: Tensor<3>,
     pub targets: Tensor<3>,
     pub distances: Tensor<2>,
+    /// Several named style axes: [b, b, k] per-axis distances (`Prepared::with_axes`).
+    pub axis_distances: Option<Tensor<3>>,
     /// Baselines: the text embeddings that replace z.
     pub cond: Option<Tensor<2>>,
 }
@@ -143,6 +145,17 @@ impl Prepared {
             tactile: Tensor::from_data(TensorData::new(t, [b, l, dt]), device),
             targets: Tensor::from_data(TensorData::new(a, [b, l, ds]), device),
             distances: Tensor::from_data(TensorData::new(d, [b, b]), device),
+            axis_distances: (self.axes() > 0).then(|| {
+                let k = self.axes();
+                let mut d = Vec::with_capacity(b * b * k);
+                for &i in idx {
+                    for &j in idx {
+                        let o = (i * self.n + j) * k;
+                        d.extend_from_slice(&self.axis_distances[o..o + k]);
+                    }
+                }
+                Tensor::from_data(TensorData::new(d, [b, b, k]), device)
+            }),
             cond: self.cond.as_ref().map(|c| {
                 let dim = c.first().map_or(0, Vec::len);
                 let rows: Vec<f32> = idx.iter().flat_map(|&i| c[i].iter().copied()).collect();
@@ -173,9 +186,6 @@ pub fn losses(
         let [_, n] = z.dims();
         let zi = z.clone().reshape([b, 1, n]);
         let zj = z.reshape([1, b, n]);
-        let dz = (zi - zj).powi_scalar(2).sum_dim(2).reshape([b, b]).add_scalar(1e-12).sqrt();
-        let beta = net.log_beta.val().exp().reshape([1, 1]);
-        let resid = dz - batch.distances.clone() * beta;
         let mut m = vec![0.0f32; b * b];
         for i in 0..b {
             for j in i + 1..b {
@@ -183,8 +193,24 @@ pub fn losses(
             }
         }
         let pairs = (b * (b - 1) / 2) as f64;
-        let m = Tensor::<2>::from_data(TensorData::new(m, [b, b]), &device);
-        (resid.powi_scalar(2) * m).sum().div_scalar(pairs)
+        match &batch.axis_distances {
+            // One term per named axis on its own dimension, summed: each axis is held to its
+            // own style as the one-style L_prop holds z to the trajectory distance.
+            Some(d) => {
+                let dz = (zi - zj).powi_scalar(2).add_scalar(1e-12).sqrt();
+                let beta = net.log_beta.val().exp().reshape([1, 1, n]);
+                let resid = dz - d.clone() * beta;
+                let m = Tensor::<3>::from_data(TensorData::new(m, [b, b, 1]), &device);
+                (resid.powi_scalar(2) * m).sum().div_scalar(pairs)
+            }
+            None => {
+                let dz = (zi - zj).powi_scalar(2).sum_dim(2).reshape([b, b]).add_scalar(1e-12).sqrt();
+                let beta = net.log_beta.val().exp().reshape([1, 1]);
+                let resid = dz - batch.distances.clone() * beta;
+                let m = Tensor::<2>::from_data(TensorData::new(m, [b, b]), &device);
+                (resid.powi_scalar(2) * m).sum().div_scalar(pairs)
+            }
+        }
     } else {
         Tensor::zeros([1], &device)
     };
@@ -260,6 +286,18 @@ pub fn train(
             preset.model.image_dim
         )));
     }
+    // A dataset over several styles gives z one dimension per named axis (all of the dataset's
+    // axes unless the preset names some); the baselines keep their text conditioning.
+    if opts.method != Method::Baseline {
+        if preset.model.style_axes.is_empty() && dataset.meta.style_axes.len() >= 2 {
+            preset.model.style_axes = dataset.meta.style_axes.iter().map(|a| a.name.clone()).collect();
+        }
+        if !preset.model.style_axes.is_empty() {
+            preset.model.style_dim = preset.model.style_axes.len();
+        }
+    } else {
+        preset.model.style_axes.clear();
+    }
     // The epochs this dataset gets (`min_steps`); the checkpoint records them.
     preset.train.epochs = preset.train.epochs_for(dataset.episodes.len());
     let preset = &preset;
@@ -268,6 +306,9 @@ pub fn train(
     let lambda = norm.internal_lambda(lambda_paper);
     let mut prep = Prepared::new(&dataset.episodes, &norm, &preset.model, preset.train.align_len)?;
     prep.cond = text.map(|t| t.embeddings.clone());
+    if !preset.model.style_axes.is_empty() {
+        prep = prep.with_axes(&dataset.episodes, &preset.model.style_axes)?;
+    }
     let config = CheckpointConfig {
         format: "tacstyle-checkpoint-1".into(),
         method: opts.method,
@@ -608,7 +649,13 @@ pub fn compute_latents(
         if z.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::Diverged { epoch: preset.train.epochs, loss: f64::NAN });
         }
-        demos.push(DemoLatent { episode: i, style_value: prep.styles[i], style_label: prep.labels[i].clone(), z });
+        demos.push(DemoLatent {
+            episode: i,
+            style_value: prep.styles[i],
+            style_label: prep.labels[i].clone(),
+            z,
+            axes: prep.axes.iter().map(|a| a.asked[i]).collect(),
+        });
     }
     let dims = demos[0].z.len();
     let z_min_all: Vec<f64> = (0..dims).map(|k| demos.iter().map(|d| d.z[k]).fold(f64::INFINITY, f64::min)).collect();
@@ -617,19 +664,38 @@ pub fn compute_latents(
     let lo = demos.iter().min_by(|a, b| a.z[0].total_cmp(&b.z[0])).cloned();
     let hi = demos.iter().max_by(|a, b| a.z[0].total_cmp(&b.z[0])).cloned();
     let (Some(lo), Some(hi)) = (lo, hi) else { return Err(ModelError::Data("no demonstrations".into())) };
-    let mut values: Vec<f64> = Vec::new();
-    for d in &demos {
-        if !values.iter().any(|v| v.total_cmp(&d.style_value).is_eq()) {
-            values.push(d.style_value);
-        }
-    }
-    values.sort_by(f64::total_cmp);
-    let styles = values
+    let styles = style_means(&demos, |d| (d.style_value, d.style_label.clone()));
+    let betas: Vec<f64> = net
+        .log_beta
+        .val()
+        .into_data()
+        .try_to_vec::<f32>()
+        .map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?
+        .into_iter()
+        .map(|b| f64::from(b).exp())
+        .collect();
+    let axes = prep
+        .axes
         .iter()
-        .map(|&v| {
-            let ds: Vec<&DemoLatent> = demos.iter().filter(|d| d.style_value.total_cmp(&v).is_eq()).collect();
-            let mean_z = (0..dims).map(|k| ds.iter().map(|d| d.z[k]).sum::<f64>() / ds.len() as f64).collect();
-            StyleLatent { style_value: v, style_label: ds[0].style_label.clone(), mean_z }
+        .enumerate()
+        .map(|(a, axis)| {
+            let by_z = |i: &usize, j: &usize| demos[*i].z[a].total_cmp(&demos[*j].z[a]);
+            let lo = (0..demos.len()).min_by(by_z).unwrap_or(0);
+            let hi = (0..demos.len()).max_by(by_z).unwrap_or(0);
+            LatentAxis {
+                name: axis.name.clone(),
+                unit: axis.unit.clone(),
+                dim: a,
+                z_min: z_min_all[a],
+                z_max: z_max_all[a],
+                z_min_label: axis.labels[lo].clone(),
+                z_max_label: axis.labels[hi].clone(),
+                z_min_style: axis.asked[lo],
+                z_max_style: axis.asked[hi],
+                styles: style_means(&demos, |d| (axis.asked[d.episode], axis.labels[d.episode].clone())),
+                beta: betas.get(a).copied().unwrap_or(f64::NAN),
+                calibration: None,
+            }
         })
         .collect();
     Ok(Latents {
@@ -645,5 +711,29 @@ pub fn compute_latents(
         demos,
         beta: scalar(net.log_beta.val()).exp(),
         calibration: None,
+        axes,
     })
+}
+
+/// The mean z of the demonstrations of each distinct style value (as `key` gives it, with its
+/// label), in increasing value.
+fn style_means(demos: &[DemoLatent], key: impl Fn(&DemoLatent) -> (f64, String)) -> Vec<StyleLatent> {
+    let mut groups: Vec<(f64, String, Vec<&DemoLatent>)> = Vec::new();
+    for d in demos {
+        let (v, label) = key(d);
+        match groups.iter_mut().find(|g| g.0.total_cmp(&v).is_eq()) {
+            Some(g) => g.2.push(d),
+            None => groups.push((v, label, vec![d])),
+        }
+    }
+    groups.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let dims = demos.first().map_or(0, |d| d.z.len());
+    groups
+        .into_iter()
+        .map(|(v, label, ds)| StyleLatent {
+            style_value: v,
+            style_label: label,
+            mean_z: (0..dims).map(|k| ds.iter().map(|d| d.z[k]).sum::<f64>() / ds.len() as f64).collect(),
+        })
+        .collect()
 }

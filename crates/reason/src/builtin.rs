@@ -40,8 +40,8 @@ pub const SIMILARITY_MARGIN: f64 = 0.05;
 /// The deterministic offline reasoner.
 #[derive(Clone)]
 pub struct BuiltinReasoner {
-    lexicon: Lexicon,
-    fallback: Option<std::sync::Arc<dyn Embedder>>,
+    pub(crate) lexicon: Lexicon,
+    pub(crate) fallback: Option<std::sync::Arc<dyn Embedder>>,
 }
 
 impl std::fmt::Debug for BuiltinReasoner {
@@ -108,7 +108,7 @@ enum Negation {
     Comparison,
 }
 
-const CLAUSE: &str = "|";
+pub(crate) const CLAUSE: &str = "|";
 const SKIP_BEFORE_NOUN: &[&str] =
     &["the", "a", "an", "some", "of", "your", "my", "its", "that", "this", "amount", "level", "bit", "lot", "much"];
 
@@ -431,7 +431,15 @@ impl BuiltinReasoner {
                 r.unchanged = true;
                 continue;
             }
-            if lex.is_anchor(w) {
+            // "keep the speed", "keep the pressure": hold that style ("keep going" repeats).
+            let keeps_noun = w == "keep"
+                && toks[i + 1..]
+                    .iter()
+                    .find(|t| !SKIP_BEFORE_NOUN.contains(&t.as_str()))
+                    .is_some_and(|t| lex.noun(t).is_some());
+            if keeps_noun {
+                r.unchanged = true;
+            } else if lex.is_anchor(w) {
                 r.anchor = true;
                 if matches!(w, "again" | "further" | "another" | "continue" | "keep" | "step" | "notch" | "increment") {
                     r.repeat = true;
@@ -752,6 +760,10 @@ impl BuiltinReasoner {
 impl Reasoner for BuiltinReasoner {
     fn name(&self) -> String {
         "builtin".into()
+    }
+
+    fn decide_space(&self, space: &crate::StyleSpace, prompt: &str) -> crate::SpaceDecision {
+        self.decide_composite(space, prompt)
     }
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {

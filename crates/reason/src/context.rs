@@ -198,6 +198,18 @@ impl StyleContext {
         }
     }
 
+    /// Records a validated decision as this context's latest turn and previous value, and
+    /// returns it with the policy's z (the calibrated one when there is a calibration) and the
+    /// position on the axis.
+    pub fn record(&mut self, prompt: &str, mut decision: Decision) -> Decision {
+        let z_before = self.current();
+        self.history.push(Turn { prompt: prompt.to_string(), z_before, z: decision.z, kind: decision.kind });
+        self.z_prev = Some(decision.z);
+        decision.position = Some(self.position(decision.z));
+        decision.z = self.to_policy(decision.z);
+        decision
+    }
+
     /// Validates a raw answer: non-finite → fallback, otherwise clamped into range.
     pub fn validate(&self, mut decision: Decision) -> Decision {
         if !decision.z.is_finite() {
@@ -219,6 +231,18 @@ pub trait Reasoner {
     /// Decides a new z. Implementations never fail: on trouble they return
     /// `ctx.fallback(...)`; `Conversation` validates whatever comes back anyway.
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision;
+    /// Decides one value per axis of a latent over several named styles, changing only the
+    /// axes the prompt names. A space of one axis is that axis's one-style decision; a
+    /// reasoner that reads only one style keeps every axis of a larger space.
+    fn decide_space(&self, space: &crate::StyleSpace, prompt: &str) -> crate::SpaceDecision {
+        match space.axes.as_slice() {
+            [one] => {
+                let d = self.decide(&one.context, prompt);
+                crate::SpaceDecision { explanation: d.explanation.clone(), axes: vec![d] }
+            }
+            _ => space.fallback(format!("the {} reasoner reads one style axis only", self.name())),
+        }
+    }
 }
 
 /// A running conversation: every decision is validated and becomes the next previous z. The
@@ -238,13 +262,8 @@ impl Conversation {
     /// decision's `z` is the policy's z (the calibrated one when the context has a calibration)
     /// and `position` where the reasoner put it on the axis.
     pub fn ask(&mut self, reasoner: &dyn Reasoner, prompt: &str) -> Decision {
-        let mut decision = self.context.validate(reasoner.decide(&self.context, prompt));
-        let z_before = self.context.current();
-        self.context.history.push(Turn { prompt: prompt.to_string(), z_before, z: decision.z, kind: decision.kind });
-        self.context.z_prev = Some(decision.z);
-        decision.position = Some(self.context.position(decision.z));
-        decision.z = self.context.to_policy(decision.z);
-        decision
+        let decision = self.context.validate(reasoner.decide(&self.context, prompt));
+        self.context.record(prompt, decision)
     }
 
     /// Records a z the user set directly (not through a prompt) as the previous one, so that the

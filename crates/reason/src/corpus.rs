@@ -200,6 +200,107 @@ impl Labels {
     }
 }
 
+/// The composite prompts of wiping over height and sweep speed (`prompts/wipe-height-speed.jsonl`).
+pub const BUILTIN_WIPE_HEIGHT_SPEED_PROMPTS: &str = include_str!("../prompts/wipe-height-speed.jsonl");
+
+/// The shipped composite prompts of a task whose latent has exactly these named axes.
+pub fn builtin_space_prompts(task: &str, axes: &[&str]) -> Option<&'static str> {
+    let mut sorted = axes.to_vec();
+    sorted.sort_unstable();
+    (task == "wipe" && sorted == ["height", "speed"]).then_some(BUILTIN_WIPE_HEIGHT_SPEED_PROMPTS)
+}
+
+/// How a step of a composite sequence should move one axis's style (its physical value).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AxisChange {
+    Up,
+    Down,
+    /// Not asked for: the axis should stay where it was.
+    Same,
+}
+
+/// A composite absolute prompt: the style the prompter had in mind on every axis, in each
+/// axis's physical unit (an axis the prompt does not name: the middle of its range).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpaceAbsolutePrompt {
+    pub task: String,
+    pub prompt: String,
+    pub target: std::collections::BTreeMap<String, f64>,
+}
+
+/// One step of a composite sequence and what it should do to each axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpaceStep {
+    pub prompt: String,
+    pub expect: std::collections::BTreeMap<String, AxisChange>,
+}
+
+/// Relative prompts in turn, from the demonstrated style `start` (a value per axis).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpaceSequence {
+    pub task: String,
+    pub start: std::collections::BTreeMap<String, f64>,
+    pub steps: Vec<SpaceStep>,
+}
+
+/// One line of a composite prompt file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SpacePromptLine {
+    Absolute(SpaceAbsolutePrompt),
+    Sequence(SpaceSequence),
+}
+
+impl SpacePromptLine {
+    pub fn task(&self) -> &str {
+        match self {
+            Self::Absolute(a) => &a.task,
+            Self::Sequence(s) => &s.task,
+        }
+    }
+}
+
+/// Parses a composite prompt file; every line is checked (finite values, a non-empty prompt,
+/// 1..=100 steps, at least one axis per target and step).
+pub fn parse_space_prompts(text: &str, origin: &str) -> Result<Vec<SpacePromptLine>, ReasonError> {
+    let lines: Vec<SpacePromptLine> = parse_lines(text, origin)?;
+    for (i, line) in lines.iter().enumerate() {
+        let bad = |what: &str| Err(ReasonError::Corpus(format!("{origin}: line {} {what}", i + 1)));
+        if line.task().trim().is_empty() {
+            return bad("has an empty task");
+        }
+        match line {
+            SpacePromptLine::Absolute(a) => {
+                if a.prompt.trim().is_empty() || a.target.is_empty() || a.target.values().any(|v| !v.is_finite()) {
+                    return bad("needs a prompt and a finite target on at least one axis");
+                }
+            }
+            SpacePromptLine::Sequence(s) => {
+                if s.steps.is_empty() || s.steps.len() > 100 {
+                    return bad("needs 1..=100 steps");
+                }
+                if s.start.is_empty() || s.start.values().any(|v| !v.is_finite()) {
+                    return bad("needs a finite start on at least one axis");
+                }
+                if s.steps.iter().any(|st| st.prompt.trim().is_empty() || st.expect.is_empty()) {
+                    return bad("has a step without a prompt or without an expectation");
+                }
+            }
+        }
+    }
+    Ok(lines)
+}
+
+/// Reads a composite prompt file (JSON lines).
+pub fn read_space_prompts(path: &Path) -> Result<Vec<SpacePromptLine>, ReasonError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ReasonError::Corpus(format!("{}: {e}", path.display())))?;
+    parse_space_prompts(&text, &path.display().to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -234,6 +335,36 @@ mod tests {
             assert!(per_target.values().all(|&n| n >= 8), "{task}: {per_target:?}");
             assert!(lines.iter().any(|l| matches!(l, PromptLine::Relative(_))));
         }
+    }
+
+    #[test]
+    fn the_composite_corpus_parses_and_covers_both_axes_on_and_off_the_grid() {
+        let text = builtin_space_prompts("wipe", &["speed", "height"]).expect("shipped");
+        let lines = parse_space_prompts(text, "wipe-height-speed").expect("parses");
+        let mut heights = std::collections::BTreeSet::new();
+        let mut speeds = std::collections::BTreeSet::new();
+        let mut sequences = 0;
+        for l in &lines {
+            match l {
+                SpacePromptLine::Absolute(a) => {
+                    assert_eq!(a.target.keys().collect::<Vec<_>>(), ["height", "speed"], "{}", a.prompt);
+                    heights.insert((a.target["height"] * 1e4).round() as i64);
+                    speeds.insert((a.target["speed"] * 1e4).round() as i64);
+                }
+                SpacePromptLine::Sequence(s) => {
+                    sequences += 1;
+                    assert!(s.steps.iter().all(|st| st.expect.len() == 2), "every step says what each axis does");
+                }
+            }
+        }
+        // Off the demonstrated grid {0.05, 0.10, 0.15} on both axes.
+        assert!(heights.len() >= 5 && speeds.len() >= 5, "{heights:?} {speeds:?}");
+        assert!(sequences >= 6);
+        assert!(builtin_space_prompts("wipe", &["height"]).is_none());
+        let bad = r#"{"task": "wipe", "start": {"height": 0.1}, "steps": []}"#;
+        assert!(parse_space_prompts(bad, "f").unwrap_err().to_string().contains("line 1"));
+        let bad = r#"{"task": "wipe", "prompt": "x", "target": {"height": 0.1}, "targets": 1}"#;
+        assert!(parse_space_prompts(bad, "f").is_err(), "unknown fields are refused");
     }
 
     #[test]

@@ -29,6 +29,41 @@ struct Raw {
     stopwords: RawStop,
     #[serde(default)]
     phrasal: RawPhrasal,
+    #[serde(default)]
+    intensity_axis: RawIntensityAxis,
+    #[serde(default)]
+    axes: BTreeMap<String, RawAxis>,
+}
+
+#[derive(Clone, Debug, Default, Deserialize)]
+struct RawIntensityAxis {
+    #[serde(default)]
+    names: Vec<String>,
+}
+
+/// The words of a style axis other than intensity (`[axes.<kind>]`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAxis {
+    names: Vec<String>,
+    #[serde(default)]
+    nouns: Vec<String>,
+    #[serde(default)]
+    inverse: Vec<String>,
+    #[serde(default)]
+    control: Vec<String>,
+    #[serde(default)]
+    change_more: Vec<String>,
+    #[serde(default)]
+    change_less: Vec<String>,
+    #[serde(default)]
+    high: BTreeMap<String, f64>,
+    #[serde(default)]
+    low: BTreeMap<String, f64>,
+    #[serde(default)]
+    high_verbs: BTreeMap<String, f64>,
+    #[serde(default)]
+    low_verbs: BTreeMap<String, f64>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -159,6 +194,20 @@ pub struct Lexicon {
     particles_up: BTreeSet<String>,
     particles_down: BTreeSet<String>,
     related: BTreeMap<String, Vec<Related>>,
+    /// Axis names read with this lexicon's intensity words.
+    intensity_names: BTreeSet<String>,
+    /// The other axes' words, by kind.
+    axes: BTreeMap<String, RawAxis>,
+}
+
+/// How strongly a word of a prompt belongs to the axis a lexicon reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Ownership {
+    None,
+    /// A word that means this axis only when no other axis is named ("go lower": height).
+    Weak,
+    /// A pole word, verb or noun of this axis, as written in the lexicon (not a WordNet relation).
+    Strong,
 }
 
 fn set(words: Vec<String>) -> BTreeSet<String> {
@@ -276,6 +325,15 @@ impl Lexicon {
                 return Err(ReasonError::Lexicon(format!("degree factor of `{w}` must be positive, got {f}")));
             }
         }
+        for (kind, axis) in &raw.axes {
+            if axis.names.is_empty() {
+                return Err(ReasonError::Lexicon(format!("axis `{kind}` names no style axis")));
+            }
+            let mut check = BTreeMap::new();
+            for map in [&axis.high, &axis.low, &axis.high_verbs, &axis.low_verbs] {
+                poles(map.clone(), 1.0, &mut check)?;
+            }
+        }
         let s = &raw.step;
         for v in [s.small, s.normal, s.large] {
             if !v.is_finite() || !(0.0..=1.0).contains(&v) {
@@ -309,7 +367,71 @@ impl Lexicon {
             particles_up: set(raw.phrasal.up),
             particles_down: set(raw.phrasal.down),
             related: BTreeMap::new(),
+            intensity_names: set(raw.intensity_axis.names),
+            axes: raw.axes,
         })
+    }
+
+    /// The lexicon to read the style axis `name` of a latent over several styles with: this one
+    /// for an intensity axis; the `[axes.<kind>]` table whose names hold `name`, with this
+    /// lexicon's grammar; for an axis named nowhere, only its own name as a noun. Which one it
+    /// is comes back as the second value ("intensity", the kind, or "named").
+    pub fn for_axis(&self, name: &str) -> Result<(Lexicon, String), ReasonError> {
+        let name = name.to_lowercase();
+        if self.intensity_names.contains(&name) {
+            return Ok((self.clone(), "intensity".into()));
+        }
+        let found = self.axes.iter().find(|(_, a)| a.names.iter().any(|n| n.to_lowercase() == name));
+        let mut lex = self.clone();
+        lex.poles.clear();
+        lex.verbs.clear();
+        lex.direct_nouns.clear();
+        lex.inverse_nouns.clear();
+        lex.spatial.clear();
+        lex.related.clear();
+        lex.axes.clear();
+        let Some((kind, axis)) = found else {
+            // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
+            lex.direct_nouns.insert(name.clone());
+            if let Some(last) = name.rsplit(['_', ' ']).next() {
+                lex.direct_nouns.insert(last.to_string());
+            }
+            return Ok((lex, "named".into()));
+        };
+        poles(axis.high.clone(), 1.0, &mut lex.poles)?;
+        poles(axis.low.clone(), -1.0, &mut lex.poles)?;
+        poles(axis.high_verbs.clone(), 1.0, &mut lex.verbs)?;
+        poles(axis.low_verbs.clone(), -1.0, &mut lex.verbs)?;
+        lex.direct_nouns = set(axis.nouns.clone());
+        lex.inverse_nouns = set(axis.inverse.clone());
+        lex.control_verbs.extend(set(axis.control.clone()));
+        for (words, polarity) in [(&axis.change_more, 1.0), (&axis.change_less, -1.0)] {
+            for w in words {
+                lex.related.entry(w.to_lowercase()).or_default().push(Related {
+                    pos: PartOfSpeech::Verb,
+                    pole: Pole { polarity, strength: 0.6 },
+                    relation: "change verb".into(),
+                    source: format!("lexicon axis {kind}"),
+                });
+            }
+        }
+        Ok((lex, kind.clone()))
+    }
+
+    /// Whether `word` names the axis this lexicon reads: a hand-written pole word, verb or noun
+    /// under any form (strong), or a spatial magnitude word (weak: "go lower" means height unless
+    /// another axis is named). WordNet relations do not count: they may belong to another axis.
+    pub fn ownership(&self, word: &str) -> Ownership {
+        let singular = word.strip_suffix('s').unwrap_or(word);
+        let noun = [word, singular].iter().any(|w| self.direct_nouns.contains(*w) || self.inverse_nouns.contains(*w));
+        let change = self.change_verb(word).is_some_and(|r| r.source.starts_with("lexicon axis"));
+        if self.pole(word).is_some() || self.verb(word).is_some() || noun || change {
+            Ownership::Strong
+        } else if self.spatial.contains(word) {
+            Ownership::Weak
+        } else {
+            Ownership::None
+        }
     }
 
     /// A pole word under any of its forms.

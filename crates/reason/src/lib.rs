@@ -10,19 +10,24 @@
 
 mod builtin;
 mod calibration;
+mod composite;
 mod context;
 mod corpus;
 mod error;
 mod lexicon;
 mod openai;
+mod space;
 
 pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;
 pub use context::{Conversation, Decision, DecisionKind, Reasoner, StyleContext, Turn};
 pub use corpus::{
-    builtin_prompts, parse_prompts, read_prompts, task_description, AbsolutePrompt, Direction, LabelLine, Labels,
-    PromptLine, RelativePrompt, Start, BUILTIN_FOLD_PROMPTS, BUILTIN_WIPE_PROMPTS,
+    builtin_prompts, builtin_space_prompts, parse_prompts, parse_space_prompts, read_prompts, read_space_prompts,
+    task_description, AbsolutePrompt, AxisChange, Direction, LabelLine, Labels, PromptLine, RelativePrompt,
+    SpaceAbsolutePrompt, SpacePromptLine, SpaceSequence, SpaceStep, Start, BUILTIN_FOLD_PROMPTS,
+    BUILTIN_WIPE_HEIGHT_SPEED_PROMPTS, BUILTIN_WIPE_PROMPTS,
 };
 pub use error::ReasonError;
-pub use lexicon::{Form, Lexicon, PartOfSpeech, Pole, Related};
-pub use openai::{parse_response, OpenAiConfig, OpenAiReasoner, MAX_ANSWER_BYTES};
+pub use lexicon::{Form, Lexicon, Ownership, PartOfSpeech, Pole, Related};
+pub use openai::{parse_response, parse_space_response, OpenAiConfig, OpenAiReasoner, MAX_ANSWER_BYTES};
+pub use space::{NamedAxis, SpaceConversation, SpaceDecision, StyleSpace};

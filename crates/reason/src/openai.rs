@@ -12,6 +12,7 @@ use std::time::Duration;
 use serde_json::{json, Value};
 
 use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
+use crate::{SpaceDecision, StyleSpace};
 
 /// How far outside the range (as a fraction of it) an answer may be and still be clamped
 /// rather than rejected (rounding in the model's output).
@@ -200,6 +201,106 @@ impl OpenAiReasoner {
         body
     }
 
+    /// The system prompt for a latent over several named styles: per axis its range, both end
+    /// labels and current value, and the rule that an axis the user does not mention keeps it.
+    pub fn space_system_prompt(space: &StyleSpace) -> String {
+        let mut axes = String::new();
+        for a in &space.axes {
+            let c = &a.context;
+            axes.push_str(&format!(
+                "- \"{name}\" ({unit}): z in [{lo:.4}, {hi:.4}]; z = {lo:.4} is \"{label_lo}\", z = {hi:.4} is \"{label_hi}\"; {current}.\n",
+                name = a.name,
+                unit = a.unit,
+                lo = c.z_min,
+                hi = c.z_max,
+                label_lo = c.label_min,
+                label_hi = c.label_max,
+                current = match c.z_prev {
+                    Some(z) => format!("the current z is {z:.4}"),
+                    None => format!("no value chosen yet, the midpoint {:.4} counts as current", c.midpoint()),
+                },
+            ));
+        }
+        format!(
+            "You set the style of a robot policy. Task: {task}.\n\
+             The style has {n} independent axes, each one number z that changes the behaviour linearly along it:\n\
+             {axes}\
+             Answer every user message with a JSON object {{\"axes\": {{<axis name>: {{\"z\": number, \"kind\": \"absolute\" | \"relative\" | \"unchanged\"}}, ...}}, \"explanation\": string}} with every axis.\n\
+             - Change only the axes the user's message is about; every other axis is \"unchanged\" with its current z.\n\
+             - kind \"absolute\" when the user names a style on that axis: place z from the meaning of its two ends; \
+             \"moderate\", \"medium\", \"normal\" goes near the axis's midpoint.\n\
+             - kind \"relative\" when the user asks for a change on that axis from its current style: move toward the matching end \
+             by 10-20% of that axis's range for small requests such as \"a bit\", by 30-40% for strong ones such as \"much\".\n\
+             - Every z must lie inside its axis's range. explanation: one short sentence.",
+            task = space.task,
+            n = space.axes.len(),
+        )
+    }
+
+    /// The request body for a prompt over a latent with several named styles.
+    pub fn space_request_body(&self, space: &StyleSpace, prompt: &str) -> Value {
+        let current = |pick: &dyn Fn(&StyleContext) -> f64| -> String {
+            space.axes.iter().map(|a| format!("{} {:.4}", a.name, pick(&a.context))).collect::<Vec<_>>().join(", ")
+        };
+        let mut messages = vec![json!({"role": "system", "content": Self::space_system_prompt(space)})];
+        let turns = space.axes.iter().map(|a| a.context.history.len()).min().unwrap_or(0);
+        for t in 0..turns {
+            let before = current(&|c: &StyleContext| c.history[c.history.len() - turns + t].z_before);
+            let prompt = &space.axes[0].context.history[space.axes[0].context.history.len() - turns + t].prompt;
+            messages
+                .push(json!({"role": "user", "content": format!("Current z: {before}\nUser instruction: {prompt}")}));
+            let mut axes = serde_json::Map::new();
+            for a in &space.axes {
+                let turn = &a.context.history[a.context.history.len() - turns + t];
+                axes.insert(a.name.clone(), json!({"z": turn.z, "kind": turn.kind.name()}));
+            }
+            messages
+                .push(json!({"role": "assistant", "content": json!({"axes": axes, "explanation": ""}).to_string()}));
+        }
+        let now = current(&|c: &StyleContext| c.current());
+        messages.push(json!({"role": "user", "content": format!("Current z: {now}\nUser instruction: {prompt}")}));
+        let mut properties = serde_json::Map::new();
+        for a in &space.axes {
+            properties.insert(
+                a.name.clone(),
+                json!({
+                    "type": "object",
+                    "properties": {
+                        "z": {"type": "number"},
+                        "kind": {"type": "string", "enum": ["absolute", "relative", "unchanged"]}
+                    },
+                    "required": ["z", "kind"],
+                    "additionalProperties": false
+                }),
+            );
+        }
+        let names: Vec<&str> = space.axes.iter().map(|a| a.name.as_str()).collect();
+        let mut body = json!({
+            "model": self.config.model,
+            "messages": messages,
+            "response_format": {
+                "type": "json_schema",
+                "json_schema": {
+                    "name": "style_decision_per_axis",
+                    "strict": true,
+                    "schema": {
+                        "type": "object",
+                        "properties": {
+                            "axes": {"type": "object", "properties": properties, "required": names, "additionalProperties": false},
+                            "explanation": {"type": "string"}
+                        },
+                        "required": ["axes", "explanation"],
+                        "additionalProperties": false
+                    }
+                }
+            }
+        });
+        if let Some(t) = self.config.temperature {
+            body["temperature"] = json!(t);
+        }
+        body
+    }
+
     fn attempt(&self, body: &str) -> Result<String, Failure> {
         let mut request = self.agent.post(self.config.endpoint()).header("Content-Type", "application/json");
         if let Some(key) = &self.config.api_key {
@@ -289,6 +390,14 @@ fn snippet(text: &str) -> String {
 
 /// Parses a chat-completions response into a raw decision (z not yet clamped).
 pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String> {
+    let obj = answer_object(text)?;
+    let explanation = explanation_of(&obj)?;
+    decision_of(&obj, ctx, explanation)
+}
+
+/// The JSON object a chat-completions response's message holds (refusals and cut-off answers
+/// are errors).
+fn answer_object(text: &str) -> Result<serde_json::Map<String, Value>, String> {
     let value: Value = serde_json::from_str(text).map_err(|e| format!("the response is not JSON ({e})"))?;
     let choice =
         value.get("choices").and_then(|c| c.get(0)).ok_or_else(|| "the response has no choices".to_string())?;
@@ -304,7 +413,26 @@ pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String
     let body = strip_fences(content);
     let answer: Value = serde_json::from_str(body)
         .map_err(|e| format!("the answer is not a JSON object ({e}): {}", snippet(content)))?;
-    let obj = answer.as_object().ok_or_else(|| format!("the answer is not a JSON object: {}", snippet(content)))?;
+    match answer {
+        Value::Object(obj) => Ok(obj),
+        _ => Err(format!("the answer is not a JSON object: {}", snippet(content))),
+    }
+}
+
+fn explanation_of(obj: &serde_json::Map<String, Value>) -> Result<String, String> {
+    match obj.get("explanation") {
+        Some(Value::String(s)) => Ok(s.clone()),
+        Some(_) => Err("`explanation` is not a string".into()),
+        None => Err("the answer has no field `explanation`".into()),
+    }
+}
+
+/// One axis's {z, kind} in an answer, checked against that axis's range.
+fn decision_of(
+    obj: &serde_json::Map<String, Value>,
+    ctx: &StyleContext,
+    explanation: String,
+) -> Result<Decision, String> {
     let z = match obj.get("z") {
         Some(Value::Number(n)) => n.as_f64().ok_or_else(|| "z is not a number".to_string())?,
         Some(other) => return Err(format!("z is not a number: {}", snippet(&other.to_string()))),
@@ -315,11 +443,6 @@ pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String
         Some(_) => return Err("`kind` is not a string".into()),
         None => return Err("the answer has no field `kind`".into()),
     };
-    let explanation = match obj.get("explanation") {
-        Some(Value::String(s)) => s.clone(),
-        Some(_) => return Err("`explanation` is not a string".into()),
-        None => return Err("the answer has no field `explanation`".into()),
-    };
     if !z.is_finite() {
         return Err(format!("z is not finite ({z})"));
     }
@@ -329,6 +452,32 @@ pub fn parse_response(text: &str, ctx: &StyleContext) -> Result<Decision, String
     }
     let z = if kind == DecisionKind::Unchanged { ctx.current() } else { z };
     Ok(Decision { z, kind, explanation, error: None, position: None, rule: None })
+}
+
+/// Parses a chat-completions response for a latent over several named styles: an object
+/// {"axes": {name: {z, kind}}, "explanation"} with every axis of the space, each checked
+/// against its own range (z not yet clamped).
+pub fn parse_space_response(text: &str, space: &StyleSpace) -> Result<SpaceDecision, String> {
+    let obj = answer_object(text)?;
+    let explanation = explanation_of(&obj)?;
+    let axes = match obj.get("axes") {
+        Some(Value::Object(a)) => a,
+        Some(_) => return Err("`axes` is not an object".into()),
+        None => return Err("the answer has no field `axes`".into()),
+    };
+    if let Some(extra) = axes.keys().find(|k| space.axis(k).is_none()) {
+        return Err(format!("the answer names a style axis `{}` the policy does not have", snippet(extra)));
+    }
+    let mut out = Vec::with_capacity(space.axes.len());
+    for a in &space.axes {
+        let value = match axes.get(&a.name) {
+            Some(Value::Object(v)) => v,
+            Some(_) => return Err(format!("the answer for `{}` is not an object", a.name)),
+            None => return Err(format!("the answer has no value for the style axis `{}`", a.name)),
+        };
+        out.push(decision_of(value, &a.context, explanation.clone()).map_err(|e| format!("{}: {e}", a.name))?);
+    }
+    Ok(SpaceDecision { axes: out, explanation })
 }
 
 /// Accepts an answer wrapped in a Markdown code fence, as some local servers send.
@@ -356,6 +505,29 @@ impl Reasoner for OpenAiReasoner {
                 let msg = self.redact(&msg);
                 tracing::warn!("reasoner {} failed: {msg}; keeping the previous z", self.name());
                 ctx.fallback(msg)
+            }
+        }
+    }
+
+    fn decide_space(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
+        if let [one] = space.axes.as_slice() {
+            let d = self.decide(&one.context, prompt);
+            return SpaceDecision { explanation: d.explanation.clone(), axes: vec![d] };
+        }
+        let body = self.space_request_body(space, prompt).to_string();
+        match self.call(&body).and_then(|text| parse_space_response(&text, space)) {
+            Ok(mut decision) => {
+                decision.explanation = self.redact(&decision.explanation);
+                for (d, a) in decision.axes.iter_mut().zip(&space.axes) {
+                    d.explanation = decision.explanation.clone();
+                    *d = a.context.validate(d.clone());
+                }
+                decision
+            }
+            Err(msg) => {
+                let msg = self.redact(&msg);
+                tracing::warn!("reasoner {} failed: {msg}; keeping the previous style on every axis", self.name());
+                space.fallback(msg)
             }
         }
     }

@@ -393,3 +393,80 @@ fn https_endpoints_get_a_tls_handshake_and_a_failed_one_falls_back() {
     let err = d.error.as_deref().expect("error set");
     assert!(!err.contains(KEY), "key leaked: {err}");
 }
+
+/// Height in [-1, 1] at 0.2, speed in [0, 2] at 1.5.
+fn space() -> reason::StyleSpace {
+    let axis = |name: &str, unit: &str, lo: f64, hi: f64, z: f64| reason::NamedAxis {
+        name: name.into(),
+        unit: unit.into(),
+        context: StyleContext::new(
+            "wipe a table",
+            lo,
+            hi,
+            format!("low {name}"),
+            format!("high {name}"),
+        )
+        .expect("ctx")
+        .with_previous(Some(z)),
+    };
+    reason::StyleSpace::new(
+        "wipe a table",
+        vec![axis("height", "m", -1.0, 1.0, 0.2), axis("speed", "m/s", 0.0, 2.0, 1.5)],
+    )
+    .expect("space")
+}
+
+#[test]
+fn a_latent_over_two_styles_gets_one_value_per_axis_and_nonsense_keeps_both() {
+    let good = r#"{"axes": {"height": {"z": -0.6, "kind": "absolute"}, "speed": {"z": 1.5, "kind": "unchanged"}}, "explanation": "firmer"}"#;
+    let server = Server::start(vec![
+        reply(200, completion(good)),
+        reply(200, completion(r#"{"axes": {"height": {"z": 0.1, "kind": "relative"}}, "explanation": "x"}"#)),
+        reply(
+            200,
+            completion(
+                r#"{"axes": {"height": {"z": 0.1, "kind": "relative"}, "speed": {"z": 1.0, "kind": "relative"}, "tempo": {"z": 1, "kind": "absolute"}}, "explanation": "x"}"#,
+            ),
+        ),
+        reply(
+            200,
+            completion(
+                r#"{"axes": {"height": {"z": 0.1, "kind": "relative"}, "speed": {"z": 9.0, "kind": "absolute"}}, "explanation": "x"}"#,
+            ),
+        ),
+        reply(200, completion(r#"{"z": 0.3, "kind": "absolute", "explanation": "one value"}"#)),
+    ]);
+    let c = client(&server, 5000, 0);
+    let mut conv = reason::SpaceConversation::new(space());
+    let d = conv.ask(&c, "press harder");
+    assert_eq!(d.z(), vec![-0.6, 1.5]);
+    assert_eq!((d.axes[0].kind, d.axes[1].kind), (DecisionKind::Absolute, DecisionKind::Unchanged));
+    assert!(d.error().is_none(), "{d:?}");
+    let body = &server.requests()[0].body;
+    let schema = &body["response_format"]["json_schema"]["schema"];
+    assert_eq!(schema["properties"]["axes"]["required"], json!(["height", "speed"]));
+    assert_eq!(schema["properties"]["axes"]["properties"]["speed"]["required"], json!(["z", "kind"]));
+    let system = body["messages"][0]["content"].as_str().expect("system prompt");
+    for part in [
+        "\"height\" (m)",
+        "\"speed\" (m/s)",
+        "[0.0000, 2.0000]",
+        "1.5000",
+        "\"high speed\"",
+        "Change only the axes",
+    ] {
+        assert!(system.contains(part), "system prompt lacks {part}: {system}");
+    }
+    // A missing axis, an axis the policy does not have, a value far out of its range, and a
+    // one-style answer: every axis keeps its value, with the reason.
+    for needle in ["speed", "tempo", "outside the range", "axes"] {
+        let d = conv.ask(&c, "something");
+        assert_eq!(d.z(), vec![-0.6, 1.5], "{needle}: {d:?}");
+        let err = d.error().expect("an error");
+        assert!(err.contains(needle), "`{err}` should mention `{needle}`");
+    }
+    // The history went along: the first turn as a past exchange with both axes.
+    let last = &server.requests()[4].body["messages"];
+    assert!(last[1]["content"].as_str().is_some_and(|s| s.contains("height 0.2000, speed 1.5000")), "{last}");
+    assert!(last[2]["content"].as_str().is_some_and(|s| s.contains("\"speed\"")), "{last}");
+}

@@ -47,6 +47,13 @@ pub fn shared_from_checkpoint(
         }
         (None, _) => None,
     };
+    if !meta.latents.axes.is_empty() {
+        return Err(format!(
+            "{} has a latent over several named styles ({}): serving takes one style axis; ask and evaluate it with              `tacstyle ask` and `tacstyle eval`",
+            checkpoint.display(),
+            meta.latents.axes.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", ")
+        ));
+    }
     let context = eval::experiment::style_context(meta, labels, calibration).map_err(|e| e.to_string())?;
     let (limits, control_dt) = match eval::env_for(meta.config.task, 0.0) {
         Ok(env) => match Some(env.task()) == meta.config.task && env.limits().dim() == meta.config.state_dim {

@@ -126,6 +126,14 @@ pub trait Env {
     /// The task's style measure of the episode since the last reset, in its physical unit
     /// (wipe: mean grasp height above the table over the sweep); `None` while undefined.
     fn episode_style(&self) -> Option<f64>;
+    /// The style measure of one named style axis (as a dataset over several styles names it,
+    /// `base::StyleAxis::name`) over the episode since the last reset, in that axis's unit;
+    /// `None` for an axis this task does not measure, or while undefined. Wipe measures
+    /// `height` (as `episode_style`) and `speed` (m/s, `wipe_speed`).
+    fn episode_axis_style(&self, axis: &str) -> Option<f64> {
+        let _ = axis;
+        None
+    }
     /// Whether `reset(seed)` depends on the seed. When it does not (a simulated scene without
     /// start noise), a deterministic policy gives the same episode for every seed, and an
     /// evaluation need not repeat it.

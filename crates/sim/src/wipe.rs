@@ -429,6 +429,14 @@ impl Env for WipeEnv {
         let x0 = self.track.first()?[0];
         wipe_style(&self.track, x0, crate::SWEEP_THRESHOLD)
     }
+
+    fn episode_axis_style(&self, axis: &str) -> Option<f64> {
+        match axis {
+            "height" => self.episode_style(),
+            "speed" => wipe_speed(&self.track, self.track.first()?[0], crate::SWEEP_THRESHOLD, self.control_dt()),
+            _ => None,
+        }
+    }
 }
 
 /// The wiping style of a rollout: the mean grasp-frame height above the table (m) over the

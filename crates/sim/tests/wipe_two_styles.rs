@@ -1,6 +1,6 @@
 //! Wiping demonstrations over two styles at once: height × sweep speed.
 
-use sim::{wipe_speed, WipeDemoConfig, WipeDemonstrator, WipeSceneConfig, SWEEP_THRESHOLD};
+use sim::{wipe_speed, Env, WipeDemoConfig, WipeDemonstrator, WipeEnv, WipeSceneConfig, SWEEP_THRESHOLD};
 
 #[test]
 fn a_height_by_speed_grid_records_both_axes_and_each_follows_its_own_request() {
@@ -37,6 +37,26 @@ fn a_height_by_speed_grid_records_both_axes_and_each_follows_its_own_request() {
         let (slow, fast) = (&pair[0], &pair[1]);
         assert!((slow.axes[0].measured - fast.axes[0].measured).abs() < 0.004, "height moved with the speed");
         assert!(slow.len() > fast.len() + 40, "{} vs {} frames", slow.len(), fast.len());
+    }
+}
+
+#[test]
+fn the_environment_measures_each_axis_of_the_episode_it_ran() {
+    let demo = WipeDemonstrator::new(WipeDemoConfig { speeds: vec![0.05], ..Default::default() });
+    let mut env = WipeEnv::new(WipeSceneConfig::default()).expect("scene");
+    for (h, v) in [(0.06, 0.07), (0.14, 0.13)] {
+        let rec = demo.demonstrate_styles(&mut env, h, Some(v), 5).expect("demonstration");
+        for axis in &rec.axes {
+            let m = env.episode_axis_style(&axis.name).expect("measured");
+            assert!(
+                (m - axis.measured).abs() < 0.02 * axis.measured,
+                "{}: env {m} vs demo {}",
+                axis.name,
+                axis.measured
+            );
+        }
+        assert_eq!(env.episode_axis_style("height"), env.episode_style());
+        assert_eq!(env.episode_axis_style("tempo"), None, "an axis the scene does not know");
     }
 }
 

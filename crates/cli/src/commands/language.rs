@@ -116,9 +116,10 @@ pub struct AskArgs {
     /// The request; it may start with a dash ("- a bit firmer").
     #[arg(long, allow_hyphen_values = true)]
     pub prompt: String,
-    /// The previous z, for relative prompts ("a bit more gently than before").
-    #[arg(long, allow_hyphen_values = true)]
-    pub z_prev: Option<f64>,
+    /// The previous z, for relative prompts ("a bit more gently than before"); for a latent
+    /// over several named styles one value per axis, comma-separated ("0.12,-0.4").
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+    pub z_prev: Vec<f64>,
     #[command(flatten)]
     pub reasoner: ReasonerArgs,
     #[arg(long)]
@@ -141,13 +142,19 @@ pub fn ask(args: AskArgs) -> Result<()> {
     let meta = model::CheckpointMeta::load(&args.checkpoint)?;
     require_latent(&meta)?;
     let labels = args.reasoner.labels()?;
-    if let Some(z) = args.z_prev {
-        if !z.is_finite() {
-            bail!("--z-prev must be finite");
-        }
+    if args.z_prev.iter().any(|z| !z.is_finite()) {
+        bail!("--z-prev must be finite");
     }
+    if !meta.latents.axes.is_empty() {
+        return ask_space(&meta, &args);
+    }
+    let z_prev = match args.z_prev.as_slice() {
+        [] => None,
+        [z] => Some(*z),
+        more => bail!("--z-prev: this checkpoint's latent has one style axis, {} values were given", more.len()),
+    };
     let ctx =
-        eval::experiment::style_context(&meta, &labels, args.reasoner.calibration.choice())?.with_previous(args.z_prev);
+        eval::experiment::style_context(&meta, &labels, args.reasoner.calibration.choice())?.with_previous(z_prev);
     let reasoner = args.reasoner.build()?;
     let mut conv = Conversation::new(ctx);
     let d = conv.ask(reasoner.as_ref(), &args.prompt);
@@ -155,7 +162,7 @@ pub fn ask(args: AskArgs) -> Result<()> {
     if args.json {
         let mut v = serde_json::to_value(&d)?;
         if let Some(o) = v.as_object_mut() {
-            o.insert("z_prev".into(), args.z_prev.into());
+            o.insert("z_prev".into(), z_prev.into());
             o.insert("z_min".into(), c.z_min.into());
             o.insert("z_max".into(), c.z_max.into());
             o.insert("label_min".into(), c.label_min.clone().into());
@@ -172,6 +179,62 @@ pub fn ask(args: AskArgs) -> Result<()> {
         outln!("z = {:.4} ({}) in [{:.4}, {:.4}]{at}", d.z, d.kind.name(), c.z_min, c.z_max);
         outln!("{}", untrusted(&d.explanation));
         if let Some(e) = &d.error {
+            eprintln!("warning: {}", untrusted(e));
+        }
+    }
+    Ok(())
+}
+
+/// `ask` on a latent over several named styles: one decision per axis.
+fn ask_space(meta: &model::CheckpointMeta, args: &AskArgs) -> Result<()> {
+    let space = eval::space::style_space(meta, args.reasoner.calibration.choice())?;
+    let mut conv = reason::SpaceConversation::new(space);
+    if !args.z_prev.is_empty() {
+        if args.z_prev.len() != conv.space.axes.len() {
+            bail!(
+                "--z-prev: this checkpoint's latent has {} style axes ({}), {} values were given",
+                conv.space.axes.len(),
+                conv.space.axes.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", "),
+                args.z_prev.len()
+            );
+        }
+        conv.set_z(&args.z_prev);
+    }
+    let reasoner = args.reasoner.build()?;
+    let d = conv.ask(reasoner.as_ref(), &args.prompt);
+    if args.json {
+        let axes: Vec<serde_json::Value> = conv
+            .space
+            .axes
+            .iter()
+            .zip(&d.axes)
+            .map(|(a, d)| {
+                serde_json::json!({
+                    "name": a.name, "unit": a.unit, "z": d.z, "kind": d.kind.name(), "position": d.position,
+                    "rule": d.rule, "error": d.error, "z_min": a.context.z_min, "z_max": a.context.z_max,
+                    "label_min": a.context.label_min, "label_max": a.context.label_max,
+                    "calibrated": a.context.calibration.is_some(),
+                })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "z": d.z(), "z_prev": (!args.z_prev.is_empty()).then_some(&args.z_prev), "axes": axes,
+            "explanation": d.explanation, "reasoner": reasoner.name(),
+        });
+        outln!("{}", serde_json::to_string(&v)?);
+    } else {
+        for (a, x) in conv.space.axes.iter().zip(&d.axes) {
+            outln!(
+                "{}: z = {:.4} ({}) in [{:.4}, {:.4}]",
+                a.name,
+                x.z,
+                x.kind.name(),
+                a.context.z_min,
+                a.context.z_max
+            );
+        }
+        outln!("{}", untrusted(&d.explanation));
+        if let Some(e) = d.error() {
             eprintln!("warning: {}", untrusted(e));
         }
     }
@@ -253,6 +316,12 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
             let runner = model::PolicyRunner::load(ck)?;
             require_latent(&runner.meta)?;
+            if !runner.meta.latents.axes.is_empty() {
+                bail!(
+                    "{} has a latent over several named styles: `chat` takes one style axis; use `tacstyle ask`                      (with --z-prev for relative prompts) and `tacstyle eval`",
+                    ck.display()
+                );
+            }
             let labels = args.reasoner.labels()?;
             let ctx = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?
                 .with_previous(args.z_prev);
@@ -381,6 +450,9 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
     }
     let mut runner = model::PolicyRunner::load_with(&args.checkpoint, args.kernel_weights)?;
     let task = runner.meta.config.task;
+    if !runner.meta.latents.axes.is_empty() {
+        return eval_space(&args, &mut runner);
+    }
     let lines = match &args.prompts {
         Some(p) => reason::read_prompts(p)?,
         None => {
@@ -420,6 +492,49 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         Format::Json => outln!("{text}"),
         // The table repeats the prompts of the file: shown with control characters escaped.
         Format::Table => crate::ui::out_text(&untrusted(&eval::experiment::format_table(&report)))?,
+    }
+    Ok(())
+}
+
+/// `eval` on a latent over several named styles: the composite prompts, per-axis results.
+fn eval_space(args: &EvalArgs, runner: &mut model::PolicyRunner) -> Result<()> {
+    if args.relative_baseline {
+        bail!("--relative-baseline is for baseline checkpoints");
+    }
+    let task = runner.meta.config.task;
+    let space = eval::space::style_space(&runner.meta, args.reasoner.calibration.choice())?;
+    let lines = match &args.prompts {
+        Some(p) => reason::read_space_prompts(p)?,
+        None => {
+            let names: Vec<&str> = space.axes.iter().map(|a| a.name.as_str()).collect();
+            let Some(text) = reason::builtin_space_prompts(base::task_name(task), &names) else {
+                bail!(
+                    "no shipped composite prompts for task `{}` over ({}); pass --prompts",
+                    base::task_name(task),
+                    names.join(", ")
+                );
+            };
+            reason::parse_space_prompts(text, "prompts")?
+        }
+    };
+    let mut env = eval::env_for(task, args.start_noise)?;
+    let reasoner = args.reasoner.build()?;
+    let opts =
+        eval::experiment::EvalOptions { rollouts: args.rollouts, seed: args.seed, start_noise: args.start_noise };
+    let bar = crate::ui::progress(1, "evaluating");
+    let report =
+        eval::space::evaluate_space(runner, env.as_mut(), reasoner.as_ref(), &space, &lines, &opts, |done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        })?;
+    bar.finish_and_clear();
+    let text = serde_json::to_string_pretty(&report)?;
+    if let Some(p) = &args.out {
+        base::write_atomic(p, text.as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+    }
+    match args.format {
+        Format::Json => outln!("{text}"),
+        Format::Table => crate::ui::out_text(&untrusted(&eval::space::format_space_report(&report)))?,
     }
     Ok(())
 }

@@ -13,7 +13,8 @@ use eval::reproduce::{self, Job, ReproduceOptions};
 
 #[derive(Args)]
 pub struct ReproduceArgs {
-    /// `wipe`, `fold` or `all`.
+    /// `wipe`, `fold` or `all`; `wipe2d` for wiping over height × sweep speed at once (Ours and
+    /// Ours−P on the composite prompts, 3 seeds unless --seeds).
     #[arg(long, default_value = "wipe")]
     pub task: String,
     /// Seeds per task (default 10 for wipe and 5 for fold, as the paper; 3 with --quick).
@@ -50,6 +51,9 @@ struct Running {
 
 pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     let t0 = Instant::now();
+    if args.task == eval::reproduce_space::NAME {
+        return reproduce_space(&args, t0);
+    }
     let tasks: Vec<sim::Task> = match args.task.as_str() {
         "all" => sim::Task::ALL.to_vec(),
         one => vec![one.parse::<sim::Task>().map_err(|e| anyhow::anyhow!("--task: {e}, or all"))?],
@@ -78,71 +82,8 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     let encoder_dir = text::resolve_dir(args.text_encoder.as_deref())?;
     reproduce::write_prompt_files(&opts)?;
     let jobs = reproduce::plan(&opts)?;
-    let logs = opts.out.join("logs");
-    std::fs::create_dir_all(&logs).with_context(|| format!("creating {}", logs.display()))?;
     let width = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
-    let exe = std::env::current_exe().context("finding the tacstyle executable")?;
-
-    let mut done: Vec<bool> = jobs.iter().map(Job::is_done).collect();
-    let skipped = done.iter().filter(|d| **d).count();
-    let bar = crate::ui::progress(jobs.len(), "reproduce");
-    bar.set_position(skipped as u64);
-    if skipped > 0 {
-        eprintln!("{skipped} of {} jobs already done in {}", jobs.len(), opts.out.display());
-    }
-    let mut started = vec![false; jobs.len()];
-    let mut running: Vec<Running> = Vec::new();
-    let mut failure: Option<String> = None;
-    let mut timings: Vec<(String, f64)> = Vec::new();
-    loop {
-        // Start what is ready.
-        while failure.is_none() && running.len() < width {
-            let next = reproduce::next_ready(&jobs, &done, &started);
-            let Some(i) = next else { break };
-            let log_path = logs.join(format!("{i:03}.log"));
-            let log = std::fs::File::create(&log_path).with_context(|| format!("creating {}", log_path.display()))?;
-            let err_log = log.try_clone()?;
-            let child = Command::new(&exe)
-                .args(jobs[i].command())
-                .env(text::ENV_VAR, &encoder_dir)
-                .stdin(Stdio::null())
-                .stdout(Stdio::from(log))
-                .stderr(Stdio::from(err_log))
-                .spawn()
-                .with_context(|| format!("starting {}", jobs[i].name))?;
-            started[i] = true;
-            running.push(Running { index: i, child, started: Instant::now() });
-        }
-        if running.is_empty() {
-            break;
-        }
-        bar.set_message(running.iter().map(|r| jobs[r.index].name.clone()).collect::<Vec<_>>().join("; "));
-        std::thread::sleep(Duration::from_millis(200));
-        let mut k = 0;
-        while k < running.len() {
-            match running[k].child.try_wait()? {
-                Some(status) => {
-                    let r = running.swap_remove(k);
-                    if status.success() && jobs[r.index].is_done() {
-                        done[r.index] = true;
-                        timings.push((jobs[r.index].name.clone(), r.started.elapsed().as_secs_f64()));
-                        bar.inc(1);
-                    } else if failure.is_none() {
-                        failure = Some(format!(
-                            "{} failed ({status}); its output is in {}",
-                            jobs[r.index].name,
-                            logs.join(format!("{:03}.log", r.index)).display()
-                        ));
-                    }
-                }
-                None => k += 1,
-            }
-        }
-    }
-    bar.finish_and_clear();
-    if let Some(f) = failure {
-        bail!("{f}; run the same command again to continue where it stopped");
-    }
+    let timings = run_jobs(&jobs, &opts.out, width, Some(&encoder_dir))?;
     let timing_json: serde_json::Value =
         timings.iter().map(|(n, s)| (n.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>().into();
     let timings = opts.out.join("timings.json");
@@ -187,4 +128,129 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         opts.out.join("figures").display()
     );
     Ok(())
+}
+
+/// `--task wipe2d`: the two-style experiment.
+fn reproduce_space(args: &ReproduceArgs, t0: Instant) -> Result<()> {
+    use eval::reproduce_space as space;
+    if args.study.is_some() {
+        bail!("--study is for the one-style tasks (wipe, fold)");
+    }
+    if args.seeds == Some(0) {
+        bail!("--seeds must be at least 1");
+    }
+    let opts = space::SpaceOptions {
+        out: args.out.clone(),
+        seeds: args.seeds.unwrap_or(3),
+        quick: args.quick,
+        rollouts: args.rollouts.unwrap_or(if args.quick { 1 } else { 3 }).max(1),
+    };
+    space::write_files(&opts)?;
+    let jobs = space::plan(&opts);
+    let width = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    run_jobs(&jobs, &opts.out, width, None)?;
+    let results = space::aggregate(&opts, t0.elapsed().as_secs_f64())?;
+    let pct = |m: &eval::reproduce::MeanSe| format!("{:.1} ± {:.1} %", 100.0 * m.mean, 100.0 * m.se);
+    for m in &results.methods {
+        for a in &m.axes {
+            outln!(
+                "{:<7} {:<7} error {} of the range; asked steps right {}; unasked steps moved it {} (max {:.1} %); sweep monotone {}/{}",
+                m.display,
+                a.name,
+                pct(&a.error),
+                pct(&a.relative_right),
+                pct(&a.unasked_move),
+                100.0 * a.unasked_move_max,
+                a.sweep_monotone_seeds,
+                results.seeds
+            );
+        }
+    }
+    let root = opts.out.join(space::NAME);
+    outln!(
+        "done in {:.0} s: {}, {}",
+        t0.elapsed().as_secs_f64(),
+        root.join("results.json").display(),
+        root.join("report.md").display()
+    );
+    Ok(())
+}
+
+/// Runs `jobs` as child `tacstyle` processes, `width` at once, skipping those already done
+/// (logs in `out/logs`); returns each finished job's wall time. The baselines' text encoder is
+/// passed on in the environment.
+fn run_jobs(
+    jobs: &[Job],
+    out: &std::path::Path,
+    width: usize,
+    encoder_dir: Option<&std::path::Path>,
+) -> Result<Vec<(String, f64)>> {
+    let logs = out.join("logs");
+    std::fs::create_dir_all(&logs).with_context(|| format!("creating {}", logs.display()))?;
+    let exe = std::env::current_exe().context("finding the tacstyle executable")?;
+
+    let mut done: Vec<bool> = jobs.iter().map(Job::is_done).collect();
+    let skipped = done.iter().filter(|d| **d).count();
+    let bar = crate::ui::progress(jobs.len(), "reproduce");
+    bar.set_position(skipped as u64);
+    if skipped > 0 {
+        eprintln!("{skipped} of {} jobs already done in {}", jobs.len(), out.display());
+    }
+    let mut started = vec![false; jobs.len()];
+    let mut running: Vec<Running> = Vec::new();
+    let mut failure: Option<String> = None;
+    let mut timings: Vec<(String, f64)> = Vec::new();
+    loop {
+        // Start what is ready.
+        while failure.is_none() && running.len() < width {
+            let next = reproduce::next_ready(&jobs, &done, &started);
+            let Some(i) = next else { break };
+            let log_path = logs.join(format!("{i:03}.log"));
+            let log = std::fs::File::create(&log_path).with_context(|| format!("creating {}", log_path.display()))?;
+            let err_log = log.try_clone()?;
+            let mut command = Command::new(&exe);
+            command.args(jobs[i].command());
+            if let Some(dir) = encoder_dir {
+                command.env(text::ENV_VAR, dir);
+            }
+            let child = command
+                .stdin(Stdio::null())
+                .stdout(Stdio::from(log))
+                .stderr(Stdio::from(err_log))
+                .spawn()
+                .with_context(|| format!("starting {}", jobs[i].name))?;
+            started[i] = true;
+            running.push(Running { index: i, child, started: Instant::now() });
+        }
+        if running.is_empty() {
+            break;
+        }
+        bar.set_message(running.iter().map(|r| jobs[r.index].name.clone()).collect::<Vec<_>>().join("; "));
+        std::thread::sleep(Duration::from_millis(200));
+        let mut k = 0;
+        while k < running.len() {
+            match running[k].child.try_wait()? {
+                Some(status) => {
+                    let r = running.swap_remove(k);
+                    if status.success() && jobs[r.index].is_done() {
+                        done[r.index] = true;
+                        timings.push((jobs[r.index].name.clone(), r.started.elapsed().as_secs_f64()));
+                        bar.inc(1);
+                    } else if failure.is_none() {
+                        failure = Some(format!(
+                            "{} failed ({status}); its output is in {}",
+                            jobs[r.index].name,
+                            logs.join(format!("{:03}.log", r.index)).display()
+                        ));
+                    }
+                }
+                None => k += 1,
+            }
+        }
+    }
+    bar.finish_and_clear();
+    if let Some(f) = failure {
+        bail!("{f}; run the same command again to continue where it stopped");
+    }
+    Ok(timings)
 }

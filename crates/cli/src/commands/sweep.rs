@@ -34,14 +34,59 @@ pub fn run_sweep(
     seed: u64,
     check: bool,
 ) -> Result<eval::sweep::Sweep> {
+    run_sweep_axis(runner, points, seed, check, None)
+}
+
+/// The sweep along one named axis of a latent over several styles (`None`: the first).
+pub fn run_sweep_axis(
+    runner: &mut model::PolicyRunner,
+    points: usize,
+    seed: u64,
+    check: bool,
+    axis: Option<usize>,
+) -> Result<eval::sweep::Sweep> {
     let mut env = eval::env_for(runner.meta.config.task, 0.0)?;
-    let opts = eval::sweep::SweepOptions { points, seed, check_calibration: check };
+    let opts = eval::sweep::SweepOptions { points, seed, check_calibration: check, axis };
     Ok(eval::sweep::sweep(runner, env.as_mut(), &opts)?)
+}
+
+/// Every axis's sweep of a latent over several named styles, each saved when `save`.
+pub fn sweep_axes(
+    runner: &mut model::PolicyRunner,
+    dir: &std::path::Path,
+    points: usize,
+    seed: u64,
+    check: bool,
+    save: bool,
+) -> Result<Vec<eval::sweep::Sweep>> {
+    let n = runner.meta.latents.axes.len();
+    let mut out = Vec::with_capacity(n);
+    for a in 0..n {
+        let s = run_sweep_axis(runner, points, seed, check, Some(a))?;
+        if save {
+            eval::sweep::save(dir, &s)?;
+        }
+        out.push(s);
+    }
+    Ok(out)
 }
 
 pub fn sweep(args: SweepArgs) -> Result<()> {
     super::set_threads(1)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
+    if !runner.meta.latents.axes.is_empty() {
+        // A latent over several named styles: one sweep per axis, the others at their middle.
+        let all = sweep_axes(&mut runner, &args.checkpoint, args.points, args.seed, !args.no_check, args.save)?;
+        if args.json {
+            outln!("{}", serde_json::to_string_pretty(&all)?);
+        } else {
+            for s in &all {
+                outln!("axis {}:", s.axis.as_deref().unwrap_or("-"));
+                crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
+            }
+        }
+        return Ok(());
+    }
     let s = run_sweep(&mut runner, args.points, args.seed, !args.no_check)?;
     if args.save {
         eval::sweep::save(&args.checkpoint, &s)?;
@@ -83,6 +128,7 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
             "styles": l.styles,
             "calibration": l.calibration,
             "sweep": sweep,
+            "axes": l.axes,
         });
         outln!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -122,6 +168,19 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
     );
     for s in &l.styles {
         outln!("  {:<18} style {:.4} mean z {:.4}", s.style_label, s.style_value, s.mean_z[0]);
+    }
+    for a in &l.axes {
+        outln!(
+            "axis {} (z[{}]) range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}; {}",
+            a.name,
+            a.dim,
+            a.z_min,
+            a.z_max,
+            a.z_min_label,
+            a.z_max_label,
+            a.beta,
+            a.calibration.as_ref().map_or("no calibration".to_string(), |c| format!("calibration: {}", c.method))
+        );
     }
     match &l.calibration {
         Some(cal) => outln!("calibration: {}", cal.method),

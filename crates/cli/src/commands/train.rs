@@ -258,8 +258,32 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     for s in &l.styles {
         outln!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
     }
+    for a in &l.axes {
+        outln!(
+            "axis {} (z[{}]) range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}",
+            a.name,
+            a.dim,
+            a.z_min,
+            a.z_max,
+            a.z_min_label,
+            a.z_max_label,
+            a.beta
+        );
+    }
     if args.sweep_points > 0 && meta.config.task.is_none() {
         outln!("no sweep: the dataset names no simulated task (pass --task wipe|fold to roll out in one)");
+    } else if args.sweep_points > 0 && !l.axes.is_empty() {
+        let mut runner = model::PolicyRunner::load(&args.out)?;
+        let all = super::sweep::sweep_axes(&mut runner, &args.out, args.sweep_points, 0, !args.no_sweep_check, true)?;
+        for s in &all {
+            let name = s.axis.as_deref().unwrap_or("-");
+            outln!(
+                "sweep of {name} ({} points, others at their middle; stored in {}, calibration in latents.json):",
+                args.sweep_points,
+                eval::sweep::axis_sweep_file(name)
+            );
+            crate::ui::out_text(&eval::sweep::format_sweep(s))?;
+        }
     } else if args.sweep_points > 0 {
         let mut runner = model::PolicyRunner::load(&args.out)?;
         let s = super::sweep::run_sweep(&mut runner, args.sweep_points, 0, !args.no_sweep_check)?;

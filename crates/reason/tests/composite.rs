@@ -1,0 +1,219 @@
+//! The built-in reasoner on a latent over two named styles (height and speed): composite prompts
+//! change only the axes they name, each the way a person means, whichever end of each axis's z
+//! range holds which style.
+
+use reason::{
+    BuiltinReasoner, Conversation, DecisionKind, NamedAxis, Reasoner, SpaceConversation, StyleContext, StyleSpace,
+};
+
+/// The labels `eval` gives an axis's two ends: which shows the lower and which the higher value.
+fn axis(name: &str, unit: &str, z: (f64, f64), low_at_min: bool) -> NamedAxis {
+    let low = format!("low {name} ({name} 0.050 {unit})");
+    let high = format!("high {name} ({name} 0.150 {unit})");
+    let (at_min, at_max) = if low_at_min { (low, high) } else { (high, low) };
+    NamedAxis {
+        name: name.into(),
+        unit: unit.into(),
+        context: StyleContext::new("wipe the table", z.0, z.1, at_min, at_max).expect("context"),
+    }
+}
+
+/// Both orientations of each axis.
+fn spaces() -> Vec<(StyleSpace, [bool; 2])> {
+    let mut out = Vec::new();
+    for h in [true, false] {
+        for s in [true, false] {
+            let axes = vec![axis("height", "m", (-1.0, 1.0), h), axis("speed", "m/s", (-0.5, 2.0), s)];
+            out.push((StyleSpace::new("wipe the table", axes).expect("space"), [h, s]));
+        }
+    }
+    out
+}
+
+/// Where z puts an axis between its lowest (0) and highest (1) value.
+fn value(space: &StyleSpace, k: usize, z: f64, low_at_min: bool) -> f64 {
+    let c = &space.axes[k].context;
+    let p = (z - c.z_min) / c.range();
+    if low_at_min {
+        p
+    } else {
+        1.0 - p
+    }
+}
+
+#[test]
+fn absolute_composite_prompts_place_each_axis_on_its_own() {
+    let r = BuiltinReasoner::default();
+    // (prompt, height, speed): < 0.5 low, > 0.5 high, None: not named (kept at the middle)
+    let cases: &[(&str, Option<bool>, Option<bool>)] = &[
+        ("wipe firmly but slowly", Some(false), Some(false)),
+        ("wipe gently and quickly", Some(true), Some(true)),
+        ("press hard and move fast", Some(false), Some(true)),
+        ("a light, slow wipe", Some(true), Some(false)),
+        ("firm pressure at a leisurely pace", Some(false), Some(false)),
+        ("go fast with minimal pressure", Some(true), Some(true)),
+        ("heavy pressure, brisk pace", Some(false), Some(true)),
+        ("wipe slowly", None, Some(false)),
+        ("wipe lightly", Some(true), None),
+        ("as fast as possible", None, Some(true)),
+        ("lower the speed", None, Some(false)),
+        ("increase the pressure", Some(false), None),
+        // One clause naming both axes: each reads the words around its own.
+        ("wipe at a slow pace with firm pressure", Some(false), Some(false)),
+        ("a quick light wipe", Some(true), Some(true)),
+        ("very fast strokes and very gentle contact", Some(true), Some(true)),
+    ];
+    for (space, [h, s]) in spaces() {
+        for &(prompt, want_h, want_s) in cases {
+            let d = SpaceConversation::new(space.clone()).ask(&r, prompt);
+            assert_eq!(d.axes.len(), 2);
+            for (k, want, low_at_min) in [(0, want_h, h), (1, want_s, s)] {
+                let v = value(&space, k, d.axes[k].z, low_at_min);
+                let what = format!("{prompt:?} {} (orientation {low_at_min}): {v:.2} {d:?}", space.axes[k].name);
+                match want {
+                    Some(true) => assert!(v > 0.6, "{what}"),
+                    Some(false) => assert!(v < 0.4, "{what}"),
+                    None => {
+                        assert_eq!(d.axes[k].kind, DecisionKind::Unchanged, "{what}");
+                        assert!((v - 0.5).abs() < 1e-12, "{what}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_clause_naming_both_axes_gives_each_its_own_modifiers() {
+    let r = BuiltinReasoner::default();
+    let (space, [h, s]) = spaces().remove(0);
+    let d = SpaceConversation::new(space.clone()).ask(&r, "wipe at medium speed with very strong pressure");
+    let (vh, vs) = (value(&space, 0, d.axes[0].z, h), value(&space, 1, d.axes[1].z, s));
+    assert!((vs - 0.5).abs() < 0.05, "\"medium\" is the speed's: {vs:.2} {d:?}");
+    assert!(vh < 0.2, "\"very strong\" is the pressure's: {vh:.2} {d:?}");
+}
+
+#[test]
+fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
+    let r = BuiltinReasoner::default();
+    // (prompt, change of height, change of speed), +1 up, -1 down, 0 kept exactly.
+    let cases: &[(&str, i32, i32)] = &[
+        ("a bit faster, same pressure", 0, 1),
+        ("a little firmer", -1, 0),
+        ("slow down a bit", 0, -1),
+        ("speed it up", 0, 1),
+        ("pick up the pace", 0, 1),
+        ("lighter", 1, 0),
+        ("press harder but keep the speed", -1, 0),
+        ("slower and firmer", -1, -1),
+        ("not so fast", 0, -1),
+        ("ease off the pressure a little", 1, 0),
+        ("same speed, a bit softer", 1, 0),
+        ("a bit quicker than before", 0, 1),
+    ];
+    for (space, [h, s]) in spaces() {
+        for &(prompt, dh, ds) in cases {
+            let mut conv = SpaceConversation::new(space.clone());
+            let start = vec![0.1, 0.4];
+            conv.set_z(&start);
+            let d = conv.ask(&r, prompt);
+            for (k, want, low_at_min) in [(0, dh, h), (1, ds, s)] {
+                let moved = value(&space, k, d.axes[k].z, low_at_min) - value(&space, k, start[k], low_at_min);
+                let what =
+                    format!("{prompt:?} {} (orientation {low_at_min}): moved {moved:.3}; {d:?}", space.axes[k].name);
+                match want {
+                    0 => assert_eq!(d.axes[k].z, start[k], "{what}"),
+                    1 => assert!(moved > 0.05 && d.axes[k].kind == DecisionKind::Relative, "{what}"),
+                    _ => assert!(moved < -0.05 && d.axes[k].kind == DecisionKind::Relative, "{what}"),
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn again_repeats_the_axes_the_last_prompt_changed() {
+    let r = BuiltinReasoner::default();
+    let (space, _) = spaces().remove(0);
+    let mut conv = SpaceConversation::new(space);
+    conv.set_z(&[0.0, 0.5]);
+    let first = conv.ask(&r, "a bit faster");
+    let step = first.axes[1].z - 0.5;
+    assert!(step > 0.0 && first.axes[0].z == 0.0, "{first:?}");
+    let again = conv.ask(&r, "again");
+    assert_eq!(again.axes[0].z, 0.0, "the height was not changed last: {again:?}");
+    assert!((again.axes[1].z - first.axes[1].z - step).abs() < 1e-9, "{again:?}");
+    // "keep the speed" holds it, even right after a speed step ("keep going" would repeat it).
+    let z_speed = conv.current_z()[1];
+    let held = conv.ask(&r, "keep the speed");
+    assert_eq!(held.axes[1].z, z_speed, "{held:?}");
+    assert_eq!(held.axes[1].kind, DecisionKind::Unchanged, "{held:?}");
+    let firmer = conv.ask(&r, "a little firmer");
+    assert_ne!(firmer.axes[0].z, 0.0);
+    let z_speed = firmer.axes[1].z;
+    let again = conv.ask(&r, "once more");
+    assert_eq!(again.axes[1].z, z_speed, "now the speed was not changed last: {again:?}");
+    assert!(again.axes[0].z < firmer.axes[0].z, "{again:?}");
+}
+
+#[test]
+fn a_space_of_one_axis_decides_as_the_one_style_reasoner_does() {
+    let r = BuiltinReasoner::default();
+    let labels = reason::Labels::builtin();
+    let firm = labels.first_for_style("wipe", 0.05, 1e-6).unwrap().to_string();
+    let light = labels.first_for_style("wipe", 0.15, 1e-6).unwrap().to_string();
+    let ctx = StyleContext::new("wipe", -1.0, 1.0, light, firm).unwrap().with_previous(Some(0.2));
+    let space =
+        StyleSpace::new("wipe", vec![NamedAxis { name: "height".into(), unit: "m".into(), context: ctx.clone() }])
+            .unwrap();
+    let lines = reason::parse_prompts(reason::BUILTIN_WIPE_PROMPTS, "wipe").unwrap();
+    let prompts = lines.iter().map(|l| match l {
+        reason::PromptLine::Absolute(a) => a.prompt.clone(),
+        reason::PromptLine::Relative(r) => r.prompt.clone(),
+    });
+    for p in prompts {
+        let one = Conversation::new(ctx.clone()).ask(&r, &p);
+        let many = SpaceConversation::new(space.clone()).ask(&r, &p);
+        assert_eq!(many.axes, vec![one], "{p}");
+    }
+}
+
+#[test]
+fn an_axis_named_nowhere_is_read_by_its_name_and_a_one_style_reasoner_keeps_every_axis() {
+    let r = BuiltinReasoner::default();
+    let axes = vec![axis("height", "m", (0.0, 1.0), true), axis("width", "m", (0.0, 1.0), true)];
+    let space = StyleSpace::new("wipe", axes).unwrap();
+    let d = SpaceConversation::new(space.clone()).ask(&r, "more width");
+    assert_eq!(d.axes[0].kind, DecisionKind::Unchanged, "{d:?}");
+    assert!(d.axes[1].z > 0.5, "{d:?}");
+    let d = SpaceConversation::new(space.clone()).ask(&r, "wipe firmly");
+    assert_eq!(d.axes[1].kind, DecisionKind::Unchanged, "{d:?}");
+    assert!(d.axes[0].z < 0.4, "firm = the lowest height: {d:?}");
+
+    // A reasoner that reads one axis only: every axis keeps its value, with the reason.
+    struct OneAxis;
+    impl Reasoner for OneAxis {
+        fn name(&self) -> String {
+            "one-axis".into()
+        }
+        fn decide(&self, ctx: &StyleContext, _: &str) -> reason::Decision {
+            ctx.fallback("unused")
+        }
+    }
+    let mut conv = SpaceConversation::new(space);
+    conv.set_z(&[0.3, 0.7]);
+    let d = conv.ask(&OneAxis, "wipe firmly");
+    assert_eq!(d.z(), vec![0.3, 0.7]);
+    assert!(d.error().is_some_and(|e| e.contains("one style axis")), "{d:?}");
+    // Wrong lengths and non-finite values of `set_z` are ignored.
+    conv.set_z(&[0.1]);
+    conv.set_z(&[f64::NAN, 0.2]);
+    assert_eq!(conv.current_z(), vec![0.3, 0.7]);
+}
+
+#[test]
+fn a_space_needs_distinct_named_axes() {
+    assert!(StyleSpace::new("wipe", vec![]).is_err());
+    let a = axis("speed", "m/s", (0.0, 1.0), true);
+    assert!(StyleSpace::new("wipe", vec![a.clone(), a]).is_err());
+}
