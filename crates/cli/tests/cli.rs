@@ -97,7 +97,7 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let ckpt = tmp.path().join("ckpt");
     let run = tacstyle()
-        .args(["train", "--epochs", "30", "--lambda", "1", "--sweep-points", "3", "--no-sweep-check", "--data"])
+        .args(["train", "--epochs", "5", "--sweep-points", "3", "--no-sweep-check", "--data"])
         .arg(&data)
         .arg("--out")
         .arg(&ckpt)

@@ -87,7 +87,7 @@ fn separation(latents: &model::Latents, dim: usize, axis: usize) -> f64 {
 fn a_two_style_dataset_trains_a_latent_whose_dimensions_follow_their_own_styles() {
     let _serial = common::serial();
     let (_, dir, ds) = dataset();
-    let mut preset = tiny(40);
+    let mut preset = tiny(120);
     preset.train.lambda_prop = 1.0;
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("ckpt");
