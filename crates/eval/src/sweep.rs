@@ -413,7 +413,11 @@ pub fn sweep(
     };
     Ok(Sweep {
         task: crate::scene_task(runner.meta.config.task)?,
-        style_unit: runner.meta.config.style_unit.clone(),
+        // An axis's sweep is measured in that axis's unit.
+        style_unit: match axis {
+            Some(a) => latents.axes[a].unit.clone(),
+            None => runner.meta.config.style_unit.clone(),
+        },
         seed: opts.seed,
         axis: axis.map(|a| names[a].clone()),
         z_min,

@@ -31,6 +31,31 @@ pub struct ModelConfig {
     /// style, the paper's case, where z follows the trajectory distance.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub style_axes: Vec<String>,
+    /// How the style encoder summarises a demonstration's GRU states (`None`: `last`, the
+    /// reference's, for one style; `mean` for a latent over several styles, see `StylePool`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub style_pool: Option<StylePool>,
+}
+
+/// How the style encoder turns the GRU's states over a demonstration into z.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StylePool {
+    /// The last state (the reference's): what the demonstration ended like.
+    Last,
+    /// The mean over every (strided) step. A demonstration is padded to the longest by repeating
+    /// its last frame, so a fast one ends in a long still tail; the last state then has to carry
+    /// the motion's pace through that tail, while the mean sees how much of the sequence was
+    /// motion. Used for a latent over several styles (a pace axis among them).
+    Mean,
+}
+
+impl ModelConfig {
+    /// The pooling in effect: as set, else `mean` for a latent over several named styles and
+    /// `last` otherwise.
+    pub fn pool(&self) -> StylePool {
+        self.style_pool.unwrap_or(if self.style_axes.is_empty() { StylePool::Last } else { StylePool::Mean })
+    }
 }
 
 /// `ours`: behaviour cloning + λ·L_prop; `ours-p`: λ = 0; `baseline`: the style token comes from

@@ -6,7 +6,7 @@ use burn::module::{Module, Param};
 use burn::nn::{Dropout, DropoutConfig, Gru, GruConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
-use crate::config::ModelConfig;
+use crate::config::{ModelConfig, StylePool};
 use crate::fused::{dropout, gelu, masked_softmax};
 
 /// LayerNorm → Linear(d → 2D) → GELU → Dropout → Linear(2D → D).
@@ -124,6 +124,8 @@ pub struct TacStyleNet {
     pub(crate) image_type: Option<Param<Tensor<1>>>,
     pub(crate) stride: usize,
     pub(crate) d_model: usize,
+    /// The style encoder's pooling is the mean over steps (`StylePool::Mean`), not the last state.
+    pub(crate) pool_mean: bool,
 }
 
 /// Sinusoidal embedding of step index `t`: d values, sin half first.
@@ -212,6 +214,7 @@ impl TacStyleNet {
             image_type: None,
             stride: cfg.stride,
             d_model: d,
+            pool_mean: cfg.pool() == StylePool::Mean,
         };
         // Only when asked for: a model without images has exactly the parameters it always had.
         if cfg.image_dim > 0 {
@@ -244,8 +247,12 @@ impl TacStyleNet {
         let fused = self.fuse_norm.forward(gelu(self.fuse_fc.forward(Tensor::cat(parts, 2))));
         let hidden = self.gru.forward(fused, None);
         let [_, _, hd] = hidden.dims();
-        let last = hidden.narrow(1, n - 1, 1).reshape([b, hd]);
-        self.z_fc2.forward(gelu(self.z_fc1.forward(self.z_norm.forward(last))))
+        let summary = if self.pool_mean {
+            hidden.mean_dim(1).reshape([b, hd])
+        } else {
+            hidden.narrow(1, n - 1, 1).reshape([b, hd])
+        };
+        self.z_fc2.forward(gelu(self.z_fc1.forward(self.z_norm.forward(summary))))
     }
 
     /// The style token for z [B, style_dim] → [B, 1, D].

@@ -294,6 +294,8 @@ pub fn train(
         }
         if !preset.model.style_axes.is_empty() {
             preset.model.style_dim = preset.model.style_axes.len();
+            // Recorded in the checkpoint: the pooling a latent over several styles trains with.
+            preset.model.style_pool = Some(preset.model.pool());
         }
     } else {
         preset.model.style_axes.clear();

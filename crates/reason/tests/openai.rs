@@ -399,15 +399,9 @@ fn space() -> reason::StyleSpace {
     let axis = |name: &str, unit: &str, lo: f64, hi: f64, z: f64| reason::NamedAxis {
         name: name.into(),
         unit: unit.into(),
-        context: StyleContext::new(
-            "wipe a table",
-            lo,
-            hi,
-            format!("low {name}"),
-            format!("high {name}"),
-        )
-        .expect("ctx")
-        .with_previous(Some(z)),
+        context: StyleContext::new("wipe a table", lo, hi, format!("low {name}"), format!("high {name}"))
+            .expect("ctx")
+            .with_previous(Some(z)),
     };
     reason::StyleSpace::new(
         "wipe a table",
@@ -447,14 +441,9 @@ fn a_latent_over_two_styles_gets_one_value_per_axis_and_nonsense_keeps_both() {
     assert_eq!(schema["properties"]["axes"]["required"], json!(["height", "speed"]));
     assert_eq!(schema["properties"]["axes"]["properties"]["speed"]["required"], json!(["z", "kind"]));
     let system = body["messages"][0]["content"].as_str().expect("system prompt");
-    for part in [
-        "\"height\" (m)",
-        "\"speed\" (m/s)",
-        "[0.0000, 2.0000]",
-        "1.5000",
-        "\"high speed\"",
-        "Change only the axes",
-    ] {
+    for part in
+        ["\"height\" (m)", "\"speed\" (m/s)", "[0.0000, 2.0000]", "1.5000", "\"high speed\"", "Change only the axes"]
+    {
         assert!(system.contains(part), "system prompt lacks {part}: {system}");
     }
     // A missing axis, an axis the policy does not have, a value far out of its range, and a
