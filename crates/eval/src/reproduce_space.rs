@@ -314,27 +314,12 @@ pub fn aggregate(opts: &SpaceOptions, seconds: f64) -> Result<SpaceResults, Eval
     Ok(results)
 }
 
-/// `report.md`.
-pub fn report(r: &SpaceResults) -> String {
-    let pct = |m: &MeanSe| {
-        if m.mean.is_finite() {
-            format!("{:.1} ± {:.1} %", 100.0 * m.mean, 100.0 * m.se)
-        } else {
-            "-".into()
-        }
-    };
-    let mut out = format!(
-        "# Wiping over height × sweep speed\n\n{} seeds, {} rollout(s) per decision{}, {:.0} s.\n\n\
-         Per axis, mean ± SE over seeds (each seed's mean over the composite corpus): the style error as a share of the \
-         axis's demonstrated range; the relative steps that asked the axis to move and moved it that way; how far a step \
-         that did not ask the axis to move moved it; the seeds whose sweep along the axis (the other at its middle) is \
-         monotone, and the other axis's largest move along that sweep.\n\n\
-         | method | axis | error | asked steps right | unasked move (mean) | unasked move (max) | sweep monotone | other axis along the sweep |\n\
+/// The per-axis table of the results (Markdown), as `report.md` opens with and `reproduce`
+/// prints.
+pub fn summary_table(r: &SpaceResults) -> String {
+    let mut out = String::from(
+        "| method | axis | error | asked steps right | unasked move (mean) | unasked move (max) | sweep monotone | other axis along the sweep |\n\
          |---|---|---|---|---|---|---|---|\n",
-        r.seeds,
-        r.rollouts,
-        if r.quick { ", quick" } else { "" },
-        r.seconds
     );
     for m in &r.methods {
         for a in &m.axes {
@@ -353,6 +338,31 @@ pub fn report(r: &SpaceResults) -> String {
             ));
         }
     }
+    out
+}
+
+fn pct(m: &MeanSe) -> String {
+    if m.mean.is_finite() {
+        format!("{:.1} ± {:.1} %", 100.0 * m.mean, 100.0 * m.se)
+    } else {
+        "-".into()
+    }
+}
+
+/// `report.md`.
+pub fn report(r: &SpaceResults) -> String {
+    let mut out = format!(
+        "# Wiping over height × sweep speed\n\n{} seeds, {} rollout(s) per decision{}, {:.0} s.\n\n\
+         Per axis, mean ± SE over seeds (each seed's mean over the composite corpus): the style error as a share of the \
+         axis's demonstrated range; the relative steps that asked the axis to move and moved it that way; how far a step \
+         that did not ask the axis to move moved it; the seeds whose sweep along the axis (the other at its middle) is \
+         monotone, and the other axis's largest move along that sweep.\n\n",
+        r.seeds,
+        r.rollouts,
+        if r.quick { ", quick" } else { "" },
+        r.seconds
+    );
+    out.push_str(&summary_table(r));
     for m in &r.methods {
         out.push_str(&format!(
             "\n## {}: per prompt (mean over seeds)\n\n| prompt | target | achieved | error |\n|---|---|---|---|\n",

@@ -1,6 +1,7 @@
 //! A latent over two named styles (wiping height × sweep speed): one z dimension per axis, each
 //! held by its own proportionality term to its own style.
 
+#[allow(dead_code)]
 mod common;
 
 use std::path::PathBuf;

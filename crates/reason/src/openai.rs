@@ -174,26 +174,25 @@ impl OpenAiReasoner {
             messages.push(json!({"role": "assistant", "content": json!({"z": turn.z, "kind": turn.kind.name(), "explanation": ""}).to_string()}));
         }
         messages.push(json!({"role": "user", "content": format!("Current z: {:.4}\nUser instruction: {}", ctx.current(), prompt)}));
+        let schema = json!({
+            "type": "object",
+            "properties": {
+                "z": {"type": "number"},
+                "kind": {"type": "string", "enum": ["absolute", "relative", "unchanged"]},
+                "explanation": {"type": "string"}
+            },
+            "required": ["z", "kind", "explanation"],
+            "additionalProperties": false
+        });
+        self.body(messages, "style_decision", schema)
+    }
+
+    /// A chat-completions body asking for a strict JSON-schema answer.
+    fn body(&self, messages: Vec<Value>, name: &str, schema: Value) -> Value {
         let mut body = json!({
             "model": self.config.model,
             "messages": messages,
-            "response_format": {
-                "type": "json_schema",
-                "json_schema": {
-                    "name": "style_decision",
-                    "strict": true,
-                    "schema": {
-                        "type": "object",
-                        "properties": {
-                            "z": {"type": "number"},
-                            "kind": {"type": "string", "enum": ["absolute", "relative", "unchanged"]},
-                            "explanation": {"type": "string"}
-                        },
-                        "required": ["z", "kind", "explanation"],
-                        "additionalProperties": false
-                    }
-                }
-            }
+            "response_format": {"type": "json_schema", "json_schema": {"name": name, "strict": true, "schema": schema}}
         });
         if let Some(t) = self.config.temperature {
             body["temperature"] = json!(t);
@@ -275,30 +274,16 @@ impl OpenAiReasoner {
             );
         }
         let names: Vec<&str> = space.axes.iter().map(|a| a.name.as_str()).collect();
-        let mut body = json!({
-            "model": self.config.model,
-            "messages": messages,
-            "response_format": {
-                "type": "json_schema",
-                "json_schema": {
-                    "name": "style_decision_per_axis",
-                    "strict": true,
-                    "schema": {
-                        "type": "object",
-                        "properties": {
-                            "axes": {"type": "object", "properties": properties, "required": names, "additionalProperties": false},
-                            "explanation": {"type": "string"}
-                        },
-                        "required": ["axes", "explanation"],
-                        "additionalProperties": false
-                    }
-                }
-            }
+        let schema = json!({
+            "type": "object",
+            "properties": {
+                "axes": {"type": "object", "properties": properties, "required": names, "additionalProperties": false},
+                "explanation": {"type": "string"}
+            },
+            "required": ["axes", "explanation"],
+            "additionalProperties": false
         });
-        if let Some(t) = self.config.temperature {
-            body["temperature"] = json!(t);
-        }
-        body
+        self.body(messages, "style_decision_per_axis", schema)
     }
 
     fn attempt(&self, body: &str) -> Result<String, Failure> {

@@ -484,14 +484,19 @@ pub fn eval_cmd(args: EvalArgs) -> Result<()> {
         bar.set_position(done as u64);
     })?;
     bar.finish_and_clear();
-    let text = serde_json::to_string_pretty(&report)?;
+    emit_report(&args, &report, || eval::experiment::format_table(&report))
+}
+
+/// An evaluation's report: to `--out` (atomically) and to standard output as JSON or as the
+/// table, which repeats the prompts of the file and so is shown with control characters escaped.
+fn emit_report<T: serde::Serialize>(args: &EvalArgs, report: &T, table: impl FnOnce() -> String) -> Result<()> {
+    let text = serde_json::to_string_pretty(report)?;
     if let Some(p) = &args.out {
         base::write_atomic(p, text.as_bytes()).with_context(|| format!("writing {}", p.display()))?;
     }
     match args.format {
         Format::Json => outln!("{text}"),
-        // The table repeats the prompts of the file: shown with control characters escaped.
-        Format::Table => crate::ui::out_text(&untrusted(&eval::experiment::format_table(&report)))?,
+        Format::Table => crate::ui::out_text(&untrusted(&table()))?,
     }
     Ok(())
 }
@@ -528,13 +533,5 @@ fn eval_space(args: &EvalArgs, runner: &mut model::PolicyRunner) -> Result<()> {
             bar.set_position(done as u64);
         })?;
     bar.finish_and_clear();
-    let text = serde_json::to_string_pretty(&report)?;
-    if let Some(p) = &args.out {
-        base::write_atomic(p, text.as_bytes()).with_context(|| format!("writing {}", p.display()))?;
-    }
-    match args.format {
-        Format::Json => outln!("{text}"),
-        Format::Table => crate::ui::out_text(&untrusted(&eval::space::format_space_report(&report)))?,
-    }
-    Ok(())
+    emit_report(args, &report, || eval::space::format_space_report(&report))
 }

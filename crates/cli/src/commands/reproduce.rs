@@ -150,22 +150,7 @@ fn reproduce_space(args: &ReproduceArgs, t0: Instant) -> Result<()> {
     let width = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
     run_jobs(&jobs, &opts.out, width, None)?;
     let results = space::aggregate(&opts, t0.elapsed().as_secs_f64())?;
-    let pct = |m: &eval::reproduce::MeanSe| format!("{:.1} ± {:.1} %", 100.0 * m.mean, 100.0 * m.se);
-    for m in &results.methods {
-        for a in &m.axes {
-            outln!(
-                "{:<7} {:<7} error {} of the range; asked steps right {}; unasked steps moved it {} (max {:.1} %); sweep monotone {}/{}",
-                m.display,
-                a.name,
-                pct(&a.error),
-                pct(&a.relative_right),
-                pct(&a.unasked_move),
-                100.0 * a.unasked_move_max,
-                a.sweep_monotone_seeds,
-                results.seeds
-            );
-        }
-    }
+    crate::ui::out_text(&space::summary_table(&results))?;
     let root = opts.out.join(space::NAME);
     outln!(
         "done in {:.0} s: {}, {}",
@@ -203,7 +188,7 @@ fn run_jobs(
     loop {
         // Start what is ready.
         while failure.is_none() && running.len() < width {
-            let next = reproduce::next_ready(&jobs, &done, &started);
+            let next = reproduce::next_ready(jobs, &done, &started);
             let Some(i) = next else { break };
             let log_path = logs.join(format!("{i:03}.log"));
             let log = std::fs::File::create(&log_path).with_context(|| format!("creating {}", log_path.display()))?;

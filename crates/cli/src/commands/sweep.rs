@@ -82,7 +82,7 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
         } else {
             for s in &all {
                 outln!("axis {}:", s.axis.as_deref().unwrap_or("-"));
-                crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
+                crate::ui::out_text(&eval::sweep::format_sweep(s))?;
             }
         }
         return Ok(());
@@ -171,14 +171,8 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
     }
     for a in &l.axes {
         outln!(
-            "axis {} (z[{}]) range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}; {}",
-            a.name,
-            a.dim,
-            a.z_min,
-            a.z_max,
-            a.z_min_label,
-            a.z_max_label,
-            a.beta,
+            "{}; {}",
+            describe_axis(a),
             a.calibration.as_ref().map_or("no calibration".to_string(), |c| format!("calibration: {}", c.method))
         );
     }
@@ -191,4 +185,12 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
         None => outln!("no sweep.json"),
     }
     Ok(())
+}
+
+/// One line on a named style axis of a latent over several styles.
+pub fn describe_axis(a: &model::LatentAxis) -> String {
+    format!(
+        "axis {} (z[{}]) range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}",
+        a.name, a.dim, a.z_min, a.z_max, a.z_min_label, a.z_max_label, a.beta
+    )
 }

@@ -259,16 +259,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         outln!("  {:<18} mean z {:.4}", s.style_label, s.mean_z[0]);
     }
     for a in &l.axes {
-        outln!(
-            "axis {} (z[{}]) range [{:.4}, {:.4}]: z_min ↔ {}, z_max ↔ {}; β {:.4}",
-            a.name,
-            a.dim,
-            a.z_min,
-            a.z_max,
-            a.z_min_label,
-            a.z_max_label,
-            a.beta
-        );
+        outln!("{}", super::sweep::describe_axis(a));
     }
     if args.sweep_points > 0 && meta.config.task.is_none() {
         outln!("no sweep: the dataset names no simulated task (pass --task wipe|fold to roll out in one)");

@@ -1,6 +1,4 @@
 //! Helpers shared by the model's test binaries.
-// Each test binary uses its own part of these helpers.
-#![allow(dead_code)]
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::Tensor;
