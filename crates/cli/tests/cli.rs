@@ -163,6 +163,13 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("2 style axes"), "{}", String::from_utf8_lossy(&bad.stderr));
 
+    // `chat` takes one style axis and says so, before reading any prompt.
+    let chat =
+        tacstyle().args(["chat", "--checkpoint"]).arg(&ckpt).stdin(std::process::Stdio::null()).output().unwrap();
+    assert_eq!(chat.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&chat.stderr);
+    assert!(err.contains("several named styles") && !err.contains("panicked"), "{err}");
+
     let prompts = tmp.path().join("composite.jsonl");
     std::fs::write(
         &prompts,

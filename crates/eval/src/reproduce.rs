@@ -197,6 +197,40 @@ impl Job {
         }
     }
 
+    /// `tacstyle demos <task> [extra…] --seed S --out DIR --overwrite`.
+    pub fn demos(name: String, task: &str, extra: &[String], seed: usize, dir: &Path) -> Self {
+        let mut args = vec!["demos".to_string(), task.to_string()];
+        args.extend(extra.iter().cloned());
+        args.extend([
+            "--seed".into(),
+            seed.to_string(),
+            "--out".into(),
+            dir.display().to_string(),
+            "--overwrite".into(),
+        ]);
+        Self { name, kind: JobKind::Demos { dir: dir.to_path_buf() }, args, deps: vec![] }
+    }
+
+    /// The training of arm `m` on `demos` into `ck` with `seed`, after job `demo_job`; `--quick`
+    /// skips a z-model's calibration check rollouts (the calibration is measured either way).
+    pub fn train(name: String, m: Arm, demos: &Path, ck: &Path, seed: usize, quick: bool, demo_job: usize) -> Self {
+        let path = |p: &Path| p.display().to_string();
+        let mut args = vec![
+            "train".into(),
+            "--data".into(),
+            path(demos),
+            "--out".into(),
+            path(ck),
+            "--seed".into(),
+            seed.to_string(),
+        ];
+        args.extend(m.train_args());
+        if quick && m.has_latent() {
+            args.push("--no-sweep-check".into());
+        }
+        Self { name, kind: JobKind::Train { out: ck.to_path_buf() }, args, deps: vec![demo_job] }
+    }
+
     /// The command line to run now: an interrupted training continues with `--resume`.
     pub fn command(&self) -> Vec<String> {
         let mut args = self.args.clone();
@@ -319,43 +353,12 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
             let dir = seed_dir(&opts.out, task, seed);
             let demos = dir.join("demos");
             let demo_job = jobs.len();
-            jobs.push(Job {
-                name: format!("{task} seed {seed}: demonstrations"),
-                kind: JobKind::Demos { dir: demos.clone() },
-                args: vec![
-                    "demos".into(),
-                    task.name().into(),
-                    "--seed".into(),
-                    seed.to_string(),
-                    "--out".into(),
-                    path(&demos),
-                    "--overwrite".into(),
-                ],
-                deps: vec![],
-            });
+            jobs.push(Job::demos(format!("{task} seed {seed}: demonstrations"), task.name(), &[], seed, &demos));
             for &m in &methods {
                 let ck = dir.join(m.key());
                 let train_job = jobs.len();
-                let mut args = vec![
-                    "train".into(),
-                    "--data".into(),
-                    path(&demos),
-                    "--out".into(),
-                    path(&ck),
-                    "--seed".into(),
-                    seed.to_string(),
-                ];
-                args.extend(m.train_args());
-                if opts.quick && m.has_latent() {
-                    // The calibration is measured either way; --quick skips its check rollouts.
-                    args.push("--no-sweep-check".into());
-                }
-                jobs.push(Job {
-                    name: format!("{task} seed {seed}: train {}", m.key()),
-                    kind: JobKind::Train { out: ck.clone() },
-                    args,
-                    deps: vec![demo_job],
-                });
+                let name = format!("{task} seed {seed}: train {}", m.key());
+                jobs.push(Job::train(name, m, &demos, &ck, seed, opts.quick, demo_job));
                 for v in opts.variants_of(m) {
                     let out = ck.join(v.file);
                     let prompts = v.prompts.file(&opts.out, task);

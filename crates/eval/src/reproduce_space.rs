@@ -71,46 +71,20 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
         let dir = opts.seed_dir(seed);
         let demos = dir.join("demos");
         let demo_job = jobs.len();
-        jobs.push(Job {
-            name: format!("{NAME} seed {seed}: demonstrations"),
-            kind: JobKind::Demos { dir: demos.clone() },
-            args: vec![
-                "demos".into(),
-                "wipe".into(),
-                "--config".into(),
-                path(&opts.config_file()),
-                "--seed".into(),
-                seed.to_string(),
-                "--out".into(),
-                path(&demos),
-                "--overwrite".into(),
-            ],
-            deps: vec![],
-        });
+        let config = ["--config".to_string(), path(&opts.config_file())];
+        jobs.push(Job::demos(format!("{NAME} seed {seed}: demonstrations"), "wipe", &config, seed, &demos));
         for m in opts.methods() {
             let ck = dir.join(m.key());
             let train_job = jobs.len();
-            let mut args = vec![
-                "train".into(),
-                "--data".into(),
-                path(&demos),
-                "--out".into(),
-                path(&ck),
-                "--seed".into(),
-                seed.to_string(),
-            ];
-            if m == Arm::OursP {
-                args.extend(["--method".into(), "ours-p".into()]);
-            }
-            if opts.quick {
-                args.push("--no-sweep-check".into());
-            }
-            jobs.push(Job {
-                name: format!("{NAME} seed {seed}: train {}", m.key()),
-                kind: JobKind::Train { out: ck.clone() },
-                args,
-                deps: vec![demo_job],
-            });
+            jobs.push(Job::train(
+                format!("{NAME} seed {seed}: train {}", m.key()),
+                m,
+                &demos,
+                &ck,
+                seed,
+                opts.quick,
+                demo_job,
+            ));
             let out = ck.join(EVAL_FILE);
             jobs.push(Job {
                 name: format!("{NAME} seed {seed}: eval {}", m.key()),

@@ -4,7 +4,8 @@
 //! own words it uses (one naming several is cut around their words); a clause that names
 //! no axis ("again", "a bit more") goes with the clause beside it, else to the axes the last turn
 //! changed, else to the first axis. An axis no clause names keeps its value, so a prompt changes
-//! only what it asks for, and a space of one axis reads exactly as the one-style reasoner does.
+//! only what it asks for. (A space of one axis never comes here: `SpaceConversation` asks the
+//! one-style reasoner.)
 
 use crate::builtin::{tokenize, BuiltinReasoner, CLAUSE};
 use crate::{Decision, DecisionKind, Ownership, Reasoner, SpaceDecision, StyleSpace};
@@ -28,10 +29,6 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
 
 impl BuiltinReasoner {
     pub(crate) fn decide_composite(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
-        if let [one] = space.axes.as_slice() {
-            let d = self.decide(&one.context, prompt);
-            return SpaceDecision { explanation: d.explanation.clone(), axes: vec![d] };
-        }
         let mut readers = Vec::with_capacity(space.axes.len());
         for a in &space.axes {
             match self.lexicon.for_axis(&a.name) {

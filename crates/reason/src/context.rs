@@ -232,16 +232,12 @@ pub trait Reasoner {
     /// `ctx.fallback(...)`; `Conversation` validates whatever comes back anyway.
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision;
     /// Decides one value per axis of a latent over several named styles, changing only the
-    /// axes the prompt names. A space of one axis is that axis's one-style decision; a
-    /// reasoner that reads only one style keeps every axis of a larger space.
+    /// axes the prompt names. `SpaceConversation` asks it for spaces of two or more axes (a space
+    /// of one axis gets that axis's `decide`); a reasoner that reads only one style keeps every
+    /// axis.
     fn decide_space(&self, space: &crate::StyleSpace, prompt: &str) -> crate::SpaceDecision {
-        match space.axes.as_slice() {
-            [one] => {
-                let d = self.decide(&one.context, prompt);
-                crate::SpaceDecision { explanation: d.explanation.clone(), axes: vec![d] }
-            }
-            _ => space.fallback(format!("the {} reasoner reads one style axis only", self.name())),
-        }
+        let _ = prompt;
+        space.fallback(format!("the {} reasoner reads one style axis only", self.name()))
     }
 }
 

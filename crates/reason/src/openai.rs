@@ -495,10 +495,6 @@ impl Reasoner for OpenAiReasoner {
     }
 
     fn decide_space(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
-        if let [one] = space.axes.as_slice() {
-            let d = self.decide(&one.context, prompt);
-            return SpaceDecision { explanation: d.explanation.clone(), axes: vec![d] };
-        }
         let body = self.space_request_body(space, prompt).to_string();
         match self.call(&body).and_then(|text| parse_space_response(&text, space)) {
             Ok(mut decision) => {

@@ -107,7 +107,14 @@ impl SpaceConversation {
     /// decisions carry the policy's z (calibrated where an axis has a calibration) and the
     /// position the reasoner chose on each axis.
     pub fn ask(&mut self, reasoner: &dyn crate::Reasoner, prompt: &str) -> SpaceDecision {
-        let raw = reasoner.decide_space(&self.space, prompt);
+        // One axis is the one-style decision, whatever the reasoner.
+        let raw = match self.space.axes.as_slice() {
+            [one] => {
+                let d = reasoner.decide(&one.context, prompt);
+                SpaceDecision { explanation: d.explanation.clone(), axes: vec![d] }
+            }
+            _ => reasoner.decide_space(&self.space, prompt),
+        };
         let raw = if raw.axes.len() == self.space.axes.len() {
             raw
         } else {
