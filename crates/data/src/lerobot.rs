@@ -19,7 +19,7 @@ use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 use serde::{Deserialize, Serialize};
 
-use crate::episode::{Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
+use crate::episode::{ActionSource, Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
 use crate::error::DataError;
 use crate::integrity;
 use crate::stats::FeatureStats;
@@ -108,6 +108,17 @@ const VECTOR_FEATURES: [&str; 5] = [STATE, TACTILE, GRASP_POS, ACTION, COMMAND];
 const SCALAR_COLUMNS: [&str; 5] = ["timestamp", "frame_index", "episode_index", "index", "task_index"];
 
 impl Dataset {
+    /// Makes the policy learn from `source` of our own layout (see [`crate::open`]): the commanded
+    /// joint targets ([`COMMAND`], absolute) or the next state (anything else, the stored action
+    /// being the next-state step).
+    pub fn learn_from(&mut self, source: &ActionSource) {
+        let commanded = matches!(source, ActionSource::Absolute(k) if k == COMMAND);
+        for e in &mut self.episodes {
+            e.commanded = commanded.then(|| e.command.clone());
+        }
+        self.keys.action = if commanded { source.clone() } else { ActionSource::NextState };
+    }
+
     pub fn total_frames(&self) -> usize {
         self.episodes.iter().map(Episode::len).sum()
     }

@@ -73,9 +73,21 @@ pub fn open(dir: &std::path::Path, opts: &ForeignOptions) -> Result<Dataset, Dat
     let plain = opts.state_key == default.state_key
         && opts.tactile_key == default.tactile_key
         && opts.style == StyleSource::Columns
-        && opts.action.is_next_state();
-    if ours && plain && opts.task.is_none() {
-        return Dataset::read(dir);
+        && opts.task.is_none();
+    if ours && plain && own_action(&opts.action) {
+        let mut dataset = Dataset::read(dir)?;
+        dataset.learn_from(&opts.action);
+        return Ok(dataset);
     }
     read_lerobot(dir, opts)
+}
+
+/// Whether our own layout holds `source` itself: the next state, the demonstrator's commanded
+/// joint targets ([`COMMAND`], absolute) or the next-state step ([`ACTION`], a delta).
+fn own_action(source: &ActionSource) -> bool {
+    match source {
+        ActionSource::NextState => true,
+        ActionSource::Absolute(k) => k == COMMAND,
+        ActionSource::Delta(k) => k == ACTION,
+    }
 }

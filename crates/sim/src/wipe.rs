@@ -452,16 +452,22 @@ pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
     }
 }
 
-/// The wiping speed measure: the grasp's mean speed along the sweep (m/s), from the frame where it
-/// first passes `sweep_threshold` beyond `x_start` to the frame where it is furthest along +x
-/// (frames `dt` apart). `None` when it never sweeps or reaches no further than its first sweeping
-/// frame.
+/// The wiping speed measure: the grasp's mean speed along the sweep (m/s), frames `dt` apart. The
+/// sweep starts at the first frame past `sweep_threshold` beyond `x_start` and ends at the first
+/// later frame within `sweep_threshold` of the furthest point reached along +x: the wait or the
+/// millimetre jitter at rest after the stroke is not part of it (ending at the furthest frame
+/// itself would count a 2 mm twitch a second later as a sweep that long). `None` when it never
+/// sweeps or never gets `sweep_threshold` past its first sweeping frame.
 pub fn wipe_speed(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f64, dt: f64) -> Option<f64> {
-    let first = grasp_positions.iter().position(|p| p[0] - x_start >= sweep_threshold)?;
-    let (last, far) =
-        grasp_positions.iter().enumerate().skip(first).max_by(|a, b| a.1[0].total_cmp(&b.1[0]).then(b.0.cmp(&a.0)))?;
-    if last <= first || dt.is_nan() || dt <= 0.0 {
+    if dt.is_nan() || dt <= 0.0 {
         return None;
     }
-    Some((far[0] - grasp_positions[first][0]) / ((last - first) as f64 * dt))
+    let first = grasp_positions.iter().position(|p| p[0] - x_start >= sweep_threshold)?;
+    let x_first = grasp_positions[first][0];
+    let far = grasp_positions[first..].iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
+    if far.is_nan() || far - x_first <= sweep_threshold {
+        return None;
+    }
+    let end = first + grasp_positions[first..].iter().position(|p| p[0] >= far - sweep_threshold)?;
+    Some((grasp_positions[end][0] - x_first) / ((end - first) as f64 * dt))
 }

@@ -75,7 +75,7 @@ fn one_style_demonstrations_have_no_axes_and_bad_speeds_are_clear_errors() {
 }
 
 #[test]
-fn the_speed_measure_runs_from_the_sweep_to_its_furthest_point() {
+fn the_speed_measure_of_a_steady_stroke_is_its_speed() {
     // 0.01 m per frame at 10 frames per second, then a stop: 0.1 m/s.
     let mut p: Vec<[f64; 3]> = (0..30).map(|k| [0.4 + 0.01 * k as f64, 0.0, 0.1]).collect();
     p.extend(std::iter::repeat_n([0.69, 0.0, 0.1], 20));
@@ -93,4 +93,31 @@ fn a_zero_or_nan_descent_speed_is_a_clear_error_not_an_endless_move() {
         let msg = err.expect_err("a bad speed is refused").to_string();
         assert!(msg.contains("speed") && msg.contains("positive"), "{speed}: {msg}");
     }
+}
+
+#[test]
+fn the_speed_measure_ends_where_the_stroke_ends_not_at_a_twitch_after_it() {
+    // 20 frames still, a 0.25 m stroke at 0.125 m/s (0.00625 m per 0.05 s frame), then 80 frames
+    // at rest with ±3 mm jitter whose largest excursion comes last.
+    let dt = 0.05;
+    let mut track: Vec<[f64; 3]> = vec![[0.1, 0.0, 0.2]; 20];
+    for k in 1..=40 {
+        track.push([0.1 + 0.00625 * k as f64, 0.0, 0.2]);
+    }
+    let end = 0.35;
+    for k in 0..80 {
+        let jitter = if k == 75 { 0.003 } else { 0.002 * ((k as f64) * 0.7).sin() };
+        track.push([end + jitter, 0.0, 0.2]);
+    }
+    let v = wipe_speed(&track, 0.1, SWEEP_THRESHOLD, dt).expect("swept");
+    assert!((v - 0.125).abs() < 0.01, "the stroke's speed, not its wait: {v} m/s");
+    // A slow creep that covers real distance after a pause is part of the sweep.
+    let mut creep = track[..60].to_vec();
+    creep.extend((1..=40).map(|k| [end + 0.001 * k as f64, 0.0, 0.2]));
+    let slower = wipe_speed(&creep, 0.1, SWEEP_THRESHOLD, dt).expect("swept");
+    assert!(slower < 0.9 * v, "{slower} vs {v}");
+    // Nothing that is not a sweep has a speed.
+    assert_eq!(wipe_speed(&track[..20], 0.1, SWEEP_THRESHOLD, dt), None, "never left the start");
+    assert_eq!(wipe_speed(&track, 0.1, SWEEP_THRESHOLD, 0.0), None, "no time step");
+    assert_eq!(wipe_speed(&track[..23], 0.1, SWEEP_THRESHOLD, dt), None, "no further than its first sweeping frame");
 }
