@@ -42,6 +42,30 @@ fn both_axes_round_trip_and_info_json_names_them() {
 }
 
 #[test]
+fn our_own_dataset_can_teach_the_commanded_joint_targets_and_keeps_its_axes() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let dir = tmp.path().join("ds");
+    let ds = grid_dataset();
+    ds.write(&dir, false).expect("write");
+    let opts = |action| data::ForeignOptions { action, ..Default::default() };
+    let plain = data::open(&dir, &opts(data::ActionSource::NextState)).expect("open");
+    assert_eq!(plain, ds, "the default reads the dataset as written");
+    let commanded = data::open(&dir, &opts(data::ActionSource::Absolute(data::COMMAND.into()))).expect("open");
+    assert_eq!(commanded.keys.action, data::ActionSource::Absolute(data::COMMAND.into()));
+    assert_eq!((commanded.meta.task, &commanded.meta.style_axes), (ds.meta.task, &ds.meta.style_axes));
+    for (c, e) in commanded.episodes.iter().zip(&ds.episodes) {
+        assert_eq!(c.axes, e.axes, "both axes kept");
+        assert_eq!(c.commanded.as_ref(), Some(&e.command), "the target is what the demonstrator sent");
+        // The sent target leads the observed state: under the cloth's friction it is not the next state.
+        let lead = (0..e.len() - 1).any(|t| c.target_state(t) != e.state[t + 1].as_slice());
+        assert!(lead);
+    }
+    // The stored next-state step as a delta is the default target.
+    let delta = data::open(&dir, &opts(data::ActionSource::Delta(data::ACTION.into()))).expect("open");
+    assert_eq!(delta, ds);
+}
+
+#[test]
 fn a_one_style_dataset_writes_no_axis_metadata() {
     let cfg = WipeDemoConfig { heights: vec![0.1], per_style: 1, ..Default::default() };
     let recs = WipeDemonstrator::new(cfg).generate(&WipeSceneConfig::default(), 1, |_, _| {}).expect("demos");
