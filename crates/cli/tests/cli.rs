@@ -163,12 +163,55 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("2 style axes"), "{}", String::from_utf8_lossy(&bad.stderr));
 
-    // `chat` takes one style axis and says so, before reading any prompt.
-    let chat =
-        tacstyle().args(["chat", "--checkpoint"]).arg(&ckpt).stdin(std::process::Stdio::null()).output().unwrap();
-    assert_eq!(chat.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&chat.stderr);
-    assert!(err.contains("several named styles") && !err.contains("panicked"), "{err}");
+    // `chat`: one decision per axis, a rollout, each axis's achieved style; the second prompt
+    // names the speed only, so the height's z stays.
+    let session = tmp.path().join("chat2d.jsonl");
+    let mut child = tacstyle()
+        .args(["chat", "--checkpoint"])
+        .arg(&ckpt)
+        .arg("--session")
+        .arg(&session)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write;
+        let mut stdin = child.stdin.take().unwrap();
+        stdin.write_all(b"wipe firmly but slowly\nmuch faster, same pressure\n").unwrap();
+    }
+    let out = child.wait_with_output().unwrap();
+    let (text, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("height: z in [") && err.contains("speed: z in ["), "the header names both axes: {err}");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 2, "{text}");
+    assert!(lines.iter().all(|l| l.contains("achieved height ") && l.contains(" m/s")), "{text}");
+    let turns: Vec<serde_json::Value> =
+        std::fs::read_to_string(&session).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(turns.len(), 2);
+    let z = |t: &serde_json::Value| -> Vec<f64> {
+        t["z"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
+    };
+    let (first, second) = (z(&turns[0]), z(&turns[1]));
+    assert_eq!(first.len(), 2);
+    assert_eq!(second[0], first[0], "the height stays where the speed alone was asked to move");
+    assert_ne!(second[1], first[1]);
+    assert_eq!(turns[1]["z_before"], turns[0]["z"]);
+    for t in &turns {
+        let a = &t["achieved_axes"];
+        assert!(a["height"].is_number() && a["speed"].is_number(), "{t}");
+    }
+    let bad = tacstyle()
+        .args(["chat", "--z-prev", "0.1", "--checkpoint"])
+        .arg(&ckpt)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("2 style axes") && !err.contains("panicked"), "{err}");
 
     let prompts = tmp.path().join("composite.jsonl");
     std::fs::write(

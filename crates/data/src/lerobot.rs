@@ -108,15 +108,35 @@ const VECTOR_FEATURES: [&str; 5] = [STATE, TACTILE, GRASP_POS, ACTION, COMMAND];
 const SCALAR_COLUMNS: [&str; 5] = ["timestamp", "frame_index", "episode_index", "index", "task_index"];
 
 impl Dataset {
-    /// Makes the policy learn from `source` of our own layout (see [`crate::open`]): the commanded
-    /// joint targets ([`COMMAND`], absolute) or the next state (anything else, the stored action
-    /// being the next-state step).
+    /// Makes the policy learn from `source` of our own layout (see [`crate::open`]), as
+    /// [`crate::read_lerobot`] would from the same files: the commanded joint targets
+    /// ([`COMMAND`], absolute), the stored next-state step ([`ACTION`], a delta whose last frame
+    /// is "stop") or the next recorded state. Other features are left as they are (the caller
+    /// checks with `own_action` first).
     pub fn learn_from(&mut self, source: &ActionSource) {
-        let commanded = matches!(source, ActionSource::Absolute(k) if k == COMMAND);
         for e in &mut self.episodes {
-            e.commanded = commanded.then(|| e.command.clone());
+            match source {
+                ActionSource::Absolute(k) if k == COMMAND => {
+                    e.action = e
+                        .command
+                        .iter()
+                        .zip(&e.state)
+                        .map(|(c, s)| c.iter().zip(s).map(|(c, s)| c - s).collect())
+                        .collect();
+                    e.commanded = Some(e.command.clone());
+                }
+                ActionSource::Delta(k) if k == ACTION => {
+                    let c = e.action.iter().zip(&e.state).map(|(a, s)| a.iter().zip(s).map(|(a, s)| s + a).collect());
+                    e.commanded = Some(c.collect());
+                }
+                _ => e.commanded = None,
+            }
         }
-        self.keys.action = if commanded { source.clone() } else { ActionSource::NextState };
+        self.keys.action = if self.episodes.iter().all(|e| e.commanded.is_some()) && !self.episodes.is_empty() {
+            source.clone()
+        } else {
+            ActionSource::NextState
+        };
     }
 
     pub fn total_frames(&self) -> usize {

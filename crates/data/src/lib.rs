@@ -83,7 +83,8 @@ pub fn open(dir: &std::path::Path, opts: &ForeignOptions) -> Result<Dataset, Dat
 }
 
 /// Whether our own layout holds `source` itself: the next state, the demonstrator's commanded
-/// joint targets ([`COMMAND`], absolute) or the next-state step ([`ACTION`], a delta).
+/// joint targets ([`COMMAND`], absolute) or the next-state step ([`ACTION`], a delta). Read so,
+/// the episodes keep their style axes, measured styles and seeds.
 fn own_action(source: &ActionSource) -> bool {
     match source {
         ActionSource::NextState => true,

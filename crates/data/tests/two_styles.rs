@@ -60,9 +60,17 @@ fn our_own_dataset_can_teach_the_commanded_joint_targets_and_keeps_its_axes() {
         let lead = (0..e.len() - 1).any(|t| c.target_state(t) != e.state[t + 1].as_slice());
         assert!(lead);
     }
-    // The stored next-state step as a delta is the default target.
+    // The stored next-state step as a delta: the next state, and a "stop" at the last frame.
     let delta = data::open(&dir, &opts(data::ActionSource::Delta(data::ACTION.into()))).expect("open");
-    assert_eq!(delta, ds);
+    for (d, e) in delta.episodes.iter().zip(&ds.episodes) {
+        assert_eq!(d.axes, e.axes);
+        let last = e.len() - 1;
+        for t in 0..last {
+            let next = d.target_state(t).iter().zip(&e.state[t + 1]).all(|(a, b)| (a - b).abs() < 1e-5);
+            assert!(next, "frame {t}");
+        }
+        assert_eq!(d.target_state(last), e.state[last].as_slice(), "stop");
+    }
 }
 
 #[test]

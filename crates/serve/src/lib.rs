@@ -49,7 +49,7 @@ pub fn shared_from_checkpoint(
     };
     if !meta.latents.axes.is_empty() {
         return Err(format!(
-            "{} has a latent over several named styles ({}): serving takes one style axis; ask and evaluate it with              `tacstyle ask` and `tacstyle eval`",
+            "{} has a latent over several named styles ({}): serving takes one style axis; talk to it with `tacstyle chat`, `tacstyle ask` and `tacstyle eval`",
             checkpoint.display(),
             meta.latents.axes.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", ")
         ));

@@ -257,57 +257,120 @@ pub struct ChatArgs {
     /// default: chat-<unix time>.jsonl next to the checkpoint.
     #[arg(long)]
     pub session: Option<PathBuf>,
-    /// Start from this z (e.g. a style from an earlier session).
-    #[arg(long, allow_hyphen_values = true)]
-    pub z_prev: Option<f64>,
+    /// Start from this z (e.g. a style from an earlier session); for a latent over several named
+    /// styles one value per axis, comma-separated.
+    #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+    pub z_prev: Vec<f64>,
 }
 
-/// Who answers in a chat: a reasoner and a policy here, or a server's.
+/// Who answers in a chat: a reasoner and a policy here (over one style or several named ones),
+/// or a server's.
 enum ChatPolicy {
-    Local { runner: Box<model::PolicyRunner>, conv: Box<Conversation>, reasoner: Box<dyn Reasoner + Send + Sync> },
+    Local {
+        runner: Box<model::PolicyRunner>,
+        conv: Box<Conversation>,
+        reasoner: Box<dyn Reasoner + Send + Sync>,
+    },
+    Space {
+        runner: Box<model::PolicyRunner>,
+        conv: Box<reason::SpaceConversation>,
+        reasoner: Box<dyn Reasoner + Send + Sync>,
+    },
     Remote(Box<serve::RemotePolicy>),
 }
 
+/// One turn's decision: the z before it, what the reasoner said (as logged) and the new z.
+struct ChatTurn {
+    before: Vec<f64>,
+    decision: serde_json::Value,
+    z: Vec<f64>,
+    /// "absolute", "relative", … per axis, comma-separated where there are several.
+    kind: String,
+    explanation: String,
+    error: Option<String>,
+}
+
 impl ChatPolicy {
-    /// The decision for `prompt`, and the z before it.
-    fn decide(&mut self, prompt: &str) -> Result<(f64, serde_json::Value, f64)> {
+    fn decide(&mut self, prompt: &str) -> Result<ChatTurn> {
+        let text = |d: &serde_json::Value, k: &str| d.get(k).and_then(|v| v.as_str()).map(String::from);
         match self {
             Self::Local { conv, reasoner, .. } => {
+                let before = vec![conv.current_z()];
+                let d = conv.ask(reasoner.as_ref(), prompt);
+                let (kind, explanation, error) = (d.kind.name().to_string(), d.explanation.clone(), d.error.clone());
+                Ok(ChatTurn { before, decision: serde_json::to_value(&d)?, z: vec![d.z], kind, explanation, error })
+            }
+            Self::Space { conv, reasoner, .. } => {
                 let before = conv.current_z();
                 let d = conv.ask(reasoner.as_ref(), prompt);
-                Ok((before, serde_json::to_value(&d)?, d.z))
+                let kind = conv
+                    .space
+                    .axes
+                    .iter()
+                    .zip(&d.axes)
+                    .map(|(a, x)| format!("{} {}", a.name, x.kind.name()))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let (explanation, error) = (d.explanation.clone(), d.error().map(String::from));
+                Ok(ChatTurn { before, decision: serde_json::to_value(&d)?, z: d.z(), kind, explanation, error })
             }
             Self::Remote(r) => {
-                let before = r.last_z.first().copied().unwrap_or(f64::NAN);
+                let before = r.last_z.clone();
                 let reply = r.prompt(prompt)?;
                 let d = reply.decision.unwrap_or_default();
-                let z = reply.z.first().copied().context("the server sent no z")?;
-                Ok((before, d, z))
+                if reply.z.is_empty() {
+                    bail!("the server sent no z");
+                }
+                let (kind, explanation, error) = (
+                    text(&d, "kind").unwrap_or_default(),
+                    text(&d, "explanation").unwrap_or_default(),
+                    text(&d, "error"),
+                );
+                Ok(ChatTurn { before, decision: d, z: reply.z, kind, explanation, error })
             }
         }
     }
 
     fn controller(&mut self) -> &mut dyn eval::Controller {
         match self {
-            Self::Local { runner, .. } => runner.as_mut(),
+            Self::Local { runner, .. } | Self::Space { runner, .. } => runner.as_mut(),
             Self::Remote(r) => r.as_mut(),
+        }
+    }
+
+    /// The named style axes of a latent over several styles (empty for one style).
+    fn axes(&self) -> Vec<(String, String)> {
+        match self {
+            Self::Space { conv, .. } => conv.space.axes.iter().map(|a| (a.name.clone(), a.unit.clone())).collect(),
+            _ => Vec::new(),
         }
     }
 }
 
+/// The chat's first line: the latent's range and end labels (per axis where there are several).
+fn chat_header(name: &str, ends: &[(String, f64, f64, String, String)]) -> String {
+    let axes: Vec<String> = ends
+        .iter()
+        .map(|(axis, lo, hi, l_lo, l_hi)| {
+            let which = if axis.is_empty() { String::new() } else { format!("{axis}: ") };
+            format!("{which}z in [{lo:.4}, {hi:.4}], z_min = \"{}\", z_max = \"{}\"", untrusted(l_lo), untrusted(l_hi))
+        })
+        .collect();
+    format!("chat with {name}: {}", axes.join("; "))
+}
+
 pub fn chat(args: ChatArgs) -> Result<()> {
     super::set_threads(1)?;
+    if args.z_prev.iter().any(|z| !z.is_finite()) {
+        bail!("--z-prev must be finite");
+    }
     // The policy and reasoner: here, or the server's.
     let (mut policy, task, unit, ends, name, log_dir) = match args.remote.connect()? {
         Some(r) => {
             let m = r.metadata.clone();
             let s = |k: &str| m[k].as_str().unwrap_or("").to_string();
-            let ends = (
-                m["z_min"].as_f64().unwrap_or(f64::NAN),
-                m["z_max"].as_f64().unwrap_or(f64::NAN),
-                s("z_min_label"),
-                s("z_max_label"),
-            );
+            let f = |k: &str| m[k].as_f64().unwrap_or(f64::NAN);
+            let ends = vec![(String::new(), f("z_min"), f("z_max"), s("z_min_label"), s("z_max_label"))];
             let name = format!("server {}", args.remote.remote.clone().unwrap_or_default());
             let task: Option<sim::Task> = m["task"].as_str().and_then(|t| t.parse().ok());
             (ChatPolicy::Remote(Box::new(r)), task, s("style_unit"), ends, name, PathBuf::from("."))
@@ -316,27 +379,54 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
             let runner = model::PolicyRunner::load(ck)?;
             require_latent(&runner.meta)?;
-            if !runner.meta.latents.axes.is_empty() {
-                bail!(
-                    "{} has a latent over several named styles: `chat` takes one style axis; use `tacstyle ask`                      (with --z-prev for relative prompts) and `tacstyle eval`",
-                    ck.display()
-                );
-            }
-            let labels = args.reasoner.labels()?;
-            let ctx = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?
-                .with_previous(args.z_prev);
             let reasoner = args.reasoner.build()?;
-            let ends = (ctx.z_min, ctx.z_max, ctx.label_min.clone(), ctx.label_max.clone());
             let (task, unit) = (runner.meta.config.task, runner.meta.config.style_unit.clone());
             let name = format!("{} ({})", ck.display(), reasoner.name());
             let dir = ck.parent().unwrap_or(Path::new(".")).to_path_buf();
-            let conv = Box::new(Conversation::new(ctx));
-            (ChatPolicy::Local { runner: Box::new(runner), conv, reasoner }, task, unit, ends, name, dir)
+            if runner.meta.latents.axes.is_empty() {
+                let z_prev = match args.z_prev.as_slice() {
+                    [] => None,
+                    [z] => Some(*z),
+                    more => {
+                        bail!("--z-prev: this checkpoint's latent has one style axis, {} values were given", more.len())
+                    }
+                };
+                let labels = args.reasoner.labels()?;
+                let ctx = eval::experiment::style_context(&runner.meta, &labels, args.reasoner.calibration.choice())?
+                    .with_previous(z_prev);
+                let ends = vec![(String::new(), ctx.z_min, ctx.z_max, ctx.label_min.clone(), ctx.label_max.clone())];
+                let conv = Box::new(Conversation::new(ctx));
+                (ChatPolicy::Local { runner: Box::new(runner), conv, reasoner }, task, unit, ends, name, dir)
+            } else {
+                let space = eval::space::style_space(&runner.meta, args.reasoner.calibration.choice())?;
+                let mut conv = Box::new(reason::SpaceConversation::new(space));
+                if !args.z_prev.is_empty() {
+                    let n = conv.space.axes.len();
+                    if args.z_prev.len() != n {
+                        bail!(
+                            "--z-prev: this checkpoint's latent has {n} style axes, {} values were given",
+                            args.z_prev.len()
+                        );
+                    }
+                    conv.set_z(&args.z_prev);
+                }
+                let ends = conv
+                    .space
+                    .axes
+                    .iter()
+                    .map(|a| {
+                        let c = &a.context;
+                        (a.name.clone(), c.z_min, c.z_max, c.label_min.clone(), c.label_max.clone())
+                    })
+                    .collect();
+                (ChatPolicy::Space { runner: Box::new(runner), conv, reasoner }, task, unit, ends, name, dir)
+            }
         }
     };
-    if let (ChatPolicy::Remote(r), Some(z)) = (&mut policy, args.z_prev) {
-        r.set_z(&[z])?;
+    if let (ChatPolicy::Remote(r), false) = (&mut policy, args.z_prev.is_empty()) {
+        r.set_z(&args.z_prev)?;
     }
+    let axes = policy.axes();
     let mut env = eval::env_for(task, 0.0)?;
     let session = match &args.session {
         Some(p) => p.clone(),
@@ -351,14 +441,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         .append(true)
         .open(&session)
         .with_context(|| format!("opening the session log {}", session.display()))?;
-    eprintln!(
-        "chat with {name}: z in [{:.4}, {:.4}], z_min = \"{}\", z_max = \"{}\". Empty line or Ctrl-D ends; log: {}",
-        ends.0,
-        ends.1,
-        untrusted(&ends.2),
-        untrusted(&ends.3),
-        session.display()
-    );
+    eprintln!("{}. Empty line or Ctrl-D ends; log: {}", chat_header(&name, &ends), session.display());
     let stdin = std::io::stdin();
     let mut turn = 0u64;
     loop {
@@ -372,31 +455,53 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         if prompt.is_empty() || prompt == "quit" || prompt == "exit" {
             break;
         }
-        let (z_before, d, z) = policy.decide(prompt)?;
+        let t = policy.decide(prompt)?;
         let seed = args.seed + turn;
-        let r = eval::rollout(policy.controller(), env.as_mut(), &[z], seed, false)?;
-        let achieved = r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"));
-        let text = |k: &str| d.get(k).and_then(|v| v.as_str()).unwrap_or("").to_string();
+        let r = eval::rollout(policy.controller(), env.as_mut(), &t.z, seed, false)?;
+        // Per named axis, the rollout's own measure of it; one style: the task's style measure.
+        let achieved_axes: Vec<(String, String, Option<f64>)> =
+            axes.iter().map(|(n, u)| (n.clone(), u.clone(), env.episode_axis_style(n))).collect();
+        let achieved = if achieved_axes.is_empty() {
+            r.achieved_style.map_or("no sweep".to_string(), |s| format!("{s:.4} {unit}"))
+        } else {
+            achieved_axes
+                .iter()
+                .map(|(n, u, v)| v.map_or(format!("{n} not measured"), |v| format!("{n} {v:.4} {u}")))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let z_text = t.z.iter().map(|v| format!("{v:.4}")).collect::<Vec<_>>().join(", ");
         outln!(
-            "z {z:.4} ({}) → achieved {achieved}, tactile {:.3} N — {}",
-            text("kind"),
+            "z {z_text} ({}) → achieved {achieved}, tactile {:.3} N — {}",
+            t.kind,
             r.tactile_summary,
-            untrusted(&text("explanation"))
+            untrusted(&t.explanation)
         );
-        if let Some(e) = d.get("error").and_then(|e| e.as_str()) {
+        if let Some(e) = &t.error {
             eprintln!("warning: {}", untrusted(e));
         }
-        let record = serde_json::json!({
+        let one = |v: &[f64]| match v {
+            [] => serde_json::Value::Null,
+            [x] => serde_json::json!(x),
+            more => serde_json::json!(more),
+        };
+        let mut record = serde_json::json!({
             "turn": turn,
             "prompt": prompt,
-            "z_before": z_before,
-            "decision": d,
+            "z_before": one(&t.before),
+            "decision": t.decision,
             "seed": seed,
             "achieved_style": r.achieved_style,
             "style_unit": unit,
             "mean_tactile_normal": r.tactile_summary,
             "reasoner": name,
         });
+        if let (false, Some(o)) = (achieved_axes.is_empty(), record.as_object_mut()) {
+            o.insert("z".into(), serde_json::json!(t.z));
+            let by_axis: serde_json::Map<String, serde_json::Value> =
+                achieved_axes.iter().map(|(n, _, v)| (n.clone(), serde_json::json!(v))).collect();
+            o.insert("achieved_axes".into(), by_axis.into());
+        }
         writeln!(log, "{record}").and_then(|_| log.flush()).context("writing the session log")?;
         turn += 1;
     }
