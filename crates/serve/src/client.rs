@@ -85,7 +85,12 @@ impl RemotePolicy {
             .ok_or_else(|| ClientError::Protocol("the metadata names no state feature".into()))?;
         let tactile_key = keys.into_iter().find(|k| *k != state_key);
         let rollout_steps = metadata.get("rollout_steps").and_then(|v| v.as_u64()).unwrap_or(0) as usize;
-        let last_z = metadata.get("z_start").and_then(|z| z.as_f64()).into_iter().collect();
+        // One number for one style, one per axis for a latent over several named styles.
+        let last_z = match metadata.get("z_start") {
+            Some(serde_json::Value::Array(a)) => a.iter().filter_map(|z| z.as_f64()).collect(),
+            Some(z) => z.as_f64().into_iter().collect(),
+            None => Vec::new(),
+        };
         Ok(Self { ws, metadata, state_key, tactile_key, pending: None, rollout_steps, last_z })
     }
 

@@ -55,7 +55,22 @@ pub fn run<S: Read + Write>(
         }
     };
     let task = env.task();
-    let ctx = &shared.context;
+    let ctx = match &shared.style {
+        crate::Style::One(ctx) => ctx,
+        crate::Style::Space(space) => {
+            let names: Vec<&str> = space.axes.iter().map(|a| a.name.as_str()).collect();
+            let _ = error(
+                ws,
+                &format!(
+                    "the console draws one style axis; this checkpoint's latent has {} ({}): talk to it with \
+                     `tacstyle chat`, or drive a robot through this server's websocket or POST /style",
+                    names.len(),
+                    names.join(", ")
+                ),
+            );
+            return (0, 1, "a latent over several named styles".into());
+        }
+    };
     let styles: Vec<f64> = meta.latents.styles.iter().map(|s| s.style_value).collect();
     let style_range = [
         styles.iter().copied().fold(f64::INFINITY, f64::min),
@@ -87,7 +102,7 @@ pub fn run<S: Read + Write>(
     if let Err(e) = send(ws, &hello) {
         return (0, 1, e);
     }
-    let mut conversation = reason::Conversation::new(shared.context.clone());
+    let mut conversation = crate::StyleTalk::One(reason::Conversation::new(ctx.clone()));
     let mut controller = Local(model::PolicySession::new(shared.policy.clone()));
     let mut turn = 0u64;
     loop {
@@ -116,7 +131,7 @@ pub fn run<S: Read + Write>(
             }
         };
         if request.get("reset").and_then(|r| r.as_bool()) == Some(true) {
-            conversation = reason::Conversation::new(shared.context.clone());
+            conversation = crate::StyleTalk::One(reason::Conversation::new(ctx.clone()));
             turn = 0;
             if send(ws, &serde_json::json!({"type": "reset"})).is_err() {
                 return (prompts, errors, "page gone".into());
@@ -135,7 +150,7 @@ pub fn run<S: Read + Write>(
             continue;
         }
         prompts += 1;
-        let z_before = shared.text.is_none().then(|| conversation.current_z());
+        let z_before = shared.text.is_none().then(|| conversation.current_z()).and_then(|z| z.first().copied());
         let (style_input, d) = match crate::session::decide(shared, &mut conversation, prompt) {
             Ok(x) => x,
             Err(e) => {

@@ -19,10 +19,11 @@ pub use client::{ClientError, RemotePolicy, Reply};
 /// The msgpack value type requests and replies are made of.
 pub use rmpv::Value;
 pub use server::{ServeError, ServeOptions, Server};
-pub use session::{Request, Session, Shared, MAX_PROMPT_CHARS};
+pub use session::{Request, Session, Shared, Style, StyleTalk, MAX_PROMPT_CHARS};
 
 /// Everything a server shares, built from a checkpoint: the weights at `precision`, the style
-/// axis (with `labels` and the calibration choice, as `ask` builds it), the reasoner, the safety
+/// axis (with `labels` and the calibration choice, as `ask` builds it) or the named axes of a
+/// latent over several styles, the reasoner, the safety
 /// filter of the checkpoint's simulated task when it has one, and for a text-conditioned baseline
 /// `text_encoder`, which embeds each prompt.
 pub fn shared_from_checkpoint(
@@ -47,14 +48,12 @@ pub fn shared_from_checkpoint(
         }
         (None, _) => None,
     };
-    if !meta.latents.axes.is_empty() {
-        return Err(format!(
-            "{} has a latent over several named styles ({}): serving takes one style axis; talk to it with `tacstyle chat`, `tacstyle ask` and `tacstyle eval`",
-            checkpoint.display(),
-            meta.latents.axes.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", ")
-        ));
-    }
-    let context = eval::experiment::style_context(meta, labels, calibration).map_err(|e| e.to_string())?;
+    // One style axis (with the preference labels), or the named axes of a latent over several.
+    let style = if meta.latents.axes.is_empty() {
+        Style::One(eval::experiment::style_context(meta, labels, calibration).map_err(|e| e.to_string())?)
+    } else {
+        Style::Space(eval::space::style_space(meta, calibration).map_err(|e| e.to_string())?)
+    };
     let (limits, control_dt) = match eval::env_for(meta.config.task, 0.0) {
         Ok(env) => match Some(env.task()) == meta.config.task && env.limits().dim() == meta.config.state_dim {
             true => (Some((env.task(), env.limits().clone())), env.control_dt()),
@@ -62,5 +61,5 @@ pub fn shared_from_checkpoint(
         },
         Err(_) => (None, 1.0 / meta.config.fps.max(1) as f64),
     };
-    Ok(Shared { policy, reasoner, context, limits, control_dt, text })
+    Ok(Shared { policy, reasoner, style, limits, control_dt, text })
 }

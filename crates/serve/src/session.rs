@@ -15,8 +15,9 @@ use crate::wire::{self, WireError};
 pub struct Shared {
     pub policy: Arc<model::Policy>,
     pub reasoner: Arc<dyn reason::Reasoner + Send + Sync>,
-    /// The style axis with no previous z; each session starts its conversation from it.
-    pub context: reason::StyleContext,
+    /// The style axis (or the named axes of a latent over several styles) with no previous z;
+    /// each session starts its conversation from it.
+    pub style: Style,
     /// Joint position and velocity limits of the simulated task's robot; `None` for a task the
     /// server has no robot description of (commands are then only checked to be finite).
     pub limits: Option<(sim::Task, sim::JointLimits)>,
@@ -27,14 +28,50 @@ pub struct Shared {
     pub text: Option<Arc<dyn reason::Embedder>>,
 }
 
+/// What a server's reasoner decides over: one style axis, or the named axes of a latent over
+/// several styles (one decision per axis).
+#[derive(Clone, Debug)]
+pub enum Style {
+    One(reason::StyleContext),
+    Space(reason::StyleSpace),
+}
+
+/// A session's (or a console page's) conversation about the style, over [`Style`].
+pub enum StyleTalk {
+    One(reason::Conversation),
+    Space(reason::SpaceConversation),
+}
+
+impl StyleTalk {
+    pub fn new(style: &Style) -> Self {
+        match style {
+            Style::One(c) => Self::One(reason::Conversation::new(c.clone())),
+            Style::Space(s) => Self::Space(reason::SpaceConversation::new(s.clone())),
+        }
+    }
+
+    /// The policy's z now (one value per axis).
+    pub fn current_z(&self) -> Vec<f64> {
+        match self {
+            Self::One(c) => vec![c.current_z()],
+            Self::Space(s) => s.current_z(),
+        }
+    }
+
+    /// Records a z set directly as the previous style (relative prompts start from it).
+    pub fn set_z(&mut self, z: &[f64]) {
+        match (self, z) {
+            (Self::One(c), [v]) => c.set_z(*v),
+            (Self::Space(s), z) => s.set_z(z),
+            _ => {}
+        }
+    }
+}
+
 /// What a prompt becomes: the policy's style input and the decision as JSON.
-pub fn decide(
-    shared: &Shared,
-    conversation: &mut reason::Conversation,
-    prompt: &str,
-) -> Result<(Vec<f64>, serde_json::Value), String> {
-    match &shared.text {
-        Some(encoder) => {
+pub fn decide(shared: &Shared, talk: &mut StyleTalk, prompt: &str) -> Result<(Vec<f64>, serde_json::Value), String> {
+    match (&shared.text, talk) {
+        (Some(encoder), _) => {
             let e = encoder.embed(prompt).map_err(|e| format!("embedding the prompt: {e}"))?;
             let decision = serde_json::json!({
                 "kind": "text",
@@ -43,10 +80,13 @@ pub fn decide(
             });
             Ok((e.into_iter().map(f64::from).collect(), decision))
         }
-        None => {
-            let d = conversation.ask(shared.reasoner.as_ref(), prompt);
-            let z = vec![d.z];
-            Ok((z, serde_json::to_value(&d).map_err(|e| e.to_string())?))
+        (None, StyleTalk::One(c)) => {
+            let d = c.ask(shared.reasoner.as_ref(), prompt);
+            Ok((vec![d.z], serde_json::to_value(&d).map_err(|e| e.to_string())?))
+        }
+        (None, StyleTalk::Space(s)) => {
+            let d = s.ask(shared.reasoner.as_ref(), prompt);
+            Ok((d.z(), serde_json::to_value(&d).map_err(|e| e.to_string())?))
         }
     }
 }
@@ -65,7 +105,38 @@ impl Shared {
         let meta = &self.policy.meta;
         let c = &meta.config;
         let l = &meta.latents;
-        let ctx = &self.context;
+        // One style: numbers, as before; several named styles: one entry per axis, in z's order,
+        // and the axes themselves.
+        let (z_min, z_max, label_min, label_max, z_start, axes) = match &self.style {
+            Style::One(ctx) => (
+                serde_json::json!(l.z_min),
+                serde_json::json!(l.z_max),
+                serde_json::json!(ctx.label_min),
+                serde_json::json!(ctx.label_max),
+                serde_json::json!(reason::Conversation::new(ctx.clone()).current_z()),
+                serde_json::Value::Null,
+            ),
+            Style::Space(space) => {
+                let each = |f: &dyn Fn(&reason::NamedAxis) -> serde_json::Value| -> serde_json::Value {
+                    space.axes.iter().map(f).collect()
+                };
+                let axes = each(&|a| {
+                    serde_json::json!({
+                        "name": a.name, "unit": a.unit, "z_min": a.context.z_min, "z_max": a.context.z_max,
+                        "label_min": a.context.label_min, "label_max": a.context.label_max,
+                        "calibrated": a.context.calibration.is_some(),
+                    })
+                });
+                (
+                    each(&|a| a.context.z_min.into()),
+                    each(&|a| a.context.z_max.into()),
+                    each(&|a| a.context.label_min.clone().into()),
+                    each(&|a| a.context.label_max.clone().into()),
+                    serde_json::json!(reason::SpaceConversation::new(space.clone()).current_z()),
+                    axes,
+                )
+            }
+        };
         let mut observation = serde_json::Map::new();
         observation.insert(
             self.state_key().to_string(),
@@ -95,11 +166,12 @@ impl Shared {
             "control_rate_hz": c.fps,
             "rollout_steps": c.rollout_steps,
             "z_dim": c.preset.model.style_dim,
-            "z_min": l.z_min,
-            "z_max": l.z_max,
-            "z_min_label": ctx.label_min,
-            "z_max_label": ctx.label_max,
-            "z_start": reason::Conversation::new(ctx.clone()).current_z(),
+            "z_min": z_min,
+            "z_max": z_max,
+            "z_min_label": label_min,
+            "z_max_label": label_max,
+            "z_start": z_start,
+            "style_axes": axes,
             "conditioning": if self.text.is_some() { "text" } else { "latent" },
             "calibration": l.calibration,
             "safety_filter": match &self.limits {
@@ -224,7 +296,7 @@ pub struct Session {
     pub id: String,
     shared: Arc<Shared>,
     run: model::PolicySession,
-    conversation: reason::Conversation,
+    conversation: StyleTalk,
     z: Vec<f64>,
     /// The style changed since the episode's cache was built.
     restyle: bool,
@@ -242,11 +314,11 @@ pub struct Session {
 
 impl Session {
     pub fn new(id: String, shared: Arc<Shared>) -> Self {
-        let conversation = reason::Conversation::new(shared.context.clone());
+        let conversation = StyleTalk::new(&shared.style);
         let dim = shared.policy.meta.config.preset.model.style_dim;
         let mut z = vec![0.0; dim];
-        if let Some(first) = z.first_mut() {
-            *first = conversation.current_z();
+        for (v, start) in z.iter_mut().zip(conversation.current_z()) {
+            *v = start;
         }
         let z_set = shared.text.is_none();
         Self {
@@ -278,8 +350,12 @@ impl Session {
     /// Asks the reasoner (a relative prompt starts from the session's z); the new z applies from
     /// the next step. Returns the decision as JSON.
     pub fn prompt(&mut self, prompt: &str) -> Result<serde_json::Value, String> {
-        if self.shared.text.is_none() && self.z.len() != 1 {
-            return Err(format!("prompts need a one-dimensional style; this policy's has {}", self.z.len()));
+        let axes = self.conversation.current_z().len();
+        if self.shared.text.is_none() && self.z.len() != axes {
+            return Err(format!(
+                "prompts need one named style per dimension of z; this policy's z has {} and its reasoner {axes}",
+                self.z.len()
+            ));
         }
         let (z, decision) = decide(&self.shared, &mut self.conversation, prompt)?;
         self.z = z;
@@ -293,9 +369,7 @@ impl Session {
         if z.len() != self.z.len() || z.iter().any(|v| !v.is_finite()) {
             return Err(format!("z must be {} finite value(s)", self.z.len()));
         }
-        if let Some(&first) = z.first() {
-            self.conversation.set_z(first);
-        }
+        self.conversation.set_z(&z);
         self.z = z;
         self.z_set = true;
         self.restyle = true;

@@ -342,9 +342,26 @@ impl ChatPolicy {
     fn axes(&self) -> Vec<(String, String)> {
         match self {
             Self::Space { conv, .. } => conv.space.axes.iter().map(|a| (a.name.clone(), a.unit.clone())).collect(),
-            _ => Vec::new(),
+            Self::Local { .. } => Vec::new(),
+            Self::Remote(r) => remote_axes(&r.metadata).into_iter().map(|a| (a.0, a.1)).collect(),
         }
     }
+}
+
+/// A server's named style axes from its metadata (`style_axes`): name, unit, z range, end labels.
+fn remote_axes(m: &serde_json::Value) -> Vec<(String, String, f64, f64, String, String)> {
+    let s = |a: &serde_json::Value, k: &str| a[k].as_str().unwrap_or("").to_string();
+    let f = |a: &serde_json::Value, k: &str| a[k].as_f64().unwrap_or(f64::NAN);
+    m["style_axes"]
+        .as_array()
+        .map(|axes| {
+            axes.iter()
+                .map(|a| {
+                    (s(a, "name"), s(a, "unit"), f(a, "z_min"), f(a, "z_max"), s(a, "label_min"), s(a, "label_max"))
+                })
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// The chat's first line: the latent's range and end labels (per axis where there are several).
@@ -370,7 +387,13 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             let m = r.metadata.clone();
             let s = |k: &str| m[k].as_str().unwrap_or("").to_string();
             let f = |k: &str| m[k].as_f64().unwrap_or(f64::NAN);
-            let ends = vec![(String::new(), f("z_min"), f("z_max"), s("z_min_label"), s("z_max_label"))];
+            let named: Vec<_> =
+                remote_axes(&m).into_iter().map(|(n, _, lo, hi, l_lo, l_hi)| (n, lo, hi, l_lo, l_hi)).collect();
+            let ends = if named.is_empty() {
+                vec![(String::new(), f("z_min"), f("z_max"), s("z_min_label"), s("z_max_label"))]
+            } else {
+                named
+            };
             let name = format!("server {}", args.remote.remote.clone().unwrap_or_default());
             let task: Option<sim::Task> = m["task"].as_str().and_then(|t| t.parse().ok());
             (ChatPolicy::Remote(Box::new(r)), task, s("style_unit"), ends, name, PathBuf::from("."))

@@ -1,0 +1,185 @@
+//! A server of a latent over two named styles (wipe height × sweep speed): its metadata names
+//! both axes, a prompt over the socket or POST /style moves only the axes it names, exactly as
+//! the reasoner does locally, the actions are the local policy's, and the console page is told
+//! in words that it draws one axis.
+
+use std::io::{Read, Write};
+use std::net::TcpStream;
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::sync::{Arc, OnceLock};
+
+use rmpv::Value;
+use tungstenite::Message;
+
+/// A small height × speed dataset and a 2-D checkpoint trained on it (3 epochs), once per binary.
+fn checkpoint() -> &'static (PathBuf, data::Dataset) {
+    static CK: OnceLock<(PathBuf, data::Dataset)> = OnceLock::new();
+    CK.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("serve-2d-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let cfg = sim::WipeDemoConfig {
+            heights: vec![0.05, 0.15],
+            speeds: vec![0.05, 0.15],
+            per_style: 1,
+            ..Default::default()
+        };
+        let recs = sim::WipeDemonstrator::new(cfg).generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
+        let ds = data::dataset_from_recordings(&recs, 0).unwrap();
+        ds.write(&dir.join("demos"), false).unwrap();
+        let mut preset = model::Preset::load("default").unwrap();
+        preset.train.set_epochs(3);
+        let ck = dir.join("ck");
+        let opts = model::TrainOptions::new(model::Method::Ours, 0);
+        model::train(&ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
+        (ck, ds)
+    })
+}
+
+struct Running {
+    url: String,
+    addr: std::net::SocketAddr,
+    stop: Arc<std::sync::atomic::AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn start() -> Running {
+    let (ck, _) = checkpoint();
+    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
+    let shared = serve::shared_from_checkpoint(
+        ck,
+        model::WeightPrecision::F32,
+        reasoner,
+        &reason::Labels::builtin(),
+        eval::experiment::CalibrationChoice::Auto,
+        None,
+    )
+    .unwrap();
+    let opts = serve::ServeOptions { port: 0, ui: true, ..Default::default() };
+    let server = serve::Server::bind(Arc::new(shared), opts).unwrap();
+    let addr = server.local_addr().unwrap();
+    let stop = server.stopper();
+    let thread = std::thread::spawn(move || server.run());
+    Running { url: format!("ws://{addr}"), addr, stop, thread: Some(thread) }
+}
+
+fn space() -> reason::SpaceConversation {
+    let (ck, _) = checkpoint();
+    let meta = model::CheckpointMeta::load(ck).unwrap();
+    reason::SpaceConversation::new(eval::space::style_space(&meta, eval::experiment::CalibrationChoice::Auto).unwrap())
+}
+
+fn first_observation() -> (Vec<f64>, Vec<f64>) {
+    let (_, ds) = checkpoint();
+    let e = &ds.episodes[0];
+    let f = |r: &Vec<f32>| r.iter().map(|&v| v as f64).collect::<Vec<f64>>();
+    (f(&e.state[0]), f(&e.tactile[0]))
+}
+
+fn http(addr: std::net::SocketAddr, request: &str) -> (u16, String) {
+    let mut c = TcpStream::connect(addr).unwrap();
+    c.write_all(request.as_bytes()).unwrap();
+    let mut out = String::new();
+    c.read_to_string(&mut out).unwrap();
+    let code = out.split_whitespace().nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
+    let body = out.split("\r\n\r\n").nth(1).unwrap_or("").to_string();
+    (code, body)
+}
+
+#[test]
+fn a_two_style_server_names_its_axes_and_moves_only_those_a_prompt_names() {
+    let server = start();
+    let mut local = space();
+    let builtin = reason::BuiltinReasoner::default();
+    let mut remote = serve::RemotePolicy::connect(&server.url, None).unwrap();
+    let m = &remote.metadata;
+    let names: Vec<&str> = m["style_axes"].as_array().unwrap().iter().map(|a| a["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["height", "speed"]);
+    assert_eq!(m["z_dim"], 2);
+    assert_eq!(remote.last_z, local.current_z(), "z_start has one value per axis");
+    assert_eq!(m["z_min"].as_array().map(Vec::len), Some(2));
+
+    let (s, t) = first_observation();
+    remote.step(&s, &t, vec![]).unwrap();
+    let mut zs = Vec::new();
+    for prompt in ["wipe firmly but slowly", "a bit faster, same pressure", "a little lighter"] {
+        let here = local.ask(&builtin, prompt);
+        let reply = remote.step(&s, &t, vec![("prompt", Value::String(prompt.into()))]).unwrap();
+        assert_eq!(reply.z, here.z(), "{prompt}");
+        let kinds: Vec<&str> = reply.decision.as_ref().unwrap()["axes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a["kind"].as_str().unwrap())
+            .collect();
+        assert_eq!(kinds.len(), 2, "{prompt}");
+        zs.push(reply.z);
+    }
+    assert_eq!(zs[1][0], zs[0][0], "\"same pressure\" keeps the height");
+    assert_ne!(zs[1][1], zs[0][1], "\"a bit faster\" moves the speed");
+    assert_eq!(zs[2][1], zs[1][1], "\"a little lighter\" keeps the speed");
+    assert_ne!(zs[2][0], zs[1][0]);
+
+    // The actions are the local policy's with that z, bit for bit (a new episode at this step).
+    let (ck, _) = checkpoint();
+    let mut runner = model::PolicyRunner::load(ck).unwrap();
+    let z = zs[2].clone();
+    let reply = remote.step(&s, &t, vec![("reset", Value::Boolean(true))]).unwrap();
+    runner.reset(&z, &s).unwrap();
+    let here = runner.act(&s, &t).unwrap();
+    let env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
+    assert_eq!(reply.actions, env.limits().filter(sim::Task::Wipe, &s, &here, env.control_dt()).unwrap());
+
+    // POST /style with one value per axis; a single number is refused in words.
+    let id = remote.session().unwrap().to_string();
+    let post = |body: String| {
+        http(
+            server.addr,
+            &format!(
+                "POST /style HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+                body.len()
+            ),
+        )
+    };
+    let (code, body) = post(format!("{{\"session\": \"{id}\", \"z\": [0.01, -0.02]}}"));
+    assert_eq!(code, 200, "{body}");
+    assert_eq!(remote.step(&s, &t, vec![]).unwrap().z, vec![0.01, -0.02]);
+    let (code, body) = post(format!("{{\"session\": \"{id}\", \"z\": 0.05}}"));
+    assert_eq!(code, 400);
+    assert!(body.contains("2 finite value"), "{body}");
+    // A relative prompt after a z set from outside starts from it, on the axis it names only.
+    let (code, body) = post(format!("{{\"session\": \"{id}\", \"prompt\": \"much faster\"}}"));
+    assert_eq!(code, 200, "{body}");
+    let z: Vec<f64> = serde_json::from_str::<serde_json::Value>(&body).unwrap()["z"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    local.set_z(&[0.01, -0.02]);
+    assert_eq!(z, local.ask(&builtin, "much faster").z());
+    assert_eq!(z[0], 0.01);
+
+    // The console page is told in words that it draws one style axis.
+    let (mut ws, _) = tungstenite::connect(format!("{}/console", server.url)).unwrap();
+    let first = loop {
+        match ws.read().unwrap() {
+            Message::Text(t) => break t.to_string(),
+            Message::Close(_) => panic!("closed without a word"),
+            _ => {}
+        }
+    };
+    let v: serde_json::Value = serde_json::from_str(&first).unwrap();
+    assert_eq!(v["type"], "error");
+    let text = v["message"].as_str().unwrap();
+    assert!(text.contains("one style axis") && text.contains("height, speed"), "{text}");
+}
