@@ -6,6 +6,24 @@ fn tacstyle() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tacstyle"))
 }
 
+/// `tacstyle chat ARGS --session LOG` with `prompts` on its standard input (one per line); its
+/// output once it has read them all.
+fn chat_with(args: &[&std::ffi::OsStr], session: &std::path::Path, prompts: &str) -> std::process::Output {
+    use std::io::Write;
+    let mut child = tacstyle()
+        .arg("chat")
+        .args(args)
+        .arg("--session")
+        .arg(session)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(prompts.as_bytes()).unwrap();
+    child.wait_with_output().unwrap()
+}
+
 #[test]
 fn demos_then_inspect_json() {
     let tmp = tempfile::tempdir().unwrap();
@@ -166,22 +184,8 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     // `chat`: one decision per axis, a rollout, each axis's achieved style; the second prompt
     // names the speed only, so the height's z stays.
     let session = tmp.path().join("chat2d.jsonl");
-    let mut child = tacstyle()
-        .args(["chat", "--checkpoint"])
-        .arg(&ckpt)
-        .arg("--session")
-        .arg(&session)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    {
-        use std::io::Write;
-        let mut stdin = child.stdin.take().unwrap();
-        stdin.write_all(b"wipe firmly but slowly\nmuch faster, same pressure\n").unwrap();
-    }
-    let out = child.wait_with_output().unwrap();
+    let ck_arg = ["--checkpoint".as_ref(), ckpt.as_os_str()];
+    let out = chat_with(&ck_arg, &session, "wipe firmly but slowly\nmuch faster, same pressure\n");
     let (text, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "{err}");
     assert!(err.contains("height: z in [") && err.contains("speed: z in ["), "the header names both axes: {err}");
@@ -392,23 +396,8 @@ fn ask_chat_and_eval_end_to_end() {
 
     // chat: two prompts from stdin, one line each, and a session log of two JSON lines.
     let session = tmp.path().join("session.jsonl");
-    let mut child = tacstyle()
-        .arg("chat")
-        .arg("--checkpoint")
-        .arg(&ck)
-        .arg("--session")
-        .arg(&session)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    {
-        use std::io::Write;
-        let mut stdin = child.stdin.take().unwrap();
-        stdin.write_all(b"wipe firmly\na bit more gently than before\n").unwrap();
-    }
-    let out = child.wait_with_output().unwrap();
+    let out =
+        chat_with(&["--checkpoint".as_ref(), ck.as_os_str()], &session, "wipe firmly\na bit more gently than before\n");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(text.lines().count(), 2, "{text}");
@@ -1243,19 +1232,8 @@ fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
     // chat --remote: the server's reasoner decides, the scene runs here; the lines are those of
     // the local chat.
     let chat = |args: &[&str], log: &str| {
-        use std::io::Write;
-        let mut child = tacstyle()
-            .arg("chat")
-            .args(args)
-            .arg("--session")
-            .arg(tmp.path().join(log))
-            .stdin(std::process::Stdio::piped())
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        child.stdin.take().unwrap().write_all(b"wipe firmly\na bit more gently than before\n").unwrap();
-        let out = child.wait_with_output().unwrap();
+        let args: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_ref()).collect();
+        let out = chat_with(&args, &tmp.path().join(log), "wipe firmly\na bit more gently than before\n");
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         String::from_utf8(out.stdout).unwrap()
     };

@@ -303,32 +303,15 @@ fn the_console_in_chromium_shows_two_decisions_their_rollouts_and_no_error() {
 
 /// A fold dataset (one demonstration per tightness) and a checkpoint trained on it.
 fn fold_checkpoint() -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("console-fold-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
     let cfg = sim::FoldDemoConfig { per_style: 1, ..Default::default() };
     let recs = sim::FoldDemonstrator::new(cfg).generate(&sim::FoldSceneConfig::default(), 0, |_, _| {}).unwrap();
-    let ds = data::dataset_from_recordings(&recs, 0).unwrap();
-    ds.write(&dir.join("demos"), false).unwrap();
-    let mut preset = model::Preset::load("default").unwrap();
-    preset.train.set_epochs(3);
-    let ck = dir.join("ck");
-    model::train(&ds, &dir.join("demos"), &preset, &model::TrainOptions::new(model::Method::Ours, 0), &ck, |_| {})
-        .unwrap();
-    ck
-}
-
-/// What a server of `ck` shares, with the built-in reasoner and, for a baseline, `text`.
-fn shared_for(ck: &Path, text: Option<Arc<dyn reason::Embedder>>) -> Result<serve::Shared, String> {
-    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
-    let labels = reason::Labels::builtin();
-    let auto = eval::experiment::CalibrationChoice::Auto;
-    serve::shared_from_checkpoint(ck, model::WeightPrecision::F32, reasoner, &labels, auto, text)
+    common::train_small("console-fold", &recs).0
 }
 
 #[test]
 fn the_console_works_for_a_fold_checkpoint_too() {
     let ck = fold_checkpoint();
-    converse(Arc::new(shared_for(&ck, None).unwrap()), &ck, "fold");
+    converse(Arc::new(common::shared_for(&ck, None).unwrap()), &ck, "fold");
 }
 
 #[test]
@@ -348,8 +331,8 @@ fn the_console_runs_a_text_conditioned_baseline_on_the_prompts_themselves() {
     model::train(ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
     let embedder: Arc<dyn reason::Embedder> = Arc::new(eval::embedder::LazyTextEncoder::new(None));
     // Without the encoder it is refused in words; with it, the console runs.
-    assert!(shared_for(&ck, None).err().is_some_and(|e| e.contains("text encoder")));
-    let shared = shared_for(&ck, Some(embedder)).unwrap();
+    assert!(common::shared_for(&ck, None).err().is_some_and(|e| e.contains("text encoder")));
+    let shared = common::shared_for(&ck, Some(embedder)).unwrap();
     // Over the robot protocol too: no step before a prompt, then the prompt's embedding.
     let shared = Arc::new(shared);
     let mut session = serve::Session::new("b".into(), shared.clone());

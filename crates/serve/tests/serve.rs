@@ -1,42 +1,20 @@
 //! The server on loopback against real clients: our Rust client, raw websocket frames of every
 //! malformed kind, plain HTTP, and `openpi-client` from PyPI.
 
-use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::Ordering;
-use std::sync::Arc;
 
 mod common;
 
-use common::checkpoint;
+use common::{checkpoint, http, Running};
 use rmpv::Value;
 use serve::wire;
 use tungstenite::Message;
 
-struct Running {
-    url: String,
-    addr: std::net::SocketAddr,
-    stop: Arc<std::sync::atomic::AtomicBool>,
-    thread: Option<std::thread::JoinHandle<()>>,
-}
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
-    }
-}
-
 fn start(opts: serve::ServeOptions) -> Running {
-    let server = serve::Server::bind(common::shared(), serve::ServeOptions { port: 0, ..opts }).unwrap();
-    let addr = server.local_addr().unwrap();
-    let stop = server.stopper();
-    let thread = std::thread::spawn(move || server.run());
-    Running { url: format!("ws://{addr}"), addr, stop, thread: Some(thread) }
+    common::start(common::shared(), opts)
 }
 
 fn start_default() -> Running {
@@ -309,16 +287,6 @@ fn the_request_rate_is_limited_per_session() {
     q.step(&s, &t, vec![]).unwrap();
 }
 
-fn http(addr: std::net::SocketAddr, request: &str) -> (u16, String) {
-    let mut c = TcpStream::connect(addr).unwrap();
-    c.write_all(request.as_bytes()).unwrap();
-    let mut out = String::new();
-    c.read_to_string(&mut out).unwrap();
-    let code = out.split_whitespace().nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
-    let body = out.split("\r\n\r\n").nth(1).unwrap_or("").to_string();
-    (code, body)
-}
-
 #[test]
 fn tokens_health_metadata_and_the_style_endpoint() {
     // Anything but loopback needs a token.
@@ -381,9 +349,7 @@ fn stopping_the_server_closes_its_sessions_as_going_away() {
         }
     }
     assert_eq!(code, Some(tungstenite::protocol::frame::coding::CloseCode::Away));
-    if let Some(t) = server.thread.take() {
-        t.join().unwrap();
-    }
+    server.join();
     assert!(TcpStream::connect(server.addr).is_err(), "the listener is gone");
 }
 

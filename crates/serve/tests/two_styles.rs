@@ -3,73 +3,33 @@
 //! the reasoner does locally, the actions are the local policy's, and the console page is told
 //! in words that it draws one axis.
 
-use std::io::{Read, Write};
-use std::net::TcpStream;
 use std::path::PathBuf;
-use std::sync::atomic::Ordering;
 use std::sync::{Arc, OnceLock};
 
 use rmpv::Value;
 use tungstenite::Message;
 
+mod common;
+
+use common::{http, Running};
+
 /// A small height × speed dataset and a 2-D checkpoint trained on it (3 epochs), once per binary.
 fn checkpoint() -> &'static (PathBuf, data::Dataset) {
     static CK: OnceLock<(PathBuf, data::Dataset)> = OnceLock::new();
     CK.get_or_init(|| {
-        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("serve-2d-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
         let cfg = sim::WipeDemoConfig {
             heights: vec![0.05, 0.15],
             speeds: vec![0.05, 0.15],
             per_style: 1,
             ..Default::default()
         };
-        let recs = sim::WipeDemonstrator::new(cfg).generate(&sim::WipeSceneConfig::default(), 0, |_, _| {}).unwrap();
-        let ds = data::dataset_from_recordings(&recs, 0).unwrap();
-        ds.write(&dir.join("demos"), false).unwrap();
-        let mut preset = model::Preset::load("default").unwrap();
-        preset.train.set_epochs(3);
-        let ck = dir.join("ck");
-        let opts = model::TrainOptions::new(model::Method::Ours, 0);
-        model::train(&ds, &dir.join("demos"), &preset, &opts, &ck, |_| {}).unwrap();
-        (ck, ds)
+        common::train_small("serve-2d", &common::wipe_demos(cfg))
     })
 }
 
-struct Running {
-    url: String,
-    addr: std::net::SocketAddr,
-    stop: Arc<std::sync::atomic::AtomicBool>,
-    thread: Option<std::thread::JoinHandle<()>>,
-}
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
-    }
-}
-
 fn start() -> Running {
-    let (ck, _) = checkpoint();
-    let reasoner: Arc<dyn reason::Reasoner + Send + Sync> = Arc::new(reason::BuiltinReasoner::default());
-    let shared = serve::shared_from_checkpoint(
-        ck,
-        model::WeightPrecision::F32,
-        reasoner,
-        &reason::Labels::builtin(),
-        eval::experiment::CalibrationChoice::Auto,
-        None,
-    )
-    .unwrap();
-    let opts = serve::ServeOptions { port: 0, ui: true, ..Default::default() };
-    let server = serve::Server::bind(Arc::new(shared), opts).unwrap();
-    let addr = server.local_addr().unwrap();
-    let stop = server.stopper();
-    let thread = std::thread::spawn(move || server.run());
-    Running { url: format!("ws://{addr}"), addr, stop, thread: Some(thread) }
+    let shared = common::shared_for(&checkpoint().0, None).unwrap();
+    common::start(Arc::new(shared), serve::ServeOptions { ui: true, ..Default::default() })
 }
 
 fn space() -> reason::SpaceConversation {
@@ -83,16 +43,6 @@ fn first_observation() -> (Vec<f64>, Vec<f64>) {
     let e = &ds.episodes[0];
     let f = |r: &Vec<f32>| r.iter().map(|&v| v as f64).collect::<Vec<f64>>();
     (f(&e.state[0]), f(&e.tactile[0]))
-}
-
-fn http(addr: std::net::SocketAddr, request: &str) -> (u16, String) {
-    let mut c = TcpStream::connect(addr).unwrap();
-    c.write_all(request.as_bytes()).unwrap();
-    let mut out = String::new();
-    c.read_to_string(&mut out).unwrap();
-    let code = out.split_whitespace().nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
-    let body = out.split("\r\n\r\n").nth(1).unwrap_or("").to_string();
-    (code, body)
 }
 
 #[test]
