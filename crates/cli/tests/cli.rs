@@ -207,6 +207,30 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
         let a = &t["achieved_axes"];
         assert!(a["height"].is_number() && a["speed"].is_number(), "{t}");
     }
+    // The same conversation through `serve` (its reasoner decides per axis, the scene runs here):
+    // the same lines.
+    let mut server = tacstyle()
+        .args(["serve", "--port", "0", "--checkpoint"])
+        .arg(&ckpt)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    {
+        use std::io::BufRead;
+        std::io::BufReader::new(server.stdout.take().unwrap()).read_line(&mut line).unwrap();
+    }
+    let url = line.split_whitespace().find(|w| w.starts_with("ws://")).unwrap().to_string();
+    let remote = chat_with(
+        &["--remote".as_ref(), url.as_ref()],
+        &tmp.path().join("chat2d-remote.jsonl"),
+        "wipe firmly but slowly\nmuch faster, same pressure\n",
+    );
+    let _ = server.kill();
+    let _ = server.wait();
+    assert!(remote.status.success(), "{}", String::from_utf8_lossy(&remote.stderr));
+    assert_eq!(String::from_utf8_lossy(&remote.stdout), text, "a served conversation over two axes is the local one");
     let bad = tacstyle()
         .args(["chat", "--z-prev", "0.1", "--checkpoint"])
         .arg(&ckpt)

@@ -321,11 +321,21 @@ impl ChatPolicy {
                 if reply.z.is_empty() {
                     bail!("the server sent no z");
                 }
-                let (kind, explanation, error) = (
-                    text(&d, "kind").unwrap_or_default(),
-                    text(&d, "explanation").unwrap_or_default(),
-                    text(&d, "error"),
-                );
+                // A server over several named styles answers one decision per axis.
+                let per_axis: Vec<serde_json::Value> = d["axes"].as_array().cloned().unwrap_or_default();
+                let kind = if per_axis.is_empty() {
+                    text(&d, "kind").unwrap_or_default()
+                } else {
+                    let names = remote_axes(&r.metadata);
+                    let name = |i: usize| names.get(i).map_or(format!("axis {i}"), |a| a.0.clone());
+                    let each = per_axis
+                        .iter()
+                        .enumerate()
+                        .map(|(i, a)| format!("{} {}", name(i), a["kind"].as_str().unwrap_or("?")));
+                    each.collect::<Vec<_>>().join(", ")
+                };
+                let error = text(&d, "error").or_else(|| per_axis.iter().find_map(|a| text(a, "error")));
+                let explanation = text(&d, "explanation").unwrap_or_default();
                 Ok(ChatTurn { before, decision: d, z: reply.z, kind, explanation, error })
             }
         }
