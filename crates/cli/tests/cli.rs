@@ -24,6 +24,23 @@ fn chat_with(args: &[&std::ffi::OsStr], session: &std::path::Path, prompts: &str
     child.wait_with_output().unwrap()
 }
 
+/// `tacstyle serve` of `ck` on a free loopback port (its log on a pipe); the process and its
+/// `ws://` address, read from the line it prints when it listens.
+fn serve_checkpoint(ck: &std::path::Path) -> (std::process::Child, String) {
+    use std::io::BufRead;
+    let mut server = tacstyle()
+        .args(["serve", "--port", "0", "--checkpoint"])
+        .arg(ck)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(server.stdout.take().unwrap()).read_line(&mut line).unwrap();
+    let url = line.split_whitespace().find(|w| w.starts_with("ws://")).unwrap().to_string();
+    (server, url)
+}
+
 #[test]
 fn demos_then_inspect_json() {
     let tmp = tempfile::tempdir().unwrap();
@@ -209,19 +226,7 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     }
     // The same conversation through `serve` (its reasoner decides per axis, the scene runs here):
     // the same lines.
-    let mut server = tacstyle()
-        .args(["serve", "--port", "0", "--checkpoint"])
-        .arg(&ckpt)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    {
-        use std::io::BufRead;
-        std::io::BufReader::new(server.stdout.take().unwrap()).read_line(&mut line).unwrap();
-    }
-    let url = line.split_whitespace().find(|w| w.starts_with("ws://")).unwrap().to_string();
+    let (mut server, url) = serve_checkpoint(&ckpt);
     let remote = chat_with(
         &["--remote".as_ref(), url.as_ref()],
         &tmp.path().join("chat2d-remote.jsonl"),
@@ -1225,7 +1230,6 @@ fn a_policy_without_tactile_readings_trains_from_a_lerobot_dataset_and_runs_in_t
 
 #[test]
 fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
-    use std::io::BufRead;
     let tmp = tempfile::tempdir().unwrap();
     let ck = tmp.path().join("ck");
     train_on_lerobot_fixture(&ck, &["--epochs", "2", "--sweep-points", "0"]);
@@ -1234,16 +1238,7 @@ fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
         tacstyle().args(["serve", "--host", "0.0.0.0", "--port", "0", "--checkpoint"]).arg(&ck).output().unwrap();
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--token-env"));
-    let mut server = tacstyle()
-        .args(["serve", "--port", "0", "--checkpoint"])
-        .arg(&ck)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    std::io::BufReader::new(server.stdout.take().unwrap()).read_line(&mut line).unwrap();
-    let url = line.split_whitespace().find(|w| w.starts_with("ws://")).unwrap().to_string();
+    let (server, url) = serve_checkpoint(&ck);
     let local = tacstyle().args(["rollout", "--json", "--z", "0.1", "--checkpoint"]).arg(&ck).output().unwrap();
     let remote = tacstyle().args(["rollout", "--json", "--z", "0.1", "--remote", &url]).output().unwrap();
     assert!(remote.status.success(), "{}", String::from_utf8_lossy(&remote.stderr));
