@@ -84,6 +84,27 @@ impl ActionSource {
     }
 }
 
+/// The steps a policy learns and the states they command, from a recorded action per frame:
+/// `delta` — the action is the step (the commanded state is the state plus it); otherwise the
+/// action is the commanded state itself (the step is it minus the state). Returns (steps,
+/// commanded states). The one rule for lerobot's files and our own.
+pub(crate) fn recorded_targets(
+    recorded: Vec<Vec<f32>>,
+    state: &[Vec<f32>],
+    delta: bool,
+) -> (Vec<Vec<f32>>, Vec<Vec<f32>>) {
+    let combine = |a: &Vec<f32>, s: &Vec<f32>, f: fn(f32, f32) -> f32| -> Vec<f32> {
+        a.iter().zip(s).map(|(&a, &s)| f(a, s)).collect()
+    };
+    if delta {
+        let commanded = recorded.iter().zip(state).map(|(a, s)| combine(a, s, |a, s| s + a)).collect();
+        (recorded, commanded)
+    } else {
+        let steps = recorded.iter().zip(state).map(|(c, s)| combine(c, s, |c, s| c - s)).collect();
+        (steps, recorded)
+    }
+}
+
 impl Episode {
     pub fn len(&self) -> usize {
         self.state.len()

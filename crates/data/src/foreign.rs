@@ -14,7 +14,7 @@ use arrow_array::{
     UInt64Array, UInt8Array,
 };
 
-use crate::episode::{ActionSource, Episode, FeatureKeys, FeatureNames};
+use crate::episode::{recorded_targets, ActionSource, Episode, FeatureKeys, FeatureNames};
 use crate::error::DataError;
 use crate::integrity::{self, MAX_FEATURE_DIM};
 use crate::lerobot::{read_parquet_file, Dataset, TacStyleInfo, EPISODES_DIR, INFO_PATH, TASKS_PATH};
@@ -314,13 +314,12 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         let n = state.len();
         // The step each frame learns, and the state it commands when a recorded action says so.
         let step = |target: &[f32], s: &[f32]| -> Vec<f32> { target.iter().zip(s).map(|(a, b)| a - b).collect() };
-        let (action, commanded): (Vec<Vec<f32>>, Option<Vec<Vec<f32>>>) = match (recorded, &opts.action) {
-            (Some(a), ActionSource::Delta(_)) => {
-                let c = a.iter().zip(&state).map(|(a, s)| a.iter().zip(s).map(|(a, s)| s + a).collect()).collect();
-                (a, Some(c))
+        let (action, commanded): (Vec<Vec<f32>>, Option<Vec<Vec<f32>>>) = match recorded {
+            Some(a) => {
+                let (steps, c) = recorded_targets(a, &state, matches!(opts.action, ActionSource::Delta(_)));
+                (steps, Some(c))
             }
-            (Some(a), _) => (a.iter().zip(&state).map(|(a, s)| step(a, s)).collect(), Some(a)),
-            (None, _) => ((0..n).map(|t| step(&state[(t + 1).min(n - 1)], &state[t])).collect(), None),
+            None => ((0..n).map(|t| step(&state[(t + 1).min(n - 1)], &state[t])).collect(), None),
         };
         episodes.push(Episode {
             index: position,

@@ -19,7 +19,9 @@ use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 use serde::{Deserialize, Serialize};
 
-use crate::episode::{ActionSource, Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE};
+use crate::episode::{
+    recorded_targets, ActionSource, Episode, FeatureKeys, FeatureNames, ACTION, COMMAND, GRASP_POS, STATE, TACTILE,
+};
 use crate::error::DataError;
 use crate::integrity;
 use crate::stats::FeatureStats;
@@ -114,29 +116,22 @@ impl Dataset {
     /// is "stop") or the next recorded state. Other features are left as they are (the caller
     /// checks with `own_action` first).
     pub fn learn_from(&mut self, source: &ActionSource) {
-        for e in &mut self.episodes {
-            match source {
-                ActionSource::Absolute(k) if k == COMMAND => {
-                    e.action = e
-                        .command
-                        .iter()
-                        .zip(&e.state)
-                        .map(|(c, s)| c.iter().zip(s).map(|(c, s)| c - s).collect())
-                        .collect();
-                    e.commanded = Some(e.command.clone());
-                }
-                ActionSource::Delta(k) if k == ACTION => {
-                    let c = e.action.iter().zip(&e.state).map(|(a, s)| a.iter().zip(s).map(|(a, s)| s + a).collect());
-                    e.commanded = Some(c.collect());
-                }
-                _ => e.commanded = None,
+        let delta = match source {
+            ActionSource::Absolute(k) if k == COMMAND => false,
+            ActionSource::Delta(k) if k == ACTION => true,
+            _ => {
+                self.episodes.iter_mut().for_each(|e| e.commanded = None);
+                self.keys.action = ActionSource::NextState;
+                return;
             }
-        }
-        self.keys.action = if self.episodes.iter().all(|e| e.commanded.is_some()) && !self.episodes.is_empty() {
-            source.clone()
-        } else {
-            ActionSource::NextState
         };
+        for e in &mut self.episodes {
+            let recorded = if delta { e.action.clone() } else { e.command.clone() };
+            let (steps, commanded) = recorded_targets(recorded, &e.state, delta);
+            e.action = steps;
+            e.commanded = Some(commanded);
+        }
+        self.keys.action = source.clone();
     }
 
     pub fn total_frames(&self) -> usize {
