@@ -1,11 +1,12 @@
 """Screenshot of the web console after some prompts, for the README: drives headless Chromium over
 the DevTools protocol (needs the `websockets` package, e.g. the test venv .deps/openpi-venv).
-Usage: console_screenshot.py URL OUT.png PROMPT [PROMPT ...] against `tacstyle serve --ui`."""
+Usage: console_screenshot.py URL OUT.png PROMPT [PROMPT ...] against `tacstyle serve --ui`
+(window 1280x820; WINDOW=WxH for another)."""
 import json, subprocess, sys, tempfile, time, os, base64
 from websockets.sync.client import connect
 url, out, prompts = sys.argv[1], sys.argv[2], sys.argv[3:]
 prof = tempfile.mkdtemp()
-p = subprocess.Popen(["/usr/bin/chromium","--headless","--no-sandbox","--disable-gpu","--disable-dev-shm-usage","--disable-background-networking","--no-first-run","--window-size=1280,820","--remote-debugging-port=0",f"--user-data-dir={prof}","about:blank"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+p = subprocess.Popen(["/usr/bin/chromium","--headless","--no-sandbox","--disable-gpu","--disable-dev-shm-usage","--disable-background-networking","--no-first-run","--window-size=" + os.environ.get("WINDOW", "1280x820").replace("x", ","),"--remote-debugging-port=0",f"--user-data-dir={prof}","about:blank"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 f = os.path.join(prof, "DevToolsActivePort")
 while not (os.path.exists(f) and len(open(f).read().split()) >= 2): time.sleep(0.1)
 port, path = open(f).read().split()[:2]

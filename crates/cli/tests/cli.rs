@@ -224,6 +224,28 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
         let a = &t["achieved_axes"];
         assert!(a["height"].is_number() && a["speed"].is_number(), "{t}");
     }
+    // `rollout` at the first turn's z and seed reports each axis's z, range and achieved style,
+    // the chat's; a z of one value is refused in words.
+    let z0 = format!("{},{}", first[0], first[1]);
+    let seed = turns[0]["seed"].as_u64().unwrap().to_string();
+    let run = tacstyle()
+        .args(["rollout", "--json", "--seed", &seed, "--z", &z0, "--checkpoint"])
+        .arg(&ckpt)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let axes = r["axes"].as_array().unwrap();
+    assert_eq!(axes.iter().map(|a| a["name"].as_str().unwrap()).collect::<Vec<_>>(), ["height", "speed"]);
+    for a in axes {
+        let name = a["name"].as_str().unwrap();
+        assert_eq!(a["achieved_style"], turns[0]["achieved_axes"][name], "{r}");
+        assert!(a["z_min"].as_f64().unwrap() < a["z_max"].as_f64().unwrap(), "{r}");
+    }
+    let bad = tacstyle().args(["rollout", "--z", "0.1", "--checkpoint"]).arg(&ckpt).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("2 axes (height, speed)") && !err.contains("panicked"), "{err}");
     // The same conversation through `serve` (its reasoner decides per axis, the scene runs here):
     // the same lines.
     let (mut server, url) = serve_checkpoint(&ckpt);

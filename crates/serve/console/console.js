@@ -38,6 +38,35 @@ function extent(values, pad) {
 }
 
 
+// The named axes of a latent over several styles (empty for one style).
+const axes = () => (state.hello && state.hello.axes) || [];
+// A turn's z: a number (one style) or one value per axis.
+const zOf = (d) => {
+  if (!d) return null;
+  if (typeof d.z === "number") return d.z;
+  if (Array.isArray(d.axes)) return d.axes.map((a) => a.z);
+  return null;
+};
+
+// Dots for the turns at canvas positions xs (null: none) on the line at height y; turns that land
+// on the same pixel share one label ("1, 2").
+function drawTurnDots(g, xs, y) {
+  const labels = new Map();
+  xs.forEach((x, i) => {
+    if (x == null) return;
+    g.fillStyle = COLORS[i % COLORS.length];
+    g.beginPath(); g.arc(x, y, 6, 0, 2 * Math.PI); g.fill();
+    const key = Math.round(x / 4);
+    if (!labels.has(key)) labels.set(key, { x, turns: [] });
+    labels.get(key).turns.push(i + 1);
+  });
+  g.fillStyle = "#222";
+  for (const { x, turns } of labels.values()) {
+    const text = turns.join(", ");
+    g.fillText(text, x - g.measureText(text).width / 2, y - 10);
+  }
+}
+
 // The table top at canvas height y, and what lies below it.
 function drawTable(c, g, y) {
   g.fillStyle = "#c9b79c";
@@ -198,6 +227,7 @@ function drawAxis() {
     g.fillText("there is no latent axis for a reasoner to move along.", 20, c.height / 2 + 10);
     return;
   }
+  if (axes().length) { drawAxes(c, g); return; }
   const X = scale(h.z_min, h.z_max, 30, c.width - 30);
   const y = c.height / 2;
   g.strokeStyle = "#444";
@@ -207,18 +237,91 @@ function drawAxis() {
   g.fillText(`z_min ${h.z_min.toFixed(3)}: ${h.label_min}`, 10, y + 40);
   const right = `z_max ${h.z_max.toFixed(3)}: ${h.label_max}`;
   g.fillText(right, c.width - 10 - g.measureText(right).width, y - 30);
-  state.turns.forEach((t, i) => {
-    if (!t.decision || typeof t.decision.z !== "number") return;
-    const x = X(t.decision.z);
-    g.fillStyle = COLORS[i % COLORS.length];
-    g.beginPath(); g.arc(x, y, 6, 0, 2 * Math.PI); g.fill();
-    g.fillText(String(i + 1), x - 3, y - 10);
+  drawTurnDots(g, state.turns.map((t) => (t.decision && typeof t.decision.z === "number" ? X(t.decision.z) : null)), y);
+}
+
+// Several named axes: one line per axis, each with its range, its end labels and every turn's z
+// on it.
+function drawAxes(c, g) {
+  const list = axes();
+  const band = (c.height - 10) / list.length;
+  list.forEach((ax, k) => {
+    const X = scale(ax.z_min, ax.z_max, 30, c.width - 30);
+    const y = 10 + band * k + band / 2;
+    g.strokeStyle = "#444";
+    g.lineWidth = 2;
+    g.beginPath(); g.moveTo(X(ax.z_min), y); g.lineTo(X(ax.z_max), y); g.stroke();
+    g.fillStyle = "#222";
+    g.fillText(`${ax.name}${ax.calibrated ? " (calibrated)" : ""}`, 10, y - band / 2 + 14);
+    g.fillText(`${ax.z_min.toFixed(3)}: ${ax.label_min}`, 10, y + 24);
+    const right = `${ax.z_max.toFixed(3)}: ${ax.label_max}`;
+    g.fillText(right, c.width - 10 - g.measureText(right).width, y + 24);
+    drawTurnDots(g, state.turns.map((t) => {
+      const z = zOf(t.decision);
+      return Array.isArray(z) && typeof z[k] === "number" ? X(z[k]) : null;
+    }), y);
   });
+}
+
+// Two named axes: each turn's achieved styles as a point of the plane (first axis across, second
+// up), the demonstrated ranges dashed; more axes: each axis's achieved style as a fraction of its
+// demonstrated range, one line per axis, in turn order.
+function drawPlane(c, g) {
+  const list = axes();
+  const done = state.turns.map((t, i) => [i, t.done && t.done.achieved_axes]).filter((p) => Array.isArray(p[1]));
+  c.dataset.points = String(done.length);
+  if (!done.length) return;
+  if (list.length === 2) {
+    const value = (k) => done.map((p) => p[1][k]).filter((v) => v != null).concat(list[k].style_range || []);
+    const [x0, x1] = extent(value(0), 0.1), [y0, y1] = extent(value(1), 0.1);
+    const X = scale(x0, x1, 50, c.width - 20), Y = scale(y0, y1, c.height - 35, 15);
+    const r0 = list[0].style_range, r1 = list[1].style_range;
+    if (r0 && r1) {
+      g.strokeStyle = "#bbb";
+      g.setLineDash([4, 4]);
+      g.strokeRect(X(r0[0]), Y(r1[1]), X(r0[1]) - X(r0[0]), Y(r1[0]) - Y(r1[1]));
+      g.setLineDash([]);
+    }
+    const pts = done.filter((p) => p[1][0] != null && p[1][1] != null);
+    g.strokeStyle = "#555";
+    g.beginPath();
+    pts.forEach(([, v], k) => { if (k === 0) g.moveTo(X(v[0]), Y(v[1])); else g.lineTo(X(v[0]), Y(v[1])); });
+    g.stroke();
+    pts.forEach(([i, v]) => {
+      g.fillStyle = COLORS[i % COLORS.length];
+      g.beginPath(); g.arc(X(v[0]), Y(v[1]), 5, 0, 2 * Math.PI); g.fill();
+      g.fillStyle = "#222";
+      g.fillText(String(i + 1), X(v[0]) + 7, Y(v[1]) - 6);
+    });
+    g.fillStyle = "#222";
+    g.fillText(`across: ${list[0].name} (${list[0].unit}), up: ${list[1].name} (${list[1].unit}); dashed: the demonstrated ranges`, 40, c.height - 8);
+    g.save();
+    g.translate(12, c.height / 2);
+    g.rotate(-Math.PI / 2);
+    g.fillText(`${list[1].name} ${y0.toFixed(3)} … ${y1.toFixed(3)}`, -60, 0);
+    g.restore();
+    g.fillText(`${list[0].name} ${x0.toFixed(3)} … ${x1.toFixed(3)}`, 50, c.height - 22);
+    return;
+  }
+  const T = scale(0, Math.max(1, state.turns.length - 1), 40, c.width - 20), V = scale(-0.1, 1.1, c.height - 30, 15);
+  list.forEach((ax, k) => {
+    const r = ax.style_range || [0, 1];
+    const f = (v) => (v - r[0]) / (r[1] - r[0] || 1);
+    g.strokeStyle = COLORS[k % COLORS.length];
+    g.beginPath();
+    done.filter((p) => p[1][k] != null).forEach(([i, v], n) => { if (n === 0) g.moveTo(T(i), V(f(v[k]))); else g.lineTo(T(i), V(f(v[k]))); });
+    g.stroke();
+    g.fillStyle = COLORS[k % COLORS.length];
+    g.fillText(ax.name, 44 + k * 100, 12);
+  });
+  g.fillStyle = "#222";
+  g.fillText("each axis as a fraction of its demonstrated range", 40, c.height - 8);
 }
 
 // The style each turn achieved, in the task's unit, in turn order.
 function drawStyles() {
   const [c, g] = canvas("styles");
+  if (axes().length) { drawPlane(c, g); return; }
   const done = state.turns.map((t, i) => [i, t.done && t.done.achieved_style]).filter((p) => p[1] != null);
   if (!done.length) return;
   // The demonstrated range is always in view, so that small differences look small.
@@ -258,21 +361,25 @@ function renderTurns() {
     p.textContent = `${i + 1}. ${t.prompt}`;
     li.appendChild(p);
     if (t.decision) {
-      const hasZ = typeof t.decision.z === "number";
-      if (hasZ) li.dataset.z = String(t.decision.z);
-      li.dataset.kind = t.decision.kind;
+      const z = zOf(t.decision);
+      const hasZ = z != null;
+      // Several axes: z and each axis's kind, comma-separated in z's order.
+      const kinds = Array.isArray(t.decision.axes) ? t.decision.axes.map((a) => a.kind) : [t.decision.kind];
+      if (hasZ) li.dataset.z = Array.isArray(z) ? z.join(",") : String(z);
+      li.dataset.kind = kinds.join(",");
       const d = document.createElement("div");
       const kind = document.createElement("span");
       kind.className = "kind";
-      kind.textContent = t.decision.kind;
+      kind.textContent = Array.isArray(z) ? axes().map((a, k) => `${a.name}: ${kinds[k]}`).join(", ") : kinds[0];
       d.appendChild(kind);
-      const zText = hasZ ? ` z = ${t.decision.z.toFixed(4)} —` : "";
+      const zText = !hasZ ? "" : Array.isArray(z) ? ` z = (${z.map((v) => v.toFixed(4)).join(", ")}) —` : ` z = ${z.toFixed(4)} —`;
       d.appendChild(document.createTextNode(`${zText} ${t.decision.explanation}`));
       li.appendChild(d);
-      if (t.decision.error) {
+      const err = t.decision.error || (Array.isArray(t.decision.axes) && t.decision.axes.map((a) => a.error).find((e) => e));
+      if (err) {
         const e = document.createElement("div");
         e.className = "err";
-        e.textContent = t.decision.error;
+        e.textContent = err;
         li.appendChild(e);
       }
     }
@@ -281,7 +388,12 @@ function renderTurns() {
       li.dataset.achieved = String(t.done.achieved_style);
       li.dataset.done = "1";
       const v = t.done.achieved_style;
-      a.textContent = `achieved ${v == null ? "no sweep" : v.toFixed(4) + " " + state.hello.style_unit}, touch ${t.done.tactile_summary.toFixed(3)} N, ${t.done.steps} steps`;
+      const per = t.done.achieved_axes;
+      const what = Array.isArray(per)
+        ? axes().map((ax, k) => `${ax.name} ${per[k] == null ? "not measured" : per[k].toFixed(4) + " " + ax.unit}`).join(", ")
+        : v == null ? "no sweep" : v.toFixed(4) + " " + state.hello.style_unit;
+      if (Array.isArray(per)) li.dataset.achievedAxes = per.map((x) => (x == null ? "null" : String(x))).join(",");
+      a.textContent = `achieved ${what}, touch ${t.done.tactile_summary.toFixed(3)} N, ${t.done.steps} steps`;
     } else if (t.error) {
       a.className = "err";
       a.textContent = t.error;
@@ -318,6 +430,7 @@ function sessionLines() {
   return state.turns.filter((t) => t.done).map((t, i) => JSON.stringify({
     turn: i, prompt: t.prompt, z_before: t.z_before, decision: t.decision, seed: t.done.seed,
     achieved_style: t.done.achieved_style, style_unit: state.hello.style_unit,
+    ...(Array.isArray(t.done.achieved_axes) ? { achieved_axes: Object.fromEntries(axes().map((a, k) => [a.name, t.done.achieved_axes[k]])) } : {}),
     mean_tactile_normal: t.done.tactile_summary, reasoner: state.hello.reasoner,
   })).join("\n") + "\n";
 }
@@ -337,7 +450,9 @@ ws.onmessage = (event) => {
       $("task").textContent = `— ${m.task} (${m.checkpoint})`;
       status(m.conditioning === "text"
         ? `ready: text-conditioned baseline, ${m.reasoner}`
-        : `ready: z in [${m.z_min.toFixed(3)}, ${m.z_max.toFixed(3)}], reasoner ${m.reasoner}`);
+        : Array.isArray(m.axes) && m.axes.length
+          ? `ready: ${m.axes.length} style axes (${m.axes.map((a) => a.name).join(", ")}), reasoner ${m.reasoner}`
+          : `ready: z in [${m.z_min.toFixed(3)}, ${m.z_max.toFixed(3)}], reasoner ${m.reasoner}`);
       $("status").dataset.ready = "1";
       $("send").disabled = false;
       $("prompt").disabled = false;

@@ -55,37 +55,50 @@ pub fn run<S: Read + Write>(
         }
     };
     let task = env.task();
-    let ctx = match &shared.style {
-        crate::Style::One(ctx) => ctx,
+    // One style: its range and end labels as numbers and words; several named styles: the same
+    // per axis, in z's order, with each axis's demonstrated range.
+    let range = |values: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        (lo.is_finite() && hi.is_finite()).then_some([lo, hi])
+    };
+    let (one, axes) = match &shared.style {
+        crate::Style::One(ctx) => (Some(ctx), serde_json::Value::Null),
         crate::Style::Space(space) => {
-            let names: Vec<&str> = space.axes.iter().map(|a| a.name.as_str()).collect();
-            let _ = error(
-                ws,
-                &format!(
-                    "the console draws one style axis; this checkpoint's latent has {} ({}): talk to it with \
-                     `tacstyle chat`, or drive a robot through this server's websocket or POST /style",
-                    names.len(),
-                    names.join(", ")
-                ),
-            );
-            return (0, 1, "a latent over several named styles".into());
+            let axes: Vec<serde_json::Value> = space
+                .axes
+                .iter()
+                .map(|a| {
+                    let demonstrated = meta.latents.axes.iter().find(|l| l.name == a.name);
+                    serde_json::json!({
+                        "name": a.name,
+                        "unit": a.unit,
+                        "z_min": a.context.z_min,
+                        "z_max": a.context.z_max,
+                        "label_min": a.context.label_min,
+                        "label_max": a.context.label_max,
+                        "calibrated": a.context.calibration.is_some(),
+                        "style_range": demonstrated.and_then(|l| range(&mut l.styles.iter().map(|s| s.style_value))),
+                    })
+                })
+                .collect();
+            (None, axes.into())
         }
     };
-    let styles: Vec<f64> = meta.latents.styles.iter().map(|s| s.style_value).collect();
-    let style_range = [
-        styles.iter().copied().fold(f64::INFINITY, f64::min),
-        styles.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    ];
+    let axis_names: Vec<String> = match &shared.style {
+        crate::Style::One(_) => Vec::new(),
+        crate::Style::Space(space) => space.axes.iter().map(|a| a.name.clone()).collect(),
+    };
     let hello = serde_json::json!({
         "type": "hello",
         "task": base::task_name(c.task),
         "checkpoint": meta.dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
         "style_unit": c.style_unit,
-        "style_range": style_range.iter().all(|v| v.is_finite()).then_some(style_range),
-        "z_min": ctx.z_min,
-        "z_max": ctx.z_max,
-        "label_min": ctx.label_min,
-        "label_max": ctx.label_max,
+        "style_range": range(&mut meta.latents.styles.iter().map(|s| s.style_value)),
+        "z_min": one.map(|x| x.z_min),
+        "z_max": one.map(|x| x.z_max),
+        "label_min": one.map(|x| x.label_min.clone()),
+        "label_max": one.map(|x| x.label_max.clone()),
+        "axes": axes,
         "tactile_names": env.tactile_names(),
         "fps": c.fps,
         "rollout_steps": c.rollout_steps,
@@ -102,7 +115,7 @@ pub fn run<S: Read + Write>(
     if let Err(e) = send(ws, &hello) {
         return (0, 1, e);
     }
-    let mut conversation = crate::StyleTalk::One(reason::Conversation::new(ctx.clone()));
+    let mut conversation = crate::StyleTalk::new(&shared.style);
     let mut controller = Local(model::PolicySession::new(shared.policy.clone()));
     let mut turn = 0u64;
     loop {
@@ -131,7 +144,7 @@ pub fn run<S: Read + Write>(
             }
         };
         if request.get("reset").and_then(|r| r.as_bool()) == Some(true) {
-            conversation = crate::StyleTalk::One(reason::Conversation::new(ctx.clone()));
+            conversation = crate::StyleTalk::new(&shared.style);
             turn = 0;
             if send(ws, &serde_json::json!({"type": "reset"})).is_err() {
                 return (prompts, errors, "page gone".into());
@@ -150,7 +163,12 @@ pub fn run<S: Read + Write>(
             continue;
         }
         prompts += 1;
-        let z_before = shared.text.is_none().then(|| conversation.current_z()).and_then(|z| z.first().copied());
+        // The z before this prompt: a number for one style, one per axis for several.
+        let z_before = match (&shared.text, &conversation) {
+            (Some(_), _) => serde_json::Value::Null,
+            (None, crate::StyleTalk::One(c)) => c.current_z().into(),
+            (None, crate::StyleTalk::Space(s)) => s.current_z().into(),
+        };
         let (style_input, d) = match crate::session::decide(shared, &mut conversation, prompt) {
             Ok(x) => x,
             Err(e) => {
@@ -186,6 +204,8 @@ pub fn run<S: Read + Write>(
                     "turn": turn,
                     "seed": seed,
                     "achieved_style": r.achieved_style,
+                    "achieved_axes": (!axis_names.is_empty())
+                        .then(|| axis_names.iter().map(|n| env.episode_axis_style(n)).collect::<Vec<_>>()),
                     "tactile_summary": r.tactile_summary,
                     "steps": r.steps,
                 }),

@@ -385,3 +385,66 @@ fn the_console_answers_malformed_messages_with_errors_and_goes_on() {
     }
     assert!(frames > 10);
 }
+
+#[test]
+fn the_console_draws_both_axes_of_a_two_style_checkpoint() {
+    // A height × speed dataset (the corners of the grid, one demonstration each) and a 2-D
+    // checkpoint trained on it.
+    let cfg =
+        sim::WipeDemoConfig { heights: vec![0.05, 0.15], speeds: vec![0.05, 0.15], per_style: 1, ..Default::default() };
+    let (ck, _) = common::train_small("console-2d", &common::wipe_demos(cfg));
+    let (url, _server) = serve(Arc::new(common::shared_for(&ck, None).unwrap()));
+    let mut b = Browser::launch();
+    b.call("Page.navigate", json!({"url": url}), true);
+    b.wait_for("document.getElementById('status')?.dataset.ready === '1'", 30);
+    let status = b.eval("document.getElementById('status').textContent");
+    assert!(status.as_str().unwrap().contains("2 style axes (height, speed)"), "{status}");
+    let prompts = ["wipe firmly but slowly", "a bit faster, same pressure"];
+    for (i, p) in prompts.iter().enumerate() {
+        b.eval(&format!(
+            "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
+            json!(p)
+        ));
+        b.wait_for(&format!("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === {}", i + 1), 120);
+    }
+    std::thread::sleep(Duration::from_millis(600));
+    let shown = b.eval(
+        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achievedAxes, text: li.textContent})), plane: +document.getElementById('styles').dataset.points, points: +document.getElementById('tactile').dataset.points})",
+    );
+    let shown: Value = serde_json::from_str(shown.as_str().unwrap()).unwrap();
+    b.screenshot(&PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("console-wipe2d.png"));
+    let errors = b.errors();
+    assert!(errors.is_empty(), "JavaScript errors: {errors:?}");
+    let turns = shown["turns"].as_array().unwrap();
+    assert_eq!(turns.len(), 2, "{shown}");
+    assert_eq!(shown["plane"], 2, "both turns drawn in the (height, speed) plane: {shown}");
+    assert!(shown["points"].as_u64().unwrap() > 0, "{shown}");
+    // Each turn shows the decisions the reasoner makes locally, one per axis, and each axis's
+    // style as a local rollout with that z and seed (the turn's index) achieves it.
+    let meta = model::CheckpointMeta::load(&ck).unwrap();
+    let mut local = reason::SpaceConversation::new(
+        eval::space::style_space(&meta, eval::experiment::CalibrationChoice::Auto).unwrap(),
+    );
+    let builtin = reason::BuiltinReasoner::default();
+    let mut runner = model::PolicyRunner::load(&ck).unwrap();
+    let mut env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
+    for (i, (t, p)) in turns.iter().zip(prompts).enumerate() {
+        let d = local.ask(&builtin, p);
+        let z = d.z();
+        // The page writes numbers as JavaScript does; each parses back to the same f64.
+        let numbers =
+            |v: &Value| -> Vec<Option<f64>> { v.as_str().unwrap().split(',').map(|x| x.parse::<f64>().ok()).collect() };
+        assert_eq!(numbers(&t["z"]), z.iter().map(|&v| Some(v)).collect::<Vec<_>>(), "turn {}: {shown}", i + 1);
+        let kinds: Vec<String> =
+            d.axes.iter().map(|a| serde_json::to_value(a.kind).unwrap().as_str().unwrap().to_string()).collect();
+        assert_eq!(t["kind"].as_str().unwrap(), kinds.join(","), "turn {}", i + 1);
+        eval::rollout(&mut runner, env.as_mut(), &z, i as u64, false).unwrap();
+        let achieved: Vec<Option<f64>> = ["height", "speed"].iter().map(|n| env.episode_axis_style(n)).collect();
+        assert_eq!(numbers(&t["achieved"]), achieved, "turn {}", i + 1);
+        assert!(t["text"].as_str().unwrap().contains("height") && t["text"].as_str().unwrap().contains("speed"));
+    }
+    // "same pressure" kept the height's z; the speed moved.
+    let z = |i: usize| -> Vec<String> { turns[i]["z"].as_str().unwrap().split(',').map(str::to_string).collect() };
+    assert_eq!(z(1)[0], z(0)[0], "{shown}");
+    assert_ne!(z(1)[1], z(0)[1], "{shown}");
+}

@@ -1,7 +1,7 @@
 //! A server of a latent over two named styles (wipe height × sweep speed): its metadata names
 //! both axes, a prompt over the socket or POST /style moves only the axes it names, exactly as
-//! the reasoner does locally, the actions are the local policy's, and the console page is told
-//! in words that it draws one axis.
+//! the reasoner does locally, the actions are the local policy's, and the console's websocket
+//! decides and reports per axis.
 
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
@@ -119,17 +119,49 @@ fn a_two_style_server_names_its_axes_and_moves_only_those_a_prompt_names() {
     assert_eq!(z, local.ask(&builtin, "much faster").z());
     assert_eq!(z[0], 0.01);
 
-    // The console page is told in words that it draws one style axis.
+    // The console's websocket: a hello naming both axes, each prompt decided per axis as the
+    // reasoner does locally, its rollout streamed, and each axis's achieved style at the end,
+    // equal to a local rollout's with the same z and seed.
     let (mut ws, _) = tungstenite::connect(format!("{}/console", server.url)).unwrap();
-    let first = loop {
-        match ws.read().unwrap() {
-            Message::Text(t) => break t.to_string(),
-            Message::Close(_) => panic!("closed without a word"),
-            _ => {}
+    fn next<S: std::io::Read + std::io::Write>(ws: &mut tungstenite::WebSocket<S>) -> serde_json::Value {
+        loop {
+            match ws.read().unwrap() {
+                Message::Text(t) => return serde_json::from_str(&t).unwrap(),
+                Message::Close(_) => panic!("closed without a word"),
+                _ => {}
+            }
         }
-    };
-    let v: serde_json::Value = serde_json::from_str(&first).unwrap();
-    assert_eq!(v["type"], "error");
-    let text = v["message"].as_str().unwrap();
-    assert!(text.contains("one style axis") && text.contains("height, speed"), "{text}");
+    }
+    let hello = next(&mut ws);
+    assert_eq!(hello["type"], "hello", "{hello}");
+    let axes = hello["axes"].as_array().unwrap();
+    assert_eq!(axes.iter().map(|a| a["name"].as_str().unwrap()).collect::<Vec<_>>(), ["height", "speed"]);
+    assert_eq!(axes[0]["style_range"], serde_json::json!([0.05, 0.15]), "{hello}");
+    assert!(hello["z_min"].is_null(), "one-style fields stay empty: {hello}");
+    let mut page = space();
+    let mut runner = model::PolicyRunner::load(&checkpoint().0).unwrap();
+    let mut env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
+    for (turn, prompt) in ["wipe gently and slowly", "a bit faster, same pressure"].into_iter().enumerate() {
+        let before = page.current_z();
+        let here = page.ask(&builtin, prompt);
+        ws.send(Message::text(serde_json::json!({ "prompt": prompt }).to_string())).unwrap();
+        let decision = next(&mut ws);
+        assert_eq!(decision["type"], "decision", "{decision}");
+        assert_eq!(decision["z_before"], serde_json::json!(before), "{prompt}");
+        let z: Vec<f64> =
+            decision["decision"]["axes"].as_array().unwrap().iter().map(|a| a["z"].as_f64().unwrap()).collect();
+        assert_eq!(z, here.z(), "{prompt}");
+        let done = loop {
+            let m = next(&mut ws);
+            match m["type"].as_str() {
+                Some("frame") => {}
+                Some("done") => break m,
+                other => panic!("{other:?}: {m}"),
+            }
+        };
+        let local = eval::rollout(&mut runner, env.as_mut(), &z, turn as u64, false).unwrap();
+        let achieved: Vec<Option<f64>> = ["height", "speed"].iter().map(|n| env.episode_axis_style(n)).collect();
+        assert_eq!(done["achieved_axes"], serde_json::json!(achieved), "{prompt}");
+        assert_eq!(done["achieved_style"], serde_json::json!(local.achieved_style), "{prompt}");
+    }
 }

@@ -35,6 +35,14 @@ pub(crate) struct RolloutArgs {
     pub kernel_weights: model::WeightPrecision,
 }
 
+/// One named axis of the latent, as the checkpoint or the server's metadata gives it.
+struct Axis {
+    name: String,
+    unit: String,
+    z_min: f64,
+    z_max: f64,
+}
+
 pub(crate) fn parse_z(text: &str) -> Result<Vec<f64>> {
     let z: Vec<f64> = text
         .split(',')
@@ -54,20 +62,50 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
     let z = parse_z(&args.z)?;
     // The policy: a local checkpoint, or a server's (the scene runs here either way).
     let (mut local, mut remote) = (None, args.remote.connect()?);
-    let (task, lo, hi) = match &remote {
+    let (task, lo, hi, axes) = match &remote {
         Some(r) => {
             let m = &r.metadata;
             let task: Option<sim::Task> = m["task"].as_str().and_then(|t| t.parse().ok());
-            (task, m["z_min"].as_f64().unwrap_or(f64::NAN), m["z_max"].as_f64().unwrap_or(f64::NAN))
+            let axes = m["style_axes"]
+                .as_array()
+                .map(|a| {
+                    a.iter()
+                        .map(|a| Axis {
+                            name: a["name"].as_str().unwrap_or_default().to_string(),
+                            unit: a["unit"].as_str().unwrap_or_default().to_string(),
+                            z_min: a["z_min"].as_f64().unwrap_or(f64::NAN),
+                            z_max: a["z_max"].as_f64().unwrap_or(f64::NAN),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            (task, m["z_min"].as_f64().unwrap_or(f64::NAN), m["z_max"].as_f64().unwrap_or(f64::NAN), axes)
         }
         None => {
             let Some(ck) = &args.checkpoint else { bail!("--checkpoint or --remote is needed") };
             let runner = model::PolicyRunner::load_with(ck, args.kernel_weights)?;
-            let l = (runner.meta.config.task, runner.meta.latents.z_min, runner.meta.latents.z_max);
+            let l = &runner.meta.latents;
+            let axes = l
+                .axes
+                .iter()
+                .map(|a| Axis { name: a.name.clone(), unit: a.unit.clone(), z_min: a.z_min, z_max: a.z_max })
+                .collect();
+            let l = (runner.meta.config.task, l.z_min, l.z_max, axes);
             local = Some(runner);
             l
         }
     };
+    // A latent over several named styles: one value per axis, each axis's range and style.
+    let axes: Vec<Axis> = axes;
+    if !axes.is_empty() && z.len() != axes.len() {
+        let names: Vec<&str> = axes.iter().map(|a| a.name.as_str()).collect();
+        bail!(
+            "--z has {} value(s); this checkpoint's latent has {} axes ({}): give one value per axis, comma-separated",
+            z.len(),
+            axes.len(),
+            names.join(", ")
+        );
+    }
     let controller: &mut dyn eval::Controller = match (&mut local, &mut remote) {
         (Some(r), _) => r,
         (None, Some(r)) => r,
@@ -79,7 +117,22 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         let text = serde_json::to_string_pretty(&result)?;
         base::write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
     }
-    let in_range = z[0] >= lo && z[0] <= hi;
+    let in_range = if axes.is_empty() {
+        z[0] >= lo && z[0] <= hi
+    } else {
+        axes.iter().zip(&z).all(|(a, &v)| v >= a.z_min && v <= a.z_max)
+    };
+    let achieved_axes: Vec<serde_json::Value> = axes
+        .iter()
+        .zip(&z)
+        .map(|(a, &v)| {
+            serde_json::json!({
+                "name": a.name, "unit": a.unit, "z": v, "z_min": a.z_min, "z_max": a.z_max,
+                "z_in_range": v >= a.z_min && v <= a.z_max,
+                "achieved_style": env.episode_axis_style(&a.name),
+            })
+        })
+        .collect();
     if args.json {
         let mut v = serde_json::to_value(&result)?;
         if let Some(o) = v.as_object_mut() {
@@ -88,6 +141,9 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
             o.insert("z_max".into(), hi.into());
             o.insert("z_in_range".into(), in_range.into());
             o.insert("kernel_weights".into(), args.kernel_weights.to_string().into());
+            if !achieved_axes.is_empty() {
+                o.insert("axes".into(), achieved_axes.into());
+            }
             if let Some(url) = &args.remote.remote {
                 o.insert("remote".into(), url.clone().into());
             }
@@ -96,7 +152,23 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         return Ok(());
     }
     if !in_range {
-        eprintln!("warning: z = {} is outside the trained range [{lo:.4}, {hi:.4}]", z[0]);
+        if axes.is_empty() {
+            eprintln!("warning: z = {} is outside the trained range [{lo:.4}, {hi:.4}]", z[0]);
+        }
+        for (a, &v) in axes.iter().zip(&z) {
+            if v < a.z_min || v > a.z_max {
+                eprintln!(
+                    "warning: z = {v} on the {} axis is outside its trained range [{:.4}, {:.4}]",
+                    a.name, a.z_min, a.z_max
+                );
+            }
+        }
+    }
+    for (a, &v) in axes.iter().zip(&z) {
+        match env.episode_axis_style(&a.name) {
+            Some(s) => outln!("{}: {s:.4} {} with z = {v}", a.name, a.unit),
+            None => outln!("{}: not measured in this rollout (z = {v})", a.name),
+        }
     }
     match result.achieved_style {
         Some(s) => outln!("achieved style {s:.4} {} with z = {:?} ({} steps)", result.style_unit, z, result.steps),
