@@ -2,8 +2,10 @@
 //! bit faster, same pressure"). Each axis is read with its own words (`Lexicon::for_axis`). A
 //! prompt is cut into clauses at punctuation and joining words; a clause goes to the axes whose
 //! own words it uses (one naming several is cut around their words); a clause that names
-//! no axis ("again", "a bit more") goes with the clause beside it, else to the axes the last turn
-//! changed, else to the first axis. An axis no clause names keeps its value, so a prompt changes
+//! no axis goes to every axis if it says so ("medium on both"), else with the clause beside it
+//! ("faster, and a bit more"), unless that clause only holds its axes ("a bit more, same speed":
+//! then to the axes no clause names); a prompt that names no axis at all ("again") goes to the
+//! axes the last turn changed, else to the first axis. An axis no clause names keeps its value, so a prompt changes
 //! only what it asks for. (A space of one axis never comes here: `SpaceConversation` asks the
 //! one-style reasoner.)
 
@@ -12,6 +14,9 @@ use crate::{Decision, DecisionKind, Ownership, Reasoner, SpaceDecision, StyleSpa
 
 /// Words that join two clauses of one prompt, each of which may name its own style.
 const JOINERS: &[&str] = &["but", "and", "while", "yet", "though", "although", "whereas", "plus", "however", "then"];
+
+/// Words by which a clause that names no axis speaks of every axis ("medium on both").
+const ALL_AXES: &[&str] = &["both", "everything"];
 
 /// A prompt's clauses, as lists of tokens.
 fn clauses(prompt: &str) -> Vec<Vec<String>> {
@@ -37,21 +42,26 @@ impl BuiltinReasoner {
             }
         }
         let k = readers.len();
-        let mut parts: Vec<Vec<String>> = vec![Vec::new(); k];
-        let mut unnamed: Vec<String> = Vec::new();
-        let mut last_owners: Option<Vec<usize>> = None;
-        for clause in clauses(prompt) {
+        // Each clause's text per axis it names (None: a clause that names no axis).
+        let clauses = clauses(prompt);
+        let mut named: Vec<Option<Vec<(usize, String)>>> = Vec::with_capacity(clauses.len());
+        let mut modifiers: Vec<Vec<String>> = vec![Vec::new(); clauses.len()];
+        let mut bare = vec![false; clauses.len()];
+        for clause in &clauses {
             let own: Vec<Vec<Ownership>> =
                 readers.iter().map(|r| clause.iter().map(|w| r.lexicon.ownership(w)).collect()).collect();
             let with = |level: Ownership| -> Vec<usize> { (0..k).filter(|&a| own[a].contains(&level)).collect() };
             let strong = with(Ownership::Strong);
             let cut = strong.len() > 1;
-            let owners = if strong.is_empty() { with(Ownership::Weak) } else { strong };
+            let every = clause.iter().any(|w| ALL_AXES.contains(&w.as_str()));
+            let owners = match (strong.is_empty(), every) {
+                (false, _) => strong,
+                // "both a bit lower": a weak word ("lower") with a word for every axis.
+                (true, true) => Vec::new(),
+                (true, false) => with(Ownership::Weak),
+            };
             if owners.is_empty() {
-                match &last_owners {
-                    Some(o) => o.iter().for_each(|&a| parts[a].push(clause.join(" "))),
-                    None => unnamed.push(clause.join(" ")),
-                }
+                named.push(None);
                 continue;
             }
             // A clause naming several axes ("wipe at medium speed with firm pressure") is cut
@@ -68,20 +78,89 @@ impl BuiltinReasoner {
                 }
             }
             let last = (0..clause.len()).rev().find_map(owner_of);
-            for &a in &owners {
-                let words: Vec<&str> = clause
-                    .iter()
-                    .zip(&word_axis)
-                    .filter(|(_, w)| !cut || w.or(last) == Some(a))
-                    .map(|(t, _)| t.as_str())
-                    .collect();
-                parts[a].extend(unnamed.iter().cloned());
-                parts[a].push(words.join(" "));
-            }
-            unnamed.clear();
-            last_owners = Some(owners);
+            let pieces = owners
+                .iter()
+                .map(|&a| {
+                    let words: Vec<&str> = clause
+                        .iter()
+                        .zip(&word_axis)
+                        .filter(|(_, w)| !cut || w.or(last) == Some(a))
+                        .map(|(t, _)| t.as_str())
+                        .collect();
+                    (a, words.join(" "))
+                })
+                .collect();
+            named.push(Some(pieces));
+            // Words that are neither a named axis's noun nor filler ("medium" in "medium
+            // pressure"), and whether the clause is nothing but its axes' nouns ("speed").
+            let noun = |w: &str| owners.iter().any(|&a| readers[a].lexicon.noun(w).is_some());
+            let filler = |w: &str| readers[owners[0]].lexicon.is_stopword(w);
+            modifiers[named.len() - 1] = clause.iter().filter(|w| !noun(w) && !filler(w)).cloned().collect();
+            bare[named.len() - 1] = !cut && clause.iter().all(|w| noun(w) || filler(w));
         }
-        if !unnamed.is_empty() {
+        // "medium pressure and speed": a clause that is only an axis's noun shares the modifiers
+        // of the clause before it.
+        for c in 1..named.len() {
+            if !bare[c] || modifiers[c - 1].is_empty() || named[c - 1].is_none() {
+                continue;
+            }
+            let before = modifiers[c - 1].join(" ");
+            if let Some(pieces) = named[c].as_mut() {
+                for (_, text) in pieces.iter_mut() {
+                    *text = format!("{before} {text}");
+                }
+            }
+        }
+        // A named clause that only holds its axes ("same speed", "keep the pace").
+        let holds = |pieces: &[(usize, String)]| {
+            pieces.iter().all(|(a, text)| {
+                let d = readers[*a].decide(&space.axes[*a].context, text);
+                d.kind == DecisionKind::Unchanged && d.rule.as_deref() == Some("keep")
+            })
+        };
+        let holding: Vec<bool> = named.iter().map(|n| n.as_deref().is_some_and(holds)).collect();
+        let unnamed_axes: Vec<usize> =
+            (0..k).filter(|&a| !named.iter().flatten().flatten().any(|(b, _)| *b == a)).collect();
+        let owners_of = |c: usize| -> Vec<usize> { named[c].iter().flatten().map(|(a, _)| *a).collect() };
+        // Per axis, its clauses' texts with their place in the prompt.
+        let mut parts: Vec<Vec<(usize, String)>> = vec![Vec::new(); k];
+        let mut orphans: Vec<(usize, String)> = Vec::new();
+        for (c, clause) in clauses.iter().enumerate() {
+            if let Some(pieces) = &named[c] {
+                for (a, text) in pieces {
+                    parts[*a].push((c, text.clone()));
+                }
+                continue;
+            }
+            let text = clause.join(" ");
+            // "medium on both", "everything a bit faster": every axis.
+            let targets = if clause.iter().any(|w| ALL_AXES.contains(&w.as_str())) && !clause.is_empty() {
+                (0..k).collect()
+            } else {
+                // A clause that names no axis ("a bit more") goes with the clause beside it (the
+                // next, else the previous) unless that one only holds its axes ("a bit more, same
+                // speed"): then to the axes no clause names.
+                let next = (c + 1..clauses.len()).find(|&d| named[d].is_some());
+                let prev = (0..c).rev().find(|&d| named[d].is_some());
+                match (next.filter(|&d| !holding[d]), prev.filter(|&d| !holding[d])) {
+                    (Some(d), _) | (None, Some(d)) => owners_of(d),
+                    (None, None) if !unnamed_axes.is_empty() && (next.is_some() || prev.is_some()) => {
+                        unnamed_axes.clone()
+                    }
+                    (None, None) => match next.or(prev) {
+                        Some(d) => owners_of(d),
+                        None => {
+                            orphans.push((c, text));
+                            continue;
+                        }
+                    },
+                }
+            };
+            for a in targets {
+                parts[a].push((c, text.clone()));
+            }
+        }
+        if !orphans.is_empty() {
             // No clause names an axis ("again", "a bit more"): the axes the last turn changed.
             let changed: Vec<usize> = (0..k)
                 .filter(|&a| {
@@ -94,9 +173,16 @@ impl BuiltinReasoner {
                 .collect();
             let targets = if changed.is_empty() { vec![0] } else { changed };
             for a in targets {
-                parts[a] = unnamed.clone();
+                parts[a].extend(orphans.iter().cloned());
             }
         }
+        let parts: Vec<Vec<String>> = parts
+            .into_iter()
+            .map(|mut p| {
+                p.sort_by_key(|(c, _)| *c);
+                p.into_iter().map(|(_, t)| t).collect()
+            })
+            .collect();
         let axes: Vec<Decision> = (0..k)
             .map(|a| {
                 if parts[a].is_empty() {

@@ -131,6 +131,56 @@ fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
     }
 }
 
+/// Clauses that name no axis go where a person means them: not to an axis the prompt asks to hold
+/// ("a bit more, same speed" is about the pressure), to every axis where the prompt says so
+/// ("medium on both"), and a clause that is only an axis's name shares the words of the clause
+/// before it ("medium pressure and speed").
+#[test]
+fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
+    let r = BuiltinReasoner::default();
+    // Relative, from a start: +1 up, -1 down, 0 kept exactly (height down = more pressure).
+    let steps: &[(&str, i32, i32)] = &[
+        ("a bit more, same speed", -1, 0),
+        ("same speed but a little more", -1, 0),
+        ("keep the pace, a bit less", 1, 0),
+        ("ease off a little but keep the pace", 1, 0),
+        ("faster, and a bit more", 0, 1),
+        ("both a bit lower", -1, -1),
+        ("a bit more pressure and speed", -1, 1),
+    ];
+    // Absolute: where each axis lands between its lowest (0) and highest (1) value.
+    let places: &[(&str, f64, f64)] = &[
+        ("medium on both", 0.5, 0.5),
+        ("medium pressure and speed", 0.5, 0.5),
+        ("high pressure and speed", 0.15, 0.85),
+        ("everything at maximum", 0.0, 1.0),
+    ];
+    for (space, [h, s]) in spaces() {
+        for &(prompt, dh, ds) in steps {
+            let mut conv = SpaceConversation::new(space.clone());
+            let start = vec![0.1, 0.4];
+            conv.set_z(&start);
+            let d = conv.ask(&r, prompt);
+            for (k, want, low_at_min) in [(0, dh, h), (1, ds, s)] {
+                let moved = value(&space, k, d.axes[k].z, low_at_min) - value(&space, k, start[k], low_at_min);
+                let what = format!("{prompt:?} {} ({low_at_min}): moved {moved:.3}; {d:?}", space.axes[k].name);
+                match want {
+                    0 => assert_eq!(d.axes[k].z, start[k], "{what}"),
+                    1 => assert!(moved > 0.05, "{what}"),
+                    _ => assert!(moved < -0.05, "{what}"),
+                }
+            }
+        }
+        for &(prompt, vh, vs) in places {
+            let d = SpaceConversation::new(space.clone()).ask(&r, prompt);
+            for (k, want, low_at_min) in [(0, vh, h), (1, vs, s)] {
+                let v = value(&space, k, d.axes[k].z, low_at_min);
+                assert!((v - want).abs() < 0.16, "{prompt:?} {} ({low_at_min}): {v:.2}; {d:?}", space.axes[k].name);
+            }
+        }
+    }
+}
+
 #[test]
 fn again_repeats_the_axes_the_last_prompt_changed() {
     let r = BuiltinReasoner::default();
