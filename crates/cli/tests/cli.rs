@@ -254,8 +254,14 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
         &tmp.path().join("chat2d-remote.jsonl"),
         "wipe firmly but slowly\nmuch faster, same pressure\n",
     );
+    // `rollout --remote` reads the axes from the server's metadata: the same report as locally.
+    let served =
+        tacstyle().args(["rollout", "--json", "--seed", &seed, "--z", &z0, "--remote", &url]).output().unwrap();
     let _ = server.kill();
     let _ = server.wait();
+    assert!(served.status.success(), "{}", String::from_utf8_lossy(&served.stderr));
+    let served: serde_json::Value = serde_json::from_slice(&served.stdout).unwrap();
+    assert_eq!(served["axes"], r["axes"], "{served}");
     assert!(remote.status.success(), "{}", String::from_utf8_lossy(&remote.stderr));
     assert_eq!(String::from_utf8_lossy(&remote.stdout), text, "a served conversation over two axes is the local one");
     let bad = tacstyle()
