@@ -148,6 +148,57 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
     out
 }
 
+/// A share written as a word, in percent: "half", "a third", "two thirds", "a quarter",
+/// "three quarters" (`prev` is the word before).
+fn fraction_word(prev: Option<&str>, w: &str) -> Option<f64> {
+    let one = matches!(prev, Some("a" | "one"));
+    match w {
+        "half" => Some(50.0),
+        "third" if one => Some(100.0 / 3.0),
+        "thirds" if prev == Some("two") => Some(200.0 / 3.0),
+        "quarter" if one => Some(25.0),
+        "quarters" if prev == Some("three") => Some(75.0),
+        _ => None,
+    }
+}
+
+/// Words with which a person takes back what came before them ("firmer, no wait, a bit
+/// lighter"): only what follows the last of them is the request.
+const CORRECTIONS: &[&[&str]] = &[
+    &["no", "wait"],
+    &["wait", "no"],
+    &["scratch", "that"],
+    &["on", "second", "thought"],
+    &["on", "second", "thoughts"],
+    &["or", "rather"],
+    &["i", "mean"],
+    &["make", "that"],
+    &["actually"],
+];
+
+/// The part of a prompt after its last correction, and the correction's words; `None` when the
+/// prompt takes nothing back (or nothing follows the correction).
+pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    // Clause marks between a correction's words ("no, wait") do not separate them.
+    let words: Vec<(usize, &str)> =
+        toks.iter().enumerate().filter(|(_, t)| t.as_str() != CLAUSE).map(|(i, t)| (i, t.as_str())).collect();
+    let mut cut = None;
+    for start in 0..words.len() {
+        for marker in CORRECTIONS {
+            let end = start + marker.len();
+            // Something must come before a correction for it to take anything back.
+            if start > 0 && end <= words.len() && words[start..end].iter().map(|(_, w)| *w).eq(marker.iter().copied()) {
+                cut = Some((words[end - 1].0 + 1, marker.join(" ")));
+            }
+        }
+    }
+    let (from, marker) = cut?;
+    let rest: Vec<&str> = toks[from..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+    let rest = rest.join(" ").trim_start_matches([' ', ',']).to_string();
+    (!rest.trim().is_empty()).then_some((rest, marker))
+}
+
 fn q_of(direction: f64, strength: f64) -> f64 {
     (0.5 + 0.5 * direction * strength.clamp(0.0, 1.0)).clamp(0.0, 1.0)
 }
@@ -240,6 +291,38 @@ impl BuiltinReasoner {
 
     /// A pole word, from the lexicon or else a WordNet adjective related to one, with the rule
     /// that found it; an axis noun ("tightness") is not read as its adjective's stem.
+    /// After a share at `i` ("30%", "a quarter"): the end it is a share of — "of the way to
+    /// gentle" (−1), "of full pressure" (+1), "of the way from gentle to firm" (+1) — and the
+    /// words that said so. A pole word after "from" is where the way starts.
+    fn fraction_toward(&self, toks: &[String], i: usize) -> Option<(f64, Vec<usize>)> {
+        let mut from: Option<(f64, usize)> = None;
+        let mut after_from = false;
+        for (j, w) in toks.iter().enumerate().take(i + 8).skip(i + 1) {
+            let w = w.as_str();
+            if w == CLAUSE {
+                break;
+            }
+            let polarity = match self.pole_word(w) {
+                Some((pole, ..)) => Some(pole.polarity),
+                None if self.lexicon.is_extreme(w) => self.lexicon.magnitude(w),
+                None => None,
+            };
+            match (polarity, w) {
+                (Some(p), _) if after_from && from.is_none() => {
+                    from = Some((p, j));
+                    after_from = false;
+                }
+                (Some(p), _) => return Some((p, from.iter().map(|f| f.1).chain([j]).collect())),
+                (None, "from") => after_from = true,
+                (None, "of" | "the" | "way" | "to" | "toward" | "towards" | "up" | "a" | "an" | "and") => {}
+                (None, _) if self.lexicon.noun(w).is_some() => {}
+                _ => break,
+            }
+        }
+        // "a quarter of the way from gentle": away from that end.
+        from.map(|(p, j)| (-p, vec![j]))
+    }
+
     fn pole_word(&self, w: &str) -> Option<(crate::lexicon::Pole, Form, String)> {
         if !(self.lexicon.is_exact_pole(w) || self.lexicon.noun(w).is_none()) {
             return None;
@@ -473,14 +556,35 @@ impl BuiltinReasoner {
                 });
                 continue;
             }
-            // Percentages of intensity: "70% pressure", "at 30 percent".
+            // Percentages of intensity: "70% pressure", "at 30 percent", "a quarter of the way
+            // to firm", "two thirds of full pressure".
             let percent = w
                 .strip_suffix('%')
                 .and_then(|n| n.parse::<f64>().ok())
-                .or_else(|| (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten());
+                .or_else(|| (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten())
+                .or_else(|| fraction_word(prev, w));
             if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
-                let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
-                let q = if noun > 0.0 { p / 100.0 } else { 1.0 - p / 100.0 };
+                let q = match self.fraction_toward(&toks, i) {
+                    // "30% of the way to gentle": from the other end toward that one.
+                    Some((polarity, words)) => {
+                        for j in words {
+                            consumed[j] = true;
+                        }
+                        if polarity > 0.0 {
+                            p / 100.0
+                        } else {
+                            1.0 - p / 100.0
+                        }
+                    }
+                    None => {
+                        let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
+                        if noun > 0.0 {
+                            p / 100.0
+                        } else {
+                            1.0 - p / 100.0
+                        }
+                    }
+                };
                 r.signals.push(Signal {
                     q,
                     direction: 0.0,
@@ -767,6 +871,11 @@ impl Reasoner for BuiltinReasoner {
     }
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        if let Some((rest, marker)) = corrected(prompt) {
+            let mut d = self.decide(ctx, &rest);
+            d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
+            return d;
+        }
         let oriented = self.orientation(ctx);
         let high_at_max = oriented.unwrap_or(true);
         let to_z = |q: f64| {

@@ -34,6 +34,12 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
 
 impl BuiltinReasoner {
     pub(crate) fn decide_composite(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
+        // "firmer, no wait, faster": only what follows the correction is the request.
+        if let Some((rest, marker)) = crate::builtin::corrected(prompt) {
+            let mut d = self.decide_composite(space, &rest);
+            d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
+            return d;
+        }
         let mut readers = Vec::with_capacity(space.axes.len());
         for a in &space.axes {
             match self.lexicon.for_axis(&a.name) {

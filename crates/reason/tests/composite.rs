@@ -95,7 +95,6 @@ fn a_clause_naming_both_axes_gives_each_its_own_modifiers() {
 
 #[test]
 fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
-    let r = BuiltinReasoner::default();
     // (prompt, change of height, change of speed), +1 up, -1 down, 0 kept exactly.
     let cases: &[(&str, i32, i32)] = &[
         ("a bit faster, same pressure", 0, 1),
@@ -111,6 +110,13 @@ fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
         ("same speed, a bit softer", 1, 0),
         ("a bit quicker than before", 0, 1),
     ];
+    assert_relative_steps(cases);
+}
+
+/// Each (prompt, change of height, change of speed) from the same start, in every orientation of
+/// the axes: +1 a relative step up, -1 down, 0 kept exactly.
+fn assert_relative_steps(cases: &[(&str, i32, i32)]) {
+    let r = BuiltinReasoner::default();
     for (space, [h, s]) in spaces() {
         for &(prompt, dh, ds) in cases {
             let mut conv = SpaceConversation::new(space.clone());
@@ -137,7 +143,6 @@ fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
 /// before it ("medium pressure and speed").
 #[test]
 fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
-    let r = BuiltinReasoner::default();
     // Relative, from a start: +1 up, -1 down, 0 kept exactly (height down = more pressure).
     let steps: &[(&str, i32, i32)] = &[
         ("a bit more, same speed", -1, 0),
@@ -147,6 +152,8 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("faster, and a bit more", 0, 1),
         ("both a bit lower", -1, -1),
         ("a bit more pressure and speed", -1, 1),
+        // A correction takes back what came before it, on every axis.
+        ("firmer, no wait, a bit faster", 0, 1),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[
@@ -155,22 +162,9 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("high pressure and speed", 0.15, 0.85),
         ("everything at maximum", 0.0, 1.0),
     ];
+    assert_relative_steps(steps);
+    let r = BuiltinReasoner::default();
     for (space, [h, s]) in spaces() {
-        for &(prompt, dh, ds) in steps {
-            let mut conv = SpaceConversation::new(space.clone());
-            let start = vec![0.1, 0.4];
-            conv.set_z(&start);
-            let d = conv.ask(&r, prompt);
-            for (k, want, low_at_min) in [(0, dh, h), (1, ds, s)] {
-                let moved = value(&space, k, d.axes[k].z, low_at_min) - value(&space, k, start[k], low_at_min);
-                let what = format!("{prompt:?} {} ({low_at_min}): moved {moved:.3}; {d:?}", space.axes[k].name);
-                match want {
-                    0 => assert_eq!(d.axes[k].z, start[k], "{what}"),
-                    1 => assert!(moved > 0.05, "{what}"),
-                    _ => assert!(moved < -0.05, "{what}"),
-                }
-            }
-        }
         for &(prompt, vh, vs) in places {
             let d = SpaceConversation::new(space.clone()).ask(&r, prompt);
             for (k, want, low_at_min) in [(0, vh, h), (1, vs, s)] {

@@ -89,6 +89,56 @@ fn everyday_requests_move_the_way_a_person_means() {
     assert!(moved(&ctx, d.z, true) < 0.0, "{}", d.explanation);
 }
 
+/// Shares of the way ("a quarter of the way to firm", "30% of the way to gentle", "two thirds of
+/// full pressure") land that far along from the other end, and a prompt that takes back what it
+/// said first ("firmer, no wait, a bit lighter") is read from the correction on.
+#[test]
+fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
+    // (prompt, task, where it lands: 0 the gentle end, 1 the intense end)
+    let shares: &[(&str, &str, f64)] = &[
+        ("about a third of the way to firm", "wipe", 1.0 / 3.0),
+        ("a quarter of the way to firm", "wipe", 0.25),
+        ("30% of the way to gentle", "wipe", 0.7),
+        ("70% of the way toward a firm wipe", "wipe", 0.7),
+        ("two thirds of full pressure", "wipe", 2.0 / 3.0),
+        ("three quarters of the way from loose to tight", "fold", 0.75),
+        ("a quarter of the way from tight", "fold", 0.75),
+        ("half pressure", "wipe", 0.5),
+        ("75% pressure", "wipe", 0.75),
+    ];
+    let r = BuiltinReasoner::default();
+    for &(prompt, task, want) in shares {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let at = moved(&ctx, d.z, intense_at_max) + 0.5;
+            assert!((at - want).abs() < 0.02, "{task} \"{prompt}\": at {at:.3}, wanted {want:.3}: {}", d.explanation);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        }
+    }
+    // (prompt, +1 more intense / -1 less than the previous style)
+    let corrections: &[(&str, f64)] = &[
+        ("press harder... no wait, a little softer", -1.0),
+        ("firmer. actually, make it lighter", -1.0),
+        ("lighter, I mean firmer", 1.0),
+        ("softer, or rather a bit firmer", 1.0),
+        ("much gentler, scratch that, a little firmer", 1.0),
+    ];
+    for &(prompt, want) in corrections {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!(m * want > 0.0, "\"{prompt}\": moved {m:+.3}, wanted {want:+}: {}", d.explanation);
+            assert!(d.explanation.starts_with("read what follows"), "{}", d.explanation);
+        }
+    }
+    // A correction word with nothing before it takes nothing back.
+    let ctx = context("wipe", true);
+    let d = r.decide(&ctx, "actually, a bit firmer");
+    assert!(moved(&ctx, d.z, true) > 0.0 && !d.explanation.starts_with("read what follows"), "{}", d.explanation);
+}
+
 /// A toy embedder: bag-of-words vectors over a fixed vocabulary (no model), in which "grandma"
 /// sits with the firm label's words; enough to check the fallback's rule: a clear margin steps
 /// toward the closer label, an unclear one keeps the style.

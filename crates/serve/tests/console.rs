@@ -140,6 +140,28 @@ impl Browser {
             .collect()
     }
 
+    /// Opens the page at `url` and waits until it is ready for a prompt.
+    fn open(&mut self, url: &str) {
+        self.call("Page.navigate", json!({"url": url}), true);
+        self.wait_for("document.getElementById('status')?.dataset.ready === '1'", 30);
+    }
+
+    /// Types each prompt into the page and waits for its rollout to end.
+    fn converse(&mut self, prompts: &[&str]) {
+        let before = self.eval("document.querySelectorAll('#turns .turn').length").as_u64().unwrap_or(0);
+        for (i, p) in prompts.iter().enumerate() {
+            self.eval(&format!(
+                "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
+                json!(p)
+            ));
+            let done = before + i as u64 + 1;
+            self.wait_for(
+                &format!("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === {done}"),
+                120,
+            );
+        }
+    }
+
     fn screenshot(&mut self, path: &Path) {
         let r = self.call("Page.captureScreenshot", json!({"format": "png"}), true);
         let png = base64::engine::general_purpose::STANDARD.decode(r["data"].as_str().unwrap()).unwrap();
@@ -212,11 +234,7 @@ fn buttons(b: &mut Browser, shown: &Value, first_prompt: &str) {
 
     b.eval("document.getElementById('reset').click(), true");
     b.wait_for("document.querySelectorAll('#turns .turn').length === 0 && window.tacstyle.turns.length === 0", 10);
-    b.eval(&format!(
-        "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
-        json!(first_prompt)
-    ));
-    b.wait_for("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === 1", 120);
+    b.converse(&[first_prompt]);
     let again = b.eval("JSON.stringify([...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind})))");
     let again: Value = serde_json::from_str(again.as_str().unwrap()).unwrap();
     assert_eq!(again[0]["kind"], turns[0]["kind"], "{again}");
@@ -228,19 +246,12 @@ fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
     let text = shared.text.clone();
     let (url, _server) = serve(shared.clone());
     let mut b = Browser::launch();
-    b.call("Page.navigate", json!({"url": url}), true);
-    b.wait_for("document.getElementById('status')?.dataset.ready === '1'", 30);
+    b.open(&url);
     let prompts = match task {
         "wipe" => ["wipe firmly", "a bit more gently than before"],
         _ => ["fold it tightly", "a bit looser than before"],
     };
-    for (i, p) in prompts.iter().enumerate() {
-        b.eval(&format!(
-            "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
-            json!(p)
-        ));
-        b.wait_for(&format!("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === {}", i + 1), 120);
-    }
+    b.converse(&prompts);
     // Let the playback of the last rollout run a little, then look.
     std::thread::sleep(Duration::from_millis(600));
     let shown = b.eval(
@@ -395,18 +406,11 @@ fn the_console_draws_both_axes_of_a_two_style_checkpoint() {
     let (ck, _) = common::train_small("console-2d", &common::wipe_demos(cfg));
     let (url, _server) = serve(Arc::new(common::shared_for(&ck, None).unwrap()));
     let mut b = Browser::launch();
-    b.call("Page.navigate", json!({"url": url}), true);
-    b.wait_for("document.getElementById('status')?.dataset.ready === '1'", 30);
+    b.open(&url);
     let status = b.eval("document.getElementById('status').textContent");
     assert!(status.as_str().unwrap().contains("2 style axes (height, speed)"), "{status}");
     let prompts = ["wipe firmly but slowly", "a bit faster, same pressure"];
-    for (i, p) in prompts.iter().enumerate() {
-        b.eval(&format!(
-            "(() => {{ document.getElementById('prompt').value = {}; document.getElementById('send').click(); return true; }})()",
-            json!(p)
-        ));
-        b.wait_for(&format!("document.querySelectorAll('#turns .turn[data-done=\"1\"]').length === {}", i + 1), 120);
-    }
+    b.converse(&prompts);
     std::thread::sleep(Duration::from_millis(600));
     let shown = b.eval(
         "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achievedAxes, text: li.textContent})), plane: +document.getElementById('styles').dataset.points, points: +document.getElementById('tactile').dataset.points})",
