@@ -876,6 +876,10 @@ impl Reasoner for BuiltinReasoner {
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
             return d;
         }
+        // "at 8 cm", "0.12 m/s": a value in the unit the end labels are written in.
+        if let Some(d) = crate::quantity::decide(ctx, prompt) {
+            return d;
+        }
         let oriented = self.orientation(ctx);
         let high_at_max = oriented.unwrap_or(true);
         let to_z = |q: f64| {

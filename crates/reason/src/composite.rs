@@ -10,6 +10,7 @@
 //! one-style reasoner.)
 
 use crate::builtin::{tokenize, BuiltinReasoner, CLAUSE};
+use crate::quantity;
 use crate::{Decision, DecisionKind, Ownership, Reasoner, SpaceDecision, StyleSpace};
 
 /// Words that join two clauses of one prompt, each of which may name its own style.
@@ -48,6 +49,8 @@ impl BuiltinReasoner {
             }
         }
         let k = readers.len();
+        let dims: Vec<Option<quantity::Dimension>> =
+            space.axes.iter().map(|a| quantity::axis_dimension(&a.context)).collect();
         // Each clause's text per axis it names (None: a clause that names no axis).
         let clauses = clauses(prompt);
         let mut named: Vec<Option<Vec<(usize, String)>>> = Vec::with_capacity(clauses.len());
@@ -60,8 +63,12 @@ impl BuiltinReasoner {
             let strong = with(Ownership::Strong);
             let cut = strong.len() > 1;
             let every = clause.iter().any(|w| ALL_AXES.contains(&w.as_str()));
+            // "at 12 cm/s": the axes whose end labels are written in a quantity's unit.
+            let asked: Vec<_> = quantity::quantities(clause).into_iter().map(|q| q.dimension).collect();
+            let by_unit: Vec<usize> = (0..k).filter(|&a| dims[a].is_some_and(|d| asked.contains(&d))).collect();
             let owners = match (strong.is_empty(), every) {
                 (false, _) => strong,
+                (true, _) if !by_unit.is_empty() => by_unit,
                 // "both a bit lower": a weak word ("lower") with a word for every axis.
                 (true, true) => Vec::new(),
                 (true, false) => with(Ownership::Weak),

@@ -16,6 +16,7 @@ mod corpus;
 mod error;
 mod lexicon;
 mod openai;
+mod quantity;
 mod space;
 
 pub use builtin::{BuiltinReasoner, Embedder};

@@ -175,6 +175,42 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
     }
 }
 
+/// The end labels carry the demonstrated values ("low height (height 0.050 m)"), so a prompt
+/// asking for a value in a compatible unit is placed between them linearly, on the axis whose
+/// unit it is, whether or not it names the axis.
+#[test]
+fn values_in_the_labels_units_are_placed_between_the_ends() {
+    let r = BuiltinReasoner::default();
+    // (prompt, height, speed) between the lowest (0) and highest (1) value; None: kept.
+    let cases: &[(&str, Option<f64>, Option<f64>)] = &[
+        ("height 0.08 m", Some(0.3), None),
+        ("wipe at a height of 12 cm", Some(0.7), None),
+        ("sweep at 12 cm/s", None, Some(0.7)),
+        ("8 cm above the table, 0.06 m per second", Some(0.3), Some(0.1)),
+        ("speed 100 mm/s and height 50 mm", Some(0.0), Some(0.5)),
+        // Outside the labelled range: clamped to its end.
+        ("a height of 30 cm", Some(1.0), None),
+    ];
+    for (space, [h, s]) in spaces() {
+        for &(prompt, want_h, want_s) in cases {
+            let d = SpaceConversation::new(space.clone()).ask(&r, prompt);
+            for (k, want, low_at_min) in [(0, want_h, h), (1, want_s, s)] {
+                let v = value(&space, k, d.axes[k].z, low_at_min);
+                let what = format!("{prompt:?} {} ({low_at_min}): {v:.3}; {d:?}", space.axes[k].name);
+                match want {
+                    Some(w) => {
+                        assert!((v - w).abs() < 1e-9, "{what}");
+                        assert_eq!(d.axes[k].kind, DecisionKind::Absolute, "{what}");
+                    }
+                    None => assert_eq!(d.axes[k].kind, DecisionKind::Unchanged, "{what}"),
+                }
+            }
+        }
+    }
+    // A change by a quantity is a relative step, not a target.
+    assert_relative_steps(&[("2 cm lower", -1, 0)]);
+}
+
 #[test]
 fn again_repeats_the_axes_the_last_prompt_changed() {
     let r = BuiltinReasoner::default();
