@@ -94,6 +94,41 @@ struct Reading {
     large: bool,
     /// "than normal/average/usual": a comparative measured from the middle, not from z_prev.
     from_midpoint: bool,
+    /// "undo that", "go back to how it was": the style before the last change.
+    undo: bool,
+}
+
+/// Whether a prompt asks to take the last change back ("undo that", "revert", "go back", "put it
+/// back how it was", "the previous one"); only where it names no style of its own.
+fn asks_undo(toks: &[String]) -> bool {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    (0..toks.len()).any(|i| match w(i) {
+        "undo" | "revert" => true,
+        "back" => {
+            i > 0 && matches!(w(i - 1), "go" | "change" | "put" | "set" | "switch")
+                || i > 1 && matches!(w(i - 2), "go" | "change" | "put" | "set" | "switch") && w(i - 1) == "it"
+        }
+        "was" => i > 1 && w(i - 1) == "it" && matches!(w(i - 2), "how" | "way"),
+        "previous" => matches!(w(i + 1), "one" | "style" | "setting"),
+        _ => false,
+    })
+}
+
+/// The style before the last change that was not itself taken back: each undo in the history
+/// cancels the change before it, so "undo" twice goes back two changes.
+fn undo_target(ctx: &StyleContext) -> Option<f64> {
+    let mut cancelled = 0usize;
+    for t in ctx.history.iter().rev() {
+        if asks_undo(&tokenize(&t.prompt)) {
+            cancelled += 1;
+        } else if t.z != t.z_before {
+            if cancelled == 0 {
+                return Some(t.z_before);
+            }
+            cancelled -= 1;
+        }
+    }
+    None
 }
 
 /// A negation before a pole word.
@@ -489,7 +524,7 @@ impl BuiltinReasoner {
     fn read(&self, prompt: &str, label_words: &[(String, f64)]) -> Reading {
         let toks = tokenize(prompt);
         let lex = &self.lexicon;
-        let mut r = Reading::default();
+        let mut r = Reading { undo: asks_undo(&toks), ..Reading::default() };
         let mut consumed = vec![false; toks.len()];
         for i in 0..toks.len() {
             let w = toks[i].as_str();
@@ -958,6 +993,19 @@ impl Reasoner for BuiltinReasoner {
         }
 
         if r.signals.is_empty() {
+            if r.undo {
+                return match undo_target(ctx) {
+                    Some(z) => Decision {
+                        z: ctx.clamp(z),
+                        kind: DecisionKind::Absolute,
+                        explanation: format!("went back to the style before the last change (z {z:.4})"),
+                        error: None,
+                        position: None,
+                        rule: Some("undo the last change".into()),
+                    },
+                    None => unchanged("there is no change to take back yet; kept the current style".into(), "undo"),
+                };
+            }
             if r.repeat {
                 if let Some(step) = ctx.last_step() {
                     let z = ctx.clamp(ctx.current() + step);

@@ -212,6 +212,19 @@ fn values_in_the_labels_units_are_placed_between_the_ends() {
 }
 
 #[test]
+fn undo_takes_back_the_axes_the_last_prompt_changed() {
+    let r = BuiltinReasoner::default();
+    let (space, _) = spaces().remove(0);
+    let mut conv = SpaceConversation::new(space);
+    let first = conv.ask(&r, "wipe firmly but slowly").z();
+    let faster = conv.ask(&r, "much faster").z();
+    assert_eq!(faster[0], first[0]);
+    assert_ne!(faster[1], first[1]);
+    let back = conv.ask(&r, "undo that");
+    assert_eq!(back.z(), first, "{back:?}");
+}
+
+#[test]
 fn again_repeats_the_axes_the_last_prompt_changed() {
     let r = BuiltinReasoner::default();
     let (space, _) = spaces().remove(0);

@@ -139,6 +139,28 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
     assert!(moved(&ctx, d.z, true) > 0.0 && !d.explanation.starts_with("read what follows"), "{}", d.explanation);
 }
 
+/// "undo that", "go back to how it was": the style before the last change; twice, the one before
+/// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
+#[test]
+fn undo_goes_back_one_change_at_a_time() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.current_z();
+        let none = conv.ask(&r, "undo that");
+        assert_eq!((none.kind, none.z), (DecisionKind::Unchanged, start), "{}", none.explanation);
+        let firm = conv.ask(&r, "wipe firmly").z;
+        let light = conv.ask(&r, "much lighter").z;
+        assert_ne!(firm, light);
+        let back = conv.ask(&r, "go back to how it was");
+        assert_eq!(back.z, firm, "{}", back.explanation);
+        assert_eq!(back.rule.as_deref(), Some("undo the last change"));
+        assert_eq!(conv.ask(&r, "undo").z, start, "a second undo takes the first change back too");
+        let named = conv.ask(&r, "go back to a firm wipe");
+        assert!(moved(&conv.context, named.z, intense_at_max) > 0.2, "{}", named.explanation);
+    }
+}
+
 /// A toy embedder: bag-of-words vectors over a fixed vocabulary (no model), in which "grandma"
 /// sits with the firm label's words; enough to check the fallback's rule: a clear margin steps
 /// toward the closer label, an unclear one keeps the style.
