@@ -96,6 +96,8 @@ struct Reading {
     from_midpoint: bool,
     /// "undo that", "go back to how it was": the style before the last change.
     undo: bool,
+    /// A step size the prompt gives as a share of the range ("10% firmer", "by a third").
+    step: Option<f64>,
 }
 
 /// Whether a prompt asks to take the last change back ("undo that", "revert", "go back", "put it
@@ -599,6 +601,24 @@ impl BuiltinReasoner {
                 .or_else(|| (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten())
                 .or_else(|| fraction_word(prev, w));
             if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
+                // A share before a comparative or after "by" is the size of a step: "10% firmer",
+                // "increase the pressure by 20%", "lighter by a third".
+                let after = if next == Some("percent") { i + 2 } else { i + 1 };
+                let before = if matches!(prev, Some("a" | "one" | "two" | "three")) && fraction_word(prev, w).is_some()
+                {
+                    i.checked_sub(2)
+                } else {
+                    i.checked_sub(1)
+                };
+                let by = before.is_some_and(|j| toks[j] == "by");
+                let comparative = toks.get(after).is_some_and(|n| {
+                    matches!(n.as_str(), "more" | "less")
+                        || self.pole_word(n).is_some_and(|(_, form, _)| form == Form::Comparative)
+                });
+                if by || comparative {
+                    r.step = Some(p / 100.0);
+                    continue;
+                }
                 let q = match self.fraction_toward(&toks, i) {
                     // "30% of the way to gentle": from the other end toward that one.
                     Some((polarity, words)) => {
@@ -1035,9 +1055,10 @@ impl Reasoner for BuiltinReasoner {
                 );
             }
             let direction = sum.signum();
-            let (step, size) = match (r.small, r.large) {
-                (true, false) => (self.lexicon.step_small, "small"),
-                (false, true) => (self.lexicon.step_large, "large"),
+            let (step, size) = match (r.step, r.small, r.large) {
+                (Some(step), _, _) => (step, "asked"),
+                (None, true, false) => (self.lexicon.step_small, "small"),
+                (None, false, true) => (self.lexicon.step_large, "large"),
                 _ => (self.lexicon.step_normal, "normal"),
             };
             let from = if r.from_midpoint { ctx.midpoint() } else { ctx.current() };

@@ -90,8 +90,9 @@ fn everyday_requests_move_the_way_a_person_means() {
 }
 
 /// Shares of the way ("a quarter of the way to firm", "30% of the way to gentle", "two thirds of
-/// full pressure") land that far along from the other end, and a prompt that takes back what it
-/// said first ("firmer, no wait, a bit lighter") is read from the correction on.
+/// full pressure") land that far along from the other end, shares of a change ("10% firmer",
+/// "by 20%") are the size of the step, and a prompt that takes back what it said first
+/// ("firmer, no wait, a bit lighter") is read from the correction on.
 #[test]
 fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
     // (prompt, task, where it lands: 0 the gentle end, 1 the intense end)
@@ -114,6 +115,22 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
             let at = moved(&ctx, d.z, intense_at_max) + 0.5;
             assert!((at - want).abs() < 0.02, "{task} \"{prompt}\": at {at:.3}, wanted {want:.3}: {}", d.explanation);
             assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        }
+    }
+    // A share before a comparative or after "by" is the size of a relative step.
+    let steps: &[(&str, f64)] = &[
+        ("10% firmer", 0.10),
+        ("increase the pressure by 20%", 0.20),
+        ("lighter by a third", -1.0 / 3.0),
+        ("20 percent less pressure", -0.20),
+    ];
+    for &(prompt, want) in steps {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!((m - want).abs() < 1e-9, "\"{prompt}\": moved {m:+.3}, wanted {want:+.3}: {}", d.explanation);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
         }
     }
     // (prompt, +1 more intense / -1 less than the previous style)
