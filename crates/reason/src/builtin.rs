@@ -582,8 +582,13 @@ impl BuiltinReasoner {
                 for c in consumed.iter_mut().take(j + 1).skip(i + 1) {
                     *c = true;
                 }
-                let negated = self.negation_before(&toks, i) != Negation::None;
-                let direction = if negated { -direction } else { direction };
+                let negation = self.negation_before(&toks, i);
+                if negation == Negation::Plain {
+                    // "without slowing down", "don't back off": no change that way — keep it.
+                    r.unchanged = true;
+                    continue;
+                }
+                let direction = if negation != Negation::None { -direction } else { direction };
                 r.signals.push(Signal {
                     q: q_of(direction, 0.6),
                     direction,
@@ -721,9 +726,14 @@ impl BuiltinReasoner {
                         comparative = true;
                         rule = format!("{rule}, negated comparison (\"not so/as …\"): a step away");
                     }
+                    // "not lighter", "no faster": do not change it that way — keep it.
+                    Negation::Plain if comparative => {
+                        r.unchanged = true;
+                        continue;
+                    }
                     Negation::Plain => {
                         direction = -direction; // "not firm", "don't press hard"
-                        strength = if comparative { strength } else { 0.35 };
+                        strength = 0.35;
                         rule = format!("{rule}, negated");
                     }
                 }
@@ -846,7 +856,13 @@ impl BuiltinReasoner {
                     }
                     _ => 1.0,
                 };
-                let negated = self.negation_before(&toks, i) != Negation::None;
+                let negation = self.negation_before(&toks, i);
+                if negation == Negation::Plain {
+                    // "don't loosen it": no change that way — keep it.
+                    r.unchanged = true;
+                    continue;
+                }
+                let negated = negation != Negation::None;
                 let direction = rel.pole.polarity * noun * if negated { -1.0 } else { 1.0 };
                 r.signals.push(Signal {
                     q: q_of(direction, 0.6),

@@ -154,6 +154,9 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("a bit more pressure and speed", -1, 1),
         // A correction takes back what came before it, on every axis.
         ("firmer, no wait, a bit faster", 0, 1),
+        // A negated change holds that axis ("without slowing down" is not "faster").
+        ("press harder without slowing down", -1, 0),
+        ("slower but not lighter", 0, -1),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[

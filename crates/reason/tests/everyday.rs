@@ -150,6 +150,14 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
             assert!(d.explanation.starts_with("read what follows"), "{}", d.explanation);
         }
     }
+    // A negated change asks for no change that way: the style stays.
+    for prompt in ["not lighter", "don't back off", "no firmer than this", "don't loosen up"] {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+        }
+    }
     // A correction word with nothing before it takes nothing back.
     let ctx = context("wipe", true);
     let d = r.decide(&ctx, "actually, a bit firmer");
