@@ -604,7 +604,8 @@ impl BuiltinReasoner {
                 .strip_suffix('%')
                 .and_then(|n| n.parse::<f64>().ok())
                 .or_else(|| (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten())
-                .or_else(|| fraction_word(prev, w));
+                // ("half as hard" is a step, read at its pole word.)
+                .or_else(|| (next != Some("as")).then(|| fraction_word(prev, w)).flatten());
             if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
                 // A share before a comparative or after "by" is the size of a step: "10% firmer",
                 // "increase the pressure by 20%", "lighter by a third".
@@ -659,6 +660,16 @@ impl BuiltinReasoner {
                 let mut strength = pole.strength;
                 let mut comparative = form == Form::Comparative;
                 let mut superlative = form == Form::Superlative || Self::as_possible(&toks, i);
+                // "twice as fast", "half as hard": a large step toward that end, or away from it.
+                let times = (i >= 2 && toks[i - 1] == "as").then(|| toks[i - 2].as_str());
+                if let Some(m @ ("twice" | "double" | "thrice" | "half")) = times {
+                    comparative = true;
+                    r.large = true;
+                    if m == "half" {
+                        direction = -direction;
+                    }
+                    consumed[i - 2] = true;
+                }
                 // "more gently", "less firmly", "a bit more firm"
                 for back in 1..=2 {
                     let Some(j) = i.checked_sub(back) else { break };

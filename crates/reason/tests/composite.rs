@@ -157,6 +157,7 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         // A negated change holds that axis ("without slowing down" is not "faster").
         ("press harder without slowing down", -1, 0),
         ("slower but not lighter", 0, -1),
+        ("twice as fast", 0, 1),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[

@@ -53,6 +53,10 @@ fn everyday_requests_move_the_way_a_person_means() {
         ("turn the pressure up a bit", &["wipe"], 1.0, true),
         ("loosen it up", &["fold"], -1.0, true),
         ("let up on the pressure", &["wipe"], -1.0, true),
+        ("twice as firm", &["wipe"], 1.0, true),
+        ("half as hard", &["wipe"], -1.0, true),
+        ("half as tight", &["fold"], -1.0, true),
+        ("nowhere near that hard", &["wipe"], -1.0, false),
     ];
     let r = BuiltinReasoner::default();
     for &(prompt, tasks, want, relative) in cases {
