@@ -146,6 +146,8 @@ enum Negation {
 }
 
 pub(crate) const CLAUSE: &str = "|";
+/// Words that follow a verb rather than an adjective ("set the …", "set it …", "set to …").
+const VERB_OBJECTS: &[&str] = &["the", "it", "to", "this", "that", "my", "your", "its", "them", "a", "an"];
 const SKIP_BEFORE_NOUN: &[&str] =
     &["the", "a", "an", "some", "of", "your", "my", "its", "that", "this", "amount", "level", "bit", "lot", "much"];
 
@@ -655,7 +657,13 @@ impl BuiltinReasoner {
                 });
                 continue;
             }
-            if let Some((pole, form, pole_rule)) = self.pole_word(w) {
+            // A word WordNet relates to a pole as an adjective but used here as a verb ("set the
+            // pressure to medium", "set it to light") names no style.
+            let verb_use = next.is_some_and(|n| VERB_OBJECTS.contains(&n))
+                || next.is_some_and(|n| lex.noun(n).is_some()) && toks.get(i + 2).is_some_and(|t| t == "to");
+            if let Some((pole, form, pole_rule)) =
+                self.pole_word(w).filter(|(_, _, rule)| rule == "pole word" || !verb_use)
+            {
                 let mut direction = pole.polarity;
                 let mut strength = pole.strength;
                 let mut comparative = form == Form::Comparative;

@@ -154,6 +154,16 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
             assert!(d.explanation.starts_with("read what follows"), "{}", d.explanation);
         }
     }
+    // "set" as a verb ("set the pressure to medium") is not WordNet's adjective "set" (≈ hard).
+    for (prompt, want) in [("set the pressure to medium", 0.5), ("set it to light", 0.15), ("set pressure to 30%", 0.3)]
+    {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let at = moved(&ctx, d.z, intense_at_max) + 0.5;
+            assert!((at - want).abs() < 0.02, "\"{prompt}\": at {at:.3}, wanted {want}: {}", d.explanation);
+        }
+    }
     // A negated change asks for no change that way: the style stays.
     for prompt in ["not lighter", "don't back off", "no firmer than this", "don't loosen up"] {
         for intense_at_max in [true, false] {
