@@ -362,6 +362,20 @@ impl BuiltinReasoner {
         from.map(|(p, j)| (-p, vec![j]))
     }
 
+    /// Whether "to" follows the word at `j` (within two words) and a style word follows it
+    /// ("… up to max", "… down to medium", "… to 30%").
+    fn names_target_after_to(&self, toks: &[String], j: usize) -> bool {
+        let lex = &self.lexicon;
+        let Some(to) = (j + 1..toks.len().min(j + 3)).find(|&k| toks[k] == "to") else { return false };
+        toks.iter().skip(to + 1).take(3).take_while(|t| t.as_str() != CLAUSE).any(|t| {
+            let t = t.as_str();
+            self.pole_word(t).is_some()
+                || lex.is_midpoint(t)
+                || lex.is_extreme(t)
+                || t.strip_suffix('%').is_some_and(|n| n.parse::<f64>().is_ok())
+        })
+    }
+
     fn pole_word(&self, w: &str) -> Option<(crate::lexicon::Pole, Form, String)> {
         if !(self.lexicon.is_exact_pole(w) || self.lexicon.noun(w).is_none()) {
             return None;
@@ -584,6 +598,11 @@ impl BuiltinReasoner {
                 for c in consumed.iter_mut().take(j + 1).skip(i + 1) {
                     *c = true;
                 }
+                // "turn the pressure up to max", "bring it down to medium": the target after "to"
+                // decides; the verb only says how to get there.
+                if self.names_target_after_to(&toks, j) {
+                    continue;
+                }
                 let negation = self.negation_before(&toks, i);
                 if negation == Negation::Plain {
                     // "without slowing down", "don't back off": no change that way — keep it.
@@ -668,6 +687,15 @@ impl BuiltinReasoner {
                 let mut strength = pole.strength;
                 let mut comparative = form == Form::Comparative;
                 let mut superlative = form == Form::Superlative || Self::as_possible(&toks, i);
+                // "firm it up", "firm up the pressure": the particle completes the verb (more of
+                // it), it is not a height.
+                let particle = (i + 1..toks.len().min(i + 3))
+                    .find(|&k| toks[k] == "up")
+                    .filter(|&k| k == i + 1 || matches!(toks[i + 1].as_str(), "it" | "this" | "that" | "things"));
+                if let Some(k) = particle.filter(|_| form == Form::Base && pole_rule == "pole word") {
+                    consumed[k] = true;
+                    comparative = true;
+                }
                 // "twice as fast", "half as hard": a large step toward that end, or away from it.
                 let times = (i >= 2 && toks[i - 1] == "as").then(|| toks[i - 2].as_str());
                 if let Some(m @ ("twice" | "double" | "thrice" | "half")) = times {

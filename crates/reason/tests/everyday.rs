@@ -54,6 +54,7 @@ fn everyday_requests_move_the_way_a_person_means() {
         ("loosen it up", &["fold"], -1.0, true),
         ("let up on the pressure", &["wipe"], -1.0, true),
         ("twice as firm", &["wipe"], 1.0, true),
+        ("firm it up", &["wipe"], 1.0, true),
         ("half as hard", &["wipe"], -1.0, true),
         ("half as tight", &["fold"], -1.0, true),
         ("nowhere near that hard", &["wipe"], -1.0, false),
@@ -110,6 +111,13 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
         ("a quarter of the way from tight", "fold", 0.75),
         ("half pressure", "wipe", 0.5),
         ("75% pressure", "wipe", 0.75),
+        // A target after "to" decides over the verb that leads there.
+        ("turn the pressure up to max", "wipe", 1.0),
+        ("bring it down to medium", "wipe", 0.5),
+        // Settings and levels are intensity, their superlatives its ends.
+        ("the lowest setting", "wipe", 0.0),
+        ("highest intensity", "fold", 1.0),
+        ("a low setting", "wipe", 0.15),
     ];
     let r = BuiltinReasoner::default();
     for &(prompt, task, want) in shares {
