@@ -1119,7 +1119,7 @@ impl Reasoner for BuiltinReasoner {
             }
             let direction = sum.signum();
             let (step, size) = match (r.step, r.small, r.large) {
-                (Some(step), _, _) => (step, "asked"),
+                (Some(step), _, _) => (step, "given"),
                 (None, true, false) => (self.lexicon.step_small, "small"),
                 (None, false, true) => (self.lexicon.step_large, "large"),
                 _ => (self.lexicon.step_normal, "normal"),
