@@ -491,6 +491,12 @@ impl BuiltinReasoner {
         None
     }
 
+    /// Whether "enough" follows the word at `i` within two words ("not firm enough", "not
+    /// pressing hard enough").
+    fn enough_after(toks: &[String], i: usize) -> bool {
+        toks.iter().skip(i + 1).take(2).take_while(|t| t.as_str() != CLAUSE).any(|t| t == "enough")
+    }
+
     /// "as firm as possible", "as gently as you can".
     fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
@@ -557,7 +563,8 @@ impl BuiltinReasoner {
             {
                 r.small = true;
             }
-            if lex.is_large_step(w) {
+            // ("too much" is an amount, not the size of a step.)
+            if lex.is_large_step(w) && !(w == "much" && prev == Some("too")) {
                 r.large = true;
             }
             if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")
@@ -591,6 +598,25 @@ impl BuiltinReasoner {
                 r.unchanged = true;
             }
             if consumed[i] {
+                continue;
+            }
+            // "too much pressure", "too little tension": a step the other way, or toward it.
+            if matches!(w, "much" | "little") && prev == Some("too") {
+                let noun = match self.head_noun(&toks, i) {
+                    Some((n, j)) if j > i => {
+                        consumed[j] = true;
+                        n
+                    }
+                    _ => 1.0,
+                };
+                let direction = if w == "much" { -noun } else { noun };
+                r.signals.push(Signal {
+                    q: q_of(direction, 0.6),
+                    direction,
+                    comparative: true,
+                    word: format!("too {w}"),
+                    rule: "\"too much/little\": a step the other way".into(),
+                });
                 continue;
             }
             // Phrasal verbs ("crank it up", "back off"): the particle is not a height word.
@@ -773,6 +799,11 @@ impl BuiltinReasoner {
                         comparative = true;
                         rule = format!("{rule}, negated comparison (\"not so/as …\"): a step away");
                     }
+                    // "not firm enough", "not gentle enough": a step toward it.
+                    Negation::Plain if Self::enough_after(&toks, i) => {
+                        comparative = true;
+                        rule = format!("{rule}, \"not … enough\": a step toward it");
+                    }
                     // "not lighter", "no faster": do not change it that way — keep it.
                     Negation::Plain if comparative => {
                         r.unchanged = true;
@@ -882,6 +913,17 @@ impl BuiltinReasoner {
             }
             if let Some(pole) = lex.verb(w) {
                 let negated = self.negation_before(&toks, i) != Negation::None;
+                if negated && Self::enough_after(&toks, i) {
+                    // "it's not pressing enough": more of it.
+                    r.signals.push(Signal {
+                        q: q_of(pole.polarity, 0.6),
+                        direction: pole.polarity,
+                        comparative: true,
+                        word: format!("not {w} enough"),
+                        rule: "intensity verb, \"not … enough\": a step toward it".into(),
+                    });
+                    continue;
+                }
                 let direction = if negated { -pole.polarity } else { pole.polarity };
                 let strength = if negated { 0.35 } else { pole.strength };
                 r.verbs.push(Signal {
