@@ -563,8 +563,11 @@ impl BuiltinReasoner {
             {
                 r.small = true;
             }
-            // ("too much" is an amount, not the size of a step.)
-            if lex.is_large_step(w) && !(w == "much" && prev == Some("too")) {
+            // ("too much" is an amount, not the size of a step; "not (by) much" is a small one.)
+            let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
+            if w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not")) {
+                r.small = true;
+            } else if lex.is_large_step(w) && !(w == "much" && prev == Some("too")) {
                 r.large = true;
             }
             if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")

@@ -61,6 +61,7 @@ fn everyday_requests_move_the_way_a_person_means() {
         ("too much pressure", &["wipe"], -1.0, true),
         ("too much tension", &["fold"], -1.0, true),
         ("too little pressure", &["wipe"], 1.0, true),
+        ("fold it looser than last time but not by much", &["fold"], -1.0, true),
         ("half as hard", &["wipe"], -1.0, true),
         ("half as tight", &["fold"], -1.0, true),
         ("nowhere near that hard", &["wipe"], -1.0, false),
@@ -81,6 +82,9 @@ fn everyday_requests_move_the_way_a_person_means() {
                 if relative {
                     assert_eq!(d.kind, DecisionKind::Relative, "{task} \"{prompt}\": {}", d.explanation);
                     assert!(m.abs() <= 0.36, "{task} \"{prompt}\" is a step, not a jump: {m:+.3}");
+                    if prompt.contains("not by much") {
+                        assert!(m.abs() < 0.15, "{task} \"{prompt}\" is a small step: {m:+.3}");
+                    }
                 }
                 assert!(d.rule.is_some(), "every decision names its rule");
             }
