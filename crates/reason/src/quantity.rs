@@ -67,10 +67,16 @@ pub(crate) fn label_value(label: &str) -> Option<Quantity> {
     quantities(&tokenize(label)).last().copied()
 }
 
+/// The values the two end labels of `ctx` carry (at z_min, at z_max), if both carry one of the
+/// same dimension and they differ.
+fn labelled_ends(ctx: &StyleContext) -> Option<(Quantity, Quantity)> {
+    let (lo, hi) = (label_value(&ctx.label_min)?, label_value(&ctx.label_max)?);
+    (lo.dimension == hi.dimension && hi.value != lo.value).then_some((lo, hi))
+}
+
 /// The dimension both end labels of `ctx` are labelled in, if they are, with distinct values.
 pub(crate) fn axis_dimension(ctx: &StyleContext) -> Option<Dimension> {
-    let (lo, hi) = (label_value(&ctx.label_min)?, label_value(&ctx.label_max)?);
-    (lo.dimension == hi.dimension && (hi.value - lo.value).abs() > 0.0).then_some(lo.dimension)
+    labelled_ends(ctx).map(|(lo, _)| lo.dimension)
 }
 
 /// Words after a quantity that make it a change rather than a target ("2 cm lower", "by 2 cm").
@@ -103,10 +109,7 @@ fn relative_around(toks: &[String], q: &Quantity) -> bool {
 /// A prompt asking for a value in the unit the axis's end labels are written in: the axis value
 /// between the two ends, linearly in that unit (clamped at the ends, saying so).
 pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
-    let (lo, hi) = (label_value(&ctx.label_min)?, label_value(&ctx.label_max)?);
-    if lo.dimension != hi.dimension || hi.value == lo.value {
-        return None;
-    }
+    let (lo, hi) = labelled_ends(ctx)?;
     let toks = tokenize(prompt);
     let asked: Vec<Quantity> = quantities(&toks).into_iter().filter(|q| q.dimension == lo.dimension).collect();
     let [q] = asked.as_slice() else { return None };

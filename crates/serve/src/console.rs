@@ -61,32 +61,24 @@ pub fn run<S: Read + Write>(
         let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
         (lo.is_finite() && hi.is_finite()).then_some([lo, hi])
     };
-    let (one, axes) = match &shared.style {
-        crate::Style::One(ctx) => (Some(ctx), serde_json::Value::Null),
+    let (one, axes, axis_names) = match &shared.style {
+        crate::Style::One(ctx) => (Some(ctx), serde_json::Value::Null, Vec::new()),
         crate::Style::Space(space) => {
+            // The metadata's entry per axis, and the axis's demonstrated range.
+            let ranges = eval::space::axis_ranges(&meta.latents);
             let axes: Vec<serde_json::Value> = space
                 .axes
                 .iter()
-                .map(|a| {
-                    let demonstrated = meta.latents.axes.iter().find(|l| l.name == a.name);
-                    serde_json::json!({
-                        "name": a.name,
-                        "unit": a.unit,
-                        "z_min": a.context.z_min,
-                        "z_max": a.context.z_max,
-                        "label_min": a.context.label_min,
-                        "label_max": a.context.label_max,
-                        "calibrated": a.context.calibration.is_some(),
-                        "style_range": demonstrated.and_then(|l| range(&mut l.styles.iter().map(|s| s.style_value))),
-                    })
+                .enumerate()
+                .map(|(k, a)| {
+                    let mut entry = crate::session::axis_entry(a);
+                    let r = ranges.get(k).filter(|r| r.iter().all(|v| v.is_finite()));
+                    entry["style_range"] = serde_json::json!(r);
+                    entry
                 })
                 .collect();
-            (None, axes.into())
+            (None, axes.into(), space.axes.iter().map(|a| a.name.clone()).collect::<Vec<_>>())
         }
-    };
-    let axis_names: Vec<String> = match &shared.style {
-        crate::Style::One(_) => Vec::new(),
-        crate::Style::Space(space) => space.axes.iter().map(|a| a.name.clone()).collect(),
     };
     let hello = serde_json::json!({
         "type": "hello",

@@ -91,6 +91,16 @@ pub fn decide(shared: &Shared, talk: &mut StyleTalk, prompt: &str) -> Result<(Ve
     }
 }
 
+/// One named axis as the metadata and the console describe it: name, unit, z range, end labels,
+/// whether it is calibrated.
+pub(crate) fn axis_entry(a: &reason::NamedAxis) -> serde_json::Value {
+    serde_json::json!({
+        "name": a.name, "unit": a.unit, "z_min": a.context.z_min, "z_max": a.context.z_max,
+        "label_min": a.context.label_min, "label_max": a.context.label_max,
+        "calibrated": a.context.calibration.is_some(),
+    })
+}
+
 impl Shared {
     pub fn state_key(&self) -> &str {
         &self.policy.meta.config.features.state
@@ -120,13 +130,7 @@ impl Shared {
                 let each = |f: &dyn Fn(&reason::NamedAxis) -> serde_json::Value| -> serde_json::Value {
                     space.axes.iter().map(f).collect()
                 };
-                let axes = each(&|a| {
-                    serde_json::json!({
-                        "name": a.name, "unit": a.unit, "z_min": a.context.z_min, "z_max": a.context.z_max,
-                        "label_min": a.context.label_min, "label_max": a.context.label_max,
-                        "calibrated": a.context.calibration.is_some(),
-                    })
-                });
+                let axes = each(&axis_entry);
                 (
                     each(&|a| a.context.z_min.into()),
                     each(&|a| a.context.z_max.into()),
