@@ -14,6 +14,12 @@
 //!   close to the middle, "firm but not the firmest" stays just short of the end.
 //! * **Words from the labels**: a word that is in only one of the two end labels, and unknown to
 //!   the lexicon, pulls toward that label's end (so labels like "close the door slowly" work).
+//! * **Several words at once** (`phrases`): ratings on a scale ("3 out of 10", "8/10", "a 7 on a
+//!   scale of 1 to 10"), numbers in words ("seventy percent"), shares bounded from one side
+//!   ("less than half"), and the lexicon's set phrases ("put your back into it", "take your
+//!   time"), read before the words one by one.
+//! * **Typing slips**: an unknown word one letter left out, added or swapped from a form of a
+//!   pole word ("hardr", "tigher") is read as that form, and the explanation says so.
 //!
 //! A prompt with a comparative ("firmer", "more gently", "less pressure") together with an anchor
 //! ("than before", "again", "still", "even") — or with nothing absolute in it — is **relative**:
@@ -152,7 +158,8 @@ const SKIP_BEFORE_NOUN: &[&str] =
     &["the", "a", "an", "some", "of", "your", "my", "its", "that", "this", "amount", "level", "bit", "lot", "much"];
 
 /// Lower-cases and splits a prompt into words; punctuation that ends a clause becomes `|`,
-/// hyphens and slashes split words, apostrophes vanish ("don't" → "dont"), "70%" stays a token.
+/// hyphens and slashes split words, apostrophes vanish ("don't" → "dont"), "70%" and "8/10" stay
+/// tokens.
 pub fn tokenize(prompt: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut word = String::new();
@@ -161,8 +168,15 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
             out.push(std::mem::take(word));
         }
     };
-    for ch in prompt.chars().flat_map(char::to_lowercase) {
-        if ch.is_alphanumeric() || ch == '.' && word.chars().last().is_some_and(|c| c.is_ascii_digit()) {
+    let chars: Vec<char> = prompt.chars().flat_map(char::to_lowercase).collect();
+    for (k, &ch) in chars.iter().enumerate() {
+        let after_digit = word.chars().last().is_some_and(|c| c.is_ascii_digit());
+        // "8/10" stays one token (a rating); other slashes split words.
+        let rating_slash = ch == '/'
+            && after_digit
+            && word.chars().all(|c| c.is_ascii_digit())
+            && chars.get(k + 1).is_some_and(char::is_ascii_digit);
+        if ch.is_alphanumeric() || ch == '.' && after_digit || rating_slash {
             word.push(ch);
         } else if ch == '%' {
             word.push('%');
@@ -198,6 +212,45 @@ fn fraction_word(prev: Option<&str>, w: &str) -> Option<f64> {
         "quarter" if one => Some(25.0),
         "quarters" if prev == Some("three") => Some(75.0),
         _ => None,
+    }
+}
+
+/// A share of the range at `i`: "70%", "30 percent", "seventy five percent", "half", "a third";
+/// its value in percent, the index of its first word and the index after its last.
+fn share_at(toks: &[String], i: usize) -> Option<(f64, usize, usize)> {
+    let w = toks[i].as_str();
+    let prev = i.checked_sub(1).map(|j| toks[j].as_str());
+    let next = toks.get(i + 1).map(String::as_str);
+    if let Some(p) = w.strip_suffix('%').and_then(|n| n.parse::<f64>().ok()) {
+        return Some((p, i, i + 1));
+    }
+    // A number word inside a longer one ("five" of "seventy five") is not a share of its own.
+    let inside = i.checked_sub(1).and_then(|j| crate::phrases::number_at(toks, j)).is_some_and(|(_, len)| len == 2);
+    if let Some((v, len)) = crate::phrases::number_at(toks, i).filter(|_| !inside) {
+        if toks.get(i + len).is_some_and(|t| t == "percent") {
+            return Some((v, i, i + len + 1));
+        }
+    }
+    // ("half as hard" is a step, read at its pole word.)
+    let p = (next != Some("as")).then(|| fraction_word(prev, w)).flatten()?;
+    let start = if matches!(prev, Some("a" | "one" | "two" | "three")) { i - 1 } else { i };
+    Some((p, start, i + 1))
+}
+
+/// A prompt of only plus or only minus signs ("+", "++", "--") as "more" or "less".
+fn signs(prompt: &str) -> Vec<String> {
+    let marks: Vec<char> = prompt.chars().filter(|c| !c.is_whitespace() && *c != '!').collect();
+    let word = if !marks.is_empty() && marks.iter().all(|&c| c == '+') {
+        "more"
+    } else if !marks.is_empty() && marks.iter().all(|&c| matches!(c, '-' | '−')) {
+        "less"
+    } else {
+        return Vec::new();
+    };
+    if marks.len() >= 2 {
+        vec!["much".to_string(), word.to_string()]
+    } else {
+        vec![word.to_string()]
     }
 }
 
@@ -406,18 +459,23 @@ impl BuiltinReasoner {
             } else if self.lexicon.is_midpoint(w) && back == 1 {
                 // "moderately firm", "medium-firm"
                 factor *= 0.55;
-            } else if !matches!(w, "a" | "of" | "more" | "less" | "much" | "and" | "yet" | "even" | "but") {
+            } else if !matches!(w, "a" | "of" | "more" | "less" | "much" | "yet" | "even" | "but") {
                 break;
             }
         }
         factor
     }
 
-    /// The negation among the three words before `i`: "not too"/"not overly" (a moderate,
+    /// The negation among the three words before `i` (five past a verb's object: "don't pull it so
+    /// tight"): "not too"/"not overly" (a moderate,
     /// same-side reading), "not so"/"not as" (a comparison: less of it than now), or plain.
     fn negation_before(&self, toks: &[String], i: usize) -> Negation {
         let mut kind = Negation::Plain;
-        for back in 1..=3 {
+        // "don't pull it so tight", "don't push the cloth so hard": past the verb's object.
+        let object =
+            (1..=3).any(|b| i.checked_sub(b).is_some_and(|j| matches!(toks[j].as_str(), "it" | "them" | "the")));
+        let reach = if object { 5 } else { 3 };
+        for back in 1..=reach {
             let Some(j) = i.checked_sub(back) else { break };
             let w = toks[j].as_str();
             if w == CLAUSE {
@@ -497,12 +555,53 @@ impl BuiltinReasoner {
         toks.iter().skip(i + 1).take(2).take_while(|t| t.as_str() != CLAUSE).any(|t| t == "enough")
     }
 
-    /// "as firm as possible", "as gently as you can".
+    /// "as firm as possible", "as gently as you can", "as hard as it will go".
     fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
         let after = toks.get(i + 1).map(String::as_str) == Some("as");
         let then = toks.get(i + 2).map(String::as_str);
-        before && after && matches!(then, Some("possible" | "you" | "can" | "it" | "we" | "they" | "physically"))
+        let can = matches!(
+            toks.get(i + 3).map(String::as_str),
+            Some("can" | "could" | "possibly" | "will" | "dare" | "go" | "goes" | "gets" | "manage" | "are")
+        );
+        before
+            && after
+            && (matches!(then, Some("possible" | "can" | "physically" | "humanly" | "youre"))
+                || matches!(then, Some("you" | "it" | "we" | "they")) && can)
+    }
+
+    /// "as firm as before", "just as tight as last time", "as hard as it was", "as gently as
+    /// that": the same style as now, no step (unless negated: "not as firm as before").
+    fn as_before(toks: &[String], i: usize) -> bool {
+        let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
+        let after = toks.get(i + 1).map(String::as_str) == Some("as");
+        let then = toks.get(i + 2).map(String::as_str);
+        before
+            && after
+            && !Self::as_possible(toks, i)
+            && matches!(
+                then,
+                Some(
+                    "before"
+                        | "last"
+                        | "previous"
+                        | "previously"
+                        | "earlier"
+                        | "then"
+                        | "now"
+                        | "it"
+                        | "you"
+                        | "that"
+                        | "this"
+                )
+            )
+    }
+
+    /// Whether the "as" at `j` closes a comparison opened by a negated "as" ("not as tight as",
+    /// "isn't quite as firm as").
+    fn negated_comparison(&self, toks: &[String], j: usize) -> bool {
+        let Some(open) = (j.saturating_sub(3)..j).rev().find(|&k| toks[k] == "as") else { return false };
+        (open.saturating_sub(2)..open).any(|k| self.lexicon.is_negation(&toks[k]))
     }
 
     /// The head noun a magnitude word at `i` talks about: the last axis noun in the run
@@ -543,13 +642,80 @@ impl BuiltinReasoner {
         None
     }
 
+    /// Words of a prompt the lexicon does not know, nor the labels, that are one typing slip
+    /// from a form of a pole word ("hardr" → "harder"): their index and the word meant.
+    fn typos(&self, toks: &[String], label_words: &[(String, f64)]) -> Vec<(usize, String)> {
+        toks.iter()
+            .enumerate()
+            .filter(|(_, t)| !label_words.iter().any(|(lw, _)| lw == *t))
+            .filter(|(_, t)| self.pole_word(t).is_none() && self.lexicon.change_verb(t).is_none())
+            .filter_map(|(k, t)| self.lexicon.typo_pole(t).map(|(_, _, meant)| (k, meant)))
+            .collect()
+    }
+
+    /// What spans several words, read before the words one by one: the lexicon's set phrases
+    /// (a step toward more or less of the axis; "don't" before one turns it around) and a rating
+    /// on a scale (an absolute position). Their words are consumed.
+    fn read_phrases(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading) {
+        for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.idioms()) {
+            let len = idiom.words.len();
+            let negated = start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j]));
+            let direction = if negated { -idiom.direction } else { idiom.direction };
+            for c in consumed.iter_mut().skip(start).take(len) {
+                *c = true;
+            }
+            // A level reads as a plain pole word would (0.7 of the way to its end), a step as a
+            // comparative.
+            r.signals.push(Signal {
+                q: q_of(direction, if idiom.level { 0.7 } else { 0.6 }),
+                direction,
+                comparative: !idiom.level,
+                word: toks[start..start + len].join(" "),
+                rule: if idiom.level { "set phrase (a level)" } else { "set phrase (a step)" }.into(),
+            });
+        }
+        if let Some(rating) = crate::phrases::rating(toks).filter(|x| x.words.iter().all(|&k| !consumed[k])) {
+            let noun = self.head_noun(toks, rating.at).map_or(1.0, |(n, _)| n);
+            for &k in &rating.words {
+                consumed[k] = true;
+            }
+            r.signals.push(Signal {
+                q: if noun > 0.0 { rating.share } else { 1.0 - rating.share },
+                direction: 0.0,
+                comparative: false,
+                word: rating.words.iter().map(|&k| toks[k].as_str()).collect::<Vec<_>>().join(" "),
+                rule: "rating on a scale".into(),
+            });
+        }
+    }
+
     /// Reads a prompt. `label_words` maps words unique to one end label to that end's
     /// intensity direction.
     fn read(&self, prompt: &str, label_words: &[(String, f64)]) -> Reading {
-        let toks = tokenize(prompt);
+        let toks = match tokenize(prompt) {
+            // "+", "++", "--": more or less, as on a dial.
+            t if t.is_empty() => signs(prompt),
+            t => t,
+        };
+        let mut toks = toks;
+        for (k, meant) in self.typos(&toks, label_words) {
+            toks[k] = meant;
+        }
         let lex = &self.lexicon;
         let mut r = Reading { undo: asks_undo(&toks), ..Reading::default() };
         let mut consumed = vec![false; toks.len()];
+        self.read_phrases(&toks, &mut consumed, &mut r);
+        // "less than half", "over 70%": the share, a small step past it.
+        let bounds: Vec<Option<f64>> = (0..toks.len())
+            .map(|i| {
+                let (_, start, _) = share_at(&toks, i)?;
+                let (side, words) = crate::phrases::bound_before(&toks, start)?;
+                for k in words {
+                    consumed[k] = true;
+                }
+                Some(side)
+            })
+            .collect();
         for i in 0..toks.len() {
             let w = toks[i].as_str();
             if w == CLAUSE {
@@ -573,6 +739,12 @@ impl BuiltinReasoner {
             if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")
                 && (matches!(prev, Some("as" | "like")) || toks[..i].iter().any(|t| t == "same"))
             {
+                // "not as tight as before", "not quite as firm as last time": less of it than
+                // before, a step (read at the pole word).
+                if prev == Some("as") && self.negated_comparison(&toks, i - 1) {
+                    r.anchor = true;
+                    continue;
+                }
                 // "as before", "like last time", "the same as before": keep
                 r.unchanged = true;
                 continue;
@@ -650,22 +822,15 @@ impl BuiltinReasoner {
             }
             // Percentages of intensity: "70% pressure", "at 30 percent", "a quarter of the way
             // to firm", "two thirds of full pressure".
-            let percent = w
-                .strip_suffix('%')
-                .and_then(|n| n.parse::<f64>().ok())
-                .or_else(|| (next == Some("percent")).then(|| w.parse::<f64>().ok()).flatten())
-                // ("half as hard" is a step, read at its pole word.)
-                .or_else(|| (next != Some("as")).then(|| fraction_word(prev, w)).flatten());
-            if let Some(p) = percent.filter(|p| p.is_finite() && (0.0..=100.0).contains(p)) {
+            if let Some((p, start, after)) =
+                share_at(&toks, i).filter(|(p, ..)| p.is_finite() && (0.0..=100.0).contains(p))
+            {
+                for c in consumed.iter_mut().take(after).skip(i + 1) {
+                    *c = true;
+                }
                 // A share before a comparative or after "by" is the size of a step: "10% firmer",
                 // "increase the pressure by 20%", "lighter by a third".
-                let after = if next == Some("percent") { i + 2 } else { i + 1 };
-                let before = if matches!(prev, Some("a" | "one" | "two" | "three")) && fraction_word(prev, w).is_some()
-                {
-                    i.checked_sub(2)
-                } else {
-                    i.checked_sub(1)
-                };
+                let before = start.checked_sub(1);
                 let by = before.is_some_and(|j| toks[j] == "by");
                 let comparative = toks.get(after).is_some_and(|n| {
                     matches!(n.as_str(), "more" | "less")
@@ -675,6 +840,10 @@ impl BuiltinReasoner {
                     r.step = Some(p / 100.0);
                     continue;
                 }
+                let p = match bounds[i] {
+                    Some(side) => (p + side * 100.0 * self.lexicon.step_small).clamp(0.0, 100.0),
+                    None => p,
+                };
                 let q = match self.fraction_toward(&toks, i) {
                     // "30% of the way to gentle": from the other end toward that one.
                     Some((polarity, words)) => {
@@ -701,7 +870,8 @@ impl BuiltinReasoner {
                     direction: 0.0,
                     comparative: false,
                     word: w.to_string(),
-                    rule: "percentage".into(),
+                    rule: if bounds[i].is_some() { "percentage, bounded (\"less than …\")" } else { "percentage" }
+                        .into(),
                 });
                 continue;
             }
@@ -766,6 +936,11 @@ impl BuiltinReasoner {
                 }
                 let negation = self.negation_before(&toks, i);
                 let negated = negation != Negation::None;
+                if !negated && Self::as_before(&toks, i) {
+                    r.unchanged = true;
+                    consumed[i + 1] = true;
+                    continue;
+                }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
                 let too = (1..=2)
                     .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
@@ -1034,8 +1209,22 @@ impl Reasoner for BuiltinReasoner {
     }
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        let mut d = self.decide_words(ctx, prompt);
+        let toks = tokenize(prompt);
+        let typos = self.typos(&toks, &self.label_words(ctx, self.orientation(ctx).unwrap_or(true)));
+        if !typos.is_empty() {
+            let read: Vec<String> = typos.iter().map(|(k, meant)| format!("\"{}\" as \"{meant}\"", toks[*k])).collect();
+            d.explanation = format!("read {}: {}", read.join(", "), d.explanation);
+        }
+        d
+    }
+}
+
+impl BuiltinReasoner {
+    /// [`Reasoner::decide`] without the note on typing slips.
+    fn decide_words(&self, ctx: &StyleContext, prompt: &str) -> Decision {
         if let Some((rest, marker)) = corrected(prompt) {
-            let mut d = self.decide(ctx, &rest);
+            let mut d = self.decide_words(ctx, &rest);
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
             return d;
         }

@@ -30,6 +30,18 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
         }
     }
     out.retain(|c| !c.is_empty());
+    // "as light and as slow as possible", "as firm and as fast as before": the comparison's
+    // end belongs to both.
+    for c in (0..out.len().saturating_sub(1)).rev() {
+        let open = |x: &[String]| x.first().is_some_and(|w| w == "as");
+        let end = out[c + 1].iter().skip(1).position(|w| w == "as").map(|k| k + 1);
+        if open(&out[c]) && !out[c][1..].iter().any(|w| w == "as") && open(&out[c + 1]) {
+            if let Some(k) = end {
+                let tail = out[c + 1][k..].to_vec();
+                out[c].extend(tail);
+            }
+        }
+    }
     out
 }
 
@@ -57,8 +69,22 @@ impl BuiltinReasoner {
         let mut modifiers: Vec<Vec<String>> = vec![Vec::new(); clauses.len()];
         let mut bare = vec![false; clauses.len()];
         for clause in &clauses {
-            let own: Vec<Vec<Ownership>> =
+            let mut own: Vec<Vec<Ownership>> =
                 readers.iter().map(|r| clause.iter().map(|w| r.lexicon.ownership(w)).collect()).collect();
+            // An axis's set phrase ("take your time", "step on it") and a typing slip of one of its
+            // pole words ("fastr") are its own words too.
+            for (a, r) in readers.iter().enumerate() {
+                for (start, idiom) in crate::phrases::set_phrases(clause, r.lexicon.idioms()) {
+                    for o in own[a].iter_mut().skip(start).take(idiom.words.len()) {
+                        *o = Ownership::Strong;
+                    }
+                }
+                for (o, w) in own[a].iter_mut().zip(clause) {
+                    if *o == Ownership::None && r.lexicon.typo_pole(w).is_some() {
+                        *o = Ownership::Strong;
+                    }
+                }
+            }
             let with = |level: Ownership| -> Vec<usize> { (0..k).filter(|&a| own[a].contains(&level)).collect() };
             let strong = with(Ownership::Strong);
             let cut = strong.len() > 1;

@@ -33,6 +33,22 @@ struct Raw {
     intensity_axis: RawIntensityAxis,
     #[serde(default)]
     axes: BTreeMap<String, RawAxis>,
+    #[serde(default)]
+    idioms: RawIdioms,
+}
+
+/// Set phrases that step toward more (`more`) or less (`less`) of the axis, or name a level
+/// near its high (`high`) or low (`low`) end.
+#[derive(Clone, Debug, Default, Deserialize)]
+struct RawIdioms {
+    #[serde(default)]
+    more: Vec<String>,
+    #[serde(default)]
+    less: Vec<String>,
+    #[serde(default)]
+    high: Vec<String>,
+    #[serde(default)]
+    low: Vec<String>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -64,6 +80,14 @@ struct RawAxis {
     high_verbs: BTreeMap<String, f64>,
     #[serde(default)]
     low_verbs: BTreeMap<String, f64>,
+    #[serde(default)]
+    idioms_more: Vec<String>,
+    #[serde(default)]
+    idioms_less: Vec<String>,
+    #[serde(default)]
+    idioms_high: Vec<String>,
+    #[serde(default)]
+    idioms_low: Vec<String>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -198,6 +222,8 @@ pub struct Lexicon {
     intensity_names: BTreeSet<String>,
     /// The other axes' words, by kind.
     axes: BTreeMap<String, RawAxis>,
+    /// Set phrases as words (lower case, without apostrophes).
+    idioms: Vec<Idiom>,
 }
 
 /// How strongly a word of a prompt belongs to the axis a lexicon reads.
@@ -212,6 +238,92 @@ pub enum Ownership {
 
 fn set(words: Vec<String>) -> BTreeSet<String> {
     words.into_iter().map(|w| w.to_lowercase()).collect()
+}
+
+/// A set phrase of the lexicon: its words as the prompt tokenizer writes them, its direction
+/// (+1 toward the high end) and whether it names a level (else it asks for a step).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Idiom {
+    pub words: Vec<String>,
+    pub direction: f64,
+    pub level: bool,
+}
+
+/// Set phrases in the prompt tokenizer's form: lower case, apostrophes dropped, one word per
+/// token; a phrase of fewer than two words is refused (a single word belongs in a word list).
+/// The lists are steps toward more and less, then levels near the high and the low end.
+fn idioms(lists: [&[String]; 4]) -> Result<Vec<Idiom>, ReasonError> {
+    let mut out = Vec::new();
+    for (n, list) in lists.into_iter().enumerate() {
+        let direction = if n % 2 == 0 { 1.0 } else { -1.0 };
+        for phrase in list {
+            let words: Vec<String> = phrase
+                .to_lowercase()
+                .replace(['\'', '’'], "")
+                .split(|c: char| !c.is_alphanumeric())
+                .filter(|w| !w.is_empty())
+                .map(str::to_string)
+                .collect();
+            if words.len() < 2 {
+                return Err(ReasonError::Lexicon(format!("the set phrase `{phrase}` needs at least two words")));
+            }
+            out.push(Idiom { words, direction, level: n >= 2 });
+        }
+    }
+    Ok(out)
+}
+
+/// Whether `a` becomes `b` by one inserted, deleted or swapped (neighbouring) letter. (Not by
+/// one replaced letter: that joins too many real words — "weather" and "feather", "farmer" and
+/// "firmer".)
+fn one_slip_apart(a: &str, b: &str) -> bool {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    if a == b {
+        return false;
+    }
+    let (short, long) = if a.len() <= b.len() { (&a, &b) } else { (&b, &a) };
+    match long.len() - short.len() {
+        0 => {
+            let diff: Vec<usize> = (0..a.len()).filter(|&k| a[k] != b[k]).collect();
+            diff.len() == 2 && diff[1] == diff[0] + 1 && a[diff[0]] == b[diff[1]] && a[diff[1]] == b[diff[0]]
+        }
+        1 => {
+            let k = (0..short.len()).find(|&k| short[k] != long[k]).unwrap_or(short.len());
+            short[k..] == long[k + 1..]
+        }
+        _ => false,
+    }
+}
+
+/// The written forms of a pole word a typo may be near: base, comparative, superlative, adverb.
+fn forms(base: &str) -> Vec<(String, Form)> {
+    let mut out = vec![(base.to_string(), Form::Base)];
+    if let Some(stem) = base.strip_suffix('y') {
+        out.extend([
+            (format!("{stem}ier"), Form::Comparative),
+            (format!("{stem}iest"), Form::Superlative),
+            (format!("{stem}ily"), Form::Base),
+        ]);
+    } else if let Some(stem) = base.strip_suffix("le") {
+        out.extend([
+            (format!("{base}r"), Form::Comparative),
+            (format!("{base}st"), Form::Superlative),
+            (format!("{stem}ly"), Form::Base),
+        ]);
+    } else if base.ends_with('e') {
+        out.extend([
+            (format!("{base}r"), Form::Comparative),
+            (format!("{base}st"), Form::Superlative),
+            (format!("{base}ly"), Form::Base),
+        ]);
+    } else {
+        out.extend([
+            (format!("{base}er"), Form::Comparative),
+            (format!("{base}est"), Form::Superlative),
+            (format!("{base}ly"), Form::Base),
+        ]);
+    }
+    out
 }
 
 fn poles(map: BTreeMap<String, f64>, polarity: f64, into: &mut BTreeMap<String, Pole>) -> Result<(), ReasonError> {
@@ -369,6 +481,7 @@ impl Lexicon {
             related: BTreeMap::new(),
             intensity_names: set(raw.intensity_axis.names),
             axes: raw.axes,
+            idioms: idioms([&raw.idioms.more, &raw.idioms.less, &raw.idioms.high, &raw.idioms.low])?,
         })
     }
 
@@ -390,6 +503,7 @@ impl Lexicon {
         lex.spatial.clear();
         lex.related.clear();
         lex.axes.clear();
+        lex.idioms.clear();
         let Some((kind, axis)) = found else {
             // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
             lex.direct_nouns.insert(name.clone());
@@ -404,6 +518,7 @@ impl Lexicon {
         poles(axis.low_verbs.clone(), -1.0, &mut lex.verbs)?;
         lex.direct_nouns = set(axis.nouns.clone());
         lex.inverse_nouns = set(axis.inverse.clone());
+        lex.idioms = idioms([&axis.idioms_more, &axis.idioms_less, &axis.idioms_high, &axis.idioms_low])?;
         lex.control_verbs.extend(set(axis.control.clone()));
         for (words, polarity) in [(&axis.change_more, 1.0), (&axis.change_less, -1.0)] {
             for w in words {
@@ -437,6 +552,39 @@ impl Lexicon {
     /// A pole word under any of its forms.
     pub fn pole(&self, word: &str) -> Option<(Pole, Form)> {
         lookup(&self.poles, word)
+    }
+
+    /// The set phrases of this axis ("put your back into it"), as words, with their direction.
+    pub fn idioms(&self) -> &[Idiom] {
+        &self.idioms
+    }
+
+    /// A word the lexicon does not know that is one typing slip (a letter left out, one too
+    /// many, two swapped) away from a form of one of its own pole words ("hardr", "tigher",
+    /// "gentel"): that pole, the form and the word meant.
+    /// Only words of five letters or more, and only where every near form points the same way
+    /// ("fighter" is near both "lighter" and "tighter": no reading).
+    pub fn typo_pole(&self, word: &str) -> Option<(Pole, Form, String)> {
+        if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
+            return None;
+        }
+        if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {
+            return None;
+        }
+        let mut found: Option<(Pole, Form, String)> = None;
+        for (base, pole) in &self.poles {
+            for (form_word, form) in forms(base) {
+                if form_word.len() < 5 || !one_slip_apart(word, &form_word) {
+                    continue;
+                }
+                match &found {
+                    Some((p, ..)) if p.polarity != pole.polarity => return None,
+                    Some(_) => {}
+                    None => found = Some((*pole, form, form_word)),
+                }
+            }
+        }
+        found
     }
 
     /// Whether the word itself (not a stem of it) is a pole word.
@@ -631,11 +779,38 @@ mod tests {
             assert_eq!(r.pole.polarity, polarity, "{word}");
         }
         assert_eq!(lex.change_verb("harden").map(|r| r.pole.polarity), Some(1.0));
-        assert_eq!(lex.related_adjective("tense").map(|(r, _)| r.pole.polarity), Some(1.0));
+        assert_eq!(lex.related_adjective("strained").map(|(r, _)| r.pole.polarity), Some(1.0));
         // Hand-written words keep their meaning; the table adds none of them.
         assert!(lex.related_adjective("firm").is_none() && lex.change_verb("soften").is_none());
         assert!(Lexicon::builtin().with_related("x\tq\t1\t0.5\tsyn\tfirm\n").is_err());
         assert!(Lexicon::builtin().with_related("x\ta\t2\t0.5\tsyn\tfirm\n").is_err());
+    }
+
+    #[test]
+    fn typing_slips_are_read_only_near_one_pole() {
+        let lex = Lexicon::builtin();
+        let meant = |w: &str| lex.typo_pole(w).map(|(p, f, m)| (p.polarity, f, m));
+        assert_eq!(meant("hardr"), Some((1.0, Form::Comparative, "harder".into())));
+        assert_eq!(meant("tigher"), Some((1.0, Form::Comparative, "tighter".into())));
+        assert_eq!(meant("gentel"), Some((-1.0, Form::Base, "gentle".into())));
+        // Near a pole of each end, a replaced letter, a known word, too short: no reading.
+        for w in ["fighter", "weather", "farmer", "harder", "tight", "hrd", "pressure"] {
+            assert_eq!(meant(w), None, "{w}");
+        }
+        // No word of the shipped prompts, labels or WordNet table is taken for a slip.
+        let texts = [
+            include_str!("../prompts/wipe.jsonl"),
+            include_str!("../prompts/fold.jsonl"),
+            include_str!("../prompts/generalisation.jsonl"),
+            include_str!("../prompts/labels.jsonl"),
+            include_str!("../prompts/wipe-height-speed.jsonl"),
+            WORDNET_TABLE,
+        ];
+        for text in texts {
+            for w in text.split(|c: char| !c.is_ascii_alphabetic()).map(str::to_lowercase) {
+                assert!(lex.typo_pole(&w).is_none(), "{w} read as {:?}", lex.typo_pole(&w));
+            }
+        }
     }
 
     #[test]

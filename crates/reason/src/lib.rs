@@ -16,6 +16,7 @@ mod corpus;
 mod error;
 mod lexicon;
 mod openai;
+mod phrases;
 mod quantity;
 mod space;
 
@@ -29,6 +30,6 @@ pub use corpus::{
     BUILTIN_WIPE_HEIGHT_SPEED_PROMPTS, BUILTIN_WIPE_PROMPTS,
 };
 pub use error::ReasonError;
-pub use lexicon::{Form, Lexicon, Ownership, PartOfSpeech, Pole, Related};
+pub use lexicon::{Form, Idiom, Lexicon, Ownership, PartOfSpeech, Pole, Related};
 pub use openai::{parse_response, parse_space_response, OpenAiConfig, OpenAiReasoner, MAX_ANSWER_BYTES};
 pub use space::{NamedAxis, SpaceConversation, SpaceDecision, StyleSpace};

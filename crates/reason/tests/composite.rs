@@ -158,6 +158,13 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("press harder without slowing down", -1, 0),
         ("slower but not lighter", 0, -1),
         ("twice as fast", 0, 1),
+        // Set phrases and typing slips belong to their axis.
+        ("step on it", 0, 1),
+        ("give it some elbow grease", -1, 0),
+        ("put your back into it but keep the pace", -1, 0),
+        ("don't rush it", 0, -1),
+        ("fastr", 0, 1),
+        ("a bit slowr, same pressure", 0, -1),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[
@@ -165,6 +172,10 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("medium pressure and speed", 0.5, 0.5),
         ("high pressure and speed", 0.15, 0.85),
         ("everything at maximum", 0.0, 1.0),
+        // A level named by a set phrase; the end of a comparison shared by both axes.
+        ("take your time, same pressure", 0.5, 0.15),
+        ("as light and as slow as possible", 1.0, 0.0),
+        ("pressure 8/10, speed 3 out of 10", 0.2, 0.3),
     ];
     assert_relative_steps(steps);
     let r = BuiltinReasoner::default();

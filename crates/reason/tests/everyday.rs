@@ -196,6 +196,85 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
     assert!(moved(&ctx, d.z, true) > 0.0 && !d.explanation.starts_with("read what follows"), "{}", d.explanation);
 }
 
+/// Ratings on a scale, numbers in words, shares bounded from one side, set phrases, "as firm as
+/// before", a negation past the verb's object and typing slips: phrasings a person types that the
+/// word lists alone misread (each once read as no style, the middle, or the wrong way).
+#[test]
+fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
+    let r = BuiltinReasoner::default();
+    // (prompt, task, where it lands: 0 the gentle end, 1 the intense end)
+    let places: &[(&str, &str, f64)] = &[
+        ("pressure at 3 out of 10", "wipe", 0.3),
+        ("level eight of ten", "wipe", 0.8),
+        ("8/10", "fold", 0.8),
+        ("a 7 on a scale of 1 to 10", "wipe", 6.0 / 9.0),
+        ("on a scale from 0 to 5, a 4", "fold", 0.8),
+        ("2 on a 1-5 scale", "wipe", 0.25),
+        ("50/50", "wipe", 0.5),
+        // An inverse axis noun turns a rating around.
+        ("height 2 out of 10", "wipe", 0.8),
+        ("seventy percent", "wipe", 0.7),
+        ("twenty five percent pressure", "wipe", 0.25),
+        ("less than half pressure", "wipe", 0.38),
+        ("more than half", "fold", 0.62),
+        ("under 30% pressure", "wipe", 0.18),
+    ];
+    for &(prompt, task, want) in places {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let at = moved(&ctx, d.z, intense_at_max) + 0.5;
+            assert!((at - want).abs() < 0.02, "{task} \"{prompt}\": at {at:.3}, wanted {want:.3}: {}", d.explanation);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        }
+    }
+    // (prompt, task, +1 a step more intense / -1 less): set phrases, "not as … as before", a
+    // negation past the object, a comparative mistyped, signs.
+    let steps: &[(&str, &str, f64)] = &[
+        ("give it some elbow grease", "wipe", 1.0),
+        ("put your back into it", "wipe", 1.0),
+        ("really lean into it", "wipe", 1.0),
+        ("take up the slack", "fold", 1.0),
+        ("don't overdo it", "wipe", -1.0),
+        ("handle it with kid gloves", "wipe", -1.0),
+        ("tense it up", "fold", 1.0),
+        ("tight, but not as tight as before", "fold", -1.0),
+        ("not quite as firm as last time", "wipe", -1.0),
+        ("don't pull it so tight", "fold", -1.0),
+        ("hardr", "wipe", 1.0),
+        ("a bit softr", "wipe", -1.0),
+        ("tigher", "fold", 1.0),
+        ("+", "wipe", 1.0),
+        ("--", "fold", -1.0),
+    ];
+    for &(prompt, task, want) in steps {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!(m * want >= 0.1, "{task} \"{prompt}\": moved {m:+.3}, wanted {want:+}: {}", d.explanation);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+        }
+    }
+    // A typing slip is said so; a word near two poles of opposite ends is not guessed.
+    let ctx = context("wipe", true);
+    assert!(r.decide(&ctx, "hardr").explanation.starts_with("read \"hardr\" as \"harder\""));
+    assert_eq!(r.decide(&ctx, "fighter").kind, DecisionKind::Unchanged);
+    // "as firm as before", "just as tight as it was": the same style.
+    for (prompt, task) in
+        [("as firm as before", "wipe"), ("just as tight as it was", "fold"), ("as gently as that", "wipe")]
+    {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+        }
+    }
+    // "as hard as it will go" is still the end.
+    let d = r.decide(&context("wipe", true), "as hard as it will go");
+    assert!((moved(&context("wipe", true), d.z, true) - 0.5).abs() < 1e-9, "{}", d.explanation);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]

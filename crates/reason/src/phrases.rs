@@ -1,0 +1,224 @@
+//! Readings that span several words, found before the built-in reasoner reads a prompt word by
+//! word: numbers written out ("seventy", "twenty five"), ratings on a scale ("3 out of 10",
+//! "8/10", "a 7 on a scale of 1 to 10"), shares bounded from one side ("less than half") and the
+//! lexicon's set phrases ("put your back into it", "take up the slack"), whose words one by one
+//! would say something else or nothing.
+
+use crate::builtin::CLAUSE;
+use crate::lexicon::Idiom;
+
+const UNITS: &[&str] = &[
+    "zero",
+    "one",
+    "two",
+    "three",
+    "four",
+    "five",
+    "six",
+    "seven",
+    "eight",
+    "nine",
+    "ten",
+    "eleven",
+    "twelve",
+    "thirteen",
+    "fourteen",
+    "fifteen",
+    "sixteen",
+    "seventeen",
+    "eighteen",
+    "nineteen",
+];
+const TENS: &[&str] = &["twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety"];
+
+/// The number at `i`, written in digits ("7", "7.5") or in words ("seven", "seventy five", "a
+/// hundred"), and how many tokens it takes.
+pub fn number_at(toks: &[String], i: usize) -> Option<(f64, usize)> {
+    let w = toks.get(i)?.as_str();
+    if let Ok(v) = w.parse::<f64>() {
+        return v.is_finite().then_some((v, 1));
+    }
+    if w == "hundred" {
+        return Some((100.0, 1));
+    }
+    if matches!(w, "a" | "one") && toks.get(i + 1).is_some_and(|n| n == "hundred") {
+        return Some((100.0, 2));
+    }
+    if let Some(u) = UNITS.iter().position(|u| *u == w) {
+        return Some((u as f64, 1));
+    }
+    let t = TENS.iter().position(|t| *t == w)?;
+    let tens = 20.0 + 10.0 * t as f64;
+    match toks.get(i + 1).and_then(|n| UNITS.iter().position(|u| u == n)) {
+        Some(u @ 1..=9) => Some((tens + u as f64, 2)),
+        _ => Some((tens, 1)),
+    }
+}
+
+/// A rating on a scale: the share of the scale it names (0 at the scale's low end), the index
+/// of its value (for the axis noun near it) and every token it used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rating {
+    pub share: f64,
+    pub at: usize,
+    pub words: Vec<usize>,
+}
+
+/// "3 out of 10", "level 8 of 10", "8/10", "a 7 on a scale of 1 to 10", "2 on a 1-5 scale",
+/// "on a scale from 0 to 10, a 4". "50/50" is an even split, the middle.
+pub fn rating(toks: &[String]) -> Option<Rating> {
+    for (i, w) in toks.iter().enumerate() {
+        if let Some((n, m)) = w.split_once('/') {
+            let (Ok(n), Ok(m)) = (n.parse::<f64>(), m.parse::<f64>()) else { continue };
+            let share = if n == 50.0 && m == 50.0 { 0.5 } else { n / m };
+            if m > 0.0 && (0.0..=1.0).contains(&share) {
+                return Some(Rating { share, at: i, words: vec![i] });
+            }
+        }
+    }
+    // "N out of M", "N of M"
+    for i in 0..toks.len() {
+        let Some((n, len)) = number_at(toks, i) else { continue };
+        let mut j = i + len;
+        if toks.get(j).is_some_and(|t| t == "out") {
+            j += 1;
+        }
+        if toks.get(j).is_none_or(|t| t != "of") {
+            continue;
+        }
+        let Some((m, mlen)) = number_at(toks, j + 1) else { continue };
+        if m >= 2.0 && (0.0..=m).contains(&n) {
+            return Some(Rating { share: n / m, at: i, words: (i..j + 1 + mlen).collect() });
+        }
+    }
+    // A scale: its two ends just after "scale of/from" or just before "scale", the value
+    // anywhere else in the prompt.
+    let s = toks.iter().position(|t| t == "scale")?;
+    let ends_after = || {
+        let mut k = s + 1;
+        if !matches!(toks.get(k).map(String::as_str), Some("of" | "from")) {
+            return None;
+        }
+        k += 1;
+        let (a, la) = number_at(toks, k)?;
+        let mut e = k + la;
+        if matches!(toks.get(e).map(String::as_str), Some("to" | "through" | "and")) {
+            e += 1;
+        }
+        let (b, lb) = number_at(toks, e)?;
+        Some((a, b, (s..e + lb).collect::<Vec<_>>()))
+    };
+    let ends_before = || {
+        // "a 1 to 10 scale", "a 1-10 scale" (the hyphen splits the words)
+        let mut e = s.checked_sub(1)?;
+        let (b, _) = number_at(toks, e)?;
+        if matches!(toks.get(e.checked_sub(1)?).map(String::as_str), Some("to" | "through")) {
+            e -= 1;
+        }
+        let k = e.checked_sub(1)?;
+        let (a, _) = number_at(toks, k)?;
+        Some((a, b, (k..=s).collect::<Vec<_>>()))
+    };
+    let (a, b, mut words) = ends_after().or_else(ends_before)?;
+    if b <= a {
+        return None;
+    }
+    let value = (0..toks.len())
+        .filter(|k| !words.contains(k) && toks[*k] != CLAUSE)
+        .find_map(|k| number_at(toks, k).filter(|(v, _)| (a..=b).contains(v)).map(|(v, len)| (k, v, len)))?;
+    let (at, v, len) = value;
+    words.extend(at..at + len);
+    Some(Rating { share: (v - a) / (b - a), at, words })
+}
+
+/// A share bounded from one side: "less than half", "more than 30%", "under a third", "over
+/// 70%". For the share at `i` (a percentage or a fraction word starting at `start`), −1 for
+/// below, +1 for above, with the words that said so.
+pub fn bound_before(toks: &[String], start: usize) -> Option<(f64, Vec<usize>)> {
+    let w = |k: usize| toks.get(k).map(String::as_str);
+    let prev = start.checked_sub(1)?;
+    match w(prev) {
+        Some("under" | "below") => Some((-1.0, vec![prev])),
+        Some("over" | "above") => Some((1.0, vec![prev])),
+        Some("than") => {
+            let k = prev.checked_sub(1)?;
+            match w(k) {
+                Some("less" | "lower" | "fewer") => Some((-1.0, vec![k, prev])),
+                Some("more" | "higher" | "greater") => Some((1.0, vec![k, prev])),
+                _ => None,
+            }
+        }
+        _ => None,
+    }
+}
+
+/// Where the lexicon's set phrases occur: each one's first token and the phrase. Phrases never
+/// overlap; the longest wins at a position.
+pub fn set_phrases<'a>(toks: &[String], phrases: &'a [Idiom]) -> Vec<(usize, &'a Idiom)> {
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < toks.len() {
+        let n = toks.len() - i;
+        let best = phrases
+            .iter()
+            .filter(|p| n >= p.words.len() && toks[i..i + p.words.len()] == p.words[..])
+            .max_by_key(|p| p.words.len());
+        match best {
+            Some(p) => {
+                found.push((i, p));
+                i += p.words.len();
+            }
+            None => i += 1,
+        }
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin::tokenize;
+
+    #[test]
+    fn numbers_in_digits_and_words() {
+        let t = tokenize("seventy five, twenty, a hundred, 7.5, nineteen");
+        assert_eq!(number_at(&t, 0), Some((75.0, 2)));
+        assert_eq!(number_at(&t, 3), Some((20.0, 1)));
+        assert_eq!(number_at(&t, 5), Some((100.0, 2)));
+        assert_eq!(number_at(&t, 8), Some((7.5, 1)));
+        assert_eq!(number_at(&t, 10), Some((19.0, 1)));
+        assert_eq!(number_at(&tokenize("firm"), 0), None);
+    }
+
+    #[test]
+    fn ratings_on_a_scale() {
+        let share = |p: &str| rating(&tokenize(p)).map(|r| r.share);
+        assert_eq!(share("pressure at 3 out of 10"), Some(0.3));
+        assert_eq!(share("level eight of ten"), Some(0.8));
+        assert_eq!(share("8/10 please"), Some(0.8));
+        assert_eq!(share("50/50"), Some(0.5));
+        assert_eq!(share("a 7 on a scale of 1 to 10"), Some(6.0 / 9.0));
+        assert_eq!(share("on a scale from 0 to 5, a 4"), Some(0.8));
+        assert_eq!(share("2 on a 1-5 scale"), Some(0.25));
+        // Not ratings: a value past the scale's end, a bare number, an empty scale.
+        assert_eq!(share("12 out of 10"), None);
+        assert_eq!(share("wipe 3 times"), None);
+        assert_eq!(share("on a scale of 5 to 5, 5"), None);
+    }
+
+    #[test]
+    fn bounds_and_set_phrases() {
+        let t = tokenize("less than half, over 70%");
+        assert_eq!(bound_before(&t, 2), Some((-1.0, vec![0, 1])));
+        assert_eq!(bound_before(&t, 5), Some((1.0, vec![4])));
+        assert_eq!(bound_before(&t, 0), None);
+        let idiom = |w: &str| Idiom { words: w.split(' ').map(str::to_string).collect(), direction: 1.0, level: false };
+        let phrases = vec![idiom("take up the slack"), idiom("elbow grease"), idiom("elbow grease please")];
+        let t = tokenize("take up the slack, and some elbow grease");
+        let at: Vec<(usize, usize)> = set_phrases(&t, &phrases).iter().map(|(i, p)| (*i, p.words.len())).collect();
+        assert_eq!(at, vec![(0, 4), (7, 2)]);
+        let t = tokenize("elbow grease please");
+        assert_eq!(set_phrases(&t, &phrases).iter().map(|(_, p)| p.words.len()).collect::<Vec<_>>(), vec![3]);
+        assert!(set_phrases(&tokenize("take it up"), &phrases).is_empty());
+    }
+}
