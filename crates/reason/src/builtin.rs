@@ -775,8 +775,42 @@ impl BuiltinReasoner {
             if consumed[i] {
                 continue;
             }
-            // "too much pressure", "too little tension": a step the other way, or toward it.
-            if matches!(w, "much" | "little") && prev == Some("too") {
+            // "don't change the pressure", "don't touch it": keep.
+            if matches!(w, "change" | "alter" | "adjust" | "touch" | "modify")
+                && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| lex.is_negation(&toks[j])))
+            {
+                r.unchanged = true;
+                continue;
+            }
+            // "that's not enough", "not nearly enough": a step toward more (of the noun after it);
+            // after a pole word or verb "enough" belongs to it ("not gentle enough").
+            if w == "enough"
+                && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| lex.is_negation(&toks[j])))
+                && !(1..=2).any(|b| {
+                    i.checked_sub(b).is_some_and(|j| self.pole_word(&toks[j]).is_some() || lex.verb(&toks[j]).is_some())
+                })
+            {
+                let direction = match self.head_noun(&toks, i) {
+                    Some((n, j)) if j > i => {
+                        consumed[j] = true;
+                        n
+                    }
+                    _ => 1.0,
+                };
+                r.signals.push(Signal {
+                    q: q_of(direction, 0.6),
+                    direction,
+                    comparative: true,
+                    word: "not enough".into(),
+                    rule: "\"not enough\": a step toward more".into(),
+                });
+                continue;
+            }
+            // "too much pressure", "too little tension", "not so much pressure", "that's a bit
+            // much": a step the other way, or toward it.
+            let negated_so = prev == Some("so") && self.negation_before(&toks, i) != Negation::None;
+            let a_bit = matches!(prev, Some("bit" | "little" | "tad")) && prev2 == Some("a") && w == "much";
+            if matches!(w, "much" | "little") && (prev == Some("too") || negated_so) || a_bit {
                 let noun = match self.head_noun(&toks, i) {
                     Some((n, j)) if j > i => {
                         consumed[j] = true;
@@ -789,7 +823,7 @@ impl BuiltinReasoner {
                     q: q_of(direction, 0.6),
                     direction,
                     comparative: true,
-                    word: format!("too {w}"),
+                    word: format!("{} {w}", prev.unwrap_or_default()),
                     rule: "\"too much/little\": a step the other way".into(),
                 });
                 continue;
@@ -1063,6 +1097,8 @@ impl BuiltinReasoner {
                         }
                         n
                     }
+                    // "great, just like that": praise, not a level.
+                    None if lex.is_unchanged(w) => continue,
                     None if lex.is_spatial(w) => -1.0,
                     None if w == "no" || w == "all" || w == "top" || w == "bottom" => continue,
                     None => 1.0,

@@ -246,6 +246,10 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
         ("tigher", "fold", 1.0),
         ("+", "wipe", 1.0),
         ("--", "fold", -1.0),
+        // Complaints about the amount, with no style word.
+        ("hmm, that's a bit much", "wipe", -1.0),
+        ("that's not enough", "fold", 1.0),
+        ("not so much pressure", "wipe", -1.0),
     ];
     for &(prompt, task, want) in steps {
         for intense_at_max in [true, false] {
@@ -259,15 +263,24 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
     // A typing slip is said so; a word near two poles of opposite ends is not guessed.
     let ctx = context("wipe", true);
     assert!(r.decide(&ctx, "hardr").explanation.starts_with("read \"hardr\" as \"harder\""));
-    assert_eq!(r.decide(&ctx, "fighter").kind, DecisionKind::Unchanged);
-    // "as firm as before", "just as tight as it was": the same style.
-    for (prompt, task) in
-        [("as firm as before", "wipe"), ("just as tight as it was", "fold"), ("as gently as that", "wipe")]
-    {
+    let d = r.decide(&ctx, "fighter");
+    assert!(d.kind == DecisionKind::Unchanged && !d.explanation.starts_with("read"), "{}", d.explanation);
+    // "as firm as before", "just as tight as it was", praise, "don't change the pressure": the
+    // same style (praise once read as "great" = high, "yes, that's it" as a step by similarity).
+    for (prompt, task) in [
+        ("as firm as before", "wipe"),
+        ("just as tight as it was", "fold"),
+        ("as gently as that", "wipe"),
+        ("great, just like that", "wipe"),
+        ("yes, that's it", "wipe"),
+        ("don't change the pressure", "wipe"),
+    ] {
         for intense_at_max in [true, false] {
             let ctx = context(task, intense_at_max);
             let d = r.decide(&ctx, prompt);
             assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+            // Read as a request to keep, not as a prompt with no style word.
+            assert_eq!(d.rule.as_deref(), Some("keep"), "{prompt}: {}", d.explanation);
         }
     }
     // "as hard as it will go" is still the end.
