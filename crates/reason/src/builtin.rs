@@ -1245,6 +1245,13 @@ impl Reasoner for BuiltinReasoner {
     }
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        // End labels that speak of another kind of axis ("move slowly" / "move quickly"): read
+        // the prompt with that axis's words.
+        if let Some((kind, reader)) = self.reader_for_labels(ctx) {
+            let mut d = reader.decide(ctx, prompt);
+            d.explanation = format!("(the labels are about {kind}) {}", d.explanation);
+            return d;
+        }
         let mut d = self.decide_words(ctx, prompt);
         let toks = tokenize(prompt);
         let typos = self.typos(&toks, &self.label_words(ctx, self.orientation(ctx).unwrap_or(true)));
@@ -1257,6 +1264,22 @@ impl Reasoner for BuiltinReasoner {
 }
 
 impl BuiltinReasoner {
+    /// Another kind of axis whose own words the end labels use more than the intensity words
+    /// ("move slowly" / "move quickly": speed), with a reasoner reading that axis's words; `None`
+    /// when the labels speak of intensity as much (or are read with an axis's words already).
+    fn reader_for_labels(&self, ctx: &StyleContext) -> Option<(String, BuiltinReasoner)> {
+        let words: Vec<String> = tokenize(&ctx.label_min).into_iter().chain(tokenize(&ctx.label_max)).collect();
+        let strong = |lex: &Lexicon| words.iter().filter(|w| lex.ownership(w) == crate::Ownership::Strong).count();
+        let own = strong(&self.lexicon);
+        self.lexicon
+            .other_axes()
+            .into_iter()
+            .map(|(kind, lex)| (strong(&lex), kind, lex))
+            .filter(|(n, ..)| *n > own)
+            .max_by_key(|(n, ..)| *n)
+            .map(|(_, kind, lexicon)| (kind, BuiltinReasoner { lexicon, fallback: self.fallback.clone() }))
+    }
+
     /// [`Reasoner::decide`] without the note on typing slips.
     fn decide_words(&self, ctx: &StyleContext, prompt: &str) -> Decision {
         if let Some((rest, marker)) = corrected(prompt) {

@@ -533,6 +533,16 @@ impl Lexicon {
         Ok((lex, kind.clone()))
     }
 
+    /// The lexicon of every other kind of axis (`[axes.<kind>]`), with its kind.
+    pub fn other_axes(&self) -> Vec<(String, Lexicon)> {
+        self.axes
+            .values()
+            .filter_map(|a| a.names.first())
+            .filter_map(|name| self.for_axis(name).ok())
+            .map(|(lex, kind)| (kind, lex))
+            .collect()
+    }
+
     /// Whether `word` names the axis this lexicon reads: a hand-written pole word, verb or noun
     /// under any form (strong), or a spatial magnitude word (weak: "go lower" means height unless
     /// another axis is named). WordNet relations do not count: they may belong to another axis.

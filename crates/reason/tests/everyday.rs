@@ -401,3 +401,41 @@ fn generalisation_set_from_wordnet_relations() {
     assert!(unchanged.is_empty(), "unchanged: {:?}", &unchanged[..unchanged.len().min(20)]);
     assert!(rate >= 0.95, "relative prompts right in direction: {:.1} %", rate * 100.0);
 }
+
+/// A one-style checkpoint whose end labels speak of speed ("move slowly" / "move quickly", as a
+/// dataset recorded elsewhere may name its styles) is read with the speed words: "a bit faster"
+/// steps toward the quick end, "as slowly as possible" is the slow end, whichever end of the
+/// range holds which.
+#[test]
+fn a_one_style_latent_labelled_by_speed_is_read_with_the_speed_words() {
+    let r = BuiltinReasoner::default();
+    for (slow, fast) in
+        [("move slowly", "move quickly"), ("low speed (speed 0.050 m/s)", "high speed (speed 0.150 m/s)")]
+    {
+        for fast_at_max in [true, false] {
+            let (lo, hi) = if fast_at_max { (slow, fast) } else { (fast, slow) };
+            let ctx =
+                StyleContext::new("close the drawer", -1.0, 1.0, lo, hi).expect("context").with_previous(Some(0.0));
+            // Position along slow (0) → fast (1).
+            let at = |z: f64| if fast_at_max { (z + 1.0) / 2.0 } else { (1.0 - z) / 2.0 };
+            for (prompt, want) in [
+                ("a bit faster", 0.62),
+                ("slower", 0.3),
+                ("speed it up", 0.7),
+                ("as slowly as possible", 0.0),
+                ("at full speed", 1.0),
+                ("medium speed", 0.5),
+                ("take your time", 0.15),
+                ("hurry up", 0.7),
+            ] {
+                let d = r.decide(&ctx, prompt);
+                let p = at(d.z);
+                assert!(
+                    (p - want).abs() < 0.02,
+                    "{lo} / {hi}: \"{prompt}\" at {p:.3}, wanted {want}: {}",
+                    d.explanation
+                );
+            }
+        }
+    }
+}
