@@ -515,10 +515,9 @@ impl BuiltinReasoner {
         if lex.verb(w).is_some() {
             return None;
         }
-        let own = lex
-            .change_verb(w)
-            .map(|r| (r.pole.polarity, r.describe()))
-            .or_else(|| lex.magnitude(w).filter(|_| !lex.is_spatial(w)).map(|m| (m, "magnitude verb".to_string())));
+        let own = lex.change_verb(w).map(|r| (r.pole.polarity, r.describe())).or_else(|| {
+            lex.magnitude(w).filter(|_| !lex.is_spatial(w) && w != "all").map(|m| (m, "magnitude verb".to_string()))
+        });
         let retreat = lex.is_retreat_verb(w);
         let control = lex.is_control_verb(w);
         if own.is_none() && !retreat && !control {
@@ -542,7 +541,7 @@ impl BuiltinReasoner {
             }
             if let Some(n) = lex.noun(t) {
                 noun = n;
-            } else if self.pole_word(t).is_some() || lex.magnitude(t).is_some() && !matches!(t, "little") {
+            } else if self.pole_word(t).is_some() || lex.magnitude(t).is_some() && !matches!(t, "little" | "all") {
                 return None;
             }
         }
@@ -701,6 +700,23 @@ impl BuiltinReasoner {
         for (k, meant) in self.typos(&toks, label_words) {
             toks[k] = meant;
         }
+        // "all the way up" with no verb to set a level with is the highest (a height where the
+        // labels name one), "all the way down" the lowest.
+        while let Some(i) = (0..toks.len().saturating_sub(3)).find(|&i| {
+            toks[i..i + 3].iter().map(String::as_str).eq(["all", "the", "way"])
+                && matches!(toks[i + 3].as_str(), "up" | "down")
+        }) {
+            let verb = toks[..i].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| {
+                self.lexicon.is_control_verb(t)
+                    || self.lexicon.is_retreat_verb(t)
+                    || self.lexicon.change_verb(t).is_some()
+            });
+            if verb {
+                break;
+            }
+            let end = if toks[i + 3] == "up" { "highest" } else { "lowest" };
+            toks.splice(i..i + 4, [end.to_string()]);
+        }
         let lex = &self.lexicon;
         let mut r = Reading { undo: asks_undo(&toks), ..Reading::default() };
         let mut consumed = vec![false; toks.len()];
@@ -723,17 +739,18 @@ impl BuiltinReasoner {
             }
             let prev = i.checked_sub(1).map(|j| toks[j].as_str());
             let next = toks.get(i + 1).map(String::as_str);
-            if lex.is_small_step(w)
-                && !(w == "little" && prev != Some("a"))
-                && !(w == "small" && next.is_some_and(|n| lex.noun(n).is_some()))
-            {
+            // (A word that is a pole of this axis — "small", "big" on a size axis — names a
+            // level, not the size of a step.)
+            let names_amount =
+                w == "little" && prev != Some("a") || w == "small" && next.is_some_and(|n| lex.noun(n).is_some());
+            if lex.is_small_step(w) && !lex.is_exact_pole(w) && !names_amount {
                 r.small = true;
             }
             // ("too much" is an amount, not the size of a step; "not (by) much" is a small one.)
             let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
             if w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not")) {
                 r.small = true;
-            } else if lex.is_large_step(w) && !(w == "much" && prev == Some("too")) {
+            } else if lex.is_large_step(w) && !lex.is_exact_pole(w) && !(w == "much" && prev == Some("too")) {
                 r.large = true;
             }
             if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")
@@ -845,12 +862,14 @@ impl BuiltinReasoner {
                     continue;
                 }
                 let direction = if negation != Negation::None { -direction } else { direction };
+                // "turn it all the way up": the end of the range that way, not a step.
+                let all_the_way = j >= 3 && toks[j - 3..j].iter().map(String::as_str).eq(["all", "the", "way"]);
                 r.signals.push(Signal {
-                    q: q_of(direction, 0.6),
+                    q: q_of(direction, if all_the_way { 1.0 } else { 0.6 }),
                     direction,
-                    comparative: true,
+                    comparative: !all_the_way,
                     word: format!("{w} {}", toks[j]),
-                    rule,
+                    rule: if all_the_way { format!("{rule}, all the way: the end") } else { rule },
                 });
                 continue;
             }
@@ -1204,6 +1223,27 @@ impl BuiltinReasoner {
         Some(r.signals.iter().map(|s| s.q).sum::<f64>() / r.signals.len() as f64)
     }
 
+    /// Labels that name no intensity but an amount ("pour a lot of water" / "pour a little
+    /// water"): whether the larger amount is at z_max.
+    fn amount_orientation(&self, ctx: &StyleContext) -> Option<bool> {
+        let amount = |label: &str| {
+            let toks = tokenize(label);
+            let large = toks.iter().any(|t| self.lexicon.is_large_step(t));
+            let small = toks.iter().any(|t| self.lexicon.is_small_step(t));
+            match (large, small) {
+                (true, false) => Some(1.0),
+                (false, true) => Some(-1.0),
+                _ => None,
+            }
+        };
+        match (amount(&ctx.label_min), amount(&ctx.label_max)) {
+            (Some(a), Some(b)) if a != b => Some(b > a),
+            (Some(a), None) => Some(a < 0.0),
+            (None, Some(b)) => Some(b > 0.0),
+            _ => None,
+        }
+    }
+
     /// Which end is the intense one: `Some(true)` if z_max, `Some(false)` if z_min, `None` if
     /// the labels do not say.
     fn orientation(&self, ctx: &StyleContext) -> Option<bool> {
@@ -1291,7 +1331,8 @@ impl BuiltinReasoner {
         if let Some(d) = crate::quantity::decide(ctx, prompt) {
             return d;
         }
-        let oriented = self.orientation(ctx);
+        let by_words = self.orientation(ctx);
+        let oriented = by_words.or_else(|| self.amount_orientation(ctx));
         let high_at_max = oriented.unwrap_or(true);
         let to_z = |q: f64| {
             let p = if high_at_max { q } else { 1.0 - q };
@@ -1311,7 +1352,13 @@ impl BuiltinReasoner {
         } else {
             ""
         };
-        let r = self.read(prompt, &self.label_words(ctx, high_at_max));
+        // Labels that name no intensity name no height either: "up", "higher" are more of it.
+        let r = if by_words.is_none() {
+            let plain = BuiltinReasoner { lexicon: self.lexicon.without_height(), fallback: None };
+            plain.read(prompt, &self.label_words(ctx, high_at_max))
+        } else {
+            self.read(prompt, &self.label_words(ctx, high_at_max))
+        };
         let to_z = |q: f64| to_z(q);
         let unchanged = |why: String, rule: &str| Decision {
             z: ctx.current(),

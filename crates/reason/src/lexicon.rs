@@ -533,6 +533,14 @@ impl Lexicon {
         Ok((lex, kind.clone()))
     }
 
+    /// This lexicon with its spatial words read as plain magnitudes ("higher" = more, not a
+    /// greater height): for end labels that name no intensity, where height means nothing.
+    pub fn without_height(&self) -> Lexicon {
+        let mut lex = self.clone();
+        lex.spatial.clear();
+        lex
+    }
+
     /// The lexicon of every other kind of axis (`[axes.<kind>]`), with its kind.
     pub fn other_axes(&self) -> Vec<(String, Lexicon)> {
         self.axes

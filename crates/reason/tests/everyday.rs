@@ -405,9 +405,38 @@ fn generalisation_set_from_wordnet_relations() {
 /// A one-style checkpoint whose end labels speak of speed ("move slowly" / "move quickly", as a
 /// dataset recorded elsewhere may name its styles) is read with the speed words: "a bit faster"
 /// steps toward the quick end, "as slowly as possible" is the slow end, whichever end of the
-/// range holds which.
+/// range holds which. Likewise the size of a motion; and where the labels name no intensity,
+/// "up" is more of it, not a height.
 #[test]
 fn a_one_style_latent_labelled_by_speed_is_read_with_the_speed_words() {
+    let r = BuiltinReasoner::default();
+    let labelled = [
+        ("draw small circles", "draw large circles", "bigger", 0.7),
+        ("draw small circles", "draw large circles", "a bit smaller", 0.38),
+        ("draw small circles", "draw large circles", "less big", 0.3),
+        ("draw small circles", "draw large circles", "huge", 0.95),
+        ("pour a little water", "pour a lot of water", "fill it up", 0.7),
+        ("pour a little water", "pour a lot of water", "fill it all the way up", 1.0),
+        ("pour a little water", "pour a lot of water", "turn it all the way down", 0.0),
+        // With intensity labels: "all the way down" is the lowest height, the firm end; "turn it
+        // all the way down" the lowest level.
+        ("gently wipe with a light touch", "wipe with firm pressure", "all the way down", 1.0),
+        ("gently wipe with a light touch", "wipe with firm pressure", "turn it all the way down", 0.0),
+        ("gently wipe with a light touch", "wipe with firm pressure", "crank it all the way up", 1.0),
+    ];
+    for (lo, hi, prompt, want) in labelled {
+        for at_max in [true, false] {
+            let ctx = if at_max {
+                StyleContext::new("t", -1.0, 1.0, lo, hi)
+            } else {
+                StyleContext::new("t", -1.0, 1.0, hi, lo)
+            };
+            let ctx = ctx.expect("context").with_previous(Some(0.0));
+            let p =
+                if at_max { (r.decide(&ctx, prompt).z + 1.0) / 2.0 } else { (1.0 - r.decide(&ctx, prompt).z) / 2.0 };
+            assert!((p - want).abs() < 0.02, "{lo} / {hi}: \"{prompt}\" at {p:.3}, wanted {want}");
+        }
+    }
     let r = BuiltinReasoner::default();
     for (slow, fast) in
         [("move slowly", "move quickly"), ("low speed (speed 0.050 m/s)", "high speed (speed 0.150 m/s)")]
