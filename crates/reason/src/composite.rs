@@ -22,9 +22,19 @@ const ALL_AXES: &[&str] = &["both", "everything"];
 /// A prompt's clauses, as lists of tokens.
 fn clauses(prompt: &str) -> Vec<Vec<String>> {
     let mut out: Vec<Vec<String>> = vec![Vec::new()];
-    for t in tokenize(prompt) {
+    let mut toks = tokenize(prompt);
+    // "take it easy on the speed", "go easy on the pressure": less of what follows.
+    while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| toks[i] == "easy" && toks[i + 1] == "on") {
+        let det = matches!(toks.get(i + 2).map(String::as_str), Some("the" | "your" | "my" | "its"));
+        toks.splice(i..i + 2 + usize::from(det), ["less".to_string()]);
+    }
+    for t in toks {
         if t == CLAUSE || JOINERS.contains(&t.as_str()) {
             out.push(Vec::new());
+        } else if t == "without" {
+            // "slow it down without changing the pressure": what "without" leaves alone is a
+            // clause of its own, and keeps its negation.
+            out.push(vec![t]);
         } else if let Some(last) = out.last_mut() {
             last.push(t);
         }

@@ -165,6 +165,12 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("don't rush it", 0, -1),
         ("fastr", 0, 1),
         ("a bit slowr, same pressure", 0, -1),
+        // What "without" leaves alone is held; "strokes" is the motion, not a gentle verb; "easy
+        // on the speed" is less speed.
+        ("slow it down without changing the pressure", 0, -1),
+        ("quicker strokes", 0, 1),
+        ("take it easy on the speed", 0, -1),
+        ("go easy on the pressure", 1, 0),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[
