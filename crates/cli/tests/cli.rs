@@ -242,6 +242,9 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
         assert_eq!(a["achieved_style"], turns[0]["achieved_axes"][name], "{r}");
         assert!(a["z_min"].as_f64().unwrap() < a["z_max"].as_f64().unwrap(), "{r}");
     }
+    // A local checkpoint's own encoder reads the rollout back: one finite value per axis.
+    let encoded = r["z_encoded"].as_array().unwrap();
+    assert!(encoded.len() == 2 && encoded.iter().all(|v| v.as_f64().is_some_and(f64::is_finite)), "{r}");
     let bad = tacstyle().args(["rollout", "--z", "0.1", "--checkpoint"]).arg(&ckpt).output().unwrap();
     assert_eq!(bad.status.code(), Some(1));
     let err = String::from_utf8_lossy(&bad.stderr);
@@ -262,6 +265,7 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     assert!(served.status.success(), "{}", String::from_utf8_lossy(&served.stderr));
     let served: serde_json::Value = serde_json::from_slice(&served.stdout).unwrap();
     assert_eq!(served["axes"], r["axes"], "{served}");
+    assert!(served.get("z_encoded").is_none(), "a server's policy has no encoder here: {served}");
     assert!(remote.status.success(), "{}", String::from_utf8_lossy(&remote.stderr));
     assert_eq!(String::from_utf8_lossy(&remote.stdout), text, "a served conversation over two axes is the local one");
     let bad = tacstyle()

@@ -257,6 +257,64 @@ impl PolicyRunner {
         self.session.act(state, tactile)
     }
 
+    /// The style encoder's z of a whole trajectory (states and tactile readings per frame, in
+    /// physical units), laid out as the training laid out its demonstrations: cut or padded
+    /// (last frame repeated) to the training's longest demonstration. For a rollout of this
+    /// policy it says which style the policy actually showed, in the latent's own units.
+    pub fn encode_trajectory(&self, states: &[Vec<f64>], tactile: &[Vec<f64>]) -> Result<Vec<f64>, ModelError> {
+        let c = &self.meta.config;
+        if states.is_empty() || states.len() != tactile.len() {
+            return Err(ModelError::Data(format!(
+                "a trajectory to encode needs one tactile reading per state, and at least one frame ({} states, {} tactile)",
+                states.len(),
+                tactile.len()
+            )));
+        }
+        let frames = c.max_frames;
+        let row = |v: &[Vec<f64>], t: usize| v[t.min(v.len() - 1)].iter().map(|x| *x as f32).collect::<Vec<f32>>();
+        let state: Vec<Vec<f32>> = (0..frames).map(|t| row(states, t)).collect();
+        let tact: Vec<Vec<f32>> = (0..frames).map(|t| row(tactile, t)).collect();
+        for (field, rows, dim) in [("state", &state, c.state_dim), ("tactile", &tact, c.tactile_dim)] {
+            if let Some(r) = rows.iter().find(|r| r.len() != dim) {
+                return Err(ModelError::Dimension { field, expected: dim, got: r.len() });
+            }
+            if rows.iter().flatten().any(|x| !x.is_finite()) {
+                return Err(ModelError::Data(format!("a trajectory to encode has a non-finite {field} reading")));
+            }
+        }
+        let episode = data::Episode {
+            index: 0,
+            task: c.task.map(|t| t.to_string()).unwrap_or_default(),
+            style_value: 0.0,
+            style_label: String::new(),
+            style_measured: f64::NAN,
+            seed: 0,
+            axes: Vec::new(),
+            state,
+            tactile: tact,
+            grasp_pos: Vec::new(),
+            action: Vec::new(),
+            command: Vec::new(),
+            commanded: None,
+        };
+        let norm = &self.meta.normalization;
+        let prep = crate::prep::Prepared::new(&[episode], norm, &c.preset.model, c.preset.train.align_len)?;
+        let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(0);
+        let b = prep.batch(&[0], norm, &c.preset, &mut rng, false, &self.device);
+        let z = self.net.encode_style(b.states, b.tactile, b.targets);
+        let z: Vec<f64> = z
+            .into_data()
+            .try_to_vec::<f32>()
+            .map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?
+            .into_iter()
+            .map(f64::from)
+            .collect();
+        if z.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::Data("the style encoder gave a non-finite z for this trajectory".into()));
+        }
+        Ok(z)
+    }
+
     /// The same step without the cache: re-encodes the whole history, as the reference does.
     /// Kept for benchmarks and to check the cache against.
     pub fn act_full(&mut self, state: &[f64], tactile: &[f64]) -> Result<Vec<f64>, ModelError> {

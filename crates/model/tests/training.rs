@@ -115,6 +115,34 @@ fn checkpoint_folder_holds_weights_config_normalization_and_latents() {
     assert!(!tmp.path().read_dir().unwrap().any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
 }
 
+/// The runner's encoder reads a demonstration as the training did: each training
+/// demonstration, encoded from its frames alone, gets the z `latents.json` stores for it; a
+/// trajectory with a wrong dimension or a NaN is refused in words.
+#[test]
+fn encoding_a_training_demonstration_gives_its_stored_z() {
+    let _serial = common::serial();
+    let tmp = tempfile::tempdir().unwrap();
+    train(&tiny(2), Method::Ours, tmp.path(), false, None);
+    let (_, _, ds) = dataset();
+    let runner = PolicyRunner::load(tmp.path()).unwrap();
+    let rows = |v: &[Vec<f32>]| v.iter().map(|r| r.iter().map(|x| *x as f64).collect()).collect::<Vec<Vec<f64>>>();
+    for (ep, demo) in ds.episodes.iter().zip(&runner.meta.latents.demos) {
+        let z = runner.encode_trajectory(&rows(&ep.state), &rows(&ep.tactile)).unwrap();
+        assert_eq!(z.len(), demo.z.len());
+        for (a, b) in z.iter().zip(&demo.z) {
+            assert!((a - b).abs() < 1e-5, "episode {}: encoded {a}, stored {b}", ep.index);
+        }
+    }
+    let ep = &ds.episodes[0];
+    let mut short = rows(&ep.state);
+    short[3].pop();
+    assert!(runner.encode_trajectory(&short, &rows(&ep.tactile)).unwrap_err().to_string().contains("state"));
+    let mut nan = rows(&ep.tactile);
+    nan[2][0] = f64::NAN;
+    assert!(runner.encode_trajectory(&rows(&ep.state), &nan).unwrap_err().to_string().contains("non-finite"));
+    assert!(runner.encode_trajectory(&[], &[]).is_err());
+}
+
 /// Every weight of a checkpoint, in visiting order (the safetensors byte layout is not canonical).
 fn weights(dir: &Path) -> Vec<Vec<u32>> {
     use burn::store::{ModuleSnapshot, SafetensorsStore};

@@ -112,7 +112,17 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         (None, None) => bail!("--checkpoint or --remote is needed"),
     };
     let mut env = eval::env_for(task, args.start_noise)?;
-    let result = eval::rollout(controller, env.as_mut(), &z, args.seed, args.out.is_some())?;
+    // A local checkpoint also says which style its own encoder reads in the rollout.
+    let record = args.out.is_some() || args.checkpoint.is_some() && args.remote.remote.is_none();
+    let result = eval::rollout(controller, env.as_mut(), &z, args.seed, record)?;
+    let encoded = match &local {
+        Some(r) => {
+            let states: Vec<Vec<f64>> = result.frames.iter().map(|f| f.state.clone()).collect();
+            let tactile: Vec<Vec<f64>> = result.frames.iter().map(|f| f.tactile.clone()).collect();
+            Some(r.encode_trajectory(&states, &tactile)?)
+        }
+        None => None,
+    };
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&result)?;
         base::write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
@@ -143,6 +153,9 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
             o.insert("kernel_weights".into(), args.kernel_weights.to_string().into());
             if !achieved_axes.is_empty() {
                 o.insert("axes".into(), achieved_axes.into());
+            }
+            if let Some(e) = &encoded {
+                o.insert("z_encoded".into(), serde_json::to_value(e)?);
             }
             if let Some(url) = &args.remote.remote {
                 o.insert("remote".into(), url.clone().into());
