@@ -1274,12 +1274,16 @@ fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
     let local = tacstyle().args(["rollout", "--json", "--z", "0.1", "--checkpoint"]).arg(&ck).output().unwrap();
     let remote = tacstyle().args(["rollout", "--json", "--z", "0.1", "--remote", &url]).output().unwrap();
     assert!(remote.status.success(), "{}", String::from_utf8_lossy(&remote.stderr));
+    // The same rollout; only a local checkpoint reads it back with its encoder.
     let strip = |out: &[u8]| {
         let mut v: serde_json::Value = serde_json::from_slice(out).unwrap();
         v.as_object_mut().unwrap().remove("remote");
-        v
+        let encoded = v.as_object_mut().unwrap().remove("z_encoded");
+        (v, encoded.is_some())
     };
-    assert_eq!(strip(&local.stdout), strip(&remote.stdout));
+    let ((local, encoded), (remote, _)) = (strip(&local.stdout), strip(&remote.stdout));
+    assert_eq!(local, remote);
+    assert!(encoded, "a local rollout reports z_encoded");
     // chat --remote: the server's reasoner decides, the scene runs here; the lines are those of
     // the local chat.
     let chat = |args: &[&str], log: &str| {

@@ -273,7 +273,9 @@ impl PolicyRunner {
         let frames = c.max_frames;
         let row = |v: &[Vec<f64>], t: usize| v[t.min(v.len() - 1)].iter().map(|x| *x as f32).collect::<Vec<f32>>();
         let state: Vec<Vec<f32>> = (0..frames).map(|t| row(states, t)).collect();
-        let tact: Vec<Vec<f32>> = (0..frames).map(|t| row(tactile, t)).collect();
+        // A policy trained without tactile readings ignores those it is given.
+        let tact: Vec<Vec<f32>> =
+            (0..frames).map(|t| if c.tactile_dim == 0 { Vec::new() } else { row(tactile, t) }).collect();
         for (field, rows, dim) in [("state", &state, c.state_dim), ("tactile", &tact, c.tactile_dim)] {
             if let Some(r) = rows.iter().find(|r| r.len() != dim) {
                 return Err(ModelError::Dimension { field, expected: dim, got: r.len() });

@@ -1294,7 +1294,11 @@ impl Reasoner for BuiltinReasoner {
         }
         let mut d = self.decide_words(ctx, prompt);
         let toks = tokenize(prompt);
-        let typos = self.typos(&toks, &self.label_words(ctx, self.orientation(ctx).unwrap_or(true)));
+        let typos = if self.typos(&toks, &[]).is_empty() {
+            Vec::new()
+        } else {
+            self.typos(&toks, &self.label_words(ctx, self.orientation(ctx).unwrap_or(true)))
+        };
         if !typos.is_empty() {
             let read: Vec<String> = typos.iter().map(|(k, meant)| format!("\"{}\" as \"{meant}\"", toks[*k])).collect();
             d.explanation = format!("read {}: {}", read.join(", "), d.explanation);
@@ -1313,11 +1317,13 @@ impl BuiltinReasoner {
         let own = strong(&self.lexicon);
         self.lexicon
             .other_axes()
-            .into_iter()
-            .map(|(kind, lex)| (strong(&lex), kind, lex))
+            .iter()
+            .map(|(kind, lex)| (strong(lex), kind, lex))
             .filter(|(n, ..)| *n > own)
             .max_by_key(|(n, ..)| *n)
-            .map(|(_, kind, lexicon)| (kind, BuiltinReasoner { lexicon, fallback: self.fallback.clone() }))
+            .map(|(_, kind, lexicon)| {
+                (kind.clone(), BuiltinReasoner { lexicon: lexicon.clone(), fallback: self.fallback.clone() })
+            })
     }
 
     /// [`Reasoner::decide`] without the note on typing slips.

@@ -224,6 +224,10 @@ pub struct Lexicon {
     axes: BTreeMap<String, RawAxis>,
     /// Set phrases as words (lower case, without apostrophes).
     idioms: Vec<Idiom>,
+    /// The other kinds of axis as lexicons of their own, made on first need ([`Lexicon::other_axes`]).
+    others: std::sync::OnceLock<Vec<(String, Lexicon)>>,
+    /// The written forms of the pole words a typing slip may be near, made on first need.
+    slip_forms: std::sync::OnceLock<Vec<(String, Form, Pole)>>,
 }
 
 /// How strongly a word of a prompt belongs to the axis a lexicon reads.
@@ -482,6 +486,8 @@ impl Lexicon {
             intensity_names: set(raw.intensity_axis.names),
             axes: raw.axes,
             idioms: idioms([&raw.idioms.more, &raw.idioms.less, &raw.idioms.high, &raw.idioms.low])?,
+            others: std::sync::OnceLock::new(),
+            slip_forms: std::sync::OnceLock::new(),
         })
     }
 
@@ -504,6 +510,8 @@ impl Lexicon {
         lex.related.clear();
         lex.axes.clear();
         lex.idioms.clear();
+        lex.others = std::sync::OnceLock::new();
+        lex.slip_forms = std::sync::OnceLock::new();
         let Some((kind, axis)) = found else {
             // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
             lex.direct_nouns.insert(name.clone());
@@ -538,17 +546,21 @@ impl Lexicon {
     pub fn without_height(&self) -> Lexicon {
         let mut lex = self.clone();
         lex.spatial.clear();
+        lex.others = std::sync::OnceLock::new();
+        lex.slip_forms = std::sync::OnceLock::new();
         lex
     }
 
-    /// The lexicon of every other kind of axis (`[axes.<kind>]`), with its kind.
-    pub fn other_axes(&self) -> Vec<(String, Lexicon)> {
-        self.axes
-            .values()
-            .filter_map(|a| a.names.first())
-            .filter_map(|name| self.for_axis(name).ok())
-            .map(|(lex, kind)| (kind, lex))
-            .collect()
+    /// The lexicon of every other kind of axis (`[axes.<kind>]`), with its kind (made once).
+    pub fn other_axes(&self) -> &[(String, Lexicon)] {
+        self.others.get_or_init(|| {
+            self.axes
+                .values()
+                .filter_map(|a| a.names.first())
+                .filter_map(|name| self.for_axis(name).ok())
+                .map(|(lex, kind)| (kind, lex))
+                .collect()
+        })
     }
 
     /// Whether `word` names the axis this lexicon reads: a hand-written pole word, verb or noun
@@ -589,17 +601,23 @@ impl Lexicon {
         if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {
             return None;
         }
+        let forms = self.slip_forms.get_or_init(|| {
+            self.poles
+                .iter()
+                .flat_map(|(base, pole)| forms(base).into_iter().map(|(w, f)| (w, f, *pole)))
+                .filter(|(w, ..)| w.len() >= 5)
+                .collect()
+        });
+        let n = word.len();
         let mut found: Option<(Pole, Form, String)> = None;
-        for (base, pole) in &self.poles {
-            for (form_word, form) in forms(base) {
-                if form_word.len() < 5 || !one_slip_apart(word, &form_word) {
-                    continue;
-                }
-                match &found {
-                    Some((p, ..)) if p.polarity != pole.polarity => return None,
-                    Some(_) => {}
-                    None => found = Some((*pole, form, form_word)),
-                }
+        for (form_word, form, pole) in forms {
+            if form_word.len().abs_diff(n) > 1 || !one_slip_apart(word, form_word) {
+                continue;
+            }
+            match &found {
+                Some((p, ..)) if p.polarity != pole.polarity => return None,
+                Some(_) => {}
+                None => found = Some((*pole, *form, form_word.clone())),
             }
         }
         found

@@ -119,7 +119,14 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         Some(r) => {
             let states: Vec<Vec<f64>> = result.frames.iter().map(|f| f.state.clone()).collect();
             let tactile: Vec<Vec<f64>> = result.frames.iter().map(|f| f.tactile.clone()).collect();
-            Some(r.encode_trajectory(&states, &tactile)?)
+            // Extra information: a trajectory the encoder cannot read does not fail the rollout.
+            match r.encode_trajectory(&states, &tactile) {
+                Ok(z) => Some(z),
+                Err(e) => {
+                    eprintln!("warning: the style encoder could not read this rollout back: {e}");
+                    None
+                }
+            }
         }
         None => None,
     };
