@@ -301,16 +301,7 @@ impl PolicyRunner {
         };
         let norm = &self.meta.normalization;
         let prep = crate::prep::Prepared::new(&[episode], norm, &c.preset.model, c.preset.train.align_len)?;
-        let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(0);
-        let b = prep.batch(&[0], norm, &c.preset, &mut rng, false, &self.device);
-        let z = self.net.encode_style(b.states, b.tactile, b.targets);
-        let z: Vec<f64> = z
-            .into_data()
-            .try_to_vec::<f32>()
-            .map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?
-            .into_iter()
-            .map(f64::from)
-            .collect();
+        let z = crate::train::encode_prepared(&self.net, &prep, 0, norm, &c.preset, &self.device)?;
         if z.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::Data("the style encoder gave a non-finite z for this trajectory".into()));
         }

@@ -628,6 +628,28 @@ impl burn::module::ModuleMapper for AssignIds {
     }
 }
 
+/// The style encoder's z of the prepared demonstration `i`, without training noise (the values
+/// as they come: the caller says what a non-finite one means).
+pub(crate) fn encode_prepared(
+    net: &TacStyleNet,
+    prep: &Prepared,
+    i: usize,
+    norm: &Normalization,
+    preset: &Preset,
+    device: &Device,
+) -> Result<Vec<f64>, ModelError> {
+    // No noise is drawn: the generator only satisfies the signature.
+    let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    let b = prep.batch(&[i], norm, preset, &mut rng, false, device);
+    let z = net.encode_style(b.states, b.tactile, b.targets);
+    Ok(z.into_data()
+        .try_to_vec::<f32>()
+        .map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?
+        .into_iter()
+        .map(f64::from)
+        .collect())
+}
+
 /// z of every training demonstration with the encoder in eval mode (no dropout, no noise).
 pub fn compute_latents(
     net: &TacStyleNet,
@@ -636,18 +658,9 @@ pub fn compute_latents(
     preset: &Preset,
 ) -> Result<Latents, ModelError> {
     let device = Device::default();
-    let mut rng = rand::rngs::StdRng::seed_from_u64(0);
     let mut demos = Vec::with_capacity(prep.n);
     for i in 0..prep.n {
-        let b = prep.batch(&[i], norm, preset, &mut rng, false, &device);
-        let z = net.encode_style(b.states, b.tactile, b.targets);
-        let z: Vec<f64> = z
-            .into_data()
-            .try_to_vec::<f32>()
-            .map_err(|e| ModelError::Checkpoint(format!("{e:?}")))?
-            .into_iter()
-            .map(f64::from)
-            .collect();
+        let z = encode_prepared(net, prep, i, norm, preset, &device)?;
         if z.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::Diverged { epoch: preset.train.epochs, loss: f64::NAN });
         }

@@ -33,6 +33,34 @@ fn moved(ctx: &StyleContext, z: f64, intense_at_max: bool) -> f64 {
     }
 }
 
+/// Each (prompt, task, where it lands: 0 the gentle end, 1 the intense end), absolute, in both
+/// orientations of the range.
+fn assert_lands(r: &BuiltinReasoner, cases: &[(&str, &str, f64)]) {
+    for &(prompt, task, want) in cases {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let at = moved(&ctx, d.z, intense_at_max) + 0.5;
+            assert!((at - want).abs() < 0.02, "{task} \"{prompt}\": at {at:.3}, wanted {want:.3}: {}", d.explanation);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        }
+    }
+}
+
+/// Each (prompt, task, +1 a step more intense / -1 less): a relative step of at least 10 % of the
+/// range that way, in both orientations.
+fn assert_steps(r: &BuiltinReasoner, cases: &[(&str, &str, f64)]) {
+    for &(prompt, task, want) in cases {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!(m * want >= 0.1, "{task} \"{prompt}\": moved {m:+.3}, wanted {want:+}: {}", d.explanation);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+        }
+    }
+}
+
 #[test]
 fn everyday_requests_move_the_way_a_person_means() {
     // (prompt, tasks, +1 more intense / -1 less, relative?)
@@ -130,15 +158,7 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
         ("a low setting", "wipe", 0.15),
     ];
     let r = BuiltinReasoner::default();
-    for &(prompt, task, want) in shares {
-        for intense_at_max in [true, false] {
-            let ctx = context(task, intense_at_max);
-            let d = r.decide(&ctx, prompt);
-            let at = moved(&ctx, d.z, intense_at_max) + 0.5;
-            assert!((at - want).abs() < 0.02, "{task} \"{prompt}\": at {at:.3}, wanted {want:.3}: {}", d.explanation);
-            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
-        }
-    }
+    assert_lands(&r, shares);
     // A share before a comparative or after "by" is the size of a relative step.
     let steps: &[(&str, f64)] = &[
         ("10% firmer", 0.10),
@@ -219,15 +239,7 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
         ("more than half", "fold", 0.62),
         ("under 30% pressure", "wipe", 0.18),
     ];
-    for &(prompt, task, want) in places {
-        for intense_at_max in [true, false] {
-            let ctx = context(task, intense_at_max);
-            let d = r.decide(&ctx, prompt);
-            let at = moved(&ctx, d.z, intense_at_max) + 0.5;
-            assert!((at - want).abs() < 0.02, "{task} \"{prompt}\": at {at:.3}, wanted {want:.3}: {}", d.explanation);
-            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
-        }
-    }
+    assert_lands(&r, places);
     // (prompt, task, +1 a step more intense / -1 less): set phrases, "not as … as before", a
     // negation past the object, a comparative mistyped, signs.
     let steps: &[(&str, &str, f64)] = &[
@@ -251,15 +263,7 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
         ("that's not enough", "fold", 1.0),
         ("not so much pressure", "wipe", -1.0),
     ];
-    for &(prompt, task, want) in steps {
-        for intense_at_max in [true, false] {
-            let ctx = context(task, intense_at_max);
-            let d = r.decide(&ctx, prompt);
-            let m = moved(&ctx, d.z, intense_at_max);
-            assert!(m * want >= 0.1, "{task} \"{prompt}\": moved {m:+.3}, wanted {want:+}: {}", d.explanation);
-            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
-        }
-    }
+    assert_steps(&r, steps);
     // A typing slip is said so; a word near two poles of opposite ends is not guessed.
     let ctx = context("wipe", true);
     assert!(r.decide(&ctx, "hardr").explanation.starts_with("read \"hardr\" as \"harder\""));
