@@ -102,6 +102,16 @@ for group in (lex["nouns"], lex["magnitude"], lex["step"], lex["relative"]):
         if isinstance(v, list):
             KNOWN.update(v)
 KNOWN.update(lex["stopwords"]["words"])
+# Words another kind of axis names ([axes.<kind>]: "fast", "slow", "big") are that axis's, not
+# intensity words, whatever WordNet relates them to ("fast" is similar to "smooth" there).
+OTHER_AXES = set()
+for axis in lex.get("axes", {}).values():
+    for v in axis.values():
+        if isinstance(v, dict):
+            OTHER_AXES.update(v)
+        elif isinstance(v, list):
+            OTHER_AXES.update(w for w in v if " " not in w)
+KNOWN.update(OTHER_AXES)
 
 
 def head_of(key):
@@ -274,7 +284,7 @@ def generalisation():
     for word, (direction, _) in POLES.items():
         for w, pos, d, _, _ in relations(word, direction):
             directions.setdefault((w, pos), set()).add(d)
-    other_role = set(lex["magnitude"]["midpoint"]) | set(lex["degree"]) | set(lex["stopwords"]["words"])
+    other_role = set(lex["magnitude"]["midpoint"]) | set(lex["degree"]) | set(lex["stopwords"]["words"]) | OTHER_AXES
     for group in (lex["relative"], lex["step"]):
         for v in group.values():
             if isinstance(v, list):
