@@ -700,6 +700,13 @@ impl BuiltinReasoner {
         for (k, meant) in self.typos(&toks, label_words) {
             toks[k] = meant;
         }
+        // "further from the table", "further away": farther, a height (elsewhere "further" says
+        // to go on: "loosen it further").
+        for i in 0..toks.len().saturating_sub(1) {
+            if toks[i] == "further" && matches!(toks[i + 1].as_str(), "from" | "away") {
+                toks[i] = "farther".into();
+            }
+        }
         // "all the way up" with no verb to set a level with is the highest (a height where the
         // labels name one), "all the way down" the lowest.
         while let Some(i) = (0..toks.len().saturating_sub(3)).find(|&i| {
