@@ -830,6 +830,28 @@ impl BuiltinReasoner {
                 });
                 continue;
             }
+            // "half as much pressure", "twice as much": a large step less, or more (of the noun
+            // after it).
+            let times = prev == Some("as") && matches!(prev2, Some("twice" | "double" | "half"));
+            if w == "much" && times {
+                let noun = match self.head_noun(&toks, i) {
+                    Some((n, j)) if j > i => {
+                        consumed[j] = true;
+                        n
+                    }
+                    _ => 1.0,
+                };
+                let direction = if prev2 == Some("half") { -noun } else { noun };
+                r.large = true;
+                r.signals.push(Signal {
+                    q: q_of(direction, 0.6),
+                    direction,
+                    comparative: true,
+                    word: format!("{} as much", prev2.unwrap_or_default()),
+                    rule: "\"twice/half as much\": a large step".into(),
+                });
+                continue;
+            }
             // "too much pressure", "too little tension", "not so much pressure", "that's a bit
             // much": a step the other way, or toward it.
             let negated_so = prev == Some("so") && self.negation_before(&toks, i) != Negation::None;

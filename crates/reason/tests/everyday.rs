@@ -262,6 +262,8 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
         ("hmm, that's a bit much", "wipe", -1.0),
         ("that's not enough", "fold", 1.0),
         ("not so much pressure", "wipe", -1.0),
+        ("half as much pressure", "wipe", -1.0),
+        ("twice as much", "fold", 1.0),
         // Distance to the table is height.
         ("get closer to the table", "wipe", 1.0),
         ("further from the table", "wipe", -1.0),
