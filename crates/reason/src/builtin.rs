@@ -88,6 +88,14 @@ struct Signal {
     rule: String,
 }
 
+impl Signal {
+    /// A relative step in `direction` (+1 more intense), pointing 60 % of the way to that end
+    /// when read as an absolute.
+    fn step(direction: f64, word: String, rule: String) -> Self {
+        Signal { q: q_of(direction, 0.6), direction, comparative: true, word, rule }
+    }
+}
+
 /// What a prompt says, before deciding.
 #[derive(Clone, Debug, Default)]
 struct Reading {
@@ -603,6 +611,18 @@ impl BuiltinReasoner {
         (open.saturating_sub(2)..open).any(|k| self.lexicon.is_negation(&toks[k]))
     }
 
+    /// The direction (+1 direct, −1 inverse) of the axis noun after the word at `i` ("too much
+    /// pressure", "half as much height"), which it consumes; +1 when none follows.
+    fn noun_after(&self, toks: &[String], i: usize, consumed: &mut [bool]) -> f64 {
+        match self.head_noun(toks, i) {
+            Some((n, j)) if j > i => {
+                consumed[j] = true;
+                n
+            }
+            _ => 1.0,
+        }
+    }
+
     /// The head noun a magnitude word at `i` talks about: the last axis noun in the run
     /// after it, else the nearest one just before it.
     fn head_noun(&self, toks: &[String], i: usize) -> Option<(f64, usize)> {
@@ -814,42 +834,26 @@ impl BuiltinReasoner {
                     i.checked_sub(b).is_some_and(|j| self.pole_word(&toks[j]).is_some() || lex.verb(&toks[j]).is_some())
                 })
             {
-                let direction = match self.head_noun(&toks, i) {
-                    Some((n, j)) if j > i => {
-                        consumed[j] = true;
-                        n
-                    }
-                    _ => 1.0,
-                };
-                r.signals.push(Signal {
-                    q: q_of(direction, 0.6),
+                let direction = self.noun_after(&toks, i, &mut consumed);
+                r.signals.push(Signal::step(
                     direction,
-                    comparative: true,
-                    word: "not enough".into(),
-                    rule: "\"not enough\": a step toward more".into(),
-                });
+                    "not enough".into(),
+                    "\"not enough\": a step toward more".into(),
+                ));
                 continue;
             }
             // "half as much pressure", "twice as much": a large step less, or more (of the noun
             // after it).
             let times = prev == Some("as") && matches!(prev2, Some("twice" | "double" | "half"));
             if w == "much" && times {
-                let noun = match self.head_noun(&toks, i) {
-                    Some((n, j)) if j > i => {
-                        consumed[j] = true;
-                        n
-                    }
-                    _ => 1.0,
-                };
+                let noun = self.noun_after(&toks, i, &mut consumed);
                 let direction = if prev2 == Some("half") { -noun } else { noun };
                 r.large = true;
-                r.signals.push(Signal {
-                    q: q_of(direction, 0.6),
+                r.signals.push(Signal::step(
                     direction,
-                    comparative: true,
-                    word: format!("{} as much", prev2.unwrap_or_default()),
-                    rule: "\"twice/half as much\": a large step".into(),
-                });
+                    format!("{} as much", prev2.unwrap_or_default()),
+                    "\"twice/half as much\": a large step".into(),
+                ));
                 continue;
             }
             // "too much pressure", "too little tension", "not so much pressure", "that's a bit
@@ -857,21 +861,13 @@ impl BuiltinReasoner {
             let negated_so = prev == Some("so") && self.negation_before(&toks, i) != Negation::None;
             let a_bit = matches!(prev, Some("bit" | "little" | "tad")) && prev2 == Some("a") && w == "much";
             if matches!(w, "much" | "little") && (prev == Some("too") || negated_so) || a_bit {
-                let noun = match self.head_noun(&toks, i) {
-                    Some((n, j)) if j > i => {
-                        consumed[j] = true;
-                        n
-                    }
-                    _ => 1.0,
-                };
+                let noun = self.noun_after(&toks, i, &mut consumed);
                 let direction = if w == "much" { -noun } else { noun };
-                r.signals.push(Signal {
-                    q: q_of(direction, 0.6),
+                r.signals.push(Signal::step(
                     direction,
-                    comparative: true,
-                    word: format!("{} {w}", prev.unwrap_or_default()),
-                    rule: "\"too much/little\": a step the other way".into(),
-                });
+                    format!("{} {w}", prev.unwrap_or_default()),
+                    "\"too much/little\": a step the other way".into(),
+                ));
                 continue;
             }
             // Phrasal verbs ("crank it up", "back off"): the particle is not a height word.
@@ -1200,13 +1196,7 @@ impl BuiltinReasoner {
             if let Some(rel) = lex.change_verb(w) {
                 // "tighten it a bit", "relax the pressure", "harden your grip": a change from
                 // the current style, turned around by an inverse axis noun or a negation.
-                let noun = match self.head_noun(&toks, i) {
-                    Some((n, j)) if j > i => {
-                        consumed[j] = true;
-                        n
-                    }
-                    _ => 1.0,
-                };
+                let noun = self.noun_after(&toks, i, &mut consumed);
                 let negation = self.negation_before(&toks, i);
                 if negation == Negation::Plain {
                     // "don't loosen it": no change that way — keep it.
@@ -1215,13 +1205,7 @@ impl BuiltinReasoner {
                 }
                 let negated = negation != Negation::None;
                 let direction = rel.pole.polarity * noun * if negated { -1.0 } else { 1.0 };
-                r.signals.push(Signal {
-                    q: q_of(direction, 0.6),
-                    direction,
-                    comparative: true,
-                    word: w.to_string(),
-                    rule: format!("change verb, {}", rel.describe()),
-                });
+                r.signals.push(Signal::step(direction, w.to_string(), format!("change verb, {}", rel.describe())));
                 continue;
             }
             if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {
