@@ -1221,7 +1221,9 @@ impl BuiltinReasoner {
                 });
             }
         }
-        if r.signals.is_empty() {
+        // Intensity verbs count when nothing else does — unless the prompt asked to keep the
+        // style ("slower without pressing harder": the negated comparative holds the pressure).
+        if r.signals.is_empty() && !r.unchanged {
             r.signals = std::mem::take(&mut r.verbs);
         }
         r

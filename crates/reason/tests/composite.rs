@@ -171,6 +171,9 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("quicker strokes", 0, 1),
         ("take it easy on the speed", 0, -1),
         ("go easy on the pressure", 1, 0),
+        ("slower without pressing harder", 0, -1),
+        ("pick it up", 0, 1),
+        ("take longer", 0, -1),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[
