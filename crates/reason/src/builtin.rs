@@ -748,10 +748,13 @@ impl BuiltinReasoner {
         let mut r = Reading { undo: asks_undo(&toks), ..Reading::default() };
         let mut consumed = vec![false; toks.len()];
         self.read_phrases(&toks, &mut consumed, &mut r);
-        // "less than half", "over 70%": the share, a small step past it.
-        let bounds: Vec<Option<f64>> = (0..toks.len())
-            .map(|i| {
-                let (_, start, _) = share_at(&toks, i)?;
+        // Shares of the range, found once; "less than half", "over 70%": the share, a small
+        // step past it.
+        let shares: Vec<Option<(f64, usize, usize)>> = (0..toks.len()).map(|i| share_at(&toks, i)).collect();
+        let bounds: Vec<Option<f64>> = shares
+            .iter()
+            .map(|share| {
+                let (_, start, _) = (*share)?;
                 let (side, words) = crate::phrases::bound_before(&toks, start)?;
                 for k in words {
                     consumed[k] = true;
@@ -900,9 +903,7 @@ impl BuiltinReasoner {
             }
             // Percentages of intensity: "70% pressure", "at 30 percent", "a quarter of the way
             // to firm", "two thirds of full pressure".
-            if let Some((p, start, after)) =
-                share_at(&toks, i).filter(|(p, ..)| p.is_finite() && (0.0..=100.0).contains(p))
-            {
+            if let Some((p, start, after)) = shares[i].filter(|(p, ..)| p.is_finite() && (0.0..=100.0).contains(p)) {
                 for c in consumed.iter_mut().take(after).skip(i + 1) {
                     *c = true;
                 }

@@ -510,8 +510,7 @@ impl Lexicon {
         lex.related.clear();
         lex.axes.clear();
         lex.idioms.clear();
-        lex.others = std::sync::OnceLock::new();
-        lex.slip_forms = std::sync::OnceLock::new();
+        lex.forget_derived();
         let Some((kind, axis)) = found else {
             // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
             lex.direct_nouns.insert(name.clone());
@@ -546,9 +545,14 @@ impl Lexicon {
     pub fn without_height(&self) -> Lexicon {
         let mut lex = self.clone();
         lex.spatial.clear();
-        lex.others = std::sync::OnceLock::new();
-        lex.slip_forms = std::sync::OnceLock::new();
+        lex.forget_derived();
         lex
+    }
+
+    /// Drops what is made from the word lists on first need, for a copy whose lists changed.
+    fn forget_derived(&mut self) {
+        self.others = std::sync::OnceLock::new();
+        self.slip_forms = std::sync::OnceLock::new();
     }
 
     /// The lexicon of every other kind of axis (`[axes.<kind>]`), with its kind (made once).
@@ -854,5 +858,9 @@ mod tests {
         assert!(Lexicon::parse("not toml [").is_err());
         let bad = BUILTIN_LEXICON.replace("firm = 0.7", "firm = 7.0");
         assert!(Lexicon::parse(&bad).is_err());
+        // A set phrase of one word belongs in a word list.
+        let one = BUILTIN_LEXICON.replace("more = [\"elbow grease\",", "more = [\"grease\",");
+        assert_ne!(one, BUILTIN_LEXICON);
+        assert!(Lexicon::parse(&one).unwrap_err().to_string().contains("at least two words"));
     }
 }
