@@ -562,6 +562,24 @@ impl BuiltinReasoner {
         toks.iter().skip(i + 1).take(2).take_while(|t| t.as_str() != CLAUSE).any(|t| t == "enough")
     }
 
+    /// Whether the word at `i` says what the robot is doing now rather than what to do: it
+    /// follows a subject or an auxiliary ("you're barely touching it", "it barely touches",
+    /// "that barely made contact", "the cloth is hardly moving", "there's hardly any pressure"),
+    /// not a causative verb's object ("make it barely touch the table").
+    fn describes_now(toks: &[String], i: usize) -> bool {
+        let Some(j) = i.checked_sub(1) else { return false };
+        let before = j.checked_sub(1).map(|k| toks[k].as_str());
+        match toks[j].as_str() {
+            "youre" | "its" | "thats" | "theyre" | "theres" | "is" | "are" | "was" | "were" | "has" | "have"
+            | "had" | "been" | "am" | "im" => true,
+            "you" | "it" | "that" | "this" | "they" => !matches!(
+                before,
+                Some("make" | "let" | "have" | "get" | "keep" | "leave" | "allow" | "help" | "want" | "need" | "see")
+            ),
+            _ => false,
+        }
+    }
+
     /// "as firm as possible", "as gently as you can", "as hard as it will go".
     fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
@@ -1020,6 +1038,18 @@ impl BuiltinReasoner {
                     consumed[i + 1] = true;
                     continue;
                 }
+                // "you're barely touching it", "there's hardly any pressure": what it does now is
+                // too little, a step toward more.
+                if matches!(w, "barely" | "hardly" | "scarcely") && Self::describes_now(&toks, i) && !negated {
+                    r.signals.push(Signal {
+                        q: q_of(-direction, 0.6),
+                        direction: -direction,
+                        comparative: true,
+                        word: format!("{} {w}", toks[i - 1]),
+                        rule: "complaint (it is \"barely\" doing it now): a step toward more".into(),
+                    });
+                    continue;
+                }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
                 let too = (1..=2)
                     .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
@@ -1152,6 +1182,19 @@ impl BuiltinReasoner {
                 let mut direction = sign * noun;
                 if negated {
                     direction = -direction;
+                }
+                // "there's no pressure at all": a complaint about now, a step toward more.
+                let there_is =
+                    prev == Some("theres") || matches!(prev, Some("is" | "was")) && i >= 2 && toks[i - 2] == "there";
+                if w == "no" && there_is {
+                    r.signals.push(Signal {
+                        q: q_of(-direction, 0.6),
+                        direction: -direction,
+                        comparative: true,
+                        word: "there's no".into(),
+                        rule: "complaint (\"there's no …\"): a step toward more".into(),
+                    });
+                    continue;
                 }
                 let (q, comparative) = if lex.is_extreme(w) {
                     (q_of(direction, 1.0), false)

@@ -297,6 +297,33 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
     assert!((moved(&context("wipe", true), d.z, true) - 0.5).abs() < 1e-9, "{}", d.explanation);
 }
 
+/// What the robot is doing now, said as a complaint: "barely", "hardly" after a subject or an
+/// auxiliary ask for more, where the same word in a request ("barely touch the table") is the
+/// light end.
+#[test]
+fn a_description_of_what_it_does_now_asks_for_the_other_way() {
+    let r = BuiltinReasoner::default();
+    let steps: &[(&str, &str, f64)] = &[
+        ("you're barely touching it", "wipe", 1.0),
+        ("it barely touches the cloth", "wipe", 1.0),
+        ("you are hardly pressing", "wipe", 1.0),
+        ("that barely made contact", "wipe", 1.0),
+        ("the cloth is barely moving, push harder", "wipe", 1.0),
+        ("it's barely folded", "fold", 1.0),
+        ("there's hardly any pressure", "wipe", 1.0),
+        ("there's no pressure at all", "wipe", 1.0),
+        ("there is no tension", "fold", 1.0),
+    ];
+    assert_steps(&r, steps);
+    // Requests stay where they were: the light end.
+    let places: &[(&str, &str, f64)] = &[
+        ("barely touch the table", "wipe", 0.0),
+        ("make it barely touch the table", "wipe", 0.0),
+        ("no pressure", "wipe", 0.0),
+    ];
+    assert_lands(&r, places);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
