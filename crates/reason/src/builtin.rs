@@ -572,12 +572,23 @@ impl BuiltinReasoner {
         match toks[j].as_str() {
             "youre" | "its" | "thats" | "theyre" | "theres" | "is" | "are" | "was" | "were" | "has" | "have"
             | "had" | "been" | "am" | "im" => true,
+            // "I can barely see it touching", "we could hardly feel it".
+            "can" | "could" => matches!(before, Some("i" | "we")),
             "you" | "it" | "that" | "this" | "they" => !matches!(
                 before,
                 Some("make" | "let" | "have" | "get" | "keep" | "leave" | "allow" | "help" | "want" | "need" | "see")
             ),
             _ => false,
         }
+    }
+
+    /// Whether the verb at `i` says, in the progressive, what the robot is doing now ("you're
+    /// rushing", "it's crushing the cloth", "you are crawling"): said without praise, a complaint.
+    fn in_progress(&self, toks: &[String], i: usize) -> bool {
+        toks[i].ends_with("ing")
+            && i.checked_sub(1)
+                .is_some_and(|j| matches!(toks[j].as_str(), "youre" | "its" | "theyre" | "are" | "is" | "was" | "were"))
+            && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
     }
 
     /// "as firm as possible", "as gently as you can", "as hard as it will go".
@@ -1041,13 +1052,8 @@ impl BuiltinReasoner {
                 // "you're barely touching it", "there's hardly any pressure": what it does now is
                 // too little, a step toward more.
                 if matches!(w, "barely" | "hardly" | "scarcely") && Self::describes_now(&toks, i) && !negated {
-                    r.signals.push(Signal {
-                        q: q_of(-direction, 0.6),
-                        direction: -direction,
-                        comparative: true,
-                        word: format!("{} {w}", toks[i - 1]),
-                        rule: "complaint (it is \"barely\" doing it now): a step toward more".into(),
-                    });
+                    let rule = "complaint (it is \"barely\" doing it now): a step toward more";
+                    r.signals.push(Signal::step(-direction, format!("{} {w}", toks[i - 1]), rule.into()));
                     continue;
                 }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
@@ -1187,13 +1193,8 @@ impl BuiltinReasoner {
                 let there_is =
                     prev == Some("theres") || matches!(prev, Some("is" | "was")) && i >= 2 && toks[i - 2] == "there";
                 if w == "no" && there_is {
-                    r.signals.push(Signal {
-                        q: q_of(-direction, 0.6),
-                        direction: -direction,
-                        comparative: true,
-                        word: "there's no".into(),
-                        rule: "complaint (\"there's no …\"): a step toward more".into(),
-                    });
+                    let rule = "complaint (\"there's no …\"): a step toward more";
+                    r.signals.push(Signal::step(-direction, "there's no".into(), rule.into()));
                     continue;
                 }
                 let (q, comparative) = if lex.is_extreme(w) {
@@ -1226,6 +1227,11 @@ impl BuiltinReasoner {
                     });
                     continue;
                 }
+                if !negated && self.in_progress(&toks, i) {
+                    let rule = "complaint about what it is doing now: a step the other way";
+                    r.signals.push(Signal::step(-pole.polarity, format!("{} {w}", toks[i - 1]), rule.into()));
+                    continue;
+                }
                 let direction = if negated { -pole.polarity } else { pole.polarity };
                 let strength = if negated { 0.35 } else { pole.strength };
                 r.verbs.push(Signal {
@@ -1248,8 +1254,18 @@ impl BuiltinReasoner {
                     continue;
                 }
                 let negated = negation != Negation::None;
-                let direction = rel.pole.polarity * noun * if negated { -1.0 } else { 1.0 };
-                r.signals.push(Signal::step(direction, w.to_string(), format!("change verb, {}", rel.describe())));
+                // "you're rushing", "it's loosening": what it does now, a complaint.
+                let complaint = !negated && self.in_progress(&toks, i);
+                let direction = rel.pole.polarity * noun * if negated || complaint { -1.0 } else { 1.0 };
+                let rule = if complaint {
+                    format!(
+                        "change verb, {}; a complaint about what it is doing now: a step the other way",
+                        rel.describe()
+                    )
+                } else {
+                    format!("change verb, {}", rel.describe())
+                };
+                r.signals.push(Signal::step(direction, w.to_string(), rule));
                 continue;
             }
             if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {

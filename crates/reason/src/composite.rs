@@ -40,16 +40,20 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
         }
     }
     out.retain(|c| !c.is_empty());
-    // "as light and as slow as possible", "as firm and as fast as before": the comparison's
-    // end belongs to both.
+    // "as light and as slow as possible", "as gently and slowly as possible", "as firm and as
+    // fast as before": the comparison's end belongs to both.
     for c in (0..out.len().saturating_sub(1)).rev() {
         let open = |x: &[String]| x.first().is_some_and(|w| w == "as");
+        if !open(&out[c]) || out[c][1..].iter().any(|w| w == "as") {
+            continue;
+        }
+        if !open(&out[c + 1]) && out[c + 1].len() > 1 && out[c + 1].iter().skip(1).any(|w| w == "as") {
+            out[c + 1].insert(0, "as".to_string());
+        }
         let end = out[c + 1].iter().skip(1).position(|w| w == "as").map(|k| k + 1);
-        if open(&out[c]) && !out[c][1..].iter().any(|w| w == "as") && open(&out[c + 1]) {
-            if let Some(k) = end {
-                let tail = out[c + 1][k..].to_vec();
-                out[c].extend(tail);
-            }
+        if let (true, Some(k)) = (open(&out[c + 1]), end) {
+            let tail = out[c + 1][k..].to_vec();
+            out[c].extend(tail);
         }
     }
     out

@@ -174,6 +174,9 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("slower without pressing harder", 0, -1),
         ("pick it up", 0, 1),
         ("take longer", 0, -1),
+        // What it is doing now, said as a complaint: the other way.
+        ("you're rushing", 0, -1),
+        ("you're barely pressing", -1, 0),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[
@@ -184,6 +187,7 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         // A level named by a set phrase; the end of a comparison shared by both axes.
         ("take your time, same pressure", 0.5, 0.15),
         ("as light and as slow as possible", 1.0, 0.0),
+        ("as gently and slowly as possible", 1.0, 0.0),
         ("pressure 8/10, speed 3 out of 10", 0.2, 0.3),
     ];
     assert_relative_steps(steps);

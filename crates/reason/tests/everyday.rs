@@ -313,6 +313,12 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("there's hardly any pressure", "wipe", 1.0),
         ("there's no pressure at all", "wipe", 1.0),
         ("there is no tension", "fold", 1.0),
+        // The same in the progressive, with a verb of either end or a change verb.
+        ("you're crushing the cloth", "wipe", -1.0),
+        ("it's loosening", "fold", 1.0),
+        ("it's tightening too much", "fold", -1.0),
+        ("it's sagging", "fold", 1.0),
+        ("I can barely see it touching", "wipe", 1.0),
     ];
     assert_steps(&r, steps);
     // Requests stay where they were: the light end.
@@ -320,8 +326,12 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("barely touch the table", "wipe", 0.0),
         ("make it barely touch the table", "wipe", 0.0),
         ("no pressure", "wipe", 0.0),
+        ("let it sag", "fold", 0.1),
     ];
     assert_lands(&r, places);
+    // With praise it is not a complaint.
+    let ctx = context("wipe", true);
+    assert_eq!(r.decide(&ctx, "good, you're pressing nicely").kind, DecisionKind::Unchanged);
 }
 
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
