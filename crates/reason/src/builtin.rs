@@ -591,6 +591,13 @@ impl BuiltinReasoner {
             && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
     }
 
+    /// "why so rough?", "why are you pressing so hard": "so" before the word in a clause that
+    /// asks why — a complaint, like "too".
+    fn why_so(toks: &[String], i: usize) -> bool {
+        i.checked_sub(1).is_some_and(|j| toks[j] == "so")
+            && toks[..i].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| t == "why")
+    }
+
     /// "as firm as possible", "as gently as you can", "as hard as it will go".
     fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
@@ -874,6 +881,22 @@ impl BuiltinReasoner {
                 ));
                 continue;
             }
+            // "half the speed", "twice the pressure": of what it is now, a large step less or
+            // more ("half pressure" is a share of the range).
+            if matches!(w, "half" | "twice" | "double")
+                && next == Some("the")
+                && toks.get(i + 2).is_some_and(|n| lex.noun(n).is_some())
+            {
+                let noun = self.noun_after(&toks, i, &mut consumed);
+                let direction = if w == "half" { -noun } else { noun };
+                r.large = true;
+                r.signals.push(Signal::step(
+                    direction,
+                    format!("{w} the {}", toks[i + 2]),
+                    "\"half/twice the …\": a large step".into(),
+                ));
+                continue;
+            }
             // "half as much pressure", "twice as much": a large step less, or more (of the noun
             // after it).
             let times = prev == Some("as") && matches!(prev2, Some("twice" | "double" | "half"));
@@ -1058,7 +1081,8 @@ impl BuiltinReasoner {
                 }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
                 let too = (1..=2)
-                    .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")));
+                    .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
+                    || Self::why_so(&toks, i);
                 if too && !negated && !comparative && !superlative {
                     r.signals.push(Signal {
                         q: q_of(-direction, 0.6),

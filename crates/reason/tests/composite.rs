@@ -176,6 +176,8 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("take longer", 0, -1),
         // What it is doing now, said as a complaint: the other way.
         ("you're rushing", 0, -1),
+        ("half the speed", 0, -1),
+        ("double the speed", 0, 1),
         ("you're barely pressing", -1, 0),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.

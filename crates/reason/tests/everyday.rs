@@ -263,6 +263,9 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
         ("that's not enough", "fold", 1.0),
         ("not so much pressure", "wipe", -1.0),
         ("half as much pressure", "wipe", -1.0),
+        ("half the pressure", "wipe", -1.0),
+        ("twice the tension", "fold", 1.0),
+        ("double the pressure", "wipe", 1.0),
         ("twice as much", "fold", 1.0),
         // Distance to the table is height.
         ("get closer to the table", "wipe", 1.0),
@@ -319,6 +322,12 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("it's tightening too much", "fold", -1.0),
         ("it's sagging", "fold", 1.0),
         ("I can barely see it touching", "wipe", 1.0),
+        // A question why, "so …": a complaint like "too …".
+        ("why so rough?", "wipe", -1.0),
+        ("why are you pulling it so tight", "fold", -1.0),
+        ("too timid", "wipe", 1.0),
+        ("don't hold back", "wipe", 1.0),
+        ("hold back a bit", "wipe", -1.0),
     ];
     assert_steps(&r, steps);
     // Requests stay where they were: the light end.
