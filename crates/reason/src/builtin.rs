@@ -110,6 +110,9 @@ struct Reading {
     from_midpoint: bool,
     /// "undo that", "go back to how it was": the style before the last change.
     undo: bool,
+    /// "the opposite", "now the other way": the last step reversed, or the style mirrored about
+    /// the middle of the range.
+    opposite: bool,
     /// A step size the prompt gives as a share of the range ("10% firmer", "by a third").
     step: Option<f64>,
 }
@@ -846,6 +849,9 @@ impl BuiltinReasoner {
                     r.repeat = true;
                 }
             }
+            if w == "opposite" || w == "other" && next == Some("way") {
+                r.opposite = true;
+            }
             if w == "once" && next == Some("more") || w == "one" && next == Some("more") {
                 r.repeat = true;
                 r.anchor = true;
@@ -1532,6 +1538,29 @@ impl BuiltinReasoner {
                         rule: Some("undo the last change".into()),
                     },
                     None => unchanged("there is no change to take back yet; kept the current style".into(), "undo"),
+                };
+            }
+            if r.opposite {
+                return match (ctx.last_step(), ctx.z_prev) {
+                    (Some(step), _) => Decision {
+                        z: ctx.clamp(ctx.current() - step),
+                        kind: DecisionKind::Relative,
+                        explanation: format!("reversed the last step ({:+.4} in z)", -step),
+                        error: None,
+                        position: None,
+                        rule: Some("the opposite: the last step reversed".into()),
+                    },
+                    (None, Some(z)) => Decision {
+                        z: ctx.clamp(ctx.z_min + ctx.z_max - z),
+                        kind: DecisionKind::Absolute,
+                        explanation: "the opposite: the current style mirrored about the middle of the range".into(),
+                        error: None,
+                        position: None,
+                        rule: Some("the opposite: mirrored about the middle".into()),
+                    },
+                    (None, None) => {
+                        unchanged("there is no style yet to do the opposite of; kept the middle".into(), "opposite")
+                    }
                 };
             }
             if r.repeat {

@@ -255,6 +255,18 @@ fn undo_takes_back_the_axes_the_last_prompt_changed() {
 }
 
 #[test]
+fn the_opposite_reverses_the_axes_the_last_prompt_changed() {
+    let r = BuiltinReasoner::default();
+    let (space, _) = spaces().remove(0);
+    let mut conv = SpaceConversation::new(space);
+    conv.set_z(&[0.0, 0.5]);
+    let faster = conv.ask(&r, "a bit faster").z();
+    let back = conv.ask(&r, "the opposite").z();
+    assert_eq!(back[0], 0.0, "the height was not changed last");
+    assert!((back[1] - 0.5).abs() < 1e-9 && faster[1] > 0.5, "{faster:?} → {back:?}");
+}
+
+#[test]
 fn again_repeats_the_axes_the_last_prompt_changed() {
     let r = BuiltinReasoner::default();
     let (space, _) = spaces().remove(0);

@@ -365,6 +365,30 @@ fn undo_goes_back_one_change_at_a_time() {
     }
 }
 
+/// "the opposite": after a step, the same step back; after an absolute style, that style
+/// mirrored about the middle of the range; with no style yet, nothing.
+#[test]
+fn the_opposite_reverses_the_last_step_or_mirrors_the_style() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max).with_previous(None));
+        let none = conv.ask(&r, "the opposite");
+        assert_eq!(none.kind, DecisionKind::Unchanged, "{}", none.explanation);
+        let firm = conv.ask(&r, "wipe very firmly").z;
+        let mirrored = conv.ask(&r, "now the opposite");
+        let ctx = &conv.context;
+        assert_eq!(mirrored.kind, DecisionKind::Absolute, "{}", mirrored.explanation);
+        assert!((moved(ctx, mirrored.z, intense_at_max) + moved(ctx, firm, intense_at_max)).abs() < 1e-9);
+        let before = conv.current_z();
+        let step = conv.ask(&r, "a bit firmer").z - before;
+        let back = conv.ask(&r, "do the opposite");
+        assert_eq!(back.kind, DecisionKind::Relative, "{}", back.explanation);
+        assert!((back.z - before).abs() < 1e-9 && step.abs() > 0.0, "{}", back.explanation);
+        let other = conv.ask(&r, "no, the other way");
+        assert!(moved(&conv.context, other.z, intense_at_max) > moved(&conv.context, back.z, intense_at_max));
+    }
+}
+
 /// A toy embedder: bag-of-words vectors over a fixed vocabulary (no model), in which "grandma"
 /// sits with the firm label's words; enough to check the fallback's rule: a clear margin steps
 /// toward the closer label, an unclear one keeps the style.
