@@ -601,6 +601,21 @@ impl BuiltinReasoner {
             && toks[..i].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| t == "why")
     }
 
+    /// "still tight", "still a bit firm": "still" before a plain pole word, with only degree
+    /// words between — it is still like that, a complaint like "too".
+    fn still_before(&self, toks: &[String], i: usize) -> bool {
+        for back in 1..=3 {
+            let Some(j) = i.checked_sub(back) else { return false };
+            match toks[j].as_str() {
+                "still" => return true,
+                "a" | "of" | "kind" => {}
+                w if self.lexicon.degree(w).is_some() => {}
+                _ => return false,
+            }
+        }
+        false
+    }
+
     /// "as firm as possible", "as gently as you can", "as hard as it will go".
     fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
@@ -887,6 +902,16 @@ impl BuiltinReasoner {
                 ));
                 continue;
             }
+            // "that's overkill", "overdone": too much of it; "underdone": too little.
+            if let Some(direction) = match w {
+                "overkill" | "overdone" | "excessive" => Some(-1.0),
+                "underdone" | "insufficient" => Some(1.0),
+                _ => None,
+            } {
+                let rule = "complaint about the amount: a step the other way";
+                r.signals.push(Signal::step(direction, w.to_string(), rule.into()));
+                continue;
+            }
             // "half the speed", "twice the pressure": of what it is now, a large step less or
             // more ("half pressure" is a share of the range).
             if matches!(w, "half" | "twice" | "double")
@@ -1088,7 +1113,8 @@ impl BuiltinReasoner {
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
                 let too = (1..=2)
                     .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
-                    || Self::why_so(&toks, i);
+                    || Self::why_so(&toks, i)
+                    || self.still_before(&toks, i);
                 if too && !negated && !comparative && !superlative {
                     r.signals.push(Signal {
                         q: q_of(-direction, 0.6),

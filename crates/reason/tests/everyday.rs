@@ -328,6 +328,14 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("too timid", "wipe", 1.0),
         ("don't hold back", "wipe", 1.0),
         ("hold back a bit", "wipe", -1.0),
+        // "still …" says it is still like that; amounts said as too much or too little.
+        ("still a bit tight", "fold", -1.0),
+        ("still firm", "wipe", -1.0),
+        ("that's overkill", "wipe", -1.0),
+        ("underdone", "wipe", 1.0),
+        ("give it some room", "fold", -1.0),
+        ("give it more room", "fold", -1.0),
+        ("roomier", "fold", -1.0),
     ];
     assert_steps(&r, steps);
     // Requests stay where they were: the light end.
