@@ -571,6 +571,9 @@ impl BuiltinReasoner {
     /// not a causative verb's object ("make it barely touch the table").
     fn describes_now(toks: &[String], i: usize) -> bool {
         let Some(j) = i.checked_sub(1) else { return false };
+        if Self::asks_for(toks, i) {
+            return false;
+        }
         let before = j.checked_sub(1).map(|k| toks[k].as_str());
         match toks[j].as_str() {
             "youre" | "its" | "thats" | "theyre" | "theres" | "is" | "are" | "was" | "were" | "has" | "have"
@@ -585,10 +588,21 @@ impl BuiltinReasoner {
         }
     }
 
+    /// Whether the clause before `i` asks for what follows rather than saying what is ("make
+    /// sure it's barely touching", "I'd like it pressing harder").
+    fn asks_for(toks: &[String], i: usize) -> bool {
+        toks[..i]
+            .iter()
+            .rev()
+            .take_while(|t| t.as_str() != CLAUSE)
+            .any(|t| matches!(t.as_str(), "sure" | "ensure" | "until" | "want" | "wanna" | "like" | "prefer" | "keep"))
+    }
+
     /// Whether the verb at `i` says, in the progressive, what the robot is doing now ("you're
     /// rushing", "it's crushing the cloth", "you are crawling"): said without praise, a complaint.
     fn in_progress(&self, toks: &[String], i: usize) -> bool {
-        toks[i].ends_with("ing")
+        !Self::asks_for(toks, i)
+            && toks[i].ends_with("ing")
             && i.checked_sub(1)
                 .is_some_and(|j| matches!(toks[j].as_str(), "youre" | "its" | "theyre" | "are" | "is" | "was" | "were"))
             && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
@@ -1284,8 +1298,10 @@ impl BuiltinReasoner {
                     continue;
                 }
                 if !negated && self.in_progress(&toks, i) {
+                    // Like a verb, it counts only when nothing else does ("make sure it's
+                    // pressing firmly" is firm).
                     let rule = "complaint about what it is doing now: a step the other way";
-                    r.signals.push(Signal::step(-pole.polarity, format!("{} {w}", toks[i - 1]), rule.into()));
+                    r.verbs.push(Signal::step(-pole.polarity, format!("{} {w}", toks[i - 1]), rule.into()));
                     continue;
                 }
                 let direction = if negated { -pole.polarity } else { pole.polarity };
@@ -1321,7 +1337,12 @@ impl BuiltinReasoner {
                 } else {
                     format!("change verb, {}", rel.describe())
                 };
-                r.signals.push(Signal::step(direction, w.to_string(), rule));
+                let step = Signal::step(direction, w.to_string(), rule);
+                if complaint {
+                    r.verbs.push(step);
+                } else {
+                    r.signals.push(step);
+                }
                 continue;
             }
             if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {

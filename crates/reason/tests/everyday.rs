@@ -344,6 +344,8 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("make it barely touch the table", "wipe", 0.0),
         ("no pressure", "wipe", 0.0),
         ("let it sag", "fold", 0.1),
+        ("make sure it's pressing firmly", "wipe", 0.85),
+        ("make sure it's barely touching the table", "wipe", 0.0),
     ];
     assert_lands(&r, places);
     // With praise it is not a complaint.
