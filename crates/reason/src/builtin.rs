@@ -1051,6 +1051,11 @@ impl BuiltinReasoner {
                 });
                 continue;
             }
+            // "close, slightly less": "close" alone before another clause says how near the
+            // last try was, not a style.
+            if w == "close" && prev.is_none_or(|p| p == CLAUSE) && next == Some(CLAUSE) {
+                continue;
+            }
             // A word WordNet relates to a pole as an adjective but used here as a verb ("set the
             // pressure to medium", "set it to light") names no style.
             let verb_use = next.is_some_and(|n| VERB_OBJECTS.contains(&n))

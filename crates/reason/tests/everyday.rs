@@ -336,6 +336,7 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("give it some room", "fold", -1.0),
         ("give it more room", "fold", -1.0),
         ("roomier", "fold", -1.0),
+        ("close, slightly less", "wipe", -1.0),
     ];
     assert_steps(&r, steps);
     // Requests stay where they were: the light end.
