@@ -16,6 +16,9 @@ use crate::{Decision, DecisionKind, Ownership, Reasoner, SpaceDecision, StyleSpa
 /// Words that join two clauses of one prompt, each of which may name its own style.
 const JOINERS: &[&str] = &["but", "and", "while", "yet", "though", "although", "whereas", "plus", "however", "then"];
 
+/// Subjects that begin a description of what the robot is doing ("you're rushing").
+const SUBJECTS: &[&str] = &["youre", "its", "theyre"];
+
 /// Words by which a clause that names no axis speaks of every axis ("medium on both").
 const ALL_AXES: &[&str] = &["both", "everything"];
 
@@ -40,6 +43,17 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
         }
     }
     out.retain(|c| !c.is_empty());
+    // "you're crawling and barely touching it": the subject of a description carries over to a
+    // clause that goes on without one, so the second is a description too.
+    for c in 1..out.len() {
+        let subject = out[c - 1].first().filter(|w| SUBJECTS.contains(&w.as_str())).cloned();
+        let continues = out[c]
+            .first()
+            .is_some_and(|w| matches!(w.as_str(), "barely" | "hardly" | "scarcely") || w.ends_with("ing"));
+        if let (Some(subject), true) = (subject, continues) {
+            out[c].insert(0, subject);
+        }
+    }
     // "as light and as slow as possible", "as gently and slowly as possible", "as firm and as
     // fast as before": the comparison's end belongs to both.
     for c in (0..out.len().saturating_sub(1)).rev() {

@@ -179,6 +179,7 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
         ("half the speed", 0, -1),
         ("double the speed", 0, 1),
         ("you're barely pressing", -1, 0),
+        ("you're crawling and barely touching it", -1, 1),
     ];
     // Absolute: where each axis lands between its lowest (0) and highest (1) value.
     let places: &[(&str, f64, f64)] = &[
