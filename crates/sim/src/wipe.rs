@@ -452,12 +452,15 @@ pub fn wipe_style(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
     }
 }
 
-/// The wiping speed measure: the grasp's mean speed along the sweep (m/s), frames `dt` apart. The
-/// sweep starts at the first frame past `sweep_threshold` beyond `x_start` and ends at the first
-/// later frame within `sweep_threshold` of the furthest point reached along +x: the wait or the
-/// millimetre jitter at rest after the stroke is not part of it (ending at the furthest frame
-/// itself would count a 2 mm twitch a second later as a sweep that long). `None` when it never
-/// sweeps or never gets `sweep_threshold` past its first sweeping frame.
+/// The wiping speed measure: the grasp's mean speed along +x over the middle 80 % of its stroke
+/// (m/s), frames `dt` apart. The stroke runs from the first frame past `sweep_threshold` beyond
+/// `x_start` to the furthest point reached along +x; the speed is the distance between the first
+/// frames at 10 % and at 90 % of that way over the time between them. What happens at rest after
+/// the stroke — millimetre jitter, or a drift of a centimetre or two over the following seconds
+/// — is not part of it (ending at the furthest frame, or within 1 cm of it, counted a 3 mm/s
+/// drift after a 0.14 m/s stroke as a sweep at 0.064 m/s), nor are the stroke's own start and
+/// stop. `None` when it never sweeps or never gets `sweep_threshold` past its first sweeping
+/// frame.
 pub fn wipe_speed(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f64, dt: f64) -> Option<f64> {
     if dt.is_nan() || dt <= 0.0 {
         return None;
@@ -468,6 +471,14 @@ pub fn wipe_speed(grasp_positions: &[[f64; 3]], x_start: f64, sweep_threshold: f
     if far.is_nan() || far - x_first <= sweep_threshold {
         return None;
     }
-    let end = first + grasp_positions[first..].iter().position(|p| p[0] >= far - sweep_threshold)?;
-    Some((grasp_positions[end][0] - x_first) / ((end - first) as f64 * dt))
+    let span = far - x_first;
+    let reached =
+        |share: f64| grasp_positions[first..].iter().position(|p| p[0] >= x_first + share * span).map(|k| first + k);
+    let (a, b) = (reached(0.1)?, reached(0.9)?);
+    // A stroke so fast that one frame covers the middle: measured from the first sweeping frame.
+    let a = if b > a { a } else { first };
+    if b <= a {
+        return None;
+    }
+    Some((grasp_positions[b][0] - grasp_positions[a][0]) / ((b - a) as f64 * dt))
 }

@@ -111,6 +111,11 @@ fn the_speed_measure_ends_where_the_stroke_ends_not_at_a_twitch_after_it() {
     }
     let v = wipe_speed(&track, 0.1, SWEEP_THRESHOLD, dt).expect("swept");
     assert!((v - 0.125).abs() < 0.01, "the stroke's speed, not its wait: {v} m/s");
+    // A drift of 1.5 cm over the four seconds at rest (a policy's, seen at 3 mm/s) is not.
+    let mut drift = track[..60].to_vec();
+    drift.extend((1..=80).map(|k| [end + 0.015 * k as f64 / 80.0, 0.0, 0.2]));
+    let drifting = wipe_speed(&drift, 0.1, SWEEP_THRESHOLD, dt).expect("swept");
+    assert!((drifting - 0.125).abs() < 0.01, "the stroke's speed, not its drift: {drifting} m/s");
     // A slow creep that covers real distance after a pause is part of the sweep.
     let mut creep = track[..60].to_vec();
     creep.extend((1..=40).map(|k| [end + 0.001 * k as f64, 0.0, 0.2]));
