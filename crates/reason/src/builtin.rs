@@ -591,11 +591,13 @@ impl BuiltinReasoner {
     /// Whether the clause before `i` asks for what follows rather than saying what is ("make
     /// sure it's barely touching", "I'd like it pressing harder").
     fn asks_for(toks: &[String], i: usize) -> bool {
-        toks[..i]
-            .iter()
-            .rev()
-            .take_while(|t| t.as_str() != CLAUSE)
-            .any(|t| matches!(t.as_str(), "sure" | "ensure" | "until" | "want" | "wanna" | "like" | "prefer" | "keep"))
+        let start = toks[..i].iter().rposition(|t| t == CLAUSE).map_or(0, |k| k + 1);
+        (start..i).any(|k| match toks[k].as_str() {
+            "sure" | "ensure" | "until" | "want" | "wanna" | "prefer" | "keep" => true,
+            // "I'd like it pressing harder", not "it feels like you're barely touching it".
+            "like" => k > 0 && matches!(toks[k - 1].as_str(), "id" | "would" | "wed" | "i" | "we"),
+            _ => false,
+        })
     }
 
     /// Whether the verb at `i` says, in the progressive, what the robot is doing now ("you're

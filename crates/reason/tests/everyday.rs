@@ -322,6 +322,7 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
         ("it's tightening too much", "fold", -1.0),
         ("it's sagging", "fold", 1.0),
         ("I can barely see it touching", "wipe", 1.0),
+        ("it feels like you're barely touching it", "wipe", 1.0),
         // A question why, "so …": a complaint like "too …".
         ("why so rough?", "wipe", -1.0),
         ("why are you pulling it so tight", "fold", -1.0),
