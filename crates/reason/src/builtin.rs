@@ -163,6 +163,15 @@ enum Negation {
 }
 
 pub(crate) const CLAUSE: &str = "|";
+/// Subjects that begin a description of what the robot is doing now ("you're rushing").
+pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
+/// Auxiliaries of such a description ("the cloth is barely moving").
+const NOW_AUX: &[&str] = &["is", "are", "was", "were"];
+
+/// Where the clause holding token `i` begins.
+fn clause_start(toks: &[String], i: usize) -> usize {
+    toks[..i].iter().rposition(|t| t == CLAUSE).map_or(0, |k| k + 1)
+}
 /// Words that follow a verb rather than an adjective ("set the …", "set it …", "set to …").
 const VERB_OBJECTS: &[&str] = &["the", "it", "to", "this", "that", "my", "your", "its", "them", "a", "an"];
 const SKIP_BEFORE_NOUN: &[&str] =
@@ -576,8 +585,8 @@ impl BuiltinReasoner {
         }
         let before = j.checked_sub(1).map(|k| toks[k].as_str());
         match toks[j].as_str() {
-            "youre" | "its" | "thats" | "theyre" | "theres" | "is" | "are" | "was" | "were" | "has" | "have"
-            | "had" | "been" | "am" | "im" => true,
+            w if NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w) => true,
+            "thats" | "theres" | "has" | "have" | "had" | "been" | "am" | "im" => true,
             // "I can barely see it touching", "we could hardly feel it".
             "can" | "could" => matches!(before, Some("i" | "we")),
             "you" | "it" | "that" | "this" | "they" => !matches!(
@@ -591,7 +600,7 @@ impl BuiltinReasoner {
     /// Whether the clause before `i` asks for what follows rather than saying what is ("make
     /// sure it's barely touching", "I'd like it pressing harder").
     fn asks_for(toks: &[String], i: usize) -> bool {
-        let start = toks[..i].iter().rposition(|t| t == CLAUSE).map_or(0, |k| k + 1);
+        let start = clause_start(toks, i);
         (start..i).any(|k| match toks[k].as_str() {
             "sure" | "ensure" | "until" | "want" | "wanna" | "prefer" | "keep" => true,
             // "I'd like it pressing harder", not "it feels like you're barely touching it".
@@ -605,16 +614,17 @@ impl BuiltinReasoner {
     fn in_progress(&self, toks: &[String], i: usize) -> bool {
         !Self::asks_for(toks, i)
             && toks[i].ends_with("ing")
-            && i.checked_sub(1)
-                .is_some_and(|j| matches!(toks[j].as_str(), "youre" | "its" | "theyre" | "are" | "is" | "was" | "were"))
+            && i.checked_sub(1).is_some_and(|j| {
+                let w = toks[j].as_str();
+                NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w)
+            })
             && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
     }
 
     /// "why so rough?", "why are you pressing so hard": "so" before the word in a clause that
     /// asks why — a complaint, like "too".
     fn why_so(toks: &[String], i: usize) -> bool {
-        i.checked_sub(1).is_some_and(|j| toks[j] == "so")
-            && toks[..i].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| t == "why")
+        i.checked_sub(1).is_some_and(|j| toks[j] == "so") && toks[clause_start(toks, i)..i].iter().any(|t| t == "why")
     }
 
     /// "still tight", "still a bit firm": "still" before a plain pole word, with only degree
@@ -1137,13 +1147,7 @@ impl BuiltinReasoner {
                     || Self::why_so(&toks, i)
                     || self.still_before(&toks, i);
                 if too && !negated && !comparative && !superlative {
-                    r.signals.push(Signal {
-                        q: q_of(-direction, 0.6),
-                        direction: -direction,
-                        comparative: true,
-                        word: format!("too {w}"),
-                        rule: "complaint (\"too …\")".into(),
-                    });
+                    r.signals.push(Signal::step(-direction, format!("too {w}"), "complaint (\"too …\")".into()));
                     continue;
                 }
                 if !comparative {

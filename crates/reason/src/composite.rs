@@ -9,15 +9,12 @@
 //! only what it asks for. (A space of one axis never comes here: `SpaceConversation` asks the
 //! one-style reasoner.)
 
-use crate::builtin::{tokenize, BuiltinReasoner, CLAUSE};
+use crate::builtin::{tokenize, BuiltinReasoner, CLAUSE, NOW_SUBJECTS};
 use crate::quantity;
 use crate::{Decision, DecisionKind, Ownership, Reasoner, SpaceDecision, StyleSpace};
 
 /// Words that join two clauses of one prompt, each of which may name its own style.
 const JOINERS: &[&str] = &["but", "and", "while", "yet", "though", "although", "whereas", "plus", "however", "then"];
-
-/// Subjects that begin a description of what the robot is doing ("you're rushing").
-const SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 
 /// Words by which a clause that names no axis speaks of every axis ("medium on both").
 const ALL_AXES: &[&str] = &["both", "everything"];
@@ -46,7 +43,7 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
     // "you're crawling and barely touching it": the subject of a description carries over to a
     // clause that goes on without one, so the second is a description too.
     for c in 1..out.len() {
-        let subject = out[c - 1].first().filter(|w| SUBJECTS.contains(&w.as_str())).cloned();
+        let subject = out[c - 1].first().filter(|w| NOW_SUBJECTS.contains(&w.as_str())).cloned();
         let continues = out[c]
             .first()
             .is_some_and(|w| matches!(w.as_str(), "barely" | "hardly" | "scarcely") || w.ends_with("ing"));
