@@ -501,7 +501,8 @@ impl BuiltinReasoner {
             if w == CLAUSE {
                 break;
             }
-            if matches!(w, "too" | "overly" | "excessively") {
+            // "not too firm", "not crazy firm", "not super tight": not excessively so.
+            if matches!(w, "too" | "overly" | "excessively") || self.lexicon.degree(w).is_some_and(|f| f >= 1.4) {
                 kind = Negation::Too;
             } else if matches!(w, "so" | "as") && kind == Negation::Plain {
                 kind = Negation::Comparison;
@@ -618,6 +619,35 @@ impl BuiltinReasoner {
                 let w = toks[j].as_str();
                 NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w)
             })
+            && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
+    }
+
+    /// "almost as hard as you can", "nearly maximum pressure", "just short of full", "not quite
+    /// the firmest": the clause before `i` says the end is not quite meant.
+    fn short_of_end(&self, toks: &[String], i: usize) -> bool {
+        let before = &toks[clause_start(toks, i)..i];
+        let n = before.len();
+        (n.saturating_sub(5)..n).any(|k| match before[k].as_str() {
+            "almost" | "nearly" | "practically" | "virtually" | "short" | "shy" => true,
+            "just" | "bit" | "little" | "hair" | "slightly" => {
+                before.get(k + 1).is_some_and(|t| matches!(t.as_str(), "under" | "below" | "short" | "shy"))
+            }
+            "close" => before.get(k + 1).is_some_and(|t| t == "to"),
+            "quite" => k > 0 && self.lexicon.is_negation(&before[k - 1]),
+            _ => false,
+        })
+    }
+
+    /// "you're leaving it loose", "you left it too slack", "it's been left loose": what the robot
+    /// did, said by someone who wanted otherwise — a complaint. "leave it loose" asks for it.
+    fn left_so(&self, toks: &[String], i: usize) -> bool {
+        let start = clause_start(toks, i);
+        let Some(j) = (start..i).rev().take(4).find(|&k| matches!(toks[k].as_str(), "leaving" | "left")) else {
+            return false;
+        };
+        let subject = j.checked_sub(1).filter(|&k| k >= start).map(|k| toks[k].as_str());
+        matches!(subject, Some("youre" | "you" | "youve" | "its" | "been" | "is" | "was" | "keep" | "always"))
+            && !Self::asks_for(toks, i)
             && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
     }
 
@@ -1141,6 +1171,12 @@ impl BuiltinReasoner {
                     r.signals.push(Signal::step(-direction, format!("{} {w}", toks[i - 1]), rule.into()));
                     continue;
                 }
+                // "you're leaving it loose": a complaint, a step the other way.
+                if !negated && !comparative && !superlative && self.left_so(&toks, i) {
+                    let rule = "complaint (\"you're leaving it …\"): a step the other way";
+                    r.signals.push(Signal::step(-direction, format!("left {w}"), rule.into()));
+                    continue;
+                }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
                 let too = (1..=2)
                     .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
@@ -1157,6 +1193,10 @@ impl BuiltinReasoner {
                     strength = 1.0;
                 }
                 let mut rule = pole_rule;
+                if superlative && !negated && self.short_of_end(&toks, i) {
+                    strength = 0.8; // "almost as hard as you can"
+                    rule = format!("{rule}, short of the end");
+                }
                 match negation {
                     Negation::None => {}
                     _ if superlative => {
@@ -1164,7 +1204,9 @@ impl BuiltinReasoner {
                         rule = format!("{rule}, negated superlative");
                     }
                     Negation::Too => {
-                        strength *= 0.35; // "not too firm": moderate, on the same side
+                        // "not too firm", "not crazy firm": moderate, on the same side (the
+                        // intensifier says what is not wanted, not how much).
+                        strength = pole.strength * 0.35;
                         rule = format!("{rule}, \"not too\": moderate");
                     }
                     Negation::Comparison => {
@@ -1279,7 +1321,15 @@ impl BuiltinReasoner {
                     continue;
                 }
                 let (q, comparative) = if lex.is_extreme(w) {
-                    (q_of(direction, 1.0), false)
+                    if negated {
+                        // "as firm as possible but not max", "don't use maximum pressure": just
+                        // short of that end, like "not the firmest".
+                        (q_of(-direction, 0.6), false)
+                    } else if self.short_of_end(&toks, i) {
+                        (q_of(direction, 0.8), false) // "nearly maximum pressure"
+                    } else {
+                        (q_of(direction, 1.0), false)
+                    }
                 } else if lex.is_absolute_magnitude(w) {
                     (q_of(direction, 0.7 * self.degree_before(&toks, i)), false)
                 } else {
@@ -1355,6 +1405,34 @@ impl BuiltinReasoner {
                     r.signals.push(step);
                 }
                 continue;
+            }
+            if lex.is_harm(w) {
+                // "careful, you'll scratch the table", "try not to tear it": a warning, a step
+                // toward less; "it won't break": no danger, a step toward more. Like a verb, it
+                // counts only when nothing else names a style.
+                let before = &toks[clause_start(&toks, i)..i];
+                let safe = before.iter().enumerate().any(|(k, t)| {
+                    matches!(t.as_str(), "wont" | "cant" | "couldnt" | "wouldnt" | "isnt" | "arent" | "doesnt")
+                        || (t == "not" && before.get(k + 1).is_none_or(|n| n != "to"))
+                });
+                let (direction, rule) = if safe {
+                    (1.0, "no danger of damage (\"it won't break\"): a step toward more")
+                } else {
+                    (-1.0, "a warning of damage: a step toward less")
+                };
+                r.verbs.push(Signal::step(direction, w.to_string(), rule.into()));
+                continue;
+            }
+            // "give it some force", "put some muscle into it": a step toward more of the noun.
+            if let Some(n) = lex.noun(w).filter(|_| prev == Some("some")) {
+                let asks = toks[clause_start(&toks, i)..i]
+                    .iter()
+                    .any(|t| matches!(t.as_str(), "give" | "put" | "add" | "apply" | "use" | "need" | "needs" | "try"));
+                if asks {
+                    let rule = "asks for some of it (\"give it some …\"): a step toward more of it";
+                    r.signals.push(Signal::step(n, format!("some {w}"), rule.into()));
+                    continue;
+                }
             }
             if let Some((_, dir)) = label_words.iter().find(|(lw, _)| lw == w) {
                 let negated = self.negation_before(&toks, i) != Negation::None;

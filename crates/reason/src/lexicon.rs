@@ -35,6 +35,16 @@ struct Raw {
     axes: BTreeMap<String, RawAxis>,
     #[serde(default)]
     idioms: RawIdioms,
+    #[serde(default)]
+    harm: RawHarm,
+}
+
+/// Words of damage ("you'll scratch the table", "don't tear it"): a warning that the robot is,
+/// or is about to be, too forceful.
+#[derive(Clone, Debug, Default, Deserialize)]
+struct RawHarm {
+    #[serde(default)]
+    words: Vec<String>,
 }
 
 /// Set phrases that step toward more (`more`) or less (`less`) of the axis, or name a level
@@ -224,6 +234,8 @@ pub struct Lexicon {
     axes: BTreeMap<String, RawAxis>,
     /// Set phrases as words (lower case, without apostrophes).
     idioms: Vec<Idiom>,
+    /// Words of damage (`[harm]`), read on an intensity axis only.
+    harm: BTreeSet<String>,
     /// The other kinds of axis as lexicons of their own, made on first need ([`Lexicon::other_axes`]).
     others: std::sync::OnceLock<Vec<(String, Lexicon)>>,
     /// The written forms of the pole words a typing slip may be near, made on first need.
@@ -486,6 +498,7 @@ impl Lexicon {
             intensity_names: set(raw.intensity_axis.names),
             axes: raw.axes,
             idioms: idioms([&raw.idioms.more, &raw.idioms.less, &raw.idioms.high, &raw.idioms.low])?,
+            harm: set(raw.harm.words),
             others: std::sync::OnceLock::new(),
             slip_forms: std::sync::OnceLock::new(),
         })
@@ -510,6 +523,7 @@ impl Lexicon {
         lex.related.clear();
         lex.axes.clear();
         lex.idioms.clear();
+        lex.harm.clear();
         lex.forget_derived();
         let Some((kind, axis)) = found else {
             // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
@@ -689,6 +703,11 @@ impl Lexicon {
     }
     pub fn is_unchanged(&self, word: &str) -> bool {
         self.unchanged.contains(word)
+    }
+    /// A word of damage ("scratch", "tearing", "broke"): on an intensity axis, a warning
+    /// that asks for less.
+    pub fn is_harm(&self, word: &str) -> bool {
+        self.harm.contains(word)
     }
     pub fn is_negation(&self, word: &str) -> bool {
         self.negations.contains(word)

@@ -355,6 +355,56 @@ fn a_description_of_what_it_does_now_asks_for_the_other_way() {
     assert_eq!(r.decide(&ctx, "good, you're pressing nicely").kind, DecisionKind::Unchanged);
 }
 
+/// Ends not quite meant, excess intensifiers, warnings of damage, what was left undone, and
+/// "some" of an axis noun.
+#[test]
+fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
+    let r = BuiltinReasoner::default();
+    let places: &[(&str, &str, f64)] = &[
+        // Short of an end: 0.9 (0.1), not the end.
+        ("almost as hard as you can", "wipe", 0.9),
+        ("nearly maximum pressure", "wipe", 0.9),
+        ("close to max pressure", "wipe", 0.9),
+        ("just short of full pressure", "wipe", 0.9),
+        ("almost as gently as possible", "wipe", 0.1),
+        ("not quite the tightest", "fold", 0.8),
+        // A negated end: just short of it, on the same side.
+        ("not max pressure", "wipe", 0.8),
+        ("as firm as possible but not max", "wipe", 0.9),
+        ("don't use maximum pressure", "wipe", 0.8),
+        // "not crazy firm" is "not too firm": moderately so, on the same side.
+        ("not crazy firm", "wipe", 0.5 + 0.5 * 0.7 * 0.35),
+        ("firm, but not super firm", "wipe", (0.85 + 0.5 + 0.5 * 0.7 * 0.35) / 2.0),
+        // A request to leave it so is not a complaint.
+        ("leave it loose", "fold", 0.15),
+        // A verb of the tight end, like "scrub it" of the firm one.
+        ("cinch it", "fold", 0.875),
+    ];
+    assert_lands(&r, places);
+    let steps: &[(&str, &str, f64)] = &[
+        ("you'll break the table", "wipe", -1.0),
+        ("you're going to damage the table", "wipe", -1.0),
+        ("try not to scratch it", "wipe", -1.0),
+        ("don't tear the shirt", "fold", -1.0),
+        ("you'll rip it", "fold", -1.0),
+        ("it won't break", "wipe", 1.0),
+        ("you're not going to hurt it", "wipe", 1.0),
+        ("you're leaving it loose", "fold", 1.0),
+        ("you left it slack", "fold", 1.0),
+        ("it's been left loose", "fold", 1.0),
+        ("give it some muscle", "wipe", 1.0),
+        ("give it some force", "wipe", 1.0),
+        ("put some pressure on it", "wipe", 1.0),
+    ];
+    assert_steps(&r, steps);
+    // A style named beside the warning decides: the warning is like a verb.
+    let ctx = context("wipe", true);
+    let d = r.decide(&ctx, "press harder, it won't break");
+    assert!(moved(&ctx, d.z, true) > 0.1, "{}", d.explanation);
+    let d = r.decide(&ctx, "firmly, but don't scratch the table");
+    assert!(moved(&ctx, d.z, true) > 0.3, "{}", d.explanation);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
