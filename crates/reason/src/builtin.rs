@@ -550,6 +550,10 @@ impl BuiltinReasoner {
             if t == CLAUSE {
                 return None;
             }
+            // "chill out", "let it out a bit" (as a seam is let out): less.
+            if t == "out" && retreat && matches!(w, "let" | "chill" | "calm") {
+                return Some((-1.0, j, format!("phrasal verb \"{w} … out\" (retreat)")));
+            }
             if let Some(p) = lex.particle(t) {
                 let (direction, why) = match &own {
                     // "ease up", "loosen up", "tighten it up": the particle completes the verb

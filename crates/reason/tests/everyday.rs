@@ -395,6 +395,8 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("give it some muscle", "wipe", 1.0),
         ("give it some force", "wipe", 1.0),
         ("put some pressure on it", "wipe", 1.0),
+        ("chill out a bit", "wipe", -1.0),
+        ("let it out a bit", "fold", -1.0),
     ];
     assert_steps(&r, steps);
     // A style named beside the warning decides: the warning is like a verb.
