@@ -817,7 +817,8 @@ impl BuiltinReasoner {
                 direction: 0.0,
                 comparative: false,
                 word: rating.words.iter().map(|&k| toks[k].as_str()).collect::<Vec<_>>().join(" "),
-                rule: "rating on a scale".into(),
+                rule: if rating.assumed_scale { "a level with no scale, read on 0 to 10" } else { "rating on a scale" }
+                    .into(),
             });
         }
     }

@@ -62,6 +62,8 @@ pub struct Rating {
     pub share: f64,
     pub at: usize,
     pub words: Vec<usize>,
+    /// "level 3", "setting 7": a level said with no scale, read on one from 0 to 10.
+    pub assumed_scale: bool,
 }
 
 /// "3 out of 10", "level 8 of 10", "8/10", "a 7 on a scale of 1 to 10", "2 on a 1-5 scale",
@@ -72,7 +74,7 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
             let (Ok(n), Ok(m)) = (n.parse::<f64>(), m.parse::<f64>()) else { continue };
             let share = if n == 50.0 && m == 50.0 { 0.5 } else { n / m };
             if m > 0.0 && (0.0..=1.0).contains(&share) {
-                return Some(Rating { share, at: i, words: vec![i] });
+                return Some(Rating { share, at: i, words: vec![i], assumed_scale: false });
             }
         }
     }
@@ -88,12 +90,32 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
         }
         let Some((m, mlen)) = number_at(toks, j + 1) else { continue };
         if m >= 2.0 && (0.0..=m).contains(&n) {
-            return Some(Rating { share: n / m, at: i, words: (i..j + 1 + mlen).collect() });
+            return Some(Rating { share: n / m, at: i, words: (i..j + 1 + mlen).collect(), assumed_scale: false });
         }
     }
-    // A scale: its two ends just after "scale of/from" or just before "scale", the value
-    // anywhere else in the prompt.
-    let s = toks.iter().position(|t| t == "scale")?;
+    match toks.iter().position(|t| t == "scale") {
+        Some(s) => on_scale(toks, s),
+        None => bare_level(toks),
+    }
+}
+
+/// "level 3", "pressure setting 7", "go to level 9": a whole number from 0 to 10 after "level"
+/// or "setting", with no scale named, read on a scale from 0 to 10 (the scale people assume
+/// most; "level 3 of 5" names its own).
+fn bare_level(toks: &[String]) -> Option<Rating> {
+    let i = toks.iter().position(|t| t == "level" || t == "setting")?;
+    let (v, len) = number_at(toks, i + 1)?;
+    (v.fract() == 0.0 && (0.0..=10.0).contains(&v)).then(|| Rating {
+        share: v / 10.0,
+        at: i + 1,
+        words: (i..i + 1 + len).collect(),
+        assumed_scale: true,
+    })
+}
+
+/// A rating whose scale is named by the word "scale" at `s`: its two ends just after "scale
+/// of/from" or just before "scale", the value anywhere else in the prompt.
+fn on_scale(toks: &[String], s: usize) -> Option<Rating> {
     let ends_after = || {
         let mut k = s + 1;
         if !matches!(toks.get(k).map(String::as_str), Some("of" | "from")) {
@@ -128,7 +150,7 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
         .find_map(|k| number_at(toks, k).filter(|(v, _)| (a..=b).contains(v)).map(|(v, len)| (k, v, len)))?;
     let (at, v, len) = value;
     words.extend(at..at + len);
-    Some(Rating { share: (v - a) / (b - a), at, words })
+    Some(Rating { share: (v - a) / (b - a), at, words, assumed_scale: false })
 }
 
 /// A share bounded from one side: "less than half", "more than 30%", "under a third", "over
@@ -204,6 +226,15 @@ mod tests {
         assert_eq!(share("12 out of 10"), None);
         assert_eq!(share("wipe 3 times"), None);
         assert_eq!(share("on a scale of 5 to 5, 5"), None);
+        // A level with no scale: on 0 to 10; its own scale wins.
+        assert_eq!(share("level 3"), Some(0.3));
+        assert_eq!(share("pressure setting seven"), Some(0.7));
+        let r = rating(&tokenize("go to level 9")).expect("a level");
+        assert!(r.assumed_scale && r.words == vec![2, 3]);
+        assert_eq!(share("level 3 of 5"), Some(0.6));
+        assert_eq!(share("level 11"), None);
+        assert_eq!(share("level 2.5"), None);
+        assert_eq!(share("level it out"), None);
     }
 
     #[test]

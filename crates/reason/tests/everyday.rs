@@ -377,6 +377,10 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("firm, but not super firm", "wipe", (0.85 + 0.5 + 0.5 * 0.7 * 0.35) / 2.0),
         // A request to leave it so is not a complaint.
         ("leave it loose", "fold", 0.15),
+        // A level with no scale is read on 0 to 10.
+        ("level 3", "wipe", 0.3),
+        ("go to pressure setting 8", "wipe", 0.8),
+        ("tightness level 5", "fold", 0.5),
         // A verb of the tight end, like "scrub it" of the firm one.
         ("cinch it", "fold", 0.875),
     ];
