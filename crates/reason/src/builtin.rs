@@ -1428,6 +1428,17 @@ impl BuiltinReasoner {
                 r.verbs.push(Signal::step(direction, w.to_string(), rule.into()));
                 continue;
             }
+            if lex.is_unfinished(w) {
+                // "the stain is still there", "you missed a spot": not done, a step toward more
+                // when nothing else names a style; "no streaks left" asks for nothing.
+                // ("spot on" is praise.)
+                let praise = next == Some("on") || toks.iter().any(|t| t == "gone");
+                if self.negation_before(&toks, i) == Negation::None && !praise {
+                    let rule = "work left undone (\"the stain is still there\"): a step toward more";
+                    r.verbs.push(Signal::step(1.0, w.to_string(), rule.into()));
+                }
+                continue;
+            }
             // "give it some force", "put some muscle into it": a step toward more of the noun.
             if let Some(n) = lex.noun(w).filter(|_| prev == Some("some")) {
                 let asks = toks[clause_start(&toks, i)..i]

@@ -37,10 +37,13 @@ struct Raw {
     idioms: RawIdioms,
     #[serde(default)]
     harm: RawHarm,
+    #[serde(default)]
+    unfinished: RawHarm,
 }
 
-/// Words of damage ("you'll scratch the table", "don't tear it"): a warning that the robot is,
-/// or is about to be, too forceful.
+/// A list of words under `words` (`[harm]`: words of damage, "you'll scratch the table", a
+/// warning that the robot is too forceful; `[unfinished]`: what is left to do, "the stain is
+/// still there", that it is not forceful enough).
 #[derive(Clone, Debug, Default, Deserialize)]
 struct RawHarm {
     #[serde(default)]
@@ -234,8 +237,10 @@ pub struct Lexicon {
     axes: BTreeMap<String, RawAxis>,
     /// Set phrases as words (lower case, without apostrophes).
     idioms: Vec<Idiom>,
-    /// Words of damage (`[harm]`), read on an intensity axis only.
+    /// Words of damage (`[harm]`) and of work left undone (`[unfinished]`), read on an
+    /// intensity axis only.
     harm: BTreeSet<String>,
+    unfinished: BTreeSet<String>,
     /// The other kinds of axis as lexicons of their own, made on first need ([`Lexicon::other_axes`]).
     others: std::sync::OnceLock<Vec<(String, Lexicon)>>,
     /// The written forms of the pole words a typing slip may be near, made on first need.
@@ -499,6 +504,7 @@ impl Lexicon {
             axes: raw.axes,
             idioms: idioms([&raw.idioms.more, &raw.idioms.less, &raw.idioms.high, &raw.idioms.low])?,
             harm: set(raw.harm.words),
+            unfinished: set(raw.unfinished.words),
             others: std::sync::OnceLock::new(),
             slip_forms: std::sync::OnceLock::new(),
         })
@@ -524,6 +530,7 @@ impl Lexicon {
         lex.axes.clear();
         lex.idioms.clear();
         lex.harm.clear();
+        lex.unfinished.clear();
         lex.forget_derived();
         let Some((kind, axis)) = found else {
             // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
@@ -708,6 +715,11 @@ impl Lexicon {
     /// that asks for less.
     pub fn is_harm(&self, word: &str) -> bool {
         self.harm.contains(word)
+    }
+    /// A word of work left undone ("stain", "streaks", "dirty", "missed"): on an intensity
+    /// axis, a complaint that asks for more.
+    pub fn is_unfinished(&self, word: &str) -> bool {
+        self.unfinished.contains(word)
     }
     pub fn is_negation(&self, word: &str) -> bool {
         self.negations.contains(word)

@@ -400,6 +400,10 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("give it some force", "wipe", 1.0),
         ("put some pressure on it", "wipe", 1.0),
         ("chill out a bit", "wipe", -1.0),
+        ("the stain is still there", "wipe", 1.0),
+        ("you missed a spot", "wipe", 1.0),
+        ("there are still streaks", "wipe", 1.0),
+        ("it's still dirty", "wipe", 1.0),
         ("let it out a bit", "fold", -1.0),
     ];
     assert_steps(&r, steps);
@@ -409,6 +413,10 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
     assert!(moved(&ctx, d.z, true) > 0.1, "{}", d.explanation);
     let d = r.decide(&ctx, "firmly, but don't scratch the table");
     assert!(moved(&ctx, d.z, true) > 0.3, "{}", d.explanation);
+    // Work said to be done, or praise, asks for nothing.
+    for done in ["no streaks left", "the stain is gone", "that's spot on"] {
+        assert_eq!(r.decide(&ctx, done).kind, DecisionKind::Unchanged, "{done}");
+    }
 }
 
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
