@@ -316,6 +316,8 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     }
     assert_eq!(r["axes"][1]["relative_steps"], 1);
     assert_eq!(r["axes"][0]["unasked_steps"], 1);
+    let moved = step["moved_fraction"][0].as_f64().map_or(1.0, f64::abs);
+    assert_eq!(r["axes"][0]["unasked_over_limit"], u64::from(moved > 0.10), "{step}");
 }
 
 #[test]

@@ -29,7 +29,19 @@ pub struct SpaceOptions {
     pub seeds: usize,
     pub quick: bool,
     pub rollouts: usize,
+    /// Start-position noise of the evaluation's rollouts (± m per axis, `eval --start-noise`).
+    pub start_noise: f64,
 }
+
+/// The evaluation's start-position noise (± m per axis). At the firm, slow corner of the grid
+/// the closed loop is sensitive: z changes of 0.4 % of the range moved one rollout's height by
+/// up to 15 % of its range (a stroke that dips or not), so one deterministic rollout per
+/// decision measures a sample, not the behaviour; rollouts from starts a few millimetres apart,
+/// averaged, measure the behaviour (README, "Two styles at once").
+pub const START_NOISE: f64 = 0.003;
+/// Rollouts per decision of `reproduce --task wipe2d` (with `--quick`: `QUICK_ROLLOUTS`).
+pub const ROLLOUTS: usize = 5;
+pub const QUICK_ROLLOUTS: usize = 3;
 
 impl SpaceOptions {
     /// The methods compared: Ours (λ of the preset, one proportionality term per axis) and
@@ -95,6 +107,8 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
                     path(&ck),
                     "--rollouts".into(),
                     opts.rollouts.to_string(),
+                    "--start-noise".into(),
+                    opts.start_noise.to_string(),
                     "--seed".into(),
                     seed.to_string(),
                     "--out".into(),
@@ -122,6 +136,10 @@ pub struct AxisOverSeeds {
     /// seed's mean, and the largest over every step of every seed.
     pub unasked_move: MeanSe,
     pub unasked_move_max: f64,
+    /// Steps of every seed that did not ask this axis to move, and how many of them moved it by
+    /// more than `space::UNASKED_LIMIT` of its range.
+    pub unasked_steps: usize,
+    pub unasked_over_limit: usize,
     /// Seeds whose sweep along this axis (others at their middle) is monotone.
     pub sweep_monotone_seeds: usize,
     /// How far the other axes' styles moved along this axis's sweep (largest, fraction of their
@@ -152,6 +170,7 @@ pub struct SpaceResults {
     pub experiment: String,
     pub seeds: usize,
     pub rollouts: usize,
+    pub start_noise: f64,
     pub quick: bool,
     pub seconds: f64,
     pub methods: Vec<SpaceMethodSummary>,
@@ -213,6 +232,12 @@ pub fn aggregate(opts: &SpaceOptions, seconds: f64) -> Result<SpaceResults, Eval
                     relative_right: mean_se(&of(&|x| x.relative_right_fraction)),
                     unasked_move: mean_se(&of(&|x| x.unasked_move_mean)),
                     unasked_move_max: of(&|x| x.unasked_move_max).into_iter().fold(0.0, f64::max),
+                    unasked_steps: reports.iter().filter_map(|r| r.axes.get(k)).map(|x| x.unasked_steps).sum(),
+                    unasked_over_limit: reports
+                        .iter()
+                        .filter_map(|r| r.axes.get(k))
+                        .map(|x| x.unasked_over_limit)
+                        .sum(),
                     sweep_monotone_seeds: along.iter().filter(|s| s.shape.monotone).count(),
                     sweep_other_axes_move: along.iter().map(|s| other_axes_move(s, &ranges, k)).collect(),
                 }
@@ -278,6 +303,7 @@ pub fn aggregate(opts: &SpaceOptions, seconds: f64) -> Result<SpaceResults, Eval
         experiment: NAME.into(),
         seeds: opts.seeds,
         rollouts: opts.rollouts,
+        start_noise: opts.start_noise,
         quick: opts.quick,
         seconds,
         methods,
@@ -292,20 +318,22 @@ pub fn aggregate(opts: &SpaceOptions, seconds: f64) -> Result<SpaceResults, Eval
 /// prints.
 pub fn summary_table(r: &SpaceResults) -> String {
     let mut out = String::from(
-        "| method | axis | error | asked steps right | unasked move (mean) | unasked move (max) | sweep monotone | other axis along the sweep |\n\
-         |---|---|---|---|---|---|---|---|\n",
+        "| method | axis | error | asked steps right | unasked move (mean) | unasked move (max) | unasked moves over 10 % | sweep monotone | other axis along the sweep |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     for m in &r.methods {
         for a in &m.axes {
             let other: Vec<String> = a.sweep_other_axes_move.iter().map(|v| format!("{:.0} %", 100.0 * v)).collect();
             out.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {:.1} % | {}/{} | {} |\n",
+                "| {} | {} | {} | {} | {} | {:.1} % | {}/{} | {}/{} | {} |\n",
                 m.display,
                 a.name,
                 pct(&a.error),
                 pct(&a.relative_right),
                 pct(&a.unasked_move),
                 100.0 * a.unasked_move_max,
+                a.unasked_over_limit,
+                a.unasked_steps,
                 a.sweep_monotone_seeds,
                 r.seeds,
                 other.join(", ")
@@ -326,13 +354,14 @@ fn pct(m: &MeanSe) -> String {
 /// `report.md`.
 pub fn report(r: &SpaceResults) -> String {
     let mut out = format!(
-        "# Wiping over height × sweep speed\n\n{} seeds, {} rollout(s) per decision{}, {:.0} s.\n\n\
+        "# Wiping over height × sweep speed\n\n{} seeds, {} rollout(s) per decision from starts ± {} mm apart (averaged){}, {:.0} s.\n\n\
          Per axis, mean ± SE over seeds (each seed's mean over the composite corpus): the style error as a share of the \
          axis's demonstrated range; the relative steps that asked the axis to move and moved it that way; how far a step \
          that did not ask the axis to move moved it; the seeds whose sweep along the axis (the other at its middle) is \
          monotone, and the other axis's largest move along that sweep.\n\n",
         r.seeds,
         r.rollouts,
+        1000.0 * r.start_noise,
         if r.quick { ", quick" } else { "" },
         r.seconds
     );
@@ -351,4 +380,28 @@ pub fn report(r: &SpaceResults) -> String {
     }
     out.push_str("\nFigures: `figures/style_error.*`, `figures/achieved_<method>.*` (targets as crosses, each seed's achieved style joined to its target).\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_evaluations_average_rollouts_from_nearby_starts() {
+        let opts = SpaceOptions {
+            out: PathBuf::from("/nowhere"),
+            seeds: 2,
+            quick: false,
+            rollouts: ROLLOUTS,
+            start_noise: START_NOISE,
+        };
+        let jobs = plan(&opts);
+        let evals: Vec<&Job> = jobs.iter().filter(|j| matches!(j.kind, JobKind::Eval { .. })).collect();
+        assert_eq!(evals.len(), 4, "Ours and Ours-P per seed");
+        for j in evals {
+            let value = |flag: &str| j.args.iter().position(|a| a == flag).and_then(|k| j.args.get(k + 1)).cloned();
+            assert_eq!(value("--rollouts").as_deref(), Some("5"), "{:?}", j.args);
+            assert_eq!(value("--start-noise").and_then(|v| v.parse::<f64>().ok()), Some(START_NOISE), "{:?}", j.args);
+        }
+    }
 }

@@ -169,7 +169,14 @@ pub struct AxisSummary {
     pub unasked_steps: usize,
     pub unasked_move_mean: Option<f64>,
     pub unasked_move_max: Option<f64>,
+    /// Of those steps, how many moved it by more than [`UNASKED_LIMIT`] of its range.
+    #[serde(default)]
+    pub unasked_over_limit: usize,
 }
+
+/// How far a step that does not ask an axis to move may move it (fraction of its range) before
+/// it counts in `AxisSummary::unasked_over_limit`.
+pub const UNASKED_LIMIT: f64 = 0.10;
 
 /// `results.json` of `tacstyle eval` on a checkpoint whose latent has named axes.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -335,6 +342,7 @@ pub fn evaluate_space(
                 unasked_steps: unasked.len(),
                 unasked_move_mean: mean(&unasked),
                 unasked_move_max: unasked.iter().copied().reduce(f64::max),
+                unasked_over_limit: unasked.iter().filter(|&&m| m > UNASKED_LIMIT).count(),
             }
         })
         .collect();

@@ -82,6 +82,12 @@ pub struct StyleContext {
     /// the history and their answers are axis values, which equal z when this is `None`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<Calibration>,
+    /// The policy's z that `z_prev` was read from, kept exactly: on a calibrated axis a z past
+    /// the calibration's ends (a start set by hand, or by an evaluation) reads as the axis's end,
+    /// and a turn that leaves the axis where it was must leave the policy's z where it was too,
+    /// not move it to that end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z_prev_policy: Option<f64>,
 }
 
 impl StyleContext {
@@ -113,6 +119,7 @@ impl StyleContext {
             z_prev: None,
             history: Vec::new(),
             calibration: None,
+            z_prev_policy: None,
         })
     }
 
@@ -138,8 +145,34 @@ impl StyleContext {
 
     /// Starts from the policy's z `z_prev` (mapped onto the axis when calibrated).
     pub fn with_previous(mut self, z_prev: Option<f64>) -> Self {
-        self.z_prev = z_prev.filter(|z| z.is_finite()).map(|z| self.to_axis(self.clamp(z)));
+        match z_prev.filter(|z| z.is_finite()) {
+            Some(z) => self.set_previous_policy(z),
+            None => {
+                self.z_prev = None;
+                self.z_prev_policy = None;
+            }
+        }
         self
+    }
+
+    /// Makes the policy's z `z` (clamped into the range) the previous one; a non-finite z is
+    /// ignored.
+    pub fn set_previous_policy(&mut self, z: f64) {
+        if z.is_finite() {
+            let z = self.clamp(z);
+            self.z_prev = Some(self.to_axis(z));
+            self.z_prev_policy = Some(z);
+        }
+    }
+
+    /// The policy's z of the previous value: the one it was read from when that still reads as
+    /// the previous value, else the previous value mapped to the policy.
+    fn previous_policy(&self) -> f64 {
+        let current = self.current();
+        match self.z_prev_policy {
+            Some(p) if self.z_prev.is_some() && self.to_axis(p).to_bits() == current.to_bits() => p,
+            _ => self.to_policy(current),
+        }
     }
 
     /// The axis value of the policy's z.
@@ -175,6 +208,11 @@ impl StyleContext {
         z.clamp(self.z_min, self.z_max)
     }
 
+    /// The policy's z now: the previous one, or the middle of the axis mapped to the policy.
+    pub fn current_policy(&self) -> f64 {
+        self.previous_policy()
+    }
+
     /// The previous z, or the midpoint when there is none.
     pub fn current(&self) -> f64 {
         self.z_prev.unwrap_or_else(|| self.midpoint())
@@ -203,10 +241,17 @@ impl StyleContext {
     /// position on the axis.
     pub fn record(&mut self, prompt: &str, mut decision: Decision) -> Decision {
         let z_before = self.current();
+        // A turn that leaves the axis value as it was leaves the policy's z exactly as it was.
+        let policy = if decision.z.to_bits() == z_before.to_bits() {
+            self.previous_policy()
+        } else {
+            self.to_policy(decision.z)
+        };
         self.history.push(Turn { prompt: prompt.to_string(), z_before, z: decision.z, kind: decision.kind });
         self.z_prev = Some(decision.z);
+        self.z_prev_policy = Some(policy);
         decision.position = Some(self.position(decision.z));
-        decision.z = self.to_policy(decision.z);
+        decision.z = policy;
         decision
     }
 
@@ -265,14 +310,12 @@ impl Conversation {
     /// Records a z the user set directly (not through a prompt) as the previous one, so that the
     /// next relative prompt starts from it. Clamped into the range; a non-finite z is ignored.
     pub fn set_z(&mut self, z: f64) {
-        if z.is_finite() {
-            self.context.z_prev = Some(self.context.to_axis(self.context.clamp(z)));
-        }
+        self.context.set_previous_policy(z);
     }
 
     /// The policy's z now (the previous decision's, or the middle of the axis).
     pub fn current_z(&self) -> f64 {
-        self.context.to_policy(self.context.current())
+        self.context.current_policy()
     }
 }
 
@@ -298,5 +341,38 @@ mod tests {
         assert!((ctx.to_policy(0.0) - 0.2).abs() < 1e-12, "the middle of the axis is the middle knot");
         assert_eq!(ctx.to_axis(-1.0), ctx.z_min);
         assert_eq!(ctx.with_previous(Some(0.9)).z_prev, Some(1.0));
+    }
+
+    /// A previous z past the calibration's end reads as the axis's end; a turn that keeps the
+    /// axis keeps that z exactly, and a step moves from the end.
+    #[test]
+    fn a_kept_axis_keeps_the_policy_z_even_past_the_calibrations_end() {
+        let c = Calibration::new(vec![-0.8, 0.2, 0.6], vec![0.0, 0.5, 1.0]).unwrap();
+        let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm").unwrap().with_calibration(Some(c)).unwrap();
+        let keep = |ctx: &StyleContext| Decision {
+            z: ctx.current(),
+            kind: DecisionKind::Unchanged,
+            explanation: "kept".into(),
+            error: None,
+            position: None,
+            rule: None,
+        };
+        let mut conv = Conversation::new(ctx.with_previous(Some(0.9)));
+        assert_eq!(conv.current_z(), 0.9);
+        for _ in 0..2 {
+            let d = keep(&conv.context);
+            assert_eq!(conv.context.record("same", d).z, 0.9, "kept exactly, twice");
+        }
+        let step = Decision { z: conv.context.current() - 0.2, ..keep(&conv.context) };
+        let d = conv.context.record("a bit lighter", step);
+        assert!((d.z - conv.context.to_policy(0.8)).abs() < 1e-12 && d.z < 0.6, "a step from the axis's end: {}", d.z);
+        // Set by hand, the same.
+        conv.set_z(-0.95);
+        assert_eq!(conv.current_z(), -0.95);
+        let d = keep(&conv.context);
+        assert_eq!(conv.context.record("same", d).z, -0.95);
+        // A previous value changed behind the context's back is not answered with a stale z.
+        conv.context.z_prev = Some(0.0);
+        assert!((conv.current_z() - 0.2).abs() < 1e-12);
     }
 }

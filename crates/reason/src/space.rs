@@ -141,13 +141,13 @@ impl SpaceConversation {
     pub fn set_z(&mut self, z: &[f64]) {
         if z.len() == self.space.axes.len() && z.iter().all(|v| v.is_finite()) {
             for (a, &v) in self.space.axes.iter_mut().zip(z) {
-                a.context.z_prev = Some(a.context.to_axis(a.context.clamp(v)));
+                a.context.set_previous_policy(v);
             }
         }
     }
 
     /// The policy's z now, one value per axis.
     pub fn current_z(&self) -> Vec<f64> {
-        self.space.axes.iter().map(|a| a.context.to_policy(a.context.current())).collect()
+        self.space.axes.iter().map(|a| a.context.current_policy()).collect()
     }
 }

@@ -28,7 +28,8 @@ pub struct ReproduceArgs {
     /// Jobs at once (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Rollouts per decision (default 3; 1 with --quick).
+    /// Rollouts per decision (default 3; 1 with --quick; for wipe2d 5, 3 with --quick, from
+    /// starts a few millimetres apart).
     #[arg(long)]
     pub rollouts: Option<usize>,
     /// Text-encoder folder for the baselines (as for `train`).
@@ -143,7 +144,8 @@ fn reproduce_space(args: &ReproduceArgs, t0: Instant) -> Result<()> {
         out: args.out.clone(),
         seeds: args.seeds.unwrap_or(3),
         quick: args.quick,
-        rollouts: args.rollouts.unwrap_or(if args.quick { 1 } else { 3 }).max(1),
+        rollouts: args.rollouts.unwrap_or(if args.quick { space::QUICK_ROLLOUTS } else { space::ROLLOUTS }).max(1),
+        start_noise: space::START_NOISE,
     };
     space::write_files(&opts)?;
     let jobs = space::plan(&opts);
