@@ -924,7 +924,9 @@ pub fn report(r: &Results) -> String {
     let mut s = String::new();
     s.push_str(if r.options.lambdas.is_some() { "# TacStyle λ study\n\n" } else { "# TacStyle reproduction\n\n" });
     s.push_str(&format!(
-        "Tasks {}{}, {} rollouts per decision, {} phrasings per target; {:.0} s in all.\n\n",
+        "Tasks {}{}, {} rollouts per decision (every rollout starts from the same pose, and the policy and the \
+         simulation are deterministic: one episode per decision, counted that many times), {} phrasings per target; \
+         {:.0} s in all.\n\n",
         r.tasks.iter().map(|t| format!("{} ({} seeds)", t.task, t.seeds)).collect::<Vec<_>>().join(", "),
         if r.options.quick { " (--quick)" } else { "" },
         r.options.rollouts,
