@@ -573,6 +573,9 @@ fn a_one_style_latent_labelled_by_speed_is_read_with_the_speed_words() {
         ("pour a little water", "pour a lot of water", "fill it up", 0.7),
         ("pour a little water", "pour a lot of water", "fill it all the way up", 1.0),
         ("pour a little water", "pour a lot of water", "turn it all the way down", 0.0),
+        ("pour a little water", "pour a lot of water", "just a splash", 0.15),
+        ("pour a little water", "pour a lot of water", "fill it to the top", 0.85),
+        ("pour a little water", "pour a lot of water", "only a few drops", 0.15),
         // With intensity labels: "all the way down" is the lowest height, the firm end; "turn it
         // all the way down" the lowest level.
         ("gently wipe with a light touch", "wipe with firm pressure", "all the way down", 1.0),
