@@ -305,10 +305,25 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
             }
         }
     }
+    // "firmer… no, softer": a lone "no" between two clause marks, after something.
+    if let Some(k) = (2..toks.len().saturating_sub(1))
+        .rev()
+        .find(|&k| toks[k] == "no" && toks[k - 1] == CLAUSE && toks[k + 1] == CLAUSE)
+    {
+        if cut.as_ref().is_none_or(|(from, _)| *from <= k) {
+            cut = Some((k + 2, "no".to_string()));
+        }
+    }
     let (from, marker) = cut?;
     let rest: Vec<&str> = toks[from..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
     let rest = rest.join(" ").trim_start_matches([' ', ',']).to_string();
     (!rest.trim().is_empty()).then_some((rest, marker))
+}
+
+/// A subject (or subject and auxiliary) that says what the robot is doing now: "that's",
+/// "it's", "you're", "this is", "it was".
+fn says_now(subject: Option<&str>) -> bool {
+    matches!(subject, Some(w) if NOW_SUBJECTS.contains(&w) || matches!(w, "thats" | "is" | "was" | "are" | "were"))
 }
 
 fn q_of(direction: f64, strength: f64) -> f64 {
@@ -623,6 +638,22 @@ impl BuiltinReasoner {
                 let w = toks[j].as_str();
                 NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w)
             })
+            && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
+    }
+
+    /// "that's not gentle", "it isn't tight", "you're not being gentle": a plain negation of the
+    /// word at `i` right after a subject that says what the robot does now (not a request: "make
+    /// sure it's not tight" asks for loose), with only "being"/"very"-like words between.
+    fn negated_description(&self, toks: &[String], i: usize) -> bool {
+        let start = clause_start(toks, i);
+        let Some(n) = (start..i).rev().find(|&k| matches!(toks[k].as_str(), "not" | "isnt" | "arent" | "wasnt")) else {
+            return false;
+        };
+        let between_ok = toks[n + 1..i].iter().all(|t| matches!(t.as_str(), "being" | "very" | "really" | "exactly"));
+        let subject = if toks[n] == "not" { n.checked_sub(1).map(|k| toks[k].as_str()) } else { Some("its") };
+        between_ok
+            && says_now(subject)
+            && !Self::asks_for(toks, i)
             && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
     }
 
@@ -1230,6 +1261,13 @@ impl BuiltinReasoner {
                         r.unchanged = true;
                         continue;
                     }
+                    // "that's not gentle", "you're not being careful": said of what it does now,
+                    // a complaint — a step toward the word.
+                    Negation::Plain if rule == "pole word" && self.negated_description(&toks, i) => {
+                        let rule = format!("{rule}, \"that's not …\": a complaint, a step toward it");
+                        r.signals.push(Signal::step(direction, format!("not {w}"), rule));
+                        continue;
+                    }
                     Negation::Plain => {
                         direction = -direction; // "not firm", "don't press hard"
                         strength = 0.35;
@@ -1277,6 +1315,11 @@ impl BuiltinReasoner {
                 // "soften it a little more", "loosen it further": more of the change the verb
                 // asks for, not more intensity.
                 r.anchor = true;
+                continue;
+            }
+            // "keep it up", "keep up the good work": go on as now.
+            if w == "up" && (prev == Some("keep") || prev == Some("it") && i >= 2 && toks[i - 2] == "keep") {
+                r.unchanged = true;
                 continue;
             }
             if let Some(sign) = lex.magnitude(w) {

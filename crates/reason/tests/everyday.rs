@@ -405,6 +405,10 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("there are still streaks", "wipe", 1.0),
         ("it's still dirty", "wipe", 1.0),
         ("let it out a bit", "fold", -1.0),
+        ("that's not gentle", "wipe", -1.0),
+        ("you're not being gentle", "wipe", -1.0),
+        ("it isn't tight", "fold", 1.0),
+        ("firmer... no, softer", "wipe", -1.0),
     ];
     assert_steps(&r, steps);
     // A style named beside the warning decides: the warning is like a verb.
@@ -414,7 +418,7 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
     let d = r.decide(&ctx, "firmly, but don't scratch the table");
     assert!(moved(&ctx, d.z, true) > 0.3, "{}", d.explanation);
     // Work said to be done, or praise, asks for nothing.
-    for done in ["no streaks left", "the stain is gone", "that's spot on"] {
+    for done in ["no streaks left", "the stain is gone", "that's spot on", "keep it up", "keep up the good work"] {
         assert_eq!(r.decide(&ctx, done).kind, DecisionKind::Unchanged, "{done}");
     }
 }
