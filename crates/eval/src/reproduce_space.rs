@@ -35,7 +35,7 @@ pub struct SpaceOptions {
 
 /// The evaluation's start-position noise (± m per axis). At the firm, slow corner of the grid
 /// the closed loop is sensitive: z changes of 0.4 % of the range moved one rollout's height by
-/// up to 15 % of its range (a stroke that dips or not), so one deterministic rollout per
+/// up to 29 % of its range (a stroke that dips or not), so one deterministic rollout per
 /// decision measures a sample, not the behaviour; rollouts from starts a few millimetres apart,
 /// averaged, measure the behaviour (README, "Two styles at once").
 pub const START_NOISE: f64 = 0.003;
