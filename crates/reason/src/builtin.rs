@@ -323,7 +323,7 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
 /// A subject (or subject and auxiliary) that says what the robot is doing now: "that's",
 /// "it's", "you're", "this is", "it was".
 fn says_now(subject: Option<&str>) -> bool {
-    matches!(subject, Some(w) if NOW_SUBJECTS.contains(&w) || matches!(w, "thats" | "is" | "was" | "are" | "were"))
+    matches!(subject, Some(w) if NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w) || w == "thats")
 }
 
 fn q_of(direction: f64, strength: f64) -> f64 {
@@ -638,7 +638,13 @@ impl BuiltinReasoner {
                 let w = toks[j].as_str();
                 NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w)
             })
-            && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
+            && !self.praises(toks)
+    }
+
+    /// Whether the prompt praises or asks to keep ("good", "perfect"): a description in it is then
+    /// not a complaint.
+    fn praises(&self, toks: &[String]) -> bool {
+        toks.iter().any(|t| self.lexicon.is_unchanged(t))
     }
 
     /// "that's not gentle", "it isn't tight", "you're not being gentle": a plain negation of the
@@ -651,10 +657,7 @@ impl BuiltinReasoner {
         };
         let between_ok = toks[n + 1..i].iter().all(|t| matches!(t.as_str(), "being" | "very" | "really" | "exactly"));
         let subject = if toks[n] == "not" { n.checked_sub(1).map(|k| toks[k].as_str()) } else { Some("its") };
-        between_ok
-            && says_now(subject)
-            && !Self::asks_for(toks, i)
-            && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
+        between_ok && says_now(subject) && !Self::asks_for(toks, i) && !self.praises(toks)
     }
 
     /// "almost as hard as you can", "nearly maximum pressure", "just short of full", "not quite
@@ -683,7 +686,7 @@ impl BuiltinReasoner {
         let subject = j.checked_sub(1).filter(|&k| k >= start).map(|k| toks[k].as_str());
         matches!(subject, Some("youre" | "you" | "youve" | "its" | "been" | "is" | "was" | "keep" | "always"))
             && !Self::asks_for(toks, i)
-            && !toks.iter().any(|t| self.lexicon.is_unchanged(t))
+            && !self.praises(toks)
     }
 
     /// "why so rough?", "why are you pressing so hard": "so" before the word in a clause that

@@ -36,16 +36,16 @@ struct Raw {
     #[serde(default)]
     idioms: RawIdioms,
     #[serde(default)]
-    harm: RawHarm,
+    harm: RawWords,
     #[serde(default)]
-    unfinished: RawHarm,
+    unfinished: RawWords,
 }
 
 /// A list of words under `words` (`[harm]`: words of damage, "you'll scratch the table", a
 /// warning that the robot is too forceful; `[unfinished]`: what is left to do, "the stain is
 /// still there", that it is not forceful enough).
 #[derive(Clone, Debug, Default, Deserialize)]
-struct RawHarm {
+struct RawWords {
     #[serde(default)]
     words: Vec<String>,
 }
