@@ -221,6 +221,24 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
     out
 }
 
+/// "no need to rush", "you don't have to press so hard", "you don't need to go that fast",
+/// "you needn't hurry": a request not to, read as "don't …".
+fn modal_negation(toks: &mut Vec<String>) {
+    let mut i = 0;
+    while i < toks.len() {
+        let negation = matches!(toks[i].as_str(), "no" | "dont" | "not" | "doesnt" | "never");
+        let modal = toks.get(i + 1).is_some_and(|n| matches!(n.as_str(), "need" | "have"))
+            && toks.get(i + 2).is_some_and(|t| t == "to");
+        if toks[i] == "neednt" {
+            toks[i] = "dont".into();
+        } else if negation && modal {
+            toks[i] = "dont".into();
+            toks.drain(i + 1..i + 3);
+        }
+        i += 1;
+    }
+}
+
 /// A share written as a word, in percent: "half", "a third", "two thirds", "a quarter",
 /// "three quarters" (`prev` is the word before).
 fn fraction_word(prev: Option<&str>, w: &str) -> Option<f64> {
@@ -519,7 +537,8 @@ impl BuiltinReasoner {
             // "not too firm", "not crazy firm", "not super tight": not excessively so.
             if matches!(w, "too" | "overly" | "excessively") || self.lexicon.degree(w).is_some_and(|f| f >= 1.4) {
                 kind = Negation::Too;
-            } else if matches!(w, "so" | "as") && kind == Negation::Plain {
+            } else if (matches!(w, "so" | "as") || w == "that" && back == 1) && kind == Negation::Plain {
+                // "that" right before the word is a degree: "don't push that hard".
                 kind = Negation::Comparison;
             }
             if self.lexicon.is_negation(w) {
@@ -530,14 +549,19 @@ impl BuiltinReasoner {
     }
 
     /// Whether a verb that changes the level ("soften", "loosen", "reduce", "tighten") comes
-    /// earlier in the clause of `i`.
+    /// earlier in the clause of `i`. The particle of an intensity verb ("press down", "bear
+    /// down") is part of that verb, not a change downward: "push down a bit more" is more force.
     fn changes_before(&self, toks: &[String], i: usize) -> bool {
         let lex = &self.lexicon;
-        toks[..i].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| {
+        let start = clause_start(toks, i);
+        (start..i).rev().any(|k| {
+            let t = toks[k].as_str();
+            let particle = t == "down" && k > start && lex.verb(&toks[k - 1]).is_some();
             lex.change_verb(t).is_some()
                 || (lex.magnitude(t).is_some()
+                    && !particle
                     && !lex.is_absolute_magnitude(t)
-                    && !matches!(t.as_str(), "more" | "less" | "little" | "most" | "least"))
+                    && !matches!(t, "more" | "less" | "little" | "most" | "least"))
         })
     }
 
@@ -876,6 +900,7 @@ impl BuiltinReasoner {
                 toks[i] = "farther".into();
             }
         }
+        modal_negation(&mut toks);
         // "all the way up" with no verb to set a level with is the highest (a height where the
         // labels name one), "all the way down" the lowest.
         while let Some(i) = (0..toks.len().saturating_sub(3)).find(|&i| {

@@ -113,6 +113,26 @@ fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
     assert_relative_steps(cases);
 }
 
+#[test]
+fn a_request_not_to_hurry_or_press_so_hard_is_a_step_back() {
+    // "no need to …", "you don't have to …": a request not to, like "don't …"; a question about
+    // the hurry is a complaint; the particle of "push down" is not a step down.
+    let cases: &[(&str, i32, i32)] = &[
+        ("no need to hurry", 0, -1),
+        ("no need to rush", 0, -1),
+        ("you don't have to go so fast", 0, -1),
+        ("you needn't hurry", 0, -1),
+        ("what's the rush?", 0, -1),
+        ("there's no need to press so hard", 1, 0),
+        ("you don't need to push that hard", 1, 0),
+        ("no need to be so slow", 0, 1),
+        ("push down a bit more", -1, 0),
+        ("bear down a little more", -1, 0),
+        ("on the double", 0, 1),
+    ];
+    assert_relative_steps(cases);
+}
+
 /// Each (prompt, change of height, change of speed) from the same start, in every orientation of
 /// the axes: +1 a relative step up, -1 down, 0 kept exactly.
 fn assert_relative_steps(cases: &[(&str, i32, i32)]) {

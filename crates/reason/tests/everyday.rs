@@ -409,6 +409,13 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("you're not being gentle", "wipe", -1.0),
         ("it isn't tight", "fold", 1.0),
         ("firmer... no, softer", "wipe", -1.0),
+        // A request not to: "no need to …", "you don't have to …" read as "don't …".
+        ("no need to press so hard", "wipe", -1.0),
+        ("you don't have to pull it that tight", "fold", -1.0),
+        ("don't push that hard", "wipe", -1.0),
+        // "down" after an intensity verb is the verb's particle, not less.
+        ("push down a bit more", "wipe", 1.0),
+        ("press down a little harder", "wipe", 1.0),
     ];
     assert_steps(&r, steps);
     // A style named beside the warning decides: the warning is like a verb.
