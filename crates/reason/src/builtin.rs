@@ -163,6 +163,9 @@ enum Negation {
 }
 
 pub(crate) const CLAUSE: &str = "|";
+/// Pole words that, said of "it", describe the thing handled rather than how it is handled ("be
+/// gentle, it's delicate"): a reason for that style, not a complaint about it.
+const OF_THE_THING: &[&str] = &["delicate", "tender", "fragile", "sensitive"];
 /// Subjects that begin a description of what the robot is doing now ("you're rushing").
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
@@ -682,6 +685,73 @@ impl BuiltinReasoner {
         let between_ok = toks[n + 1..i].iter().all(|t| matches!(t.as_str(), "being" | "very" | "really" | "exactly"));
         let subject = if toks[n] == "not" { n.checked_sub(1).map(|k| toks[k].as_str()) } else { Some("its") };
         between_ok && says_now(subject) && !Self::asks_for(toks, i) && !self.praises(toks)
+    }
+
+    /// "you're being rough", "it's loose", "that was harsh", "the fold is baggy", "that's a
+    /// heavy-handed wipe": the clause only says what the robot does or did, with the word at `i`
+    /// (degree words and an article may come between). Said without praise, that is a complaint.
+    /// A subject is needed at the clause's start (after an interjection): "a wipe that is firm"
+    /// and "make it loose" ask for it.
+    fn describes_state(&self, toks: &[String], i: usize) -> bool {
+        let start = clause_start(toks, i);
+        let mut k = i;
+        while k > start {
+            let w = toks[k - 1].as_str();
+            if matches!(w, "a" | "an" | "bit" | "kind" | "sort" | "of" | "being" | "so" | "still" | "now")
+                || self.lexicon.degree(w).is_some()
+            {
+                k -= 1;
+            } else if w == "and" && k >= start + 2 && Self::nice_and(toks, k - 1) {
+                k -= 2;
+            } else {
+                break;
+            }
+        }
+        // The subject and its verb, then only interjections before them.
+        let before = &toks[start..k];
+        let verb =
+            |w: &str| matches!(w, "is" | "was" | "are" | "were" | "looks" | "feels" | "seems" | "felt" | "looked");
+        let subject_len = match before {
+            [.., s] if matches!(s.as_str(), "youre" | "its" | "thats" | "theyre") => 1,
+            [.., s, v]
+                if matches!(s.as_str(), "it" | "that" | "this" | "you" | "they") && verb(v)
+                    || s == "you" && v == "are" =>
+            {
+                2
+            }
+            [.., d, n, v]
+                if matches!(d.as_str(), "the" | "this" | "that" | "your")
+                    && verb(v)
+                    && self.lexicon.noun(n).is_none() =>
+            {
+                3
+            }
+            _ => return false,
+        };
+        let lead = &before[..before.len() - subject_len];
+        lead.iter().all(|w| {
+            matches!(
+                w.as_str(),
+                "but"
+                    | "and"
+                    | "now"
+                    | "oh"
+                    | "hmm"
+                    | "ugh"
+                    | "wow"
+                    | "well"
+                    | "hey"
+                    | "ok"
+                    | "okay"
+                    | "man"
+                    | "honestly"
+            )
+        })
+    }
+
+    /// "nice and tight", "good and firm": the word before the "and" at `k` praises the one after.
+    fn nice_and(toks: &[String], k: usize) -> bool {
+        toks[k] == "and" && k >= 1 && matches!(toks[k - 1].as_str(), "nice" | "good" | "lovely")
     }
 
     /// "almost as hard as you can", "nearly maximum pressure", "just short of full", "not quite
@@ -1248,6 +1318,23 @@ impl BuiltinReasoner {
                     || self.still_before(&toks, i);
                 if too && !negated && !comparative && !superlative {
                     r.signals.push(Signal::step(-direction, format!("too {w}"), "complaint (\"too …\")".into()));
+                    continue;
+                }
+                // "you're being rough", "it's loose": what it does now — praised, kept ("it's
+                // nice and tight, keep it"); otherwise a complaint, a step the other way.
+                if !negated
+                    && !comparative
+                    && !superlative
+                    && pole_rule == "pole word"
+                    && !OF_THE_THING.contains(&w)
+                    && self.describes_state(&toks, i)
+                {
+                    if self.praises(&toks) || i >= 1 && Self::nice_and(&toks, i - 1) {
+                        r.unchanged = true;
+                    } else {
+                        let rule = "complaint (it says what it does now: \"it's …\"): a step the other way";
+                        r.signals.push(Signal::step(-direction, format!("is {w}"), rule.into()));
+                    }
                     continue;
                 }
                 if !comparative {

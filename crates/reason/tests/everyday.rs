@@ -413,6 +413,14 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("no need to press so hard", "wipe", -1.0),
         ("you don't have to pull it that tight", "fold", -1.0),
         ("don't push that hard", "wipe", -1.0),
+        // Saying what it does now, with no "too", is a complaint too.
+        ("you're being rough", "wipe", -1.0),
+        ("you're being timid", "wipe", 1.0),
+        ("that was rough", "wipe", -1.0),
+        ("that's a heavy-handed wipe", "wipe", -1.0),
+        ("it's loose", "fold", 1.0),
+        ("the fold is loose", "fold", 1.0),
+        ("hmm, it's kind of tight", "fold", -1.0),
         // "down" after an intensity verb is the verb's particle, not less.
         ("push down a bit more", "wipe", 1.0),
         ("press down a little harder", "wipe", 1.0),
@@ -424,6 +432,17 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
     assert!(moved(&ctx, d.z, true) > 0.1, "{}", d.explanation);
     let d = r.decide(&ctx, "firmly, but don't scratch the table");
     assert!(moved(&ctx, d.z, true) > 0.3, "{}", d.explanation);
+    // ... unless it is praised, or said of the thing handled, or asked for.
+    for kept in ["it's nice and tight, keep it", "it's gentle, good", "that's firm, perfect"] {
+        let task = if kept.contains("tight") { "fold" } else { "wipe" };
+        let d = r.decide(&context(task, true), kept);
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{kept}: {}", d.explanation);
+    }
+    let ctx = context("wipe", true);
+    let d = r.decide(&ctx, "gentle, it's delicate");
+    assert!(moved(&ctx, d.z, true) < -0.3, "{}", d.explanation);
+    let d = r.decide(&context("fold", true), "make it loose");
+    assert_eq!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
     // Work said to be done, or praise, asks for nothing.
     for done in ["no streaks left", "the stain is gone", "that's spot on", "keep it up", "keep up the good work"] {
         assert_eq!(r.decide(&ctx, done).kind, DecisionKind::Unchanged, "{done}");
