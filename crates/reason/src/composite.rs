@@ -20,7 +20,7 @@ const JOINERS: &[&str] = &["but", "and", "while", "yet", "though", "although", "
 const ALL_AXES: &[&str] = &["both", "everything"];
 
 /// A prompt's clauses, as lists of tokens.
-fn clauses(prompt: &str) -> Vec<Vec<String>> {
+fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> Vec<Vec<String>> {
     let mut out: Vec<Vec<String>> = vec![Vec::new()];
     let mut toks = tokenize(prompt);
     // "take it easy on the speed", "go easy on the pressure": less of what follows.
@@ -40,13 +40,15 @@ fn clauses(prompt: &str) -> Vec<Vec<String>> {
         }
     }
     out.retain(|c| !c.is_empty());
-    // "you're crawling and barely touching it": the subject of a description carries over to a
-    // clause that goes on without one, so the second is a description too.
+    // "you're crawling and barely touching it", "that's rough and slow": the subject of a
+    // description carries over to a clause that goes on without one, so the second is a
+    // description too.
     for c in 1..out.len() {
-        let subject = out[c - 1].first().filter(|w| NOW_SUBJECTS.contains(&w.as_str())).cloned();
-        let continues = out[c]
-            .first()
-            .is_some_and(|w| matches!(w.as_str(), "barely" | "hardly" | "scarcely") || w.ends_with("ing"));
+        let subject =
+            out[c - 1].first().filter(|w| NOW_SUBJECTS.contains(&w.as_str()) || w.as_str() == "thats").cloned();
+        let continues = out[c].first().is_some_and(|w| {
+            matches!(w.as_str(), "barely" | "hardly" | "scarcely") || w.ends_with("ing") || adjective(w)
+        });
         if let (Some(subject), true) = (subject, continues) {
             out[c].insert(0, subject);
         }
@@ -89,7 +91,13 @@ impl BuiltinReasoner {
         let dims: Vec<Option<quantity::Dimension>> =
             space.axes.iter().map(|a| quantity::axis_dimension(&a.context)).collect();
         // Each clause's text per axis it names (None: a clause that names no axis).
-        let clauses = clauses(prompt);
+        // A pole word in its plain form, or a degree word, of any axis: what a description says.
+        let adjective = |w: &str| {
+            readers.iter().any(|r| {
+                r.lexicon.degree(w).is_some() || r.lexicon.pole(w).is_some_and(|(_, f)| f == crate::lexicon::Form::Base)
+            })
+        };
+        let clauses = clauses(prompt, adjective);
         let mut named: Vec<Option<Vec<(usize, String)>>> = Vec::with_capacity(clauses.len());
         let mut modifiers: Vec<Vec<String>> = vec![Vec::new(); clauses.len()];
         let mut bare = vec![false; clauses.len()];

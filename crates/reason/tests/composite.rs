@@ -116,7 +116,8 @@ fn relative_prompts_step_the_named_axis_and_keep_the_other_exactly() {
 #[test]
 fn a_request_not_to_hurry_or_press_so_hard_is_a_step_back() {
     // "no need to …", "you don't have to …": a request not to, like "don't …"; a question about
-    // the hurry is a complaint; the particle of "push down" is not a step down.
+    // the hurry, or saying what it does, is a complaint; the particle of "push down" is not a
+    // step down.
     let cases: &[(&str, i32, i32)] = &[
         ("no need to hurry", 0, -1),
         ("no need to rush", 0, -1),
@@ -129,6 +130,10 @@ fn a_request_not_to_hurry_or_press_so_hard_is_a_step_back() {
         ("push down a bit more", -1, 0),
         ("bear down a little more", -1, 0),
         ("on the double", 0, 1),
+        // Saying what it does is a complaint; the subject carries over "and".
+        ("it's slow", 0, 1),
+        ("you're being hasty", 0, -1),
+        ("that's rough and slow", 1, 1),
     ];
     assert_relative_steps(cases);
 }
