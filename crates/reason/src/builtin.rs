@@ -671,7 +671,16 @@ impl BuiltinReasoner {
     /// Whether the prompt praises or asks to keep ("good", "perfect"): a description in it is then
     /// not a complaint.
     fn praises(&self, toks: &[String]) -> bool {
-        toks.iter().any(|t| self.lexicon.is_unchanged(t))
+        (0..toks.len()).any(|k| self.praise_at(toks, k))
+    }
+
+    /// Whether the word at `k` praises or asks to keep: "good", "perfect", but not as an
+    /// adjective after an article ("give it a good scrub", "a nice firm wipe").
+    fn praise_at(&self, toks: &[String], k: usize) -> bool {
+        self.lexicon.is_unchanged(&toks[k])
+            && !(k >= 1
+                && matches!(toks[k - 1].as_str(), "a" | "an")
+                && toks.get(k + 1).is_some_and(|t| t.as_str() != CLAUSE))
     }
 
     /// "that's not gentle", "it isn't tight", "you're not being gentle": a plain negation of the
@@ -921,8 +930,10 @@ impl BuiltinReasoner {
         for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.idioms()) {
             let len = idiom.words.len();
             let negated = start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j]));
-            let direction = if negated { -idiom.direction } else { idiom.direction };
-            for c in consumed.iter_mut().skip(start).take(len) {
+            // "less elbow grease": less of what the phrase asks more of (the "less" is part of it).
+            let less = !idiom.level && start.checked_sub(1).is_some_and(|j| toks[j] == "less");
+            let direction = if negated || less { -idiom.direction } else { idiom.direction };
+            for c in consumed.iter_mut().skip(start - usize::from(less)).take(len + usize::from(less)) {
                 *c = true;
             }
             // A level reads as a plain pole word would (0.7 of the way to its end), a step as a
@@ -1063,7 +1074,7 @@ impl BuiltinReasoner {
                 consumed[i + 1] = true;
                 continue;
             }
-            if lex.is_unchanged(w) {
+            if self.praise_at(&toks, i) {
                 r.unchanged = true;
             }
             if consumed[i] {

@@ -383,6 +383,8 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("tightness level 5", "fold", 0.5),
         // A verb of the tight end, like "scrub it" of the firm one.
         ("cinch it", "fold", 0.875),
+        // "good" as an adjective is not praise.
+        ("give it a good scrub", "wipe", 0.875),
     ];
     assert_lands(&r, places);
     let steps: &[(&str, &str, f64)] = &[
@@ -421,6 +423,13 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("it's loose", "fold", 1.0),
         ("the fold is loose", "fold", 1.0),
         ("hmm, it's kind of tight", "fold", -1.0),
+        // Cries of pain or alarm, like warnings of damage.
+        ("ouch!", "wipe", -1.0),
+        ("ow, that hurts", "wipe", -1.0),
+        ("whoa whoa whoa", "wipe", -1.0),
+        // Less of what a set phrase asks more of; a cursory pass.
+        ("less elbow grease", "wipe", -1.0),
+        ("just a quick once-over", "wipe", -1.0),
         // "down" after an intensity verb is the verb's particle, not less.
         ("push down a bit more", "wipe", 1.0),
         ("press down a little harder", "wipe", 1.0),
