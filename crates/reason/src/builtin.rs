@@ -728,13 +728,7 @@ impl BuiltinReasoner {
             {
                 2
             }
-            [.., d, n, v]
-                if matches!(d.as_str(), "the" | "this" | "that" | "your")
-                    && verb(v)
-                    && self.lexicon.noun(n).is_none() =>
-            {
-                3
-            }
+            [.., d, _, v] if matches!(d.as_str(), "the" | "this" | "that" | "your") && verb(v) => 3,
             _ => return false,
         };
         let lead = &before[..before.len() - subject_len];

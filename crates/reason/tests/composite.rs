@@ -134,6 +134,8 @@ fn a_request_not_to_hurry_or_press_so_hard_is_a_step_back() {
         ("it's slow", 0, 1),
         ("you're being hasty", 0, -1),
         ("that's rough and slow", 1, 1),
+        ("the speed is slow", 0, 1),
+        ("the pressure is light", -1, 0),
     ];
     assert_relative_steps(cases);
 }
