@@ -427,6 +427,11 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("ouch!", "wipe", -1.0),
         ("ow, that hurts", "wipe", -1.0),
         ("whoa whoa whoa", "wipe", -1.0),
+        // Work coming apart is work left undone; wearing a hole is damage.
+        ("it keeps coming undone", "fold", 1.0),
+        ("it's falling apart", "fold", 1.0),
+        ("you'll wear a hole in it", "wipe", -1.0),
+        ("really get in there", "wipe", 1.0),
         // Less of what a set phrase asks more of; a cursory pass.
         ("less elbow grease", "wipe", -1.0),
         ("just a quick once-over", "wipe", -1.0),
