@@ -22,6 +22,15 @@ pub const DEMO_CONFIG: &str = include_str!("../../../configs/wipe-height-speed.t
 /// The results file of a checkpoint's composite evaluation.
 pub const EVAL_FILE: &str = "eval-composite.json";
 
+/// What the two-style policies learn to predict: the joint targets the demonstrator sent
+/// (`command.joint_targets`, recorded in every episode of our datasets), not the next recorded
+/// state as the one-style experiments do after the reference. The arm lags its targets by
+/// more where the pad presses harder, so a policy that commands the next state it saw sweeps at
+/// a speed that depends on the pressure: trained on next states, "lighter" slowed seed 4's sweep
+/// by 11.3 % of the speed range; on the commanded targets no step that left the speed alone
+/// moved it by more than 8.3 % (README, "Two styles at once").
+pub const ACTION_ARGS: [&str; 4] = ["--action-key", data::COMMAND, "--action-kind", "absolute"];
+
 /// Settings of the two-style reproduction.
 #[derive(Clone, Debug, Serialize)]
 pub struct SpaceOptions {
@@ -88,7 +97,7 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
         for m in opts.methods() {
             let ck = dir.join(m.key());
             let train_job = jobs.len();
-            jobs.push(Job::train(
+            let mut train = Job::train(
                 format!("{NAME} seed {seed}: train {}", m.key()),
                 m,
                 &demos,
@@ -96,7 +105,9 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
                 seed,
                 opts.quick,
                 demo_job,
-            ));
+            );
+            train.args.extend(ACTION_ARGS.iter().map(|a| a.to_string()));
+            jobs.push(train);
             let out = ck.join(EVAL_FILE);
             jobs.push(Job {
                 name: format!("{NAME} seed {seed}: eval {}", m.key()),
@@ -168,6 +179,9 @@ pub struct SpaceMethodSummary {
 #[derive(Clone, Debug, Serialize)]
 pub struct SpaceResults {
     pub experiment: String,
+    /// What the checkpoints learned to predict (each method's, as their `config.json` says;
+    /// several entries when seeds differ).
+    pub learned_actions: Vec<String>,
     pub seeds: usize,
     pub rollouts: usize,
     pub start_noise: f64,
@@ -202,11 +216,17 @@ pub fn aggregate(opts: &SpaceOptions, seconds: f64) -> Result<SpaceResults, Eval
     std::fs::create_dir_all(&figs).map_err(|e| EvalError::Io { path: figs.clone(), source: e })?;
     let mut methods = Vec::new();
     let mut error_bars = Vec::new();
+    let mut learned_actions: Vec<String> = Vec::new();
     for m in opts.methods() {
         let mut reports = Vec::with_capacity(opts.seeds);
         let mut sweeps = Vec::with_capacity(opts.seeds);
         for seed in 0..opts.seeds {
             let ck = opts.seed_dir(seed).join(m.key());
+            let config: model::CheckpointConfig = model::read_json(&ck.join(model::CONFIG_FILE))?;
+            let action = config.features.action.describe();
+            if !learned_actions.contains(&action) {
+                learned_actions.push(action);
+            }
             let r = read_report(&ck.join(EVAL_FILE))?;
             let per_axis: Vec<Option<crate::sweep::Sweep>> =
                 r.axes.iter().map(|a| crate::sweep::load_axis(&ck, &a.name).ok().flatten()).collect();
@@ -301,6 +321,7 @@ pub fn aggregate(opts: &SpaceOptions, seconds: f64) -> Result<SpaceResults, Eval
     )?;
     let results = SpaceResults {
         experiment: NAME.into(),
+        learned_actions,
         seeds: opts.seeds,
         rollouts: opts.rollouts,
         start_noise: opts.start_noise,
@@ -354,7 +375,8 @@ fn pct(m: &MeanSe) -> String {
 /// `report.md`.
 pub fn report(r: &SpaceResults) -> String {
     let mut out = format!(
-        "# Wiping over height × sweep speed\n\n{} seeds, {} rollout(s) per decision from starts ± {} mm apart (averaged){}, {:.0} s.\n\n\
+        "# Wiping over height × sweep speed\n\n{} seeds, {} rollout(s) per decision from starts ± {} mm apart (averaged){}, {:.0} s; \
+         the policies learned {}.\n\n\
          Per axis, mean ± SE over seeds (each seed's mean over the composite corpus): the style error as a share of the \
          axis's demonstrated range; the relative steps that asked the axis to move and moved it that way; how far a step \
          that did not ask the axis to move moved it; the seeds whose sweep along the axis (the other at its middle) is \
@@ -363,7 +385,8 @@ pub fn report(r: &SpaceResults) -> String {
         r.rollouts,
         1000.0 * r.start_noise,
         if r.quick { ", quick" } else { "" },
-        r.seconds
+        r.seconds,
+        r.learned_actions.join(" / ")
     );
     out.push_str(&summary_table(r));
     for m in &r.methods {
@@ -396,6 +419,12 @@ mod tests {
             start_noise: START_NOISE,
         };
         let jobs = plan(&opts);
+        // Both methods learn the commanded joint targets.
+        for j in jobs.iter().filter(|j| matches!(j.kind, JobKind::Train { .. })) {
+            let at = j.args.iter().position(|a| a == "--action-key").expect("an action key");
+            assert_eq!(j.args[at + 1], data::COMMAND, "{:?}", j.args);
+            assert!(j.args.windows(2).any(|w| w[0] == "--action-kind" && w[1] == "absolute"), "{:?}", j.args);
+        }
         let evals: Vec<&Job> = jobs.iter().filter(|j| matches!(j.kind, JobKind::Eval { .. })).collect();
         assert_eq!(evals.len(), 4, "Ours and Ours-P per seed");
         for j in evals {
