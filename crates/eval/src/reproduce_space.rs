@@ -24,9 +24,11 @@ pub const EVAL_FILE: &str = "eval-composite.json";
 
 /// What the two-style policies learn to predict: the joint targets the demonstrator sent
 /// (`command.joint_targets`, recorded in every episode of our datasets), not the next recorded
-/// state as the one-style experiments do after the reference. The arm lags its targets by
-/// more where the pad presses harder, so a policy that commands the next state it saw sweeps at
-/// a speed that depends on the pressure: trained on next states, "lighter" slowed seed 4's sweep
+/// state as the one-style experiments do after the reference. In the demonstrations each target
+/// leads the next recorded state by about half a control step's motion (0.52–0.54 of it in every
+/// cell of the grid), so a policy that sends the next state it saw as the target drives the arm
+/// with less lead than the demonstrator did and runs off the demonstrated states; its sweep
+/// speed came to depend on the pressure: trained on next states, "lighter" slowed seed 4's sweep
 /// by 11.3 % of the speed range; on the commanded targets no step that left the speed alone
 /// moved it by more than 8.3 % (README, "Two styles at once").
 pub const ACTION_ARGS: [&str; 4] = ["--action-key", data::COMMAND, "--action-kind", "absolute"];
