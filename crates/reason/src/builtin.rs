@@ -166,6 +166,9 @@ pub(crate) const CLAUSE: &str = "|";
 /// Pole words that, said of "it", describe the thing handled rather than how it is handled ("be
 /// gentle, it's delicate"): a reason for that style, not a complaint about it.
 const OF_THE_THING: &[&str] = &["delicate", "tender", "fragile", "sensitive"];
+/// Words that may open a clause before its subject ("hmm, it's tight", "but it's loose").
+const INTERJECTIONS: &[&str] =
+    &["but", "and", "now", "oh", "hmm", "ugh", "wow", "well", "hey", "ok", "okay", "man", "honestly"];
 /// Subjects that begin a description of what the robot is doing now ("you're rushing").
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
@@ -696,7 +699,7 @@ impl BuiltinReasoner {
         between_ok && says_now(subject) && !Self::asks_for(toks, i) && !self.praises(toks)
     }
 
-    /// "you're being rough", "it's loose", "that was harsh", "the fold is baggy", "that's a
+    /// "you're being rough", "it's loose", "that was rough", "the fold is loose", "that's a
     /// heavy-handed wipe": the clause only says what the robot does or did, with the word at `i`
     /// (degree words and an article may come between). Said without praise, that is a complaint.
     /// A subject is needed at the clause's start (after an interjection): "a wipe that is firm"
@@ -731,25 +734,7 @@ impl BuiltinReasoner {
             [.., d, _, v] if matches!(d.as_str(), "the" | "this" | "that" | "your") && verb(v) => 3,
             _ => return false,
         };
-        let lead = &before[..before.len() - subject_len];
-        lead.iter().all(|w| {
-            matches!(
-                w.as_str(),
-                "but"
-                    | "and"
-                    | "now"
-                    | "oh"
-                    | "hmm"
-                    | "ugh"
-                    | "wow"
-                    | "well"
-                    | "hey"
-                    | "ok"
-                    | "okay"
-                    | "man"
-                    | "honestly"
-            )
-        })
+        before[..before.len() - subject_len].iter().all(|w| INTERJECTIONS.contains(&w.as_str()))
     }
 
     /// "nice and tight", "good and firm": the word before the "and" at `k` praises the one after.
