@@ -1166,7 +1166,9 @@ fn the_same_frames_from_lerobot_and_from_our_layout_train_to_the_same_losses() {
             })
             .collect()
     };
-    let a = train(&ours, &[], "a");
+    // lerobot's copy has no commanded targets: it learns the next state, and so does ours when
+    // asked to.
+    let a = train(&ours, &["--target", "next-state"], "a");
     let style_file = lerobot_fixture("styles.csv");
     let b =
         train(&lerobot_fixture("wipe-tasks"), &["--task", "wipe", "--style-file", style_file.to_str().unwrap()], "b");
@@ -1214,6 +1216,12 @@ fn the_same_frames_from_lerobot_and_from_our_layout_train_to_the_same_losses() {
         config("d")["features"]["action"],
         serde_json::json!({"kind": "absolute", "key": "command.joint_targets"})
     );
+    // ... which the default preset learns from our own layout by itself; lerobot's copy keeps
+    // the next state.
+    let e = train(&ours, &[], "e");
+    assert_eq!(e, d, "the default preset learns the commanded targets where they are recorded");
+    assert_eq!(config("e")["features"], config("d")["features"]);
+    assert!(config("b").get("features").is_none(), "lerobot's copy: the next state, our names");
 }
 
 #[test]

@@ -357,6 +357,7 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         },
         meta: TacStyleInfo { task: opts.task, style_unit, seed: 0, style_axes: Vec::new() },
         episodes,
+        recorded_commands: false,
     };
     let data_dir = dir.join("data");
     integrity::check_ranges(&data_dir, &opts.state_key, &ds.names.state, &ds.episodes, |e| &e.state)?;

@@ -104,6 +104,10 @@ pub struct Dataset {
     pub keys: FeatureKeys,
     pub meta: TacStyleInfo,
     pub episodes: Vec<Episode>,
+    /// Whether each episode's `command` holds the joint targets its recorder sent (our own
+    /// layout, and recordings), so a policy can learn them ([`Dataset::learn_from`]); `false`
+    /// where `command` is a stand-in (a dataset recorded elsewhere).
+    pub recorded_commands: bool,
 }
 
 const VECTOR_FEATURES: [&str; 5] = [STATE, TACTILE, GRASP_POS, ACTION, COMMAND];
@@ -880,6 +884,7 @@ impl Dataset {
             keys: FeatureKeys::default(),
             meta,
             episodes,
+            recorded_commands: true,
         };
         for f in VECTOR_FEATURES {
             let names: &[String] = match f {

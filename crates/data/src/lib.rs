@@ -43,6 +43,7 @@ pub fn dataset_from_recordings(recordings: &[base::Recording], seed: u64) -> Res
                 .collect(),
         },
         episodes: recordings.iter().enumerate().map(|(i, r)| Episode::from_recording(i, r)).collect(),
+        recorded_commands: true,
     })
 }
 

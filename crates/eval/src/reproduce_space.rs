@@ -22,17 +22,6 @@ pub const DEMO_CONFIG: &str = include_str!("../../../configs/wipe-height-speed.t
 /// The results file of a checkpoint's composite evaluation.
 pub const EVAL_FILE: &str = "eval-composite.json";
 
-/// What the two-style policies learn to predict: the joint targets the demonstrator sent
-/// (`command.joint_targets`, recorded in every episode of our datasets), not the next recorded
-/// state as the one-style experiments do after the reference. In the demonstrations each target
-/// leads the next recorded state by about half a control step's motion (0.52–0.54 of it in every
-/// cell of the grid), so a policy that sends the next state it saw as the target drives the arm
-/// with less lead than the demonstrator did and runs off the demonstrated states; its sweep
-/// speed came to depend on the pressure: trained on next states, "lighter" slowed seed 4's sweep
-/// by 11.3 % of the speed range; on the commanded targets no step that left the speed alone
-/// moved it by more than 8.3 % (README, "Two styles at once").
-pub const ACTION_ARGS: [&str; 4] = ["--action-key", data::COMMAND, "--action-kind", "absolute"];
-
 /// Settings of the two-style reproduction.
 #[derive(Clone, Debug, Serialize)]
 pub struct SpaceOptions {
@@ -99,7 +88,7 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
         for m in opts.methods() {
             let ck = dir.join(m.key());
             let train_job = jobs.len();
-            let mut train = Job::train(
+            jobs.push(Job::train(
                 format!("{NAME} seed {seed}: train {}", m.key()),
                 m,
                 &demos,
@@ -107,9 +96,7 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
                 seed,
                 opts.quick,
                 demo_job,
-            );
-            train.args.extend(ACTION_ARGS.iter().map(|a| a.to_string()));
-            jobs.push(train);
+            ));
             let out = ck.join(EVAL_FILE);
             jobs.push(Job {
                 name: format!("{NAME} seed {seed}: eval {}", m.key()),
@@ -421,12 +408,6 @@ mod tests {
             start_noise: START_NOISE,
         };
         let jobs = plan(&opts);
-        // Both methods learn the commanded joint targets.
-        for j in jobs.iter().filter(|j| matches!(j.kind, JobKind::Train { .. })) {
-            let at = j.args.iter().position(|a| a == "--action-key").expect("an action key");
-            assert_eq!(j.args[at + 1], data::COMMAND, "{:?}", j.args);
-            assert!(j.args.windows(2).any(|w| w[0] == "--action-kind" && w[1] == "absolute"), "{:?}", j.args);
-        }
         let evals: Vec<&Job> = jobs.iter().filter(|j| matches!(j.kind, JobKind::Eval { .. })).collect();
         assert_eq!(evals.len(), 4, "Ours and Ours-P per seed");
         for j in evals {

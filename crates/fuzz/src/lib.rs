@@ -232,6 +232,7 @@ pub fn synthetic_dataset(episodes: usize, frames: usize) -> data::Dataset {
             style_axes: Vec::new(),
         },
         episodes: eps,
+        recorded_commands: false,
     }
 }
 

@@ -115,6 +115,27 @@ pub struct TrainConfig {
     pub align_len: usize,
     /// Epochs between resumable checkpoints.
     pub checkpoint_every: usize,
+    /// What the policy learns to predict where nothing else is asked for (`train --action-key`):
+    /// `next_state` (the reference's target) or `commanded`, the joint targets the demonstrator
+    /// sent, where the dataset records them (ours do; one recorded elsewhere keeps the next
+    /// state). Either way the policy predicts a step from the current state.
+    #[serde(default, skip_serializing_if = "Target::is_next_state")]
+    pub target: Target,
+}
+
+/// The action a policy learns (see [`TrainConfig::target`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Target {
+    #[default]
+    NextState,
+    Commanded,
+}
+
+impl Target {
+    pub fn is_next_state(&self) -> bool {
+        *self == Self::NextState
+    }
 }
 
 /// Learning-rate schedule.
@@ -240,7 +261,9 @@ mod tests {
         assert_eq!((r.model.d_model, r.model.n_layers, r.model.n_heads, r.model.d_ff), (256, 4, 4, 1024));
         assert_eq!((r.model.gru_hidden, r.model.stride, r.train.batch_size, r.train.epochs), (128, 4, 5, 4000));
         assert_eq!((r.train.lr, r.train.lambda_prop), (1e-4, 0.1));
-        Preset::load("default").unwrap();
+        // The reference learns the next state; the default preset the commanded targets.
+        assert_eq!(r.train.target, Target::NextState);
+        assert_eq!(Preset::load("default").unwrap().train.target, Target::Commanded);
         assert!(Preset::load("nonexistent.toml").is_err());
     }
 

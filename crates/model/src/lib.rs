@@ -21,7 +21,7 @@ pub use checkpoint::{
     LabelledStyle, LatentAxis, Latents, Snapshot, StyleLatent, TextConditioning, TrainingState, CONFIG_FILE,
     LATENTS_FILE, MODEL_FILE, NORMALIZATION_FILE, STATE_FILE, SWEEP_FILE,
 };
-pub use config::{LrSchedule, Method, ModelConfig, Preset, StylePool, TrainConfig};
+pub use config::{LrSchedule, Method, ModelConfig, Preset, StylePool, Target, TrainConfig};
 pub use error::ModelError;
 pub use infer::{Policy, PolicyRunner, PolicySession};
 pub use kernel::{KvCache, PolicyKernel, WeightPrecision};

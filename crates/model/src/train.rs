@@ -14,7 +14,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::Serialize;
 
 use crate::checkpoint::*;
-use crate::config::{Method, Preset};
+use crate::config::{Method, Preset, Target};
 use crate::net::{block_causal_mask_k, TacStyleNet};
 use crate::prep::{Normalization, Prepared};
 use crate::ModelError;
@@ -255,6 +255,19 @@ pub fn train(
         return Err(ModelError::Config("stop_after must be at least 1 epoch".into()));
     }
     let existing = prepare_output(out, opts.resume, opts.overwrite)?;
+    // The preset's target: the demonstrator's commanded joint targets, where the dataset records
+    // them and no other action was asked for (the checkpoint's `features` says which was learned).
+    let commanded;
+    let dataset =
+        if preset.train.target == Target::Commanded && dataset.recorded_commands && dataset.keys.action.is_next_state()
+        {
+            let mut d = dataset.clone();
+            d.learn_from(&data::ActionSource::Absolute(data::COMMAND.into()));
+            commanded = d;
+            &commanded
+        } else {
+            dataset
+        };
     let started = Instant::now();
     let device = training_device();
     let lambda_paper = match opts.method {

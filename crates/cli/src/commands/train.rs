@@ -40,6 +40,11 @@ pub(crate) struct TrainArgs {
     /// Override the preset's λ of the proportionality loss (the paper's units; `ours` only).
     #[arg(long)]
     pub lambda: Option<f64>,
+    /// Override the preset's target where no `--action-key` is given: `commanded` (the joint
+    /// targets the demonstrator sent, where the dataset records them; the `default` preset's) or
+    /// `next-state` (the next recorded state, the reference's).
+    #[arg(long, value_enum)]
+    pub target: Option<TargetArg>,
     /// After training a z-conditioned model, roll out this many even z points (and as many at
     /// the calibrated z) and store `sweep.json` and the calibration; 0 skips it.
     #[arg(long, default_value_t = 11)]
@@ -105,6 +110,12 @@ pub struct DatasetArgs {
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TargetArg {
+    Commanded,
+    NextState,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ActionKind {
     Absolute,
     Delta,
@@ -161,6 +172,12 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     let mut preset = model::Preset::load(&args.preset)?;
     if let Some(e) = args.epochs {
         preset.train.set_epochs(e);
+    }
+    if let Some(t) = args.target {
+        preset.train.target = match t {
+            TargetArg::Commanded => model::Target::Commanded,
+            TargetArg::NextState => model::Target::NextState,
+        };
     }
     if let Some(l) = args.lambda {
         if args.method != model::Method::Ours {
