@@ -261,7 +261,15 @@ impl PolicyRunner {
     /// physical units), laid out as the training laid out its demonstrations: cut or padded
     /// (last frame repeated) to the training's longest demonstration. For a rollout of this
     /// policy it says which style the policy actually showed, in the latent's own units.
-    pub fn encode_trajectory(&self, states: &[Vec<f64>], tactile: &[Vec<f64>]) -> Result<Vec<f64>, ModelError> {
+    /// `commands`: the joint targets sent at each frame, which the encoder of a policy trained on
+    /// recorded actions reads with the states (`features.action` of its `config.json`); a policy
+    /// trained on next states needs none and ignores them.
+    pub fn encode_trajectory(
+        &self,
+        states: &[Vec<f64>],
+        tactile: &[Vec<f64>],
+        commands: Option<&[Vec<f64>]>,
+    ) -> Result<Vec<f64>, ModelError> {
         let c = &self.meta.config;
         if states.is_empty() || states.len() != tactile.len() {
             return Err(ModelError::Data(format!(
@@ -276,7 +284,35 @@ impl PolicyRunner {
         // A policy trained without tactile readings ignores those it is given.
         let tact: Vec<Vec<f32>> =
             (0..frames).map(|t| if c.tactile_dim == 0 { Vec::new() } else { row(tactile, t) }).collect();
-        for (field, rows, dim) in [("state", &state, c.state_dim), ("tactile", &tact, c.tactile_dim)] {
+        // The encoder's action tokens are the steps the training learned: to the next state, or
+        // to each frame's commanded target (past the trajectory's end, "stop": the last state).
+        let commanded = match (c.features.action.is_next_state(), commands) {
+            (true, _) => None,
+            (false, None) => {
+                return Err(ModelError::Data(format!(
+                    "this policy learned {}: its style encoder reads each frame's commanded target with the state",
+                    c.features.action.describe()
+                )))
+            }
+            (false, Some(cmd)) if cmd.len() != states.len() => {
+                return Err(ModelError::Data(format!(
+                    "a trajectory to encode needs one commanded target per state ({} states, {} targets)",
+                    states.len(),
+                    cmd.len()
+                )))
+            }
+            (false, Some(cmd)) => Some(
+                (0..frames)
+                    .map(|t| if t < cmd.len() { row(cmd, t) } else { row(states, states.len() - 1) })
+                    .collect::<Vec<Vec<f32>>>(),
+            ),
+        };
+        let none = Vec::new();
+        for (field, rows, dim) in [
+            ("state", &state, c.state_dim),
+            ("tactile", &tact, c.tactile_dim),
+            ("command", commanded.as_ref().unwrap_or(&none), c.state_dim),
+        ] {
             if let Some(r) = rows.iter().find(|r| r.len() != dim) {
                 return Err(ModelError::Dimension { field, expected: dim, got: r.len() });
             }
@@ -297,7 +333,7 @@ impl PolicyRunner {
             grasp_pos: Vec::new(),
             action: Vec::new(),
             command: Vec::new(),
-            commanded: None,
+            commanded,
         };
         let norm = &self.meta.normalization;
         let prep = crate::prep::Prepared::new(&[episode], norm, &c.preset.model, c.preset.train.align_len)?;

@@ -127,7 +127,7 @@ fn encoding_a_training_demonstration_gives_its_stored_z() {
     let runner = PolicyRunner::load(tmp.path()).unwrap();
     let rows = |v: &[Vec<f32>]| v.iter().map(|r| r.iter().map(|x| *x as f64).collect()).collect::<Vec<Vec<f64>>>();
     for (ep, demo) in ds.episodes.iter().zip(&runner.meta.latents.demos) {
-        let z = runner.encode_trajectory(&rows(&ep.state), &rows(&ep.tactile)).unwrap();
+        let z = runner.encode_trajectory(&rows(&ep.state), &rows(&ep.tactile), Some(&rows(&ep.command))).unwrap();
         assert_eq!(z.len(), demo.z.len());
         for (a, b) in z.iter().zip(&demo.z) {
             assert!((a - b).abs() < 1e-5, "episode {}: encoded {a}, stored {b}", ep.index);
@@ -136,11 +136,22 @@ fn encoding_a_training_demonstration_gives_its_stored_z() {
     let ep = &ds.episodes[0];
     let mut short = rows(&ep.state);
     short[3].pop();
-    assert!(runner.encode_trajectory(&short, &rows(&ep.tactile)).unwrap_err().to_string().contains("state"));
+    assert!(runner
+        .encode_trajectory(&short, &rows(&ep.tactile), Some(&rows(&ep.command)))
+        .unwrap_err()
+        .to_string()
+        .contains("state"));
     let mut nan = rows(&ep.tactile);
     nan[2][0] = f64::NAN;
-    assert!(runner.encode_trajectory(&rows(&ep.state), &nan).unwrap_err().to_string().contains("non-finite"));
-    assert!(runner.encode_trajectory(&[], &[]).is_err());
+    assert!(runner
+        .encode_trajectory(&rows(&ep.state), &nan, Some(&rows(&ep.command)))
+        .unwrap_err()
+        .to_string()
+        .contains("non-finite"));
+    assert!(runner.encode_trajectory(&[], &[], None).is_err());
+    // The policy learned the commanded targets: its encoder needs them, and says so.
+    let e = runner.encode_trajectory(&rows(&ep.state), &rows(&ep.tactile), None).unwrap_err().to_string();
+    assert!(e.contains("commanded target"), "{e}");
 }
 
 /// Every weight of a checkpoint, in visiting order (the safetensors byte layout is not canonical).

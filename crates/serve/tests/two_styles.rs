@@ -100,9 +100,14 @@ fn a_two_style_server_names_its_axes_and_moves_only_those_a_prompt_names() {
             ),
         )
     };
-    let (code, body) = post(format!("{{\"session\": \"{id}\", \"z\": [0.01, -0.02]}}"));
+    // A z inside each axis's trained range (outside it, a z is clamped to the range).
+    let meta = remote.metadata.clone();
+    let range = |k: &str| -> Vec<f64> { meta[k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect() };
+    let (lo, hi) = (range("z_min"), range("z_max"));
+    let set: Vec<f64> = (0..2).map(|a| lo[a] + [0.45, 0.55][a] * (hi[a] - lo[a])).collect();
+    let (code, body) = post(format!("{{\"session\": \"{id}\", \"z\": [{}, {}]}}", set[0], set[1]));
     assert_eq!(code, 200, "{body}");
-    assert_eq!(remote.step(&s, &t, vec![]).unwrap().z, vec![0.01, -0.02]);
+    assert_eq!(remote.step(&s, &t, vec![]).unwrap().z, set);
     let (code, body) = post(format!("{{\"session\": \"{id}\", \"z\": 0.05}}"));
     assert_eq!(code, 400);
     assert!(body.contains("2 finite value"), "{body}");
@@ -115,9 +120,9 @@ fn a_two_style_server_names_its_axes_and_moves_only_those_a_prompt_names() {
         .iter()
         .map(|v| v.as_f64().unwrap())
         .collect();
-    local.set_z(&[0.01, -0.02]);
+    local.set_z(&set);
     assert_eq!(z, local.ask(&builtin, "much faster").z());
-    assert_eq!(z[0], 0.01);
+    assert_eq!(z[0], set[0]);
 
     // The console's websocket: a hello naming both axes, each prompt decided per axis as the
     // reasoner does locally, its rollout streamed, and each axis's achieved style at the end,

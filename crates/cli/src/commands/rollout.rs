@@ -119,8 +119,9 @@ pub(crate) fn run(args: RolloutArgs) -> Result<()> {
         Some(r) => {
             let states: Vec<Vec<f64>> = result.frames.iter().map(|f| f.state.clone()).collect();
             let tactile: Vec<Vec<f64>> = result.frames.iter().map(|f| f.tactile.clone()).collect();
+            let commands: Vec<Vec<f64>> = result.frames.iter().map(|f| f.command.clone()).collect();
             // Extra information: a trajectory the encoder cannot read does not fail the rollout.
-            match r.encode_trajectory(&states, &tactile) {
+            match r.encode_trajectory(&states, &tactile, Some(&commands)) {
                 Ok(z) => Some(z),
                 Err(e) => {
                     eprintln!("warning: the style encoder could not read this rollout back: {e}");

@@ -11,6 +11,16 @@ pub fn train_default(recs: &[sim::Recording]) -> (tempfile::TempDir, PolicyRunne
 
 /// As `train_default`, with the dataset's seed and the training seed.
 pub fn train_default_seed(recs: &[sim::Recording], data_seed: u64, seed: u64) -> (tempfile::TempDir, PolicyRunner) {
+    train_default_target(recs, data_seed, seed, Preset::load("default").unwrap().train.target)
+}
+
+/// As `train_default_seed`, learning `target` (the default preset's is the commanded targets).
+pub fn train_default_target(
+    recs: &[sim::Recording],
+    data_seed: u64,
+    seed: u64,
+    target: model::Target,
+) -> (tempfile::TempDir, PolicyRunner) {
     // One compute thread, as `tacstyle train` uses: the trained weights are then bit-reproducible.
     let _ = rayon::ThreadPoolBuilder::new().num_threads(1).build_global();
     let tmp = tempfile::tempdir().unwrap();
@@ -18,7 +28,8 @@ pub fn train_default_seed(recs: &[sim::Recording], data_seed: u64, seed: u64) ->
     let dir = tmp.path().join("demos");
     ds.write(&dir, false).unwrap();
     let ck = tmp.path().join("ours");
-    let preset = Preset::load("default").unwrap();
+    let mut preset = Preset::load("default").unwrap();
+    preset.train.target = target;
     model::train(&ds, &dir, &preset, &TrainOptions::new(Method::Ours, seed), &ck, |_| {}).unwrap();
     let runner = PolicyRunner::load(&ck).unwrap();
     (tmp, runner)
