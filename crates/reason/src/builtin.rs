@@ -721,10 +721,9 @@ impl BuiltinReasoner {
         }
         // The subject and its verb, then only interjections before them.
         let before = &toks[start..k];
-        let verb =
-            |w: &str| matches!(w, "is" | "was" | "are" | "were" | "looks" | "feels" | "seems" | "felt" | "looked");
+        let verb = |w: &str| NOW_AUX.contains(&w) || matches!(w, "looks" | "feels" | "seems" | "felt" | "looked");
         let subject_len = match before {
-            [.., s] if matches!(s.as_str(), "youre" | "its" | "thats" | "theyre") => 1,
+            [.., s] if NOW_SUBJECTS.contains(&s.as_str()) || s == "thats" => 1,
             [.., s, v]
                 if matches!(s.as_str(), "it" | "that" | "this" | "you" | "they") && verb(v)
                     || s == "you" && v == "are" =>
