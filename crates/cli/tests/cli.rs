@@ -436,6 +436,37 @@ fn ask_chat_and_eval_end_to_end() {
     assert!(text.contains("calibration: cumulative") && text.contains("linear z grid: monotone"), "{text}");
     let run = tacstyle().args(["sweep", "--points", "2", "--checkpoint"]).arg(&ck).output().unwrap();
     assert_eq!(run.status.code(), Some(1));
+    // Several rollouts per point from jittered starts: each rollout's style is kept, the point's
+    // style is their mean, and the sweep says how it was measured.
+    let run = tacstyle()
+        .args(["sweep", "--points", "3", "--rollouts", "2", "--no-check", "--json", "--checkpoint"])
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let sw: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!((sw["rollouts"].as_u64(), sw["start_noise"].as_f64()), (Some(2), Some(0.003)), "{sw}");
+    let mut differ = false;
+    for p in sw["points"].as_array().unwrap() {
+        let styles: Vec<Option<f64>> = p["styles"].as_array().unwrap().iter().map(|v| v.as_f64()).collect();
+        assert_eq!(styles.len(), 2, "{p}");
+        let measured: Vec<f64> = styles.iter().flatten().copied().collect();
+        if !measured.is_empty() {
+            let mean = measured.iter().sum::<f64>() / measured.len() as f64;
+            assert!((p["achieved_style"].as_f64().unwrap() - mean).abs() < 1e-12, "{p}");
+        }
+        differ |= styles[0] != styles[1] || p["tactile_summary"] != sw["points"][0]["tactile_summary"];
+    }
+    assert!(differ, "jittered starts give different episodes: {sw}");
+    for bad in [["--rollouts", "0", "--start-noise", "0.003"], ["--rollouts", "2", "--start-noise=-0.01", "--json"]] {
+        let run = tacstyle()
+            .args(["sweep", "--points", "3", "--no-check", "--checkpoint"])
+            .arg(&ck)
+            .args(bad)
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(1), "{bad:?}: {}", String::from_utf8_lossy(&run.stderr));
+    }
 
     // An unreachable LLM server: a clear warning and the previous z, not a crash.
     let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();

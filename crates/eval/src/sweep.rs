@@ -44,6 +44,22 @@ pub struct SweepPoint {
     /// order (the swept one is `achieved_style`; the others show how independent they are).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub axis_styles: Vec<Option<f64>>,
+    /// Several rollouts per point (`Sweep::rollouts` > 1): each rollout's style measure, in the
+    /// order of their start seeds; `achieved_style` is their mean. Empty for one rollout.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub styles: Vec<Option<f64>>,
+}
+
+impl SweepPoint {
+    /// Standard error of `achieved_style` over this point's rollouts (`None` below two measured).
+    pub fn style_se(&self) -> Option<f64> {
+        let v: Vec<f64> = self.styles.iter().flatten().copied().collect();
+        (v.len() >= 2).then(|| {
+            let n = v.len() as f64;
+            let m = v.iter().sum::<f64>() / n;
+            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
+        })
+    }
 }
 
 /// How the achieved style follows the position along a grid.
@@ -65,6 +81,10 @@ pub struct MapShape {
     /// Achieved style at the two ends of the grid.
     pub style_first: Option<f64>,
     pub style_last: Option<f64>,
+    /// The largest step between neighbouring points against the direction of the whole grid, as
+    /// a fraction of the style span between the ends (0 for a monotone map).
+    #[serde(default)]
+    pub largest_reversal: Option<f64>,
 }
 
 /// `sweep.json`.
@@ -73,6 +93,12 @@ pub struct Sweep {
     pub task: base::Task,
     pub style_unit: String,
     pub seed: u64,
+    /// Rollouts per grid point and the start noise (± m) they were made with: one rollout from
+    /// the task's start pose, or the mean over several starts (seeds derived from `seed`).
+    #[serde(default = "one")]
+    pub rollouts: usize,
+    #[serde(default)]
+    pub start_noise: f64,
     /// A latent over several named styles: the axis swept (its z dimension runs over the grid,
     /// every other one stays at the middle of its range); its range is `z_min`..`z_max`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -92,13 +118,23 @@ pub struct Sweep {
     pub calibrated_shape: Option<MapShape>,
 }
 
+fn one() -> usize {
+    1
+}
+
 /// What to sweep.
 #[derive(Clone, Copy, Debug)]
 pub struct SweepOptions {
     /// Grid points (≥ 3).
     pub points: usize,
-    /// Environment seed of every rollout.
+    /// Environment seed of the first rollout at each point; the others' seeds derive from it.
     pub seed: u64,
+    /// Rollouts per point (≥ 1). With more than one, the environment must have start noise
+    /// (otherwise every rollout is the same episode and one is made).
+    pub rollouts: usize,
+    /// The start noise (± m) the environment was built with (`env_for(task, start_noise)`); it
+    /// is reported.
+    pub start_noise: f64,
     /// Also roll out the calibrated grid.
     pub check_calibration: bool,
     /// A latent over several named styles: the index of the axis to sweep (default the first).
@@ -107,7 +143,7 @@ pub struct SweepOptions {
 
 impl Default for SweepOptions {
     fn default() -> Self {
-        Self { points: 11, seed: 0, check_calibration: true, axis: None }
+        Self { points: 11, seed: 0, rollouts: 1, start_noise: 0.0, check_calibration: true, axis: None }
     }
 }
 
@@ -127,6 +163,7 @@ pub fn map_shape(positions: &[f64], styles: &[Option<f64>]) -> MapShape {
             linearity_error_rms: None,
             style_first: first,
             style_last: last,
+            largest_reversal: None,
         };
     };
     let p = positions;
@@ -135,6 +172,7 @@ pub fn map_shape(positions: &[f64], styles: &[Option<f64>]) -> MapShape {
     let width = p[n - 1] - p[0];
     let sign = span.signum();
     let monotone = span != 0.0 && s.windows(2).all(|w| (w[1] - w[0]) * sign > 0.0);
+    let reversal = s.windows(2).map(|w| -(w[1] - w[0]) * sign).fold(0.0, f64::max);
     let mp = p.iter().sum::<f64>() / n as f64;
     let ms = s.iter().sum::<f64>() / n as f64;
     let sxy: f64 = p.iter().zip(&s).map(|(x, y)| (x - mp) * (y - ms)).sum();
@@ -157,6 +195,7 @@ pub fn map_shape(positions: &[f64], styles: &[Option<f64>]) -> MapShape {
         linearity_error_rms: ok.then(|| (dev.iter().map(|d| d * d).sum::<f64>() / n as f64).sqrt()),
         style_first: first,
         style_last: last,
+        largest_reversal: (span != 0.0).then(|| reversal / span.abs()),
     }
 }
 
@@ -201,29 +240,76 @@ impl Line<'_> {
     }
 }
 
+/// The element-wise mean of rollouts' normalised trajectories (all of the same length: the
+/// checkpoint's rollout horizon).
+fn mean_trajectory(trajs: &[Trajectory]) -> Trajectory {
+    let Some(first) = trajs.first() else { return Vec::new() };
+    if trajs.len() == 1 {
+        return first.clone();
+    }
+    let n = trajs.len() as f32;
+    let len = trajs.iter().map(Vec::len).min().unwrap_or(0);
+    (0..len)
+        .map(|t| {
+            let (s0, t0) = &first[t];
+            let mut s = vec![0.0f32; s0.len()];
+            let mut k = vec![0.0f32; t0.len()];
+            for tr in trajs {
+                s.iter_mut().zip(&tr[t].0).for_each(|(a, b)| *a += b / n);
+                k.iter_mut().zip(&tr[t].1).for_each(|(a, b)| *a += b / n);
+            }
+            (s, k)
+        })
+        .collect()
+}
+
+fn mean_of(v: &[Option<f64>]) -> Option<f64> {
+    let m: Vec<f64> = v.iter().flatten().copied().collect();
+    (!m.is_empty()).then(|| m.iter().sum::<f64>() / m.len() as f64)
+}
+
+/// The rollouts of one grid point: their mean style, tactile and (for the distances) their mean
+/// normalised trajectory.
+#[allow(clippy::too_many_arguments)]
 fn roll(
     runner: &mut model::PolicyRunner,
     env: &mut dyn sim::Env,
     line: &Line<'_>,
     z: f64,
     position: f64,
-    seed: u64,
+    opts: &SweepOptions,
     previous: Option<&[(Vec<f32>, Vec<f32>)]>,
 ) -> Result<(SweepPoint, Trajectory), EvalError> {
-    let r = rollout(runner, env, &line.z(z), seed, true)?;
-    let traj = normalised(&runner.meta, &r.frames);
+    // Without start noise every rollout is the same episode (the policy is deterministic).
+    let runs = if env.reset_depends_on_seed() { opts.rollouts.max(1) } else { 1 };
+    let mut trajs = Vec::with_capacity(runs);
+    let mut styles = Vec::with_capacity(runs);
+    let mut axis: Vec<Vec<Option<f64>>> = vec![Vec::with_capacity(runs); line.names.len()];
+    let (mut tactile, mut max_normal) = (0.0, 0.0);
+    for k in 0..runs {
+        let seed = if k == 0 { opts.seed } else { base::derive_seed(opts.seed, k as u64) };
+        let r = rollout(runner, env, &line.z(z), seed, true)?;
+        trajs.push(normalised(&runner.meta, &r.frames));
+        for (a, n) in axis.iter_mut().zip(line.names) {
+            a.push(env.episode_axis_style(n));
+        }
+        styles.push(if line.names.is_empty() { r.achieved_style } else { axis[line.dim][k] });
+        tactile += r.tactile_summary / runs as f64;
+        max_normal += r.max_tactile_normal / runs as f64;
+    }
+    let traj = mean_trajectory(&trajs);
     let (state_distance, tactile_distance) = previous.map_or((0.0, 0.0), |p| distances(p, &traj));
-    let axis_styles: Vec<Option<f64>> = line.names.iter().map(|n| env.episode_axis_style(n)).collect();
     Ok((
         SweepPoint {
             z,
             position,
-            achieved_style: if line.names.is_empty() { r.achieved_style } else { axis_styles[line.dim] },
-            tactile_summary: r.tactile_summary,
-            max_tactile_normal: r.max_tactile_normal,
+            achieved_style: mean_of(&styles),
+            tactile_summary: tactile,
+            max_tactile_normal: max_normal,
             state_distance,
             tactile_distance,
-            axis_styles,
+            axis_styles: axis.iter().map(|a| mean_of(a)).collect(),
+            styles: if runs > 1 { styles } else { Vec::new() },
         },
         traj,
     ))
@@ -354,6 +440,9 @@ pub fn sweep(
     env: &mut dyn sim::Env,
     opts: &SweepOptions,
 ) -> Result<Sweep, EvalError> {
+    if opts.rollouts == 0 {
+        return Err(EvalError::Unsupported("a sweep needs at least one rollout per point".into()));
+    }
     if opts.points < 3 {
         return Err(EvalError::Unsupported(format!("a sweep needs at least 3 points, got {}", opts.points)));
     }
@@ -388,7 +477,7 @@ pub fn sweep(
         let position = k as f64 / (n - 1) as f64;
         // The ends exactly, in between the even grid.
         let z = if k == n - 1 { z_max } else { z_min + position * (z_max - z_min) };
-        let (p, traj) = roll(runner, env, &line, z, position, opts.seed, prev.as_deref())?;
+        let (p, traj) = roll(runner, env, &line, z, position, opts, prev.as_deref())?;
         points.push(p);
         prev = Some(traj);
     }
@@ -402,7 +491,7 @@ pub fn sweep(
         let mut cal = Vec::with_capacity(n);
         let mut prev: Option<Trajectory> = None;
         for &position in &positions {
-            let (p, traj) = roll(runner, env, &line, c.z_at(position), position, opts.seed, prev.as_deref())?;
+            let (p, traj) = roll(runner, env, &line, c.z_at(position), position, opts, prev.as_deref())?;
             prev = Some(traj);
             cal.push(p);
         }
@@ -419,6 +508,8 @@ pub fn sweep(
             None => runner.meta.config.style_unit.clone(),
         },
         seed: opts.seed,
+        rollouts: if env.reset_depends_on_seed() { opts.rollouts } else { 1 },
+        start_noise: opts.start_noise,
         axis: axis.map(|a| names[a].clone()),
         z_min,
         z_max,
@@ -434,22 +525,32 @@ pub fn sweep(
 pub fn format_sweep(s: &Sweep) -> String {
     let mut out = String::new();
     let unit = &s.style_unit;
+    if s.rollouts > 1 {
+        out.push_str(&format!(
+            "{} rollouts per point from starts ± {:.1} mm (style: their mean ± standard error)\n",
+            s.rollouts,
+            1000.0 * s.start_noise
+        ));
+    }
     out.push_str(&format!(
-        "{:>9} {:>8} {:>12} {:>10} {:>10} {:>9}\n",
+        "{:>9} {:>8} {:>12} {:>8} {:>10} {:>10} {:>9}\n",
         "z",
         "position",
         format!("style {unit}"),
+        "± SE",
         "tactile N",
         "traj dist",
         "calib pos"
     ));
     for (p, c) in s.points.iter().zip(&s.calibration.position) {
         let style = p.achieved_style.map_or("-".to_string(), |v| format!("{v:.4}"));
+        let se = p.style_se().map_or("-".to_string(), |v| format!("{v:.4}"));
         out.push_str(&format!(
-            "{:>9.4} {:>8.3} {:>12} {:>10.3} {:>10.4} {:>9.3}\n",
+            "{:>9.4} {:>8.3} {:>12} {:>8} {:>10.3} {:>10.4} {:>9.3}\n",
             p.z,
             p.position,
             style,
+            se,
             p.tactile_summary,
             p.state_distance + TACTILE_WEIGHT * p.tactile_distance,
             c
@@ -470,7 +571,11 @@ pub fn describe_shape(m: &MapShape) -> String {
     let f = |v: Option<f64>, d: usize| v.map_or("-".to_string(), |v| format!("{v:.d$}"));
     format!(
         "monotone {}, R² {}, local slope {}–{}× linear, flat over {} of the axis, largest distance from the line {} of the span",
-        if m.monotone { "yes" } else { "NO" },
+        match (m.monotone, m.largest_reversal) {
+            (true, _) => "yes".to_string(),
+            (false, Some(r)) if r > 0.0 => format!("NO (a step back of {:.1} % of the span)", 100.0 * r),
+            (false, _) => "NO".to_string(),
+        },
         f(m.r2, 3),
         f(m.slope_min_rel, 2),
         f(m.slope_max_rel, 2),
@@ -560,6 +665,7 @@ mod tests {
                 state_distance: dist,
                 tactile_distance: 0.0,
                 axis_styles: Vec::new(),
+                styles: Vec::new(),
             })
             .collect()
     }
@@ -580,7 +686,26 @@ mod tests {
         let back = map_shape(&p, &[Some(0.0), Some(1.0), Some(2.0), Some(3.0), Some(2.5)]);
         assert!(!back.monotone);
         assert!(back.slope_min_rel.unwrap() < 0.0);
+        // 3.0 → 2.5 against a span of 2.5: a step back of a fifth of it; none on monotone maps.
+        assert!((back.largest_reversal.unwrap() - 0.2).abs() < 1e-12);
+        assert_eq!((lin.largest_reversal, s.largest_reversal), (Some(0.0), Some(0.0)));
         assert!(!map_shape(&p, &[Some(0.0), None, Some(2.0), Some(3.0), Some(4.0)]).monotone);
+    }
+
+    #[test]
+    fn several_rollouts_give_their_mean_trajectory_style_and_standard_error() {
+        let a = vec![(vec![0.0f32, 2.0], vec![1.0f32]), (vec![4.0, 0.0], vec![3.0])];
+        let b = vec![(vec![2.0f32, 0.0], vec![3.0f32]), (vec![0.0, 4.0], vec![1.0])];
+        let m = mean_trajectory(&[a.clone(), b]);
+        assert_eq!(m, vec![(vec![1.0, 1.0], vec![2.0]), (vec![2.0, 2.0], vec![2.0])]);
+        assert_eq!(mean_trajectory(std::slice::from_ref(&a)), a);
+        assert_eq!(mean_of(&[Some(1.0), None, Some(3.0)]), Some(2.0));
+        assert_eq!(mean_of(&[None]), None);
+        let mut p = pts(&[0.0]).remove(0);
+        assert_eq!(p.style_se(), None);
+        p.styles = vec![Some(1.0), Some(3.0), None];
+        // Sample std of (1, 3) is √2; over √2 measured rollouts: 1.
+        assert!((p.style_se().unwrap() - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -62,7 +62,7 @@ fn a_seed_whose_firm_end_once_turned_back_is_monotone() {
     let recs = demos.generate(&sim::WipeSceneConfig::default(), 11, |_, _| {}).unwrap();
     let (_tmp, mut runner) = common::train_default_seed(&recs, 11, 1);
     let mut env = eval::env_for(sim::Task::Wipe, 0.0).unwrap();
-    let opts = eval::sweep::SweepOptions { points: 7, seed: 0, check_calibration: false, axis: None };
+    let opts = eval::sweep::SweepOptions { points: 7, seed: 0, check_calibration: false, ..Default::default() };
     let s = eval::sweep::sweep(&mut runner, env.as_mut(), &opts).unwrap();
     let styles: Vec<Option<f64>> = s.points.iter().map(|p| p.achieved_style).collect();
     assert!(s.shape.monotone, "{styles:?}: {}", eval::sweep::describe_shape(&s.shape));

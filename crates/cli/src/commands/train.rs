@@ -53,6 +53,13 @@ pub(crate) struct TrainArgs {
     /// of the calibration, not needed to use it).
     #[arg(long)]
     pub no_sweep_check: bool,
+    /// Rollouts per sweep point, from starts jittered by `--sweep-start-noise`: each point's
+    /// style, and the trajectory the calibration reads, is their mean.
+    #[arg(long, default_value_t = 1)]
+    pub sweep_rollouts: usize,
+    /// With `--sweep-rollouts` above 1: uniform noise (± m) on each rollout's start position.
+    #[arg(long, default_value_t = super::sweep::DEFAULT_START_NOISE)]
+    pub sweep_start_noise: f64,
     /// Continue an interrupted run in --out (a folder with no checkpoint yet starts from scratch).
     #[arg(long)]
     pub resume: bool,
@@ -189,6 +196,13 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     if args.sweep_points == 1 || args.sweep_points == 2 {
         bail!("--sweep-points must be 0 (no sweep) or at least 3");
     }
+    let plan = super::sweep::SweepPlan::new(
+        args.sweep_points,
+        0,
+        args.sweep_rollouts,
+        args.sweep_start_noise,
+        !args.no_sweep_check,
+    )?;
     let ds = args.source.open(&args.data)?;
     let text = match (args.method, args.labels) {
         (model::Method::Baseline, Some(k)) => {
@@ -282,7 +296,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         outln!("no sweep: the dataset names no simulated task (pass --task wipe|fold to roll out in one)");
     } else if args.sweep_points > 0 && !l.axes.is_empty() {
         let mut runner = model::PolicyRunner::load(&args.out)?;
-        let all = super::sweep::sweep_axes(&mut runner, &args.out, args.sweep_points, 0, !args.no_sweep_check, true)?;
+        let all = super::sweep::sweep_axes(&mut runner, &args.out, &plan, true)?;
         for s in &all {
             let name = s.axis.as_deref().unwrap_or("-");
             outln!(
@@ -294,7 +308,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         }
     } else if args.sweep_points > 0 {
         let mut runner = model::PolicyRunner::load(&args.out)?;
-        let s = super::sweep::run_sweep(&mut runner, args.sweep_points, 0, !args.no_sweep_check)?;
+        let s = super::sweep::run_sweep(&mut runner, &plan)?;
         eval::sweep::save(&args.out, &s)?;
         outln!("sweep ({} points, stored in sweep.json; calibration in latents.json):", args.sweep_points);
         crate::ui::out_text(&eval::sweep::format_sweep(&s))?;

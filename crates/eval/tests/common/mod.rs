@@ -52,7 +52,7 @@ pub fn error_at_demonstrated_styles(runner: &mut PolicyRunner, env: &mut dyn sim
 /// The checkpoint's z → style sweep over `n` even z (and the calibrated grid), stored in the
 /// checkpoint as `tacstyle train` does; the runner is reloaded so that it sees the calibration.
 pub fn sweep_and_calibrate(runner: &mut PolicyRunner, env: &mut dyn sim::Env, n: usize) -> eval::sweep::Sweep {
-    let opts = eval::sweep::SweepOptions { points: n, seed: 1, check_calibration: true, axis: None };
+    let opts = eval::sweep::SweepOptions { points: n, seed: 1, check_calibration: true, ..Default::default() };
     let s = eval::sweep::sweep(runner, env, &opts).unwrap();
     let dir = runner.meta.dir.clone();
     eval::sweep::save(&dir, &s).unwrap();
