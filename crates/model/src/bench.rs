@@ -53,7 +53,7 @@ impl Bench {
             };
             let t0 = Instant::now();
             let (loss, _, _) =
-                losses(&net, &b, &mask, self.preset.model.pad_len.min(t - 1), self.preset.train.lambda_prop);
+                losses(&net, &b, &mask, self.preset.model.pad_len.min(t - 1), self.preset.train.lambda_prop, 0.0);
             let grads = GradientsParams::from_grads(loss.backward(), &net);
             net = optim.step(self.preset.train.lr, net, grads);
             // Reading a value forces the step to complete.

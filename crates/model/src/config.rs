@@ -111,6 +111,11 @@ pub struct TrainConfig {
     /// Training noise on normalised states and tactile, times their per-dimension std.
     pub state_noise: f64,
     pub tactile_noise: f64,
+    /// Training noise on the style latent the policy is conditioned on (not on the z L_prop
+    /// compares), times the batch's per-dimension std of z: the policy must act alike for
+    /// nearby z. 0: none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub z_noise: f64,
     /// Demonstrations are resampled to this many steps to compare them in L_prop.
     pub align_len: usize,
     /// Epochs between resumable checkpoints.
@@ -121,6 +126,10 @@ pub struct TrainConfig {
     /// state). Either way the policy predicts a step from the current state.
     #[serde(default, skip_serializing_if = "Target::is_next_state")]
     pub target: Target,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The action a policy learns (see [`TrainConfig::target`]).
@@ -246,6 +255,7 @@ impl Preset {
             t.state_noise.is_finite() && t.state_noise >= 0.0 && t.tactile_noise.is_finite() && t.tactile_noise >= 0.0,
             "state_noise and tactile_noise must be non-negative",
         )?;
+        check(t.z_noise.is_finite() && t.z_noise >= 0.0, "z_noise must be non-negative")?;
         check(t.lr <= 10.0, "lr must be at most 10")?;
         Ok(())
     }

@@ -165,20 +165,30 @@ impl Prepared {
     }
 }
 
-/// Losses of one batch: (total, behaviour cloning, proportionality).
+/// Losses of one batch: (total, behaviour cloning, proportionality). `z_noise` > 0 conditions the
+/// policy on z plus Gaussian noise of that many times the batch's std of z (drawn from the
+/// device's generator; `TrainConfig::z_noise`).
 pub fn losses(
     net: &TacStyleNet,
     batch: &Batch,
     mask: &Tensor<4>,
     pad: usize,
     lambda: f64,
+    z_noise: f64,
 ) -> (Tensor<1>, Tensor<1>, Tensor<1>) {
     let [b, l, _] = batch.states.dims();
     let z = match &batch.cond {
         Some(c) => c.clone(),
         None => net.encode_style(batch.states.clone(), batch.tactile.clone(), batch.targets.clone()),
     };
-    let pred = net.forward(batch.states.clone(), batch.tactile.clone(), z.clone(), mask);
+    let z_policy = if z_noise > 0.0 && b >= 2 && batch.cond.is_none() {
+        let spread = z.clone().detach().var(0).sqrt().mul_scalar(z_noise);
+        let eps = Tensor::<2>::random(z.dims(), burn::tensor::Distribution::Normal(0.0, 1.0), &z.device());
+        z.clone() + eps * spread
+    } else {
+        z.clone()
+    };
+    let pred = net.forward(batch.states.clone(), batch.tactile.clone(), z_policy, mask);
     let diff = pred.narrow(1, pad, l - pad) - batch.targets.clone().narrow(1, pad, l - pad);
     let bc = diff.powi_scalar(2).mean();
     let device = z.device();
@@ -402,7 +412,7 @@ pub fn train(
         let (mut sum, mut sum_bc, mut sum_prop, mut batches) = (0.0, 0.0, 0.0, 0.0);
         for idx in order.chunks(preset.train.batch_size) {
             let batch = prep.batch(idx, &norm, preset, &mut rng, true, &device);
-            let (loss, bc, prop) = losses(&net, &batch, &mask, preset.model.pad_len, lambda);
+            let (loss, bc, prop) = losses(&net, &batch, &mask, preset.model.pad_len, lambda, preset.train.z_noise);
             let (l, b, p) = (scalar(loss.clone()), scalar(bc), scalar(prop));
             if !l.is_finite() {
                 return Err(ModelError::Diverged { epoch, loss: l });

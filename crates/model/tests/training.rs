@@ -61,13 +61,43 @@ fn every_parameter_receives_a_gradient() {
     let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
     let batch = prep.batch(&[0, 1, 3, 4], &norm, &preset, &mut rng, true, &device);
     let mask = block_causal_mask(prep.len, &device);
-    let (loss, _, prop) = losses(&net, &batch, &mask, preset.model.pad_len, 0.1);
+    let (loss, _, prop) = losses(&net, &batch, &mask, preset.model.pad_len, 0.1, 0.0);
     assert!(prop.into_scalar::<f32>() as f64 > 0.0);
     let grads = GradientsParams::from_grads(loss.backward(), &net);
     let mut check = GradCheck { grads: &grads, missing: vec![], count: 0 };
     net.visit(&mut check);
     assert!(check.count > 40, "visited {} parameters", check.count);
     assert!(check.missing.is_empty(), "parameters without gradient: {:?}", check.missing);
+}
+
+#[test]
+fn noise_on_the_policys_z_changes_behaviour_cloning_but_not_the_proportionality_term() {
+    let _serial = common::serial();
+    let (_, _, ds) = dataset();
+    let preset = tiny(1);
+    let device = Device::default().autodiff();
+    device.seed(3);
+    let norm = Normalization::fit(&ds.episodes, STATE_FLOOR, TACTILE_FLOOR).unwrap();
+    let prep = Prepared::new(&ds.episodes, &norm, &preset.model, preset.train.align_len).unwrap();
+    let net = TacStyleNet::new(&preset.model, prep.state_dim, prep.tactile_dim, &device);
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
+    let batch = prep.batch(&[0, 1, 3, 4], &norm, &preset, &mut rng, false, &device);
+    let mask = block_causal_mask(prep.len, &device);
+    let value = |t: Tensor<1>| t.into_scalar::<f32>() as f64;
+    let run = |z_noise: f64, seed: u64| {
+        device.seed(seed);
+        let (_, bc, prop) = losses(&net, &batch, &mask, preset.model.pad_len, 0.1, z_noise);
+        (value(bc), value(prop))
+    };
+    let (clean, clean_prop) = run(0.0, 7);
+    assert_eq!(run(0.0, 8), (clean, clean_prop), "no noise: no draw, the same losses");
+    let (noisy, noisy_prop) = run(0.5, 7);
+    assert_ne!(noisy, clean, "the policy saw a different z");
+    assert_eq!(noisy_prop, clean_prop, "L_prop compares the encoder's own z");
+    assert_eq!(run(0.5, 7).0, noisy, "the noise comes from the seeded device generator");
+    let mut bad = preset.clone();
+    bad.train.z_noise = f64::NAN;
+    assert!(bad.validate().is_err());
 }
 
 fn train(preset: &Preset, method: Method, out: &Path, resume: bool, stop_after: Option<usize>) -> Vec<model::EpochLog> {
