@@ -48,9 +48,16 @@ impl ModuleVisitor for GradCheck<'_> {
     }
 }
 
-#[test]
-fn every_parameter_receives_a_gradient() {
-    let _serial = common::serial();
+/// A fresh tiny network and one batch of four demonstrations (with training noise or without).
+struct OneBatch {
+    preset: Preset,
+    device: Device,
+    net: TacStyleNet,
+    batch: model::Batch,
+    mask: Tensor<4>,
+}
+
+fn one_batch(noise: bool) -> OneBatch {
     let (_, _, ds) = dataset();
     let preset = tiny(1);
     let device = Device::default().autodiff();
@@ -59,8 +66,15 @@ fn every_parameter_receives_a_gradient() {
     let prep = Prepared::new(&ds.episodes, &norm, &preset.model, preset.train.align_len).unwrap();
     let net = TacStyleNet::new(&preset.model, prep.state_dim, prep.tactile_dim, &device);
     let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
-    let batch = prep.batch(&[0, 1, 3, 4], &norm, &preset, &mut rng, true, &device);
+    let batch = prep.batch(&[0, 1, 3, 4], &norm, &preset, &mut rng, noise, &device);
     let mask = block_causal_mask(prep.len, &device);
+    OneBatch { preset, device, net, batch, mask }
+}
+
+#[test]
+fn every_parameter_receives_a_gradient() {
+    let _serial = common::serial();
+    let OneBatch { preset, net, batch, mask, .. } = one_batch(true);
     let (loss, _, prop) = losses(&net, &batch, &mask, preset.model.pad_len, 0.1, 0.0);
     assert!(prop.into_scalar::<f32>() as f64 > 0.0);
     let grads = GradientsParams::from_grads(loss.backward(), &net);
@@ -73,16 +87,7 @@ fn every_parameter_receives_a_gradient() {
 #[test]
 fn noise_on_the_policys_z_changes_behaviour_cloning_but_not_the_proportionality_term() {
     let _serial = common::serial();
-    let (_, _, ds) = dataset();
-    let preset = tiny(1);
-    let device = Device::default().autodiff();
-    device.seed(3);
-    let norm = Normalization::fit(&ds.episodes, STATE_FLOOR, TACTILE_FLOOR).unwrap();
-    let prep = Prepared::new(&ds.episodes, &norm, &preset.model, preset.train.align_len).unwrap();
-    let net = TacStyleNet::new(&preset.model, prep.state_dim, prep.tactile_dim, &device);
-    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
-    let batch = prep.batch(&[0, 1, 3, 4], &norm, &preset, &mut rng, false, &device);
-    let mask = block_causal_mask(prep.len, &device);
+    let OneBatch { preset, device, net, batch, mask } = one_batch(false);
     let value = |t: Tensor<1>| t.into_scalar::<f32>() as f64;
     let run = |z_noise: f64, seed: u64| {
         device.seed(seed);
