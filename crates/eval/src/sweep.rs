@@ -542,11 +542,15 @@ pub fn format_sweep(s: &Sweep) -> String {
         "traj dist",
         "calib pos"
     ));
-    for (p, c) in s.points.iter().zip(&s.calibration.position) {
+    // The calibration's knots are not the grid's z once the style groups are knots: each
+    // point's calibrated position is read off the map.
+    let cal = reason::Calibration::new(s.calibration.z.clone(), s.calibration.position.clone()).ok();
+    for p in &s.points {
         let style = p.achieved_style.map_or("-".to_string(), |v| format!("{v:.4}"));
         let se = p.style_se().map_or("-".to_string(), |v| format!("{v:.4}"));
+        let c = cal.as_ref().map_or("-".to_string(), |c| format!("{:.3}", c.position_of(p.z)));
         out.push_str(&format!(
-            "{:>9.4} {:>8.3} {:>12} {:>8} {:>10.3} {:>10.4} {:>9.3}\n",
+            "{:>9.4} {:>8.3} {:>12} {:>8} {:>10.3} {:>10.4} {:>9}\n",
             p.z,
             p.position,
             style,
@@ -706,6 +710,38 @@ mod tests {
         p.styles = vec![Some(1.0), Some(3.0), None];
         // Sample std of (1, 3) is √2; over √2 measured rollouts: 1.
         assert!((p.style_se().unwrap() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_table_reads_each_points_calibrated_position_off_the_map() {
+        let points = pts(&[0.0, 1.0, 1.0]);
+        let positions: Vec<f64> = points.iter().map(|p| p.position).collect();
+        let shape = map_shape(&positions, &[None, None, None]);
+        // Knots at z 0, 0.5 and 2 (as when style groups are knots), not at the grid's 0, 1, 2.
+        let calibration =
+            model::AxisCalibration { method: "test".into(), z: vec![0.0, 0.5, 2.0], position: vec![0.0, 0.5, 1.0] };
+        let s = Sweep {
+            task: base::Task::Wipe,
+            style_unit: "m".into(),
+            seed: 0,
+            rollouts: 1,
+            start_noise: 0.0,
+            axis: None,
+            z_min: 0.0,
+            z_max: 2.0,
+            points,
+            shape,
+            calibration,
+            calibrated_points: None,
+            calibrated_shape: None,
+        };
+        let table = format_sweep(&s);
+        let last: Vec<String> = table
+            .lines()
+            .filter(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit()))
+            .map(|l| l.split_whitespace().last().unwrap_or("").to_string())
+            .collect();
+        assert_eq!(last, ["0.000", "0.667", "1.000"], "{table}");
     }
 
     #[test]
