@@ -212,8 +212,19 @@ impl Job {
     }
 
     /// The training of arm `m` on `demos` into `ck` with `seed`, after job `demo_job`; `--quick`
-    /// skips a z-model's calibration check rollouts (the calibration is measured either way).
-    pub fn train(name: String, m: Arm, demos: &Path, ck: &Path, seed: usize, quick: bool, demo_job: usize) -> Self {
+    /// skips a z-model's calibration check rollouts (the calibration is measured either way);
+    /// `sweep_rollouts` > 1 averages each sweep point over that many jittered starts.
+    #[allow(clippy::too_many_arguments)]
+    pub fn train(
+        name: String,
+        m: Arm,
+        demos: &Path,
+        ck: &Path,
+        seed: usize,
+        quick: bool,
+        sweep_rollouts: usize,
+        demo_job: usize,
+    ) -> Self {
         let path = |p: &Path| p.display().to_string();
         let mut args = vec![
             "train".into(),
@@ -227,6 +238,9 @@ impl Job {
         args.extend(m.train_args());
         if quick && m.has_latent() {
             args.push("--no-sweep-check".into());
+        }
+        if sweep_rollouts > 1 && m.has_latent() {
+            args.extend(["--sweep-rollouts".into(), sweep_rollouts.to_string()]);
         }
         Self { name, kind: JobKind::Train { out: ck.to_path_buf() }, args, deps: vec![demo_job] }
     }
@@ -267,6 +281,14 @@ pub struct ReproduceOptions {
     /// The λ study: train Ours at each of these λ (paper units) instead of the paper's methods.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lambdas: Option<Vec<f64>>,
+    /// Rollouts per sweep point of each z-conditioned training (`train --sweep-rollouts`; 1: one
+    /// from the start pose).
+    #[serde(skip_serializing_if = "is_one")]
+    pub sweep_rollouts: usize,
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
 }
 
 impl ReproduceOptions {
@@ -358,7 +380,7 @@ pub fn plan(opts: &ReproduceOptions) -> Result<Vec<Job>, EvalError> {
                 let ck = dir.join(m.key());
                 let train_job = jobs.len();
                 let name = format!("{task} seed {seed}: train {}", m.key());
-                jobs.push(Job::train(name, m, &demos, &ck, seed, opts.quick, demo_job));
+                jobs.push(Job::train(name, m, &demos, &ck, seed, opts.quick, opts.sweep_rollouts, demo_job));
                 for v in opts.variants_of(m) {
                     let out = ck.join(v.file);
                     let prompts = v.prompts.file(&opts.out, task);
@@ -981,9 +1003,13 @@ pub fn report(r: &Results) -> String {
         let swept: Vec<&MethodSummary> =
             t.methods.iter().filter(|m| m.sweep.is_some() && !m.method.ends_with("-calibrated")).collect();
         if !swept.is_empty() {
-            s.push_str(
-                "\nz → style sweeps (11 even z from z_min to z_max, and 11 even positions of the calibrated axis):\n\n",
-            );
+            let per_point = match r.options.sweep_rollouts {
+                1 => "one rollout per point".to_string(),
+                n => format!("the mean of {n} rollouts from starts ± 3 mm per point"),
+            };
+            s.push_str(&format!(
+                "\nz → style sweeps (11 even z from z_min to z_max, and 11 even positions of the calibrated axis; {per_point}):\n\n",
+            ));
             s.push_str("| method | monotone seeds | R² | largest distance from the line | flat part | calibrated: monotone seeds | calibrated: largest distance |\n|---|---|---|---|---|---|---|\n");
             for m in swept {
                 let Some(w) = &m.sweep else { continue };
@@ -1075,6 +1101,7 @@ mod tests {
             phrasings: Some(4),
             out: out.clone(),
             lambdas: None,
+            sweep_rollouts: 1,
         };
         let jobs = plan(&opts).unwrap();
         // Per seed: demonstrations, 5 trainings, 5 evaluations, Ours calibrated, 3
@@ -1083,6 +1110,14 @@ mod tests {
         assert!(!jobs.iter().any(|j| j.name.contains("own-labels")));
         let full = plan(&ReproduceOptions { quick: false, ..opts.clone() }).unwrap();
         assert_eq!(full.len(), 2 * 18);
+        // Averaged sweeps: the z-conditioned trainings are asked for them, the baselines not.
+        let sweep_args = |jobs: &[Job], key: &str| {
+            let j = jobs.iter().find(|j| j.name.ends_with(&format!("train {key}"))).unwrap();
+            j.args.windows(2).any(|w| w[0] == "--sweep-rollouts" && w[1] == "5")
+        };
+        let averaged = plan(&ReproduceOptions { sweep_rollouts: 5, ..opts.clone() }).unwrap();
+        assert!(sweep_args(&averaged, "ours") && sweep_args(&averaged, "ours-p"));
+        assert!(!sweep_args(&averaged, "baseline-2") && !sweep_args(&jobs, "ours"));
         assert_eq!(full.iter().filter(|j| j.name.contains("own-labels")).count(), 2 * 3);
         for (i, j) in jobs.iter().enumerate() {
             assert!(j.deps.iter().all(|&d| d < i), "{}", j.name);

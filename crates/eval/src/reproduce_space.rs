@@ -95,6 +95,7 @@ pub fn plan(opts: &SpaceOptions) -> Vec<Job> {
                 &ck,
                 seed,
                 opts.quick,
+                1,
                 demo_job,
             ));
             let out = ck.join(EVAL_FILE);

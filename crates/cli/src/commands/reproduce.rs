@@ -42,6 +42,10 @@ pub struct ReproduceArgs {
     /// The λ values (paper units) of `--study lambda`.
     #[arg(long, value_delimiter = ',', default_value = "0,0.01,0.1,1,10")]
     pub lambdas: Vec<f64>,
+    /// Rollouts per point of each z-conditioned training's sweep (`train --sweep-rollouts`): the
+    /// mean of that many from starts ± 3 mm instead of one from the start pose (one-style tasks).
+    #[arg(long, default_value_t = 1)]
+    pub sweep_rollouts: usize,
 }
 
 struct Running {
@@ -69,6 +73,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         rollouts: args.rollouts.unwrap_or(if args.quick { 1 } else { 3 }).max(1),
         phrasings: args.quick.then_some(4),
         out: args.out.clone(),
+        sweep_rollouts: args.sweep_rollouts,
         lambdas: match args.study.as_deref() {
             Some(_) => {
                 if args.lambdas.is_empty() || args.lambdas.iter().any(|l| !(l.is_finite() && *l >= 0.0)) {
@@ -136,6 +141,9 @@ fn reproduce_space(args: &ReproduceArgs, t0: Instant) -> Result<()> {
     use eval::reproduce_space as space;
     if args.study.is_some() {
         bail!("--study is for the one-style tasks (wipe, fold)");
+    }
+    if args.sweep_rollouts != 1 {
+        bail!("--sweep-rollouts is for the one-style tasks (wipe, fold)");
     }
     if args.seeds == Some(0) {
         bail!("--seeds must be at least 1");
