@@ -907,6 +907,30 @@ fn odd_flags_are_clear_errors_or_work() {
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("start_noise"));
 
+    // Bad sweep settings for `train` are refused before it trains, not after.
+    for bad in [
+        ["--sweep-rollouts", "0", "--sweep-start-noise", "0.003"],
+        ["--sweep-rollouts", "3", "--sweep-start-noise", "0.5"],
+    ] {
+        let out = tmp.path().join("never");
+        let run = tacstyle()
+            .args(["train", "--epochs", "1", "--data"])
+            .arg(&ds)
+            .arg("--out")
+            .arg(&out)
+            .args(bad)
+            .output()
+            .unwrap();
+        no_panic(&run);
+        assert_eq!(run.status.code(), Some(1), "{bad:?}");
+        assert!(
+            String::from_utf8_lossy(&run.stderr).contains("rollout")
+                || String::from_utf8_lossy(&run.stderr).contains("start noise"),
+            "{bad:?}"
+        );
+        assert!(!out.join("model.safetensors").exists(), "{bad:?}: nothing was trained");
+    }
+
     // A prompt that starts with a dash is a prompt, not a flag.
     let run = tacstyle()
         .args(["ask", "--prompt", "- a bit firmer", "--z-prev", "0", "--json", "--checkpoint"])

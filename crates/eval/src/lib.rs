@@ -15,6 +15,37 @@ pub mod sweep;
 use serde::Serialize;
 use sim::{Env, FoldEnv, FoldSceneConfig, Observation, SceneView, SimError, Task, WipeEnv, WipeSceneConfig};
 
+/// Start-position noise (± m per axis) of the measurements that average several rollouts (the
+/// two-style evaluation, `sweep --rollouts`). At the firm, slow corner of the grid
+/// the closed loop is sensitive: z changes of 0.4 % of the range moved one rollout's height by
+/// up to 29 % of its range (a stroke that dips or not), so one deterministic rollout per
+/// decision measures a sample, not the behaviour; rollouts from starts a few millimetres apart,
+/// averaged, measure the behaviour (README, "Two styles at once").
+pub const START_NOISE: f64 = 0.003;
+
+/// Mean and standard error of the mean.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct MeanSe {
+    pub mean: f64,
+    pub se: f64,
+    pub n: usize,
+}
+
+pub fn mean_se(v: &[f64]) -> MeanSe {
+    let v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    let n = v.len();
+    if n == 0 {
+        return MeanSe { mean: f64::NAN, se: f64::NAN, n };
+    }
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let se = if n > 1 {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() / (n as f64).sqrt()
+    } else {
+        0.0
+    };
+    MeanSe { mean, se, n }
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum EvalError {
     #[error(transparent)]

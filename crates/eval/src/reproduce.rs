@@ -9,6 +9,7 @@ use serde::Serialize;
 use crate::experiment::EvalReport;
 use crate::figures::{self, Bar, Curve, Point};
 use crate::EvalError;
+pub use crate::{mean_se, MeanSe};
 
 /// An atomic write of one of the experiment's files, the error naming it.
 fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), EvalError> {
@@ -438,29 +439,6 @@ pub fn write_prompt_files(opts: &ReproduceOptions) -> Result<(), EvalError> {
         }
     }
     Ok(())
-}
-
-/// Mean and standard error of the mean.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct MeanSe {
-    pub mean: f64,
-    pub se: f64,
-    pub n: usize,
-}
-
-pub fn mean_se(v: &[f64]) -> MeanSe {
-    let v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    let n = v.len();
-    if n == 0 {
-        return MeanSe { mean: f64::NAN, se: f64::NAN, n };
-    }
-    let mean = v.iter().sum::<f64>() / n as f64;
-    let se = if n > 1 {
-        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() / (n as f64).sqrt()
-    } else {
-        0.0
-    };
-    MeanSe { mean, se, n }
 }
 
 fn read_report(p: &Path) -> Result<EvalReport, EvalError> {
@@ -1005,7 +983,7 @@ pub fn report(r: &Results) -> String {
         if !swept.is_empty() {
             let per_point = match r.options.sweep_rollouts {
                 1 => "one rollout per point".to_string(),
-                n => format!("the mean of {n} rollouts from starts ± 3 mm per point"),
+                n => format!("the mean of {n} rollouts from starts ± {} mm per point", 1000.0 * crate::START_NOISE),
             };
             s.push_str(&format!(
                 "\nz → style sweeps (11 even z from z_min to z_max, and 11 even positions of the calibrated axis; {per_point}):\n\n",

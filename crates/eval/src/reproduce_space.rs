@@ -33,12 +33,7 @@ pub struct SpaceOptions {
     pub start_noise: f64,
 }
 
-/// The evaluation's start-position noise (± m per axis). At the firm, slow corner of the grid
-/// the closed loop is sensitive: z changes of 0.4 % of the range moved one rollout's height by
-/// up to 29 % of its range (a stroke that dips or not), so one deterministic rollout per
-/// decision measures a sample, not the behaviour; rollouts from starts a few millimetres apart,
-/// averaged, measure the behaviour (README, "Two styles at once").
-pub const START_NOISE: f64 = 0.003;
+pub use crate::START_NOISE;
 /// Rollouts per decision of `reproduce --task wipe2d` (with `--quick`: `QUICK_ROLLOUTS`).
 pub const ROLLOUTS: usize = 5;
 pub const QUICK_ROLLOUTS: usize = 3;

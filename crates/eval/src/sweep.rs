@@ -54,11 +54,7 @@ impl SweepPoint {
     /// Standard error of `achieved_style` over this point's rollouts (`None` below two measured).
     pub fn style_se(&self) -> Option<f64> {
         let v: Vec<f64> = self.styles.iter().flatten().copied().collect();
-        (v.len() >= 2).then(|| {
-            let n = v.len() as f64;
-            let m = v.iter().sum::<f64>() / n;
-            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-        })
+        (v.len() >= 2).then(|| crate::mean_se(&v).se)
     }
 }
 

@@ -21,7 +21,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 1)]
     pub rollouts: usize,
     /// With `--rollouts` above 1: uniform noise (± m) on the start position of each rollout.
-    #[arg(long, default_value_t = DEFAULT_START_NOISE)]
+    #[arg(long, default_value_t = eval::START_NOISE)]
     pub start_noise: f64,
     /// Skip the rollouts at the calibrated z of even positions (half the time).
     #[arg(long)]
@@ -34,74 +34,52 @@ pub struct SweepArgs {
     pub json: bool,
 }
 
-/// Start noise (± m) of the rollouts of a sweep with several per point: small against the cloth
-/// (14 cm) and the stroke (25 cm), as the two-style evaluation uses.
-pub const DEFAULT_START_NOISE: f64 = 0.003;
-
-/// How a sweep rolls out: grid points, environment seed, rollouts per point and their start
-/// noise, and whether the calibrated grid is checked.
-#[derive(Clone, Copy, Debug)]
-pub struct SweepPlan {
-    pub points: usize,
-    pub seed: u64,
-    pub rollouts: usize,
-    pub start_noise: f64,
-    pub check: bool,
-}
-
-impl SweepPlan {
-    /// `points` points, one rollout each from the task's start pose.
-    pub fn single(points: usize, seed: u64, check: bool) -> Self {
-        Self { points, seed, rollouts: 1, start_noise: 0.0, check }
+/// Sweep options for one-style or per-axis sweeps: `rollouts` per point, jittered by
+/// `start_noise` (± m) when there are several (checked here, before any training or rollout).
+pub fn sweep_options(
+    points: usize,
+    seed: u64,
+    rollouts: usize,
+    start_noise: f64,
+    check: bool,
+) -> Result<eval::sweep::SweepOptions> {
+    if rollouts == 0 {
+        anyhow::bail!("a sweep needs at least one rollout per point");
     }
-
-    /// `rollouts` per point, jittered by `start_noise` when there are several.
-    pub fn new(points: usize, seed: u64, rollouts: usize, start_noise: f64, check: bool) -> Result<Self> {
-        if rollouts == 0 {
-            anyhow::bail!("a sweep needs at least one rollout per point");
-        }
-        if !(start_noise.is_finite() && start_noise >= 0.0) {
-            anyhow::bail!("the start noise must be a non-negative length in metres, got {start_noise}");
-        }
-        let start_noise = if rollouts > 1 { start_noise } else { 0.0 };
-        Ok(Self { points, seed, rollouts, start_noise, check })
+    if !(start_noise.is_finite() && (0.0..=sim::MAX_START_NOISE).contains(&start_noise)) {
+        anyhow::bail!("the start noise must be in [0, {}] m, got {start_noise}", sim::MAX_START_NOISE);
     }
+    let start_noise = if rollouts > 1 { start_noise } else { 0.0 };
+    Ok(eval::sweep::SweepOptions { points, seed, rollouts, start_noise, check_calibration: check, axis: None })
 }
 
 /// Sweeps a loaded checkpoint; `train` calls this too.
-pub fn run_sweep(runner: &mut model::PolicyRunner, plan: &SweepPlan) -> Result<eval::sweep::Sweep> {
-    run_sweep_axis(runner, plan, None)
+pub fn run_sweep(runner: &mut model::PolicyRunner, opts: &eval::sweep::SweepOptions) -> Result<eval::sweep::Sweep> {
+    run_sweep_axis(runner, opts, None)
 }
 
 /// The sweep along one named axis of a latent over several styles (`None`: the first).
 pub fn run_sweep_axis(
     runner: &mut model::PolicyRunner,
-    plan: &SweepPlan,
+    opts: &eval::sweep::SweepOptions,
     axis: Option<usize>,
 ) -> Result<eval::sweep::Sweep> {
-    let mut env = eval::env_for(runner.meta.config.task, plan.start_noise)?;
-    let opts = eval::sweep::SweepOptions {
-        points: plan.points,
-        seed: plan.seed,
-        rollouts: plan.rollouts,
-        start_noise: plan.start_noise,
-        check_calibration: plan.check,
-        axis,
-    };
-    Ok(eval::sweep::sweep(runner, env.as_mut(), &opts)?)
+    // The environment's start noise is the one the options report.
+    let mut env = eval::env_for(runner.meta.config.task, opts.start_noise)?;
+    Ok(eval::sweep::sweep(runner, env.as_mut(), &eval::sweep::SweepOptions { axis, ..*opts })?)
 }
 
 /// Every axis's sweep of a latent over several named styles, each saved when `save`.
 pub fn sweep_axes(
     runner: &mut model::PolicyRunner,
     dir: &std::path::Path,
-    plan: &SweepPlan,
+    opts: &eval::sweep::SweepOptions,
     save: bool,
 ) -> Result<Vec<eval::sweep::Sweep>> {
     let n = runner.meta.latents.axes.len();
     let mut out = Vec::with_capacity(n);
     for a in 0..n {
-        let s = run_sweep_axis(runner, plan, Some(a))?;
+        let s = run_sweep_axis(runner, opts, Some(a))?;
         if save {
             eval::sweep::save(dir, &s)?;
         }
@@ -112,11 +90,11 @@ pub fn sweep_axes(
 
 pub fn sweep(args: SweepArgs) -> Result<()> {
     super::set_threads(1)?;
-    let plan = SweepPlan::new(args.points, args.seed, args.rollouts, args.start_noise, !args.no_check)?;
+    let opts = sweep_options(args.points, args.seed, args.rollouts, args.start_noise, !args.no_check)?;
     let mut runner = model::PolicyRunner::load(&args.checkpoint)?;
     if !runner.meta.latents.axes.is_empty() {
         // A latent over several named styles: one sweep per axis, the others at their middle.
-        let all = sweep_axes(&mut runner, &args.checkpoint, &plan, args.save)?;
+        let all = sweep_axes(&mut runner, &args.checkpoint, &opts, args.save)?;
         if args.json {
             outln!("{}", serde_json::to_string_pretty(&all)?);
         } else {
@@ -127,7 +105,7 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let s = run_sweep(&mut runner, &plan)?;
+    let s = run_sweep(&mut runner, &opts)?;
     if args.save {
         eval::sweep::save(&args.checkpoint, &s)?;
     }

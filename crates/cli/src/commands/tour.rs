@@ -43,7 +43,10 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
     bar.finish_and_clear();
     let mut runner = model::PolicyRunner::load(&ckpt)?;
     // The z → style map and the calibration of the axis the reasoner will use.
-    let s = super::sweep::run_sweep(&mut runner, &super::sweep::SweepPlan::single(11, args.seed, false))?;
+    let s = super::sweep::run_sweep(
+        &mut runner,
+        &eval::sweep::SweepOptions { points: 11, seed: args.seed, check_calibration: false, ..Default::default() },
+    )?;
     eval::sweep::save(&ckpt, &s)?;
     let mut runner = model::PolicyRunner::load(&ckpt)?;
     let l = runner.meta.latents.clone();

@@ -58,7 +58,7 @@ pub(crate) struct TrainArgs {
     #[arg(long, default_value_t = 1)]
     pub sweep_rollouts: usize,
     /// With `--sweep-rollouts` above 1: uniform noise (± m) on each rollout's start position.
-    #[arg(long, default_value_t = super::sweep::DEFAULT_START_NOISE)]
+    #[arg(long, default_value_t = eval::START_NOISE)]
     pub sweep_start_noise: f64,
     /// Continue an interrupted run in --out (a folder with no checkpoint yet starts from scratch).
     #[arg(long)]
@@ -196,7 +196,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
     if args.sweep_points == 1 || args.sweep_points == 2 {
         bail!("--sweep-points must be 0 (no sweep) or at least 3");
     }
-    let plan = super::sweep::SweepPlan::new(
+    let sweep_opts = super::sweep::sweep_options(
         args.sweep_points,
         0,
         args.sweep_rollouts,
@@ -296,7 +296,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         outln!("no sweep: the dataset names no simulated task (pass --task wipe|fold to roll out in one)");
     } else if args.sweep_points > 0 && !l.axes.is_empty() {
         let mut runner = model::PolicyRunner::load(&args.out)?;
-        let all = super::sweep::sweep_axes(&mut runner, &args.out, &plan, true)?;
+        let all = super::sweep::sweep_axes(&mut runner, &args.out, &sweep_opts, true)?;
         for s in &all {
             let name = s.axis.as_deref().unwrap_or("-");
             outln!(
@@ -308,7 +308,7 @@ pub(crate) fn run(args: TrainArgs) -> Result<()> {
         }
     } else if args.sweep_points > 0 {
         let mut runner = model::PolicyRunner::load(&args.out)?;
-        let s = super::sweep::run_sweep(&mut runner, &plan)?;
+        let s = super::sweep::run_sweep(&mut runner, &sweep_opts)?;
         eval::sweep::save(&args.out, &s)?;
         outln!("sweep ({} points, stored in sweep.json; calibration in latents.json):", args.sweep_points);
         crate::ui::out_text(&eval::sweep::format_sweep(&s))?;
