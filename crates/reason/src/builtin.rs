@@ -108,6 +108,9 @@ struct Reading {
     large: bool,
     /// "than normal/average/usual": a comparative measured from the middle, not from z_prev.
     from_midpoint: bool,
+    /// "softer than the maximum", "a notch above the lightest": the level (q) a step is measured
+    /// from, and the words that name it.
+    from_level: Option<(f64, String)>,
     /// "undo that", "go back to how it was": the style before the last change.
     undo: bool,
     /// "the opposite", "now the other way": the last step reversed, or the style mirrored about
@@ -940,6 +943,156 @@ impl BuiltinReasoner {
         }
     }
 
+    /// Amounts said of an axis noun ("a lot of pressure", "a little tension", "lots of slack"):
+    /// a level, from the lexicon's `[amounts]`; a negation just before reads the other side of
+    /// the middle, half as far ("not a lot of pressure"). Their words and the noun are consumed.
+    fn read_amounts(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading) {
+        let lex = &self.lexicon;
+        let mut i = 0;
+        while i < toks.len() {
+            let found = lex.amounts().iter().find(|(words, _)| {
+                toks.len() >= i + words.len() && toks[i..i + words.len()].iter().zip(words).all(|(t, w)| t == w)
+            });
+            let Some((words, level)) = found else {
+                i += 1;
+                continue;
+            };
+            let end = i + words.len();
+            let noun_at = if toks.get(end).is_some_and(|t| t == "of") { end + 1 } else { end };
+            let noun = toks.get(noun_at).and_then(|t| lex.noun(t));
+            // "too little pressure" is a complaint, read elsewhere; consumed words belong to a
+            // phrase already read.
+            let after_too = i.checked_sub(1).is_some_and(|j| toks[j] == "too");
+            let Some(noun) = noun.filter(|_| !after_too && (i..=noun_at).all(|k| !consumed[k])) else {
+                i += 1;
+                continue;
+            };
+            // "not a lot of pressure", "don't use a lot of force"
+            let negated = (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| lex.is_negation(&toks[j])));
+            let mut q = if noun > 0.0 { *level } else { 1.0 - level };
+            if negated {
+                q = 0.5 - 0.5 * (q - 0.5);
+            }
+            for c in consumed.iter_mut().take(noun_at + 1).skip(i) {
+                *c = true;
+            }
+            r.signals.push(Signal {
+                q,
+                direction: 0.0,
+                comparative: false,
+                word: toks[i..=noun_at].join(" "),
+                rule: "an amount of the axis noun (a level)".into(),
+            });
+            i = noun_at + 1;
+        }
+    }
+
+    /// "softer than the maximum", "slightly less than full pressure", "one notch above the
+    /// lightest", "a step down from the firmest", "well below the maximum": a level named after
+    /// "than" (with a comparative before it in the clause) or after "above"/"over"/"below"/
+    /// "under"/"beneath"/"up from"/"down from" (then an end of the range) is where the step the
+    /// prompt asks for is measured from, not the previous style. The middle ("than normal") is
+    /// read where the midpoint words are; "than before", "than that" name no level.
+    fn read_level_reference(
+        &self,
+        toks: &[String],
+        consumed: &mut [bool],
+        r: &mut Reading,
+        label_words: &[(String, f64)],
+    ) {
+        let lex = &self.lexicon;
+        for k in 0..toks.len() {
+            if consumed[k] {
+                continue;
+            }
+            let prev = k.checked_sub(1).map(|j| toks[j].as_str());
+            let (preposition, start) = match (toks[k].as_str(), prev) {
+                ("than", _) => (None, k),
+                ("above" | "over", _) => (Some(1.0), k),
+                ("below" | "under" | "beneath", _) => (Some(-1.0), k),
+                ("from", Some("up")) => (Some(1.0), k - 1),
+                ("from", Some("down")) => (Some(-1.0), k - 1),
+                _ => continue,
+            };
+            let end = (k + 1..toks.len())
+                .find(|&j| matches!(toks[j].as_str(), CLAUSE | "but" | "and" | "please" | "though" | "then"))
+                .unwrap_or(toks.len())
+                .min(k + 5);
+            let phrase = &toks[k + 1..end];
+            let Some(first) = phrase.first() else { continue };
+            // A noun phrase that names a level: "the lightest", "full pressure", "max", "light
+            // pressure" — not "it gently", "the table", "before", "half".
+            let names_level = matches!(first.as_str(), "the" | "a" | "an" | "your" | "its" | "my")
+                || lex.is_extreme(first)
+                || self.pole_word(first).is_some();
+            let refuses = phrase.iter().enumerate().any(|(j, t)| {
+                lex.is_midpoint(t)
+                    || lex.is_anchor(t)
+                    || matches!(t.as_str(), "that" | "this" | "now" | "it" | "what" | "you" | "usual")
+                    || share_at(toks, k + 1 + j).is_some()
+            });
+            if !names_level || refuses || (k + 1..end).any(|j| consumed[j]) {
+                continue;
+            }
+            let sub = self.read(&phrase.join(" "), label_words);
+            let absolute = !sub.signals.is_empty()
+                && sub.signals.iter().all(|s| !s.comparative)
+                && !(sub.anchor
+                    || sub.unchanged
+                    || sub.from_midpoint
+                    || sub.step.is_some()
+                    || sub.from_level.is_some());
+            if !absolute {
+                continue;
+            }
+            let level = sub.signals.iter().map(|s| s.q).sum::<f64>() / sub.signals.len() as f64;
+            let clause = &toks[clause_start(toks, k)..k];
+            match preposition {
+                None => {
+                    // "than" compares: a comparative must come before it.
+                    let compares = clause.iter().any(|t| {
+                        matches!(t.as_str(), "more" | "less" | "fewer")
+                            || self.pole_word(t).is_some_and(|(_, form, _)| form == Form::Comparative)
+                            || lex.magnitude(t).is_some() && t.ends_with("er")
+                    });
+                    if !compares {
+                        continue;
+                    }
+                }
+                Some(sign) => {
+                    // A preposition measures from an end of the range only ("over the table" is
+                    // no level, "above light pressure" is not said).
+                    if level > 0.05 && level < 0.95 {
+                        continue;
+                    }
+                    // On a height ("below the highest"), up is less intense.
+                    let scale = if phrase.iter().any(|t| lex.is_spatial(t) || lex.noun(t).is_some_and(|n| n < 0.0)) {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                    let direction = sign * scale;
+                    r.signals.push(Signal::step(
+                        direction,
+                        toks[start..=k].join(" "),
+                        "a step from a level named after a preposition".into(),
+                    ));
+                }
+            }
+            // "just under max", "just over the minimum": a small step; "well below": a large one.
+            match start.checked_sub(1).map(|j| toks[j].as_str()) {
+                Some("just") => r.small = true,
+                Some("well") => r.large = true,
+                _ => {}
+            }
+            for c in consumed.iter_mut().take(end).skip(start) {
+                *c = true;
+            }
+            r.from_level = Some((level, phrase.join(" ")));
+            return;
+        }
+    }
+
     /// Reads a prompt. `label_words` maps words unique to one end label to that end's
     /// intensity direction.
     fn read(&self, prompt: &str, label_words: &[(String, f64)]) -> Reading {
@@ -981,6 +1134,8 @@ impl BuiltinReasoner {
         let mut r = Reading { undo: asks_undo(&toks), ..Reading::default() };
         let mut consumed = vec![false; toks.len()];
         self.read_phrases(&toks, &mut consumed, &mut r);
+        self.read_amounts(&toks, &mut consumed, &mut r);
+        self.read_level_reference(&toks, &mut consumed, &mut r, label_words);
         // Shares of the range, found once; "less than half", "over 70%": the share, a small
         // step past it.
         let shares: Vec<Option<(f64, usize, usize)>> = (0..toks.len()).map(|i| share_at(&toks, i)).collect();
@@ -1794,7 +1949,36 @@ impl BuiltinReasoner {
         // Comparatives make a prompt relative when it says "than before"/"again"/"still" or
         // names no absolute style besides; mixed descriptions ("softly, with lighter pressure")
         // are read as absolute.
-        let relative = !comparatives.is_empty() && (r.anchor || absolutes.is_empty()) && !r.from_midpoint;
+        let relative = !comparatives.is_empty()
+            && (r.anchor || absolutes.is_empty())
+            && !r.from_midpoint
+            && r.from_level.is_none();
+        if let Some((level, named)) = &r.from_level {
+            let sum: f64 = comparatives.iter().map(|s| s.direction).sum();
+            let step = r.step.unwrap_or(if r.small {
+                self.lexicon.step_small
+            } else if r.large {
+                self.lexicon.step_large
+            } else {
+                self.lexicon.step_normal
+            });
+            let step = if sum == 0.0 { 0.0 } else { step };
+            let q = (level + sum.signum() * step).clamp(0.0, 1.0);
+            return Decision {
+                z: to_z(q),
+                kind: DecisionKind::Absolute,
+                explanation: format!(
+                    "absolute: {:.0}% of the range {} from \"{named}\" ({:.0}% of the way toward \"{intense_label}\"), so {:.0}%{orientation_note}",
+                    step * 100.0,
+                    if sum > 0.0 { "up in intensity" } else { "down in intensity" },
+                    level * 100.0,
+                    q * 100.0,
+                ),
+                error: None,
+                position: None,
+                rule: Some("a step measured from a named level (\"softer than the maximum\")".into()),
+            };
+        }
         if r.from_midpoint && !comparatives.is_empty() {
             let sum: f64 = comparatives.iter().map(|s| s.direction).sum();
             let step = if r.small {

@@ -39,6 +39,8 @@ struct Raw {
     harm: RawWords,
     #[serde(default)]
     unfinished: RawWords,
+    #[serde(default)]
+    amounts: BTreeMap<String, f64>,
 }
 
 /// A list of words under `words` (`[harm]`: words of damage, "you'll scratch the table", a
@@ -237,6 +239,9 @@ pub struct Lexicon {
     axes: BTreeMap<String, RawAxis>,
     /// Set phrases as words (lower case, without apostrophes).
     idioms: Vec<Idiom>,
+    /// Amounts said before an axis noun ("a lot of pressure", "a little tension"): the phrase's
+    /// words and the level it names, longest phrases first (`[amounts]`).
+    amounts: Vec<(Vec<String>, f64)>,
     /// Words of damage (`[harm]`) and of work left undone (`[unfinished]`), read on an
     /// intensity axis only.
     harm: BTreeSet<String>,
@@ -291,6 +296,26 @@ fn idioms(lists: [&[String]; 4]) -> Result<Vec<Idiom>, ReasonError> {
             out.push(Idiom { words, direction, level: n >= 2 });
         }
     }
+    Ok(out)
+}
+
+/// The `[amounts]` table as token sequences with their levels, longest first (so "quite a lot"
+/// is found before "a lot").
+fn amounts(raw: BTreeMap<String, f64>) -> Result<Vec<(Vec<String>, f64)>, ReasonError> {
+    let mut out = Vec::with_capacity(raw.len());
+    for (phrase, level) in raw {
+        if !level.is_finite() || !(0.0..=1.0).contains(&level) {
+            return Err(ReasonError::Lexicon(format!(
+                "the level of the amount `{phrase}` must be in [0, 1], got {level}"
+            )));
+        }
+        let words: Vec<String> = phrase.to_lowercase().split_whitespace().map(str::to_string).collect();
+        if words.is_empty() {
+            return Err(ReasonError::Lexicon("an amount in [amounts] has no words".into()));
+        }
+        out.push((words, level));
+    }
+    out.sort_by(|a, b| b.0.len().cmp(&a.0.len()).then_with(|| a.0.cmp(&b.0)));
     Ok(out)
 }
 
@@ -503,6 +528,7 @@ impl Lexicon {
             intensity_names: set(raw.intensity_axis.names),
             axes: raw.axes,
             idioms: idioms([&raw.idioms.more, &raw.idioms.less, &raw.idioms.high, &raw.idioms.low])?,
+            amounts: amounts(raw.amounts)?,
             harm: set(raw.harm.words),
             unfinished: set(raw.unfinished.words),
             others: std::sync::OnceLock::new(),
@@ -612,6 +638,11 @@ impl Lexicon {
     /// The set phrases of this axis ("put your back into it"), as words, with their direction.
     pub fn idioms(&self) -> &[Idiom] {
         &self.idioms
+    }
+
+    /// The amounts said before an axis noun, longest first, with the level each names.
+    pub fn amounts(&self) -> &[(Vec<String>, f64)] {
+        &self.amounts
     }
 
     /// A word the lexicon does not know that is one typing slip (a letter left out, one too

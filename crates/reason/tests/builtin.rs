@@ -157,6 +157,40 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
     }
 }
 
+/// Word salad from the grammar's own words (comparisons, prepositions, amounts, negations, ends,
+/// clause breaks) in every order a seeded generator finds: no prompt panics, and every decision
+/// is a z inside the range.
+#[test]
+fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
+    const WORDS: &[&str] = &[
+        "a", "lot", "lots", "of", "bit", "little", "tiny", "quite", "the", "than", "above", "over", "below", "under",
+        "down", "up", "from", "just", "well", "not", "don't", "too", "much", "more", "less", "max", "minimum", "full",
+        "lightest", "firmest", "harder", "softer", "firm", "gentle", "tight", "loose", "pressure", "tension", "slack",
+        "height", "normal", "half", "50%", "before", "again", "it", "that", ",", "but", "and", "please", "step",
+        "notch", "one", "as", "possible", "highest", "lower", "turn", "back", "off", "so",
+    ];
+    let r = BuiltinReasoner::default();
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = |n: usize| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n as u64) as usize
+    };
+    for (ctx, _) in contexts() {
+        for previous in [None, Some(0.25)] {
+            let ctx = ctx.clone().with_previous(previous);
+            for _ in 0..3000 {
+                let len = 1 + next(9);
+                let prompt: Vec<&str> = (0..len).map(|_| WORDS[next(WORDS.len())]).collect();
+                let prompt = prompt.join(" ");
+                let d = r.decide(&ctx, &prompt);
+                assert!(d.z.is_finite() && d.z >= ctx.z_min && d.z <= ctx.z_max, "{prompt}: {}", d.explanation);
+            }
+        }
+    }
+}
+
 #[test]
 fn words_from_the_labels_work_for_other_tasks() {
     // A task whose labels share no word with the lexicon: the reasoner still finds the ends.

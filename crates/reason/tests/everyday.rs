@@ -463,6 +463,70 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
     }
 }
 
+/// A level named after "than" or a preposition is where the step is measured from, not the
+/// previous style: "a bit softer than the maximum" is just short of the firm end wherever the
+/// robot is now. Amounts of an axis noun ("a lot of pressure") are levels.
+#[test]
+fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
+    let r = BuiltinReasoner::default();
+    let (small, normal, large) = (0.12, 0.2, 0.35);
+    let places: &[(&str, &str, f64)] = &[
+        // After "than", with a comparative: from the level it names.
+        ("a bit softer than the maximum", "wipe", 1.0 - small),
+        ("a touch softer than the strongest setting", "wipe", 1.0 - small),
+        ("slightly less than full pressure", "wipe", 1.0 - small),
+        ("a little firmer than the minimum", "wipe", small),
+        ("a bit more than the lightest setting", "wipe", small),
+        ("softer than the hardest", "wipe", 1.0 - normal),
+        ("much gentler than the firmest setting", "wipe", 1.0 - large),
+        ("a little firmer than light pressure", "wipe", 0.5 - 0.5 * 0.7 + small),
+        ("slightly looser than the tightest", "fold", 1.0 - small),
+        ("a bit tighter than the loosest fold", "fold", small),
+        // After a preposition: from that end, the preposition's way.
+        ("one notch above the lightest", "wipe", small),
+        ("just over the minimum", "wipe", small),
+        ("a step down from the hardest", "wipe", 1.0 - normal),
+        ("well below the maximum", "wipe", 1.0 - large),
+        ("just under max", "wipe", 1.0 - small),
+        ("slightly below full strength", "wipe", 1.0 - small),
+        ("a little under the tightest", "fold", 1.0 - small),
+        // On a height, "below" the highest is closer: firmer.
+        ("a bit below the highest", "wipe", small),
+        // Amounts of the axis noun.
+        ("a lot of pressure", "wipe", 0.85),
+        ("use lots of force", "wipe", 0.85),
+        ("quite a lot of pressure", "wipe", 0.9),
+        ("a fair amount of pressure", "wipe", 0.7),
+        ("a little pressure", "wipe", 0.2),
+        ("just a bit of pressure", "wipe", 0.2),
+        ("a tiny bit of force", "wipe", 0.1),
+        ("a lot of tension", "fold", 0.85),
+        ("a little tension", "fold", 0.2),
+        // An inverse noun turns it around; a negation reads the other side of the middle.
+        ("a lot of slack", "fold", 0.15),
+        ("a lot of clearance", "wipe", 0.15),
+        ("not a lot of pressure", "wipe", 0.5 - 0.5 * 0.35),
+    ];
+    assert_lands(&r, places);
+    // What names no level stays relative to the previous style, and steps are not amounts.
+    let steps: &[(&str, &str, f64)] = &[
+        ("a bit softer than before", "wipe", -1.0),
+        ("firmer than that", "wipe", 1.0),
+        ("lighter than last time", "wipe", -1.0),
+        ("tighter than it is now", "fold", 1.0),
+        ("a little more pressure", "wipe", 1.0),
+        ("a lot less tension", "fold", -1.0),
+        ("too little pressure", "wipe", 1.0),
+    ];
+    assert_steps(&r, steps);
+    // Words after a preposition that name no end are not a level.
+    let ctx = context("wipe", true);
+    let d = r.decide(&ctx, "go over it gently");
+    assert!((moved(&ctx, d.z, true) + 0.35).abs() < 0.02, "{}", d.explanation);
+    let d = r.decide(&ctx, "wipe over the table firmly");
+    assert!((moved(&ctx, d.z, true) - 0.35).abs() < 0.02, "{}", d.explanation);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
