@@ -870,7 +870,8 @@ impl BuiltinReasoner {
                 found = Some((n, j));
             } else if found.is_some() {
                 break;
-            } else if SKIP_BEFORE_NOUN.contains(&w) || self.pole_word(w).is_some() {
+            } else if SKIP_BEFORE_NOUN.contains(&w) || self.pole_word(w).is_some() || self.lexicon.is_midpoint(w) {
+                // ("low-medium pressure": the noun is the pressure's.)
                 skipped += 1;
             } else {
                 break;
@@ -941,6 +942,68 @@ impl BuiltinReasoner {
                     .into(),
             });
         }
+    }
+
+    /// Hedged levels rewritten as a degree before the pole word: "firm-ish", "lightish" and "on
+    /// the firm side", "on the softer side" are "somewhat firm", "somewhat light", "somewhat soft".
+    fn hedges(&self, toks: &mut Vec<String>) {
+        let base = |w: &str| -> Option<String> {
+            if self.lexicon.is_exact_pole(w) {
+                return Some(w.to_string());
+            }
+            crate::lexicon::stems(w).into_iter().map(|(s, _)| s).find(|s| self.lexicon.is_exact_pole(s))
+        };
+        // After a comparison word ("more softish", "as firm-ish as") the hedge is dropped, not
+        // made a degree, so the comparison still reaches the pole word.
+        let compares = |toks: &[String], k: usize| {
+            k.checked_sub(1).is_some_and(|j| {
+                matches!(toks[j].as_str(), "more" | "less" | "most" | "least" | "as" | "so" | "too" | "even")
+            })
+        };
+        let mut i = 0;
+        while i < toks.len() {
+            let w = toks[i].clone();
+            // "firm-ish" (tokenized "firm", "ish")
+            if w == "ish" && i >= 1 {
+                if let Some(b) = base(&toks[i - 1]) {
+                    let hedge = if compares(toks, i - 1) { vec![b] } else { vec!["somewhat".to_string(), b] };
+                    let n = hedge.len();
+                    toks.splice(i - 1..=i, hedge);
+                    i += n - 1;
+                    continue;
+                }
+            }
+            // "lightish" (a word the lexicon does not know already)
+            if self.pole_word(&w).is_none() {
+                if let Some(b) = w.strip_suffix("ish").filter(|s| s.len() >= 3).and_then(base) {
+                    let hedge = if compares(toks, i) { vec![b] } else { vec!["somewhat".to_string(), b] };
+                    let n = hedge.len();
+                    toks.splice(i..=i, hedge);
+                    i += n;
+                    continue;
+                }
+            }
+            // "on the firm side", "on the softer side"
+            if w == "on" && toks.get(i + 1).is_some_and(|t| t == "the") && toks.get(i + 3).is_some_and(|t| t == "side")
+            {
+                if let Some(b) = base(&toks[i + 2]) {
+                    toks.splice(i..i + 4, ["somewhat".to_string(), b]);
+                    i += 2;
+                    continue;
+                }
+            }
+            i += 1;
+        }
+    }
+
+    /// Whether a step of a setting follows within three words ("up a notch", "down one level").
+    fn setting_step_after(toks: &[String], i: usize) -> bool {
+        toks.iter().skip(i + 1).take(3).take_while(|t| t.as_str() != CLAUSE).any(|t| {
+            matches!(
+                t.as_str(),
+                "notch" | "notches" | "level" | "levels" | "step" | "steps" | "setting" | "settings" | "gear" | "click"
+            )
+        })
     }
 
     /// Amounts said of an axis noun ("a lot of pressure", "a little tension", "lots of slack"):
@@ -1113,6 +1176,7 @@ impl BuiltinReasoner {
             }
         }
         modal_negation(&mut toks);
+        self.hedges(&mut toks);
         // "all the way up" with no verb to set a level with is the highest (a height where the
         // labels name one), "all the way down" the lowest.
         while let Some(i) = (0..toks.len().saturating_sub(3)).find(|&i| {
@@ -1248,12 +1312,20 @@ impl BuiltinReasoner {
             }
             // "half the speed", "twice the pressure": of what it is now, a large step less or
             // more ("half pressure" is a share of the range).
-            if matches!(w, "half" | "twice" | "double")
+            // "halve it", "double that": the verbs, of what it is now.
+            if matches!(w, "halve" | "double" | "triple") && matches!(next, Some("it" | "that" | "this")) {
+                let direction = if w == "halve" { -1.0 } else { 1.0 };
+                r.large = true;
+                consumed[i + 1] = true;
+                r.signals.push(Signal::step(direction, format!("{w} it"), "\"halve/double it\": a large step".into()));
+                continue;
+            }
+            if matches!(w, "half" | "twice" | "double" | "halve" | "triple")
                 && next == Some("the")
                 && toks.get(i + 2).is_some_and(|n| lex.noun(n).is_some())
             {
                 let noun = self.noun_after(&toks, i, &mut consumed);
-                let direction = if w == "half" { -noun } else { noun };
+                let direction = if matches!(w, "half" | "halve") { -noun } else { noun };
                 r.large = true;
                 r.signals.push(Signal::step(
                     direction,
@@ -1610,7 +1682,14 @@ impl BuiltinReasoner {
                     }
                     // "great, just like that": praise, not a level.
                     None if lex.is_unchanged(w) => continue,
-                    None if lex.is_spatial(w) => -1.0,
+                    // "up a notch", "down one level": a step of the setting, not a height;
+                    // "medium-low", "low-medium": a level beside the middle.
+                    None if lex.is_spatial(w)
+                        && !(matches!(w, "up" | "down") && Self::setting_step_after(&toks, i))
+                        && !(prev.is_some_and(|p| lex.is_midpoint(p)) || next.is_some_and(|n| lex.is_midpoint(n))) =>
+                    {
+                        -1.0
+                    }
                     None if w == "no" || w == "all" || w == "top" || w == "bottom" => continue,
                     None => 1.0,
                 };

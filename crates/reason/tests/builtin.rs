@@ -167,7 +167,8 @@ fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
         "down", "up", "from", "just", "well", "not", "don't", "too", "much", "more", "less", "max", "minimum", "full",
         "lightest", "firmest", "harder", "softer", "firm", "gentle", "tight", "loose", "pressure", "tension", "slack",
         "height", "normal", "half", "50%", "before", "again", "it", "that", ",", "but", "and", "please", "step",
-        "notch", "one", "as", "possible", "highest", "lower", "turn", "back", "off", "so",
+        "notch", "one", "as", "possible", "highest", "lower", "turn", "back", "off", "so", "ish", "lightish", "on",
+        "side", "halve", "double", "medium", "level",
     ];
     let r = BuiltinReasoner::default();
     let mut state = 0x2545_f491_4f6c_dd1du64;

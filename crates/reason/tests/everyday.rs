@@ -465,7 +465,8 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
 
 /// A level named after "than" or a preposition is where the step is measured from, not the
 /// previous style: "a bit softer than the maximum" is just short of the firm end wherever the
-/// robot is now. Amounts of an axis noun ("a lot of pressure") are levels.
+/// robot is now. Amounts of an axis noun ("a lot of pressure") and hedged words ("firm-ish") are
+/// levels; "up a notch" is a step of the setting, not a height.
 #[test]
 fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
     let r = BuiltinReasoner::default();
@@ -506,6 +507,15 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("a lot of slack", "fold", 0.15),
         ("a lot of clearance", "wipe", 0.15),
         ("not a lot of pressure", "wipe", 0.5 - 0.5 * 0.35),
+        // Hedged levels: "-ish" and "on the … side" are "somewhat" (0.55 of the word's strength).
+        ("lightish", "wipe", 0.5 - 0.5 * 0.7 * 0.55),
+        ("firm-ish", "wipe", 0.5 + 0.5 * 0.7 * 0.55),
+        ("on the firm side", "wipe", 0.5 + 0.5 * 0.7 * 0.55),
+        ("on the softer side", "wipe", 0.5 - 0.5 * 0.7 * 0.55),
+        ("tightish", "fold", 0.5 + 0.5 * 0.7 * 0.55),
+        // Beside the middle, "low" and "high" are levels of the noun, not heights.
+        ("low-medium pressure", "wipe", (0.15 + 0.5) / 2.0),
+        ("high-medium pressure", "wipe", (0.85 + 0.5) / 2.0),
     ];
     assert_lands(&r, places);
     // What names no level stays relative to the previous style, and steps are not amounts.
@@ -517,6 +527,15 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("a little more pressure", "wipe", 1.0),
         ("a lot less tension", "fold", -1.0),
         ("too little pressure", "wipe", 1.0),
+        // A step of the setting, not a height; halving and doubling what it is now.
+        ("up a notch", "wipe", 1.0),
+        ("down a notch", "wipe", -1.0),
+        ("up one level", "wipe", 1.0),
+        ("one level up", "wipe", 1.0),
+        ("halve the pressure", "wipe", -1.0),
+        ("halve it", "wipe", -1.0),
+        ("double it", "wipe", 1.0),
+        ("triple the tension", "fold", 1.0),
     ];
     assert_steps(&r, steps);
     // Words after a preposition that name no end are not a level.
