@@ -1412,7 +1412,9 @@ impl BuiltinReasoner {
                     Some(side) => (p + side * 100.0 * self.lexicon.step_small).clamp(0.0, 100.0),
                     None => p,
                 };
-                let q = match self.fraction_toward(&toks, i) {
+                // ("40 percent of full pressure": read on from the share's last word.)
+                let last = after.saturating_sub(1).max(i);
+                let q = match self.fraction_toward(&toks, last) {
                     // "30% of the way to gentle": from the other end toward that one.
                     Some((polarity, words)) => {
                         for j in words {
@@ -1425,7 +1427,7 @@ impl BuiltinReasoner {
                         }
                     }
                     None => {
-                        let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
+                        let noun = self.head_noun(&toks, last).map_or(1.0, |(n, _)| n);
                         if noun > 0.0 {
                             p / 100.0
                         } else {

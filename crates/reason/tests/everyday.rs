@@ -516,6 +516,9 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         // Beside the middle, "low" and "high" are levels of the noun, not heights.
         ("low-medium pressure", "wipe", (0.15 + 0.5) / 2.0),
         ("high-medium pressure", "wipe", (0.85 + 0.5) / 2.0),
+        // A share said in words is read on past "percent" like one said with "%".
+        ("40 percent of full pressure", "wipe", 0.4),
+        ("use 40 percent of max pressure", "wipe", 0.4),
     ];
     assert_lands(&r, places);
     // What names no level stays relative to the previous style, and steps are not amounts.
