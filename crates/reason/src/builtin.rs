@@ -498,6 +498,11 @@ impl BuiltinReasoner {
         if let Some((p, f)) = self.lexicon.pole(w) {
             return Some((p, f, "pole word".into()));
         }
+        // A word of step size or degree ("noticeably", "considerably") says how much, even where
+        // WordNet relates it to a pole ("noticeable" is similar to "powerful").
+        if self.lexicon.is_large_step(w) || self.lexicon.is_small_step(w) || self.lexicon.degree(w).is_some() {
+            return None;
+        }
         // A verb form ("tightened") is a change verb, not an adjective.
         if self.lexicon.change_verb(w).is_some()
             && !self.lexicon.related_adjective(w).is_some_and(|(_, f)| f == Form::Base)

@@ -539,6 +539,10 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("halve it", "wipe", -1.0),
         ("double it", "wipe", 1.0),
         ("triple the tension", "fold", 1.0),
+        // Words of step size are not pole words, whatever WordNet relates them to.
+        ("noticeably firmer", "wipe", 1.0),
+        ("considerably looser", "fold", -1.0),
+        ("knock it down a peg", "wipe", -1.0),
     ];
     assert_steps(&r, steps);
     // Words after a preposition that name no end are not a level.
