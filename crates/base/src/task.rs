@@ -37,6 +37,15 @@ impl Task {
     }
 
     /// The physical unit of this task's style value.
+    /// What the style measures and its unit as a prompt would name them: wipe ("height", "m"),
+    /// fold ("tightness", "": a value on its own 0–1 scale).
+    pub fn style_quantity(self) -> (&'static str, &'static str) {
+        match self {
+            Task::Wipe => ("height", "m"),
+            Task::Fold => ("tightness", ""),
+        }
+    }
+
     pub fn style_unit(self) -> &'static str {
         match self {
             Task::Wipe => "m (grasp height above the table)",

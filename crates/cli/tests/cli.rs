@@ -401,6 +401,17 @@ fn ask_chat_and_eval_end_to_end() {
     assert_eq!(rel["kind"], "relative");
     let zr = rel["z"].as_f64().unwrap();
     assert!((zr - mid).signum() == (zf - mid).signum() && (zr - mid).abs() < 0.25 * (zmax - zmin), "{rel}");
+    // A height with a unit is placed between the demonstrated ends' heights (0.15 m, 0.05 m):
+    // 8 cm is 70 % of the way to the firm end; "2 cm lower" moves 20 % of the way from there.
+    let at = ask(&["--prompt", "wipe at 8 cm", "--calibration", "none"]);
+    assert_eq!(at["kind"], "absolute", "{at}");
+    let firm_at_max = zf == zmax;
+    let toward_firm = |z: f64| if firm_at_max { (z - zmin) / (zmax - zmin) } else { (zmax - z) / (zmax - zmin) };
+    let za = at["z"].as_f64().unwrap();
+    assert!((toward_firm(za) - 0.7).abs() < 1e-9, "{at}");
+    let lower = ask(&["--prompt", "go 2 cm lower", "--calibration", "none", "--z-prev", &za.to_string()]);
+    assert_eq!(lower["kind"], "relative", "{lower}");
+    assert!((toward_firm(lower["z"].as_f64().unwrap()) - 0.9).abs() < 1e-9, "{lower}");
 
     // The training stored its sweep and the calibration; `ask` reasons on the calibrated axis
     // unless told not to, and `--calibration none` is the linear range.

@@ -261,7 +261,20 @@ pub fn style_context(
     .map_err(|e| EvalError::Unsupported(e.to_string()))?
     .with_calibration(calibration_of(meta, calibration)?)
     .map_err(|e| EvalError::Invalid(format!("{}: {e}", meta.dir.display())))?;
-    Ok(ctx)
+    // Styles measured in the task's unit: a prompt may name a value of it ("wipe at 8 cm").
+    let values = match meta.config.task {
+        Some(t) if physical => {
+            let (name, unit) = t.style_quantity();
+            Some(reason::EndValues {
+                name: name.into(),
+                unit: unit.into(),
+                at_min: l.z_min_style,
+                at_max: l.z_max_style,
+            })
+        }
+        _ => None,
+    };
+    Ok(ctx.with_values(values))
 }
 
 /// Rollouts already made in this evaluation, by condition (rollouts are deterministic, so a

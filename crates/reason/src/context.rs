@@ -88,6 +88,22 @@ pub struct StyleContext {
     /// not move it to that end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub z_prev_policy: Option<f64>,
+    /// The measured style of the two ends, where the style is a physical quantity ("height",
+    /// 0.15 m at z_min, 0.05 m at z_max): a prompt that names a value of it ("wipe at 8 cm",
+    /// "tightness 0.3", "2 cm lower") is placed between them linearly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Box<EndValues>>,
+}
+
+/// The style value the demonstrations at each end of a context's range show, in a unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EndValues {
+    /// What the value measures, as a prompt names it ("height", "tightness").
+    pub name: String,
+    /// Its unit as written after a number ("m", "m/s", "N"), or "" for a value on its own scale.
+    pub unit: String,
+    pub at_min: f64,
+    pub at_max: f64,
 }
 
 impl StyleContext {
@@ -120,7 +136,17 @@ impl StyleContext {
             history: Vec::new(),
             calibration: None,
             z_prev_policy: None,
+            values: None,
         })
+    }
+
+    /// The style values of the two ends (`at_min` at z_min); ignored unless both are finite and
+    /// differ, and the name is not empty.
+    pub fn with_values(mut self, values: Option<EndValues>) -> Self {
+        self.values = values
+            .filter(|v| v.at_min.is_finite() && v.at_max.is_finite() && v.at_min != v.at_max && !v.name.is_empty())
+            .map(Box::new);
+        self
     }
 
     /// Reason on a calibrated axis: `calibration` must lie within this context's range (within

@@ -144,7 +144,7 @@ impl OpenAiReasoner {
              The style is one number z in [{lo:.4}, {hi:.4}], and the behaviour changes linearly along it.\n\
              z = {lo:.4} is the demonstrated style \"{label_lo}\".\n\
              z = {hi:.4} is the demonstrated style \"{label_hi}\".\n\
-             {current}\n\
+             {values}{current}\n\
              Answer every user message with a JSON object {{\"z\": number, \"kind\": \"absolute\" | \"relative\" | \"unchanged\", \"explanation\": string}}.\n\
              - kind \"absolute\" when the user names a style: place z from the meaning of the two ends and the requested intensity; \
              a request for one end's behaviour goes near that end; \"moderate\", \"medium\", \"normal\" or \"balanced\" goes near the midpoint {mid:.4}.\n\
@@ -158,6 +158,18 @@ impl OpenAiReasoner {
             hi = ctx.z_max,
             label_lo = ctx.label_min,
             label_hi = ctx.label_max,
+            values = match &ctx.values {
+                Some(v) => format!(
+                    "The {name} measured at z = {lo:.4} is {a}{unit}, at z = {hi:.4} {b}{unit}; a requested {name} goes between them linearly.\n",
+                    name = v.name,
+                    a = v.at_min,
+                    b = v.at_max,
+                    unit = if v.unit.is_empty() { String::new() } else { format!(" {}", v.unit) },
+                    lo = ctx.z_min,
+                    hi = ctx.z_max,
+                ),
+                None => String::new(),
+            },
             mid = ctx.midpoint(),
             small_lo = 0.1 * range,
             small_hi = 0.2 * range,

@@ -1,6 +1,9 @@
 //! Physical quantities in prompts and end labels ("wipe at 8 cm", "0.12 m/s"): where both ends
-//! of an axis are labelled with a value in a unit ("low height (height 0.050 m)"), a prompt that
-//! asks for a value in a compatible unit is placed between them linearly, in the labels' unit.
+//! of an axis are labelled with a value in a unit ("low height (height 0.050 m)"), or the context
+//! carries the ends' measured values (`StyleContext::values`), a prompt that asks for a value in a
+//! compatible unit — or a bare number after the quantity's name ("tightness 0.3") — is placed
+//! between them linearly, and a change by a value ("2 cm lower", "raise it by 1 cm") moves by
+//! that share of the span.
 
 use crate::builtin::{tokenize, CLAUSE};
 use crate::{Decision, DecisionKind, StyleContext};
@@ -11,6 +14,8 @@ pub(crate) enum Dimension {
     Length,
     Speed,
     Force,
+    /// A value on the style's own scale, with no unit ("tightness 0.3").
+    Scale,
 }
 
 /// A value in SI units (m, m/s, N) and where its number stands among the prompt's tokens.
@@ -67,16 +72,111 @@ pub(crate) fn label_value(label: &str) -> Option<Quantity> {
     quantities(&tokenize(label)).last().copied()
 }
 
-/// The values the two end labels of `ctx` carry (at z_min, at z_max), if both carry one of the
-/// same dimension and they differ.
-fn labelled_ends(ctx: &StyleContext) -> Option<(Quantity, Quantity)> {
-    let (lo, hi) = (label_value(&ctx.label_min)?, label_value(&ctx.label_max)?);
-    (lo.dimension == hi.dimension && hi.value != lo.value).then_some((lo, hi))
+/// The values of the two ends of `ctx` (at z_min, at z_max) and what they measure: those the end
+/// labels are labelled with, else the context's measured values in a unit a prompt can name.
+#[derive(Clone, Debug)]
+struct Ends {
+    lo: f64,
+    hi: f64,
+    dimension: Dimension,
+    /// The quantity's name ("height"), when the context gives it.
+    name: Option<String>,
 }
 
-/// The dimension both end labels of `ctx` are labelled in, if they are, with distinct values.
+fn unit_dimension(unit: &str) -> Option<Dimension> {
+    match unit.trim().to_lowercase().as_str() {
+        "" => Some(Dimension::Scale),
+        "m/s" => Some(Dimension::Speed),
+        "n" => Some(Dimension::Force),
+        u => length_unit(u).filter(|s| *s == 1.0).map(|_| Dimension::Length),
+    }
+}
+
+fn end_values(ctx: &StyleContext) -> Option<Ends> {
+    if let (Some(lo), Some(hi)) = (label_value(&ctx.label_min), label_value(&ctx.label_max)) {
+        if lo.dimension == hi.dimension && hi.value != lo.value {
+            return Some(Ends { lo: lo.value, hi: hi.value, dimension: lo.dimension, name: None });
+        }
+    }
+    let v = ctx.values.as_ref()?;
+    let dimension = unit_dimension(&v.unit)?;
+    (v.at_min != v.at_max).then(|| Ends { lo: v.at_min, hi: v.at_max, dimension, name: Some(v.name.to_lowercase()) })
+}
+
+/// The dimension both ends of `ctx` are measured in (labelled values, or the context's), if
+/// they are, with distinct values.
 pub(crate) fn axis_dimension(ctx: &StyleContext) -> Option<Dimension> {
-    labelled_ends(ctx).map(|(lo, _)| lo.dimension)
+    end_values(ctx).map(|e| e.dimension).filter(|d| *d != Dimension::Scale)
+}
+
+/// A bare number just after the quantity's name ("tightness 0.3", "height of 0.07", "set the
+/// tightness to 0.5"), in the ends' unit.
+fn named_values(toks: &[String], ends: &Ends) -> Vec<Quantity> {
+    let Some(name) = &ends.name else { return Vec::new() };
+    let mut out = Vec::new();
+    for (i, t) in toks.iter().enumerate() {
+        if t != name {
+            continue;
+        }
+        let mut j = i + 1;
+        while toks.get(j).is_some_and(|w| {
+            matches!(
+                w.as_str(),
+                "of" | "to" | "at" | "around" | "about" | "approximately" | "roughly" | "is" | "=" | "level"
+            )
+        }) {
+            j += 1;
+        }
+        let Some((value, rest)) = toks.get(j).and_then(|w| split_number(w)) else { continue };
+        // A unit after the number makes it a quantity read elsewhere.
+        let unit_after = !rest.is_empty() || toks.get(j + 1).is_some_and(|w| length_unit(w).is_some());
+        if !unit_after {
+            out.push(Quantity { value, dimension: ends.dimension, at: j });
+        }
+    }
+    out
+}
+
+/// The sign of the change a quantity asks for ("2 cm lower": −1, "raise it by 1 cm": +1), read
+/// from a direction word after it or a verb before "by"; `None` when it says no direction.
+fn change_direction(toks: &[String], q: &Quantity) -> Option<f64> {
+    let after: Vec<&str> = toks[q.at + 1..].iter().take(4).map(String::as_str).take_while(|w| *w != CLAUSE).collect();
+    let before: Vec<&str> =
+        toks[..q.at].iter().rev().map(String::as_str).take_while(|w| *w != CLAUSE).collect::<Vec<_>>();
+    let (up, down): (&[&str], &[&str]) = match q.dimension {
+        Dimension::Length => {
+            (&["higher", "up", "further", "farther", "raise", "lift"], &["lower", "down", "closer", "nearer", "deeper"])
+        }
+        Dimension::Speed => (
+            &["faster", "quicker", "up", "increase", "raise", "speed"],
+            &["slower", "down", "reduce", "decrease", "slow", "lower", "cut"],
+        ),
+        Dimension::Force => (
+            &["more", "harder", "firmer", "stronger", "increase", "raise"],
+            &["less", "softer", "lighter", "gentler", "weaker", "reduce", "decrease", "lower", "cut"],
+        ),
+        Dimension::Scale => (
+            &["more", "higher", "tighter", "up", "increase", "raise"],
+            &["less", "lower", "looser", "down", "reduce", "decrease", "cut"],
+        ),
+    };
+    let sign = |w: &str| {
+        if up.contains(&w) {
+            Some(1.0)
+        } else if down.contains(&w) {
+            Some(-1.0)
+        } else {
+            None
+        }
+    };
+    if let Some(s) = after.iter().find_map(|w| sign(w)) {
+        return Some(s);
+    }
+    // "raise it by 1 cm", "lower the height by 2 cm": the verb before "by".
+    if before.first() == Some(&"by") {
+        return before.iter().find_map(|w| sign(w));
+    }
+    None
 }
 
 /// Words after a quantity that make it a change rather than a target ("2 cm lower", "by 2 cm").
@@ -106,33 +206,54 @@ fn relative_around(toks: &[String], q: &Quantity) -> bool {
     before == Some("by") || after.iter().any(|w| CHANGE.contains(w))
 }
 
-/// A prompt asking for a value in the unit the axis's end labels are written in: the axis value
-/// between the two ends, linearly in that unit (clamped at the ends, saying so).
+/// A prompt asking for a value in the unit the axis's ends are measured in: the axis value
+/// between the two ends, linearly in that unit (clamped at the ends, saying so); a change by a
+/// value with a direction ("2 cm lower") moves the current axis value by that share of the span.
 pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
-    let (lo, hi) = labelled_ends(ctx)?;
+    let ends = end_values(ctx)?;
     let toks = tokenize(prompt);
-    let asked: Vec<Quantity> = quantities(&toks).into_iter().filter(|q| q.dimension == lo.dimension).collect();
-    let [q] = asked.as_slice() else { return None };
-    if relative_around(&toks, q) {
-        return None;
+    let mut asked: Vec<Quantity> = quantities(&toks).into_iter().filter(|q| q.dimension == ends.dimension).collect();
+    if asked.is_empty() {
+        asked = named_values(&toks, &ends);
     }
-    let share = (q.value - lo.value) / (hi.value - lo.value);
+    let [q] = asked.as_slice() else { return None };
+    let unit = unit_name(q.dimension);
+    let shown = if unit.is_empty() { format!("{}", q.value) } else { format!("{} {unit}", q.value) };
+    let span = ends.hi - ends.lo;
+    if relative_around(&toks, q) {
+        let sign = change_direction(&toks, q)?;
+        let from = ctx.position(ctx.current());
+        let moved = from + sign * q.value / span;
+        let clamped = moved.clamp(0.0, 1.0);
+        let note = if clamped != moved { " (past the end of the range: clamped to it)" } else { "" };
+        return Some(Decision {
+            z: ctx.clamp(ctx.z_min + clamped * ctx.range()),
+            kind: DecisionKind::Relative,
+            explanation: format!(
+                "relative ({}{shown}): {:+.0}% of the range from the current style{note}",
+                if sign > 0.0 { "+" } else { "-" },
+                (clamped - from) * 100.0
+            ),
+            error: None,
+            position: None,
+            rule: Some("change by a quantity in the ends' unit".into()),
+        });
+    }
+    let share = (q.value - ends.lo) / span;
     let clamped = share.clamp(0.0, 1.0);
     let note = if clamped != share { " (outside the labelled range: clamped to its end)" } else { "" };
     Some(Decision {
         z: ctx.clamp(ctx.z_min + clamped * ctx.range()),
         kind: DecisionKind::Absolute,
         explanation: format!(
-            "absolute ({} {}): {:.0}% of the way from \"{}\" to \"{}\"{note}",
-            q.value,
-            unit_name(q.dimension),
+            "absolute ({shown}): {:.0}% of the way from \"{}\" to \"{}\"{note}",
             clamped * 100.0,
             ctx.label_min,
             ctx.label_max
         ),
         error: None,
         position: None,
-        rule: Some("quantity in the labels' unit".into()),
+        rule: Some("quantity in the ends' unit".into()),
     })
 }
 
@@ -141,6 +262,7 @@ fn unit_name(d: Dimension) -> &'static str {
         Dimension::Length => "m",
         Dimension::Speed => "m/s",
         Dimension::Force => "N",
+        Dimension::Scale => "",
     }
 }
 
@@ -162,5 +284,42 @@ mod tests {
         assert_eq!(q("press with 2 N"), [(2_000_000, Dimension::Force)]);
         assert_eq!(q("75% pressure, 3 times"), []);
         assert_eq!(q("low speed (speed 0.050 m/s)"), [(50_000, Dimension::Speed)]);
+    }
+
+    /// A context whose ends were measured at 0.15 m (z_min) and 0.05 m (z_max) of height.
+    fn measured(name: &str, unit: &str, at_min: f64, at_max: f64) -> StyleContext {
+        StyleContext::new("wipe", -1.0, 1.0, "light", "firm")
+            .unwrap()
+            .with_values(Some(crate::EndValues { name: name.into(), unit: unit.into(), at_min, at_max }))
+            .with_previous(Some(0.0))
+    }
+
+    #[test]
+    fn values_of_the_measured_ends_place_and_move_the_style() {
+        let height = measured("height", "m", 0.15, 0.05);
+        let z = |ctx: &StyleContext, p: &str| decide(ctx, p).map(|d| (d.z, d.kind));
+        let near = |a: Option<(f64, DecisionKind)>, z: f64, kind: DecisionKind| {
+            a.is_some_and(|(got, k)| (got - z).abs() < 1e-9 && k == kind)
+        };
+        // 8 cm is 70 % of the way from 0.15 m to 0.05 m: z = -1 + 0.7 * 2.
+        assert!(near(z(&height, "wipe at 8 cm"), 0.4, DecisionKind::Absolute));
+        assert!(near(z(&height, "hold it 120 mm above the table"), -0.4, DecisionKind::Absolute));
+        assert!(near(z(&height, "height 0.07"), 0.6, DecisionKind::Absolute));
+        assert!(near(z(&height, "at 30 cm"), -1.0, DecisionKind::Absolute), "clamped at the end");
+        // From the middle (0.10 m): 2 cm lower is 0.08 m, 1 cm higher 0.11 m.
+        assert!(near(z(&height, "go 2 cm lower"), 0.4, DecisionKind::Relative));
+        assert!(near(z(&height, "raise it by 1 cm"), -0.2, DecisionKind::Relative));
+        assert!(near(z(&height, "1 cm higher than now"), -0.2, DecisionKind::Relative));
+        // A change with no direction the quantity reader knows is left to the words.
+        assert!(z(&height, "firmer by 2 cm").is_none());
+        // Other units, or no measured values, say nothing here.
+        assert!(z(&height, "at 0.1 m/s").is_none());
+        let plain = StyleContext::new("wipe", -1.0, 1.0, "light", "firm").unwrap();
+        assert!(z(&plain, "wipe at 8 cm").is_none());
+        // A value on the style's own scale, after the quantity's name.
+        let tightness = measured("tightness", "", 0.0, 1.0);
+        assert!(near(z(&tightness, "tightness 0.3"), -0.4, DecisionKind::Absolute));
+        assert!(near(z(&tightness, "set the tightness to 0.75"), 0.5, DecisionKind::Absolute));
+        assert!(z(&tightness, "fold it 3 times").is_none());
     }
 }

@@ -158,6 +158,11 @@ fn good_answer_is_used_and_request_is_well_formed() {
     }
     let user = body["messages"][1]["content"].as_str().expect("user");
     assert!(user.contains("wipe firmly") && user.contains("0.2000"));
+    assert!(!system.contains("measured at"), "no values were given: {system}");
+    // The ends' measured values, where the context has them, are in the system prompt.
+    let values = reason::EndValues { name: "height".into(), unit: "m".into(), at_min: 0.05, at_max: 0.15 };
+    let system = OpenAiReasoner::system_prompt(&ctx().with_values(Some(values)));
+    assert!(system.contains("The height measured at z = -1.0000 is 0.05 m, at z = 1.0000 0.15 m"), "{system}");
 }
 
 #[test]
