@@ -670,7 +670,10 @@ impl BuiltinReasoner {
     /// Whether the verb at `i` says, in the progressive, what the robot is doing now ("you're
     /// rushing", "it's crushing the cloth", "you are crawling"): said without praise, a complaint.
     fn in_progress(&self, toks: &[String], i: usize) -> bool {
-        !Self::asks_for(toks, i)
+        // "like you're scrubbing a burnt pan", "as if it's dusting": a likeness asked for.
+        let likeness = i.checked_sub(2).is_some_and(|k| matches!(toks[k].as_str(), "like" | "if" | "though"));
+        !likeness
+            && !Self::asks_for(toks, i)
             && toks[i].ends_with("ing")
             && i.checked_sub(1).is_some_and(|j| {
                 let w = toks[j].as_str();
@@ -988,6 +991,12 @@ impl BuiltinReasoner {
                     continue;
                 }
             }
+            // "rather than hard": "instead of hard" (a style not wanted).
+            if w == "rather" && toks.get(i + 1).is_some_and(|t| t == "than") {
+                toks.splice(i..i + 2, ["instead".to_string(), "of".to_string()]);
+                i += 2;
+                continue;
+            }
             // "on the firm side", "on the softer side"
             if w == "on" && toks.get(i + 1).is_some_and(|t| t == "the") && toks.get(i + 3).is_some_and(|t| t == "side")
             {
@@ -1281,6 +1290,24 @@ impl BuiltinReasoner {
             }
             if consumed[i] {
                 continue;
+            }
+            // "more like dusting", "less like scrubbing": a step toward (away from) the style of
+            // the word after "like".
+            if matches!(w, "more" | "less") && next == Some("like") {
+                let liked = toks.get(i + 2).and_then(|t| {
+                    self.pole_word(t).map(|(p, ..)| p.polarity).or_else(|| lex.verb(t).map(|p| p.polarity))
+                });
+                if let Some(polarity) = liked {
+                    let direction = if w == "more" { polarity } else { -polarity };
+                    consumed[i + 1] = true;
+                    consumed[i + 2] = true;
+                    r.signals.push(Signal::step(
+                        direction,
+                        toks[i..i + 3].join(" "),
+                        "\"more/less like …\": a step toward (away from) it".into(),
+                    ));
+                    continue;
+                }
             }
             // "don't change the pressure", "don't touch it": keep.
             if matches!(w, "change" | "alter" | "adjust" | "touch" | "modify")
@@ -2188,8 +2215,12 @@ impl BuiltinReasoner {
             };
         }
 
-        let q = r.signals.iter().map(|s| s.q).sum::<f64>() / r.signals.len() as f64;
-        let words: Vec<String> = r.signals.iter().map(|s| format!("{} {:.2}", s.word, s.q)).collect();
+        // "not firm, gentle", "gentle instead of firm": a style said not to be wanted only counts
+        // when nothing says which one is.
+        let wanted: Vec<&Signal> = r.signals.iter().filter(|s| !s.rule.ends_with(", negated")).collect();
+        let used: Vec<&Signal> = if wanted.is_empty() { r.signals.iter().collect() } else { wanted };
+        let q = used.iter().map(|s| s.q).sum::<f64>() / used.len() as f64;
+        let words: Vec<String> = used.iter().map(|s| format!("{} {:.2}", s.word, s.q)).collect();
         Decision {
             z: to_z(q),
             kind: DecisionKind::Absolute,
@@ -2200,7 +2231,7 @@ impl BuiltinReasoner {
             ),
             error: None,
             position: None,
-            rule: rules(&r.signals.iter().collect::<Vec<_>>()),
+            rule: rules(&used),
         }
     }
 }

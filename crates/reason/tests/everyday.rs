@@ -519,6 +519,14 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         // A share said in words is read on past "percent" like one said with "%".
         ("40 percent of full pressure", "wipe", 0.4),
         ("use 40 percent of max pressure", "wipe", 0.4),
+        // A style said not to be wanted does not count beside the one that is.
+        ("not firm, gentle", "wipe", 0.15),
+        ("gentle instead of firm", "wipe", 0.15),
+        ("rather than hard, go soft", "wipe", 0.15),
+        ("firm, not gentle", "wipe", 0.85),
+        ("tight rather than loose", "fold", 0.85),
+        // A likeness asked for is a request, not a description of what it does now.
+        ("like you're scrubbing a burnt pan", "wipe", 0.5 + 0.5 * 0.75),
     ];
     assert_lands(&r, places);
     // What names no level stays relative to the previous style, and steps are not amounts.
@@ -543,6 +551,11 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("noticeably firmer", "wipe", 1.0),
         ("considerably looser", "fold", -1.0),
         ("knock it down a peg", "wipe", -1.0),
+        // "more/less like …": toward or away from that word's style.
+        ("more like dusting", "wipe", -1.0),
+        ("less like scrubbing", "wipe", -1.0),
+        ("less like scrubbing, more like dusting", "wipe", -1.0),
+        ("more like scrubbing", "wipe", 1.0),
     ];
     assert_steps(&r, steps);
     // Words after a preposition that name no end are not a level.
