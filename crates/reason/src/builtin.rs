@@ -1650,16 +1650,17 @@ impl BuiltinReasoner {
             }
             if lex.is_midpoint(w) {
                 let next_is_pole = next.is_some_and(|n| self.pole_word(n).is_some());
-                if matches!(prev, Some("above" | "over" | "below" | "under")) {
-                    // "above-average pressure", "below normal"
-                    let sign = if matches!(prev, Some("above" | "over")) { 1.0 } else { -1.0 };
+                // "above-average pressure", "below normal", "a bit above the middle"
+                let side = if prev == Some("the") { prev2 } else { prev };
+                if matches!(side, Some("above" | "over" | "below" | "under")) {
+                    let sign = if matches!(side, Some("above" | "over")) { 1.0 } else { -1.0 };
                     let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
                     let direction = sign * noun;
                     r.signals.push(Signal {
                         q: q_of(direction, 0.33),
                         direction,
                         comparative: false,
-                        word: format!("{} {w}", prev.unwrap_or_default()),
+                        word: format!("{} {w}", side.unwrap_or_default()),
                         rule: "above/below the middle".into(),
                     });
                 } else if (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "than")) {

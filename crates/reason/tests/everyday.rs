@@ -527,6 +527,9 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("tight rather than loose", "fold", 0.85),
         // A likeness asked for is a request, not a description of what it does now.
         ("like you're scrubbing a burnt pan", "wipe", 0.5 + 0.5 * 0.75),
+        // "above the middle" as "above average".
+        ("a bit above the middle", "wipe", 0.5 + 0.5 * 0.33),
+        ("below the middle", "fold", 0.5 - 0.5 * 0.33),
     ];
     assert_lands(&r, places);
     // What names no level stays relative to the previous style, and steps are not amounts.
