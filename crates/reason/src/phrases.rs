@@ -99,11 +99,15 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
     }
 }
 
-/// "level 3", "pressure setting 7", "go to level 9": a whole number from 0 to 10 after "level"
-/// or "setting", with no scale named, read on a scale from 0 to 10 (the scale people assume
+/// "level 3", "pressure setting 7", "go to level 9", "pressure 7": a whole number from 0 to 10
+/// after "level", "setting" or an intensity noun, with no scale named, read on a scale from 0 to 10 (the scale people assume
 /// most; "level 3 of 5" names its own).
 fn bare_level(toks: &[String]) -> Option<Rating> {
-    let i = toks.iter().position(|t| t == "level" || t == "setting")?;
+    // "pressure 7", "tension 3": the axis's own noun before the number, as "level" is.
+    let named = |t: &str| {
+        matches!(t, "level" | "setting" | "pressure" | "force" | "tension" | "tightness" | "intensity" | "strength")
+    };
+    let i = toks.iter().enumerate().position(|(k, t)| named(t) && number_at(toks, k + 1).is_some())?;
     let (v, len) = number_at(toks, i + 1)?;
     (v.fract() == 0.0 && (0.0..=10.0).contains(&v)).then(|| Rating {
         share: v / 10.0,

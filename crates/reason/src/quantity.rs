@@ -130,7 +130,11 @@ fn named_values(toks: &[String], ends: &Ends) -> Vec<Quantity> {
         let Some((value, rest)) = toks.get(j).and_then(|w| split_number(w)) else { continue };
         // A unit after the number makes it a quantity read elsewhere.
         let unit_after = !rest.is_empty() || toks.get(j + 1).is_some_and(|w| length_unit(w).is_some());
-        if !unit_after {
+        // On a 0–1 scale, "tightness 7" is a level out of 10 (read as a rating), not past the end.
+        let (lo, hi) = (ends.lo.min(ends.hi), ends.lo.max(ends.hi));
+        let rating =
+            ends.dimension == Dimension::Scale && value.fract() == 0.0 && value > hi && value <= 10.0 && lo >= 0.0;
+        if !unit_after && !rating {
             out.push(Quantity { value, dimension: ends.dimension, at: j });
         }
     }
@@ -239,7 +243,8 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
             rule: Some("change by a quantity in the ends' unit".into()),
         });
     }
-    let share = (q.value - ends.lo) / span;
+    // (+ 0.0: no "-0%" where the value is the z_min end's)
+    let share = (q.value - ends.lo) / span + 0.0;
     let clamped = share.clamp(0.0, 1.0);
     let note = if clamped != share { " (outside the labelled range: clamped to its end)" } else { "" };
     Some(Decision {
@@ -321,5 +326,9 @@ mod tests {
         assert!(near(z(&tightness, "tightness 0.3"), -0.4, DecisionKind::Absolute));
         assert!(near(z(&tightness, "set the tightness to 0.75"), 0.5, DecisionKind::Absolute));
         assert!(z(&tightness, "fold it 3 times").is_none());
+        // A whole number past a 0–1 scale's end is a level out of 10, read elsewhere.
+        assert!(z(&tightness, "tightness 7").is_none());
+        let reversed = measured("tightness", "", 1.0, 0.0);
+        assert!(decide(&reversed, "tightness 1").is_some_and(|d| d.explanation.contains(" 0% of the way")));
     }
 }

@@ -530,6 +530,9 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         // "above the middle" as "above average".
         ("a bit above the middle", "wipe", 0.5 + 0.5 * 0.33),
         ("below the middle", "fold", 0.5 - 0.5 * 0.33),
+        // The axis's own noun before a whole number is a level out of 10, like "level 3".
+        ("pressure 9", "wipe", 0.9),
+        ("tension 3", "fold", 0.3),
     ];
     assert_lands(&r, places);
     // What names no level stays relative to the previous style, and steps are not amounts.
