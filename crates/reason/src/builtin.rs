@@ -1291,6 +1291,14 @@ impl BuiltinReasoner {
             if consumed[i] {
                 continue;
             }
+            // "two notches firmer", "three steps softer": that many small steps.
+            if matches!(w, "notches" | "steps" | "levels" | "clicks" | "pegs") {
+                let count =
+                    i.checked_sub(1).and_then(|j| crate::phrases::number_at(&toks, j)).filter(|(_, len)| *len == 1);
+                if let Some((n, _)) = count.filter(|(n, _)| n.fract() == 0.0 && (2.0..=10.0).contains(n)) {
+                    r.step = Some((n * lex.step_small).min(1.0));
+                }
+            }
             // "more like dusting", "less like scrubbing": a step toward (away from) the style of
             // the word after "like".
             if matches!(w, "more" | "less") && next == Some("like") {

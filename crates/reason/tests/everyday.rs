@@ -564,6 +564,17 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("more like scrubbing", "wipe", 1.0),
     ];
     assert_steps(&r, steps);
+    // "two notches firmer": that many small steps (12 % each), from the previous style.
+    for (prompt, task, want) in [
+        ("two notches firmer", "wipe", 0.24),
+        ("three steps looser", "fold", -0.36),
+        ("2 clicks lighter", "wipe", -0.24),
+    ] {
+        let ctx = context(task, true);
+        let d = r.decide(&ctx, prompt);
+        assert!((moved(&ctx, d.z, true) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        assert_eq!(d.kind, DecisionKind::Relative, "{prompt}");
+    }
     // Words after a preposition that name no end are not a level.
     let ctx = context("wipe", true);
     let d = r.decide(&ctx, "go over it gently");
