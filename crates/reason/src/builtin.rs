@@ -952,6 +952,17 @@ impl BuiltinReasoner {
         }
     }
 
+    /// The size of the step a reading asks for, as a fraction of the range, and what set it: a
+    /// share the prompt gives, else its small or large words (both: a normal step).
+    fn step_size(&self, r: &Reading) -> (f64, &'static str) {
+        match (r.step, r.small, r.large) {
+            (Some(step), _, _) => (step, "given"),
+            (None, true, false) => (self.lexicon.step_small, "small"),
+            (None, false, true) => (self.lexicon.step_large, "large"),
+            _ => (self.lexicon.step_normal, "normal"),
+        }
+    }
+
     /// Hedged levels rewritten as a degree before the pole word: "firm-ish", "lightish" and "on
     /// the firm side", "on the softer side" are "somewhat firm", "somewhat light", "somewhat soft".
     fn hedges(&self, toks: &mut Vec<String>) {
@@ -2077,14 +2088,7 @@ impl BuiltinReasoner {
             && r.from_level.is_none();
         if let Some((level, named)) = &r.from_level {
             let sum: f64 = comparatives.iter().map(|s| s.direction).sum();
-            let step = r.step.unwrap_or(if r.small {
-                self.lexicon.step_small
-            } else if r.large {
-                self.lexicon.step_large
-            } else {
-                self.lexicon.step_normal
-            });
-            let step = if sum == 0.0 { 0.0 } else { step };
+            let step = if sum == 0.0 { 0.0 } else { self.step_size(&r).0 };
             let q = (level + sum.signum() * step).clamp(0.0, 1.0);
             return Decision {
                 z: to_z(q),
@@ -2197,12 +2201,7 @@ impl BuiltinReasoner {
                 );
             }
             let direction = sum.signum();
-            let (step, size) = match (r.step, r.small, r.large) {
-                (Some(step), _, _) => (step, "given"),
-                (None, true, false) => (self.lexicon.step_small, "small"),
-                (None, false, true) => (self.lexicon.step_large, "large"),
-                _ => (self.lexicon.step_normal, "normal"),
-            };
+            let (step, size) = self.step_size(&r);
             let from = if r.from_midpoint { ctx.midpoint() } else { ctx.current() };
             let q = (to_q(from) + direction * step).clamp(0.0, 1.0);
             let z = to_z(q);
