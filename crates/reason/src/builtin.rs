@@ -118,6 +118,16 @@ struct Reading {
     opposite: bool,
     /// A step size the prompt gives as a share of the range ("10% firmer", "by a third").
     step: Option<f64>,
+    /// A set phrase that keeps the style was said ("keep doing that"): its "keep" repeats no step.
+    kept: bool,
+}
+
+impl Reading {
+    /// One comparative said again, for emphasis ("harder, harder!", "more more more").
+    fn repeated_comparative(&self) -> bool {
+        let words: Vec<&str> = self.signals.iter().filter(|s| s.comparative).map(|s| s.word.as_str()).collect();
+        words.iter().enumerate().any(|(k, w)| words[k + 1..].contains(w))
+    }
 }
 
 /// Whether a prompt asks to take the last change back ("undo that", "revert", "go back", "put it
@@ -768,6 +778,21 @@ impl BuiltinReasoner {
         })
     }
 
+    /// An ordinal just before the superlative at `i` ("second firmest", "the 3rd lightest"):
+    /// its index and how many places it is in from the end (1 for "second").
+    fn ordinal_before(toks: &[String], i: usize) -> Option<(usize, f64)> {
+        let mut k = i.checked_sub(1)?;
+        if matches!(toks[k].as_str(), "most" | "least") {
+            k = k.checked_sub(1)?; // "the second most gentle"
+        }
+        let places = match toks[k].as_str() {
+            "second" | "2nd" => 1.0,
+            "third" | "3rd" => 2.0,
+            _ => return None,
+        };
+        Some((k, places))
+    }
+
     /// "you're leaving it loose", "you left it too slack", "it's been left loose": what the robot
     /// did, said by someone who wanted otherwise — a complaint. "leave it loose" asks for it.
     fn left_so(&self, toks: &[String], i: usize) -> bool {
@@ -917,6 +942,18 @@ impl BuiltinReasoner {
     /// (a step toward more or less of the axis; "don't" before one turns it around) and a rating
     /// on a scale (an absolute position). Their words are consumed.
     fn read_phrases(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading) {
+        // "carry on", "as you were", "leave it as is": keep the style (a style named beside it
+        // still counts: "carry on, but softer").
+        for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.keep_phrases()) {
+            if start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j])) {
+                continue;
+            }
+            for c in consumed.iter_mut().skip(start).take(idiom.words.len()) {
+                *c = true;
+            }
+            r.unchanged = true;
+            r.kept = true;
+        }
         for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.idioms()) {
             let len = idiom.words.len();
             let negated = start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j]));
@@ -946,8 +983,7 @@ impl BuiltinReasoner {
                 direction: 0.0,
                 comparative: false,
                 word: rating.words.iter().map(|&k| toks[k].as_str()).collect::<Vec<_>>().join(" "),
-                rule: if rating.assumed_scale { "a level with no scale, read on 0 to 10" } else { "rating on a scale" }
-                    .into(),
+                rule: rating.rule.into(),
             });
         }
     }
@@ -959,6 +995,7 @@ impl BuiltinReasoner {
             (Some(step), _, _) => (step, "given"),
             (None, true, false) => (self.lexicon.step_small, "small"),
             (None, false, true) => (self.lexicon.step_large, "large"),
+            (None, false, false) if r.repeated_comparative() => (self.lexicon.step_large, "large (said again)"),
             _ => (self.lexicon.step_normal, "normal"),
         }
     }
@@ -967,7 +1004,8 @@ impl BuiltinReasoner {
     /// the firm side", "on the softer side" are "somewhat firm", "somewhat light", "somewhat soft".
     fn hedges(&self, toks: &mut Vec<String>) {
         let base = |w: &str| -> Option<String> {
-            if self.lexicon.is_exact_pole(w) {
+            // (a level word of a magnitude too: "high-ish pressure", "lowish tension")
+            if self.lexicon.is_exact_pole(w) || self.lexicon.is_absolute_magnitude(w) {
                 return Some(w.to_string());
             }
             crate::lexicon::stems(w).into_iter().map(|(s, _)| s).find(|s| self.lexicon.is_exact_pole(s))
@@ -1617,6 +1655,12 @@ impl BuiltinReasoner {
                     strength = 0.8; // "almost as hard as you can"
                     rule = format!("{rule}, short of the end");
                 }
+                // "the second firmest", "third lightest": that many normal steps in from the end.
+                if let Some((k, steps)) = superlative.then(|| Self::ordinal_before(&toks, i)).flatten() {
+                    consumed[k] = true;
+                    strength = (1.0 - 2.0 * steps * lex.step_normal).max(0.0);
+                    rule = format!("{rule}, {} in from the end", toks[k]);
+                }
                 match negation {
                     Negation::None => {}
                     _ if superlative => {
@@ -2172,7 +2216,7 @@ impl BuiltinReasoner {
                     }
                 };
             }
-            if r.repeat {
+            if r.repeat && !r.kept {
                 if let Some(step) = ctx.last_step() {
                     let z = ctx.clamp(ctx.current() + step);
                     return Decision {

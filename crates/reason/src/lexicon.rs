@@ -64,6 +64,9 @@ struct RawIdioms {
     high: Vec<String>,
     #[serde(default)]
     low: Vec<String>,
+    /// Phrases that ask to keep the style ("carry on", "leave it as is").
+    #[serde(default)]
+    keep: Vec<String>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -239,6 +242,8 @@ pub struct Lexicon {
     axes: BTreeMap<String, RawAxis>,
     /// Set phrases as words (lower case, without apostrophes).
     idioms: Vec<Idiom>,
+    /// Set phrases that keep the style, as words (direction 0).
+    keep_phrases: Vec<Idiom>,
     /// Amounts said before an axis noun ("a lot of pressure", "a little tension"): the phrase's
     /// words and the level it names, longest phrases first (`[amounts]`).
     amounts: Vec<(Vec<String>, f64)>,
@@ -528,6 +533,10 @@ impl Lexicon {
             intensity_names: set(raw.intensity_axis.names),
             axes: raw.axes,
             idioms: idioms([&raw.idioms.more, &raw.idioms.less, &raw.idioms.high, &raw.idioms.low])?,
+            keep_phrases: idioms([&raw.idioms.keep, &[], &[], &[]])?
+                .into_iter()
+                .map(|i| Idiom { direction: 0.0, ..i })
+                .collect(),
             amounts: amounts(raw.amounts)?,
             harm: set(raw.harm.words),
             unfinished: set(raw.unfinished.words),
@@ -638,6 +647,11 @@ impl Lexicon {
     /// The set phrases of this axis ("put your back into it"), as words, with their direction.
     pub fn idioms(&self) -> &[Idiom] {
         &self.idioms
+    }
+
+    /// The set phrases that ask to keep the style ("carry on", "as you were").
+    pub fn keep_phrases(&self) -> &[Idiom] {
+        &self.keep_phrases
     }
 
     /// The amounts said before an axis noun, longest first, with the level each names.

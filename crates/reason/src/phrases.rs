@@ -55,6 +55,9 @@ pub fn number_at(toks: &[String], i: usize) -> Option<(f64, usize)> {
     }
 }
 
+/// The rule of a rating whose scale the prompt names.
+pub const NAMED_SCALE: &str = "rating on a scale";
+
 /// A rating on a scale: the share of the scale it names (0 at the scale's low end), the index
 /// of its value (for the axis noun near it) and every token it used.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,8 +65,9 @@ pub struct Rating {
     pub share: f64,
     pub at: usize,
     pub words: Vec<usize>,
-    /// "level 3", "setting 7": a level said with no scale, read on one from 0 to 10.
-    pub assumed_scale: bool,
+    /// How its scale was found: "rating on a scale" where the prompt names it; otherwise the
+    /// scale assumed ("level 3", "setting 7": on one from 0 to 10).
+    pub rule: &'static str,
 }
 
 /// "3 out of 10", "level 8 of 10", "8/10", "a 7 on a scale of 1 to 10", "2 on a 1-5 scale",
@@ -74,7 +78,7 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
             let (Ok(n), Ok(m)) = (n.parse::<f64>(), m.parse::<f64>()) else { continue };
             let share = if n == 50.0 && m == 50.0 { 0.5 } else { n / m };
             if m > 0.0 && (0.0..=1.0).contains(&share) {
-                return Some(Rating { share, at: i, words: vec![i], assumed_scale: false });
+                return Some(Rating { share, at: i, words: vec![i], rule: NAMED_SCALE });
             }
         }
     }
@@ -90,13 +94,57 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
         }
         let Some((m, mlen)) = number_at(toks, j + 1) else { continue };
         if m >= 2.0 && (0.0..=m).contains(&n) {
-            return Some(Rating { share: n / m, at: i, words: (i..j + 1 + mlen).collect(), assumed_scale: false });
+            return Some(Rating { share: n / m, at: i, words: (i..j + 1 + mlen).collect(), rule: NAMED_SCALE });
         }
     }
     match toks.iter().position(|t| t == "scale") {
         Some(s) => on_scale(toks, s),
-        None => bare_level(toks),
+        None => bare_level(toks).or_else(|| lone_number(toks)),
     }
+}
+
+/// Words that may stand around a number that is all a prompt says ("set it to 7", "try 0.6").
+const AROUND_A_NUMBER: &[&str] = &[
+    "set", "it", "to", "go", "make", "try", "at", "please", "use", "put", "now", "lets", "let", "us", "the", "around",
+    "about", "maybe", "ok", "okay", "then", "so", "just", "do", "can", "you", "could", "turn",
+];
+
+/// The number that is all a prompt says, besides words of setting it ("7", "set it to 7",
+/// "0.6", "make it 60"): its index, value and length in tokens.
+pub fn only_number(toks: &[String]) -> Option<(usize, f64, usize)> {
+    let mut found = None;
+    let mut i = 0;
+    while i < toks.len() {
+        if AROUND_A_NUMBER.contains(&toks[i].as_str()) {
+            i += 1;
+            continue;
+        }
+        let (v, len) = number_at(toks, i)?;
+        if found.is_some() {
+            return None;
+        }
+        found = Some((i, v, len));
+        i += len;
+    }
+    found
+}
+
+/// A number that is all a prompt says, read on the scale its size suggests: a decimal from 0 to
+/// 1 as a share ("0.6"), a whole number up to 10 out of 10 ("7", as on a dial), a whole number
+/// up to 100 in percent ("60").
+fn lone_number(toks: &[String]) -> Option<Rating> {
+    let (i, v, len) = only_number(toks)?;
+    let decimal = toks[i].contains('.');
+    let (share, rule) = if decimal {
+        ((0.0..=1.0).contains(&v).then_some(v)?, "a number alone, from 0 to 1: a share of the range")
+    } else if v.fract() == 0.0 && (0.0..=10.0).contains(&v) {
+        (v / 10.0, "a whole number alone, read on 0 to 10")
+    } else if v.fract() == 0.0 && (0.0..=100.0).contains(&v) {
+        (v / 100.0, "a whole number alone, read in percent")
+    } else {
+        return None;
+    };
+    Some(Rating { share, at: i, words: (i..i + len).collect(), rule })
 }
 
 /// "level 3", "pressure setting 7", "go to level 9", "pressure 7": a whole number from 0 to 10
@@ -113,7 +161,7 @@ fn bare_level(toks: &[String]) -> Option<Rating> {
         share: v / 10.0,
         at: i + 1,
         words: (i..i + 1 + len).collect(),
-        assumed_scale: true,
+        rule: "a level with no scale, read on 0 to 10",
     })
 }
 
@@ -154,7 +202,7 @@ fn on_scale(toks: &[String], s: usize) -> Option<Rating> {
         .find_map(|k| number_at(toks, k).filter(|(v, _)| (a..=b).contains(v)).map(|(v, len)| (k, v, len)))?;
     let (at, v, len) = value;
     words.extend(at..at + len);
-    Some(Rating { share: (v - a) / (b - a), at, words, assumed_scale: false })
+    Some(Rating { share: (v - a) / (b - a), at, words, rule: NAMED_SCALE })
 }
 
 /// A share bounded from one side: "less than half", "more than 30%", "under a third", "over
@@ -234,7 +282,7 @@ mod tests {
         assert_eq!(share("level 3"), Some(0.3));
         assert_eq!(share("pressure setting seven"), Some(0.7));
         let r = rating(&tokenize("go to level 9")).expect("a level");
-        assert!(r.assumed_scale && r.words == vec![2, 3]);
+        assert!(r.rule != NAMED_SCALE && r.words == vec![2, 3]);
         assert_eq!(share("level 3 of 5"), Some(0.6));
         assert_eq!(share("level 11"), None);
         assert_eq!(share("level 2.5"), None);

@@ -141,6 +141,20 @@ fn named_values(toks: &[String], ends: &Ends) -> Vec<Quantity> {
     out
 }
 
+/// A number that is all the prompt says ("0.07", "set it to 0.3"), inside the range of the ends'
+/// values: a value in their unit. (A whole number is one only on the style's own scale; outside
+/// the range the number is read as a level, `phrases::rating`.)
+fn lone_value(toks: &[String], ends: &Ends) -> Option<Quantity> {
+    let (at, value, _) = crate::phrases::only_number(toks)?;
+    let (lo, hi) = (ends.lo.min(ends.hi), ends.lo.max(ends.hi));
+    let decimal = toks[at].contains('.');
+    ((lo..=hi).contains(&value) && (decimal || ends.dimension == Dimension::Scale)).then_some(Quantity {
+        value,
+        dimension: ends.dimension,
+        at,
+    })
+}
+
 /// The sign of the change a quantity asks for ("2 cm lower": −1, "raise it by 1 cm": +1), read
 /// from a direction word after it or a verb before "by"; `None` when it says no direction.
 fn change_direction(toks: &[String], q: &Quantity) -> Option<f64> {
@@ -219,6 +233,9 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
     let mut asked: Vec<Quantity> = quantities(&toks).into_iter().filter(|q| q.dimension == ends.dimension).collect();
     if asked.is_empty() {
         asked = named_values(&toks, &ends);
+    }
+    if asked.is_empty() {
+        asked = lone_value(&toks, &ends).into_iter().collect();
     }
     let [q] = asked.as_slice() else { return None };
     let unit = unit_name(q.dimension);
@@ -328,6 +345,13 @@ mod tests {
         assert!(z(&tightness, "fold it 3 times").is_none());
         // A whole number past a 0–1 scale's end is a level out of 10, read elsewhere.
         assert!(z(&tightness, "tightness 7").is_none());
+        // A number alone inside the measured range is a value there (a decimal, for a unit);
+        // outside it, or a whole number of a unit, it is read elsewhere as a level.
+        assert!(near(z(&height, "0.07"), 0.6, DecisionKind::Absolute));
+        assert!(near(z(&height, "set it to 0.12"), -0.4, DecisionKind::Absolute));
+        assert!(z(&height, "0.5").is_none() && z(&height, "7").is_none());
+        assert!(near(z(&tightness, "0.3"), -0.4, DecisionKind::Absolute));
+        assert!(z(&tightness, "7").is_none());
         let reversed = measured("tightness", "", 1.0, 0.0);
         assert!(decide(&reversed, "tightness 1").is_some_and(|d| d.explanation.contains(" 0% of the way")));
     }

@@ -583,6 +583,69 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
     assert!((moved(&ctx, d.z, true) - 0.35).abs() < 0.02, "{}", d.explanation);
 }
 
+/// Ordinals of the extreme styles, a number said alone, phrases that keep the style, words said
+/// twice for emphasis, "kind of" and "-ish" on a level word.
+#[test]
+fn ordinals_lone_numbers_keeping_and_emphasis_mean_what_a_person_means() {
+    let r = BuiltinReasoner::default();
+    let (normal, large) = (0.2, 0.35);
+    let places: &[(&str, &str, f64)] = &[
+        // An ordinal before a superlative: that many normal steps in from the end.
+        ("the second firmest", "wipe", 1.0 - normal),
+        ("second-lightest pressure", "wipe", normal),
+        ("the third hardest", "wipe", 1.0 - 2.0 * normal),
+        ("the second most gentle", "wipe", normal),
+        ("2nd loosest", "fold", normal),
+        // A number alone: a decimal from 0 to 1 is a share, a whole number up to 10 a dial's
+        // setting, up to 100 a percentage.
+        ("8", "wipe", 0.8),
+        ("set it to 4", "wipe", 0.4),
+        ("try 35", "wipe", 0.35),
+        ("0.25", "wipe", 0.25),
+        ("seven", "fold", 0.7),
+        // "kind of", "sorta": hedges like "kinda"; "-ish" on a level word of a noun.
+        ("kind of firm", "wipe", 0.5 + 0.5 * 0.7 * 0.6),
+        ("sorta loose", "fold", 0.5 - 0.5 * 0.7 * 0.6),
+        ("high-ish pressure", "wipe", 0.5 + 0.5 * 0.7 * 0.55),
+        ("lowish tension", "fold", 0.5 - 0.5 * 0.7 * 0.55),
+    ];
+    assert_lands(&r, places);
+    // A number alone that is past every scale, or with other words, is not a level.
+    for prompt in ["250", "3 strokes", "4.5"] {
+        let d = r.decide(&context("wipe", true), prompt);
+        assert_ne!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+    }
+    // Phrases that keep the style, even after a change ("keep doing that" repeats no step) — but
+    // a style named beside one still counts.
+    for prompt in ["carry on", "as you were", "leave it as is", "keep doing that", "spot on", "stick with that"] {
+        let mut after_a_change = context("fold", false);
+        let first = r.decide(&after_a_change, "a lot tighter");
+        after_a_change.record("a lot tighter", first);
+        for ctx in [context("wipe", true), after_a_change] {
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+            assert_eq!(d.z, ctx.current(), "{prompt}");
+        }
+    }
+    let ctx = context("wipe", true);
+    let d = r.decide(&ctx, "carry on, but a bit softer");
+    assert!(moved(&ctx, d.z, true) < -0.1 && d.kind == DecisionKind::Relative, "{}", d.explanation);
+    // A comparative said twice is a large step; said once, a normal one.
+    for (prompt, task, want) in [
+        ("harder, harder!", "wipe", large),
+        ("looser... looser", "fold", -large),
+        ("more more more", "wipe", large),
+        ("harder!", "wipe", normal),
+        ("a bit softer, softer", "wipe", -0.12),
+    ] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert!((moved(&ctx, d.z, intense_at_max) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
