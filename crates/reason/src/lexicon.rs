@@ -630,7 +630,9 @@ impl Lexicon {
         let singular = word.strip_suffix('s').unwrap_or(word);
         let noun = [word, singular].iter().any(|w| self.direct_nouns.contains(*w) || self.inverse_nouns.contains(*w));
         let change = self.change_verb(word).is_some_and(|r| r.source.starts_with("lexicon axis"));
-        if self.pole(word).is_some() || self.verb(word).is_some() || noun || change {
+        // "slowish", "firm-ish" (its "firm" is a word of its own): a hedged pole word.
+        let hedged = word.strip_suffix("ish").is_some_and(|s| s.len() >= 3 && self.pole(s).is_some());
+        if self.pole(word).is_some() || self.verb(word).is_some() || noun || change || hedged {
             Ownership::Strong
         } else if self.spatial.contains(word) {
             Ownership::Weak

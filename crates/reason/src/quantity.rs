@@ -92,10 +92,21 @@ fn unit_dimension(unit: &str) -> Option<Dimension> {
     }
 }
 
+/// The word just before a label's value ("speed" of "high speed (speed 0.150 m/s)"), if a word.
+fn label_value_name(label: &str) -> Option<String> {
+    let toks = tokenize(label);
+    let q = quantities(&toks).last().copied()?;
+    let name = toks.get(q.at.checked_sub(1)?)?;
+    name.chars().all(|c| c.is_alphabetic()).then(|| name.clone())
+}
+
 fn end_values(ctx: &StyleContext) -> Option<Ends> {
     if let (Some(lo), Some(hi)) = (label_value(&ctx.label_min), label_value(&ctx.label_max)) {
         if lo.dimension == hi.dimension && hi.value != lo.value {
-            return Some(Ends { lo: lo.value, hi: hi.value, dimension: lo.dimension, name: None });
+            // Both labels' values named by the same word: the quantity's name ("speed 0.12").
+            let name =
+                label_value_name(&ctx.label_min).filter(|n| label_value_name(&ctx.label_max).as_ref() == Some(n));
+            return Some(Ends { lo: lo.value, hi: hi.value, dimension: lo.dimension, name });
         }
     }
     let v = ctx.values.as_ref()?;
@@ -134,7 +145,11 @@ fn named_values(toks: &[String], ends: &Ends) -> Vec<Quantity> {
         let (lo, hi) = (ends.lo.min(ends.hi), ends.lo.max(ends.hi));
         let rating =
             ends.dimension == Dimension::Scale && value.fract() == 0.0 && value > hi && value <= 10.0 && lo >= 0.0;
-        if !unit_after && !rating {
+        // "speed 3 out of 10", "tension 4/5": a rating, read elsewhere.
+        let scale_after = toks[j].contains('/') || matches!(toks.get(j + 1).map(String::as_str), Some("out" | "of"));
+        // In a unit, a value is written with its decimals ("speed 0.12"); "speed 3" is no value.
+        let whole_in_unit = ends.dimension != Dimension::Scale && !toks[j].contains('.');
+        if !unit_after && !rating && !scale_after && !whole_in_unit {
             out.push(Quantity { value, dimension: ends.dimension, at: j });
         }
     }

@@ -62,6 +62,9 @@ fn absolute_composite_prompts_place_each_axis_on_its_own() {
         ("wipe at a slow pace with firm pressure", Some(false), Some(false)),
         ("a quick light wipe", Some(true), Some(true)),
         ("very fast strokes and very gentle contact", Some(true), Some(true)),
+        // A hedged word ("-ish") names its axis like the word itself.
+        ("slowish", None, Some(false)),
+        ("quickish, with firm-ish pressure", Some(false), Some(true)),
     ];
     for (space, [h, s]) in spaces() {
         for &(prompt, want_h, want_s) in cases {
@@ -246,6 +249,9 @@ fn values_in_the_labels_units_are_placed_between_the_ends() {
         ("sweep at 12 cm/s", None, Some(0.7)),
         ("8 cm above the table, 0.06 m per second", Some(0.3), Some(0.1)),
         ("speed 100 mm/s and height 50 mm", Some(0.0), Some(0.5)),
+        // A bare number after the name the labels give their values ("speed 0.150 m/s").
+        ("speed 0.12", None, Some(0.7)),
+        ("set the height to 0.07", Some(0.2), None),
         // Outside the labelled range: clamped to its end.
         ("a height of 30 cm", Some(1.0), None),
     ];
