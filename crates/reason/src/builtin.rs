@@ -224,7 +224,13 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
             // drop apostrophes inside words
         } else {
             flush(&mut word, &mut out);
-            if matches!(ch, ',' | '.' | ';' | ':' | '!' | '?' | '(' | ')') && out.last().is_some_and(|w| w != CLAUSE) {
+            // "pressure: low", "speed: fast": a colon after a clause's first word names what
+            // follows, it does not end a clause.
+            let labels_next = ch == ':' && (out.len() == 1 || out.len() >= 2 && out[out.len() - 2] == CLAUSE);
+            if matches!(ch, ',' | '.' | ';' | ':' | '!' | '?' | '(' | ')')
+                && out.last().is_some_and(|w| w != CLAUSE)
+                && !labels_next
+            {
                 out.push(CLAUSE.to_string());
             }
         }
@@ -778,6 +784,15 @@ impl BuiltinReasoner {
         })
     }
 
+    /// "of the range", "of the scale" just after `i`.
+    fn of_the_range(toks: &[String], i: usize) -> bool {
+        let w = |k: usize| toks.get(k).map(String::as_str);
+        w(i + 1) == Some("of") && {
+            let k = if w(i + 2) == Some("the") { i + 3 } else { i + 2 };
+            matches!(w(k), Some("range" | "scale"))
+        }
+    }
+
     /// An ordinal just before the superlative at `i` ("second firmest", "the 3rd lightest"):
     /// its index and how many places it is in from the end (1 for "second").
     fn ordinal_before(toks: &[String], i: usize) -> Option<(usize, f64)> {
@@ -1230,6 +1245,18 @@ impl BuiltinReasoner {
         let mut toks = toks;
         for (k, meant) in self.typos(&toks, label_words) {
             toks[k] = meant;
+        }
+        // "increase the normal force", "less normal load": the physical term, not the middle.
+        for i in (1..toks.len().saturating_sub(1)).rev() {
+            let after_change = (1..=2).any(|b| {
+                i.checked_sub(b).is_some_and(|j| self.lexicon.magnitude(&toks[j]).is_some() && toks[j] != "normal")
+            });
+            if toks[i] == "normal"
+                && matches!(toks[i + 1].as_str(), "force" | "forces" | "load" | "loads")
+                && after_change
+            {
+                toks.remove(i);
+            }
         }
         // "further from the table", "further away": farther, a height (elsewhere "further" says
         // to go on: "loosen it further").
@@ -1788,6 +1815,8 @@ impl BuiltinReasoner {
                     {
                         -1.0
                     }
+                    // "the top of the range", "bottom of the scale": its ends.
+                    None if matches!(w, "top" | "bottom") && Self::of_the_range(&toks, i) => 1.0,
                     None if w == "no" || w == "all" || w == "top" || w == "bottom" => continue,
                     None => 1.0,
                 };

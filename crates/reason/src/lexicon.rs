@@ -714,9 +714,18 @@ impl Lexicon {
         } else if self.inverse_nouns.contains(word) || self.inverse_nouns.contains(singular) {
             Some(-1.0)
         } else {
-            [word, singular].iter().find_map(|w| {
-                self.related.get(*w)?.iter().find(|r| r.pos == PartOfSpeech::Noun).map(|r| r.pole.polarity)
-            })
+            [word, singular]
+                .iter()
+                .find_map(|w| {
+                    self.related.get(*w)?.iter().find(|r| r.pos == PartOfSpeech::Noun).map(|r| r.pole.polarity)
+                })
+                // "stiffness", "roughness": the noun of a pole word grows (or shrinks) with it.
+                .or_else(|| {
+                    let stem = singular.strip_suffix("ness").or_else(|| word.strip_suffix("ness"))?;
+                    self.pole(stem)
+                        .or_else(|| self.related_adjective(stem).map(|(r, f)| (r.pole, f)))
+                        .map(|(p, _)| p.polarity)
+                })
         }
     }
 

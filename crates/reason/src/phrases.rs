@@ -106,7 +106,8 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
 /// Words that may stand around a number that is all a prompt says ("set it to 7", "try 0.6").
 const AROUND_A_NUMBER: &[&str] = &[
     "set", "it", "to", "go", "make", "try", "at", "please", "use", "put", "now", "lets", "let", "us", "the", "around",
-    "about", "maybe", "ok", "okay", "then", "so", "just", "do", "can", "you", "could", "turn",
+    "about", "maybe", "ok", "okay", "then", "so", "just", "do", "can", "you", "could", "turn", "dial", "knob",
+    "slider",
 ];
 
 /// The number that is all a prompt says, besides words of setting it ("7", "set it to 7",
@@ -151,18 +152,39 @@ fn lone_number(toks: &[String]) -> Option<Rating> {
 /// after "level", "setting" or an intensity noun, with no scale named, read on a scale from 0 to 10 (the scale people assume
 /// most; "level 3 of 5" names its own).
 fn bare_level(toks: &[String]) -> Option<Rating> {
-    // "pressure 7", "tension 3": the axis's own noun before the number, as "level" is.
+    // "pressure 7", "tension 3": the axis's own noun before the number, as "level" is;
+    // "position" is where a decision says it put the style ("70 % along the axis").
     let named = |t: &str| {
-        matches!(t, "level" | "setting" | "pressure" | "force" | "tension" | "tightness" | "intensity" | "strength")
+        matches!(
+            t,
+            "level"
+                | "setting"
+                | "pressure"
+                | "force"
+                | "tension"
+                | "tightness"
+                | "intensity"
+                | "strength"
+                | "position"
+        )
     };
-    let i = toks.iter().enumerate().position(|(k, t)| named(t) && number_at(toks, k + 1).is_some())?;
-    let (v, len) = number_at(toks, i + 1)?;
-    (v.fract() == 0.0 && (0.0..=10.0).contains(&v)).then(|| Rating {
-        share: v / 10.0,
-        at: i + 1,
-        words: (i..i + 1 + len).collect(),
-        rule: "a level with no scale, read on 0 to 10",
-    })
+    // "set the intensity to 7", "pressure at 0.8", "level = 4" (a colon is read away already).
+    let value_at = |k: usize| {
+        let mut j = k + 1;
+        while toks.get(j).is_some_and(|t| matches!(t.as_str(), "to" | "at" | "of" | "=" | "is")) && j < k + 3 {
+            j += 1;
+        }
+        number_at(toks, j).map(|(v, len)| (j, v, len))
+    };
+    let (i, (at, v, len)) =
+        toks.iter().enumerate().find_map(|(k, t)| named(t).then(|| value_at(k)).flatten().map(|x| (k, x)))?;
+    // A decimal from 0 to 1 is a share of the range ("intensity 0.8"); a whole number, out of 10.
+    let (share, rule) = if toks[at].contains('.') {
+        ((0.0..=1.0).contains(&v).then_some(v)?, "a level with no scale, from 0 to 1: a share of the range")
+    } else {
+        ((v.fract() == 0.0 && (0.0..=10.0).contains(&v)).then_some(v / 10.0)?, "a level with no scale, read on 0 to 10")
+    };
+    Some(Rating { share, at, words: (i..at + len).collect(), rule })
 }
 
 /// A rating whose scale is named by the word "scale" at `s`: its two ends just after "scale

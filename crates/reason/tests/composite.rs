@@ -64,6 +64,9 @@ fn absolute_composite_prompts_place_each_axis_on_its_own() {
         ("very fast strokes and very gentle contact", Some(true), Some(true)),
         // A hedged word ("-ish") names its axis like the word itself.
         ("slowish", None, Some(false)),
+        // A colon after a clause's first word names what follows.
+        ("speed: fast, pressure: low", Some(true), Some(true)),
+        ("height: low", Some(false), None),
         ("quickish, with firm-ish pressure", Some(false), Some(true)),
     ];
     for (space, [h, s]) in spaces() {

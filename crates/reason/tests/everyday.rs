@@ -586,7 +586,7 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
 /// Ordinals of the extreme styles, a number said alone, phrases that keep the style, words said
 /// twice for emphasis, "kind of" and "-ish" on a level word.
 #[test]
-fn ordinals_lone_numbers_keeping_and_emphasis_mean_what_a_person_means() {
+fn ordinals_numbers_settings_keeping_and_emphasis_mean_what_a_person_means() {
     let r = BuiltinReasoner::default();
     let (normal, large) = (0.2, 0.35);
     let places: &[(&str, &str, f64)] = &[
@@ -608,8 +608,30 @@ fn ordinals_lone_numbers_keeping_and_emphasis_mean_what_a_person_means() {
         ("sorta loose", "fold", 0.5 - 0.5 * 0.7 * 0.6),
         ("high-ish pressure", "wipe", 0.5 + 0.5 * 0.7 * 0.55),
         ("lowish tension", "fold", 0.5 - 0.5 * 0.7 * 0.55),
+        // Settings as a form or a control panel writes them.
+        ("intensity: high", "wipe", 0.85),
+        ("pressure: low", "wipe", 0.15),
+        ("tension: low", "fold", 0.15),
+        ("set the intensity to 0.8", "wipe", 0.8),
+        ("position 0.75", "fold", 0.75),
+        ("pressure at 6", "wipe", 0.6),
+        ("move the slider to 80%", "wipe", 0.8),
+        ("turn the knob to 3", "wipe", 0.3),
+        ("the top of the range", "wipe", 1.0),
+        ("bottom of the scale", "fold", 0.0),
     ];
     assert_lands(&r, places);
+    // The noun of a pole word is an axis noun ("increase stiffness"); "normal force" after a
+    // change is the physical term, not the middle.
+    let steps: &[(&str, &str, f64)] = &[
+        ("increase stiffness", "wipe", 1.0),
+        ("reduce the stiffness", "wipe", -1.0),
+        ("lower the roughness", "wipe", -1.0),
+        ("increase the normal force", "wipe", 1.0),
+        ("less normal load", "wipe", -1.0),
+        ("raise the tautness a bit", "fold", 1.0),
+    ];
+    assert_steps(&r, steps);
     // A number alone that is past every scale, or with other words, is not a level.
     for prompt in ["250", "3 strokes", "4.5"] {
         let d = r.decide(&context("wipe", true), prompt);
