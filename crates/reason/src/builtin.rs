@@ -1265,6 +1265,20 @@ impl BuiltinReasoner {
                 toks[i] = "farther".into();
             }
         }
+        // "it's to hard", "u r pressing 2 hard": "too" misspelt, after what the robot does now.
+        for i in 1..toks.len().saturating_sub(1) {
+            let before = toks[i - 1].as_str();
+            let describes = NOW_SUBJECTS.contains(&before)
+                || NOW_AUX.contains(&before)
+                || matches!(before, "thats" | "r" | "much" | "far" | "still" | "bit" | "being")
+                // "way to hard", but not "the way to firm"
+                || before == "way" && (i < 2 || toks[i - 2] != "the")
+                || before.len() > 4 && before.ends_with("ing");
+            let plain_pole = self.lexicon.pole(&toks[i + 1]).is_some_and(|(_, f)| f == crate::lexicon::Form::Base);
+            if matches!(toks[i].as_str(), "to" | "2") && describes && plain_pole {
+                toks[i] = "too".into();
+            }
+        }
         modal_negation(&mut toks);
         self.hedges(&mut toks);
         // "all the way up" with no verb to set a level with is the highest (a height where the

@@ -630,8 +630,24 @@ fn ordinals_numbers_settings_keeping_and_emphasis_mean_what_a_person_means() {
         ("increase the normal force", "wipe", 1.0),
         ("less normal load", "wipe", -1.0),
         ("raise the tautness a bit", "fold", 1.0),
+        // Spellings of chat: "too" written "to" or "2" after what it does now; "lesser".
+        ("its to hard", "wipe", -1.0),
+        ("u r pressing 2 hard", "wipe", -1.0),
+        ("thats to loose", "fold", 1.0),
+        ("press lesser", "wipe", -1.0),
+        ("you are pressing way to hard", "wipe", -1.0),
     ];
     assert_steps(&r, steps);
+    // ... but "to" after a verb of setting is the preposition; "lite", "med" are words of a level.
+    assert_lands(
+        &r,
+        &[
+            ("set it to soft", "wipe", 0.15),
+            ("switch to tight", "fold", 0.85),
+            ("lite pressure", "wipe", 0.15),
+            ("med pressure", "wipe", 0.5),
+        ],
+    );
     // A number alone that is past every scale, or with other words, is not a level.
     for prompt in ["250", "3 strokes", "4.5"] {
         let d = r.decide(&context("wipe", true), prompt);
