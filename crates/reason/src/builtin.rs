@@ -215,7 +215,14 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
             && after_digit
             && word.chars().all(|c| c.is_ascii_digit())
             && chars.get(k + 1).is_some_and(char::is_ascii_digit);
-        if ch.is_alphanumeric() || ch == '.' && after_digit || rating_slash {
+        // "-0.3", "+2": a sign before a number, where no word goes on into it ("1-5" is a span).
+        let sign = matches!(ch, '-' | '+' | '−')
+            && word.is_empty()
+            && (k == 0 || !chars[k - 1].is_alphanumeric())
+            && chars.get(k + 1).is_some_and(char::is_ascii_digit);
+        if sign {
+            word.push(if ch == '+' { '+' } else { '-' });
+        } else if ch.is_alphanumeric() || ch == '.' && after_digit || rating_slash {
             word.push(ch);
         } else if ch == '%' {
             word.push('%');
@@ -300,6 +307,60 @@ fn share_at(toks: &[String], i: usize) -> Option<(f64, usize, usize)> {
     Some((p, start, i + 1))
 }
 
+/// A prompt that is one signed whole number from 1 to 10 ("+1", "-3"), as on a dial: that many
+/// notches up or down.
+fn signed_steps(toks: Vec<String>) -> Vec<String> {
+    let Some((up, n)) = dial_steps(&toks) else { return toks };
+    let way = if up { "up" } else { "down" }.to_string();
+    if n == 1 {
+        vec![way, "a".into(), "notch".into()]
+    } else {
+        vec![way, n.to_string(), "notches".into()]
+    }
+}
+
+/// A prompt that is one signed whole number from 1 to 10: up (true) or down, and how many.
+fn dial_steps(toks: &[String]) -> Option<(bool, u32)> {
+    let [t] = toks else { return None };
+    let (up, digits) = match t.split_at_checked(1)? {
+        ("+", d) => (true, d),
+        ("-", d) => (false, d),
+        _ => return None,
+    };
+    digits.parse::<u32>().ok().filter(|n| (1..=10).contains(n)).map(|n| (up, n))
+}
+
+/// "the upper third", "bottom quarter", "the middle third of the range": the middle of that part
+/// of the range, written as its share ("83.3%"), so that an axis noun after it ("of the height
+/// range") turns it around as it does a percentage.
+fn range_segments(toks: &mut Vec<String>) {
+    let mut i = 0;
+    while i + 1 < toks.len() {
+        let parts = match toks[i + 1].as_str() {
+            "half" => 2.0,
+            "third" => 3.0,
+            "quarter" => 4.0,
+            "fifth" => 5.0,
+            "tenth" => 10.0,
+            _ => {
+                i += 1;
+                continue;
+            }
+        };
+        let share = match toks[i].as_str() {
+            "upper" | "top" => 1.0 - 0.5 / parts,
+            "lower" | "bottom" => 0.5 / parts,
+            "middle" | "center" | "centre" if parts > 2.0 => 0.5,
+            _ => {
+                i += 1;
+                continue;
+            }
+        };
+        toks.splice(i..i + 2, [format!("{:.1}%", share * 100.0)]);
+        i += 1;
+    }
+}
+
 /// A prompt of only plus or only minus signs ("+", "++", "--") as "more" or "less".
 fn signs(prompt: &str) -> Vec<String> {
     let marks: Vec<char> = prompt.chars().filter(|c| !c.is_whitespace() && *c != '!').collect();
@@ -367,6 +428,30 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
 /// "it's", "you're", "this is", "it was".
 fn says_now(subject: Option<&str>) -> bool {
     matches!(subject, Some(w) if NOW_SUBJECTS.contains(&w) || NOW_AUX.contains(&w) || w == "thats")
+}
+
+/// The policy's z as the prompt gives it, clamped into the range, on the context's axis.
+fn latent_decision(ctx: &StyleContext, z: f64) -> Decision {
+    let clamped = ctx.clamp(z);
+    let note = if clamped != z {
+        format!(" (outside the latent range [{:.4}, {:.4}]: clamped to {clamped:.4})", ctx.z_min, ctx.z_max)
+    } else {
+        String::new()
+    };
+    let axis = ctx.clamp(ctx.to_axis(clamped));
+    Decision {
+        z: axis,
+        kind: DecisionKind::Absolute,
+        explanation: format!(
+            "absolute (z = {z}): the latent value given, {:.0}% of the way from \"{}\" to \"{}\"{note}",
+            ctx.position(axis) * 100.0,
+            ctx.label_min,
+            ctx.label_max
+        ),
+        error: None,
+        position: None,
+        rule: Some("the latent value given (\"z = 0.3\")".into()),
+    }
 }
 
 fn q_of(direction: f64, strength: f64) -> f64 {
@@ -774,7 +859,7 @@ impl BuiltinReasoner {
         let before = &toks[clause_start(toks, i)..i];
         let n = before.len();
         (n.saturating_sub(5)..n).any(|k| match before[k].as_str() {
-            "almost" | "nearly" | "practically" | "virtually" | "short" | "shy" => true,
+            "almost" | "nearly" | "near" | "practically" | "virtually" | "short" | "shy" => true,
             "just" | "bit" | "little" | "hair" | "slightly" => {
                 before.get(k + 1).is_some_and(|t| matches!(t.as_str(), "under" | "below" | "short" | "shy"))
             }
@@ -1242,7 +1327,17 @@ impl BuiltinReasoner {
             t if t.is_empty() => signs(prompt),
             t => t,
         };
-        let mut toks = toks;
+        let mut toks = signed_steps(toks);
+        range_segments(&mut toks);
+        // "chill", "chill pls": "chill out".
+        for i in (0..toks.len()).rev() {
+            let ends = toks.get(i + 1).is_none_or(|t| {
+                matches!(t.as_str(), CLAUSE | "pls" | "please" | "plz" | "man" | "dude" | "bro" | "mate" | "a" | "bit")
+            });
+            if toks[i] == "chill" && ends {
+                toks.insert(i + 1, "out".into());
+            }
+        }
         for (k, meant) in self.typos(&toks, label_words) {
             toks[k] = meant;
         }
@@ -2112,9 +2207,29 @@ impl BuiltinReasoner {
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
             return d;
         }
+        let toks = tokenize(prompt);
+        // "z = 0.3", "set the latent to -0.2": the policy's z itself.
+        if let Some(z) = crate::phrases::latent_value(&toks) {
+            return latent_decision(ctx, z);
+        }
         // "at 8 cm", "0.12 m/s": a value in the unit the end labels are written in.
         if let Some(d) = crate::quantity::decide(ctx, prompt) {
             return d;
+        }
+        // "-0.3" alone (and not a value of the style): no share, setting or percentage.
+        let negative = crate::phrases::only_number(&toks).filter(|(_, v, _)| *v < 0.0 && dial_steps(&toks).is_none());
+        if let Some((_, v, _)) = negative {
+            return Decision {
+                z: ctx.current(),
+                kind: DecisionKind::Unchanged,
+                explanation: format!(
+                    "a negative number alone ({v}) is no share of the range, setting or value of this style; kept \
+                     the current style (\"z = {v}\" sets the latent itself)"
+                ),
+                error: None,
+                position: None,
+                rule: Some("a negative number alone".into()),
+            };
         }
         let by_words = self.orientation(ctx);
         let oriented = by_words.or_else(|| self.amount_orientation(ctx));
@@ -2342,6 +2457,12 @@ mod tests {
             vec!["dont", "press", "|", "too", "hard", "|", "70%", "0.5"]
         );
         assert!(tokenize("").is_empty());
+        // A sign before a number stays on it; a hyphen between words or numbers splits them.
+        assert_eq!(tokenize("z=-0.3, +2 −1"), vec!["z", "-0.3", "|", "+2", "-1"]);
+        assert_eq!(
+            tokenize("a 1-5 scale, low-medium, - 3"),
+            vec!["a", "1", "5", "scale", "|", "low", "medium", "|", "3"]
+        );
         assert_eq!(tokenize("¡Más fuerte, s'il vous plaît!"), vec!["más", "fuerte", "|", "sil", "vous", "plaît", "|"]);
     }
 }

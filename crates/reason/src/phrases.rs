@@ -103,6 +103,27 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
     }
 }
 
+/// "z = 0.3", "z: -0.2", "set z to 0.1", "latent 0.4", "the latent z is -1.5": the policy's z
+/// written out (digits only, signed or not).
+pub fn latent_value(toks: &[String]) -> Option<f64> {
+    (0..toks.len()).find_map(|i| {
+        let mut j = i + 1;
+        match toks[i].as_str() {
+            "z" => {}
+            "latent" => {
+                if toks.get(j).is_some_and(|t| t == "z") {
+                    j += 1;
+                }
+            }
+            _ => return None,
+        }
+        while toks.get(j).is_some_and(|t| matches!(t.as_str(), "to" | "at" | "of" | "is" | "equals" | "value")) {
+            j += 1;
+        }
+        toks.get(j)?.parse::<f64>().ok().filter(|v| v.is_finite())
+    })
+}
+
 /// Words that may stand around a number that is all a prompt says ("set it to 7", "try 0.6").
 const AROUND_A_NUMBER: &[&str] = &[
     "set", "it", "to", "go", "make", "try", "at", "please", "use", "put", "now", "lets", "let", "us", "the", "around",

@@ -684,6 +684,71 @@ fn ordinals_numbers_settings_keeping_and_emphasis_mean_what_a_person_means() {
     }
 }
 
+/// The latent written out, signed numbers, parts of the range, losing contact, "chill".
+#[test]
+fn latent_values_signed_numbers_parts_of_the_range_and_lost_contact_mean_what_a_person_means() {
+    let r = BuiltinReasoner::default();
+    // "z = 0.3": the policy's z itself, in either orientation; past the range, clamped and said.
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, z) in [("z = 0.3", 0.3), ("z=-0.45", -0.45), ("set z to -0.2", -0.2), ("latent 0.6", 0.6)] {
+            let d = r.decide(&ctx, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Absolute, z), "{prompt}: {}", d.explanation);
+        }
+        let d = r.decide(&ctx, "z: 3");
+        assert_eq!(d.z, 1.0, "{}", d.explanation);
+        assert!(d.explanation.contains("clamped"), "{}", d.explanation);
+    }
+    // On a calibrated axis the conversation still hands the policy the z that was written.
+    let calibrated = context("wipe", true)
+        .with_calibration(Some(reason::Calibration::new(vec![-1.0, -0.5, 1.0], vec![0.0, 0.5, 1.0]).expect("map")))
+        .expect("context");
+    let mut conv = reason::Conversation::new(calibrated);
+    let d = conv.ask(&r, "z = 0.25");
+    assert!((d.z - 0.25).abs() < 1e-9, "{}: {}", d.z, d.explanation);
+    // A signed whole number alone is notches on a dial; any other negative number is no level.
+    for (prompt, notches) in [("+1", 1.0), ("-1", -1.0), ("-3", -3.0), ("+2", 2.0)] {
+        for intense_at_max in [true, false] {
+            let ctx = context("fold", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!((m - 0.12 * notches).abs() < 1e-9, "{prompt}: moved {m:+.3}: {}", d.explanation);
+        }
+    }
+    for prompt in ["-0.5", "-11", "set it to -3"] {
+        let ctx = context("wipe", true);
+        let d = r.decide(&ctx, prompt);
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+        assert!(d.explanation.contains("negative"), "{prompt}: {}", d.explanation);
+    }
+    // ... while a span and a rating keep their hyphen.
+    assert_lands(&r, &[("2 on a 1-5 scale", "wipe", 0.25)]);
+    // Parts of the range: the middle of that part; an inverse noun turns it around.
+    assert_lands(
+        &r,
+        &[
+            ("the upper third", "wipe", 5.0 / 6.0),
+            ("lower third of the range", "fold", 1.0 / 6.0),
+            ("somewhere in the bottom quarter", "wipe", 0.125),
+            ("top quarter of the height range", "wipe", 0.125),
+            ("the middle third", "fold", 0.5),
+            ("in the upper half of the pressure range", "wipe", 0.75),
+            ("near the top of the range", "wipe", 0.9),
+        ],
+    );
+    // Losing contact asks for more; "don't lose contact" too; "chill" for less.
+    let steps = &[
+        ("its not even touching the table", "wipe", 1.0),
+        ("the cloth isnt touching", "wipe", 1.0),
+        ("it keeps lifting off", "wipe", 1.0),
+        ("you're losing contact", "wipe", 1.0),
+        ("don't lose contact", "wipe", 1.0),
+        ("chill", "wipe", -1.0),
+        ("chill a bit", "fold", -1.0),
+    ];
+    assert_steps(&r, steps);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
