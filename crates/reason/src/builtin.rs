@@ -120,6 +120,65 @@ struct Reading {
     step: Option<f64>,
     /// A set phrase that keeps the style was said ("keep doing that"): its "keep" repeats no step.
     kept: bool,
+    /// "back to the start", "like the first one": an earlier style by its place.
+    recall: Option<Recall>,
+}
+
+/// An earlier style of the conversation, named by its place.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Recall {
+    /// The style the conversation began with ("back to the start", "the original").
+    Start,
+    /// The n-th style a prompt gave (1 for "the first one"), each counted once.
+    Nth(usize),
+}
+
+/// Whether a prompt names an earlier style by its place: "go back to the start", "same as the
+/// beginning", "the original setting", "reset", "like the first one", "the second style".
+fn asks_recall(toks: &[String]) -> Option<Recall> {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    const THING: &[&str] = &["one", "style", "setting", "settings", "try", "attempt", "version", "time", "way"];
+    (0..toks.len()).find_map(|i| match w(i) {
+        "start" | "beginning" | "outset" if i > 0 && w(i - 1) == "the" => Some(Recall::Start),
+        "original" | "initial" if THING.contains(&w(i + 1)) || i > 0 && w(i - 1) == "the" => Some(Recall::Start),
+        "first" if i > 0 && w(i - 1) == "at" => Some(Recall::Start),
+        "reset" => Some(Recall::Start),
+        "over" if i > 0 && w(i - 1) == "start" => Some(Recall::Start),
+        o => {
+            let n = ["first", "second", "third", "fourth", "fifth"]
+                .iter()
+                .position(|x| *x == o)
+                .or_else(|| ["1st", "2nd", "3rd", "4th", "5th"].iter().position(|x| *x == o))?;
+            let ends = THING.contains(&w(i + 1)) || (i > 0 && w(i - 1) == "the" && matches!(w(i + 1), "" | CLAUSE));
+            ends.then_some(Recall::Nth(n + 1))
+        }
+    })
+}
+
+/// The axis value of an earlier style (`None` with no such style yet), and how it is described.
+fn recall_target(ctx: &StyleContext, recall: Recall) -> Result<(f64, String), String> {
+    match recall {
+        Recall::Start => ctx
+            .history
+            .first()
+            .map(|t| (t.z_before, "the style the conversation began with".to_string()))
+            .ok_or_else(|| "this is still the style the conversation began with".to_string()),
+        Recall::Nth(n) => {
+            // Each style once, in the order the conversation first gave it (going back to one
+            // gives no new one).
+            let start = ctx.history.first().map(|t| t.z_before);
+            let mut styles: Vec<f64> = Vec::new();
+            for t in &ctx.history {
+                if Some(t.z) != start && !styles.contains(&t.z) {
+                    styles.push(t.z);
+                }
+            }
+            let ordinal = ["first", "second", "third", "fourth", "fifth"][n.clamp(1, 5) - 1];
+            styles.get(n - 1).map(|z| (*z, format!("the {ordinal} style a prompt gave"))).ok_or_else(|| {
+                format!("there is no {ordinal} style yet (the conversation has given {} so far)", styles.len())
+            })
+        }
+    }
 }
 
 impl Reading {
@@ -783,6 +842,30 @@ impl BuiltinReasoner {
             && !self.praises(toks)
     }
 
+    /// Whether the verb at `i`, in the progressive, is said not to happen now: "you're not
+    /// pressing at all", "it isn't even scrubbing", "you aren't pressing", and the doubting
+    /// question "are you even pressing?".
+    fn not_doing(&self, toks: &[String], i: usize) -> bool {
+        if !toks[i].ends_with("ing") || Self::asks_for(toks, i) || self.praises(toks) {
+            return false;
+        }
+        let w = |k: usize| toks[k].as_str();
+        let mut k = i;
+        let mut even = false;
+        while k > 0 && matches!(w(k - 1), "even" | "really" | "actually") {
+            even |= w(k - 1) == "even";
+            k -= 1;
+        }
+        let Some(j) = k.checked_sub(1) else { return false };
+        let subject_before = |j: usize| j > 0 && (NOW_SUBJECTS.contains(&w(j - 1)) || NOW_AUX.contains(&w(j - 1)));
+        match w(j) {
+            "isnt" | "arent" | "wasnt" | "werent" => true,
+            "not" | "never" => subject_before(j),
+            "you" | "it" => even && j > 0 && matches!(w(j - 1), "are" | "is"),
+            _ => false,
+        }
+    }
+
     /// Whether the prompt praises or asks to keep ("good", "perfect"): a description in it is then
     /// not a complaint.
     fn praises(&self, toks: &[String]) -> bool {
@@ -1056,6 +1139,17 @@ impl BuiltinReasoner {
         }
         for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.idioms()) {
             let len = idiom.words.len();
+            // "a smidgen harder", "a dash more": an amount before a comparative is its degree.
+            let next = toks.get(start + len).map(String::as_str).unwrap_or("");
+            let comparative_next = matches!(next, "more" | "less")
+                || self.lexicon.pole(next).is_some_and(|(_, f)| f == crate::lexicon::Form::Comparative);
+            if idiom.level && idiom.direction < 0.0 && comparative_next {
+                for c in consumed.iter_mut().skip(start).take(len) {
+                    *c = true;
+                }
+                r.small = true;
+                continue;
+            }
             let negated = start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j]));
             // "less elbow grease": less of what the phrase asks more of (the "less" is part of it).
             let less = !idiom.level && start.checked_sub(1).is_some_and(|j| toks[j] == "less");
@@ -1394,7 +1488,7 @@ impl BuiltinReasoner {
             toks.splice(i..i + 4, [end.to_string()]);
         }
         let lex = &self.lexicon;
-        let mut r = Reading { undo: asks_undo(&toks), ..Reading::default() };
+        let mut r = Reading { undo: asks_undo(&toks), recall: asks_recall(&toks), ..Reading::default() };
         let mut consumed = vec![false; toks.len()];
         self.read_phrases(&toks, &mut consumed, &mut r);
         self.read_amounts(&toks, &mut consumed, &mut r);
@@ -1980,6 +2074,11 @@ impl BuiltinReasoner {
                     });
                     continue;
                 }
+                if self.not_doing(&toks, i) {
+                    let rule = "says it is not doing it now (\"you're not pressing at all\"): a step toward it";
+                    r.verbs.push(Signal::step(pole.polarity, format!("not {w}"), rule.into()));
+                    continue;
+                }
                 if !negated && self.in_progress(&toks, i) {
                     // Like a verb, it counts only when nothing else does ("make sure it's
                     // pressing firmly" is firm).
@@ -1988,7 +2087,18 @@ impl BuiltinReasoner {
                     continue;
                 }
                 let direction = if negated { -pole.polarity } else { pole.polarity };
-                let strength = if negated { 0.35 } else { pole.strength };
+                // "don't press at all": none of it, the far end.
+                let at_all = toks[i + 1..]
+                    .iter()
+                    .take_while(|t| t.as_str() != CLAUSE)
+                    .collect::<Vec<_>>()
+                    .windows(2)
+                    .any(|p| p[0] == "at" && p[1] == "all");
+                let strength = match (negated, at_all) {
+                    (true, true) => 1.0,
+                    (true, false) => 0.35,
+                    _ => pole.strength,
+                };
                 r.verbs.push(Signal {
                     q: q_of(direction, strength),
                     direction,
@@ -2338,6 +2448,19 @@ impl BuiltinReasoner {
         }
 
         if r.signals.is_empty() {
+            if let Some(recall) = r.recall {
+                return match recall_target(ctx, recall) {
+                    Ok((z, which)) => Decision {
+                        z: ctx.clamp(z),
+                        kind: DecisionKind::Absolute,
+                        explanation: format!("went back to {which} (z {z:.4})"),
+                        error: None,
+                        position: None,
+                        rule: Some("an earlier style by its place (\"back to the start\", \"the first one\")".into()),
+                    },
+                    Err(why) => unchanged(format!("{why}; kept the current style"), "an earlier style by its place"),
+                };
+            }
             if r.undo {
                 return match undo_target(ctx) {
                     Some(z) => Decision {

@@ -749,6 +749,59 @@ fn latent_values_signed_numbers_parts_of_the_range_and_lost_contact_mean_what_a_
     assert_steps(&r, steps);
 }
 
+/// "back to the start", "like the first one": an earlier style of the conversation by its place;
+/// saying the robot is not doing what a verb names asks for it; an amount before a comparative is
+/// its degree.
+#[test]
+fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.current_z();
+        let none = conv.ask(&r, "like the first one");
+        assert_eq!((none.kind, none.z), (DecisionKind::Unchanged, start), "{}", none.explanation);
+        let firm = conv.ask(&r, "wipe firmly").z;
+        let light = conv.ask(&r, "a bit lighter").z;
+        conv.ask(&r, "perfect");
+        assert!(firm != light && firm != start && light != start);
+        for (prompt, want) in [
+            ("go back to the first one", firm),
+            ("back to the start", start),
+            ("the second style", light),
+            ("same as the beginning", start),
+            ("like the 1st try", firm),
+            ("reset", start),
+        ] {
+            let d = conv.ask(&r, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Absolute, want), "{prompt}: {}", d.explanation);
+        }
+        let before = conv.current_z();
+        let d = conv.ask(&r, "the fifth one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, before), "{}", d.explanation);
+        // A style named beside the place wins: "the first firmness" is no recall, and a start
+        // of a stroke is no start of the conversation.
+        let d = conv.ask(&r, "at the start of each stroke press harder");
+        assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+    }
+    let steps = &[
+        ("you're not pressing at all", "wipe", 1.0),
+        ("are you even pressing?", "wipe", 1.0),
+        ("you arent pressing", "wipe", 1.0),
+        ("it isnt even scrubbing", "wipe", 1.0),
+        ("press a smidgen harder", "wipe", 1.0),
+        ("a dash looser", "fold", -1.0),
+    ];
+    assert_steps(&r, steps);
+    for (prompt, task) in [("press a smidgen harder", "wipe"), ("a dash looser", "fold")] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert!((moved(&ctx, d.z, intense_at_max).abs() - 0.12).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(&r, &[("don't press at all", "wipe", 0.0), ("a smidgen of pressure", "wipe", 0.15)]);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
