@@ -1423,6 +1423,14 @@ impl BuiltinReasoner {
         };
         let mut toks = signed_steps(toks);
         range_segments(&mut toks);
+        // "more give", "a little less give": slack, of a cloth.
+        for i in 1..toks.len() {
+            let amount = matches!(toks[i - 1].as_str(), "more" | "less" | "some" | "no" | "little" | "extra" | "bit");
+            let ends = toks.get(i + 1).is_none_or(|t| matches!(t.as_str(), CLAUSE | "in" | "please" | "pls" | "plz"));
+            if toks[i] == "give" && amount && ends {
+                toks[i] = "slack".into();
+            }
+        }
         // "chill", "chill pls": "chill out".
         for i in (0..toks.len()).rev() {
             let ends = toks.get(i + 1).is_none_or(|t| {
@@ -1959,6 +1967,11 @@ impl BuiltinReasoner {
                 } else if (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "than")) {
                     // "firmer than normal": the comparative is measured from the middle
                     r.from_midpoint = true;
+                } else if side == Some("in")
+                    && matches!(w, "middle" | "center" | "centre")
+                    && (clause_start(&toks, i)..i).any(|k| self.in_progress(&toks, k))
+                {
+                    // "it's sagging in the middle": where it happens, not a level.
                 } else if !next_is_pole {
                     r.signals.push(Signal {
                         q: 0.5,

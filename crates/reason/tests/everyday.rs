@@ -788,6 +788,11 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
         ("are you even pressing?", "wipe", 1.0),
         ("you arent pressing", "wipe", 1.0),
         ("it isnt even scrubbing", "wipe", 1.0),
+        ("it's sagging in the middle", "fold", 1.0),
+        ("more give", "fold", -1.0),
+        ("a little less give", "fold", 1.0),
+        ("it's all wrinkled", "fold", 1.0),
+        ("the fabric is straining", "fold", -1.0),
         ("press a smidgen harder", "wipe", 1.0),
         ("a dash looser", "fold", -1.0),
     ];
@@ -799,7 +804,14 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
             assert!((moved(&ctx, d.z, intense_at_max).abs() - 0.12).abs() < 1e-9, "{prompt}: {}", d.explanation);
         }
     }
-    assert_lands(&r, &[("don't press at all", "wipe", 0.0), ("a smidgen of pressure", "wipe", 0.15)]);
+    assert_lands(
+        &r,
+        &[
+            ("don't press at all", "wipe", 0.0),
+            ("a smidgen of pressure", "wipe", 0.15),
+            ("somewhere in the middle", "fold", 0.5),
+        ],
+    );
 }
 
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
