@@ -895,7 +895,7 @@ impl BuiltinReasoner {
     }
 
     /// "you're being rough", "it's loose", "that was rough", "the fold is loose", "that's a
-    /// heavy-handed wipe": the clause only says what the robot does or did, with the word at `i`
+    /// heavy-handed wipe", "what a weak wipe", "so gentle": the clause only says what the robot does or did, with the word at `i`
     /// (degree words and an article may come between). Said without praise, that is a complaint.
     /// A subject is needed at the clause's start (after an interjection): "a wipe that is firm"
     /// and "make it loose" ask for it.
@@ -917,8 +917,14 @@ impl BuiltinReasoner {
         // The subject and its verb, then only interjections before them.
         let before = &toks[start..k];
         let verb = |w: &str| NOW_AUX.contains(&w) || matches!(w, "looks" | "feels" | "seems" | "felt" | "looked");
+        // "so weak!", "so gentle": an exclamation, no request.
+        if before.is_empty() && toks.get(start).is_some_and(|t| t == "so") && start < i {
+            return true;
+        }
         let subject_len = match before {
             [.., s] if NOW_SUBJECTS.contains(&s.as_str()) || s == "thats" => 1,
+            // "what a weak wipe", "such a gentle touch": an exclamation about it.
+            [.., s] if matches!(s.as_str(), "what" | "such") && k < i && matches!(toks[k].as_str(), "a" | "an") => 1,
             [.., s, v]
                 if matches!(s.as_str(), "it" | "that" | "this" | "you" | "they") && verb(v)
                     || s == "you" && v == "are" =>
@@ -1117,7 +1123,13 @@ impl BuiltinReasoner {
             .enumerate()
             .filter(|(_, t)| !label_words.iter().any(|(lw, _)| lw == *t))
             .filter(|(_, t)| self.pole_word(t).is_none() && self.lexicon.change_verb(t).is_none())
-            .filter_map(|(k, t)| self.lexicon.typo_pole(t).map(|(_, _, meant)| (k, meant)))
+            .filter_map(|(k, t)| {
+                self.lexicon
+                    .typo_pole(t)
+                    .map(|(_, _, meant)| meant)
+                    .or_else(|| self.lexicon.typo_noun(t))
+                    .map(|m| (k, m))
+            })
             .collect()
     }
 

@@ -695,6 +695,24 @@ impl Lexicon {
         found
     }
 
+    /// A hand-written axis noun the word is one typing slip from ("presure", "tensoin"), when
+    /// it is no word the lexicon knows and exactly one noun is that close.
+    pub fn typo_noun(&self, word: &str) -> Option<String> {
+        if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
+            return None;
+        }
+        if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {
+            return None;
+        }
+        let mut close = self
+            .direct_nouns
+            .iter()
+            .chain(&self.inverse_nouns)
+            .filter(|n| n.len() >= 5 && n.len().abs_diff(word.len()) <= 1 && one_slip_apart(word, n));
+        let first = close.next()?;
+        close.next().is_none().then(|| first.clone())
+    }
+
     /// Whether the word itself (not a stem of it) is a pole word.
     pub fn is_exact_pole(&self, word: &str) -> bool {
         self.poles.contains_key(word)

@@ -793,6 +793,13 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
         ("a little less give", "fold", 1.0),
         ("it's all wrinkled", "fold", 1.0),
         ("the fabric is straining", "fold", -1.0),
+        // An axis noun mistyped is still the noun ("higher presure" is no height), and an
+        // exclamation about the style is a complaint.
+        ("higher presure", "wipe", 1.0),
+        ("less tensoin", "fold", -1.0),
+        ("what a weak wipe", "wipe", 1.0),
+        ("so gentle", "wipe", 1.0),
+        ("such a loose fold", "fold", 1.0),
         ("press a smidgen harder", "wipe", 1.0),
         ("a dash looser", "fold", -1.0),
     ];
