@@ -490,7 +490,7 @@ fn says_now(subject: Option<&str>) -> bool {
 }
 
 /// The policy's z as the prompt gives it, clamped into the range, on the context's axis.
-fn latent_decision(ctx: &StyleContext, z: f64) -> Decision {
+pub(crate) fn latent_decision(ctx: &StyleContext, z: f64) -> Decision {
     let clamped = ctx.clamp(z);
     let note = if clamped != z {
         format!(" (outside the latent range [{:.4}, {:.4}]: clamped to {clamped:.4})", ctx.z_min, ctx.z_max)
@@ -2345,7 +2345,20 @@ impl BuiltinReasoner {
         let toks = tokenize(prompt);
         // "z = 0.3", "set the latent to -0.2": the policy's z itself.
         if let Some(z) = crate::phrases::latent_value(&toks) {
-            return latent_decision(ctx, z);
+            return match z.as_slice() {
+                [z] => latent_decision(ctx, *z),
+                _ => Decision {
+                    z: ctx.current(),
+                    kind: DecisionKind::Unchanged,
+                    explanation: format!(
+                        "the latent has one dimension, the prompt gives {} values for z; kept the current style",
+                        z.len()
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("the latent value given (\"z = 0.3\")".into()),
+                },
+            };
         }
         // "at 8 cm", "0.12 m/s": a value in the unit the end labels are written in.
         if let Some(d) = crate::quantity::decide(ctx, prompt) {

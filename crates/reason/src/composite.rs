@@ -72,6 +72,18 @@ fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> Vec<Vec<String>> {
     out
 }
 
+/// An axis kept because the latent the prompt wrote out has the wrong number of values.
+fn keep_latent(ctx: &crate::StyleContext) -> Decision {
+    Decision {
+        z: ctx.current(),
+        kind: DecisionKind::Unchanged,
+        explanation: "kept".into(),
+        error: None,
+        position: None,
+        rule: Some("the latent value given (\"z = 0.3\")".into()),
+    }
+}
+
 impl BuiltinReasoner {
     pub(crate) fn decide_composite(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
         // "firmer, no wait, faster": only what follows the correction is the request.
@@ -79,6 +91,31 @@ impl BuiltinReasoner {
             let mut d = self.decide_composite(space, &rest);
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
             return d;
+        }
+        // "z = (0.3, -0.2)": the policy's z itself, one value per axis.
+        if let Some(z) = crate::phrases::latent_value(&tokenize(prompt)) {
+            if z.len() != space.axes.len() {
+                return SpaceDecision {
+                    axes: space.axes.iter().map(|a| keep_latent(&a.context)).collect(),
+                    explanation: format!(
+                        "the latent has {} dimensions ({}), the prompt gives {} value{} for z; kept the current style",
+                        space.axes.len(),
+                        space.axes.iter().map(|a| a.name.as_str()).collect::<Vec<_>>().join(", "),
+                        z.len(),
+                        if z.len() == 1 { "" } else { "s" }
+                    ),
+                };
+            }
+            let axes: Vec<Decision> =
+                space.axes.iter().zip(&z).map(|(a, &v)| crate::builtin::latent_decision(&a.context, v)).collect();
+            let explanation = space
+                .axes
+                .iter()
+                .zip(&axes)
+                .map(|(a, d)| format!("{}: {}", a.name, d.explanation))
+                .collect::<Vec<_>>()
+                .join("; ");
+            return SpaceDecision { axes, explanation };
         }
         let mut readers = Vec::with_capacity(space.axes.len());
         for a in &space.axes {

@@ -103,9 +103,9 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
     }
 }
 
-/// "z = 0.3", "z: -0.2", "set z to 0.1", "latent 0.4", "the latent z is -1.5": the policy's z
-/// written out (digits only, signed or not).
-pub fn latent_value(toks: &[String]) -> Option<f64> {
+/// "z = 0.3", "z: -0.2", "set z to 0.1", "latent 0.4", "the latent z is -1.5", "z = (0.3, -0.2)":
+/// the policy's z written out, one number per dimension (digits only, signed or not).
+pub fn latent_value(toks: &[String]) -> Option<Vec<f64>> {
     (0..toks.len()).find_map(|i| {
         let mut j = i + 1;
         match toks[i].as_str() {
@@ -117,10 +117,20 @@ pub fn latent_value(toks: &[String]) -> Option<f64> {
             }
             _ => return None,
         }
-        while toks.get(j).is_some_and(|t| matches!(t.as_str(), "to" | "at" | "of" | "is" | "equals" | "value")) {
+        while toks.get(j).is_some_and(|t| matches!(t.as_str(), "to" | "at" | "of" | "is" | "equals" | "value" | CLAUSE))
+        {
             j += 1;
         }
-        toks.get(j)?.parse::<f64>().ok().filter(|v| v.is_finite())
+        let mut values = Vec::new();
+        while let Some(t) = toks.get(j) {
+            match t.parse::<f64>() {
+                Ok(v) if v.is_finite() => values.push(v),
+                _ if t == CLAUSE || t == "and" => {}
+                _ => break,
+            }
+            j += 1;
+        }
+        (!values.is_empty()).then_some(values)
     })
 }
 

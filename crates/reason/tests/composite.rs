@@ -389,3 +389,25 @@ fn a_space_needs_distinct_named_axes() {
     let a = axis("speed", "m/s", (0.0, 1.0), true);
     assert!(StyleSpace::new("wipe", vec![a.clone(), a]).is_err());
 }
+
+/// "z = (0.3, -0.2)": the policy's z written out, one value per axis (clamped to each axis's
+/// range); a number of values other than the axes' keeps every axis and says why.
+#[test]
+fn the_latent_written_out_sets_every_axis_or_none() {
+    let r = BuiltinReasoner::default();
+    for (space, _) in spaces() {
+        for prompt in ["z = (0.3, -0.2)", "z = 0.3, -0.2", "latent z is 0.3 and -0.2"] {
+            let d = r.decide_space(&space, prompt);
+            assert_eq!(d.z(), vec![0.3, -0.2], "{prompt}: {}", d.explanation);
+            assert!(d.axes.iter().all(|a| a.kind == DecisionKind::Absolute), "{prompt}: {}", d.explanation);
+        }
+        let d = r.decide_space(&space, "z = [5, -5]");
+        assert_eq!(d.z(), vec![1.0, -0.5], "{}", d.explanation);
+        for prompt in ["z = 0.3", "z = 0.1, 0.2, 0.3"] {
+            let d = r.decide_space(&space, prompt);
+            let kept: Vec<f64> = space.axes.iter().map(|a| a.context.current()).collect();
+            assert_eq!(d.z(), kept, "{prompt}: {}", d.explanation);
+            assert!(d.explanation.contains("2 dimensions"), "{prompt}: {}", d.explanation);
+        }
+    }
+}

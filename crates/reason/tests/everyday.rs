@@ -695,6 +695,8 @@ fn latent_values_signed_numbers_parts_of_the_range_and_lost_contact_mean_what_a_
             let d = r.decide(&ctx, prompt);
             assert_eq!((d.kind, d.z), (DecisionKind::Absolute, z), "{prompt}: {}", d.explanation);
         }
+        let d = r.decide(&ctx, "z = (0.3, -0.2)");
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{}", d.explanation);
         let d = r.decide(&ctx, "z: 3");
         assert_eq!(d.z, 1.0, "{}", d.explanation);
         assert!(d.explanation.contains("clamped"), "{}", d.explanation);
