@@ -548,6 +548,10 @@ impl BuiltinReasoner {
             rule: Some(rule.to_string()),
         };
         let not_understood = format!("found no style words in \"{}\"", prompt.trim());
+        // "apply 5 N" where the style is a height: a value asked for that no text likeness can place.
+        if let Some(why) = crate::quantity::unplaceable(ctx, prompt) {
+            return keep(format!("{not_understood} ({why}); kept the current style"), "a quantity in another unit");
+        }
         let Some(embedder) = &self.fallback else {
             return keep(format!("{not_understood}; kept the current style"), "no style words");
         };

@@ -209,6 +209,10 @@ fn bare_level(toks: &[String]) -> Option<Rating> {
     };
     let (i, (at, v, len)) =
         toks.iter().enumerate().find_map(|(k, t)| named(t).then(|| value_at(k)).flatten().map(|x| (k, x)))?;
+    // "force 5 N": a quantity in a unit, not a level.
+    if crate::quantity::quantities(toks).iter().any(|q| q.at == at) {
+        return None;
+    }
     // A decimal from 0 to 1 is a share of the range ("intensity 0.8"); a whole number, out of 10.
     let (share, rule) = if toks[at].contains('.') {
         ((0.0..=1.0).contains(&v).then_some(v)?, "a level with no scale, from 0 to 1: a share of the range")

@@ -177,9 +177,10 @@ fn change_direction(toks: &[String], q: &Quantity) -> Option<f64> {
     let before: Vec<&str> =
         toks[..q.at].iter().rev().map(String::as_str).take_while(|w| *w != CLAUSE).collect::<Vec<_>>();
     let (up, down): (&[&str], &[&str]) = match q.dimension {
-        Dimension::Length => {
-            (&["higher", "up", "further", "farther", "raise", "lift"], &["lower", "down", "closer", "nearer", "deeper"])
-        }
+        Dimension::Length => (
+            &["higher", "up", "further", "farther", "raise", "lift"],
+            &["lower", "down", "closer", "nearer", "deeper", "drop"],
+        ),
         Dimension::Speed => (
             &["faster", "quicker", "up", "increase", "raise", "speed"],
             &["slower", "down", "reduce", "decrease", "slow", "lower", "cut"],
@@ -209,7 +210,22 @@ fn change_direction(toks: &[String], q: &Quantity) -> Option<f64> {
     if before.first() == Some(&"by") {
         return before.iter().find_map(|w| sign(w));
     }
+    // "move the arm down 1 cm", "lower it 2 cm": the direction just before.
+    if let Some(w) = change_before(&before) {
+        return sign(w);
+    }
     None
+}
+
+/// The direction word just before a quantity ("down 1 cm", "up 2 cm/s"), or a verb before "it"
+/// ("lower it 2 cm", "raise it 1 cm"); `before` runs from the quantity backwards.
+fn change_before<'a>(before: &[&'a str]) -> Option<&'a str> {
+    const WORDS: &[&str] = &["up", "down", "lower", "raise", "lift", "higher", "closer", "drop"];
+    match before {
+        [w, ..] if WORDS.contains(w) => Some(w),
+        ["it" | "them", w, ..] if WORDS.contains(w) => Some(w),
+        _ => None,
+    }
 }
 
 /// Words after a quantity that make it a change rather than a target ("2 cm lower", "by 2 cm").
@@ -236,7 +252,8 @@ fn relative_around(toks: &[String], q: &Quantity) -> bool {
         "up",
         "down",
     ];
-    before == Some("by") || after.iter().any(|w| CHANGE.contains(w))
+    let back: Vec<&str> = toks[..q.at].iter().rev().map(String::as_str).take_while(|w| *w != CLAUSE).collect();
+    before == Some("by") || after.iter().any(|w| CHANGE.contains(w)) || change_before(&back).is_some()
 }
 
 /// A prompt asking for a value in the unit the axis's ends are measured in: the axis value
@@ -294,6 +311,36 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
     })
 }
 
+/// Why a quantity in the prompt cannot be placed on the axis ("0.2 N is a force; this style is
+/// measured as height in m"), when the prompt gives one in a unit the ends are not measured in.
+pub(crate) fn unplaceable(ctx: &StyleContext, prompt: &str) -> Option<String> {
+    let q = quantities(&tokenize(prompt)).into_iter().next()?;
+    let what = match q.dimension {
+        Dimension::Length => "a length",
+        Dimension::Speed => "a speed",
+        Dimension::Force => "a force",
+        Dimension::Scale => return None,
+    };
+    let measured = match end_values(ctx) {
+        Some(e) if e.dimension == q.dimension => return None,
+        Some(e) => {
+            let unit = unit_name(e.dimension);
+            let name = e.name.unwrap_or_else(|| "its value".into());
+            if unit.is_empty() {
+                format!("this style is measured as {name} on its own scale")
+            } else {
+                format!("this style is measured as {name} in {unit}")
+            }
+        }
+        None => "this style's two ends are not measured in any unit here".into(),
+    };
+    Some(format!(
+        "{} {} is {what}; {measured}, so it cannot be placed on the style axis",
+        q.value,
+        unit_name(q.dimension)
+    ))
+}
+
 fn unit_name(d: Dimension) -> &'static str {
     match d {
         Dimension::Length => "m",
@@ -347,6 +394,12 @@ mod tests {
         assert!(near(z(&height, "go 2 cm lower"), 0.4, DecisionKind::Relative));
         assert!(near(z(&height, "raise it by 1 cm"), -0.2, DecisionKind::Relative));
         assert!(near(z(&height, "1 cm higher than now"), -0.2, DecisionKind::Relative));
+        // ... with the direction before it: "down 2 cm", "lower it 2 cm" (but "down to 8 cm" is
+        // a target).
+        assert!(near(z(&height, "move the arm down 2 cm"), 0.4, DecisionKind::Relative));
+        assert!(near(z(&height, "lower it 2 cm"), 0.4, DecisionKind::Relative));
+        assert!(near(z(&height, "up 1 cm"), -0.2, DecisionKind::Relative));
+        assert!(near(z(&height, "go down to 8 cm"), 0.4, DecisionKind::Absolute));
         // A change with no direction the quantity reader knows is left to the words.
         assert!(z(&height, "firmer by 2 cm").is_none());
         // Other units, or no measured values, say nothing here.
@@ -367,6 +420,11 @@ mod tests {
         assert!(z(&height, "0.5").is_none() && z(&height, "7").is_none());
         assert!(near(z(&tightness, "0.3"), -0.4, DecisionKind::Absolute));
         assert!(z(&tightness, "7").is_none());
+        // A quantity in a unit the ends are not measured in cannot be placed, and says why.
+        let why = unplaceable(&height, "apply 5 N").unwrap_or_default();
+        assert!(why.contains("a force") && why.contains("height in m"), "{why}");
+        assert!(unplaceable(&height, "wipe at 8 cm").is_none() && unplaceable(&height, "firmer").is_none());
+        assert!(unplaceable(&plain, "at 8 cm").is_some_and(|w| w.contains("not measured")));
         let reversed = measured("tightness", "", 1.0, 0.0);
         assert!(decide(&reversed, "tightness 1").is_some_and(|d| d.explanation.contains(" 0% of the way")));
     }

@@ -802,6 +802,9 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
         ("what a weak wipe", "wipe", 1.0),
         ("so gentle", "wipe", 1.0),
         ("such a loose fold", "fold", 1.0),
+        ("be more compliant", "wipe", -1.0),
+        ("more compliance", "wipe", -1.0),
+        ("shallower", "wipe", -1.0),
         ("press a smidgen harder", "wipe", 1.0),
         ("a dash looser", "fold", -1.0),
     ];
