@@ -122,6 +122,8 @@ struct Reading {
     kept: bool,
     /// "back to the start", "like the first one": an earlier style by its place.
     recall: Option<Recall>,
+    /// "twice", "three more times": how many times to repeat the last step.
+    times: Option<usize>,
 }
 
 /// An earlier style of the conversation, named by its place.
@@ -207,19 +209,61 @@ fn asks_undo(toks: &[String]) -> bool {
 
 /// The style before the last change that was not itself taken back: each undo in the history
 /// cancels the change before it, so "undo" twice goes back two changes.
-fn undo_target(ctx: &StyleContext) -> Option<f64> {
+/// "Undo twice", "go back two steps", "undo the last three changes" go back that many (as far as
+/// the history goes); with fewer changes than asked, to the style before the first.
+fn undo_target(ctx: &StyleContext, count: usize) -> Option<f64> {
     let mut cancelled = 0usize;
+    let mut left = count.max(1);
+    let mut target = None;
     for t in ctx.history.iter().rev() {
-        if asks_undo(&tokenize(&t.prompt)) {
-            cancelled += 1;
+        let toks = tokenize(&t.prompt);
+        if asks_undo(&toks) && asks_recall(&toks).is_none() {
+            cancelled += undo_count(&toks);
         } else if t.z != t.z_before {
             if cancelled == 0 {
-                return Some(t.z_before);
+                target = Some(t.z_before);
+                left -= 1;
+                if left == 0 {
+                    break;
+                }
+            } else {
+                cancelled -= 1;
             }
-            cancelled -= 1;
         }
     }
-    None
+    target
+}
+
+/// How many times a prompt says to do something: "twice", "thrice", "3 times", "two more
+/// times", "x2", "2x".
+fn times_said(toks: &[String]) -> Option<usize> {
+    let whole = |v: f64| (v.fract() == 0.0 && (2.0..=10.0).contains(&v)).then_some(v as usize);
+    (0..toks.len()).find_map(|i| match toks[i].as_str() {
+        "twice" => Some(2),
+        "thrice" => Some(3),
+        w if w.len() >= 2 && (w.starts_with('x') || w.ends_with('x')) => {
+            w.trim_matches('x').parse::<f64>().ok().and_then(whole)
+        }
+        _ => {
+            let (v, len) = crate::phrases::number_at(toks, i)?;
+            let mut j = i + len;
+            if toks.get(j).is_some_and(|t| t == "more") {
+                j += 1;
+            }
+            toks.get(j).is_some_and(|t| t == "times").then(|| whole(v)).flatten()
+        }
+    })
+}
+
+/// How many changes an undo takes back: "undo twice", "go back two steps", "the last 3
+/// changes"; one unless said.
+fn undo_count(toks: &[String]) -> usize {
+    let counted = (0..toks.len()).find_map(|i| {
+        let (v, len) = crate::phrases::number_at(toks, i)?;
+        let unit = toks.get(i + len).is_some_and(|t| matches!(t.as_str(), "steps" | "changes" | "step" | "change"));
+        (unit && v.fract() == 0.0 && (1.0..=20.0).contains(&v)).then_some(v as usize)
+    });
+    counted.or_else(|| times_said(toks)).unwrap_or(1)
 }
 
 /// A negation before a pole word.
@@ -1512,8 +1556,25 @@ impl BuiltinReasoner {
             toks.splice(i..i + 4, [end.to_string()]);
         }
         let lex = &self.lexicon;
-        let mut r = Reading { undo: asks_undo(&toks), recall: asks_recall(&toks), ..Reading::default() };
+        let mut r = Reading {
+            undo: asks_undo(&toks),
+            recall: asks_recall(&toks),
+            times: times_said(&toks),
+            ..Reading::default()
+        };
         let mut consumed = vec![false; toks.len()];
+        // "repeat", "two more times": the last step again (the "more" is no intensity).
+        for i in 0..toks.len() {
+            if toks[i] == "repeat" {
+                r.repeat = true;
+                r.anchor = true;
+            }
+            if toks[i] == "more" && toks.get(i + 1).is_some_and(|t| t == "times") && r.times.is_some() {
+                consumed[i] = true;
+                r.repeat = true;
+                r.anchor = true;
+            }
+        }
         self.read_phrases(&toks, &mut consumed, &mut r);
         self.read_amounts(&toks, &mut consumed, &mut r);
         self.read_level_reference(&toks, &mut consumed, &mut r, label_words);
@@ -2504,11 +2565,13 @@ impl BuiltinReasoner {
                 };
             }
             if r.undo {
-                return match undo_target(ctx) {
+                let count = undo_count(&tokenize(prompt));
+                let changes = if count > 1 { format!("last {count} changes") } else { "last change".into() };
+                return match undo_target(ctx, count) {
                     Some(z) => Decision {
                         z: ctx.clamp(z),
                         kind: DecisionKind::Absolute,
-                        explanation: format!("went back to the style before the last change (z {z:.4})"),
+                        explanation: format!("went back to the style before the {changes} (z {z:.4})"),
                         error: None,
                         position: None,
                         rule: Some("undo the last change".into()),
@@ -2540,17 +2603,26 @@ impl BuiltinReasoner {
                 };
             }
             if r.repeat && !r.kept {
-                if let Some(step) = ctx.last_step() {
-                    let z = ctx.clamp(ctx.current() + step);
-                    return Decision {
-                        z,
-                        kind: DecisionKind::Relative,
-                        explanation: format!("repeated the last step ({step:+.4} in z)"),
-                        error: None,
-                        position: None,
-                        rule: Some("repeat the last step".into()),
-                    };
-                }
+                let times = r.times.unwrap_or(1);
+                return match ctx.last_step() {
+                    Some(step) => {
+                        let z = ctx.clamp(ctx.current() + step * times as f64);
+                        let said = if times > 1 { format!(" {times} times") } else { String::new() };
+                        let end = if z == ctx.current() { " (already at the end of the range)" } else { "" };
+                        Decision {
+                            z,
+                            kind: DecisionKind::Relative,
+                            explanation: format!("repeated the last step{said} ({step:+.4} in z){end}"),
+                            error: None,
+                            position: None,
+                            rule: Some("repeat the last step".into()),
+                        }
+                    }
+                    None => unchanged(
+                        "there is no step to repeat (the last turn was not a step); kept the current style".into(),
+                        "repeat the last step",
+                    ),
+                };
             }
             if r.unchanged {
                 return unchanged("asked to keep the current style".into(), "keep");

@@ -846,6 +846,50 @@ fn undo_goes_back_one_change_at_a_time() {
         let named = conv.ask(&r, "go back to a firm wipe");
         assert!(moved(&conv.context, named.z, intense_at_max) > 0.2, "{}", named.explanation);
     }
+    // "Undo twice", "go back two steps": that many changes at once, counted like as many undos.
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        let start = conv.current_z();
+        let a = conv.ask(&r, "a bit tighter").z;
+        let b = conv.ask(&r, "tighter").z;
+        conv.ask(&r, "much looser");
+        assert_eq!(conv.ask(&r, "undo twice").z, a);
+        let c = conv.ask(&r, "a touch looser").z;
+        assert_ne!(c, a);
+        // The two taken back stay taken back: two more go back past them.
+        let d = conv.ask(&r, "go back two steps");
+        assert_eq!(d.z, start, "{}", d.explanation);
+        assert!(d.explanation.contains("last 2 changes"), "{}", d.explanation);
+        assert_ne!(b, start);
+        // More than the history holds: as far as it goes.
+        let mut short = reason::Conversation::new(context("fold", intense_at_max));
+        short.ask(&r, "tighter");
+        assert_eq!(short.ask(&r, "undo the last 5 changes").z, start);
+    }
+}
+
+/// "again", "repeat", "two more times", "again x2": the last step once more, or that many
+/// times; with no step to repeat, the style stays and the reply says why.
+#[test]
+fn repeats_count_their_times() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.current_z();
+        conv.ask(&r, "as firm as possible");
+        assert_ne!(conv.current_z(), start);
+        for (prompt, times) in [("repeat", 1.0), ("two more times", 2.0), ("again x2", 2.0)] {
+            let from = conv.current_z();
+            let step = conv.ask(&r, "a tiny bit softer").z - from;
+            let before = conv.current_z();
+            let d = conv.ask(&r, prompt);
+            assert!((d.z - (before + times * step)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        conv.ask(&r, "firm");
+        let d = conv.ask(&r, "again");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+        assert!(d.explanation.contains("no step to repeat"), "{}", d.explanation);
+    }
 }
 
 /// "the opposite": after a step, the same step back; after an absolute style, that style
