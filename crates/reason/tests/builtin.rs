@@ -192,6 +192,42 @@ fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
     }
 }
 
+/// The same for conversations over words that read the history, the latent and signed numbers
+/// ("undo twice", "back to the start", "z = -0.3", "-4", "two more times"): every turn's z stays
+/// in range, with and without a calibration.
+#[test]
+fn word_salad_of_conversations_never_panics_and_stays_in_range() {
+    const WORDS: &[&str] = &[
+        "z", "=", "-0.3", "+2", "-4", "0.3", "3", "latent", "upper", "third", "quarter", "bottom", "reset", "start",
+        "the", "first", "second", "one", "twice", "x2", "times", "more", "repeat", "again", "undo", "go", "back",
+        "two", "steps", "changes", "chill", "touching", "isnt", "even", "pressing", "what", "a", "such", "(", ")", ",",
+        "cm", "N", "give", "middle", "in", "firmer", "softer", "to", "down", "1", "it", "not", "at", "all",
+    ];
+    let r = BuiltinReasoner::default();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = |n: usize| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n as u64) as usize
+    };
+    for (ctx, _) in contexts() {
+        let at = |p: f64| ctx.z_min + p * ctx.range();
+        let calibration = reason::Calibration::new(vec![at(0.1), at(0.3), at(0.95)], vec![0.0, 0.4, 1.0]).expect("map");
+        let calibrated = ctx.clone().with_calibration(Some(calibration)).expect("inside");
+        for ctx in [ctx, calibrated] {
+            let mut conv = reason::Conversation::new(ctx.clone());
+            for _ in 0..1500 {
+                let len = 1 + next(7);
+                let prompt: Vec<&str> = (0..len).map(|_| WORDS[next(WORDS.len())]).collect();
+                let prompt = prompt.join(" ");
+                let d = conv.ask(&r, &prompt);
+                assert!(d.z.is_finite() && d.z >= ctx.z_min && d.z <= ctx.z_max, "{prompt}: {}", d.explanation);
+            }
+        }
+    }
+}
+
 #[test]
 fn words_from_the_labels_work_for_other_tasks() {
     // A task whose labels share no word with the lexicon: the reasoner still finds the ends.
