@@ -422,6 +422,33 @@ fn signed_steps(toks: Vec<String>) -> Vec<String> {
     }
 }
 
+/// "at most medium", "no more than half", "not less than 70%": a bound that includes its level
+/// asks for that level (the words of the bound go); "anything but firm" is "not firm".
+fn inclusive_bounds(toks: &mut Vec<String>) {
+    let mut i = 0;
+    while i < toks.len() {
+        let w = |k: usize| toks.get(k).map(String::as_str).unwrap_or("");
+        let followed = |k: usize| !matches!(w(k), "" | CLAUSE);
+        let len = if w(i) == "at" && matches!(w(i + 1), "most" | "least") && followed(i + 2) {
+            2
+        } else if matches!(w(i), "no" | "not")
+            && matches!(w(i + 1), "more" | "less")
+            && w(i + 2) == "than"
+            && followed(i + 3)
+        {
+            3
+        } else {
+            0
+        };
+        if len > 0 {
+            toks.drain(i..i + len);
+        } else if w(i) == "anything" && w(i + 1) == "but" && followed(i + 2) {
+            toks.splice(i..i + 2, ["not".to_string()]);
+        }
+        i += 1;
+    }
+}
+
 /// A prompt that is one signed whole number from 1 to 10: up (true) or down, and how many.
 fn dial_steps(toks: &[String]) -> Option<(bool, u32)> {
     let [t] = toks else { return None };
@@ -494,6 +521,39 @@ const CORRECTIONS: &[&[&str]] = &[
     &["make", "that"],
     &["actually"],
 ];
+
+/// "between 0.3 and 0.5", "somewhere between 60 and 70 percent", "between 6 and 8 cm": the
+/// prompt with the span replaced by its middle ("0.4", "65 percent", "7 cm"; "between 6 and 7"
+/// on a dial is "65%"), and the span's words; `None` without such a span.
+pub(crate) fn between_numbers(prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    let i = toks.iter().position(|t| t == "between")?;
+    let read = |t: &str| -> Option<(f64, bool, bool)> {
+        let (n, percent) = t.strip_suffix('%').map_or((t, false), |n| (n, true));
+        n.parse::<f64>().ok().filter(|v| v.is_finite()).map(|v| (v, percent, n.contains('.')))
+    };
+    let (a, pa, da) = read(toks.get(i + 1)?)?;
+    if !matches!(toks.get(i + 2).map(String::as_str), Some("and" | "to")) {
+        return None;
+    }
+    let (b, pb, db) = read(toks.get(i + 3)?)?;
+    // (rounded, so that "0.15000000000000002" is not what the reply shows)
+    let middle = ((a + b) / 2.0 * 1e9).round() / 1e9;
+    let whole = !da && !db;
+    let said = if pa || pb {
+        format!("{middle}%")
+    } else if whole && middle.fract() != 0.0 && a.max(b) <= 10.0 && a.min(b) >= 0.0 {
+        format!("{}%", middle * 10.0)
+    } else {
+        format!("{middle}")
+    };
+    let span = toks[i..i + 4].join(" ");
+    let mut out: Vec<String> = toks[..i].to_vec();
+    out.push(said);
+    out.extend(toks[i + 4..].iter().cloned());
+    let text: Vec<&str> = out.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+    Some((text.join(" "), span))
+}
 
 /// The part of a prompt after its last correction, and the correction's words; `None` when the
 /// prompt takes nothing back (or nothing follows the correction).
@@ -1483,6 +1543,7 @@ impl BuiltinReasoner {
         };
         let mut toks = signed_steps(toks);
         range_segments(&mut toks);
+        inclusive_bounds(&mut toks);
         // "more give", "a little less give": slack, of a cloth.
         for i in 1..toks.len() {
             let amount = matches!(toks[i - 1].as_str(), "more" | "less" | "some" | "no" | "little" | "extra" | "bit");
@@ -2405,6 +2466,11 @@ impl BuiltinReasoner {
         if let Some((rest, marker)) = corrected(prompt) {
             let mut d = self.decide_words(ctx, &rest);
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
+            return d;
+        }
+        if let Some((rest, span)) = between_numbers(prompt) {
+            let mut d = self.decide_words(ctx, &rest);
+            d.explanation = format!("read \"{span}\" as its middle: {}", d.explanation);
             return d;
         }
         let toks = tokenize(prompt);

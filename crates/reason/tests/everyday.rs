@@ -826,6 +826,45 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
     );
 }
 
+/// A bound that includes its level asks for that level; "anything but" negates; a span of two
+/// numbers is its middle.
+#[test]
+fn bounds_and_spans_mean_what_a_person_means() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("no more than medium", "wipe", 0.5),
+            ("at most medium pressure", "wipe", 0.5),
+            ("at least medium", "fold", 0.5),
+            ("no less than 70%", "wipe", 0.7),
+            ("not more than half", "fold", 0.5),
+            ("somewhere between 60 and 70 percent", "wipe", 0.65),
+            ("between 0.3 and 0.5", "fold", 0.4),
+            ("between 6 and 7", "wipe", 0.65),
+            ("between 60% and 80%", "fold", 0.7),
+            // ("less than half" is still a step under it.)
+            ("less than half", "wipe", 0.38),
+        ],
+    );
+    for (prompt, task, side) in [("anything but gentle", "wipe", 1.0), ("anything but tight", "fold", -1.0)] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert!(moved(&ctx, d.z, intense_at_max) * side > 0.1, "{prompt}: {}", d.explanation);
+        }
+    }
+    // With the style's measured values, a span of values is its middle value: 8 cm is 70 % of the
+    // way from 0.15 m to 0.05 m.
+    let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm")
+        .expect("context")
+        .with_values(Some(reason::EndValues { name: "height".into(), unit: "m".into(), at_min: 0.15, at_max: 0.05 }));
+    for prompt in ["between 7 and 9 cm", "between 0.07 and 0.09"] {
+        let d = r.decide(&ctx, prompt);
+        assert!((d.z - 0.4).abs() < 1e-9, "{prompt}: {}", d.explanation);
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
