@@ -2392,6 +2392,35 @@ impl BuiltinReasoner {
         }
     }
 
+    /// Another kind of axis whose own words one end label uses beside the intensity words ("stir
+    /// the soup slowly" / "stir the soup vigorously": speed), with a reasoner reading that axis's
+    /// words, when those words side with one end only (all the label words of that axis put its
+    /// two ends the same way round).
+    fn aligned_reader(&self, ctx: &StyleContext) -> Option<(String, BuiltinReasoner)> {
+        let (lo, hi) = (tokenize(&ctx.label_min), tokenize(&ctx.label_max));
+        self.lexicon.other_axes().iter().find_map(|(kind, lex)| {
+            let strong =
+                |words: &[String]| words.iter().filter(|w| lex.ownership(w) == crate::Ownership::Strong).count();
+            if strong(&lo) + strong(&hi) == 0 {
+                return None;
+            }
+            let reader = BuiltinReasoner { lexicon: lex.clone(), fallback: None };
+            reader.orientation(ctx)?;
+            Some((kind.clone(), reader))
+        })
+    }
+
+    /// Whether a prompt speaks only with the words of `other`'s axis: one of its own words (or
+    /// set phrases), and no word the intensity lexicon owns.
+    fn speaks_only(&self, other: &Lexicon, prompt: &str) -> bool {
+        let toks = tokenize(prompt);
+        let owns = |lex: &Lexicon| {
+            toks.iter().any(|w| lex.ownership(w) == crate::Ownership::Strong)
+                || !crate::phrases::set_phrases(&toks, lex.idioms()).is_empty()
+        };
+        owns(other) && !owns(&self.lexicon)
+    }
+
     /// Words unique to one label, unknown to the lexicon, with the intensity direction of that
     /// label's end.
     fn label_words(&self, ctx: &StyleContext, high_at_max: bool) -> Vec<(String, f64)> {
@@ -2425,6 +2454,14 @@ impl Reasoner for BuiltinReasoner {
         if let Some((kind, reader)) = self.reader_for_labels(ctx) {
             let mut d = reader.decide(ctx, prompt);
             d.explanation = format!("(the labels are about {kind}) {}", d.explanation);
+            return d;
+        }
+        // One end label also in another axis's words ("stir slowly" / "stir vigorously"): a
+        // prompt in that axis's words only ("faster", "too slow", "take your time") is read with
+        // them.
+        if let Some((kind, reader)) = self.aligned_reader(ctx).filter(|(_, r)| self.speaks_only(&r.lexicon, prompt)) {
+            let mut d = reader.decide_words(ctx, prompt);
+            d.explanation = format!("(read with the {kind} words of an end label) {}", d.explanation);
             return d;
         }
         let mut d = self.decide_words(ctx, prompt);

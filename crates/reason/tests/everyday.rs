@@ -1116,3 +1116,34 @@ fn a_one_style_latent_labelled_by_speed_is_read_with_the_speed_words() {
         }
     }
 }
+
+/// End labels that name intensity at one end and speed at the other ("stir the soup slowly" /
+/// "stir the soup vigorously"): a prompt in speed words only is read with them, toward the end
+/// whose label says so; intensity words are read as before.
+#[test]
+fn a_label_in_another_axis_words_lets_prompts_use_them() {
+    let r = BuiltinReasoner::default();
+    for at_max in [true, false] {
+        let (slow, vigorous) = ("stir the soup slowly".to_string(), "stir the soup vigorously".to_string());
+        let ctx = if at_max {
+            StyleContext::new("stir", -1.0, 1.0, slow, vigorous)
+        } else {
+            StyleContext::new("stir", -1.0, 1.0, vigorous, slow)
+        }
+        .expect("context")
+        .with_previous(Some(0.0));
+        for (prompt, toward_vigorous) in [
+            ("stir faster", true),
+            ("too slow", true),
+            ("speed it up", true),
+            ("slow it down a bit", false),
+            ("take your time", false),
+            ("more vigorously", true),
+            ("gently", false),
+        ] {
+            let d = r.decide(&ctx, prompt);
+            let p = moved(&ctx, d.z, at_max);
+            assert!(if toward_vigorous { p > 0.1 } else { p < -0.1 }, "{prompt}: moved {p:+.2}: {}", d.explanation);
+        }
+    }
+}
