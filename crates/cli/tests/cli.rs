@@ -432,6 +432,12 @@ fn ask_chat_and_eval_end_to_end() {
     if (pos - p1).abs() < 1e-9 {
         assert!((calibrated["z"].as_f64().unwrap() - z0).abs() < 1e-9);
     }
+    // "z = …" hands the policy that z, on the calibrated axis too.
+    let cz: Vec<f64> = latents["calibration"]["z"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let written = format!("{:.6}", 0.5 * (cz[0] + cz[1]));
+    let given = ask(&["--prompt", &format!("z = {written}")]);
+    assert_eq!(given["kind"], "absolute", "{given}");
+    assert!((given["z"].as_f64().unwrap() - written.parse::<f64>().unwrap()).abs() < 1e-9, "{given}");
     // sweep: the z grid, its shape and a strictly increasing calibration; inspect shows it.
     let run = tacstyle().args(["sweep", "--points", "4", "--json", "--checkpoint"]).arg(&ck).output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));

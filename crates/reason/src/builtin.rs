@@ -330,13 +330,19 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
         } else if ch == '%' {
             word.push('%');
             flush(&mut word, &mut out);
+        } else if matches!(ch, '↑' | '⬆' | '↓' | '⬇') {
+            // "pressure ↑": more of it; "↓": less.
+            flush(&mut word, &mut out);
+            out.push(if matches!(ch, '↑' | '⬆') { "more" } else { "less" }.to_string());
         } else if ch == '\'' || ch == '’' {
             // drop apostrophes inside words
         } else {
             flush(&mut word, &mut out);
             // "pressure: low", "speed: fast": a colon after a clause's first word names what
             // follows, it does not end a clause.
-            let labels_next = ch == ':' && (out.len() == 1 || out.len() >= 2 && out[out.len() - 2] == CLAUSE);
+            // ("firmness level: high": the name may take two words.)
+            let in_clause = out.iter().rev().take_while(|w| *w != CLAUSE).count();
+            let labels_next = ch == ':' && (1..=2).contains(&in_clause);
             if matches!(ch, ',' | '.' | ';' | ':' | '!' | '?' | '(' | ')')
                 && out.last().is_some_and(|w| w != CLAUSE)
                 && !labels_next
@@ -1917,8 +1923,10 @@ impl BuiltinReasoner {
             }
             // A word WordNet relates to a pole as an adjective but used here as a verb ("set the
             // pressure to medium", "set it to light") names no style.
+            // ("set intensity=0.2": the noun, then its value.)
             let verb_use = next.is_some_and(|n| VERB_OBJECTS.contains(&n))
-                || next.is_some_and(|n| lex.noun(n).is_some()) && toks.get(i + 2).is_some_and(|t| t == "to");
+                || next.is_some_and(|n| lex.noun(n).is_some())
+                    && toks.get(i + 2).is_some_and(|t| t == "to" || crate::phrases::number_at(&toks, i + 2).is_some());
             if let Some((pole, form, pole_rule)) =
                 self.pole_word(w).filter(|(_, _, rule)| rule == "pole word" || !verb_use)
             {

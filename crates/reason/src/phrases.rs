@@ -213,11 +213,17 @@ fn bare_level(toks: &[String]) -> Option<Rating> {
     if crate::quantity::quantities(toks).iter().any(|q| q.at == at) {
         return None;
     }
-    // A decimal from 0 to 1 is a share of the range ("intensity 0.8"); a whole number, out of 10.
+    // A decimal from 0 to 1 is a share of the range ("intensity 0.8"); a whole number, out of 10;
+    // a larger whole number up to 100, in percent ("intensity 70").
     let (share, rule) = if toks[at].contains('.') {
         ((0.0..=1.0).contains(&v).then_some(v)?, "a level with no scale, from 0 to 1: a share of the range")
+    } else if v.fract() == 0.0 && (0.0..=10.0).contains(&v) {
+        (v / 10.0, "a level with no scale, read on 0 to 10")
     } else {
-        ((v.fract() == 0.0 && (0.0..=10.0).contains(&v)).then_some(v / 10.0)?, "a level with no scale, read on 0 to 10")
+        // ("level 11", "setting 12": past a dial's end, no level.)
+        let dial = matches!(toks[i].as_str(), "level" | "setting");
+        let percent = !dial && v.fract() == 0.0 && (10.0..=100.0).contains(&v);
+        (percent.then_some(v / 100.0)?, "a level with no scale, read in percent")
     };
     Some(Rating { share, at, words: (i..at + len).collect(), rule })
 }
@@ -342,6 +348,7 @@ mod tests {
         assert!(r.rule != NAMED_SCALE && r.words == vec![2, 3]);
         assert_eq!(share("level 3 of 5"), Some(0.6));
         assert_eq!(share("level 11"), None);
+        assert_eq!(share("intensity 70"), Some(0.7));
         assert_eq!(share("level 2.5"), None);
         assert_eq!(share("level it out"), None);
     }

@@ -845,8 +845,13 @@ fn bounds_and_spans_mean_what_a_person_means() {
             ("between 60% and 80%", "fold", 0.7),
             // ("less than half" is still a step under it.)
             ("less than half", "wipe", 0.38),
+            // Settings as a panel writes them.
+            ("firmness level: high", "wipe", 0.85),
+            ("intensity 70", "wipe", 0.7),
+            ("set intensity=0.2", "fold", 0.2),
         ],
     );
+    assert_steps(&r, &[("pressure ↑", "wipe", 1.0), ("tension ↓", "fold", -1.0), ("height ↑", "wipe", -1.0)]);
     for (prompt, task, side) in [("anything but gentle", "wipe", 1.0), ("anything but tight", "fold", -1.0)] {
         for intense_at_max in [true, false] {
             let ctx = context(task, intense_at_max);
