@@ -157,6 +157,12 @@ fn asks_recall(toks: &[String]) -> Option<Recall> {
     })
 }
 
+/// Whether a prompt asks for the style the conversation began with ("back to the start",
+/// "reset"): on several axes, every axis goes back.
+pub(crate) fn asks_start(toks: &[String]) -> bool {
+    asks_recall(toks) == Some(Recall::Start)
+}
+
 /// The axis value of an earlier style (`None` with no such style yet), and how it is described.
 fn recall_target(ctx: &StyleContext, recall: Recall) -> Result<(f64, String), String> {
     match recall {

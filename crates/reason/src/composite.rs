@@ -242,8 +242,10 @@ impl BuiltinReasoner {
                 continue;
             }
             let text = clause.join(" ");
-            // "medium on both", "everything a bit faster": every axis.
-            let targets = if clause.iter().any(|w| ALL_AXES.contains(&w.as_str())) && !clause.is_empty() {
+            // "medium on both", "everything a bit faster": every axis; so does the style the
+            // conversation began with ("back to the start", "reset").
+            let start = crate::builtin::asks_start(clause);
+            let targets = if (start || clause.iter().any(|w| ALL_AXES.contains(&w.as_str()))) && !clause.is_empty() {
                 (0..k).collect()
             } else {
                 // A clause that names no axis ("a bit more") goes with the clause beside it (the

@@ -411,3 +411,22 @@ fn the_latent_written_out_sets_every_axis_or_none() {
         }
     }
 }
+
+/// "Back to the start", "reset": every axis returns to the style the conversation began with,
+/// not only the axes the last prompt changed.
+#[test]
+fn back_to_the_start_resets_every_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, _) in spaces() {
+        let mut conv = SpaceConversation::new(space.clone());
+        let start: Vec<f64> = space.axes.iter().map(|a| a.context.current()).collect();
+        conv.ask(&r, "press harder");
+        let moved = conv.ask(&r, "faster").z();
+        assert!(moved[0] != start[0] && moved[1] != start[1], "{moved:?}");
+        for prompt in ["back to the start", "reset"] {
+            let d = conv.ask(&r, prompt);
+            assert_eq!(d.z(), start, "{prompt}: {}", d.explanation);
+            conv.ask(&r, "slower and lighter");
+        }
+    }
+}
