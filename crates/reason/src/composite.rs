@@ -108,14 +108,7 @@ impl BuiltinReasoner {
             }
             let axes: Vec<Decision> =
                 space.axes.iter().zip(&z).map(|(a, &v)| crate::builtin::latent_decision(&a.context, v)).collect();
-            let explanation = space
-                .axes
-                .iter()
-                .zip(&axes)
-                .map(|(a, d)| format!("{}: {}", a.name, d.explanation))
-                .collect::<Vec<_>>()
-                .join("; ");
-            return SpaceDecision { axes, explanation };
+            return per_axis(space, axes);
         }
         let mut readers = Vec::with_capacity(space.axes.len());
         for a in &space.axes {
@@ -303,13 +296,18 @@ impl BuiltinReasoner {
                 }
             })
             .collect();
-        let explanation = space
-            .axes
-            .iter()
-            .zip(&axes)
-            .map(|(a, d)| format!("{}: {}", a.name, d.explanation))
-            .collect::<Vec<_>>()
-            .join("; ");
-        SpaceDecision { axes, explanation }
+        per_axis(space, axes)
     }
+}
+
+/// The space's decision of one decision per axis, explained axis by axis.
+fn per_axis(space: &StyleSpace, axes: Vec<Decision>) -> SpaceDecision {
+    let explanation = space
+        .axes
+        .iter()
+        .zip(&axes)
+        .map(|(a, d)| format!("{}: {}", a.name, d.explanation))
+        .collect::<Vec<_>>()
+        .join("; ");
+    SpaceDecision { axes, explanation }
 }

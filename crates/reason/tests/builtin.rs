@@ -157,6 +157,16 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
     }
 }
 
+/// A seeded xorshift generator: each call gives an index below `n`.
+fn xorshift(mut state: u64) -> impl FnMut(usize) -> usize {
+    move |n| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n as u64) as usize
+    }
+}
+
 /// Word salad from the grammar's own words (comparisons, prepositions, amounts, negations, ends,
 /// clause breaks) in every order a seeded generator finds: no prompt panics, and every decision
 /// is a z inside the range.
@@ -171,13 +181,7 @@ fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
         "side", "halve", "double", "medium", "level",
     ];
     let r = BuiltinReasoner::default();
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = |n: usize| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state % n as u64) as usize
-    };
+    let mut next = xorshift(0x2545_f491_4f6c_dd1d);
     for (ctx, _) in contexts() {
         for previous in [None, Some(0.25)] {
             let ctx = ctx.clone().with_previous(previous);
@@ -204,13 +208,7 @@ fn word_salad_of_conversations_never_panics_and_stays_in_range() {
         "cm", "N", "give", "middle", "in", "firmer", "softer", "to", "down", "1", "it", "not", "at", "all",
     ];
     let r = BuiltinReasoner::default();
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = |n: usize| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state % n as u64) as usize
-    };
+    let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
     for (ctx, _) in contexts() {
         let at = |p: f64| ctx.z_min + p * ctx.range();
         let calibration = reason::Calibration::new(vec![at(0.1), at(0.3), at(0.95)], vec![0.0, 0.4, 1.0]).expect("map");
