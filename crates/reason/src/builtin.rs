@@ -474,7 +474,7 @@ fn dial_steps(toks: &[String]) -> Option<(bool, u32)> {
 
 /// "the upper third", "bottom quarter", "the middle third of the range": the middle of that part
 /// of the range, written as its share ("83.3%"), so that an axis noun after it ("of the height
-/// range") turns it around as it does a percentage.
+/// range") turns it around as it does a percentage; only where it is said of the range or alone.
 fn range_segments(toks: &mut Vec<String>) {
     let mut i = 0;
     while i + 1 < toks.len() {
@@ -498,7 +498,42 @@ fn range_segments(toks: &mut Vec<String>) {
                 continue;
             }
         };
-        toks.splice(i..i + 2, [format!("{:.1}%", share * 100.0)]);
+        // Only of the range ("the upper third of the (pressure) range"), or said alone ("the
+        // bottom quarter", "somewhere in the upper half"): "fold the top half over" is a place.
+        let of_range = toks.get(i + 2).is_some_and(|t| t == "of")
+            && toks[i + 3..].iter().take(3).any(|t| matches!(t.as_str(), "range" | "scale" | "axis"));
+        let start = (0..i).rev().find(|&k| toks[k] == CLAUSE).map_or(0, |k| k + 1);
+        let end = (i + 2..toks.len()).find(|&k| toks[k] == CLAUSE).unwrap_or(toks.len());
+        let filler = |t: &String| {
+            matches!(
+                t.as_str(),
+                "the"
+                    | "in"
+                    | "somewhere"
+                    | "go"
+                    | "to"
+                    | "put"
+                    | "it"
+                    | "set"
+                    | "move"
+                    | "please"
+                    | "into"
+                    | "within"
+                    | "around"
+                    | "stay"
+                    | "keep"
+                    | "aim"
+                    | "for"
+                    | "at"
+                    | "now"
+                    | "lets"
+                    | "try"
+            )
+        };
+        let alone = toks[start..i].iter().all(filler) && toks[i + 2..end].iter().all(filler);
+        if of_range || alone {
+            toks.splice(i..i + 2, [format!("{:.1}%", share * 100.0)]);
+        }
         i += 1;
     }
 }

@@ -738,6 +738,13 @@ fn latent_values_signed_numbers_parts_of_the_range_and_lost_contact_mean_what_a_
             ("near the top of the range", "wipe", 0.9),
         ],
     );
+    // ... but a part of the cloth or table is a place, not a part of the range.
+    for (prompt, task, part) in
+        [("fold the top half over", "fold", "75.0%"), ("wipe the lower half of the table", "wipe", "25.0%")]
+    {
+        let d = r.decide(&context(task, true), prompt);
+        assert!(!d.explanation.contains(part), "{prompt}: {}", d.explanation);
+    }
     // Losing contact asks for more; "don't lose contact" too; "chill" for less.
     let steps = &[
         ("its not even touching the table", "wipe", 1.0),
