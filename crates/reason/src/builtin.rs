@@ -584,6 +584,32 @@ pub(crate) fn between_numbers(prompt: &str) -> Option<(String, String)> {
         return None;
     }
     let (b, pb, db) = read(toks.get(i + 3)?)?;
+    // Only a span of the style: "between 2 and 3 times" counts strokes.
+    let after = toks.get(i + 4).map(String::as_str);
+    let unit = after.is_some_and(|u| {
+        matches!(
+            u,
+            "m" | "cm"
+                | "mm"
+                | "meter"
+                | "meters"
+                | "metre"
+                | "metres"
+                | "centimeter"
+                | "centimeters"
+                | "centimetre"
+                | "centimetres"
+                | "millimeter"
+                | "millimeters"
+                | "n"
+                | "newton"
+                | "newtons"
+                | "percent"
+        )
+    });
+    if !(unit || after.is_none_or(|t| matches!(t, CLAUSE | "please" | "pls" | "plz"))) {
+        return None;
+    }
     // (rounded, so that "0.15000000000000002" is not what the reply shows)
     let middle = ((a + b) / 2.0 * 1e9).round() / 1e9;
     let whole = !da && !db;

@@ -866,6 +866,9 @@ fn bounds_and_spans_mean_what_a_person_means() {
             assert!(moved(&ctx, d.z, intense_at_max) * side > 0.1, "{prompt}: {}", d.explanation);
         }
     }
+    // A span of something else is no level.
+    let d = r.decide(&context("wipe", true), "wipe between 2 and 3 times");
+    assert_ne!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
     // With the style's measured values, a span of values is its middle value: 8 cm is 70 % of the
     // way from 0.15 m to 0.05 m.
     let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm")
