@@ -569,6 +569,58 @@ const CORRECTIONS: &[&[&str]] = &[
     &["actually"],
 ];
 
+/// Whether a prompt only asks how the style is now: it opens with a question word ("how firm is
+/// it now?", "what pressure are you using", "is this the firmest?", "are you pressing hard?"),
+/// has one clause, and neither asks for something ("how about firmer?", "is it possible to press
+/// harder?", "can you …") nor complains ("is it too hard?", "why so gentle?").
+fn asks_about_now(toks: &[String], lexicon: &Lexicon) -> bool {
+    let first = toks.first().map(String::as_str).unwrap_or("");
+    let second = toks.get(1).map(String::as_str).unwrap_or("");
+    // ("do it harder" is a request; "do you …" a question.)
+    // ("what a weak wipe" is an exclamation.)
+    let question = matches!(first, "how" | "whats" | "which" | "is" | "are" | "was")
+        || first == "what" && !matches!(second, "a" | "an")
+        || matches!(first, "do" | "does") && matches!(second, "you" | "it" | "we" | "i" | "they");
+    // A comparative or a change in a question suggests it ("is firmer better?", "does it need
+    // more pressure?").
+    let suggests = toks.iter().any(|t| {
+        matches!(t.as_str(), "more" | "less" | "better" | "need" | "needs" | "should")
+            || lexicon.pole(t).is_some_and(|(_, f)| f == Form::Comparative)
+    });
+    let one_clause = toks.iter().filter(|t| t.as_str() != CLAUSE).count() > 1
+        && toks.iter().position(|t| t == CLAUSE).is_none_or(|k| k == toks.len() - 1);
+    let asks = toks.iter().any(|t| {
+        matches!(
+            t.as_str(),
+            "about"
+                | "if"
+                | "possible"
+                | "able"
+                | "can"
+                | "could"
+                | "would"
+                | "please"
+                | "mind"
+                | "too"
+                | "enough"
+                | "again"
+                | "maybe"
+                | "try"
+                // rhetorical: "are you even pressing?", "is it not too soft?"
+                | "even"
+                | "not"
+                | "barely"
+                | "hardly"
+                | "still"
+                | "anymore"
+                | "really"
+        )
+    });
+    // A set phrase in question form is the phrase ("what's the rush?").
+    let phrase = !crate::phrases::set_phrases(toks, lexicon.idioms()).is_empty();
+    question && one_clause && !asks && !suggests && !phrase
+}
+
 /// "between 0.3 and 0.5", "somewhere between 60 and 70 percent", "between 6 and 8 cm": the
 /// prompt with the span replaced by its middle ("0.4", "65 percent", "7 cm"; "between 6 and 7"
 /// on a dial is "65%"), and the span's words; `None` without such a span.
@@ -2601,6 +2653,21 @@ impl BuiltinReasoner {
                     position: None,
                     rule: Some("the latent value given (\"z = 0.3\")".into()),
                 },
+            };
+        }
+        // "how firm is it now?", "is this the firmest?": a question, not a request.
+        if asks_about_now(&toks, &self.lexicon) {
+            let at = ctx.position(ctx.current()) * 100.0;
+            return Decision {
+                z: ctx.current(),
+                kind: DecisionKind::Unchanged,
+                explanation: format!(
+                    "a question about the current style, not a request: kept it ({at:.0}% of the way from \"{}\" to \"{}\")",
+                    ctx.label_min, ctx.label_max
+                ),
+                error: None,
+                position: None,
+                rule: Some("a question about the current style".into()),
             };
         }
         // "at 8 cm", "0.12 m/s": a value in the unit the end labels are written in.

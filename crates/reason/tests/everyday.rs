@@ -866,6 +866,20 @@ fn bounds_and_spans_mean_what_a_person_means() {
             assert!(moved(&ctx, d.z, intense_at_max) * side > 0.1, "{prompt}: {}", d.explanation);
         }
     }
+    // A question about how the style is now keeps it; one that suggests a change, or
+    // complains, asks for it.
+    for prompt in
+        ["how firm is it now?", "is this the firmest?", "are you pressing hard?", "what pressure are you using"]
+    {
+        let ctx = context("wipe", true);
+        let d = r.decide(&ctx, prompt);
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+        assert!(d.explanation.contains("a question"), "{prompt}: {}", d.explanation);
+    }
+    assert_steps(
+        &r,
+        &[("how about firmer?", "wipe", 1.0), ("is it too tight?", "fold", -1.0), ("do it harder", "wipe", 1.0)],
+    );
     // A span of something else is no level.
     let d = r.decide(&context("wipe", true), "wipe between 2 and 3 times");
     assert_ne!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
