@@ -1778,6 +1778,28 @@ impl BuiltinReasoner {
                 Some(side)
             })
             .collect();
+        // "up 10%", "add 5%", "-10%", "+20%": a share said as a change, the size of a step
+        // ("up" here moves the setting, not the height).
+        let mut share_steps: Vec<Option<f64>> = vec![None; toks.len()];
+        for (k, share) in shares.iter().enumerate() {
+            let Some((_, start, _)) = *share else { continue };
+            let sign = match start.checked_sub(1).map(|j| toks[j].as_str()) {
+                Some("up" | "add" | "plus" | "another" | "extra") => 1.0,
+                Some("down" | "minus" | "subtract") => -1.0,
+                _ => continue,
+            };
+            consumed[start - 1] = true;
+            share_steps[k] = Some(sign);
+        }
+        for (k, t) in toks.iter().enumerate() {
+            let signed = t.strip_suffix('%').filter(|n| n.starts_with(['+', '-']));
+            if let Some(v) = signed.and_then(|n| n.parse::<f64>().ok()).filter(|v| v.is_finite() && *v != 0.0) {
+                consumed[k] = true;
+                r.step = Some((v.abs() / 100.0).min(1.0));
+                let rule = "a signed share (\"-10%\"): a step of that size";
+                r.signals.push(Signal::step(v.signum(), t.clone(), rule.into()));
+            }
+        }
         for i in 0..toks.len() {
             let w = toks[i].as_str();
             if w == CLAUSE {
@@ -1982,9 +2004,18 @@ impl BuiltinReasoner {
             }
             // Percentages of intensity: "70% pressure", "at 30 percent", "a quarter of the way
             // to firm", "two thirds of full pressure".
-            if let Some((p, start, after)) = shares[i].filter(|(p, ..)| p.is_finite() && (0.0..=100.0).contains(p)) {
+            // ("give it 110%": past the end, the end.)
+            let share =
+                shares[i].filter(|(p, ..)| p.is_finite() && (0.0..=1000.0).contains(p) && !w.starts_with(['+', '-']));
+            if let Some((p, start, after)) = share.map(|(p, s, a)| (p.min(100.0), s, a)) {
                 for c in consumed.iter_mut().take(after).skip(i + 1) {
                     *c = true;
+                }
+                if let Some(sign) = share_steps[i] {
+                    r.step = Some(p / 100.0);
+                    let rule = "a share said as a change (\"up 10%\"): a step of that size";
+                    r.signals.push(Signal::step(sign, format!("{} {w}", toks[start - 1]), rule.into()));
+                    continue;
                 }
                 // A share before a comparative or after "by" is the size of a step: "10% firmer",
                 // "increase the pressure by 20%", "lighter by a third".

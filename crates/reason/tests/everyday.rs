@@ -880,6 +880,26 @@ fn bounds_and_spans_mean_what_a_person_means() {
         &r,
         &[("how about firmer?", "wipe", 1.0), ("is it too tight?", "fold", -1.0), ("do it harder", "wipe", 1.0)],
     );
+    // A share said as a change is a step of that size; past 100 %, the end.
+    for (prompt, task, want) in [
+        ("up 10%", "wipe", 0.1),
+        ("add 5%", "fold", 0.05),
+        ("-10%", "wipe", -0.1),
+        ("+20%", "fold", 0.2),
+        ("down 20%", "wipe", -0.2),
+    ] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!(
+                (m - want).abs() < 1e-9 && d.kind == DecisionKind::Relative,
+                "{prompt}: moved {m:+.3}: {}",
+                d.explanation
+            );
+        }
+    }
+    assert_lands(&r, &[("give it 110%", "wipe", 1.0)]);
     // A span of something else is no level.
     let d = r.decide(&context("wipe", true), "wipe between 2 and 3 times");
     assert_ne!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
