@@ -1818,7 +1818,12 @@ impl BuiltinReasoner {
             let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
             if w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not")) {
                 r.small = true;
-            } else if lex.is_large_step(w) && !lex.is_exact_pole(w) && !(w == "much" && prev == Some("too")) {
+            } else if lex.is_large_step(w)
+                && !lex.is_exact_pole(w)
+                && !(w == "much" && prev == Some("too"))
+                // ("the wrong way, looser": a direction, not "way looser")
+                && !(w == "way" && matches!(prev, Some("other" | "wrong" | "that")))
+            {
                 r.large = true;
             }
             if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")
@@ -1848,7 +1853,14 @@ impl BuiltinReasoner {
                     r.repeat = true;
                 }
             }
-            if w == "opposite" || w == "other" && next == Some("way") {
+            // ("the other direction", "wrong way", "reverse that", "not that way")
+            let way = matches!(next, Some("way" | "direction"));
+            let not_that_way = w == "not" && next == Some("that") && toks.get(i + 2).is_some_and(|t| t == "way");
+            if w == "opposite"
+                || matches!(w, "other" | "wrong") && way
+                || matches!(w, "reverse" | "backwards")
+                || not_that_way
+            {
                 r.opposite = true;
             }
             if w == "once" && next == Some("more") || w == "one" && next == Some("more") {

@@ -1001,6 +1001,18 @@ fn the_opposite_reverses_the_last_step_or_mirrors_the_style() {
         assert!((back.z - before).abs() < 1e-9 && step.abs() > 0.0, "{}", back.explanation);
         let other = conv.ask(&r, "no, the other way");
         assert!(moved(&conv.context, other.z, intense_at_max) > moved(&conv.context, back.z, intense_at_max));
+        // Other ways to say it.
+        for prompt in ["wrong direction", "the other direction", "not that way", "backwards"] {
+            let before = conv.current_z();
+            let softer = conv.ask(&r, "a bit softer").z;
+            let d = conv.ask(&r, prompt);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+            assert!((d.z - before).abs() < 1e-9 && softer != before, "{prompt}: {}", d.explanation);
+        }
+        // "wrong way, softer": the direction said, not a large step ("way softer").
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "wrong way, softer");
+        assert!((moved(&ctx, d.z, intense_at_max) + 0.2).abs() < 1e-9, "{}", d.explanation);
     }
 }
 
