@@ -1814,16 +1814,15 @@ impl BuiltinReasoner {
             if lex.is_small_step(w) && !lex.is_exact_pole(w) && !names_amount {
                 r.small = true;
             }
-            // ("too much" is an amount, not the size of a step; "not (by) much" is a small one.)
+            // ("too much" is an amount, not the size of a step; "not (by) much" is a small one;
+            // "the wrong way, looser" names a direction, not "way looser".)
             let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
-            if w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not")) {
+            let not_much = w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not"));
+            let too_much = w == "much" && prev == Some("too");
+            let a_direction = w == "way" && matches!(prev, Some("other" | "wrong" | "that"));
+            if not_much {
                 r.small = true;
-            } else if lex.is_large_step(w)
-                && !lex.is_exact_pole(w)
-                && !(w == "much" && prev == Some("too"))
-                // ("the wrong way, looser": a direction, not "way looser")
-                && !(w == "way" && matches!(prev, Some("other" | "wrong" | "that")))
-            {
+            } else if lex.is_large_step(w) && !lex.is_exact_pole(w) && !too_much && !a_direction {
                 r.large = true;
             }
             if matches!(w, "before" | "last" | "previous" | "previously" | "earlier")
