@@ -2548,6 +2548,46 @@ impl BuiltinReasoner {
         }
     }
 
+    /// The level of an amount that is all a prompt says ("just a little", "lots, please"), and
+    /// its words: besides it only filler and words both end labels share ("pour").
+    fn amount_alone(&self, toks: &[String], ctx: &StyleContext) -> Option<(f64, String)> {
+        let (lo, hi) = (tokenize(&ctx.label_min), tokenize(&ctx.label_max));
+        let filler = |t: &String| {
+            t == CLAUSE
+                || matches!(
+                    t.as_str(),
+                    "just"
+                        | "only"
+                        | "please"
+                        | "pls"
+                        | "give"
+                        | "me"
+                        | "use"
+                        | "add"
+                        | "about"
+                        | "maybe"
+                        | "so"
+                        | "then"
+                        | "ok"
+                        | "now"
+                )
+                || lo.contains(t) && hi.contains(t)
+        };
+        // The longest amount found in the prompt, with nothing but filler around it.
+        let mut best: Option<(usize, f64, String)> = None;
+        for (words, level) in self.lexicon.amounts() {
+            let n = words.len();
+            let Some(at) = (0..toks.len().saturating_sub(n - 1)).find(|&k| toks[k..k + n] == words[..]) else {
+                continue;
+            };
+            let around = toks[..at].iter().chain(&toks[at + n..]).all(filler);
+            if around && best.as_ref().is_none_or(|(m, ..)| n > *m) {
+                best = Some((n, *level, words.join(" ")));
+            }
+        }
+        best.map(|(_, level, words)| (level, words))
+    }
+
     /// Which end is the intense one: `Some(true)` if z_max, `Some(false)` if z_min, `None` if
     /// the labels do not say.
     fn orientation(&self, ctx: &StyleContext) -> Option<bool> {
@@ -2747,6 +2787,22 @@ impl BuiltinReasoner {
             }
         };
         let intense_label = if high_at_max { &ctx.label_max } else { &ctx.label_min };
+        // "just a little", "lots" where the end labels are amounts ("pour a little water" /
+        // "pour a lot of water"): that amount.
+        if let Some((level, words)) = self.amount_alone(&toks, ctx).filter(|_| by_words.is_none() && oriented.is_some())
+        {
+            return Decision {
+                z: to_z(level),
+                kind: DecisionKind::Absolute,
+                explanation: format!(
+                    "absolute (\"{words}\" {level:.2}, an amount as the end labels name them): {:.0}% of the way toward \"{intense_label}\"",
+                    level * 100.0
+                ),
+                error: None,
+                position: None,
+                rule: Some("an amount alone, where the labels are amounts".into()),
+            };
+        }
         let orientation_note = if oriented.is_none() {
             " (the labels name no intensity; z_max taken as the more intense end)"
         } else {

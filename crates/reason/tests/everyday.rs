@@ -1208,3 +1208,36 @@ fn a_label_in_another_axis_words_lets_prompts_use_them() {
         }
     }
 }
+
+/// End labels that are amounts ("pour a little water" / "pour a lot of water"): an amount said
+/// alone is that amount; elsewhere ("a lot" on wiping) it names no style.
+#[test]
+fn an_amount_alone_is_that_amount_where_the_labels_are_amounts() {
+    let r = BuiltinReasoner::default();
+    for at_max in [true, false] {
+        let (little, lot) = ("pour a little water".to_string(), "pour a lot of water".to_string());
+        let ctx = if at_max {
+            StyleContext::new("pour", -1.0, 1.0, little, lot)
+        } else {
+            StyleContext::new("pour", -1.0, 1.0, lot, little)
+        }
+        .expect("context")
+        .with_previous(Some(0.0));
+        for (prompt, share) in
+            [("just a little", 0.2), ("a lot", 0.85), ("lots, please", 0.85), ("pour a tiny bit", 0.1)]
+        {
+            let d = r.decide(&ctx, prompt);
+            let toward_lot = if at_max { ctx.position(d.z) } else { 1.0 - ctx.position(d.z) };
+            assert!(
+                d.kind == DecisionKind::Absolute && (toward_lot - share).abs() < 1e-9,
+                "{prompt}: {}",
+                d.explanation
+            );
+        }
+        // A step is still a step.
+        let d = r.decide(&ctx, "a lot more");
+        assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+    }
+    let d = r.decide(&context("wipe", true), "a lot");
+    assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+}
