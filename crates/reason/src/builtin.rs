@@ -1669,6 +1669,11 @@ impl BuiltinReasoner {
         let mut toks = signed_steps(toks);
         range_segments(&mut toks);
         inclusive_bounds(&mut toks);
+        // "softer unless it's already soft": the condition says what not to do it for.
+        if let Some(u) = toks.iter().position(|t| t == "unless").filter(|&u| u > 0) {
+            let end = (u..toks.len()).find(|&k| toks[k] == CLAUSE).unwrap_or(toks.len());
+            toks.drain(u..end);
+        }
         // "more give", "a little less give": slack, of a cloth.
         for i in 1..toks.len() {
             let amount = matches!(toks[i - 1].as_str(), "more" | "less" | "some" | "no" | "little" | "extra" | "bit");

@@ -813,6 +813,9 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
         ("more compliance", "wipe", -1.0),
         ("shallower", "wipe", -1.0),
         ("press a smidgen harder", "wipe", 1.0),
+        // A condition after "unless" says what not to do it for.
+        ("softer unless it's already soft", "wipe", -1.0),
+        ("tighter unless it is already tight", "fold", 1.0),
         ("a dash looser", "fold", -1.0),
     ];
     assert_steps(&r, steps);
