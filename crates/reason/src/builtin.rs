@@ -138,9 +138,14 @@ enum Recall {
 /// Whether a prompt names an earlier style by its place: "go back to the start", "same as the
 /// beginning", "the original setting", "reset", "like the first one", "the second style".
 fn asks_recall(toks: &[String]) -> Option<Recall> {
-    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    recall_at(toks).map(|(r, _)| r)
+}
+
+/// [`asks_recall`] with the index of the word that names the place ("first", "start").
+fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
     const THING: &[&str] = &["one", "style", "setting", "settings", "try", "attempt", "version", "time", "way"];
-    (0..toks.len()).find_map(|i| match w(i) {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    let at = |i: usize| match w(i) {
         "start" | "beginning" | "outset" if i > 0 && w(i - 1) == "the" => Some(Recall::Start),
         "original" | "initial" if THING.contains(&w(i + 1)) || i > 0 && w(i - 1) == "the" => Some(Recall::Start),
         "first" if i > 0 && w(i - 1) == "at" => Some(Recall::Start),
@@ -154,7 +159,8 @@ fn asks_recall(toks: &[String]) -> Option<Recall> {
             let ends = THING.contains(&w(i + 1)) || (i > 0 && w(i - 1) == "the" && matches!(w(i + 1), "" | CLAUSE));
             ends.then_some(Recall::Nth(n + 1))
         }
-    })
+    };
+    (0..toks.len()).find_map(|i| at(i).map(|r| (r, i)))
 }
 
 /// Whether a prompt asks for the style the conversation began with ("back to the start",
@@ -2839,6 +2845,27 @@ impl BuiltinReasoner {
             Some(out.join("; "))
         };
 
+        // "looser than the first one": a step from that earlier style; "as tight as the first
+        // one": that style.
+        let mut r = r;
+        if let Some((recall, at)) = recall_at(&toks).filter(|_| !r.signals.is_empty()) {
+            let near = &toks[at.saturating_sub(3)..at];
+            let than = near.iter().any(|t| t == "than");
+            let as_as = near.iter().any(|t| t == "as") && toks[..at.saturating_sub(3)].iter().any(|t| t == "as");
+            if let (true, Ok((z, which))) = (than || as_as, recall_target(ctx, recall)) {
+                if as_as {
+                    return Decision {
+                        z: ctx.clamp(z),
+                        kind: DecisionKind::Absolute,
+                        explanation: format!("as {which}: went back to it (z {z:.4})"),
+                        error: None,
+                        position: None,
+                        rule: Some("an earlier style by its place (\"as tight as the first one\")".into()),
+                    };
+                }
+                r.from_level = Some((to_q(z), which));
+            }
+        }
         let directional: Vec<&Signal> = r.signals.iter().filter(|s| s.direction != 0.0).collect();
         let comparatives: Vec<&Signal> = directional.iter().copied().filter(|s| s.comparative).collect();
         let absolutes: Vec<&Signal> = r.signals.iter().filter(|s| !s.comparative).collect();

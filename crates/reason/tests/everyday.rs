@@ -784,6 +784,16 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
             let d = conv.ask(&r, prompt);
             assert_eq!((d.kind, d.z), (DecisionKind::Absolute, want), "{prompt}: {}", d.explanation);
         }
+        // A step from an earlier style, or that style by likeness.
+        let d = conv.ask(&r, "a bit softer than the first one");
+        let ctx = &conv.context;
+        assert!(
+            (moved(ctx, d.z, intense_at_max) - (moved(ctx, firm, intense_at_max) - 0.12)).abs() < 1e-9,
+            "{}",
+            d.explanation
+        );
+        let d = conv.ask(&r, "as light as the second one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, light), "{}", d.explanation);
         let before = conv.current_z();
         let d = conv.ask(&r, "the fifth one");
         assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, before), "{}", d.explanation);
