@@ -825,6 +825,10 @@ fn earlier_styles_by_their_place_and_what_the_robot_is_not_doing() {
         ("press a smidgen harder", "wipe", 1.0),
         // A condition after "unless" says what not to do it for.
         ("softer unless it's already soft", "wipe", -1.0),
+        // Likenesses of something fragile.
+        ("as if the table were made of glass", "wipe", -1.0),
+        ("pretend it's a baby's skin", "wipe", -1.0),
+        ("like walking on eggshells", "fold", -1.0),
         ("tighter unless it is already tight", "fold", 1.0),
         ("a dash looser", "fold", -1.0),
     ];
