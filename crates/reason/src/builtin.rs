@@ -644,27 +644,7 @@ pub(crate) fn between_numbers(prompt: &str) -> Option<(String, String)> {
     let (b, pb, db) = read(toks.get(i + 3)?)?;
     // Only a span of the style: "between 2 and 3 times" counts strokes.
     let after = toks.get(i + 4).map(String::as_str);
-    let unit = after.is_some_and(|u| {
-        matches!(
-            u,
-            "m" | "cm"
-                | "mm"
-                | "meter"
-                | "meters"
-                | "metre"
-                | "metres"
-                | "centimeter"
-                | "centimeters"
-                | "centimetre"
-                | "centimetres"
-                | "millimeter"
-                | "millimeters"
-                | "n"
-                | "newton"
-                | "newtons"
-                | "percent"
-        )
-    });
+    let unit = after.is_some_and(|u| u == "percent" || crate::quantity::is_unit(u));
     if !(unit || after.is_none_or(|t| matches!(t, CLAUSE | "please" | "pls" | "plz"))) {
         return None;
     }

@@ -36,6 +36,12 @@ fn length_unit(w: &str) -> Option<f64> {
     }
 }
 
+/// Whether a word is a unit the quantity reader knows (a length or a force; a speed is a length
+/// per second).
+pub(crate) fn is_unit(w: &str) -> bool {
+    length_unit(w).is_some() || matches!(w, "n" | "newton" | "newtons")
+}
+
 /// A number, or a number with its unit written on ("8cm", "0.1m"): the number and the rest.
 fn split_number(w: &str) -> Option<(f64, &str)> {
     let end = w.find(|c: char| !(c.is_ascii_digit() || c == '.')).unwrap_or(w.len());
@@ -57,7 +63,7 @@ pub(crate) fn quantities(toks: &[String]) -> Vec<Quantity> {
         let found = match (length_unit(unit), unit) {
             (Some(scale), _) if per_second => Some((value * scale, Dimension::Speed)),
             (Some(scale), _) => Some((value * scale, Dimension::Length)),
-            (None, "n" | "newton" | "newtons") => Some((value, Dimension::Force)),
+            (None, u) if is_unit(u) => Some((value, Dimension::Force)),
             _ => None,
         };
         if let Some((value, dimension)) = found {
