@@ -113,8 +113,8 @@ struct Reading {
     from_level: Option<(f64, String)>,
     /// "undo that", "go back to how it was": the style before the last change.
     undo: bool,
-    /// "the opposite", "now the other way": the last step reversed, or the style mirrored about
-    /// the middle of the range.
+    /// "the opposite", "no, the other way": the last step taken the other way from where it
+    /// started (a correction of its direction), or the style mirrored about the middle of the range.
     opposite: bool,
     /// A step size the prompt gives as a share of the range ("10% firmer", "by a third").
     step: Option<f64>,
@@ -217,6 +217,28 @@ fn asks_undo(toks: &[String]) -> bool {
         "previous" => matches!(w(i + 1), "one" | "style" | "setting"),
         _ => false,
     })
+}
+
+/// The rule of a correction of the direction ("no, the other way" right after a step).
+const CORRECTION_RULE: &str = "the opposite: the last step the other way from where it started";
+
+/// The last step of the conversation as (where it started, its size in z), when the last turn was
+/// a step. A correction ("wrong way") counts as the step it corrected, from the same start the
+/// other way, so "again" after it repeats the corrected step and a second "the other way" turns it
+/// back.
+fn last_move(ctx: &StyleContext) -> Option<(f64, f64)> {
+    let mut sign = 1.0;
+    for (i, t) in ctx.history.iter().enumerate().rev() {
+        if t.kind != DecisionKind::Relative {
+            return None;
+        }
+        if i > 0 && t.rule.as_deref() == Some(CORRECTION_RULE) {
+            sign = -sign;
+            continue;
+        }
+        return Some((t.z_before, sign * (t.z - t.z_before)));
+    }
+    None
 }
 
 /// The style before the last change that was not itself taken back: each undo in the history
@@ -1367,6 +1389,23 @@ impl BuiltinReasoner {
             }
             r.unchanged = true;
             r.kept = true;
+        }
+        // "something in between", "split the difference": the middle, as a midpoint word.
+        for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.middle_phrases()) {
+            let len = idiom.words.len();
+            if start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j])) {
+                continue;
+            }
+            for c in consumed.iter_mut().skip(start).take(len) {
+                *c = true;
+            }
+            r.signals.push(Signal {
+                q: 0.5,
+                direction: 0.0,
+                comparative: false,
+                word: toks[start..start + len].join(" "),
+                rule: "midpoint phrase".into(),
+            });
         }
         for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.idioms()) {
             let len = idiom.words.len();
@@ -2935,14 +2974,17 @@ impl BuiltinReasoner {
                 };
             }
             if r.opposite {
-                return match (ctx.last_step(), ctx.z_prev) {
-                    (Some(step), _) => Decision {
-                        z: ctx.clamp(ctx.current() - step),
+                return match (last_move(ctx), ctx.z_prev) {
+                    (Some((start, step)), _) => Decision {
+                        z: ctx.clamp(start - step),
                         kind: DecisionKind::Relative,
-                        explanation: format!("reversed the last step ({:+.4} in z)", -step),
+                        explanation: format!(
+                            "took the last step the other way from where it started (z {start:.4}, {:+.4} in z)",
+                            -step
+                        ),
                         error: None,
                         position: None,
-                        rule: Some("the opposite: the last step reversed".into()),
+                        rule: Some(CORRECTION_RULE.into()),
                     },
                     (None, Some(z)) => Decision {
                         z: ctx.clamp(ctx.z_min + ctx.z_max - z),
@@ -2959,8 +3001,8 @@ impl BuiltinReasoner {
             }
             if r.repeat && !r.kept {
                 let times = r.times.unwrap_or(1);
-                return match ctx.last_step() {
-                    Some(step) => {
+                return match last_move(ctx) {
+                    Some((_, step)) => {
                         let z = ctx.clamp(ctx.current() + step * times as f64);
                         let said = if times > 1 { format!(" {times} times") } else { String::new() };
                         let end = if z == ctx.current() { " (already at the end of the range)" } else { "" };

@@ -62,6 +62,10 @@ pub struct Turn {
     pub z_before: f64,
     pub z: f64,
     pub kind: DecisionKind,
+    /// The rule that decided it (as [`Decision::rule`]), so that a later turn can tell a step
+    /// from a correction of one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rule: Option<String>,
 }
 
 /// Everything a reasoner may know: the task, the latent range, the labels of its two ends only,
@@ -244,11 +248,6 @@ impl StyleContext {
         self.z_prev.unwrap_or_else(|| self.midpoint())
     }
 
-    /// The z step of the last relative decision, if the last turn was one.
-    pub fn last_step(&self) -> Option<f64> {
-        self.history.last().filter(|t| t.kind == DecisionKind::Relative).map(|t| t.z - t.z_before)
-    }
-
     /// The safe answer when something went wrong: keep the previous z.
     pub fn fallback(&self, error: impl Into<String>) -> Decision {
         let error = error.into();
@@ -273,7 +272,13 @@ impl StyleContext {
         } else {
             self.to_policy(decision.z)
         };
-        self.history.push(Turn { prompt: prompt.to_string(), z_before, z: decision.z, kind: decision.kind });
+        self.history.push(Turn {
+            prompt: prompt.to_string(),
+            z_before,
+            z: decision.z,
+            kind: decision.kind,
+            rule: decision.rule.clone(),
+        });
         self.z_prev = Some(decision.z);
         self.z_prev_policy = Some(policy);
         decision.position = Some(self.position(decision.z));

@@ -67,6 +67,9 @@ struct RawIdioms {
     /// Phrases that ask to keep the style ("carry on", "leave it as is").
     #[serde(default)]
     keep: Vec<String>,
+    /// Phrases that name the middle of the range ("something in between", "split the difference").
+    #[serde(default)]
+    middle: Vec<String>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -244,6 +247,8 @@ pub struct Lexicon {
     idioms: Vec<Idiom>,
     /// Set phrases that keep the style, as words (direction 0).
     keep_phrases: Vec<Idiom>,
+    /// Set phrases that name the middle of the range, as words (direction 0; kept on every axis).
+    middle_phrases: Vec<Idiom>,
     /// Amounts said before an axis noun ("a lot of pressure", "a little tension"): the phrase's
     /// words and the level it names, longest phrases first (`[amounts]`).
     amounts: Vec<(Vec<String>, f64)>,
@@ -537,6 +542,10 @@ impl Lexicon {
                 .into_iter()
                 .map(|i| Idiom { direction: 0.0, ..i })
                 .collect(),
+            middle_phrases: idioms([&[], &[], &raw.idioms.middle, &[]])?
+                .into_iter()
+                .map(|i| Idiom { direction: 0.0, ..i })
+                .collect(),
             amounts: amounts(raw.amounts)?,
             harm: set(raw.harm.words),
             unfinished: set(raw.unfinished.words),
@@ -654,6 +663,11 @@ impl Lexicon {
     /// The set phrases that ask to keep the style ("carry on", "as you were").
     pub fn keep_phrases(&self) -> &[Idiom] {
         &self.keep_phrases
+    }
+
+    /// The set phrases that name the middle of the range ("in between", "split the difference").
+    pub fn middle_phrases(&self) -> &[Idiom] {
+        &self.middle_phrases
     }
 
     /// The amounts said before an axis noun, longest first, with the level each names.

@@ -292,7 +292,7 @@ fn undo_takes_back_the_axes_the_last_prompt_changed() {
 }
 
 #[test]
-fn the_opposite_reverses_the_axes_the_last_prompt_changed() {
+fn the_opposite_corrects_the_axes_the_last_prompt_changed() {
     let r = BuiltinReasoner::default();
     let (space, _) = spaces().remove(0);
     let mut conv = SpaceConversation::new(space);
@@ -300,7 +300,8 @@ fn the_opposite_reverses_the_axes_the_last_prompt_changed() {
     let faster = conv.ask(&r, "a bit faster").z();
     let back = conv.ask(&r, "the opposite").z();
     assert_eq!(back[0], 0.0, "the height was not changed last");
-    assert!((back[1] - 0.5).abs() < 1e-9 && faster[1] > 0.5, "{faster:?} → {back:?}");
+    // A correction of the direction: the same step from 0.5 the other way.
+    assert!((back[1] - (1.0 - faster[1])).abs() < 1e-9 && faster[1] > 0.5, "{faster:?} → {back:?}");
 }
 
 #[test]

@@ -931,6 +931,35 @@ fn bounds_and_spans_mean_what_a_person_means() {
     }
 }
 
+/// The middle said as a phrase ("something in between", "split the difference") is the middle,
+/// from wherever the style is; "not in between" does not ask for it.
+#[test]
+fn the_middle_said_as_a_phrase_is_the_middle() {
+    let r = BuiltinReasoner::default();
+    let cases: Vec<(&str, &str, f64)> = [
+        "something in between",
+        "somewhere in between please",
+        "an in-between pressure",
+        "in between the two",
+        "split the difference",
+        "ok, let's meet in the middle",
+    ]
+    .into_iter()
+    .flat_map(|p| [(p, "wipe", 0.5), (p, "fold", 0.5)])
+    .collect();
+    assert_lands(&r, &cases);
+    for intense_at_max in [true, false] {
+        let ctx = context("fold", intense_at_max).with_previous(Some(0.9));
+        let d = r.decide(&ctx, "hmm, something in between");
+        assert!(d.z.abs() < 1e-9, "{}", d.explanation);
+        let d = r.decide(&ctx, "not in between: tight");
+        assert!(moved(&ctx, d.z, intense_at_max) > 0.2, "{}", d.explanation);
+    }
+    // Where the words name their ends, the phrase agrees with them.
+    let d = r.decide(&context("wipe", true), "in between gentle and firm");
+    assert!(d.z.abs() < 1e-9, "{}", d.explanation);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
@@ -997,10 +1026,11 @@ fn repeats_count_their_times() {
     }
 }
 
-/// "the opposite": after a step, the same step back; after an absolute style, that style
-/// mirrored about the middle of the range; with no style yet, nothing.
+/// "the opposite", "no, the other way": after a step, a correction of its direction — the same
+/// step from where it started, the other way (an undo is "undo"); after an absolute style, that
+/// style mirrored about the middle of the range; with no style yet, nothing.
 #[test]
-fn the_opposite_reverses_the_last_step_or_mirrors_the_style() {
+fn the_opposite_corrects_the_last_step_or_mirrors_the_style() {
     let r = BuiltinReasoner::default();
     for intense_at_max in [true, false] {
         let mut conv = reason::Conversation::new(context("wipe", intense_at_max).with_previous(None));
@@ -1011,20 +1041,30 @@ fn the_opposite_reverses_the_last_step_or_mirrors_the_style() {
         let ctx = &conv.context;
         assert_eq!(mirrored.kind, DecisionKind::Absolute, "{}", mirrored.explanation);
         assert!((moved(ctx, mirrored.z, intense_at_max) + moved(ctx, firm, intense_at_max)).abs() < 1e-9);
+        conv.ask(&r, "medium pressure");
         let before = conv.current_z();
         let step = conv.ask(&r, "a bit firmer").z - before;
         let back = conv.ask(&r, "do the opposite");
         assert_eq!(back.kind, DecisionKind::Relative, "{}", back.explanation);
-        assert!((back.z - before).abs() < 1e-9 && step.abs() > 0.0, "{}", back.explanation);
+        assert!(step.abs() > 0.0 && (back.z - (before - step)).abs() < 1e-9, "{}", back.explanation);
+        // Said again, the direction turns back: the same step from the same start.
         let other = conv.ask(&r, "no, the other way");
-        assert!(moved(&conv.context, other.z, intense_at_max) > moved(&conv.context, back.z, intense_at_max));
-        // Other ways to say it.
-        for prompt in ["wrong direction", "the other direction", "not that way", "backwards"] {
+        assert!((other.z - (before + step)).abs() < 1e-9, "{}", other.explanation);
+        // "again" after a correction repeats the corrected step.
+        let again = conv.ask(&r, "again");
+        assert!((again.z - (before + 2.0 * step)).abs() < 1e-9, "{}", again.explanation);
+        // Other ways to say it: each from a new start.
+        for prompt in ["wrong direction", "the other direction", "not that way", "backwards", "wrong way"] {
+            conv.ask(&r, "medium pressure");
             let before = conv.current_z();
             let softer = conv.ask(&r, "a bit softer").z;
             let d = conv.ask(&r, prompt);
             assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
-            assert!((d.z - before).abs() < 1e-9 && softer != before, "{prompt}: {}", d.explanation);
+            assert!(softer != before, "{prompt}");
+            assert!((d.z - (2.0 * before - softer)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+            // Undo takes back the correction, to the step it corrected.
+            let undone = conv.ask(&r, "undo");
+            assert!((undone.z - softer).abs() < 1e-9, "{prompt}: {}", undone.explanation);
         }
         // "wrong way, softer": the direction said, not a large step ("way softer").
         let ctx = context("wipe", intense_at_max);
