@@ -219,6 +219,10 @@ fn asks_undo(toks: &[String]) -> bool {
     })
 }
 
+/// Words that open the place after a preposition ("a spot on the corner", "crumbs on it").
+const PLACE_DETERMINERS: &[&str] =
+    &["the", "it", "this", "that", "my", "your", "his", "her", "its", "their", "our", "a"];
+
 /// The rule of a correction of the direction ("no, the other way" right after a step).
 const CORRECTION_RULE: &str = "the opposite: the last step the other way from where it started";
 
@@ -999,7 +1003,7 @@ impl BuiltinReasoner {
             return None;
         }
         let mut noun = 1.0;
-        for (j, t) in toks.iter().enumerate().skip(i + 1).take(5) {
+        for (j, t) in toks.iter().enumerate().skip(i + 1).take(7) {
             let t = t.as_str();
             if t == CLAUSE {
                 return None;
@@ -1382,6 +1386,11 @@ impl BuiltinReasoner {
         // still counts: "carry on, but softer").
         for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.keep_phrases()) {
             if start.checked_sub(1).is_some_and(|j| self.lexicon.is_negation(&toks[j])) {
+                continue;
+            }
+            // "you missed a spot on the corner" is a place, not "spot on".
+            let after = toks.get(start + idiom.words.len()).map(String::as_str);
+            if idiom.words.last().is_some_and(|w| w == "on") && after.is_some_and(|t| PLACE_DETERMINERS.contains(&t)) {
                 continue;
             }
             for c in consumed.iter_mut().skip(start).take(idiom.words.len()) {
@@ -2508,8 +2517,11 @@ impl BuiltinReasoner {
             if lex.is_unfinished(w) {
                 // "the stain is still there", "you missed a spot": not done, a step toward more
                 // when nothing else names a style; "no streaks left" asks for nothing.
-                // ("spot on" is praise.)
-                let praise = next == Some("on") || toks.iter().any(|t| t == "gone");
+                // ("spot on" is praise; "a spot on the table", "crumbs on it" are not.)
+                let after_on = toks.get(i + 2).map(String::as_str);
+                let spot_on =
+                    w == "spot" && next == Some("on") && !after_on.is_some_and(|t| PLACE_DETERMINERS.contains(&t));
+                let praise = spot_on || toks.iter().any(|t| t == "gone");
                 if self.negation_before(&toks, i) == Negation::None && !praise {
                     let rule = "work left undone (\"the stain is still there\"): a step toward more";
                     r.verbs.push(Signal::step(1.0, w.to_string(), rule.into()));
@@ -2719,6 +2731,60 @@ impl Reasoner for BuiltinReasoner {
 }
 
 impl BuiltinReasoner {
+    /// "more pressure but not too much", "firmer, but not too firm", "softer but don't overdo
+    /// it": a step limited by what follows "but" is a small step, the prompt rewritten as "a bit
+    /// …" without the limit, and the limit's words; `None` unless a step (a comparative, or
+    /// "more"/"less") comes before the limit. A level limited so ("firm but not too firm") is read
+    /// as it is, a level between the two.
+    pub(crate) fn limited_step(&self, prompt: &str) -> Option<(String, String)> {
+        let toks = tokenize(prompt);
+        let b = toks.iter().position(|t| t == "but")?;
+        let rest: Vec<&str> = toks[b + 1..].iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
+        // (What "too" limits is an amount or this axis's own word: "firmer but not too fast" on
+        // height and speed limits the speed.)
+        let own = |w: Option<&&str>| {
+            w.is_none_or(|w| matches!(*w, "much" | "far" | "many") || self.lexicon.pole(w).is_some())
+        };
+        let limits = match rest.as_slice() {
+            ["not" | "dont" | "just" | "only", "too" | "overly" | "excessively", tail @ ..] => own(tail.first()),
+            ["not" | "dont", "by" | "that" | "so", "much", ..] => true,
+            ["dont" | "not", "overdo" | "overdoing", ..] => true,
+            ["not", "a", "lot", ..] | ["only", "a", "little", ..] | ["just", "a", "little", ..] => true,
+            _ => false,
+        };
+        let end = toks[b + 1..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + 1 + k);
+        let before: Vec<&str> = toks[..b].iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
+        let step = before.iter().any(|t| {
+            matches!(*t, "more" | "less")
+                || self.lexicon.pole(t).is_some_and(|(_, f)| f == crate::lexicon::Form::Comparative)
+        });
+        if !limits || !step {
+            return None;
+        }
+        let after: Vec<&str> = toks[end..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+        let text = format!("a bit {} {}", before.join(" "), after.join(" "));
+        Some((text.trim().to_string(), toks[b..end].join(" ")))
+    }
+
+    /// A verb of change followed in its clause by "to" ("increase the pressure to medium", "turn
+    /// it down to 30%", "lower the pressure to a moderate level"): the prompt with the verb's
+    /// words through "to" taken out, and those words; `None` without such a verb.
+    fn change_to_level(&self, prompt: &str) -> Option<(String, String)> {
+        let toks = tokenize(prompt);
+        let lex = &self.lexicon;
+        let verb = toks.iter().position(|t| {
+            lex.change_verb(t).is_some()
+                || lex.is_control_verb(t)
+                || lex.magnitude(t).is_some_and(|_| !lex.is_absolute_magnitude(t))
+                    && !matches!(t.as_str(), "more" | "less" | "most" | "least" | "little" | "all" | "no" | "zero")
+        })?;
+        let to = verb + 1 + toks[verb + 1..].iter().take_while(|t| t.as_str() != CLAUSE).position(|t| t == "to")?;
+        toks.get(to + 1).filter(|t| t.as_str() != CLAUSE)?;
+        let text: Vec<&str> =
+            toks[..verb].iter().chain(&toks[to + 1..]).map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+        Some((text.join(" "), toks[verb..=to].join(" ")))
+    }
+
     /// Another kind of axis whose own words the end labels use more than the intensity words
     /// ("move slowly" / "move quickly": speed), with a reasoner reading that axis's words; `None`
     /// when the labels speak of intensity as much (or are read with an axis's words already).
@@ -2748,6 +2814,20 @@ impl BuiltinReasoner {
             let mut d = self.decide_words(ctx, &rest);
             d.explanation = format!("read \"{span}\" as its middle: {}", d.explanation);
             return d;
+        }
+        if let Some((rest, limit)) = self.limited_step(prompt) {
+            let mut d = self.decide_words(ctx, &rest);
+            d.explanation = format!("read \"{limit}\" as a small step: {}", d.explanation);
+            return d;
+        }
+        // "increase the pressure to medium", "reduce it to the minimum": the level named after
+        // "to" (when what follows names one; "reduce it to avoid scratches" is read whole).
+        if let Some((rest, change)) = self.change_to_level(prompt) {
+            let mut d = self.decide_words(ctx, &rest);
+            if d.kind == DecisionKind::Absolute {
+                d.explanation = format!("read \"{change}\" as going to the level it names: {}", d.explanation);
+                return d;
+            }
         }
         let toks = tokenize(prompt);
         // "z = 0.3", "set the latent to -0.2": the policy's z itself.

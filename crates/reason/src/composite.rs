@@ -117,6 +117,12 @@ impl BuiltinReasoner {
                 Err(e) => return space.fallback(format!("the words of the style axis {}: {e}", a.name)),
             }
         }
+        // "faster but not too much": a small step of the axis the limit is about.
+        if let Some((rest, limit)) = readers.iter().find_map(|r| r.limited_step(prompt)) {
+            let mut d = self.decide_composite(space, &rest);
+            d.explanation = format!("read \"{limit}\" as a small step: {}", d.explanation);
+            return d;
+        }
         let k = readers.len();
         let dims: Vec<Option<quantity::Dimension>> =
             space.axes.iter().map(|a| quantity::axis_dimension(&a.context)).collect();

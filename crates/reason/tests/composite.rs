@@ -89,6 +89,29 @@ fn absolute_composite_prompts_place_each_axis_on_its_own() {
     }
 }
 
+/// A limit after "but" makes a small step of the axis it limits and keeps the other.
+#[test]
+fn a_limited_step_is_a_small_step_of_its_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        for (prompt, axis, up) in [
+            ("faster but not too much", 1, true),
+            ("more pressure, but not too much", 0, false),
+            ("slower, but not too slow", 1, false),
+        ] {
+            let mut conv = SpaceConversation::new(space.clone());
+            conv.set_z(&[0.0, 0.75]);
+            let before = [value(&space, 0, 0.0, h), value(&space, 1, 0.75, s)];
+            let d = conv.ask(&r, prompt);
+            let other = 1 - axis;
+            let now = value(&space, axis, d.axes[axis].z, [h, s][axis]);
+            let step = now - before[axis];
+            assert!(step.abs() > 0.05 && step.abs() < 0.15 && (step > 0.0) == up, "{prompt}: {step:+.3} {d:?}");
+            assert_eq!(d.axes[other].kind, DecisionKind::Unchanged, "{prompt}: {d:?}");
+        }
+    }
+}
+
 #[test]
 fn a_clause_naming_both_axes_gives_each_its_own_modifiers() {
     let r = BuiltinReasoner::default();

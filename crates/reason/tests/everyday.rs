@@ -960,6 +960,76 @@ fn the_middle_said_as_a_phrase_is_the_middle() {
     assert!(d.z.abs() < 1e-9, "{}", d.explanation);
 }
 
+/// A step limited by what follows "but" is a small step ("more pressure but not too much" was
+/// kept as a contradiction; "firmer, but not too firm" was a level, which from the firm end
+/// moved the wrong way); a level said after a verb of change and "to" is that level ("increase
+/// the pressure to medium" was 65 %, "reduce it to the minimum" 10 %); "turn the pressure all
+/// the way down" is the gentle end (was 90 %: the particle was too far from the verb).
+#[test]
+fn limits_on_a_step_and_levels_after_to_mean_what_a_person_means() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, task, want) in [
+            ("more pressure but not too much", "wipe", 1.0),
+            ("firmer, but not too firm", "wipe", 1.0),
+            ("softer but don't overdo it", "wipe", -1.0),
+            ("harder, but only a little please", "wipe", 1.0),
+            ("tighter but not by much", "fold", 1.0),
+            ("looser, but not too loose", "fold", -1.0),
+        ] {
+            for from in [-0.8, 0.0, 0.8] {
+                let ctx = context(task, intense_at_max).with_previous(Some(from));
+                let d = r.decide(&ctx, prompt);
+                let m = moved(&ctx, d.z, intense_at_max) - moved(&ctx, from, intense_at_max);
+                assert_eq!(d.kind, DecisionKind::Relative, "{prompt} from {from}: {}", d.explanation);
+                // a small step (12 % of the range), the asked way
+                assert!(m * want > 0.05 && m.abs() < 0.15, "{prompt} from {from}: {m:+.3} {}", d.explanation);
+            }
+        }
+        // A level so limited stays a level.
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "firm but not too firm");
+        assert_eq!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
+    }
+    assert_lands(
+        &r,
+        &[
+            ("increase the pressure to medium", "wipe", 0.5),
+            ("lower the pressure to a moderate level", "wipe", 0.5),
+            ("reduce it to the minimum", "wipe", 0.0),
+            ("increase pressure to the max", "wipe", 1.0),
+            ("turn it down to 30 percent", "wipe", 0.3),
+            ("loosen it to a medium fold", "fold", 0.5),
+            ("turn the pressure all the way down", "wipe", 0.0),
+            ("turn the tension all the way up", "fold", 1.0),
+        ],
+    );
+    // What follows "to" is not always a level: then the prompt is read whole.
+    assert_steps(&r, &[("reduce the pressure to avoid scratches", "wipe", -1.0)]);
+    assert_steps(&r, &[("increase the pressure to get the stain off", "wipe", 1.0)]);
+}
+
+/// Work left undone said with where it is ("there are crumbs on the table", "you missed a spot
+/// on the corner") asks for more, as without the place (both were kept: "on" was read as "spot
+/// on"); "spot on" alone is still praise.
+#[test]
+fn work_left_undone_at_a_place_asks_for_more() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("there are crumbs on the table", "wipe", 1.0),
+            ("it is still sticky on the left", "wipe", 1.0),
+            ("you missed a spot on the corner", "wipe", 1.0),
+            ("there's a spot on it", "wipe", 1.0),
+        ],
+    );
+    for prompt in ["spot on", "that's spot on, thanks"] {
+        let d = r.decide(&context("wipe", true), prompt);
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
