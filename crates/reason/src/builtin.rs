@@ -2664,12 +2664,48 @@ impl BuiltinReasoner {
     /// Whether a prompt speaks only with the words of `other`'s axis: one of its own words (or
     /// set phrases), and no word the intensity lexicon owns.
     fn speaks_only(&self, other: &Lexicon, prompt: &str) -> bool {
+        self.speaks_only_with(other, prompt, |lex, w| lex.ownership(w) == crate::Ownership::Strong)
+    }
+
+    /// Whether the prompt speaks of `other`'s axis and names nothing this reader knows at all
+    /// (not even a word related to its poles): a request this axis cannot place.
+    fn speaks_only_of_other(&self, other: &Lexicon, prompt: &str) -> bool {
+        self.speaks_only_with(other, prompt, |lex, w| {
+            lex.ownership(w) != crate::Ownership::None
+                || lex.pole(w).is_some()
+                || lex.noun(w).is_some()
+                || lex.change_verb(w).is_some()
+                || lex.magnitude(w).is_some()
+        })
+    }
+
+    /// [`Self::speaks_only`] with what counts as a word of this reader's own axis.
+    fn speaks_only_with(&self, other: &Lexicon, prompt: &str, own: impl Fn(&Lexicon, &str) -> bool) -> bool {
         let toks = tokenize(prompt);
-        let owns = |lex: &Lexicon| {
-            toks.iter().any(|w| lex.ownership(w) == crate::Ownership::Strong)
-                || !crate::phrases::set_phrases(&toks, lex.idioms()).is_empty()
-        };
-        owns(other) && !owns(&self.lexicon)
+        let strong = |w: &str| other.ownership(w) == crate::Ownership::Strong;
+        let owns_other =
+            toks.iter().any(|w| strong(w)) || !crate::phrases::set_phrases(&toks, other.idioms()).is_empty();
+        let owns_own =
+            toks.iter().enumerate().any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &toks, i))
+                || !crate::phrases::set_phrases(&toks, self.lexicon.idioms()).is_empty();
+        owns_other && !owns_own
+    }
+
+    /// Whether the word at `i` belongs to a word of `other`'s axis: the particle of its verb
+    /// ("speed it up", "slow down") or an amount of its noun ("more speed"; "more times" counts
+    /// repeats).
+    fn of_other_at(&self, other: &Lexicon, toks: &[String], i: usize) -> bool {
+        let strong = |w: &str| other.ownership(w) == crate::Ownership::Strong;
+        let particle = matches!(toks[i].as_str(), "up" | "down")
+            && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| strong(&toks[j])));
+        let amount = self.lexicon.magnitude(&toks[i]).is_some()
+            && toks.get(i + 1).is_some_and(|n| n != "times" && other.noun(n).is_some());
+        particle || amount
+    }
+
+    /// Whether the prompt uses a word of this axis only as part of `other`'s ("speed it up").
+    fn said_of_other(&self, other: &Lexicon, toks: &[String]) -> bool {
+        (0..toks.len()).any(|i| self.of_other_at(other, toks, i))
     }
 
     /// Words unique to one label, unknown to the lexicon, with the intensity direction of that
@@ -2717,6 +2753,29 @@ impl Reasoner for BuiltinReasoner {
         }
         let mut d = self.decide_words(ctx, prompt);
         let toks = tokenize(prompt);
+        // "faster", "speed it up", "more speed" where the style is a pressure: another axis's
+        // words, which this axis cannot place (neither by its words nor by text similarity).
+        if let Some((kind, other)) =
+            self.lexicon.other_axes().iter().find(|(_, lex)| self.speaks_only_of_other(lex, prompt))
+        {
+            let rule = d.rule.as_deref().unwrap_or("");
+            let unread = rule.starts_with("no style words") || rule == "text similarity to the end labels";
+            if unread || self.said_of_other(other, &toks) {
+                return Decision {
+                    z: ctx.current(),
+                    kind: DecisionKind::Unchanged,
+                    explanation: format!(
+                        "\"{}\" speaks of {kind}, which this style (from \"{}\" to \"{}\") does not set; kept the current style",
+                        prompt.trim(),
+                        ctx.label_min,
+                        ctx.label_max
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("another axis's words".into()),
+                };
+            }
+        }
         let typos = if self.typos(&toks, &[]).is_empty() {
             Vec::new()
         } else {

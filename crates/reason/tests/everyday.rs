@@ -1030,6 +1030,34 @@ fn work_left_undone_at_a_place_asks_for_more() {
     }
 }
 
+/// On a one-style latent of pressure or tightness, a prompt in another axis's words only
+/// ("faster", "speed it up", "bigger strokes") keeps the style and says which axis it speaks of
+/// ("speed it up" was a step toward gentle: "up" read as a height); beside a word of this axis,
+/// that word counts.
+#[test]
+fn another_axis_words_on_a_one_style_latent_keep_it_and_say_so() {
+    let r = BuiltinReasoner::default();
+    for task in ["wipe", "fold"] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max).with_previous(Some(0.3));
+            for (prompt, axis) in [
+                ("faster", "speed"),
+                ("speed it up", "speed"),
+                ("slow it down a bit", "speed"),
+                ("take your time", "speed"),
+                ("more speed please", "speed"),
+                ("bigger strokes", "size"),
+            ] {
+                let d = r.decide(&ctx, prompt);
+                assert_eq!(d.kind, DecisionKind::Unchanged, "{task} {prompt}: {}", d.explanation);
+                assert_eq!(d.z, 0.3, "{task} {prompt}");
+                assert!(d.explanation.contains(&format!("speaks of {axis}")), "{task} {prompt}: {}", d.explanation);
+            }
+        }
+    }
+    assert_steps(&r, &[("faster and firmer", "wipe", 1.0), ("slower, and a bit looser", "fold", -1.0)]);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
