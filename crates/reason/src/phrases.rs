@@ -179,7 +179,7 @@ fn lone_number(toks: &[String]) -> Option<Rating> {
     Some(Rating { share, at: i, words: (i..i + len).collect(), rule })
 }
 
-/// "level 3", "pressure setting 7", "go to level 9", "pressure 7": a whole number from 0 to 10
+/// "level 3", "pressure setting 7", "go to level 9", "pressure 7", "style 0.3": a whole number from 0 to 10
 /// after "level", "setting" or an intensity noun, with no scale named, read on a scale from 0 to 10 (the scale people assume
 /// most; "level 3 of 5" names its own).
 fn bare_level(toks: &[String]) -> Option<Rating> {
@@ -197,6 +197,8 @@ fn bare_level(toks: &[String]) -> Option<Rating> {
                 | "intensity"
                 | "strength"
                 | "position"
+                | "style"
+                | "firmness"
         )
     };
     // "set the intensity to 7", "pressure at 0.8", "level = 4" (a colon is read away already).

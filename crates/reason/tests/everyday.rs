@@ -1058,6 +1058,25 @@ fn another_axis_words_on_a_one_style_latent_keep_it_and_say_so() {
     assert_steps(&r, &[("faster and firmer", "wipe", 1.0), ("slower, and a bit looser", "fold", -1.0)]);
 }
 
+/// "style 0.3", "set style to 0.7", "firmness 8": a style, level or firmness set to a number is
+/// that share of the range, as "level 3" and "intensity 0.9" are ("style = 0.3" was unread; "set
+/// style to 0.7" was 82 %: "set" read as a word related to firm).
+#[test]
+fn a_style_set_to_a_number_is_that_share() {
+    let r = BuiltinReasoner::default();
+    let cases: Vec<(&str, &str, f64)> = [
+        ("set style to 0.7", 0.7),
+        ("style = 0.3", 0.3),
+        ("style 7", 0.7),
+        ("firmness 8", 0.8),
+        ("set level to 3", 0.3),
+    ]
+    .into_iter()
+    .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
+    .collect();
+    assert_lands(&r, &cases);
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
