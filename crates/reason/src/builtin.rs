@@ -692,6 +692,90 @@ pub(crate) fn between_numbers(prompt: &str) -> Option<(String, String)> {
     Some((text.join(" "), span))
 }
 
+/// "halfway between that and the firmest", "somewhere between this and medium", "between the
+/// max and where it is now": the level named beside the current style, and the span's words;
+/// `None` unless one end of a "between … and …" is the current style.
+pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    let b = toks.iter().position(|t| t == "between")?;
+    let end = toks[b..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + k);
+    let and = b + toks[b..end].iter().position(|t| t == "and")?;
+    let now = |part: &[String]| {
+        let words: Vec<&str> =
+            part.iter().map(String::as_str).filter(|w| !matches!(*w, "the" | "what" | "is" | "it" | "its")).collect();
+        matches!(
+            words.as_slice(),
+            ["that"]
+                | ["this"]
+                | ["now"]
+                | ["here"]
+                | ["current"]
+                | ["current", "one" | "style" | "setting" | "level"]
+                | ["where", "you", "are"]
+                | ["where", "you", "are", "now"]
+                | ["where", "now"]
+                | ["how", "now"]
+                | ["this", "one"]
+                | ["that", "one"]
+                | ["you", "have", "now"]
+                | ["you", "are", "doing", "now"]
+        )
+    };
+    let (first, second) = (&toks[b + 1..and], &toks[and + 1..end]);
+    let level = if now(first) && !second.is_empty() {
+        second
+    } else if now(second) && !first.is_empty() {
+        first
+    } else {
+        return None;
+    };
+    Some((level.join(" "), toks[b..end].join(" ")))
+}
+
+/// "it can't take that much pressure", "the cloth won't handle so much force", "it cannot take
+/// much more": what something cannot bear, said as "too much" (a complaint, a step toward less;
+/// "I can't stand how gentle it is" is "too gentle"), and the words it replaced; `None` without
+/// such words.
+pub(crate) fn cannot_take(prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    let words: Vec<&str> = toks.iter().map(String::as_str).collect();
+    for i in 0..words.len() {
+        let next = match words[i..] {
+            ["can", "not", ..] => i + 2,
+            ["cant" | "cannot" | "couldnt" | "wont" | "wouldnt", ..] => i + 1,
+            _ => continue,
+        };
+        if !words
+            .get(next)
+            .is_some_and(|w| matches!(*w, "take" | "handle" | "stand" | "withstand" | "bear" | "survive"))
+        {
+            continue;
+        }
+        let mut j = next + 1;
+        // "I can't stand how gentle it is": too gentle.
+        let (said, end): (&[&str], usize) = if words.get(j) == Some(&"how") {
+            (&["too"], j + 1)
+        } else {
+            if words.get(j).is_some_and(|w| matches!(*w, "that" | "so" | "this" | "too")) {
+                j += 1;
+            }
+            if words.get(j) != Some(&"much") {
+                continue;
+            }
+            (&["too", "much"], if words.get(j + 1) == Some(&"more") { j + 2 } else { j + 1 })
+        };
+        let text: Vec<&str> = words[..i]
+            .iter()
+            .copied()
+            .chain(said.iter().copied())
+            .chain(words[end..].iter().copied())
+            .map(|t| if t == CLAUSE { "," } else { t })
+            .collect();
+        return Some((text.join(" "), words[i..end].join(" ")));
+    }
+    None
+}
+
 /// The part of a prompt after its last correction, and the correction's words; `None` when the
 /// prompt takes nothing back (or nothing follows the correction).
 pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
@@ -2872,6 +2956,30 @@ impl BuiltinReasoner {
         if let Some((rest, span)) = between_numbers(prompt) {
             let mut d = self.decide_words(ctx, &rest);
             d.explanation = format!("read \"{span}\" as its middle: {}", d.explanation);
+            return d;
+        }
+        // "halfway between that and the firmest": the middle of the current style and a level.
+        if let Some((level, said)) = between_now_and(prompt) {
+            let d = self.decide_words(ctx, &level);
+            if d.kind == DecisionKind::Absolute {
+                let z = ctx.clamp(0.5 * (ctx.current() + d.z));
+                return Decision {
+                    z,
+                    kind: DecisionKind::Absolute,
+                    explanation: format!(
+                        "halfway between the current style (z {:.4}) and \"{level}\" ({said}; {})",
+                        ctx.current(),
+                        d.explanation
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("between the current style and a level".into()),
+                };
+            }
+        }
+        if let Some((rest, said)) = cannot_take(prompt) {
+            let mut d = self.decide_words(ctx, &rest);
+            d.explanation = format!("read \"{said}\" as a complaint (\"too …\"): {}", d.explanation);
             return d;
         }
         if let Some((rest, limit)) = self.limited_step(prompt) {

@@ -1004,6 +1004,18 @@ fn limits_on_a_step_and_levels_after_to_mean_what_a_person_means() {
             ("turn the tension all the way up", "fold", 1.0),
         ],
     );
+    // What something cannot bear is too much of it (were unread or a level).
+    assert_steps(
+        &r,
+        &[
+            ("it can't take that much pressure", "wipe", -1.0),
+            ("the cloth won't handle so much force", "wipe", -1.0),
+            ("it cannot take much more", "fold", -1.0),
+            ("I can't stand how gentle it is", "wipe", 1.0),
+            ("i cant bear how loose it is", "fold", 1.0),
+            ("like wiping a baby's face", "wipe", -1.0),
+        ],
+    );
     // What follows "to" is not always a level: then the prompt is read whole.
     assert_steps(&r, &[("reduce the pressure to avoid scratches", "wipe", -1.0)]);
     assert_steps(&r, &[("increase the pressure to get the stain off", "wipe", 1.0)]);
@@ -1011,7 +1023,7 @@ fn limits_on_a_step_and_levels_after_to_mean_what_a_person_means() {
 
 /// Work left undone said with where it is ("there are crumbs on the table", "you missed a spot
 /// on the corner") asks for more, as without the place (both were kept: "on" was read as "spot
-/// on"); "spot on" alone is still praise.
+/// on"), and so does a mess ("the fold is still messy"); "spot on" alone is still praise.
 #[test]
 fn work_left_undone_at_a_place_asks_for_more() {
     let r = BuiltinReasoner::default();
@@ -1022,6 +1034,10 @@ fn work_left_undone_at_a_place_asks_for_more() {
             ("it is still sticky on the left", "wipe", 1.0),
             ("you missed a spot on the corner", "wipe", 1.0),
             ("there's a spot on it", "wipe", 1.0),
+            // A mess said of the result (were unread).
+            ("the fold is still messy", "fold", 1.0),
+            ("it's untidy", "fold", 1.0),
+            ("the table is still messy", "wipe", 1.0),
         ],
     );
     for prompt in ["spot on", "that's spot on, thanks"] {
@@ -1075,6 +1091,31 @@ fn a_style_set_to_a_number_is_that_share() {
     .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
     .collect();
     assert_lands(&r, &cases);
+}
+
+/// "halfway between that and the firmest", "between the max and where it is now": the middle of
+/// the current style and the level named (was the average of "halfway" and the level, 75 % from
+/// anywhere).
+#[test]
+fn between_the_current_style_and_a_level_is_their_middle() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (from, prompt, level) in [
+            (0.7, "halfway between that and the firmest", 1.0),
+            (0.2, "somewhere between this and medium", 0.5),
+            (0.4, "between the max and where it is now", 1.0),
+            (0.9, "something between the current one and the lightest", 0.0),
+        ] {
+            let ctx = context("wipe", intense_at_max);
+            let at = |p: f64| ctx.z_min + ctx.range() * if intense_at_max { p } else { 1.0 - p };
+            let d = r.decide(&ctx.clone().with_previous(Some(at(from))), prompt);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            assert!((d.z - at(0.5 * (from + level))).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+    // Between two levels is still their middle.
+    let d = r.decide(&context("fold", true).with_previous(Some(0.8)), "between loose and tight");
+    assert!(d.z.abs() < 1e-9, "{}", d.explanation);
 }
 
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
