@@ -1118,6 +1118,32 @@ fn between_the_current_style_and_a_level_is_their_middle() {
     assert!(d.z.abs() < 1e-9, "{}", d.explanation);
 }
 
+/// Set phrases of effort and restraint (were unread): "go all out" is near the intense end, "go
+/// nuts" a step up, "steady on", "rein it in", "take it down a notch" steps down; "a skosh", "a
+/// pinch" are small steps.
+#[test]
+fn set_phrases_of_effort_and_restraint() {
+    let r = BuiltinReasoner::default();
+    assert_lands(&r, &[("go all out", "wipe", 0.85), ("go all out on the fold", "fold", 0.85)]);
+    assert_steps(
+        &r,
+        &[
+            ("go nuts", "wipe", 1.0),
+            ("go wild on it", "fold", 1.0),
+            ("steady on", "wipe", -1.0),
+            ("rein it in", "fold", -1.0),
+            ("take it down a notch", "wipe", -1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, want) in [("a skosh lighter", -1.0), ("a pinch more pressure", 1.0)] {
+            let m = moved(&ctx, r.decide(&ctx, prompt).z, intense_at_max);
+            assert!(m * want > 0.05 && m.abs() < 0.15, "{prompt}: {m:+.3}");
+        }
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
