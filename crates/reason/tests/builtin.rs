@@ -197,8 +197,9 @@ fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
 }
 
 /// The same for conversations over words that read the history, the latent and signed numbers
-/// ("undo twice", "back to the start", "z = -0.3", "-4", "two more times"): every turn's z stays
-/// in range, with and without a calibration.
+/// ("undo twice", "back to the start", "z = -0.3", "-4", "two more times", "the wrong way",
+/// "between that and the max", "but not too much"): every turn's z stays in range, with and
+/// without a calibration.
 #[test]
 fn word_salad_of_conversations_never_panics_and_stays_in_range() {
     const WORDS: &[&str] = &[
@@ -206,6 +207,10 @@ fn word_salad_of_conversations_never_panics_and_stays_in_range() {
         "the", "first", "second", "one", "twice", "x2", "times", "more", "repeat", "again", "undo", "go", "back",
         "two", "steps", "changes", "chill", "touching", "isnt", "even", "pressing", "what", "a", "such", "(", ")", ",",
         "cm", "N", "give", "middle", "in", "firmer", "softer", "to", "down", "1", "it", "not", "at", "all",
+        // corrections, limits, spans from the current style, what cannot be borne, other axes
+        "between", "and", "that", "this", "now", "where", "is", "but", "too", "much", "overdo", "cant", "take", "how",
+        "increase", "reduce", "opposite", "wrong", "way", "other", "speed", "faster", "style", "spot", "on", "crumbs",
+        "messy", "out", "max", "medium",
     ];
     let r = BuiltinReasoner::default();
     let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
