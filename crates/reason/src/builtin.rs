@@ -133,6 +133,8 @@ enum Recall {
     Start,
     /// The n-th style a prompt gave (1 for "the first one"), each counted once.
     Nth(usize),
+    /// The style now, said as the last one ("as tight as the last one", "like the last try").
+    Last,
 }
 
 /// Whether a prompt names an earlier style by its place: "go back to the start", "same as the
@@ -151,6 +153,7 @@ fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
         "first" if i > 0 && w(i - 1) == "at" => Some(Recall::Start),
         "reset" => Some(Recall::Start),
         "over" if i > 0 && w(i - 1) == "start" => Some(Recall::Start),
+        "last" | "latest" if i > 0 && w(i - 1) == "the" && THING.contains(&w(i + 1)) => Some(Recall::Last),
         o => {
             let n = ["first", "second", "third", "fourth", "fifth"]
                 .iter()
@@ -177,6 +180,7 @@ fn recall_target(ctx: &StyleContext, recall: Recall) -> Result<(f64, String), St
             .first()
             .map(|t| (t.z_before, "the style the conversation began with".to_string()))
             .ok_or_else(|| "this is still the style the conversation began with".to_string()),
+        Recall::Last => Ok((ctx.current(), "the last style (the current one)".to_string())),
         Recall::Nth(n) => {
             // Each style once, in the order the conversation first gave it (going back to one
             // gives no new one).
@@ -3119,6 +3123,12 @@ impl BuiltinReasoner {
             let than = near.iter().any(|t| t == "than");
             let as_as = near.iter().any(|t| t == "as") && toks[..at.saturating_sub(3)].iter().any(|t| t == "as");
             if let (true, Ok((z, which))) = (than || as_as, recall_target(ctx, recall)) {
+                if as_as && recall == Recall::Last {
+                    return unchanged(
+                        "as the last style, which is the current one: kept it".into(),
+                        "an earlier style by its place (\"as tight as the first one\")",
+                    );
+                }
                 if as_as {
                     return Decision {
                         z: ctx.clamp(z),
@@ -3193,6 +3203,12 @@ impl BuiltinReasoner {
 
         if r.signals.is_empty() {
             if let Some(recall) = r.recall {
+                if recall == Recall::Last {
+                    return unchanged(
+                        "the last style is the current one: kept it".into(),
+                        "an earlier style by its place (\"back to the start\", \"the first one\")",
+                    );
+                }
                 return match recall_target(ctx, recall) {
                     Ok((z, which)) => Decision {
                         z: ctx.clamp(z),

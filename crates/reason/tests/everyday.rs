@@ -1144,6 +1144,27 @@ fn set_phrases_of_effort_and_restraint() {
     }
 }
 
+/// "The last one" is the style now: "as tight as the last one", "like the last try", "same as the
+/// last time" keep it (were levels: "as tight as the last one" was 85 % from anywhere), and
+/// "tighter than the last one" is a step from it.
+#[test]
+fn the_last_one_is_the_style_now() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        conv.ask(&r, "a fairly loose fold");
+        let now = conv.current_z();
+        for prompt in ["as tight as the last one", "like the last try", "same as the last time"] {
+            let d = conv.ask(&r, prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+            assert_eq!(conv.current_z(), now, "{prompt}");
+        }
+        let d = conv.ask(&r, "tighter than the last one");
+        let ctx = &conv.context;
+        assert!(moved(ctx, d.z, intense_at_max) - moved(ctx, now, intense_at_max) > 0.1, "{}", d.explanation);
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
