@@ -683,7 +683,7 @@ pub(crate) fn between_numbers(prompt: &str) -> Option<(String, String)> {
     let whole = !da && !db;
     let said = if pa || pb {
         format!("{middle}%")
-    } else if whole && middle.fract() != 0.0 && a.max(b) <= 10.0 && a.min(b) >= 0.0 {
+    } else if whole && !unit && middle.fract() != 0.0 && a.max(b) <= 10.0 && a.min(b) >= 0.0 {
         format!("{}%", middle * 10.0)
     } else {
         format!("{middle}")

@@ -54,10 +54,25 @@ fn split_number(w: &str) -> Option<(f64, &str)> {
 pub(crate) fn quantities(toks: &[String]) -> Vec<Quantity> {
     let word = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
     let mut out = Vec::new();
+    let mut inside = 0;
     for i in 0..toks.len() {
-        let Some((value, rest)) = split_number(word(i)) else { continue };
+        // (the later words of a number in words: "seventy five mm" is one value)
+        if i < inside {
+            continue;
+        }
+        // A number in digits with its unit written on or next ("8cm", "8 cm"), or in words
+        // ("eight cm", "half a centimetre").
+        let (value, rest, len) = match split_number(word(i)) {
+            Some((value, rest)) => (value, rest, 1),
+            None if word(i) == "half" && word(i + 1) == "a" => (0.5, "", 2),
+            None => match crate::phrases::number_at(toks, i) {
+                Some((value, len)) if !word(i).starts_with(|c: char| c.is_ascii_digit()) => (value, "", len),
+                _ => continue,
+            },
+        };
+        inside = i + len;
         // The unit written on, or the next word; "per second" or "/s" after a length.
-        let (unit, next) = if rest.is_empty() { (word(i + 1), i + 2) } else { (rest, i + 1) };
+        let (unit, next) = if rest.is_empty() { (word(i + len), i + len + 1) } else { (rest, i + 1) };
         let per_second = matches!(word(next), "s" | "sec" | "second")
             || matches!(word(next), "per" | "a") && matches!(word(next + 1), "s" | "sec" | "second");
         let found = match (length_unit(unit), unit) {
@@ -259,7 +274,11 @@ fn relative_around(toks: &[String], q: &Quantity) -> bool {
         "down",
     ];
     let back: Vec<&str> = toks[..q.at].iter().rev().map(String::as_str).take_while(|w| *w != CLAUSE).collect();
-    before == Some("by") || after.iter().any(|w| CHANGE.contains(w)) || change_before(&back).is_some()
+    // "keep the cloth 12 cm up", "hold it 8 cm up": where to stay, not a move.
+    let stays = back.iter().any(|w| matches!(*w, "keep" | "hold" | "stay" | "remain" | "maintain" | "leave"));
+    let up_or_down = |w: &&str| matches!(*w, "up" | "down");
+    let moves_after = after.iter().any(|w| CHANGE.contains(w) && !(stays && up_or_down(w)));
+    before == Some("by") || moves_after || change_before(&back).is_some()
 }
 
 /// A prompt asking for a value in the unit the axis's ends are measured in: the axis value

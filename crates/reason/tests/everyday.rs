@@ -1165,6 +1165,40 @@ fn the_last_one_is_the_style_now() {
     }
 }
 
+/// Heights said in words ("eight cm", "seventy five millimetres", "half a centimetre"), a span
+/// of whole numbers in a unit ("between 5 and 6 cm" is 5.5 cm, was read on a dial as 55 %), and
+/// a height to stay at said with "up" ("keep the cloth 12 cm up", was a move of 12 cm).
+#[test]
+fn heights_in_words_spans_in_a_unit_and_heights_to_stay_at() {
+    let r = BuiltinReasoner::default();
+    // 0.15 m at z_min, 0.05 m at z_max: a height h is at z = -1 + 2 (0.15 - h) / 0.1.
+    let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm")
+        .expect("context")
+        .with_values(Some(reason::EndValues { name: "height".into(), unit: "m".into(), at_min: 0.15, at_max: 0.05 }))
+        .with_previous(Some(0.0));
+    let z_of = |h: f64| -1.0 + 2.0 * (0.15 - h) / 0.1;
+    for (prompt, height) in [
+        ("eight cm", 0.08),
+        ("seventy five millimetres", 0.075),
+        ("ten centimeters above the table", 0.10),
+        ("between 5 and 6 cm", 0.055),
+        ("keep the cloth 12 cm up", 0.12),
+        ("hold it 8 cm up please", 0.08),
+    ] {
+        let d = r.decide(&ctx, prompt);
+        assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        assert!((d.z - z_of(height)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+    }
+    // From 0.10 m (z = 0): moves by a length said in words.
+    for (prompt, height) in
+        [("go down by half a centimetre", 0.095), ("two cm higher", 0.12), ("move it 2 cm up", 0.12)]
+    {
+        let d = r.decide(&ctx, prompt);
+        assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+        assert!((d.z - z_of(height)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
