@@ -696,6 +696,16 @@ pub(crate) fn between_numbers(prompt: &str) -> Option<(String, String)> {
     Some((text.join(" "), span))
 }
 
+/// "more or less medium", "firm, more or less": the prompt without the approximation (which
+/// names no direction), when something else is left; `None` without one.
+pub(crate) fn without_approximation(prompt: &str) -> Option<String> {
+    let toks = tokenize(prompt);
+    let i = toks.windows(3).position(|w| w[0] == "more" && w[1] == "or" && w[2] == "less")?;
+    let rest: Vec<&str> =
+        toks[..i].iter().chain(&toks[i + 3..]).map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+    rest.iter().any(|t| *t != ",").then(|| rest.join(" "))
+}
+
 /// "halfway between that and the firmest", "somewhere between this and medium", "between the
 /// max and where it is now": the level named beside the current style, and the span's words;
 /// `None` unless one end of a "between … and …" is the current style.
@@ -1470,6 +1480,20 @@ impl BuiltinReasoner {
     /// (a step toward more or less of the axis; "don't" before one turns it around) and a rating
     /// on a scale (an absolute position). Their words are consumed.
     fn read_phrases(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading) {
+        // Words of approximation say nothing of the style: "roughly 60%", "roughly medium" ("wipe
+        // roughly" is still rough; "more or less" is read away before, `without_approximation`).
+        for i in 0..toks.len() {
+            let w = |k: usize| toks.get(k).map(String::as_str).unwrap_or("");
+            let next = w(i + 1);
+            let approximates = next.starts_with(|c: char| c.is_ascii_digit())
+                || crate::phrases::number_at(toks, i + 1).is_some()
+                || self.lexicon.is_midpoint(next)
+                || self.pole_word(next).is_some()
+                || matches!(next, "half" | "a" | "an" | "the" | "at" | "around" | "equal" | "as" | "level");
+            if matches!(w(i), "roughly" | "approximately") && approximates {
+                consumed[i] = true;
+            }
+        }
         // "carry on", "as you were", "leave it as is": keep the style (a style named beside it
         // still counts: "carry on, but softer").
         for (start, idiom) in crate::phrases::set_phrases(toks, self.lexicon.keep_phrases()) {
@@ -2980,6 +3004,11 @@ impl BuiltinReasoner {
                     rule: Some("between the current style and a level".into()),
                 };
             }
+        }
+        if let Some(rest) = without_approximation(prompt) {
+            let mut d = self.decide_words(ctx, &rest);
+            d.explanation = format!("read \"more or less\" as \"about\": {}", d.explanation);
+            return d;
         }
         if let Some((rest, said)) = cannot_take(prompt) {
             let mut d = self.decide_words(ctx, &rest);

@@ -1199,6 +1199,34 @@ fn heights_in_words_spans_in_a_unit_and_heights_to_stay_at() {
     }
 }
 
+/// Words of approximation name no direction: "more or less firm" is firm (was kept as asking for
+/// both more and less), "roughly 60%" is 60 % and "roughly medium" the middle (were 75 % and
+/// 70 %: "roughly" read as rough); "wipe roughly" is still rough.
+#[test]
+fn words_of_approximation_name_no_direction() {
+    let r = BuiltinReasoner::default();
+    let cases: Vec<(&str, &str, f64)> = [
+        ("more or less medium", 0.5),
+        ("roughly 60%", 0.6),
+        ("roughly medium", 0.5),
+        ("approximately a third", 1.0 / 3.0),
+        ("roughly half", 0.5),
+    ]
+    .into_iter()
+    .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
+    .collect();
+    assert_lands(&r, &cases);
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let firm = r.decide(&ctx, "firm").z;
+        for prompt in ["more or less firm", "firm, more or less", "roughly firm"] {
+            let d = r.decide(&ctx, prompt);
+            assert!((d.z - firm).abs() < 1e-9 && d.kind == DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        }
+        assert!(moved(&ctx, r.decide(&ctx, "wipe roughly").z, intense_at_max) > 0.3);
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
