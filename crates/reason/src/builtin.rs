@@ -1482,7 +1482,7 @@ impl BuiltinReasoner {
     fn read_phrases(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading) {
         // Words of approximation say nothing of the style: "roughly 60%", "roughly medium" ("wipe
         // roughly" is still rough; "more or less" is read away before, `without_approximation`).
-        for i in 0..toks.len() {
+        for (i, c) in consumed.iter_mut().enumerate().take(toks.len()) {
             let w = |k: usize| toks.get(k).map(String::as_str).unwrap_or("");
             let next = w(i + 1);
             let approximates = next.starts_with(|c: char| c.is_ascii_digit())
@@ -1491,7 +1491,7 @@ impl BuiltinReasoner {
                 || self.pole_word(next).is_some()
                 || matches!(next, "half" | "a" | "an" | "the" | "at" | "around" | "equal" | "as" | "level");
             if matches!(w(i), "roughly" | "approximately") && approximates {
-                consumed[i] = true;
+                *c = true;
             }
         }
         // "carry on", "as you were", "leave it as is": keep the style (a style named beside it
