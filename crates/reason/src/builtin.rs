@@ -227,6 +227,9 @@ fn asks_undo(toks: &[String]) -> bool {
 const PLACE_DETERMINERS: &[&str] =
     &["the", "it", "this", "that", "my", "your", "his", "her", "its", "their", "our", "a"];
 
+/// How many prompt-level rewrites one prompt goes through at most ([`BuiltinReasoner::decide_words`]).
+const MAX_REWRITES: usize = 8;
+
 /// The rule of a correction of the direction ("no, the other way" right after a step).
 const CORRECTION_RULE: &str = "the opposite: the last step the other way from where it started";
 
@@ -2844,10 +2847,19 @@ impl Reasoner for BuiltinReasoner {
     }
 
     fn decide_space(&self, space: &crate::StyleSpace, prompt: &str) -> crate::SpaceDecision {
+        // (The length is the prompt's, so every axis is kept or none.)
+        let kept: Vec<Decision> =
+            space.axes.iter().filter_map(|a| crate::context::too_long(&a.context, prompt)).collect();
+        if let Some(first) = kept.first() {
+            return crate::SpaceDecision { explanation: first.explanation.clone(), axes: kept };
+        }
         self.decide_composite(space, prompt)
     }
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        if let Some(d) = crate::context::too_long(ctx, prompt) {
+            return d;
+        }
         // End labels that speak of another kind of axis ("move slowly" / "move quickly"): read
         // the prompt with that axis's words.
         if let Some((kind, reader)) = self.reader_for_labels(ctx) {
@@ -2976,22 +2988,39 @@ impl BuiltinReasoner {
 
     /// [`Reasoner::decide`] without the note on typing slips.
     fn decide_words(&self, ctx: &StyleContext, prompt: &str) -> Decision {
+        self.decide_rewritten(ctx, prompt, 0)
+    }
+
+    /// [`Self::decide_words`] after `depth` rewrites of the prompt. Each rewrite reads what is
+    /// left again; after [`MAX_REWRITES`] the prompt is read as it is (a prompt made of hundreds
+    /// of such phrases would otherwise take time and stack in proportion to their square).
+    fn decide_rewritten(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Decision {
+        if depth < MAX_REWRITES {
+            if let Some(d) = self.decide_by_rewrite(ctx, prompt, depth) {
+                return d;
+            }
+        }
+        self.decide_read(ctx, prompt)
+    }
+
+    /// The decision of a prompt-level rewrite (a correction, a span, a limit, …), if one applies.
+    fn decide_by_rewrite(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
         if let Some((rest, marker)) = corrected(prompt) {
-            let mut d = self.decide_words(ctx, &rest);
+            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
-            return d;
+            return Some(d);
         }
         if let Some((rest, span)) = between_numbers(prompt) {
-            let mut d = self.decide_words(ctx, &rest);
+            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
             d.explanation = format!("read \"{span}\" as its middle: {}", d.explanation);
-            return d;
+            return Some(d);
         }
         // "halfway between that and the firmest": the middle of the current style and a level.
         if let Some((level, said)) = between_now_and(prompt) {
-            let d = self.decide_words(ctx, &level);
+            let d = self.decide_rewritten(ctx, &level, depth + 1);
             if d.kind == DecisionKind::Absolute {
                 let z = ctx.clamp(0.5 * (ctx.current() + d.z));
-                return Decision {
+                return Some(Decision {
                     z,
                     kind: DecisionKind::Absolute,
                     explanation: format!(
@@ -3002,33 +3031,38 @@ impl BuiltinReasoner {
                     error: None,
                     position: None,
                     rule: Some("between the current style and a level".into()),
-                };
+                });
             }
         }
         if let Some(rest) = without_approximation(prompt) {
-            let mut d = self.decide_words(ctx, &rest);
+            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
             d.explanation = format!("read \"more or less\" as \"about\": {}", d.explanation);
-            return d;
+            return Some(d);
         }
         if let Some((rest, said)) = cannot_take(prompt) {
-            let mut d = self.decide_words(ctx, &rest);
+            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
             d.explanation = format!("read \"{said}\" as a complaint (\"too …\"): {}", d.explanation);
-            return d;
+            return Some(d);
         }
         if let Some((rest, limit)) = self.limited_step(prompt) {
-            let mut d = self.decide_words(ctx, &rest);
+            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
             d.explanation = format!("read \"{limit}\" as a small step: {}", d.explanation);
-            return d;
+            return Some(d);
         }
         // "increase the pressure to medium", "reduce it to the minimum": the level named after
         // "to" (when what follows names one; "reduce it to avoid scratches" is read whole).
         if let Some((rest, change)) = self.change_to_level(prompt) {
-            let mut d = self.decide_words(ctx, &rest);
+            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
             if d.kind == DecisionKind::Absolute {
                 d.explanation = format!("read \"{change}\" as going to the level it names: {}", d.explanation);
-                return d;
+                return Some(d);
             }
         }
+        None
+    }
+
+    /// [`Self::decide_words`] of a prompt read as it is, word by word.
+    fn decide_read(&self, ctx: &StyleContext, prompt: &str) -> Decision {
         let toks = tokenize(prompt);
         // "z = 0.3", "set the latent to -0.2": the policy's z itself.
         if let Some(z) = crate::phrases::latent_value(&toks) {

@@ -55,6 +55,25 @@ pub struct Decision {
     pub rule: Option<String>,
 }
 
+/// Longest prompt a reasoner reads, in characters; a longer one keeps the style and says why (the
+/// server refuses one on the wire). Keeps the time a prompt can take bounded.
+pub const MAX_PROMPT_CHARS: usize = 2000;
+
+/// The decision for a prompt longer than [`MAX_PROMPT_CHARS`]: keep the style, saying why.
+pub fn too_long(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
+    let n = prompt.chars().count();
+    (n > MAX_PROMPT_CHARS).then(|| Decision {
+        z: ctx.current(),
+        kind: DecisionKind::Unchanged,
+        explanation: format!(
+            "the prompt is {n} characters long, more than the {MAX_PROMPT_CHARS} read; kept the current style"
+        ),
+        error: None,
+        position: None,
+        rule: Some("prompt too long".into()),
+    })
+}
+
 /// One exchange of a conversation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Turn {

@@ -22,7 +22,7 @@ mod space;
 
 pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;
-pub use context::{Conversation, Decision, DecisionKind, EndValues, Reasoner, StyleContext, Turn};
+pub use context::{Conversation, Decision, DecisionKind, EndValues, Reasoner, StyleContext, Turn, MAX_PROMPT_CHARS};
 pub use corpus::{
     builtin_prompts, builtin_space_prompts, parse_prompts, parse_space_prompts, read_prompts, read_space_prompts,
     task_description, AbsolutePrompt, AxisChange, Direction, LabelLine, Labels, PromptLine, RelativePrompt,

@@ -143,9 +143,20 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
         "ÜBER-ünïcödé ⟂ ∞",
         "1e309 percent",
         &"very ".repeat(2000),
+        // Many phrases each rewritten before the rest is read again (at most a few times: an
+        // unbounded chain of rewrites takes time and stack in proportion to their square).
+        &format!("{}firm", "increase to ".repeat(160)),
+        &"between 1 and 2 ".repeat(120),
+        &"firmer but not too much ".repeat(80),
+        &"more or less ".repeat(150),
+        &"increase to between that and ".repeat(65),
     ] {
         let d = r.decide(&ctx, prompt);
         assert!(d.z.is_finite() && d.z >= ctx.z_min && d.z <= ctx.z_max, "{prompt}");
+        if prompt.chars().count() > reason::MAX_PROMPT_CHARS {
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+            assert!(d.explanation.contains("characters long"), "{}", d.explanation);
+        }
         if prompt.contains("weather")
             || prompt.contains("same")
             || prompt.contains("perfect")

@@ -204,8 +204,8 @@ pub struct Request {
     pub ctrl: Option<String>,
 }
 
-/// Longest prompt accepted, in characters.
-pub const MAX_PROMPT_CHARS: usize = 2000;
+/// Longest prompt accepted, in characters: the longest a reasoner reads.
+pub const MAX_PROMPT_CHARS: usize = reason::MAX_PROMPT_CHARS;
 
 /// The same feature name with `.` or `/` (openpi's examples write `observation/state`).
 fn same_key(a: &str, b: &str) -> bool {
