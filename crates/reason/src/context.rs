@@ -55,8 +55,9 @@ pub struct Decision {
     pub rule: Option<String>,
 }
 
-/// Longest prompt a reasoner reads, in characters; a longer one keeps the style and says why (the
-/// server refuses one on the wire). Keeps the time a prompt can take bounded.
+/// Longest prompt the built-in reasoner reads, in characters; a longer one keeps the style and
+/// says why (the server refuses one on the wire, for any reasoner). Keeps the time a prompt can
+/// take bounded.
 pub const MAX_PROMPT_CHARS: usize = 2000;
 
 /// The decision for a prompt longer than [`MAX_PROMPT_CHARS`]: keep the style, saying why.
