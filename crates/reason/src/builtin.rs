@@ -3005,15 +3005,17 @@ impl BuiltinReasoner {
 
     /// The decision of a prompt-level rewrite (a correction, a span, a limit, …), if one applies.
     fn decide_by_rewrite(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
+        // What is left read again, the rewrite said before its explanation.
+        let reread = |rest: &str, why: String| {
+            let mut d = self.decide_rewritten(ctx, rest, depth + 1);
+            d.explanation = format!("{why}: {}", d.explanation);
+            d
+        };
         if let Some((rest, marker)) = corrected(prompt) {
-            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
-            d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
-            return Some(d);
+            return Some(reread(&rest, format!("read what follows \"{marker}\"")));
         }
         if let Some((rest, span)) = between_numbers(prompt) {
-            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
-            d.explanation = format!("read \"{span}\" as its middle: {}", d.explanation);
-            return Some(d);
+            return Some(reread(&rest, format!("read \"{span}\" as its middle")));
         }
         // "halfway between that and the firmest": the middle of the current style and a level.
         if let Some((level, said)) = between_now_and(prompt) {
@@ -3035,19 +3037,13 @@ impl BuiltinReasoner {
             }
         }
         if let Some(rest) = without_approximation(prompt) {
-            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
-            d.explanation = format!("read \"more or less\" as \"about\": {}", d.explanation);
-            return Some(d);
+            return Some(reread(&rest, "read \"more or less\" as \"about\"".to_string()));
         }
         if let Some((rest, said)) = cannot_take(prompt) {
-            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
-            d.explanation = format!("read \"{said}\" as a complaint (\"too …\"): {}", d.explanation);
-            return Some(d);
+            return Some(reread(&rest, format!("read \"{said}\" as a complaint (\"too …\")")));
         }
         if let Some((rest, limit)) = self.limited_step(prompt) {
-            let mut d = self.decide_rewritten(ctx, &rest, depth + 1);
-            d.explanation = format!("read \"{limit}\" as a small step: {}", d.explanation);
-            return Some(d);
+            return Some(reread(&rest, format!("read \"{limit}\" as a small step")));
         }
         // "increase the pressure to medium", "reduce it to the minimum": the level named after
         // "to" (when what follows names one; "reduce it to avoid scratches" is read whole).
