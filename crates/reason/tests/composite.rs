@@ -89,6 +89,20 @@ fn absolute_composite_prompts_place_each_axis_on_its_own() {
     }
 }
 
+/// A prompt longer than the reasoner reads keeps every axis and says why.
+#[test]
+fn a_prompt_too_long_keeps_every_axis() {
+    let r = BuiltinReasoner::default();
+    let (space, _) = spaces().remove(0);
+    let mut conv = SpaceConversation::new(space);
+    conv.set_z(&[0.3, 0.5]);
+    let prompt = "firmer and faster ".repeat(200);
+    let d = conv.ask(&r, &prompt);
+    assert_eq!(d.z(), vec![0.3, 0.5], "{d:?}");
+    assert!(d.axes.iter().all(|a| a.kind == DecisionKind::Unchanged), "{d:?}");
+    assert!(d.explanation.contains("characters long"), "{}", d.explanation);
+}
+
 /// A limit after "but" makes a small step of the axis it limits and keeps the other.
 #[test]
 fn a_limited_step_is_a_small_step_of_its_axis() {
