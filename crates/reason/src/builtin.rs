@@ -1085,6 +1085,24 @@ impl BuiltinReasoner {
         })
     }
 
+    /// Whether the "up" or "down" at `i` completes a verb that gives it no direction ("wipe down
+    /// the table", "clean it up", "the cloth is bunching up"): such a verb up to three words
+    /// before it in its clause, with no word of the style between them.
+    fn neutral_particle(&self, toks: &[String], i: usize) -> bool {
+        let lex = &self.lexicon;
+        let start = clause_start(toks, i).max(i.saturating_sub(3));
+        (start..i).rev().find(|&k| lex.is_neutral_verb(&toks[k])).is_some_and(|k| {
+            toks[k + 1..i].iter().all(|t| {
+                lex.verb(t).is_none()
+                    && lex.change_verb(t).is_none()
+                    && !lex.is_control_verb(t)
+                    && !lex.is_retreat_verb(t)
+                    && self.pole_word(t).is_none()
+                    && lex.magnitude(t).is_none()
+            })
+        })
+    }
+
     /// A phrasal verb at `i` ("crank it up", "dial it back a notch", "back off", "ease up"):
     /// its direction (+1 more intense), the particle's index, and the rule.
     fn phrasal(&self, toks: &[String], i: usize) -> Option<(f64, usize, String)> {
@@ -1779,8 +1797,12 @@ impl BuiltinReasoner {
                     if level > 0.05 && level < 0.95 {
                         continue;
                     }
-                    // On a height ("below the highest"), up is less intense.
-                    let scale = if phrase.iter().any(|t| lex.is_spatial(t) || lex.noun(t).is_some_and(|n| n < 0.0)) {
+                    // On a height ("below the highest"), up is less intense; a level of the
+                    // setting itself goes by the setting ("above the lowest setting").
+                    let of_setting = phrase.iter().any(|t| lex.noun(t).is_some_and(|n| n > 0.0));
+                    let scale = if !of_setting
+                        && phrase.iter().any(|t| lex.is_spatial(t) || lex.noun(t).is_some_and(|n| n < 0.0))
+                    {
                         -1.0
                     } else {
                         1.0
@@ -1805,6 +1827,56 @@ impl BuiltinReasoner {
             r.from_level = Some((level, phrase.join(" ")));
             return;
         }
+    }
+
+    /// "the lightest setting plus a little", "max minus a bit", "medium plus": a step from the
+    /// level named before "plus" or "minus" (a small one unless the amount after it says "a lot").
+    fn read_plus_minus(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading, label_words: &[(String, f64)]) {
+        let lex = &self.lexicon;
+        let Some(k) = (1..toks.len()).find(|&k| matches!(toks[k].as_str(), "plus" | "minus") && !consumed[k]) else {
+            return;
+        };
+        let start = clause_start(toks, k).max(k.saturating_sub(4));
+        let level_words = &toks[start..k];
+        if level_words.is_empty() || (start..k).any(|j| consumed[j]) {
+            return;
+        }
+        let sub = self.read(&level_words.join(" "), label_words);
+        let absolute = !sub.signals.is_empty()
+            && sub.signals.iter().all(|s| !s.comparative)
+            && !(sub.anchor || sub.unchanged || sub.from_midpoint || sub.step.is_some() || sub.from_level.is_some());
+        if !absolute {
+            return;
+        }
+        // The amount after it: "a little", "a bit", "a lot", or nothing.
+        let mut end = k + 1;
+        let (mut small, mut large) = (false, false);
+        while let Some(t) = toks.get(end).map(String::as_str) {
+            if lex.is_small_step(t) || matches!(t, "little" | "bit" | "tad" | "touch" | "hair" | "smidge") {
+                small = true;
+            } else if lex.is_large_step(t) || matches!(t, "lot" | "much") {
+                large = true;
+            } else if !matches!(t, "a" | "an" | "some" | "tiny" | "wee") {
+                break;
+            }
+            end += 1;
+        }
+        let level = sub.signals.iter().map(|s| s.q).sum::<f64>() / sub.signals.len() as f64;
+        let direction = if toks[k] == "plus" { 1.0 } else { -1.0 };
+        r.signals.push(Signal::step(
+            direction,
+            toks[k..end].join(" "),
+            "a step from a level before \"plus\"/\"minus\"".into(),
+        ));
+        if large && !small {
+            r.large = true;
+        } else {
+            r.small = true;
+        }
+        for c in consumed.iter_mut().take(end).skip(start) {
+            *c = true;
+        }
+        r.from_level = Some((level, level_words.join(" ")));
     }
 
     /// Reads a prompt. `label_words` maps words unique to one end label to that end's
@@ -1918,6 +1990,9 @@ impl BuiltinReasoner {
         self.read_phrases(&toks, &mut consumed, &mut r);
         self.read_amounts(&toks, &mut consumed, &mut r);
         self.read_level_reference(&toks, &mut consumed, &mut r, label_words);
+        if r.from_level.is_none() {
+            self.read_plus_minus(&toks, &mut consumed, &mut r, label_words);
+        }
         // Shares of the range, found once; "less than half", "over 70%": the share, a small
         // step past it.
         let shares: Vec<Option<(f64, usize, usize)>> = (0..toks.len()).map(|i| share_at(&toks, i)).collect();
@@ -2455,6 +2530,10 @@ impl BuiltinReasoner {
                 r.unchanged = true;
                 continue;
             }
+            // "wipe down the table", "fold it up tighter": the verb's particle, no direction.
+            if matches!(w, "up" | "down") && self.neutral_particle(&toks, i) {
+                continue;
+            }
             if let Some(sign) = lex.magnitude(w) {
                 // "a little" is a degree, not a quantity; "more"/"less" before a pole word was
                 // handled there; "no" before a magnitude word is a negation of it.
@@ -2798,11 +2877,18 @@ impl BuiltinReasoner {
     fn speaks_only_with(&self, other: &Lexicon, prompt: &str, own: impl Fn(&Lexicon, &str) -> bool) -> bool {
         let toks = tokenize(prompt);
         let strong = |w: &str| other.ownership(w) == crate::Ownership::Strong;
-        let owns_other =
-            toks.iter().any(|w| strong(w)) || !crate::phrases::set_phrases(&toks, other.idioms()).is_empty();
-        let owns_own =
-            toks.iter().enumerate().any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &toks, i))
-                || !crate::phrases::set_phrases(&toks, self.lexicon.idioms()).is_empty();
+        let others_phrases = crate::phrases::set_phrases(&toks, other.idioms());
+        // A word inside one of the other axis's set phrases is that phrase's ("pick up the pace").
+        let in_others_phrase = |i: usize| others_phrases.iter().any(|(s, p)| (*s..s + p.words.len()).contains(&i));
+        // Its noun counts where an amount says how much of it ("half speed", "a medium pace").
+        let owns_other = toks.iter().any(|w| strong(w))
+            || !others_phrases.is_empty()
+            || (0..toks.len()).any(|i| self.of_other_at(other, &toks, i));
+        let owns_own = toks
+            .iter()
+            .enumerate()
+            .any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &toks, i) && !in_others_phrase(i))
+            || !crate::phrases::set_phrases(&toks, self.lexicon.idioms()).is_empty();
         owns_other && !owns_own
     }
 
@@ -2813,14 +2899,157 @@ impl BuiltinReasoner {
         let strong = |w: &str| other.ownership(w) == crate::Ownership::Strong;
         let particle = matches!(toks[i].as_str(), "up" | "down")
             && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| strong(&toks[j])));
-        let amount = self.lexicon.magnitude(&toks[i]).is_some()
-            && toks.get(i + 1).is_some_and(|n| n != "times" && other.noun(n).is_some());
+        // "half speed", "a medium pace", "a little faster", "much more slowly": what it reaches
+        // through its modifiers ("more times" counts repeats).
+        let amount = self.modifies_other(other, &toks[i])
+            && toks.iter().skip(i + 1).take(3).find(|w| !self.qualifies(w)).is_some_and(|n| {
+                n != "times" && (other.noun(n).is_some() && self.lexicon.noun(n).is_none() || strong(n))
+            });
         particle || amount
+    }
+
+    /// Whether a word can qualify another axis's noun or word ("half speed", "a medium pace",
+    /// "at the usual speed", "a little faster"): a determiner, an amount, a share, a number, a
+    /// degree, or a word of that axis.
+    fn modifies_other(&self, other: &Lexicon, w: &str) -> bool {
+        self.qualifies(w) || other.ownership(w) == crate::Ownership::Strong
+    }
+
+    /// [`Self::modifies_other`] without the other axis's own words.
+    fn qualifies(&self, w: &str) -> bool {
+        let lex = &self.lexicon;
+        matches!(
+            w,
+            "a" | "an"
+                | "the"
+                | "your"
+                | "its"
+                | "same"
+                | "usual"
+                | "regular"
+                | "steady"
+                | "constant"
+                | "even"
+                | "current"
+        ) || lex.magnitude(w).is_some()
+            || lex.is_midpoint(w)
+            || lex.is_extreme(w)
+            || lex.degree(w).is_some()
+            || lex.is_small_step(w)
+            || lex.is_large_step(w)
+            || fraction_word(Some("a"), w).is_some()
+            || matches!(w, "twice" | "double" | "triple")
+            || w.strip_suffix('%').unwrap_or(w).parse::<f64>().is_ok_and(f64::is_finite)
+    }
+
+    /// "firmer and at half speed", "firm pressure at a slow pace", "more speed and more
+    /// pressure": the prompt without the parts that speak only of another axis, which this
+    /// style cannot set — an amount of that axis's noun with its preposition ("at half speed")
+    /// and any part between "and", "but" or a comma that speaks of that axis alone — when
+    /// what is left still names something of this axis. Returns what is left, the words left
+    /// out and the axis they speak of. Not for an axis the end labels also speak of.
+    fn without_other_axes(&self, ctx: &StyleContext, prompt: &str) -> Option<(String, String, String)> {
+        let toks = tokenize(prompt);
+        let aligned = self.aligned_reader(ctx).map(|(kind, _)| kind);
+        let own = |lex: &Lexicon, w: &str| {
+            lex.ownership(w) != crate::Ownership::None
+                || lex.pole(w).is_some()
+                || lex.noun(w).is_some()
+                || lex.change_verb(w).is_some()
+                || lex.magnitude(w).is_some()
+        };
+        for (kind, other) in self.lexicon.other_axes() {
+            if aligned.as_deref() == Some(kind.as_str()) {
+                continue;
+            }
+            let mut dropped = vec![false; toks.len()];
+            for (n, w) in toks.iter().enumerate() {
+                if other.noun(w).is_none() || self.lexicon.noun(w).is_some() || w == "times" {
+                    continue;
+                }
+                let mut s = n;
+                while s > 0 && self.modifies_other(other, &toks[s - 1]) {
+                    s -= 1;
+                }
+                // An amount of it, not the noun alone or after a determiner ("than last time").
+                if toks[s..n].iter().all(|w| matches!(w.as_str(), "a" | "an" | "the" | "your" | "its")) {
+                    continue;
+                }
+                if s > 0 && matches!(toks[s - 1].as_str(), "at" | "with" | "in") {
+                    s -= 1;
+                }
+                dropped[s..=n].iter_mut().for_each(|d| *d = true);
+            }
+            let boundary = |w: &str| matches!(w, "and" | "but" | "while" | "then" | CLAUSE);
+            let mut start = 0;
+            for end in 0..=toks.len() {
+                if end < toks.len() && !boundary(&toks[end]) {
+                    continue;
+                }
+                let part: Vec<&str> = (start..end).filter(|&i| !dropped[i]).map(|i| toks[i].as_str()).collect();
+                if !part.is_empty() && self.speaks_only_of_other(other, &part.join(" ")) {
+                    dropped[start..end].iter_mut().for_each(|d| *d = true);
+                    // The word that joined it to the rest goes with it.
+                    if start > 0 && toks[start - 1] != CLAUSE {
+                        dropped[start - 1] = true;
+                    } else if end < toks.len() && toks[end] != CLAUSE {
+                        dropped[end] = true;
+                    }
+                }
+                start = end + 1;
+            }
+            if !dropped.iter().any(|d| *d) {
+                continue;
+            }
+            let kept: Vec<&str> = toks
+                .iter()
+                .zip(&dropped)
+                .filter(|(_, d)| !**d)
+                .map(|(t, _)| if t == CLAUSE { "," } else { t.as_str() })
+                .collect();
+            let rest = kept.join(" ");
+            let rest_toks = tokenize(&rest);
+            let says_own = rest_toks
+                .iter()
+                .enumerate()
+                .any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &rest_toks, i))
+                || !crate::phrases::set_phrases(&rest_toks, self.lexicon.idioms()).is_empty();
+            if !says_own {
+                continue;
+            }
+            // The words left out, one quoted run per stretch, without the joining words at its ends.
+            let mut runs: Vec<String> = Vec::new();
+            let mut run: Vec<&str> = Vec::new();
+            for (k, t) in toks.iter().enumerate() {
+                let inside = dropped[k] && t != CLAUSE;
+                if inside {
+                    run.push(t);
+                }
+                if !inside || k + 1 == toks.len() {
+                    while run.first().is_some_and(|w| boundary(w)) {
+                        run.remove(0);
+                    }
+                    while run.last().is_some_and(|w| boundary(w)) {
+                        run.pop();
+                    }
+                    if !run.is_empty() {
+                        runs.push(format!("\"{}\"", run.join(" ")));
+                    }
+                    run.clear();
+                }
+            }
+            return Some((rest, runs.join(", "), kind.clone()));
+        }
+        None
     }
 
     /// Whether the prompt uses a word of this axis only as part of `other`'s ("speed it up").
     fn said_of_other(&self, other: &Lexicon, toks: &[String]) -> bool {
-        (0..toks.len()).any(|i| self.of_other_at(other, toks, i))
+        let phrases = crate::phrases::set_phrases(toks, other.idioms());
+        (0..toks.len()).any(|i| {
+            self.of_other_at(other, toks, i)
+                || self.lexicon.knows(&toks[i]) && phrases.iter().any(|(s, p)| (*s..s + p.words.len()).contains(&i))
+        })
     }
 
     /// Words unique to one label, unknown to the lexicon, with the intensity direction of that
@@ -2873,6 +3102,13 @@ impl Reasoner for BuiltinReasoner {
         if let Some((kind, reader)) = self.aligned_reader(ctx).filter(|(_, r)| self.speaks_only(&r.lexicon, prompt)) {
             let mut d = reader.decide_words(ctx, prompt);
             d.explanation = format!("(read with the {kind} words of an end label) {}", d.explanation);
+            return d;
+        }
+        // "firmer and at half speed": the part about speed left out, the rest read.
+        if let Some((rest, left_out, kind)) = self.without_other_axes(ctx, prompt) {
+            let mut d = self.decide(ctx, &rest);
+            d.explanation =
+                format!("left out {left_out}, which speaks of {kind} (this style does not set it): {}", d.explanation);
             return d;
         }
         let mut d = self.decide_words(ctx, prompt);
@@ -3181,6 +3417,13 @@ impl BuiltinReasoner {
             let near = &toks[at.saturating_sub(3)..at];
             let than = near.iter().any(|t| t == "than");
             let as_as = near.iter().any(|t| t == "as") && toks[..at.saturating_sub(3)].iter().any(|t| t == "as");
+            // "as firm as at the start" before any change: the style now.
+            if let (true, Err(why)) = (as_as, recall_target(ctx, recall)) {
+                return unchanged(
+                    format!("{why}; kept the current style"),
+                    "an earlier style by its place (\"as tight as the first one\")",
+                );
+            }
             if let (true, Ok((z, which))) = (than || as_as, recall_target(ctx, recall)) {
                 if as_as && recall == Recall::Last {
                     return unchanged(

@@ -121,6 +121,8 @@ struct RawPhrasal {
     up: Vec<String>,
     #[serde(default)]
     down: Vec<String>,
+    #[serde(default)]
+    neutral: Vec<String>,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -236,6 +238,7 @@ pub struct Lexicon {
     stopwords: BTreeSet<String>,
     control_verbs: BTreeSet<String>,
     retreat_verbs: BTreeSet<String>,
+    neutral_verbs: BTreeSet<String>,
     particles_up: BTreeSet<String>,
     particles_down: BTreeSet<String>,
     related: BTreeMap<String, Vec<Related>>,
@@ -468,6 +471,11 @@ impl Lexicon {
         self.retreat_verbs.contains(word) || stems(word).iter().any(|(s, _)| self.retreat_verbs.contains(s))
     }
 
+    /// A verb whose "up" or "down" gives no direction ("wipe down", "clean up", "bunching up").
+    pub fn is_neutral_verb(&self, word: &str) -> bool {
+        self.neutral_verbs.contains(word) || stems(word).iter().any(|(s, _)| self.neutral_verbs.contains(s))
+    }
+
     /// +1 for a particle that raises a level ("up"), −1 for one that lowers it ("down", "back", "off").
     pub fn particle(&self, word: &str) -> Option<f64> {
         if self.particles_up.contains(word) {
@@ -532,6 +540,7 @@ impl Lexicon {
             stopwords: set(raw.stopwords.words),
             control_verbs: set(raw.phrasal.control),
             retreat_verbs: set(raw.phrasal.retreat),
+            neutral_verbs: set(raw.phrasal.neutral),
             particles_up: set(raw.phrasal.up),
             particles_down: set(raw.phrasal.down),
             related: BTreeMap::new(),

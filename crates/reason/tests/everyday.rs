@@ -1063,6 +1063,13 @@ fn another_axis_words_on_a_one_style_latent_keep_it_and_say_so() {
                 ("take your time", "speed"),
                 ("more speed please", "speed"),
                 ("bigger strokes", "size"),
+                // An amount of the speed is no level of this style ("half" was 50 %).
+                ("half speed", "speed"),
+                ("at a medium pace", "speed"),
+                ("normal speed", "speed"),
+                ("50% speed", "speed"),
+                // A set phrase of speed owns its "up" (was a step toward gentle).
+                ("pick up the pace", "speed"),
             ] {
                 let d = r.decide(&ctx, prompt);
                 assert_eq!(d.kind, DecisionKind::Unchanged, "{task} {prompt}: {}", d.explanation);
@@ -1072,6 +1079,106 @@ fn another_axis_words_on_a_one_style_latent_keep_it_and_say_so() {
         }
     }
     assert_steps(&r, &[("faster and firmer", "wipe", 1.0), ("slower, and a bit looser", "fold", -1.0)]);
+}
+
+/// A prompt about this style and another axis ("firmer and at half speed", "firm pressure at a
+/// moderate speed") on a one-style latent: the other axis's part is left out and said so, the
+/// rest decides (the speed's level was averaged in: "firm pressure, moderate speed" was 68 %).
+#[test]
+fn another_axis_part_of_a_prompt_is_left_out_and_the_rest_decides() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("firm pressure, moderate speed", "wipe", 0.85),
+            ("firm pressure at half speed", "wipe", 0.85),
+            ("gentle pressure, medium pace", "wipe", 0.15),
+            ("a light touch at a normal pace", "wipe", 0.15),
+            ("fold it firmly, at a moderate speed", "fold", 0.85),
+        ],
+    );
+    assert_steps(
+        &r,
+        &[
+            ("firmer and at half speed", "wipe", 1.0),
+            ("more speed and more pressure", "wipe", 1.0),
+            ("go faster and harder", "wipe", 1.0),
+            ("slow down and press less", "wipe", -1.0),
+            ("a bit tighter, and a little faster", "fold", 1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "firm pressure at half speed");
+        assert!(
+            d.explanation.contains("left out \"at half speed\"") && d.explanation.contains("speed"),
+            "{}",
+            d.explanation
+        );
+        // What is left must say something of this style: "wipe at half speed" is about speed alone.
+        let d = r.decide(&ctx, "wipe at half speed");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+        assert!(d.explanation.contains("speaks of speed"), "{}", d.explanation);
+    }
+}
+
+/// "wipe down the table", "clean it up", "fold it up tighter", "the cloth is bunching up": the
+/// "up" or "down" of a verb that gives it no direction is not a height (each was a step, "fold
+/// it up tighter" a contradiction); "turn it down", "go down a bit" keep theirs.
+#[test]
+fn the_particle_of_a_verb_without_direction_is_no_height() {
+    let r = BuiltinReasoner::default();
+    for task in ["wipe", "fold"] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            for prompt in [
+                "wipe down the table",
+                "give the table a wipe down",
+                "the cloth is bunching up",
+                "wrap it up",
+                "line up the edges",
+            ] {
+                let d = r.decide(&ctx, prompt);
+                assert_eq!(d.kind, DecisionKind::Unchanged, "{task} {prompt}: {}", d.explanation);
+            }
+        }
+    }
+    assert_steps(
+        &r,
+        &[
+            ("fold it up tighter", "fold", 1.0),
+            ("wipe it down harder", "wipe", 1.0),
+            ("turn it down", "wipe", -1.0),
+            ("go down a bit", "wipe", 1.0),
+            ("scrunch it up less", "fold", -1.0),
+        ],
+    );
+    assert_lands(&r, &[("fold it up neatly", "fold", 0.725)]);
+}
+
+/// "the lightest setting plus a little", "max minus a bit", "medium plus": a small step from the
+/// level named before "plus"/"minus" ("a lot": a large one); "a touch above the lowest setting"
+/// goes up the setting, not up in height (was 12 % down from the lightest).
+#[test]
+fn plus_and_minus_a_level_and_above_the_lowest_setting() {
+    let r = BuiltinReasoner::default();
+    let cases: Vec<(&str, &str, f64)> = [
+        ("the lightest setting plus a little", 0.12),
+        ("the minimum plus a bit", 0.12),
+        ("max minus a little", 0.88),
+        ("medium plus", 0.62),
+        ("medium minus", 0.38),
+        ("a touch above the lowest setting", 0.12),
+        ("one notch below the highest level", 0.88),
+    ]
+    .into_iter()
+    .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
+    .collect();
+    assert_lands(&r, &cases);
+    let ctx = context("wipe", true);
+    assert!(r.decide(&ctx, "firm plus a lot").z > r.decide(&ctx, "firm plus a little").z);
+    // On wiping's height, "above the lowest" is higher up: less firm than the firmest.
+    assert_lands(&r, &[("a tad above the lowest", "wipe", 0.88)]);
 }
 
 /// "style 0.3", "set style to 0.7", "firmness 8": a style, level or firmness set to a number is
@@ -1162,6 +1269,25 @@ fn the_last_one_is_the_style_now() {
         let d = conv.ask(&r, "tighter than the last one");
         let ctx = &conv.context;
         assert!(moved(ctx, d.z, intense_at_max) - moved(ctx, now, intense_at_max) > 0.1, "{}", d.explanation);
+    }
+}
+
+/// "as firm as at the start": the style the conversation began with, and before any change the
+/// style now (was the level "firm", 85 %).
+#[test]
+fn as_firm_as_at_the_start_is_the_first_style() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.current_z();
+        let d = conv.ask(&r, "as firm as at the start");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+        assert_eq!(conv.current_z(), start);
+        conv.ask(&r, "much gentler");
+        conv.ask(&r, "a bit gentler still");
+        let d = conv.ask(&r, "as firm as at the beginning, please");
+        assert_eq!(d.kind, DecisionKind::Absolute, "{}", d.explanation);
+        assert!((conv.current_z() - start).abs() < 1e-9, "{}", d.explanation);
     }
 }
 
