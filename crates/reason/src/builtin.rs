@@ -223,6 +223,63 @@ fn asks_undo(toks: &[String]) -> bool {
     })
 }
 
+/// How far the last step went, said of the step alone ("too much", "not enough", "you went too
+/// far", "a bit too much"): `Some((true, share))` for a step that went too far, of which `share`
+/// is taken back; `Some((false, share))` for one that did not go far enough, `share` of it taken
+/// again. `None` when the prompt says more than that ("too much pressure" is a complaint about
+/// the style, not about the step).
+fn step_was_off(toks: &[String]) -> Option<(bool, f64)> {
+    const FILLERS: &[&str] = &[
+        "whoa", "woah", "oh", "oops", "ok", "okay", "no", "nope", "hmm", "um", "uh", "that", "thats", "this", "its",
+        "it", "is", "was", "still", "just", "now", "you", "yeah", "hey", "please", "the", "change", "step", "of",
+        "bit", "a", "again",
+    ];
+    let words: Vec<&str> = toks.iter().map(String::as_str).filter(|w| *w != CLAUSE && !FILLERS.contains(w)).collect();
+    // A degree before "too" ("way too much", "slightly too far", "a bit too much").
+    let too = toks.iter().position(|t| t == "too").unwrap_or(0);
+    let before = &toks[..too];
+    let degree = if before.iter().any(|t| matches!(t.as_str(), "way" | "far" | "much" | "lot")) {
+        1.5
+    } else if before.iter().any(|t| matches!(t.as_str(), "bit" | "little" | "slightly" | "tad" | "touch" | "somewhat"))
+    {
+        0.5
+    } else {
+        1.0
+    };
+    let core: Vec<&str> = match words.iter().position(|w| *w == "too") {
+        Some(k)
+            if words[..k].iter().all(|w| {
+                matches!(*w, "way" | "far" | "much" | "lot" | "little" | "slightly" | "tad" | "touch" | "somewhat")
+            }) =>
+        {
+            words[k..].to_vec()
+        }
+        _ => words.clone(),
+    };
+    let core = core.as_slice();
+    let over = matches!(
+        core,
+        ["too", "much" | "far" | "big" | "large"]
+            | ["went" | "gone" | "goes" | "moved", "too", "far"]
+            | ["overdid" | "overdone" | "overshot" | "overshoot" | "overcorrected"]
+    );
+    let under = matches!(
+        core,
+        ["not", "enough"]
+            | ["not", "far" | "quite" | "big", "enough"]
+            | ["too", "little" | "small"]
+            | ["didnt", "go", "far", "enough"]
+    );
+    let quite = core.contains(&"quite");
+    match (over, under) {
+        // Half of it back; "way too far" most of it, "slightly too much" a quarter.
+        (true, _) => Some((true, (0.5f64 * degree).min(0.75))),
+        // The same step again; "not quite enough" half of it.
+        (_, true) => Some((false, if quite || degree < 1.0 { 0.5 } else { 1.0 })),
+        _ => None,
+    }
+}
+
 /// Words that open the place after a preposition ("a spot on the corner", "crumbs on it").
 const PLACE_DETERMINERS: &[&str] =
     &["the", "it", "this", "that", "my", "your", "his", "her", "its", "their", "our", "a"];
@@ -3296,6 +3353,30 @@ impl BuiltinReasoner {
     /// [`Self::decide_words`] of a prompt read as it is, word by word.
     fn decide_read(&self, ctx: &StyleContext, prompt: &str) -> Decision {
         let toks = tokenize(prompt);
+        // "too much", "not enough" right after a step: of that step (after "a bit softer", "not
+        // enough" is softer still); with no step before, of the style ("too much" is too intense).
+        if let (Some((over, share)), Some((start, step))) = (step_was_off(&toks), last_move(ctx)) {
+            let z = if over { start + step * (1.0 - share) } else { ctx.current() + step * share };
+            let (what, rule) = if over {
+                (
+                    format!("went too far: took back {:.0}% of it", share * 100.0),
+                    "a step that went too far, partly taken back",
+                )
+            } else {
+                (
+                    format!("did not go far enough: took {:.0}% of it again", share * 100.0),
+                    "a step that did not go far enough, taken further",
+                )
+            };
+            return Decision {
+                z: ctx.clamp(z),
+                kind: DecisionKind::Relative,
+                explanation: format!("the last step (from z {start:.4}, {step:+.4} in z) {what}"),
+                error: None,
+                position: None,
+                rule: Some(rule.into()),
+            };
+        }
         // "z = 0.3", "set the latent to -0.2": the policy's z itself.
         if let Some(z) = crate::phrases::latent_value(&toks) {
             return match z.as_slice() {

@@ -1691,3 +1691,48 @@ fn an_amount_alone_is_that_amount_where_the_labels_are_amounts() {
     let d = r.decide(&context("wipe", true), "a lot");
     assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
 }
+
+/// "too much", "not enough", "you went too far" right after a step speak of that step: after "a
+/// bit softer", "not enough" is softer still and "too much" takes half of the step back (both
+/// were read of the style: "not enough" went firmer, "too much" softer still); with a noun
+/// ("too much pressure") or with no step before, they speak of the style.
+#[test]
+fn too_much_and_not_enough_after_a_step_speak_of_that_step() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, share) in [
+            ("too much", -0.5),
+            ("whoa, that's too much", -0.5),
+            ("you went too far", -0.5),
+            ("a bit too much", -0.25),
+            ("way too far", -0.75),
+            ("not enough", 1.0),
+            ("still not enough", 1.0),
+            ("not quite enough", 0.5),
+            ("that was too little", 1.0),
+        ] {
+            for first in ["a bit softer", "a little firmer"] {
+                let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+                conv.ask(&r, "medium pressure");
+                let start = conv.current_z();
+                let step = conv.ask(&r, first).z - start;
+                assert!(step.abs() > 0.1, "{first}");
+                let d = conv.ask(&r, prompt);
+                assert_eq!(d.kind, DecisionKind::Relative, "{first} / {prompt}: {}", d.explanation);
+                let want = start + step * (1.0 + share);
+                assert!((d.z - want).abs() < 1e-9, "{first} / {prompt}: z {} wanted {want}: {}", d.z, d.explanation);
+            }
+        }
+        // With a noun, or before any step: the style's intensity.
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        conv.ask(&r, "medium pressure");
+        conv.ask(&r, "a bit softer");
+        let before = conv.current_z();
+        let d = conv.ask(&r, "too much pressure");
+        let ctx = &conv.context;
+        assert!(moved(ctx, d.z, intense_at_max) < moved(ctx, before, intense_at_max) - 0.1, "{}", d.explanation);
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "not enough");
+        assert!(moved(&ctx, d.z, intense_at_max) > 0.1, "{}", d.explanation);
+    }
+}
