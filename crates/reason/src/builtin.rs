@@ -219,6 +219,18 @@ fn asks_undo(toks: &[String]) -> bool {
         }
         "was" => i > 1 && w(i - 1) == "it" && matches!(w(i - 2), "how" | "way"),
         "previous" => matches!(w(i + 1), "one" | "style" | "setting"),
+        // "like it was two steps ago", "how it was a few changes ago".
+        "ago" => {
+            i > 0
+                && matches!(w(i - 1), "step" | "steps" | "change" | "changes" | "turn" | "turns" | "prompts" | "tries")
+        }
+        // "the one before that", "the setting before this".
+        "before" => {
+            i > 0
+                && matches!(w(i - 1), "one" | "style" | "setting" | "version" | "level")
+                && matches!(w(i + 1), "that" | "this")
+                && matches!(w(i + 2), "" | "one" | CLAUSE | "please")
+        }
         _ => false,
     })
 }
@@ -362,7 +374,9 @@ fn times_said(toks: &[String]) -> Option<usize> {
 fn undo_count(toks: &[String]) -> usize {
     let counted = (0..toks.len()).find_map(|i| {
         let (v, len) = crate::phrases::number_at(toks, i)?;
-        let unit = toks.get(i + len).is_some_and(|t| matches!(t.as_str(), "steps" | "changes" | "step" | "change"));
+        let unit = toks.get(i + len).is_some_and(|t| {
+            matches!(t.as_str(), "steps" | "changes" | "step" | "change" | "turns" | "turn" | "prompts" | "tries")
+        });
         (unit && v.fract() == 0.0 && (1.0..=20.0).contains(&v)).then_some(v as usize)
     });
     counted.or_else(|| times_said(toks)).unwrap_or(1)

@@ -1353,6 +1353,30 @@ fn words_of_approximation_name_no_direction() {
     }
 }
 
+/// "the one before that", "like it was two steps ago": the style before the last change, or
+/// before that many (both were unread).
+#[test]
+fn the_one_before_and_steps_ago_are_earlier_styles() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let medium = conv.ask(&r, "medium pressure").z;
+        let first = conv.ask(&r, "firmer").z;
+        conv.ask(&r, "firmer");
+        let d = conv.ask(&r, "the one before that");
+        assert!((d.z - first).abs() < 1e-9 && d.kind == DecisionKind::Absolute, "{}", d.explanation);
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        conv.ask(&r, "medium pressure");
+        conv.ask(&r, "a bit softer");
+        conv.ask(&r, "a bit softer");
+        for prompt in ["like it was two steps ago", "as it was 2 turns ago"] {
+            let mut c = conv.clone();
+            let d = c.ask(&r, prompt);
+            assert!((d.z - medium).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
+
 /// "undo that", "go back to how it was": the style before the last change; twice, the one before
 /// that; with nothing to take back, the style stays. A prompt that names a style is not an undo.
 #[test]
