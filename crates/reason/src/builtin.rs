@@ -1310,7 +1310,9 @@ impl BuiltinReasoner {
     /// Whether the word at `k` praises or asks to keep: "good", "perfect", but not as an
     /// adjective after an article ("give it a good scrub", "a nice firm wipe").
     fn praise_at(&self, toks: &[String], k: usize) -> bool {
-        self.lexicon.is_unchanged(&toks[k])
+        // "nicely", "perfectly": the adverb of a word of praise.
+        let adverb = toks[k].strip_suffix("ly").is_some_and(|b| b.len() > 2 && self.lexicon.is_unchanged(b));
+        (self.lexicon.is_unchanged(&toks[k]) || adverb)
             && !(k >= 1
                 && matches!(toks[k - 1].as_str(), "a" | "an")
                 && toks.get(k + 1).is_some_and(|t| t.as_str() != CLAUSE))
@@ -1367,6 +1369,13 @@ impl BuiltinReasoner {
                 2
             }
             [.., d, _, v] if matches!(d.as_str(), "the" | "this" | "that" | "your") && verb(v) => 3,
+            // "you're pressing so hard", "it's folding it really loosely": what it is doing, how.
+            [.., s, v] if NOW_SUBJECTS.contains(&s.as_str()) && v.ends_with("ing") => 2,
+            [.., s, a, v]
+                if matches!(s.as_str(), "you" | "it") && NOW_AUX.contains(&a.as_str()) && v.ends_with("ing") =>
+            {
+                3
+            }
             _ => return false,
         };
         before[..before.len() - subject_len].iter().all(|w| INTERJECTIONS.contains(&w.as_str()))
@@ -1394,6 +1403,18 @@ impl BuiltinReasoner {
     }
 
     /// "of the range", "of the scale" just after `i`.
+    /// Whether "middle" at `i` is where a style named before it in the clause applies ("firmer
+    /// in the middle", "press harder in the middle of the table"), not the middle of the range
+    /// ("keep it in the middle", "somewhere in the middle", "in the middle of the range").
+    fn place_of_a_style(&self, toks: &[String], i: usize) -> bool {
+        let lex = &self.lexicon;
+        !Self::of_the_range(toks, i)
+            && (clause_start(toks, i)..i).any(|k| {
+                let t = toks[k].as_str();
+                self.pole_word(t).is_some() || lex.magnitude(t).is_some() && !matches!(t, "a" | "little")
+            })
+    }
+
     fn of_the_range(toks: &[String], i: usize) -> bool {
         let w = |k: usize| toks.get(k).map(String::as_str);
         w(i + 1) == Some("of") && {
@@ -2579,6 +2600,12 @@ impl BuiltinReasoner {
                     && (clause_start(&toks, i)..i).any(|k| self.in_progress(&toks, k))
                 {
                     // "it's sagging in the middle": where it happens, not a level.
+                } else if matches!(side, Some("in" | "at" | "through" | "around"))
+                    && matches!(w, "middle" | "center" | "centre")
+                    && self.place_of_a_style(&toks, i)
+                {
+                    // "firmer in the middle", "lighter in the middle of the table": where, after
+                    // a style said of it.
                 } else if !next_is_pole {
                     r.signals.push(Signal {
                         q: 0.5,

@@ -1760,3 +1760,38 @@ fn too_much_and_not_enough_after_a_step_speak_of_that_step() {
         assert!(moved(&ctx, d.z, intense_at_max) > 0.1, "{}", d.explanation);
     }
 }
+
+/// "you're pressing so hard", "you're pushing so hard that it squeaks": what it is doing, said
+/// with how, is a complaint (was a level at 98 %), unless praised ("you're pressing nicely"
+/// keeps: the adverb of a word of praise); asked for ("make sure you're pressing hard") it is a
+/// level. "Firmer in the middle" is where, not the middle of the range (was 68 %), while "keep it
+/// in the middle" is the middle.
+#[test]
+fn what_it_is_doing_and_how_and_where_a_style_applies() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("you're pressing so hard", "wipe", -1.0),
+            ("you're pushing so hard that it squeaks", "wipe", -1.0),
+            ("you are pressing so hard the table moves", "wipe", -1.0),
+            ("you're wiping really gently", "wipe", 1.0),
+            ("firmer in the middle of the table", "wipe", 1.0),
+            ("press harder in the middle", "wipe", 1.0),
+            ("looser in the middle", "fold", -1.0),
+        ],
+    );
+    assert_lands(
+        &r,
+        &[
+            ("make sure you're pressing hard", "wipe", 0.9),
+            ("keep it in the middle", "wipe", 0.5),
+            ("somewhere in the middle", "fold", 0.5),
+            ("put the pressure in the middle of the range", "wipe", 0.5),
+        ],
+    );
+    for prompt in ["you're pressing nicely", "it's folding perfectly"] {
+        let d = r.decide(&context("wipe", true), prompt);
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+    }
+}
