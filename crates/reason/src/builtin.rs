@@ -780,6 +780,25 @@ pub(crate) fn without_approximation(prompt: &str) -> Option<String> {
     rest.iter().any(|t| *t != ",").then(|| rest.join(" "))
 }
 
+/// "turn it up to eleven", "crank it up to 11": past the top of a dial of ten, the most; the
+/// prompt with "the max" for the number.
+pub(crate) fn up_to_eleven(prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    let i = toks.windows(3).position(|w| w[0] == "up" && w[1] == "to" && matches!(w[2].as_str(), "eleven" | "11"))?;
+    // Not a unit or a scale after it ("up to 11 cm", "up to 11 out of 20").
+    if toks.get(i + 3).is_some_and(|t| t != CLAUSE && t != "please") {
+        return None;
+    }
+    let rest: Vec<&str> = toks[..i + 2]
+        .iter()
+        .map(String::as_str)
+        .chain(["the", "max"])
+        .chain(toks[i + 3..].iter().map(String::as_str))
+        .map(|t| if t == CLAUSE { "," } else { t })
+        .collect();
+    Some((rest.join(" "), toks[i..i + 3].join(" ")))
+}
+
 /// "halfway between that and the firmest", "somewhere between this and medium", "between the
 /// max and where it is now": the level named beside the current style, and the span's words;
 /// `None` unless one end of a "between … and …" is the current style.
@@ -3347,6 +3366,9 @@ impl BuiltinReasoner {
         };
         if let Some((rest, marker)) = corrected(prompt) {
             return Some(reread(&rest, format!("read what follows \"{marker}\"")));
+        }
+        if let Some((rest, said)) = up_to_eleven(prompt) {
+            return Some(reread(&rest, format!("read \"{said}\" as past the top of a dial of ten: the most")));
         }
         if let Some((rest, span)) = between_numbers(prompt) {
             return Some(reread(&rest, format!("read \"{span}\" as its middle")));

@@ -96,6 +96,10 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
         if m >= 2.0 && (0.0..=m).contains(&n) {
             return Some(Rating { share: n / m, at: i, words: (i..j + 1 + mlen).collect(), rule: NAMED_SCALE });
         }
+        // "11 out of 10": past the top of the scale, the most.
+        if m >= 2.0 && toks[i + len] == "out" && n > m && n <= 1.5 * m {
+            return Some(Rating { share: 1.0, at: i, words: (i..j + 1 + mlen).collect(), rule: NAMED_SCALE });
+        }
     }
     match toks.iter().position(|t| t == "scale") {
         Some(s) => on_scale(toks, s),

@@ -1795,3 +1795,25 @@ fn what_it_is_doing_and_how_and_where_a_style_applies() {
         assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
     }
 }
+
+/// "turn it up to eleven", "11 out of 10": past the top of a dial or scale of ten, the most (were
+/// 11 % and unread); "raise it up to 11 cm" is still a height and "turn it up to 7" a level.
+#[test]
+fn past_the_top_of_the_dial_is_the_most() {
+    let r = BuiltinReasoner::default();
+    let cases: Vec<(&str, &str, f64)> = [
+        ("turn it up to eleven", 1.0),
+        ("crank it up to 11, please", 1.0),
+        ("give it 11 out of 10", 1.0),
+        ("turn it up to 7", 0.7),
+    ]
+    .into_iter()
+    .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
+    .collect();
+    assert_lands(&r, &cases);
+    let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm")
+        .expect("context")
+        .with_values(Some(reason::EndValues { name: "height".into(), unit: "m".into(), at_min: 0.15, at_max: 0.05 }));
+    let d = r.decide(&ctx, "raise it up to 11 cm");
+    assert!((ctx.position(d.z) - 0.4).abs() < 1e-9, "{}", d.explanation);
+}
