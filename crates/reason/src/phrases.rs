@@ -343,8 +343,10 @@ mod tests {
         assert_eq!(share("a 7 on a scale of 1 to 10"), Some(6.0 / 9.0));
         assert_eq!(share("on a scale from 0 to 5, a 4"), Some(0.8));
         assert_eq!(share("2 on a 1-5 scale"), Some(0.25));
-        // Not ratings: a value past the scale's end, a bare number, an empty scale.
-        assert_eq!(share("12 out of 10"), None);
+        // Just past the top ("11 out of 10"): the most.
+        assert_eq!(share("12 out of 10"), Some(1.0));
+        // Not ratings: a value far past the scale's end, a bare number, an empty scale.
+        assert_eq!(share("25 out of 10"), None);
         assert_eq!(share("wipe 3 times"), None);
         assert_eq!(share("on a scale of 5 to 5, 5"), None);
         // A level with no scale: on 0 to 10; its own scale wins.

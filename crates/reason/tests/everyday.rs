@@ -1817,3 +1817,19 @@ fn past_the_top_of_the_dial_is_the_most() {
     let d = r.decide(&ctx, "raise it up to 11 cm");
     assert!((ctx.position(d.z) - 0.4).abs() < 1e-9, "{}", d.explanation);
 }
+
+/// Words of boldness and of half-heartedness ("be bolder", "be decisive", "a half-hearted
+/// wipe"; were unread, or "half" read as the middle).
+#[test]
+fn boldness_and_half_heartedness_name_their_ends() {
+    let r = BuiltinReasoner::default();
+    assert_steps(&r, &[("be bolder", "wipe", 1.0), ("a bit less bold", "fold", -1.0)]);
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        assert!(moved(&ctx, r.decide(&ctx, "be decisive").z, intense_at_max) > 0.2);
+        for prompt in ["a half-hearted wipe", "halfheartedly"] {
+            let d = r.decide(&ctx, prompt);
+            assert!(moved(&ctx, d.z, intense_at_max) < -0.2, "{prompt}: {}", d.explanation);
+        }
+    }
+}
