@@ -421,9 +421,35 @@ const SKIP_BEFORE_NOUN: &[&str] =
 pub fn tokenize(prompt: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut word = String::new();
+    // A letter said three or more times in a row ("loooser", "tighterrr") is written twice: no
+    // English word has more, and the typing-slip reader finds the word from there; once where
+    // that makes a short word of degree ("moooore", "veeery", "nooo").
+    const STRETCHED: &[&str] = &["more", "very", "so", "no", "much", "way", "lot", "bit", "less", "yes", "please"];
     let flush = |word: &mut String, out: &mut Vec<String>| {
         if !word.is_empty() {
-            out.push(std::mem::take(word));
+            let (mut twice, mut once) = (String::with_capacity(word.len()), String::with_capacity(word.len()));
+            let mut run = 0;
+            let mut last = None;
+            let mut stretched = false;
+            for c in word.chars() {
+                run = if Some(c) == last { run + 1 } else { 1 };
+                last = Some(c);
+                if run <= 2 || !c.is_alphabetic() {
+                    twice.push(c);
+                }
+                stretched |= run == 3 && c.is_alphabetic();
+            }
+            if stretched {
+                let mut prev = None;
+                for c in twice.chars() {
+                    if Some(c) != prev || !c.is_alphabetic() {
+                        once.push(c);
+                    }
+                    prev = Some(c);
+                }
+            }
+            word.clear();
+            out.push(if stretched && STRETCHED.contains(&once.as_str()) { once } else { twice });
         }
     };
     let chars: Vec<char> = prompt.chars().flat_map(char::to_lowercase).collect();
@@ -3800,6 +3826,11 @@ mod tests {
             vec!["dont", "press", "|", "too", "hard", "|", "70%", "0.5"]
         );
         assert!(tokenize("").is_empty());
+        // Letters said three or more times: twice, or once where that is a short word of degree.
+        assert_eq!(
+            tokenize("loooser, veeery moooore 1000 tighterrr"),
+            vec!["looser", "|", "very", "more", "1000", "tighterr"]
+        );
         // A sign before a number stays on it; a hyphen between words or numbers splits them.
         assert_eq!(tokenize("z=-0.3, +2 −1"), vec!["z", "-0.3", "|", "+2", "-1"]);
         assert_eq!(

@@ -1833,3 +1833,19 @@ fn boldness_and_half_heartedness_name_their_ends() {
         }
     }
 }
+
+/// Letters said again and again for emphasis ("loooser", "tighterrr!!", "moooore", "a biiit
+/// softer") are the words meant ("tighterrr" and "moooore" were unread).
+#[test]
+fn stretched_words_are_the_words_meant() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("loooooser", "fold", -1.0),
+            ("tighterrr!!", "fold", 1.0),
+            ("moooore", "wipe", 1.0),
+            ("a biiit softer", "wipe", -1.0),
+        ],
+    );
+}
