@@ -1240,11 +1240,17 @@ fn set_phrases_of_effort_and_restraint() {
             ("steady on", "wipe", -1.0),
             ("rein it in", "fold", -1.0),
             ("take it down a notch", "wipe", -1.0),
+            ("loosen your grip", "fold", -1.0),
         ],
     );
     for intense_at_max in [true, false] {
         let ctx = context("wipe", intense_at_max);
-        for (prompt, want) in [("a skosh lighter", -1.0), ("a pinch more pressure", 1.0)] {
+        for (prompt, want) in [
+            ("a skosh lighter", -1.0),
+            ("a pinch more pressure", 1.0),
+            ("let go a little", -1.0),
+            ("relax your grip a bit", -1.0),
+        ] {
             let m = moved(&ctx, r.decide(&ctx, prompt).z, intense_at_max);
             assert!(m * want > 0.05 && m.abs() < 0.15, "{prompt}: {m:+.3}");
         }
