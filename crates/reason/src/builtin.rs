@@ -3328,6 +3328,49 @@ impl BuiltinReasoner {
         Some((text.trim().to_string(), toks[b..end].join(" ")))
     }
 
+    /// "firm but gentle", "press hard but carefully", "gentle yet thorough": a level, then after
+    /// "but" or "yet" a level on the other side of the middle, is the first level qualified by
+    /// the second: a third of the way from the first toward it (an average of the two put the
+    /// main level and its qualifier on a par: "firm but gentle" was the middle). A second level on
+    /// the same side ("firm but not too firm") is read with the rest.
+    fn qualified_level(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
+        let toks = tokenize(prompt);
+        let b = toks.iter().position(|t| matches!(t.as_str(), "but" | "yet"))?;
+        let part = |ts: &[String]| {
+            let words: Vec<&str> = ts.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+            words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
+        };
+        let (first, second) = (part(&toks[..b]), part(&toks[b + 1..]));
+        if first.is_empty() || second.is_empty() {
+            return None;
+        }
+        let main = self.decide_rewritten(ctx, &first, depth + 1);
+        let qualifier = self.decide_rewritten(ctx, &second, depth + 1);
+        if main.kind != DecisionKind::Absolute || qualifier.kind != DecisionKind::Absolute {
+            return None;
+        }
+        let (p, q) = (ctx.position(main.z), ctx.position(qualifier.z));
+        if (p - 0.5) * (q - 0.5) >= 0.0 || (p - 0.5).abs() < 0.1 || (q - 0.5).abs() < 0.1 {
+            return None;
+        }
+        let z = ctx.clamp(main.z + (qualifier.z - main.z) / 3.0);
+        Some(Decision {
+            z,
+            kind: DecisionKind::Absolute,
+            explanation: format!(
+                "\"{first}\" qualified by \"{second}\": a third of the way from {:.0}% toward {:.0}% of the way from \"{}\" to \"{}\", so {:.0}%",
+                p * 100.0,
+                q * 100.0,
+                ctx.label_min,
+                ctx.label_max,
+                ctx.position(z) * 100.0
+            ),
+            error: None,
+            position: None,
+            rule: Some("a level qualified after \"but\" by one on the other side".into()),
+        })
+    }
+
     /// A verb of change followed in its clause by "to" ("increase the pressure to medium", "turn
     /// it down to 30%", "lower the pressure to a moderate level"): the prompt with the verb's
     /// words through "to" taken out, and those words; `None` without such a verb.
@@ -3426,6 +3469,10 @@ impl BuiltinReasoner {
         }
         if let Some((rest, limit)) = self.limited_step(prompt) {
             return Some(reread(&rest, format!("read \"{limit}\" as a small step")));
+        }
+        // "firm but gentle", "press hard but carefully": a level qualified by the other side.
+        if let Some(d) = self.qualified_level(ctx, prompt, depth) {
+            return Some(d);
         }
         // "increase the pressure to medium", "reduce it to the minimum": the level named after
         // "to" (when what follows names one; "reduce it to avoid scratches" is read whole).

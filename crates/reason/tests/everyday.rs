@@ -1855,3 +1855,24 @@ fn stretched_words_are_the_words_meant() {
         ],
     );
 }
+
+/// "firm but gentle", "press hard but carefully": a level qualified after "but" or "yet" by one
+/// on the other side of the middle is a third of the way from the first toward the second (was
+/// their average: "firm but gentle" the middle, "press hard but carefully" 56 %); "firm but not
+/// too firm" and "wipe hard, but not as hard as possible" are read as before.
+#[test]
+fn a_level_qualified_by_the_other_side_leans_toward_it() {
+    let r = BuiltinReasoner::default();
+    let third = |a: f64, b: f64| a + (b - a) / 3.0;
+    let cases: Vec<(&str, &str, f64)> = [
+        ("firm but gentle", third(0.85, 0.15)),
+        ("gentle yet firm", third(0.15, 0.85)),
+        ("press hard but carefully", third(0.9, 0.225)),
+        ("firm but not too firm", 0.7375),
+    ]
+    .into_iter()
+    .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
+    .collect();
+    assert_lands(&r, &cases);
+    assert_lands(&r, &[("wipe hard, but not as hard as possible", "wipe", 0.85)]);
+}
