@@ -865,6 +865,33 @@ pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
     Some((level.join(" "), toks[b..end].join(" ")))
 }
 
+/// "halfway between the first and the second", "somewhere between the second one and the
+/// start", "between the last two", "a mix of the first two": two earlier styles by their place,
+/// each as a prompt of its own ("the first one", "the last one" is the current style, "the one
+/// before that" the style before it), and the words that said it; `None` unless both are.
+pub(crate) fn between_earlier(prompt: &str) -> Option<(String, String, String)> {
+    let toks = tokenize(prompt);
+    let b = toks.iter().position(|t| matches!(t.as_str(), "between" | "mix" | "blend" | "average"))?;
+    let end = toks[b..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + k);
+    let words: Vec<&str> = toks[b + 1..end]
+        .iter()
+        .map(String::as_str)
+        .filter(|w| !matches!(*w, "of" | "the" | "ones" | "styles"))
+        .collect();
+    let said = toks[b..end].join(" ");
+    match words.as_slice() {
+        ["last", "two"] | ["two", "last"] => Some(("the last one".into(), "the one before that".into(), said)),
+        ["first", "two"] | ["two", "first"] => Some(("the first one".into(), "the second one".into(), said)),
+        _ => {
+            let and = b + 1 + toks[b + 1..end].iter().position(|t| t == "and")?;
+            let part = |ts: &[String]| ts.iter().map(String::as_str).collect::<Vec<_>>().join(" ");
+            let (first, second) = (part(&toks[b + 1..and]), part(&toks[and + 1..end]));
+            let earlier = |p: &str| asks_recall(&tokenize(p)).is_some();
+            (earlier(&first) && earlier(&second)).then_some((first, second, said))
+        }
+    }
+}
+
 /// "it can't take that much pressure", "the cloth won't handle so much force", "it cannot take
 /// much more": what something cannot bear, said as "too much" (a complaint, a step toward less;
 /// "I can't stand how gentle it is" is "too gentle"), and the words it replaced; `None` without
@@ -3461,6 +3488,29 @@ impl BuiltinReasoner {
                 });
             }
         }
+        // "halfway between the first and the second", "between the last two": the middle of two
+        // earlier styles.
+        if let Some((a, b, said)) = between_earlier(prompt) {
+            let (da, db) = (self.decide_rewritten(ctx, &a, depth + 1), self.decide_rewritten(ctx, &b, depth + 1));
+            // ("the last one" is the current style: kept, not gone back to.)
+            let found = |d: &Decision, part: &str| {
+                d.kind == DecisionKind::Absolute
+                    || d.kind == DecisionKind::Unchanged && asks_recall(&tokenize(part)) == Some(Recall::Last)
+            };
+            if found(&da, &a) && found(&db, &b) {
+                return Some(Decision {
+                    z: ctx.clamp(0.5 * (da.z + db.z)),
+                    kind: DecisionKind::Absolute,
+                    explanation: format!(
+                        "halfway between \"{a}\" (z {:.4}) and \"{b}\" (z {:.4}) ({said})",
+                        da.z, db.z
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("between two earlier styles".into()),
+                });
+            }
+        }
         if let Some(rest) = without_approximation(prompt) {
             return Some(reread(&rest, "read \"more or less\" as \"about\"".to_string()));
         }
@@ -3632,7 +3682,11 @@ impl BuiltinReasoner {
         let mut r = r;
         if let Some((recall, at)) = recall_at(&toks).filter(|_| !r.signals.is_empty()) {
             let near = &toks[at.saturating_sub(3)..at];
-            let than = near.iter().any(|t| t == "than");
+            // "like the first one but a bit lighter", "same as the start, only firmer": a step
+            // from that style, as after "than".
+            let likeness = near.iter().any(|t| t == "like" || t == "same")
+                && r.signals.iter().any(|s| s.comparative && s.direction != 0.0);
+            let than = near.iter().any(|t| t == "than") || likeness;
             let as_as = near.iter().any(|t| t == "as") && toks[..at.saturating_sub(3)].iter().any(|t| t == "as");
             // "as firm as at the start" before any change: the style now.
             if let (true, Err(why)) = (as_as, recall_target(ctx, recall)) {

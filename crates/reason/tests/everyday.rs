@@ -1876,3 +1876,28 @@ fn a_level_qualified_by_the_other_side_leans_toward_it() {
     assert_lands(&r, &cases);
     assert_lands(&r, &[("wipe hard, but not as hard as possible", "wipe", 0.85)]);
 }
+
+/// Two earlier styles and a step from one: "halfway between the first and the second", "between
+/// the last two", "a mix of the first two" are their middle (were read as the middle of the range
+/// or not at all), and "like the first one but a bit lighter" steps from the first style (was a
+/// step from the current one).
+#[test]
+fn between_two_earlier_styles_and_a_step_from_one() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let first = conv.ask(&r, "wipe firmly").z;
+        let second = conv.ask(&r, "a bit lighter").z;
+        for prompt in ["halfway between the first and the second", "a mix of the first two", "between the last two"] {
+            let mut c = conv.clone();
+            let d = c.ask(&r, prompt);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            assert!((d.z - 0.5 * (first + second)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        conv.ask(&r, "much lighter");
+        let d = conv.ask(&r, "like the first one but a bit lighter");
+        let ctx = &conv.context;
+        let below = moved(ctx, first, intense_at_max) - moved(ctx, d.z, intense_at_max);
+        assert!((below - 0.12).abs() < 1e-9, "{}", d.explanation);
+    }
+}
