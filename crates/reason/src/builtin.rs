@@ -2570,7 +2570,6 @@ impl BuiltinReasoner {
                 if !negated
                     && !comparative
                     && !superlative
-                    && pole_rule == "pole word"
                     && !OF_THE_THING.contains(&w)
                     && self.describes_state(&toks, i)
                 {

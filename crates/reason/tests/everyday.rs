@@ -1901,3 +1901,28 @@ fn between_two_earlier_styles_and_a_step_from_one() {
         assert!((below - 0.12).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// What it does now said with a word WordNet relates to a pole ("the edges are sloppy", "the
+/// wipe feels feeble") is a complaint like one said with a hand-written pole word (were levels:
+/// "the edges are sloppy" 22 %); asked for ("make it sloppy") it is a level. "Puffy", "bulky" and
+/// "brutal" name their ends.
+#[test]
+fn a_description_with_a_related_word_is_a_complaint_too() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("the edges are sloppy", "fold", 1.0),
+            ("the fold looks sloppy", "fold", 1.0),
+            ("the wipe feels feeble", "wipe", 1.0),
+            ("less puffy", "fold", 1.0),
+            ("it's too bulky", "fold", 1.0),
+            ("you're being brutal", "wipe", -1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("fold", intense_at_max);
+        let d = r.decide(&ctx, "make it sloppy");
+        assert!(d.kind == DecisionKind::Absolute && moved(&ctx, d.z, intense_at_max) < -0.2, "{}", d.explanation);
+    }
+}
