@@ -235,6 +235,16 @@ fn asks_undo(toks: &[String]) -> bool {
     })
 }
 
+/// Whether a word is any word of a lexicon's axis (owned, related to its poles, its noun, a
+/// verb of change or an amount): a prompt with one says something of that axis.
+fn names_of_axis(lex: &Lexicon, w: &str) -> bool {
+    lex.ownership(w) != crate::Ownership::None
+        || lex.pole(w).is_some()
+        || lex.noun(w).is_some()
+        || lex.change_verb(w).is_some()
+        || lex.magnitude(w).is_some()
+}
+
 /// How far the last step went, said of the step alone ("too much", "not enough", "you went too
 /// far", "a bit too much"): `Some((true, share))` for a step that went too far, of which `share`
 /// is taken back; `Some((false, share))` for one that did not go far enough, `share` of it taken
@@ -3033,13 +3043,7 @@ impl BuiltinReasoner {
     /// Whether the prompt speaks of `other`'s axis and names nothing this reader knows at all
     /// (not even a word related to its poles): a request this axis cannot place.
     fn speaks_only_of_other(&self, other: &Lexicon, prompt: &str) -> bool {
-        self.speaks_only_with(other, prompt, |lex, w| {
-            lex.ownership(w) != crate::Ownership::None
-                || lex.pole(w).is_some()
-                || lex.noun(w).is_some()
-                || lex.change_verb(w).is_some()
-                || lex.magnitude(w).is_some()
-        })
+        self.speaks_only_with(other, prompt, names_of_axis)
     }
 
     /// [`Self::speaks_only`] with what counts as a word of this reader's own axis.
@@ -3120,13 +3124,6 @@ impl BuiltinReasoner {
     fn without_other_axes(&self, ctx: &StyleContext, prompt: &str) -> Option<(String, String, String)> {
         let toks = tokenize(prompt);
         let aligned = self.aligned_reader(ctx).map(|(kind, _)| kind);
-        let own = |lex: &Lexicon, w: &str| {
-            lex.ownership(w) != crate::Ownership::None
-                || lex.pole(w).is_some()
-                || lex.noun(w).is_some()
-                || lex.change_verb(w).is_some()
-                || lex.magnitude(w).is_some()
-        };
         for (kind, other) in self.lexicon.other_axes() {
             if aligned.as_deref() == Some(kind.as_str()) {
                 continue;
@@ -3181,7 +3178,7 @@ impl BuiltinReasoner {
             let says_own = rest_toks
                 .iter()
                 .enumerate()
-                .any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &rest_toks, i))
+                .any(|(i, w)| names_of_axis(&self.lexicon, w) && !self.of_other_at(other, &rest_toks, i))
                 || !crate::phrases::set_phrases(&rest_toks, self.lexicon.idioms()).is_empty();
             if !says_own {
                 continue;
