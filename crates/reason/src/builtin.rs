@@ -2210,6 +2210,29 @@ impl BuiltinReasoner {
             }
             let prev = i.checked_sub(1).map(|j| toks[j].as_str());
             let next = toks.get(i + 1).map(String::as_str);
+            // "back a notch", "back one notch", "back a bit": a small step toward less, as "dial
+            // it back a notch" is ("a notch" alone repeats the last step; "go back" is an undo).
+            let opens = i == clause_start(&toks, i) || matches!(prev, Some("just" | "ok" | "okay" | "now" | "please"));
+            let amount = matches!(next, Some("a" | "one"))
+                && toks.get(i + 2).is_some_and(|t| {
+                    matches!(
+                        t.as_str(),
+                        "notch" | "bit" | "little" | "touch" | "tad" | "step" | "level" | "click" | "peg"
+                    )
+                });
+            if w == "back" && opens && amount && !consumed[i] {
+                r.signals.push(Signal::step(
+                    -1.0,
+                    toks[i..i + 3].join(" "),
+                    "\"back a notch\": a step toward less".into(),
+                ));
+                r.small = true;
+                consumed[i..i + 3].iter_mut().for_each(|c| *c = true);
+                continue;
+            }
+            if consumed[i] && w == "notch" {
+                continue;
+            }
             // (A word that is a pole of this axis — "small", "big" on a size axis — names a
             // level, not the size of a step.)
             let names_amount =
@@ -2278,10 +2301,18 @@ impl BuiltinReasoner {
                 continue;
             }
             // "two notches firmer", "three steps softer": that many small steps.
+            // ("2 more notches", "a couple of notches", "a few more steps")
             if matches!(w, "notches" | "steps" | "levels" | "clicks" | "pegs") {
-                let count =
-                    i.checked_sub(1).and_then(|j| crate::phrases::number_at(&toks, j)).filter(|(_, len)| *len == 1);
-                if let Some((n, _)) = count.filter(|(n, _)| n.fract() == 0.0 && (2.0..=10.0).contains(n)) {
+                let mut j = i;
+                while j > 0 && matches!(toks[j - 1].as_str(), "more" | "extra" | "of") {
+                    j -= 1;
+                }
+                let count = j.checked_sub(1).and_then(|k| match toks[k].as_str() {
+                    "couple" => Some(2.0),
+                    "few" | "several" => Some(3.0),
+                    _ => crate::phrases::number_at(&toks, k).filter(|(_, len)| *len == 1).map(|(n, _)| n),
+                });
+                if let Some(n) = count.filter(|n| n.fract() == 0.0 && (2.0..=10.0).contains(n)) {
                     r.step = Some((n * lex.step_small).min(1.0));
                 }
             }

@@ -569,6 +569,13 @@ fn steps_from_a_named_level_and_amounts_of_the_axis_noun_are_levels() {
         ("two notches firmer", "wipe", 0.24),
         ("three steps looser", "fold", -0.36),
         ("2 clicks lighter", "wipe", -0.24),
+        // Counted in words, or with "more" between ("a couple of notches" was one normal step).
+        ("a couple of notches firmer", "wipe", 0.24),
+        ("a few notches looser", "fold", -0.36),
+        ("2 more notches", "wipe", 0.24),
+        // "back a notch": a small step toward less (was a repeat of the last step).
+        ("back a notch", "wipe", -0.12),
+        ("ok, back one notch", "fold", -0.12),
     ] {
         let ctx = context(task, true);
         let d = r.decide(&ctx, prompt);
