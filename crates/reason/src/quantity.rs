@@ -191,6 +191,68 @@ fn lone_value(toks: &[String], ends: &Ends) -> Option<Quantity> {
     })
 }
 
+/// Of several values in one prompt, the ones asked for and the one said to be now: a value after
+/// "not", "instead of" or "rather than" is not asked for; one in a clause that says what it is
+/// or was ("that was 9 cm", "it's at 10 cm", "you're at 12 cm") or after "from" ("from 10 cm to
+/// 6 cm") is now; a bare number after "want", "wanted", "to", "use", "make it" or "not" beside a
+/// value in a unit ("9 cm … I wanted 7", "7 cm not 9") is in that unit. One value alone is asked
+/// for whatever its words.
+fn wanted(toks: &[String], found: Vec<Quantity>) -> (Vec<Quantity>, Option<Quantity>) {
+    if found.is_empty() {
+        return (found, None);
+    }
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    let mut all = found.clone();
+    // A bare number that takes the unit of the value beside it.
+    if let Some(first) = found.first().copied() {
+        let raw = split_number(w(first.at))
+            .map(|(v, _)| v)
+            .or_else(|| crate::phrases::number_at(toks, first.at).map(|(v, _)| v));
+        if let Some(scale) = raw.filter(|r| *r != 0.0).map(|r| first.value / r) {
+            for i in 0..toks.len() {
+                let bare = w(i).parse::<f64>().ok().filter(|v| v.is_finite());
+                let after = |words: &[&str]| i > 0 && words.contains(&w(i - 1));
+                let taken = all.iter().any(|q| q.at == i);
+                if let Some(v) = bare.filter(|_| !taken && after(&["want", "wanted", "to", "use", "not", "be", "it"])) {
+                    // Not a unit of its own after it ("7 times").
+                    if !matches!(w(i + 1), "" | "please" | CLAUSE) {
+                        continue;
+                    }
+                    all.push(Quantity { value: v * scale, dimension: first.dimension, at: i });
+                }
+            }
+        }
+    }
+    if all.len() < 2 {
+        return (all, None);
+    }
+    let refused = |q: &Quantity| {
+        let back: Vec<&str> =
+            toks[..q.at].iter().rev().take(3).map(String::as_str).take_while(|t| *t != CLAUSE).collect();
+        matches!(back.as_slice(), ["not", ..] | ["of", "instead", ..] | ["than", "rather", ..])
+    };
+    let said_now = |q: &Quantity| {
+        let start = toks[..q.at].iter().rposition(|t| t == CLAUSE).map_or(0, |k| k + 1);
+        let clause: Vec<&str> = toks[start..q.at].iter().map(String::as_str).collect();
+        let describes = matches!(
+            clause.as_slice(),
+            ["that" | "it" | "this", "was" | "is", ..]
+                | ["thats" | "its" | "youre" | "were", ..]
+                | ["you", "are" | "were", ..]
+                | ["currently", ..]
+        ) && !clause.iter().any(|t| matches!(*t, "want" | "wanted" | "should" | "make" | "need"));
+        describes || w(q.at.wrapping_sub(1)) == "from"
+    };
+    let now = all.iter().copied().find(|q| said_now(q) && !refused(q));
+    let asked: Vec<Quantity> = all.iter().copied().filter(|q| !refused(q) && !said_now(q)).collect();
+    match (asked.is_empty(), now) {
+        // Only what it is now: as one value alone is read.
+        (true, Some(n)) if all.len() == 1 => (vec![n], None),
+        (true, _) => (Vec::new(), None),
+        _ => (asked, now),
+    }
+}
+
 /// The sign of the change a quantity asks for ("2 cm lower": −1, "raise it by 1 cm": +1), read
 /// from a direction word after it or a verb before "by"; `None` when it says no direction.
 fn change_direction(toks: &[String], q: &Quantity) -> Option<f64> {
@@ -294,10 +356,37 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
     if asked.is_empty() {
         asked = lone_value(&toks, &ends).into_iter().collect();
     }
+    // "that was 9 cm, I wanted 7", "not 10 cm, 6 cm", "it's at 10 cm, go 2 cm lower": the value
+    // asked for, and the one said to be now.
+    let (asked, now) = wanted(&toks, asked);
     let [q] = asked.as_slice() else { return None };
+    let q = &q.clone();
     let unit = unit_name(q.dimension);
     let shown = if unit.is_empty() { format!("{}", q.value) } else { format!("{} {unit}", q.value) };
     let span = ends.hi - ends.lo;
+    if let (true, Some(n)) = (relative_around(&toks, q), now) {
+        // From the value said to be now: "it's at 10 cm, go 2 cm lower" is 8 cm.
+        let sign = change_direction(&toks, q)?;
+        let target = n.value + sign * q.value;
+        let share = (target - ends.lo) / span + 0.0;
+        let clamped = share.clamp(0.0, 1.0);
+        let note = if clamped != share { " (outside the labelled range: clamped to its end)" } else { "" };
+        let now_shown = if unit.is_empty() { format!("{}", n.value) } else { format!("{} {unit}", n.value) };
+        return Some(Decision {
+            z: ctx.clamp(ctx.z_min + clamped * ctx.range()),
+            kind: DecisionKind::Absolute,
+            explanation: format!(
+                "absolute ({}{shown} from the {now_shown} said to be now): {:.0}% of the way from \"{}\" to \"{}\"{note}",
+                if sign > 0.0 { "+" } else { "-" },
+                clamped * 100.0,
+                ctx.label_min,
+                ctx.label_max
+            ),
+            error: None,
+            position: None,
+            rule: Some("change by a quantity from the value said to be now".into()),
+        });
+    }
     if relative_around(&toks, q) {
         let sign = change_direction(&toks, q)?;
         let from = ctx.position(ctx.current());

@@ -1933,3 +1933,35 @@ fn a_description_with_a_related_word_is_a_complaint_too() {
         assert!(d.kind == DecisionKind::Absolute && moved(&ctx, d.z, intense_at_max) < -0.2, "{}", d.explanation);
     }
 }
+
+/// Several heights in one prompt: the one asked for, not the one refused or said to be now
+/// ("that was 9 cm, I wanted 7" was 9 cm; "not 10 cm, 6 cm", "from 10 cm to 6 cm" were unread),
+/// a bare number taking the unit of the value beside it, and a change from the value said to be
+/// now ("it's at 10 cm, go 2 cm lower" is 8 cm).
+#[test]
+fn of_several_heights_the_one_asked_for() {
+    let r = BuiltinReasoner::default();
+    // 0.15 m at z_min, 0.05 m at z_max: a height h is at position (0.15 - h) / 0.1.
+    let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm")
+        .expect("context")
+        .with_values(Some(reason::EndValues { name: "height".into(), unit: "m".into(), at_min: 0.15, at_max: 0.05 }))
+        .with_previous(Some(0.6));
+    for (prompt, height) in [
+        ("that was 9 cm, I wanted 7", 0.07),
+        ("you're at 12 cm, I want 8", 0.08),
+        ("not 10 cm, 6 cm", 0.06),
+        ("instead of 10 cm use 6", 0.06),
+        ("from 10 cm to 6 cm", 0.06),
+        ("8cm please, not 12cm", 0.08),
+        ("it's at 10 cm, go 2 cm lower", 0.08),
+        ("at 8 cm, 3 times", 0.08),
+    ] {
+        let d = r.decide(&ctx, prompt);
+        assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+        assert!((ctx.position(d.z) - (0.15 - height) / 0.1).abs() < 1e-9, "{prompt}: {}", d.explanation);
+    }
+    // A change with no value said to be now is still from the current style.
+    let d = r.decide(&ctx, "go 2 cm lower");
+    assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+    assert!((ctx.position(d.z) - (ctx.position(0.6) + 0.2)).abs() < 1e-9, "{}", d.explanation);
+}
