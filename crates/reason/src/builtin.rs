@@ -3088,12 +3088,15 @@ impl BuiltinReasoner {
         let owns_other = toks.iter().any(|w| strong(w))
             || !others_phrases.is_empty()
             || (0..toks.len()).any(|i| self.of_other_at(other, &toks, i));
+        if !owns_other {
+            return false;
+        }
         let owns_own = toks
             .iter()
             .enumerate()
             .any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &toks, i) && !in_others_phrase(i))
             || !crate::phrases::set_phrases(&toks, self.lexicon.idioms()).is_empty();
-        owns_other && !owns_own
+        !owns_own
     }
 
     /// Whether the word at `i` belongs to a word of `other`'s axis: the particle of its verb
@@ -3105,10 +3108,12 @@ impl BuiltinReasoner {
             && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| strong(&toks[j])));
         // "half speed", "a medium pace", "a little faster", "much more slowly": what it reaches
         // through its modifiers ("more times" counts repeats).
-        let amount = self.modifies_other(other, &toks[i])
-            && toks.iter().skip(i + 1).take(3).find(|w| !self.qualifies(w)).is_some_and(|n| {
-                n != "times" && (other.noun(n).is_some() && self.lexicon.noun(n).is_none() || strong(n))
-            });
+        let of_other =
+            |n: &str| n != "times" && (other.noun(n).is_some() && self.lexicon.noun(n).is_none() || strong(n));
+        // (The other axis's word is looked for first: most prompts have none.)
+        let amount = toks.iter().skip(i + 1).take(3).any(|n| of_other(n))
+            && self.modifies_other(other, &toks[i])
+            && toks.iter().skip(i + 1).take(3).find(|w| !self.qualifies(w)).is_some_and(|n| of_other(n));
         particle || amount
     }
 
@@ -3154,8 +3159,15 @@ impl BuiltinReasoner {
     /// out and the axis they speak of. Not for an axis the end labels also speak of.
     fn without_other_axes(&self, ctx: &StyleContext, prompt: &str) -> Option<(String, String, String)> {
         let toks = tokenize(prompt);
-        let aligned = self.aligned_reader(ctx).map(|(kind, _)| kind);
+        let mut aligned: Option<Option<String>> = None;
         for (kind, other) in self.lexicon.other_axes() {
+            // Only a prompt with a word or set phrase of that axis.
+            let mentions = toks.iter().any(|w| other.ownership(w) != crate::Ownership::None || other.noun(w).is_some())
+                || !crate::phrases::set_phrases(&toks, other.idioms()).is_empty();
+            if !mentions {
+                continue;
+            }
+            let aligned = aligned.get_or_insert_with(|| self.aligned_reader(ctx).map(|(kind, _)| kind));
             if aligned.as_deref() == Some(kind.as_str()) {
                 continue;
             }
