@@ -19,9 +19,11 @@ const JOINERS: &[&str] = &["but", "and", "while", "yet", "though", "although", "
 /// Words by which a clause that names no axis speaks of every axis ("medium on both").
 const ALL_AXES: &[&str] = &["both", "everything"];
 
-/// A prompt's clauses, as lists of tokens.
-fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> Vec<Vec<String>> {
+/// A prompt's clauses, as lists of tokens, and the joining word before each ("but" in "firm but
+/// gentle"; `None` after punctuation or at the start).
+fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> (Vec<Vec<String>>, Vec<Option<String>>) {
     let mut out: Vec<Vec<String>> = vec![Vec::new()];
+    let mut joiners: Vec<Option<String>> = vec![None];
     let mut toks = tokenize(prompt);
     // "take it easy on the speed", "go easy on the pressure": less of what follows.
     while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| toks[i] == "easy" && toks[i + 1] == "on") {
@@ -30,15 +32,27 @@ fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> Vec<Vec<String>> {
     }
     for t in toks {
         if t == CLAUSE || JOINERS.contains(&t.as_str()) {
+            // ("firm, but gentle": the word after the comma joins them.)
+            if out.last().is_some_and(|c| c.is_empty()) {
+                if let Some(j) = joiners.last_mut() {
+                    *j = (t != CLAUSE).then_some(t).or(j.take());
+                }
+                continue;
+            }
+            joiners.push((t != CLAUSE).then_some(t));
             out.push(Vec::new());
         } else if t == "without" {
             // "slow it down without changing the pressure": what "without" leaves alone is a
             // clause of its own, and keeps its negation.
+            joiners.push(None);
             out.push(vec![t]);
         } else if let Some(last) = out.last_mut() {
             last.push(t);
         }
     }
+    let kept: Vec<bool> = out.iter().map(|c| !c.is_empty()).collect();
+    let mut k = kept.iter();
+    joiners.retain(|_| *k.next().unwrap_or(&false));
     out.retain(|c| !c.is_empty());
     // "you're crawling and barely touching it", "that's rough and slow": the subject of a
     // description carries over to a clause that goes on without one, so the second is a
@@ -69,7 +83,7 @@ fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> Vec<Vec<String>> {
             out[c].extend(tail);
         }
     }
-    out
+    (out, joiners)
 }
 
 /// An axis kept because the latent the prompt wrote out has the wrong number of values.
@@ -133,7 +147,7 @@ impl BuiltinReasoner {
                 r.lexicon.degree(w).is_some() || r.lexicon.pole(w).is_some_and(|(_, f)| f == crate::lexicon::Form::Base)
             })
         };
-        let clauses = clauses(prompt, adjective);
+        let (clauses, joiners) = clauses(prompt, adjective);
         let mut named: Vec<Option<Vec<(usize, String)>>> = Vec::with_capacity(clauses.len());
         let mut modifiers: Vec<Vec<String>> = vec![Vec::new(); clauses.len()];
         let mut bare = vec![false; clauses.len()];
@@ -286,22 +300,34 @@ impl BuiltinReasoner {
                 parts[a].extend(orphans.iter().cloned());
             }
         }
-        let parts: Vec<Vec<String>> = parts
+        // An axis's clauses joined again, with "but" or "yet" where the prompt had it between
+        // them ("firm but gentle" is read as such on the height axis), else a comma.
+        let texts: Vec<String> = parts
             .into_iter()
             .map(|mut p| {
                 p.sort_by_key(|(c, _)| *c);
-                p.into_iter().map(|(_, t)| t).collect()
-            })
-            .collect();
-        let axes: Vec<Decision> = (0..k)
-            .map(|a| {
-                if parts[a].is_empty() {
-                    space.keep(a)
-                } else {
-                    readers[a].decide(&space.axes[a].context, &parts[a].join(", "))
+                let mut text = String::new();
+                for (n, (c, t)) in p.iter().enumerate() {
+                    if n > 0 {
+                        let contrast =
+                            joiners.get(*c).cloned().flatten().filter(|j| matches!(j.as_str(), "but" | "yet"));
+                        text.push_str(&contrast.map_or(", ".to_string(), |j| format!(" {j} ")));
+                    }
+                    text.push_str(t);
                 }
+                text
             })
             .collect();
+        let axes: Vec<Decision> =
+            (0..k)
+                .map(|a| {
+                    if texts[a].is_empty() {
+                        space.keep(a)
+                    } else {
+                        readers[a].decide(&space.axes[a].context, &texts[a])
+                    }
+                })
+                .collect();
         per_axis(space, axes)
     }
 }

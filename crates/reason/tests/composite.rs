@@ -468,3 +468,19 @@ fn back_to_the_start_resets_every_axis() {
         }
     }
 }
+
+/// "firm but gentle" on height and speed is read on the height axis as on a one-style latent: a
+/// level qualified by the other side, a third of the way toward it (the clauses were joined
+/// with a comma, and the two levels averaged); the speed said beside it counts on its own.
+#[test]
+fn a_level_qualified_after_but_is_qualified_on_its_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        let d = r.decide_space(&space, "firm but gentle, and faster");
+        let height = value(&space, 0, d.axes[0].z, h);
+        // Firm is low (85 % of the way to the low height); gentle 15 %: a third of the way back.
+        let firm = 1.0 - 0.85;
+        assert!((height - (firm + (0.85 - 0.15) / 3.0)).abs() < 1e-9, "{}", d.explanation);
+        assert!(value(&space, 1, d.axes[1].z, s) > 0.5, "{}", d.explanation);
+    }
+}
