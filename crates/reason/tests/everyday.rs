@@ -662,7 +662,17 @@ fn ordinals_numbers_settings_keeping_and_emphasis_mean_what_a_person_means() {
     }
     // Phrases that keep the style, even after a change ("keep doing that" repeats no step) — but
     // a style named beside one still counts.
-    for prompt in ["carry on", "as you were", "leave it as is", "keep doing that", "spot on", "stick with that"] {
+    // ("up to you", "your call": the style is left as it is; "up" was read as a height.)
+    for prompt in [
+        "carry on",
+        "as you were",
+        "leave it as is",
+        "keep doing that",
+        "spot on",
+        "stick with that",
+        "up to you",
+        "your call",
+    ] {
         let mut after_a_change = context("fold", false);
         let first = r.decide(&after_a_change, "a lot tighter");
         after_a_change.record("a lot tighter", first);
