@@ -124,6 +124,9 @@ struct Reading {
     recall: Option<Recall>,
     /// "twice", "three more times": how many times to repeat the last step.
     times: Option<usize>,
+    /// "not softer", "I didn't ask for softer": the way of a comparative said not to be wanted
+    /// (+1 more intense).
+    refused: Option<f64>,
 }
 
 /// An earlier style of the conversation, named by its place.
@@ -2665,6 +2668,7 @@ impl BuiltinReasoner {
                     // "not lighter", "no faster": do not change it that way — keep it.
                     Negation::Plain if comparative => {
                         r.unchanged = true;
+                        r.refused = Some(direction);
                         continue;
                     }
                     // "that's not gentle", "you're not being careful": said of what it does now,
@@ -3897,6 +3901,22 @@ impl BuiltinReasoner {
                 };
             }
             if r.unchanged {
+                // "I didn't ask for softer" right after a step that way: take it back.
+                let intensity = |step: f64| if high_at_max { step } else { -step };
+                if let (Some(way), Some((start, step))) = (r.refused, last_move(ctx)) {
+                    if intensity(step) * way > 0.0 && r.signals.is_empty() {
+                        return Decision {
+                            z: ctx.clamp(start),
+                            kind: DecisionKind::Absolute,
+                            explanation: format!(
+                                "the last step ({step:+.4} in z) went the way the prompt did not ask for: took it back (z {start:.4})"
+                            ),
+                            error: None,
+                            position: None,
+                            rule: Some("a step said not to be wanted, taken back".into()),
+                        };
+                    }
+                }
                 return unchanged("asked to keep the current style".into(), "keep");
             }
             return self.similarity_fallback(ctx, prompt, high_at_max, &to_q, &to_z);

@@ -1975,3 +1975,35 @@ fn of_several_heights_the_one_asked_for() {
     assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
     assert!((ctx.position(d.z) - (ctx.position(0.6) + 0.2)).abs() < 1e-9, "{}", d.explanation);
 }
+
+/// "I didn't ask for softer", "I didn't say firmer", "I didn't want it harder": a comparative said
+/// not to be wanted keeps the style (each was a step that way: "didn't" was no negation), and
+/// right after a step that way takes that step back.
+#[test]
+fn a_step_said_not_to_be_wanted_is_kept_or_taken_back() {
+    let r = BuiltinReasoner::default();
+    for task in ["wipe", "fold"] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            for prompt in ["I didn't ask for softer", "I didn't say firmer", "I didn't want it harder"] {
+                let d = r.decide(&ctx, prompt);
+                assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+            }
+            for (first, refusal) in
+                [("a bit softer", "I didn't ask for softer"), ("a little firmer", "I never said firmer")]
+            {
+                let mut conv = reason::Conversation::new(context(task, intense_at_max));
+                let start = conv.current_z();
+                conv.ask(&r, first);
+                let d = conv.ask(&r, refusal);
+                assert!((conv.current_z() - start).abs() < 1e-9, "{first} / {refusal}: {}", d.explanation);
+                // The other way is not taken back.
+                let mut conv = reason::Conversation::new(context(task, intense_at_max));
+                let moved_to = conv.ask(&r, first).z;
+                let other = if refusal.contains("softer") { "I didn't ask for firmer" } else { "I never said softer" };
+                let d = conv.ask(&r, other);
+                assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, moved_to), "{first} / {other}: {}", d.explanation);
+            }
+        }
+    }
+}
