@@ -1408,10 +1408,21 @@ impl BuiltinReasoner {
     /// sure it's not tight" asks for loose), with only "being"/"very"-like words between.
     fn negated_description(&self, toks: &[String], i: usize) -> bool {
         let start = clause_start(toks, i);
-        let Some(n) = (start..i).rev().find(|&k| matches!(toks[k].as_str(), "not" | "isnt" | "arent" | "wasnt")) else {
+        let Some(n) = (start..i)
+            .rev()
+            .find(|&k| matches!(toks[k].as_str(), "not" | "isnt" | "arent" | "wasnt" | "doesnt" | "didnt"))
+        else {
             return false;
         };
-        let between_ok = toks[n + 1..i].iter().all(|t| matches!(t.as_str(), "being" | "very" | "really" | "exactly"));
+        let degree = |t: &String| matches!(t.as_str(), "being" | "very" | "really" | "exactly");
+        if matches!(toks[n].as_str(), "doesnt" | "didnt") {
+            // "it doesn't feel firm", "the fold doesn't look tight": how it seems now.
+            let seems = toks.get(n + 1).is_some_and(|t| matches!(t.as_str(), "feel" | "seem" | "look" | "sound"))
+                && toks[n + 2..i].iter().all(degree);
+            let subject = matches!(toks[start].as_str(), "it" | "that" | "this" | "the" | "your" | "my");
+            return seems && subject && n > start && !Self::asks_for(toks, i) && !self.praises(toks);
+        }
+        let between_ok = toks[n + 1..i].iter().all(degree);
         let subject = if toks[n] == "not" { n.checked_sub(1).map(|k| toks[k].as_str()) } else { Some("its") };
         between_ok && says_now(subject) && !Self::asks_for(toks, i) && !self.praises(toks)
     }

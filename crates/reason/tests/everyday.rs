@@ -1802,6 +1802,9 @@ fn what_it_is_doing_and_how_and_where_a_style_applies() {
             ("firmer in the middle of the table", "wipe", 1.0),
             ("press harder in the middle", "wipe", 1.0),
             ("looser in the middle", "fold", -1.0),
+            // How it seems, negated ("it doesn't feel firm" was a level at 32 %).
+            ("it doesn't feel firm", "wipe", 1.0),
+            ("the fold doesn't look tight", "fold", 1.0),
         ],
     );
     assert_lands(
