@@ -2533,9 +2533,13 @@ impl BuiltinReasoner {
             // A word WordNet relates to a pole as an adjective but used here as a verb ("set the
             // pressure to medium", "set it to light") names no style.
             // ("set intensity=0.2", "set style to 0.7": the noun, then its value.)
+            // ("set pressure high": a noun after it with no article before it, also a verb.)
             let verb_use = next.is_some_and(|n| VERB_OBJECTS.contains(&n))
                 || next.is_some_and(|n| lex.noun(n).is_some() || matches!(n, "style" | "level" | "setting"))
-                    && toks.get(i + 2).is_some_and(|t| t == "to" || crate::phrases::number_at(&toks, i + 2).is_some());
+                    && (toks
+                        .get(i + 2)
+                        .is_some_and(|t| t == "to" || crate::phrases::number_at(&toks, i + 2).is_some())
+                        || !matches!(prev, Some("a" | "an" | "the")));
             if let Some((pole, form, pole_rule)) =
                 self.pole_word(w).filter(|(_, _, rule)| rule == "pole word" || !verb_use)
             {

@@ -1215,6 +1215,8 @@ fn a_style_set_to_a_number_is_that_share() {
     .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
     .collect();
     assert_lands(&r, &cases);
+    // "set" before an axis noun is the verb ("set pressure low" was 48 %: "set" read as firm).
+    assert_lands(&r, &[("set pressure low", "wipe", 0.15), ("set tension high", "fold", 0.85)]);
 }
 
 /// "halfway between that and the firmest", "between the max and where it is now": the middle of
