@@ -1168,6 +1168,9 @@ fn the_particle_of_a_verb_without_direction_is_no_height() {
             ("turn it down", "wipe", -1.0),
             ("go down a bit", "wipe", 1.0),
             ("scrunch it up less", "fold", -1.0),
+            // "lift" is a raise and "back away" a retreat (both were unread).
+            ("lift the wrist a little", "wipe", -1.0),
+            ("back away from the table", "wipe", -1.0),
         ],
     );
     assert_lands(&r, &[("fold it up neatly", "fold", 0.725)]);
