@@ -2015,3 +2015,27 @@ fn a_step_said_not_to_be_wanted_is_kept_or_taken_back() {
         }
     }
 }
+
+/// Likenesses of what a hand does ("like sanding wood", "like scraping off gum", "like petting
+/// a cat"; were unread) name their ends; "stroke" and "sand" as nouns ("longer strokes", "wipe
+/// the sand off") name none.
+#[test]
+fn likenesses_of_what_a_hand_does() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, intense) in [
+            ("like sanding wood", true),
+            ("like scraping off gum", true),
+            ("like petting a cat", false),
+            ("like stroking a cat", false),
+        ] {
+            let d = r.decide(&ctx, prompt);
+            let m = moved(&ctx, d.z, intense_at_max);
+            assert!(if intense { m > 0.3 } else { m < -0.3 }, "{prompt}: {}", d.explanation);
+        }
+        for prompt in ["one stroke", "wipe the sand off"] {
+            assert_eq!(r.decide(&ctx, prompt).kind, DecisionKind::Unchanged, "{prompt}");
+        }
+    }
+}
