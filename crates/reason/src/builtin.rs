@@ -729,7 +729,9 @@ fn asks_about_now(toks: &[String], lexicon: &Lexicon) -> bool {
     // ("what a weak wipe" is an exclamation.)
     let question = matches!(first, "how" | "whats" | "which" | "is" | "are" | "was")
         || first == "what" && !matches!(second, "a" | "an")
-        || matches!(first, "do" | "does") && matches!(second, "you" | "it" | "we" | "i" | "they");
+        || first == "do" && matches!(second, "you" | "we" | "i" | "they")
+        // ("do it three times" is a request; "does it …" a question.)
+        || first == "does" && matches!(second, "it" | "that" | "this");
     // A comparative or a change in a question suggests it ("is firmer better?", "does it need
     // more pressure?").
     let suggests = toks.iter().any(|t| {
@@ -2174,6 +2176,34 @@ impl BuiltinReasoner {
                 r.repeat = true;
                 r.anchor = true;
             }
+            // "twice more", "twice again": the last step twice (the "more" is no intensity).
+            if matches!(toks[i].as_str(), "twice" | "thrice")
+                && toks.get(i + 1).is_some_and(|t| matches!(t.as_str(), "more" | "again" | "over"))
+                && toks.get(i + 2).is_none_or(|t| t == CLAUSE || t == "please")
+            {
+                consumed[i + 1] = true;
+                r.repeat = true;
+                r.anchor = true;
+            }
+            // "do it three times", "3 times": that many times the last step, where the count ends
+            // the clause ("three times as hard" is a comparison).
+            // ("wipe it 3 times" asks for strokes, which no style sets.)
+            let only_do = |ws: &[String]| {
+                ws.iter().all(|t| {
+                    matches!(
+                        t.as_str(),
+                        "do" | "it" | "that" | "this" | "the" | "same" | "step" | "again" | "ok" | "now" | "please"
+                    ) || crate::phrases::number_at(std::slice::from_ref(t), 0).is_some()
+                })
+            };
+            if toks[i] == "times"
+                && r.times.is_some()
+                && toks.get(i + 1).is_none_or(|t| t == CLAUSE || t == "please")
+                && only_do(&toks[clause_start(&toks, i)..i])
+            {
+                r.repeat = true;
+                r.anchor = true;
+            }
         }
         self.read_phrases(&toks, &mut consumed, &mut r);
         self.read_amounts(&toks, &mut consumed, &mut r);
@@ -2557,7 +2587,12 @@ impl BuiltinReasoner {
                     comparative = true;
                 }
                 // "twice as fast", "half as hard": a large step toward that end, or away from it.
-                let times = (i >= 2 && toks[i - 1] == "as").then(|| toks[i - 2].as_str());
+                let mut times = (i >= 2 && toks[i - 1] == "as").then(|| toks[i - 2].as_str());
+                // "three times as hard", "3 times as firm": as "twice as".
+                if times == Some("times") && i >= 3 && crate::phrases::number_at(&toks, i - 3).is_some() {
+                    consumed[i - 3] = true;
+                    times = Some("thrice");
+                }
                 if let Some(m @ ("twice" | "double" | "thrice" | "half")) = times {
                     comparative = true;
                     r.large = true;
@@ -3104,7 +3139,8 @@ impl BuiltinReasoner {
         // A word inside one of the other axis's set phrases is that phrase's ("pick up the pace").
         let in_others_phrase = |i: usize| others_phrases.iter().any(|(s, p)| (*s..s + p.words.len()).contains(&i));
         // Its noun counts where an amount says how much of it ("half speed", "a medium pace").
-        let owns_other = toks.iter().any(|w| strong(w))
+        // ("3 times" counts repeats: no word of speed's "time".)
+        let owns_other = toks.iter().any(|w| strong(w) && w != "times")
             || !others_phrases.is_empty()
             || (0..toks.len()).any(|i| self.of_other_at(other, &toks, i));
         if !owns_other {

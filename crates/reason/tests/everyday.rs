@@ -1457,7 +1457,15 @@ fn repeats_count_their_times() {
         let start = conv.current_z();
         conv.ask(&r, "as firm as possible");
         assert_ne!(conv.current_z(), start);
-        for (prompt, times) in [("repeat", 1.0), ("two more times", 2.0), ("again x2", 2.0)] {
+        // ("do it three times", "twice more" were a question and a step of "more").
+        for (prompt, times) in [
+            ("repeat", 1.0),
+            ("two more times", 2.0),
+            ("again x2", 2.0),
+            ("do it three times", 3.0),
+            ("twice more", 2.0),
+        ] {
+            conv.ask(&r, "medium pressure");
             let from = conv.current_z();
             let step = conv.ask(&r, "a tiny bit softer").z - from;
             let before = conv.current_z();
@@ -1468,6 +1476,18 @@ fn repeats_count_their_times() {
         let d = conv.ask(&r, "again");
         assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
         assert!(d.explanation.contains("no step to repeat"), "{}", d.explanation);
+        // Strokes are no style; "three times as hard" is a comparison, a large step.
+        conv.ask(&r, "medium pressure");
+        conv.ask(&r, "a bit firmer");
+        let before = conv.current_z();
+        assert_eq!(conv.ask(&r, "wipe it 3 times").z, before);
+        let ctx = &conv.context;
+        let d = r.decide(ctx, "three times as hard");
+        assert!(
+            (moved(ctx, d.z, intense_at_max) - moved(ctx, before, intense_at_max) - 0.35).abs() < 1e-9,
+            "{}",
+            d.explanation
+        );
     }
 }
 
