@@ -364,28 +364,32 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
     let unit = unit_name(q.dimension);
     let shown = if unit.is_empty() { format!("{}", q.value) } else { format!("{} {unit}", q.value) };
     let span = ends.hi - ends.lo;
-    if let (true, Some(n)) = (relative_around(&toks, q), now) {
-        // From the value said to be now: "it's at 10 cm, go 2 cm lower" is 8 cm.
-        let sign = change_direction(&toks, q)?;
-        let target = n.value + sign * q.value;
-        let share = (target - ends.lo) / span + 0.0;
+    // A value, or a change from the value said to be now ("it's at 10 cm, go 2 cm lower" is 8 cm):
+    // placed between the ends.
+    let place = |value: f64, said: String, rule: &str| {
+        // (+ 0.0: no "-0%" where the value is the z_min end's)
+        let share = (value - ends.lo) / span + 0.0;
         let clamped = share.clamp(0.0, 1.0);
         let note = if clamped != share { " (outside the labelled range: clamped to its end)" } else { "" };
-        let now_shown = if unit.is_empty() { format!("{}", n.value) } else { format!("{} {unit}", n.value) };
-        return Some(Decision {
+        Decision {
             z: ctx.clamp(ctx.z_min + clamped * ctx.range()),
             kind: DecisionKind::Absolute,
             explanation: format!(
-                "absolute ({}{shown} from the {now_shown} said to be now): {:.0}% of the way from \"{}\" to \"{}\"{note}",
-                if sign > 0.0 { "+" } else { "-" },
+                "absolute ({said}): {:.0}% of the way from \"{}\" to \"{}\"{note}",
                 clamped * 100.0,
                 ctx.label_min,
                 ctx.label_max
             ),
             error: None,
             position: None,
-            rule: Some("change by a quantity from the value said to be now".into()),
-        });
+            rule: Some(rule.into()),
+        }
+    };
+    if let (true, Some(n)) = (relative_around(&toks, q), now) {
+        let sign = change_direction(&toks, q)?;
+        let now_shown = if unit.is_empty() { format!("{}", n.value) } else { format!("{} {unit}", n.value) };
+        let said = format!("{}{shown} from the {now_shown} said to be now", if sign > 0.0 { "+" } else { "-" });
+        return Some(place(n.value + sign * q.value, said, "change by a quantity from the value said to be now"));
     }
     if relative_around(&toks, q) {
         let sign = change_direction(&toks, q)?;
@@ -406,23 +410,7 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
             rule: Some("change by a quantity in the ends' unit".into()),
         });
     }
-    // (+ 0.0: no "-0%" where the value is the z_min end's)
-    let share = (q.value - ends.lo) / span + 0.0;
-    let clamped = share.clamp(0.0, 1.0);
-    let note = if clamped != share { " (outside the labelled range: clamped to its end)" } else { "" };
-    Some(Decision {
-        z: ctx.clamp(ctx.z_min + clamped * ctx.range()),
-        kind: DecisionKind::Absolute,
-        explanation: format!(
-            "absolute ({shown}): {:.0}% of the way from \"{}\" to \"{}\"{note}",
-            clamped * 100.0,
-            ctx.label_min,
-            ctx.label_max
-        ),
-        error: None,
-        position: None,
-        rule: Some("quantity in the ends' unit".into()),
-    })
+    Some(place(q.value, shown, "quantity in the ends' unit"))
 }
 
 /// Why a quantity in the prompt cannot be placed on the axis ("0.2 N is a force; this style is
