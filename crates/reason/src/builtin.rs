@@ -3409,6 +3409,13 @@ impl Reasoner for BuiltinReasoner {
             let read: Vec<String> = typos.iter().map(|(k, meant)| format!("\"{}\" as \"{meant}\"", toks[*k])).collect();
             d.explanation = format!("read {}: {}", read.join(", "), d.explanation);
         }
+        // "press with 5 N" where the style is a height: the words decided, and the value is said
+        // to be unused (it cannot be placed on this axis).
+        if d.kind != DecisionKind::Unchanged {
+            if let Some(why) = crate::quantity::unplaceable(ctx, prompt) {
+                d.explanation = format!("{} ({why}: the value was not used)", d.explanation);
+            }
+        }
         d
     }
 }

@@ -1998,6 +1998,9 @@ fn of_several_heights_the_one_asked_for() {
         assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
         assert!((ctx.position(d.z) - (0.15 - height) / 0.1).abs() < 1e-9, "{prompt}: {}", d.explanation);
     }
+    // A force on a height axis is said to be unused, and the words decide ("press with 5 N").
+    let d = r.decide(&ctx, "press with 5 N");
+    assert!(d.kind == DecisionKind::Absolute && d.explanation.contains("not used"), "{}", d.explanation);
     // A change with no value said to be now is still from the current style.
     let d = r.decide(&ctx, "go 2 cm lower");
     assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
