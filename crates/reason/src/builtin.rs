@@ -1759,6 +1759,21 @@ impl BuiltinReasoner {
             for c in consumed.iter_mut().skip(start - usize::from(less)).take(len + usize::from(less)) {
                 *c = true;
             }
+            // "you're being half-hearted", "it's like a feather": a level said of what it does
+            // now is a complaint, as a pole word's is (praised, kept).
+            if idiom.level && !negated && self.describes_state(toks, start) {
+                if self.praises(toks) {
+                    r.unchanged = true;
+                } else {
+                    let rule = "complaint (it says what it does now with a set phrase): a step the other way";
+                    r.signals.push(Signal::step(
+                        -direction,
+                        format!("is {}", toks[start..start + len].join(" ")),
+                        rule.into(),
+                    ));
+                }
+                continue;
+            }
             // A level reads as a plain pole word would (0.7 of the way to its end), a step as a
             // comparative.
             r.signals.push(Signal {

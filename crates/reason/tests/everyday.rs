@@ -1874,7 +1874,12 @@ fn past_the_top_of_the_dial_is_the_most() {
 #[test]
 fn boldness_and_half_heartedness_name_their_ends() {
     let r = BuiltinReasoner::default();
-    assert_steps(&r, &[("be bolder", "wipe", 1.0), ("a bit less bold", "fold", -1.0)]);
+    // Said of what it does now, a set phrase's level is a complaint ("you're being half-hearted"
+    // was the level).
+    assert_steps(
+        &r,
+        &[("be bolder", "wipe", 1.0), ("a bit less bold", "fold", -1.0), ("you're being half-hearted", "wipe", 1.0)],
+    );
     for intense_at_max in [true, false] {
         let ctx = context("wipe", intense_at_max);
         assert!(moved(&ctx, r.decide(&ctx, "be decisive").z, intense_at_max) > 0.2);
