@@ -1883,7 +1883,10 @@ fn boldness_and_half_heartedness_name_their_ends() {
     for intense_at_max in [true, false] {
         let ctx = context("wipe", intense_at_max);
         assert!(moved(&ctx, r.decide(&ctx, "be decisive").z, intense_at_max) > 0.2);
-        for prompt in ["a half-hearted wipe", "halfheartedly"] {
+        assert_eq!(r.decide(&ctx, "don't touch it").kind, DecisionKind::Unchanged);
+        // ("just touch it", "don't touch the table" were unread and kept; "don't touch it" still
+        // keeps: leave it alone.)
+        for prompt in ["a half-hearted wipe", "halfheartedly", "just touch it", "don't touch the table"] {
             let d = r.decide(&ctx, prompt);
             assert!(moved(&ctx, d.z, intense_at_max) < -0.2, "{prompt}: {}", d.explanation);
         }
