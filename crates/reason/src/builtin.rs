@@ -238,6 +238,12 @@ fn asks_undo(toks: &[String]) -> bool {
     })
 }
 
+/// "times" after a count ("3 times", "two more times") counts repeats of a step, whatever an
+/// axis's lexicon makes of "time".
+fn counts_repeats(w: &str) -> bool {
+    w == "times"
+}
+
 /// Whether a word is any word of a lexicon's axis (owned, related to its poles, its noun, a
 /// verb of change or an amount): a prompt with one says something of that axis.
 fn names_of_axis(lex: &Lexicon, w: &str) -> bool {
@@ -439,31 +445,39 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
     // that makes a short word of degree ("moooore", "veeery", "nooo").
     const STRETCHED: &[&str] = &["more", "very", "so", "no", "much", "way", "lot", "bit", "less", "yes", "please"];
     let flush = |word: &mut String, out: &mut Vec<String>| {
-        if !word.is_empty() {
-            let (mut twice, mut once) = (String::with_capacity(word.len()), String::with_capacity(word.len()));
-            let mut run = 0;
-            let mut last = None;
-            let mut stretched = false;
-            for c in word.chars() {
-                run = if Some(c) == last { run + 1 } else { 1 };
-                last = Some(c);
-                if run <= 2 || !c.is_alphabetic() {
-                    twice.push(c);
-                }
-                stretched |= run == 3 && c.is_alphabetic();
-            }
-            if stretched {
-                let mut prev = None;
-                for c in twice.chars() {
-                    if Some(c) != prev || !c.is_alphabetic() {
-                        once.push(c);
-                    }
-                    prev = Some(c);
-                }
-            }
-            word.clear();
-            out.push(if stretched && STRETCHED.contains(&once.as_str()) { once } else { twice });
+        if word.is_empty() {
+            return;
         }
+        // (Most words have no such run: they are kept as they are.)
+        let mut run = 0;
+        let mut last = None;
+        let stretched = word.chars().any(|c| {
+            run = if Some(c) == last { run + 1 } else { 1 };
+            last = Some(c);
+            run == 3 && c.is_alphabetic()
+        });
+        if !stretched {
+            out.push(std::mem::take(word));
+            return;
+        }
+        let (mut twice, mut once) = (String::with_capacity(word.len()), String::with_capacity(word.len()));
+        let (mut run, mut last) = (0, None);
+        for c in word.chars() {
+            run = if Some(c) == last { run + 1 } else { 1 };
+            last = Some(c);
+            if run <= 2 || !c.is_alphabetic() {
+                twice.push(c);
+            }
+        }
+        let mut prev = None;
+        for c in twice.chars() {
+            if Some(c) != prev || !c.is_alphabetic() {
+                once.push(c);
+            }
+            prev = Some(c);
+        }
+        word.clear();
+        out.push(if STRETCHED.contains(&once.as_str()) { once } else { twice });
     };
     let chars: Vec<char> = prompt.chars().flat_map(char::to_lowercase).collect();
     for (k, &ch) in chars.iter().enumerate() {
@@ -2057,9 +2071,9 @@ impl BuiltinReasoner {
         let mut end = k + 1;
         let (mut small, mut large) = (false, false);
         while let Some(t) = toks.get(end).map(String::as_str) {
-            if lex.is_small_step(t) || matches!(t, "little" | "bit" | "tad" | "touch" | "hair" | "smidge") {
+            if lex.is_small_step(t) {
                 small = true;
-            } else if lex.is_large_step(t) || matches!(t, "lot" | "much") {
+            } else if lex.is_large_step(t) {
                 large = true;
             } else if !matches!(t, "a" | "an" | "some" | "tiny" | "wee") {
                 break;
@@ -3155,7 +3169,7 @@ impl BuiltinReasoner {
         let in_others_phrase = |i: usize| others_phrases.iter().any(|(s, p)| (*s..s + p.words.len()).contains(&i));
         // Its noun counts where an amount says how much of it ("half speed", "a medium pace").
         // ("3 times" counts repeats: no word of speed's "time".)
-        let owns_other = toks.iter().any(|w| strong(w) && w != "times")
+        let owns_other = toks.iter().any(|w| strong(w) && !counts_repeats(w))
             || !others_phrases.is_empty()
             || (0..toks.len()).any(|i| self.of_other_at(other, &toks, i));
         if !owns_other {
@@ -3178,13 +3192,18 @@ impl BuiltinReasoner {
             && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| strong(&toks[j])));
         // "half speed", "a medium pace", "a little faster", "much more slowly": what it reaches
         // through its modifiers ("more times" counts repeats).
-        let of_other =
-            |n: &str| n != "times" && (other.noun(n).is_some() && self.lexicon.noun(n).is_none() || strong(n));
+        let of_other = |n: &str| self.others_noun(other, n) || strong(n) && !counts_repeats(n);
         // (The other axis's word is looked for first: most prompts have none.)
         let amount = toks.iter().skip(i + 1).take(3).any(|n| of_other(n))
             && self.modifies_other(other, &toks[i])
             && toks.iter().skip(i + 1).take(3).find(|w| !self.qualifies(w)).is_some_and(|n| of_other(n));
         particle || amount
+    }
+
+    /// Whether a word is `other`'s noun and not this axis's ("speed", "pace"; "times" counts
+    /// repeats and is no word of speed's "time").
+    fn others_noun(&self, other: &Lexicon, w: &str) -> bool {
+        other.noun(w).is_some() && self.lexicon.noun(w).is_none() && !counts_repeats(w)
     }
 
     /// Whether a word can qualify another axis's noun or word ("half speed", "a medium pace",
@@ -3226,10 +3245,10 @@ impl BuiltinReasoner {
     /// style cannot set — an amount of that axis's noun with its preposition ("at half speed")
     /// and any part between "and", "but" or a comma that speaks of that axis alone — when
     /// what is left still names something of this axis. Returns what is left, the words left
-    /// out and the axis they speak of. Not for an axis the end labels also speak of.
-    fn without_other_axes(&self, ctx: &StyleContext, prompt: &str) -> Option<(String, String, String)> {
+    /// out and the axis they speak of. Not for the axis the end labels also speak of (`aligned`,
+    /// [`Self::aligned_reader`]'s kind).
+    fn without_other_axes(&self, prompt: &str, aligned: Option<&str>) -> Option<(String, String, String)> {
         let toks = tokenize(prompt);
-        let mut aligned: Option<Option<String>> = None;
         for (kind, other) in self.lexicon.other_axes() {
             // Only a prompt with a word or set phrase of that axis.
             let mentions = toks.iter().any(|w| other.ownership(w) != crate::Ownership::None || other.noun(w).is_some())
@@ -3237,13 +3256,12 @@ impl BuiltinReasoner {
             if !mentions {
                 continue;
             }
-            let aligned = aligned.get_or_insert_with(|| self.aligned_reader(ctx).map(|(kind, _)| kind));
-            if aligned.as_deref() == Some(kind.as_str()) {
+            if aligned == Some(kind.as_str()) {
                 continue;
             }
             let mut dropped = vec![false; toks.len()];
             for (n, w) in toks.iter().enumerate() {
-                if other.noun(w).is_none() || self.lexicon.noun(w).is_some() || w == "times" {
+                if !self.others_noun(other, w) {
                     continue;
                 }
                 let mut s = n;
@@ -3378,13 +3396,16 @@ impl Reasoner for BuiltinReasoner {
         // One end label also in another axis's words ("stir slowly" / "stir vigorously"): a
         // prompt in that axis's words only ("faster", "too slow", "take your time") is read with
         // them.
-        if let Some((kind, reader)) = self.aligned_reader(ctx).filter(|(_, r)| self.speaks_only(&r.lexicon, prompt)) {
+        let aligned = self.aligned_reader(ctx);
+        if let Some((kind, reader)) = aligned.as_ref().filter(|(_, r)| self.speaks_only(&r.lexicon, prompt)) {
             let mut d = reader.decide_words(ctx, prompt);
             d.explanation = format!("(read with the {kind} words of an end label) {}", d.explanation);
             return d;
         }
         // "firmer and at half speed": the part about speed left out, the rest read.
-        if let Some((rest, left_out, kind)) = self.without_other_axes(ctx, prompt) {
+        if let Some((rest, left_out, kind)) =
+            self.without_other_axes(prompt, aligned.as_ref().map(|(kind, _)| kind.as_str()))
+        {
             let mut d = self.decide(ctx, &rest);
             d.explanation =
                 format!("left out {left_out}, which speaks of {kind} (this style does not set it): {}", d.explanation);

@@ -202,9 +202,10 @@ fn wanted(toks: &[String], found: Vec<Quantity>) -> (Vec<Quantity>, Option<Quant
         return (found, None);
     }
     let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
-    let mut all = found.clone();
+    let first = found.first().copied();
+    let mut all = found;
     // A bare number that takes the unit of the value beside it.
-    if let Some(first) = found.first().copied() {
+    if let Some(first) = first {
         let raw = split_number(w(first.at))
             .map(|(v, _)| v)
             .or_else(|| crate::phrases::number_at(toks, first.at).map(|(v, _)| v));
@@ -360,7 +361,6 @@ pub(crate) fn decide(ctx: &StyleContext, prompt: &str) -> Option<Decision> {
     // asked for, and the one said to be now.
     let (asked, now) = wanted(&toks, asked);
     let [q] = asked.as_slice() else { return None };
-    let q = &q.clone();
     let unit = unit_name(q.dimension);
     let shown = if unit.is_empty() { format!("{}", q.value) } else { format!("{} {unit}", q.value) };
     let span = ends.hi - ends.lo;

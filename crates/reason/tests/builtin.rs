@@ -150,6 +150,13 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
         &"firmer but not too much ".repeat(80),
         &"more or less ".repeat(150),
         &"increase to between that and ".repeat(65),
+        // The readers of qualified levels, earlier styles, other axes and stretched letters.
+        &"firm but gentle ".repeat(120),
+        &"between the first and the second and ".repeat(50),
+        &"a bit softer and faster at half speed, ".repeat(45),
+        &"plus minus ".repeat(150),
+        &"too much, not enough, ".repeat(80),
+        &format!("soo{}ft", "o".repeat(1500)),
     ] {
         let d = r.decide(&ctx, prompt);
         assert!(d.z.is_finite() && d.z >= ctx.z_min && d.z <= ctx.z_max, "{prompt}");
