@@ -116,6 +116,8 @@ struct Reading {
     /// "the opposite", "no, the other way": the last step taken the other way from where it
     /// started (a correction of its direction), or the style mirrored about the middle of the range.
     opposite: bool,
+    /// "the other extreme", "the opposite end": the end of the range farther from the current style.
+    other_end: bool,
     /// A step size the prompt gives as a share of the range ("10% firmer", "by a third").
     step: Option<f64>,
     /// A set phrase that keeps the style was said ("keep doing that"): its "keep" repeats no step.
@@ -767,7 +769,6 @@ fn asks_about_now(toks: &[String], lexicon: &Lexicon) -> bool {
                 | "please"
                 | "mind"
                 | "too"
-                | "enough"
                 | "again"
                 | "maybe"
                 | "try"
@@ -1280,15 +1281,16 @@ impl BuiltinReasoner {
     fn phrasal(&self, toks: &[String], i: usize) -> Option<(f64, usize, String)> {
         let lex = &self.lexicon;
         let w = toks[i].as_str();
+        let retreat = lex.is_retreat_verb(w);
         // Intensity verbs ("press down", "push down") keep their own reading: the particle is
-        // literal there.
-        if lex.verb(w).is_some() {
+        // literal there. One that is also a verb of retreat ("pull") retreats with its particle
+        // ("pull away", "pull back"), and keeps its reading without one ("pull it tight").
+        if lex.verb(w).is_some() && !retreat {
             return None;
         }
         let own = lex.change_verb(w).map(|r| (r.pole.polarity, r.describe())).or_else(|| {
             lex.magnitude(w).filter(|_| !lex.is_spatial(w) && w != "all").map(|m| (m, "magnitude verb".to_string()))
         });
-        let retreat = lex.is_retreat_verb(w);
         let control = lex.is_control_verb(w);
         if own.is_none() && !retreat && !control {
             return None;
@@ -2354,7 +2356,10 @@ impl BuiltinReasoner {
             // ("the other direction", "wrong way", "reverse that", "not that way")
             let way = matches!(next, Some("way" | "direction"));
             let not_that_way = w == "not" && next == Some("that") && toks.get(i + 2).is_some_and(|t| t == "way");
-            if w == "opposite"
+            let end = matches!(next, Some("end" | "extreme" | "side" | "ends" | "extremes"));
+            if matches!(w, "other" | "opposite") && end {
+                r.other_end = true;
+            } else if w == "opposite"
                 || matches!(w, "other" | "wrong") && way
                 || matches!(w, "reverse" | "backwards")
                 || not_that_way
@@ -2666,6 +2671,10 @@ impl BuiltinReasoner {
                     consumed[i + 1] = true;
                     continue;
                 }
+                // "barely above medium": how far past the level, read with the level.
+                if matches!(w, "barely" | "hardly") && matches!(next, Some("above" | "over" | "below" | "under")) {
+                    continue;
+                }
                 // "you're barely touching it", "there's hardly any pressure": what it does now is
                 // too little, a step toward more.
                 if matches!(w, "barely" | "hardly" | "scarcely") && Self::describes_now(&toks, i) && !negated {
@@ -2780,8 +2789,18 @@ impl BuiltinReasoner {
                     let sign = if matches!(side, Some("above" | "over")) { 1.0 } else { -1.0 };
                     let noun = self.head_noun(&toks, i).map_or(1.0, |(n, _)| n);
                     let direction = sign * noun;
+                    // "just above the middle" (barely): a small step's way from the middle, like
+                    // "a bit more than medium"; "well above average" a large one. ("slightly
+                    // below average" is the plain reading, a sixth of the range.)
+                    let side_at = if prev == Some("the") { i.saturating_sub(2) } else { i.saturating_sub(1) };
+                    let qualifier = side_at.checked_sub(1).map(|j| toks[j].as_str());
+                    let strength = match qualifier {
+                        Some("just" | "barely") => 2.0 * lex.step_small,
+                        Some(q) if q == "well" || lex.is_large_step(q) => 2.0 * lex.step_large,
+                        _ => 0.33,
+                    };
                     r.signals.push(Signal {
-                        q: q_of(direction, 0.33),
+                        q: q_of(direction, strength),
                         direction,
                         comparative: false,
                         word: format!("{} {w}", side.unwrap_or_default()),
@@ -2940,7 +2959,19 @@ impl BuiltinReasoner {
                     .collect::<Vec<_>>()
                     .windows(2)
                     .any(|p| p[0] == "at" && p[1] == "all");
-                let strength = match (negated, at_all) {
+                // "don't press", "don't pull on it": none of it either, when the negation is
+                // right before the verb and nothing after it in its clause says how much ("don't
+                // press hard" is a gentle level, "not so brushed" a step).
+                let bare = negated
+                    && i > 0
+                    && lex.is_negation(&toks[i - 1])
+                    && toks[i + 1..].iter().take_while(|t| t.as_str() != CLAUSE).all(|t| {
+                        self.pole_word(t).is_none()
+                            && lex.magnitude(t).is_none()
+                            && lex.verb(t).is_none()
+                            && !matches!(t.as_str(), "so" | "too" | "as" | "that" | "much")
+                    });
+                let strength = match (negated, at_all || bare) {
                     (true, true) => 1.0,
                     (true, false) => 0.35,
                     _ => pole.strength,
@@ -2984,19 +3015,25 @@ impl BuiltinReasoner {
                 }
                 continue;
             }
-            if lex.is_harm(w) {
+            // ("baby steps" are small steps, no thing handled with care.)
+            let fragile = lex.is_fragile(w) && !matches!(next, Some("step" | "steps"));
+            if lex.is_harm(w) || fragile {
                 // "careful, you'll scratch the table", "try not to tear it": a warning, a step
                 // toward less; "it won't break": no danger, a step toward more. Like a verb, it
-                // counts only when nothing else names a style.
+                // counts only when nothing else names a style. A thing handled with care ("like
+                // you're wiping glass", "it's not glass") reads the same way.
                 let before = &toks[clause_start(&toks, i)..i];
                 let safe = before.iter().enumerate().any(|(k, t)| {
                     matches!(t.as_str(), "wont" | "cant" | "couldnt" | "wouldnt" | "isnt" | "arent" | "doesnt")
                         || (t == "not" && before.get(k + 1).is_none_or(|n| n != "to"))
                 });
-                let (direction, rule) = if safe {
-                    (1.0, "no danger of damage (\"it won't break\"): a step toward more")
-                } else {
-                    (-1.0, "a warning of damage: a step toward less")
+                let (direction, rule) = match (safe, fragile) {
+                    (true, false) => (1.0, "no danger of damage (\"it won't break\"): a step toward more"),
+                    (false, false) => (-1.0, "a warning of damage: a step toward less"),
+                    (true, true) => (1.0, "nothing fragile (\"it's not glass\"): a step toward more"),
+                    (false, true) => {
+                        (-1.0, "a thing handled with care (\"like you're wiping glass\"): a step toward less")
+                    }
                 };
                 r.verbs.push(Signal::step(direction, w.to_string(), rule.into()));
                 continue;
@@ -3492,6 +3529,52 @@ impl BuiltinReasoner {
         Some((text.trim().to_string(), toks[b..end].join(" ")))
     }
 
+    /// "more than medium but less than max", "above light pressure but below medium", "harder
+    /// than light but softer than medium": two bounds, each a step from a level named after
+    /// "than" or a preposition, on opposite sides of the span between them, are the middle of the
+    /// two levels. `None` unless both parts are such bounds and they enclose a span.
+    fn bounded_level(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
+        let toks = tokenize(prompt);
+        let b = toks.iter().position(|t| matches!(t.as_str(), "but" | "yet" | "and" | "though"))?;
+        let text = |ts: &[String]| {
+            let words: Vec<&str> = ts.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+            words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
+        };
+        // One bound: the level named after its "than" or preposition, and which way of it.
+        let bound = |part: &[String]| -> Option<(f64, f64, String)> {
+            let k = part.iter().position(|t| matches!(t.as_str(), "than" | "above" | "over" | "below" | "under"))?;
+            let named = text(&part[k + 1..]);
+            let (whole, level) =
+                (self.decide_rewritten(ctx, &text(part), depth + 1), self.decide_rewritten(ctx, &named, depth + 1));
+            if whole.kind != DecisionKind::Absolute || level.kind != DecisionKind::Absolute {
+                return None;
+            }
+            let (p, l) = (ctx.position(whole.z), ctx.position(level.z));
+            ((p - l).abs() > 1e-9).then(|| (l, (p - l).signum(), named))
+        };
+        let ((l1, d1, n1), (l2, d2, n2)) = (bound(&toks[..b])?, bound(&toks[b + 1..])?);
+        if d1 == d2 || (l2 - l1) * d1 <= 0.0 {
+            return None;
+        }
+        let position = 0.5 * (l1 + l2);
+        let z = ctx.clamp(ctx.z_min + position * ctx.range());
+        Some(Decision {
+            z,
+            kind: DecisionKind::Absolute,
+            explanation: format!(
+                "between \"{n1}\" ({:.0}%) and \"{n2}\" ({:.0}%): their middle, {:.0}% of the way from \"{}\" to \"{}\"",
+                l1 * 100.0,
+                l2 * 100.0,
+                ctx.position(z) * 100.0,
+                ctx.label_min,
+                ctx.label_max
+            ),
+            error: None,
+            position: None,
+            rule: Some("between two bounds (\"more than medium but less than max\")".into()),
+        })
+    }
+
     /// "firm but gentle", "press hard but carefully", "gentle yet thorough": a level, then after
     /// "but" or "yet" a level on the other side of the middle, is the first level qualified by
     /// the second: a third of the way from the first toward it (an average of the two put the
@@ -3656,6 +3739,11 @@ impl BuiltinReasoner {
         }
         if let Some((rest, limit)) = self.limited_step(prompt) {
             return Some(reread(&rest, format!("read \"{limit}\" as a small step")));
+        }
+        // "more than medium but less than max", "above light and below medium": between the
+        // two levels named.
+        if let Some(d) = self.bounded_level(ctx, prompt, depth) {
+            return Some(d);
         }
         // "firm but gentle", "press hard but carefully": a level qualified by the other side.
         if let Some(d) = self.qualified_level(ctx, prompt, depth) {
@@ -3944,6 +4032,29 @@ impl BuiltinReasoner {
                         rule: Some("undo the last change".into()),
                     },
                     None => unchanged("there is no change to take back yet; kept the current style".into(), "undo"),
+                };
+            }
+            if r.other_end {
+                let p = ctx.position(ctx.current());
+                if (p - 0.5).abs() < 1e-9 {
+                    return unchanged(
+                        "the current style is the middle of the range, so neither end is the other one; kept it".into(),
+                        "the other end of the range",
+                    );
+                }
+                let (z, label) = if p < 0.5 { (ctx.z_max, &ctx.label_max) } else { (ctx.z_min, &ctx.label_min) };
+                return Decision {
+                    z,
+                    kind: DecisionKind::Absolute,
+                    explanation: format!(
+                        "the other end of the range from the current style ({:.0}% of the way from \"{}\" to \"{}\"): \"{label}\"",
+                        p * 100.0,
+                        ctx.label_min,
+                        ctx.label_max
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("the other end of the range".into()),
                 };
             }
             if r.opposite {

@@ -38,13 +38,16 @@ struct Raw {
     #[serde(default)]
     harm: RawWords,
     #[serde(default)]
+    fragile: RawWords,
+    #[serde(default)]
     unfinished: RawWords,
     #[serde(default)]
     amounts: BTreeMap<String, f64>,
 }
 
 /// A list of words under `words` (`[harm]`: words of damage, "you'll scratch the table", a
-/// warning that the robot is too forceful; `[unfinished]`: what is left to do, "the stain is
+/// warning that the robot is too forceful; `[fragile]`: things handled with care, "like you're
+/// wiping glass"; `[unfinished]`: what is left to do, "the stain is
 /// still there", that it is not forceful enough).
 #[derive(Clone, Debug, Default, Deserialize)]
 struct RawWords {
@@ -258,6 +261,7 @@ pub struct Lexicon {
     /// Words of damage (`[harm]`) and of work left undone (`[unfinished]`), read on an
     /// intensity axis only.
     harm: BTreeSet<String>,
+    fragile: BTreeSet<String>,
     unfinished: BTreeSet<String>,
     /// The other kinds of axis as lexicons of their own, made on first need ([`Lexicon::other_axes`]).
     others: std::sync::OnceLock<Vec<(String, Lexicon)>>,
@@ -557,6 +561,7 @@ impl Lexicon {
                 .collect(),
             amounts: amounts(raw.amounts)?,
             harm: set(raw.harm.words),
+            fragile: set(raw.fragile.words),
             unfinished: set(raw.unfinished.words),
             others: std::sync::OnceLock::new(),
             slip_forms: std::sync::OnceLock::new(),
@@ -583,6 +588,7 @@ impl Lexicon {
         lex.axes.clear();
         lex.idioms.clear();
         lex.harm.clear();
+        lex.fragile.clear();
         lex.unfinished.clear();
         lex.forget_derived();
         let Some((kind, axis)) = found else {
@@ -812,6 +818,11 @@ impl Lexicon {
     /// that asks for less.
     pub fn is_harm(&self, word: &str) -> bool {
         self.harm.contains(word)
+    }
+
+    /// A thing handled with care (`[fragile]`: "glass", "eggshells", "an antique").
+    pub fn is_fragile(&self, word: &str) -> bool {
+        self.fragile.contains(word)
     }
     /// A word of work left undone ("stain", "streaks", "dirty", "missed"): on an intensity
     /// axis, a complaint that asks for more.

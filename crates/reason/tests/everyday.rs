@@ -2070,3 +2070,101 @@ fn likenesses_of_what_a_hand_does() {
         }
     }
 }
+
+/// Two bounds are the middle of the levels they name ("more than medium but less than max" was
+/// the maximum: the steps up from the middle and down from the top cancelled); "just above" and
+/// "well above" the middle are a small and a large way from it.
+#[test]
+fn two_bounds_are_the_middle_of_their_levels() {
+    let r = BuiltinReasoner::default();
+    let cases: Vec<(&str, &str, f64)> = [
+        ("more than medium but less than max", 0.75),
+        ("above medium but below max", 0.75),
+        ("softer than max but harder than medium", 0.75),
+        ("harder than light but softer than medium", 0.5 * (0.15 + 0.5)),
+        ("firmer than the lightest but softer than the firmest", 0.5),
+        ("just above the middle", 0.62),
+        ("barely below the middle", 0.38),
+        ("well above average", 0.85),
+        // (the plain reading, as the corpus has it)
+        ("slightly below average", 0.335),
+    ]
+    .into_iter()
+    .flat_map(|(p, at)| [(p, "wipe", at), (p, "fold", at)])
+    .collect();
+    assert_lands(&r, &cases);
+}
+
+/// "pull away", "pull back a little" retreat (were the level of "pull", firm); "don't press",
+/// "don't pull" are none of it, the gentlest end (were a gentle level like "don't press hard",
+/// which still is); "is that firm enough?" asks how it is and keeps it (was the level "firm").
+#[test]
+fn pulling_away_not_pressing_and_asking_whether_it_is_enough() {
+    let r = BuiltinReasoner::default();
+    assert_steps(&r, &[("pull away", "wipe", -1.0), ("pull back a little", "wipe", -1.0), ("pull back", "fold", -1.0)]);
+    assert_lands(
+        &r,
+        &[
+            ("don't press", "wipe", 0.0),
+            ("dont press on the table", "wipe", 0.0),
+            ("don't pull", "fold", 0.0),
+            ("don't press hard", "wipe", 0.325),
+            ("pull it tight", "fold", 0.85),
+        ],
+    );
+    for (prompt, task) in
+        [("is that firm enough?", "wipe"), ("is it tight enough?", "fold"), ("is that enough?", "wipe")]
+    {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            assert_eq!(r.decide(&ctx, prompt).kind, DecisionKind::Unchanged, "{prompt}");
+        }
+    }
+    // Said as a complaint, "not … enough" still asks for more.
+    assert_steps(&r, &[("is it not firm enough?", "wipe", 1.0), ("not tight enough", "fold", 1.0)]);
+}
+
+/// "the other extreme", "the opposite end": the end farther from the current style (were kept:
+/// no style words); from the middle neither end is the other, so it keeps.
+#[test]
+fn the_other_end_is_the_end_farther_from_now() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        assert_eq!(r.decide(&ctx, "the other extreme").kind, DecisionKind::Unchanged);
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        conv.ask(&r, "wipe firmly");
+        for (prompt, intense) in
+            [("the other extreme", false), ("the opposite end", true), ("go to the other end", false)]
+        {
+            let d = conv.ask(&r, prompt);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            let at = moved(&conv.context, d.z, intense_at_max) + 0.5;
+            assert!((at - if intense { 1.0 } else { 0.0 }).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
+
+/// Things handled with care ("like you're wiping glass", "it's an antique table", "treat it like
+/// an eggshell"; were unread) ask for less, "it isn't glass" for more; grease and a stubborn stain
+/// are work left to do; "baby steps" names no fragile thing.
+#[test]
+fn fragile_things_ask_for_care_and_grease_for_more() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("like you're wiping glass", "wipe", -1.0),
+            ("it's an antique table", "wipe", -1.0),
+            ("treat it like an eggshell", "wipe", -1.0),
+            ("like polishing a phone screen", "wipe", -1.0),
+            ("it's a silk shirt", "fold", -1.0),
+            ("it isn't glass", "wipe", 1.0),
+            ("get the grease off", "wipe", 1.0),
+            ("there's a stubborn stain", "wipe", 1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        assert_eq!(r.decide(&context("wipe", intense_at_max), "take baby steps").kind, DecisionKind::Unchanged);
+    }
+}
