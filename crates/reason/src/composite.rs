@@ -19,6 +19,26 @@ const JOINERS: &[&str] = &["but", "and", "while", "yet", "though", "although", "
 /// Words by which a clause that names no axis speaks of every axis ("medium on both").
 const ALL_AXES: &[&str] = &["both", "everything"];
 
+/// Words of a comparison's tail after "as" ("as fast as you can", "as light as possible").
+const AS_TAIL: &[&str] = &[
+    "as",
+    "possible",
+    "you",
+    "can",
+    "could",
+    "i",
+    "we",
+    "it",
+    "gets",
+    "goes",
+    "will",
+    "be",
+    "manage",
+    "humanly",
+    "reasonably",
+    "safely",
+];
+
 /// A prompt's clauses, as lists of tokens, and the joining word before each ("but" in "firm but
 /// gentle"; `None` after punctuation or at the start).
 fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> (Vec<Vec<String>>, Vec<Option<String>>) {
@@ -197,6 +217,17 @@ impl BuiltinReasoner {
                 match word_axis[i] {
                     Some(a) => next = Some(a),
                     None => word_axis[i] = next,
+                }
+            }
+            // "as fast as you can with light pressure": the comparison's tail belongs to the
+            // word it compares, not to the next axis's words.
+            for j in 1..clause.len() {
+                let Some(a) = (clause[j] == "as").then(|| owner_of(j - 1)).flatten() else { continue };
+                for k in j..clause.len() {
+                    if !AS_TAIL.contains(&clause[k].as_str()) || owner_of(k).is_some() {
+                        break;
+                    }
+                    word_axis[k] = Some(a);
                 }
             }
             let last = (0..clause.len()).rev().find_map(owner_of);

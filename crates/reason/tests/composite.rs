@@ -484,3 +484,28 @@ fn a_level_qualified_after_but_is_qualified_on_its_axis() {
         assert!(value(&space, 1, d.axes[1].z, s) > 0.5, "{}", d.explanation);
     }
 }
+
+/// "as fast as you can with light pressure": the comparison's tail stays with the speed (it went
+/// to the height, leaving "as fast as", 85 %); two bounds of one axis are their middle; "the
+/// other extreme" is the far end of every axis.
+#[test]
+fn a_comparison_tail_bounds_and_the_other_extreme_per_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        for prompt in ["as fast as you can with light pressure", "as fast as possible with light pressure"] {
+            let d = r.decide_space(&space, prompt);
+            assert!((value(&space, 1, d.axes[1].z, s) - 1.0).abs() < 1e-9, "{prompt}: {}", d.explanation);
+            assert!(value(&space, 0, d.axes[0].z, h) > 0.8, "{prompt}: {}", d.explanation);
+        }
+        let d = r.decide_space(&space, "more than medium speed but less than max");
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.75).abs() < 1e-9, "{}", d.explanation);
+        assert_eq!(d.axes[0].kind, DecisionKind::Unchanged, "{}", d.explanation);
+        let mut conv = SpaceConversation::new(space.clone());
+        conv.ask(&r, "wipe firmly and quickly");
+        let d = conv.ask(&r, "the other extreme");
+        // Firm is the low height, quick the high speed: the other ends are the high height and
+        // the low speed.
+        assert!((value(&space, 0, d.axes[0].z, h) - 1.0).abs() < 1e-9, "{}", d.explanation);
+        assert!(value(&space, 1, d.axes[1].z, s).abs() < 1e-9, "{}", d.explanation);
+    }
+}
