@@ -715,10 +715,13 @@ impl Lexicon {
             if form_word.len().abs_diff(n) > 1 || !one_slip_apart(word, form_word) {
                 continue;
             }
+            // Of several forms one slip away ("lightr": "light", "lighter"), the one that ends as
+            // the word does: a dropped letter inside is likelier than one added at the end.
+            let ends_alike = |w: &str| w.chars().last() == word.chars().last();
             match &found {
                 Some((p, ..)) if p.polarity != pole.polarity => return None,
-                Some(_) => {}
-                None => found = Some((*pole, *form, form_word.clone())),
+                Some((.., w)) if ends_alike(w) || !ends_alike(form_word) => {}
+                _ => found = Some((*pole, *form, form_word.clone())),
             }
         }
         found

@@ -275,6 +275,12 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
     // A typing slip is said so; a word near two poles of opposite ends is not guessed.
     let ctx = context("wipe", true);
     assert!(r.decide(&ctx, "hardr").explanation.starts_with("read \"hardr\" as \"harder\""));
+    // Of two forms one slip away, the one that ends as the typed word does ("lightr" was "light",
+    // a level; it is "lighter", a step).
+    for (typed, meant) in [("lightr", "lighter"), ("softr", "softer"), ("lighte", "light")] {
+        let d = r.decide(&ctx, typed);
+        assert!(d.explanation.starts_with(&format!("read \"{typed}\" as \"{meant}\"")), "{typed}: {}", d.explanation);
+    }
     let d = r.decide(&ctx, "fighter");
     assert!(d.kind == DecisionKind::Unchanged && !d.explanation.starts_with("read"), "{}", d.explanation);
     // "as firm as before", "just as tight as it was", praise, "don't change the pressure": the
