@@ -2261,12 +2261,26 @@ impl BuiltinReasoner {
         let mut share_steps: Vec<Option<f64>> = vec![None; toks.len()];
         for (k, share) in shares.iter().enumerate() {
             let Some((_, start, _)) = *share else { continue };
-            let sign = match start.checked_sub(1).map(|j| toks[j].as_str()) {
+            // ("go up by 10 percent": the word before "by" says which way.)
+            // ("move it up by 10%" is where the pad goes: a height.)
+            let moves = |k: usize| {
+                toks[clause_start(&toks, k)..k]
+                    .iter()
+                    .any(|t| matches!(t.as_str(), "move" | "lift" | "raise" | "shift" | "slide" | "position"))
+            };
+            let by = start >= 2
+                && toks[start - 1] == "by"
+                && matches!(toks[start - 2].as_str(), "up" | "down")
+                && !moves(start - 2);
+            let at = if by { start - 2 } else { start.wrapping_sub(1) };
+            let sign = match toks.get(at).map(String::as_str) {
                 Some("up" | "add" | "plus" | "another" | "extra") => 1.0,
                 Some("down" | "minus" | "subtract") => -1.0,
                 _ => continue,
             };
-            consumed[start - 1] = true;
+            for c in consumed.iter_mut().take(start).skip(at) {
+                *c = true;
+            }
             share_steps[k] = Some(sign);
         }
         for (k, t) in toks.iter().enumerate() {

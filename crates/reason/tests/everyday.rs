@@ -2174,3 +2174,21 @@ fn fragile_things_ask_for_care_and_grease_for_more() {
         assert_eq!(r.decide(&context("wipe", intense_at_max), "take baby steps").kind, DecisionKind::Unchanged);
     }
 }
+
+/// "go up by 10 percent", "go down by a third": the setting moves by that share, like "up 10%"
+/// ("up" before "by" was read as a height: "go up by 10 percent" went 10 % gentler); "move it up
+/// by 10 percent" still moves the pad up.
+#[test]
+fn a_setting_up_or_down_by_a_share() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, step) in
+            [("go up by 10 percent", 0.1), ("go down by a third", -1.0 / 3.0), ("move it up by 10 percent", -0.1)]
+        {
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
