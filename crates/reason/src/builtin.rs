@@ -3547,9 +3547,15 @@ impl BuiltinReasoner {
     /// than light but softer than medium": two bounds, each a step from a level named after
     /// "than" or a preposition, on opposite sides of the span between them, are the middle of the
     /// two levels. `None` unless both parts are such bounds and they enclose a span.
-    fn bounded_level(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
+    fn bounded_level(&self, ctx: &StyleContext, prompt: &str) -> Option<Decision> {
         let toks = tokenize(prompt);
-        let b = toks.iter().position(|t| matches!(t.as_str(), "but" | "yet" | "and" | "though"))?;
+        let joiner = |t: &String| matches!(t.as_str(), "but" | "yet" | "and" | "though");
+        // One joiner between two bounds; each part is read as it is (no rewrite of its own, so a
+        // long prompt of many joiners costs no more than one reading per part).
+        let b = toks.iter().position(joiner)?;
+        if toks[b + 1..].iter().any(joiner) {
+            return None;
+        }
         let text = |ts: &[String]| {
             let words: Vec<&str> = ts.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
             words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
@@ -3558,8 +3564,7 @@ impl BuiltinReasoner {
         let bound = |part: &[String]| -> Option<(f64, f64, String)> {
             let k = part.iter().position(|t| matches!(t.as_str(), "than" | "above" | "over" | "below" | "under"))?;
             let named = text(&part[k + 1..]);
-            let (whole, level) =
-                (self.decide_rewritten(ctx, &text(part), depth + 1), self.decide_rewritten(ctx, &named, depth + 1));
+            let (whole, level) = (self.decide_read(ctx, &text(part)), self.decide_read(ctx, &named));
             if whole.kind != DecisionKind::Absolute || level.kind != DecisionKind::Absolute {
                 return None;
             }
@@ -3756,7 +3761,7 @@ impl BuiltinReasoner {
         }
         // "more than medium but less than max", "above light and below medium": between the
         // two levels named.
-        if let Some(d) = self.bounded_level(ctx, prompt, depth) {
+        if let Some(d) = self.bounded_level(ctx, prompt) {
             return Some(d);
         }
         // "firm but gentle", "press hard but carefully": a level qualified by the other side.

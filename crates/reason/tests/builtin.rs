@@ -157,6 +157,11 @@ fn unknown_or_keep_prompts_are_unchanged_and_never_panic() {
         &"plus minus ".repeat(150),
         &"too much, not enough, ".repeat(80),
         &format!("soo{}ft", "o".repeat(1500)),
+        // Two bounds between levels, many times over (each reading of the pair is one reading
+        // per part, not a rewrite of its own).
+        &"more than medium but less than max and ".repeat(50),
+        &"firmer than light but ".repeat(90),
+        &"the other extreme, ".repeat(100),
     ] {
         let d = r.decide(&ctx, prompt);
         assert!(d.z.is_finite() && d.z >= ctx.z_min && d.z <= ctx.z_max, "{prompt}");
@@ -196,7 +201,8 @@ fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
         "lightest", "firmest", "harder", "softer", "firm", "gentle", "tight", "loose", "pressure", "tension", "slack",
         "height", "normal", "half", "50%", "before", "again", "it", "that", ",", "but", "and", "please", "step",
         "notch", "one", "as", "possible", "highest", "lower", "turn", "back", "off", "so", "ish", "lightish", "on",
-        "side", "halve", "double", "medium", "level",
+        "side", "halve", "double", "medium", "level", "barely", "extreme", "end", "opposite", "other", "by", "pull",
+        "away", "glass", "enough", "is",
     ];
     let r = BuiltinReasoner::default();
     let mut next = xorshift(0x2545_f491_4f6c_dd1d);
