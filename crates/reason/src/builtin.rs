@@ -530,6 +530,56 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
         }
     }
     out.retain(|w| !w.is_empty());
+    chat_spellings(out)
+}
+
+/// Words as people type them in a chat: degree words run together ("abit", "alittle", "alot"),
+/// "lil" and "tite" for "little" and "tight", and "lose" for "loose" after a word of degree or of
+/// being ("a bit lose", "more lose", "it's lose"; "don't lose contact" is the verb).
+fn chat_spellings(toks: Vec<String>) -> Vec<String> {
+    if !toks.iter().any(|t| matches!(t.as_str(), "abit" | "alittle" | "alot" | "lil" | "tite" | "lose")) {
+        return toks;
+    }
+    let mut out: Vec<String> = Vec::with_capacity(toks.len() + 2);
+    for t in toks {
+        let prev = out.last().map(String::as_str);
+        match t.as_str() {
+            "abit" | "alittle" | "alot" => {
+                out.push("a".into());
+                out.push(t[1..].to_string());
+            }
+            "lil" => out.push("little".into()),
+            "tite" => out.push("tight".into()),
+            "lose"
+                if matches!(
+                    prev,
+                    Some(
+                        "more"
+                            | "less"
+                            | "too"
+                            | "very"
+                            | "so"
+                            | "bit"
+                            | "little"
+                            | "quite"
+                            | "really"
+                            | "lot"
+                            | "its"
+                            | "is"
+                            | "was"
+                            | "are"
+                            | "kinda"
+                            | "pretty"
+                            | "fairly"
+                            | "nice"
+                    )
+                ) =>
+            {
+                out.push("loose".into())
+            }
+            _ => out.push(t),
+        }
+    }
     out
 }
 

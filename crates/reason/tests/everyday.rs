@@ -2192,3 +2192,28 @@ fn a_setting_up_or_down_by_a_share() {
         }
     }
 }
+
+/// Chat spellings: "abit firmer", "alittle softer", "a lil lighter" are small steps (were normal
+/// ones: the run-together word was unread), "alot tighter" a large one; "make it more lose" is
+/// looser (was tighter: "lose" unread, "more" alone); "a bit tite" is tight; "don't lose contact"
+/// is still the set phrase (firmer).
+#[test]
+fn chat_spellings_mean_what_they_stand_for() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, task, step) in [
+            ("abit firmer", "wipe", 0.12),
+            ("alittle softer", "wipe", -0.12),
+            ("a lil lighter", "wipe", -0.12),
+            ("alot tighter", "fold", 0.35),
+            ("make it more lose", "fold", -0.2),
+            ("dont lose contact", "wipe", 0.2),
+        ] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(&r, &[("a bit tite", "fold", 0.675)]);
+}
