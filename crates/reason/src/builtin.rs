@@ -537,6 +537,11 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
 /// "lil" and "tite" for "little" and "tight", and "lose" for "loose" after a word of degree or of
 /// being ("a bit lose", "more lose", "it's lose"; "don't lose contact" is the verb).
 fn chat_spellings(toks: Vec<String>) -> Vec<String> {
+    // Words after which "lose" can only be the adjective.
+    const LOOSE_AFTER: &[&str] = &[
+        "more", "less", "too", "very", "so", "bit", "little", "quite", "really", "lot", "its", "is", "was", "are",
+        "kinda", "pretty", "fairly", "nice",
+    ];
     if !toks.iter().any(|t| matches!(t.as_str(), "abit" | "alittle" | "alot" | "lil" | "tite" | "lose")) {
         return toks;
     }
@@ -550,33 +555,7 @@ fn chat_spellings(toks: Vec<String>) -> Vec<String> {
             }
             "lil" => out.push("little".into()),
             "tite" => out.push("tight".into()),
-            "lose"
-                if matches!(
-                    prev,
-                    Some(
-                        "more"
-                            | "less"
-                            | "too"
-                            | "very"
-                            | "so"
-                            | "bit"
-                            | "little"
-                            | "quite"
-                            | "really"
-                            | "lot"
-                            | "its"
-                            | "is"
-                            | "was"
-                            | "are"
-                            | "kinda"
-                            | "pretty"
-                            | "fairly"
-                            | "nice"
-                    )
-                ) =>
-            {
-                out.push("loose".into())
-            }
+            "lose" if prev.is_some_and(|p| LOOSE_AFTER.contains(&p)) => out.push("loose".into()),
             _ => out.push(t),
         }
     }
