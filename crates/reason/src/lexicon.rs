@@ -709,6 +709,13 @@ impl Lexicon {
                 .filter(|(w, ..)| w.len() >= 5)
                 .collect()
         });
+        // "gental": the ending "-le" written as it sounds, "-al".
+        if let Some(stem) = word.strip_suffix("al") {
+            let meant = format!("{stem}le");
+            if let Some((w, form, pole)) = forms.iter().find(|(w, ..)| *w == meant) {
+                return Some((*pole, *form, w.clone()));
+            }
+        }
         let n = word.len();
         let mut found: Option<(Pole, Form, String)> = None;
         for (form_word, form, pole) in forms {

@@ -277,9 +277,13 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
     assert!(r.decide(&ctx, "hardr").explanation.starts_with("read \"hardr\" as \"harder\""));
     // Of two forms one slip away, the one that ends as the typed word does ("lightr" was "light",
     // a level; it is "lighter", a step).
-    for (typed, meant) in [("lightr", "lighter"), ("softr", "softer"), ("lighte", "light")] {
+    // ("gental": "-le" written as it sounds; "be more gental" was "more" alone, a step firmer.)
+    for (typed, meant) in
+        [("lightr", "lighter"), ("softr", "softer"), ("lighte", "light"), ("be more gental", "gentle")]
+    {
         let d = r.decide(&ctx, typed);
-        assert!(d.explanation.starts_with(&format!("read \"{typed}\" as \"{meant}\"")), "{typed}: {}", d.explanation);
+        let slip = typed.rsplit(' ').next().unwrap_or(typed);
+        assert!(d.explanation.starts_with(&format!("read \"{slip}\" as \"{meant}\"")), "{typed}: {}", d.explanation);
     }
     let d = r.decide(&ctx, "fighter");
     assert!(d.kind == DecisionKind::Unchanged && !d.explanation.starts_with("read"), "{}", d.explanation);
