@@ -562,6 +562,12 @@ fn chat_spellings(toks: Vec<String>) -> Vec<String> {
     out
 }
 
+/// Tokens written out again as a prompt: clause breaks as commas, none at either end.
+fn clause_text(toks: &[String]) -> String {
+    let words: Vec<&str> = toks.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+    words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
+}
+
 /// "no need to rush", "you don't have to press so hard", "you don't need to go that fast",
 /// "you needn't hurry": a request not to, read as "don't …".
 fn modal_negation(toks: &mut Vec<String>) {
@@ -3585,15 +3591,11 @@ impl BuiltinReasoner {
         if toks[b + 1..].iter().any(joiner) {
             return None;
         }
-        let text = |ts: &[String]| {
-            let words: Vec<&str> = ts.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
-            words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
-        };
         // One bound: the level named after its "than" or preposition, and which way of it.
         let bound = |part: &[String]| -> Option<(f64, f64, String)> {
             let k = part.iter().position(|t| matches!(t.as_str(), "than" | "above" | "over" | "below" | "under"))?;
-            let named = text(&part[k + 1..]);
-            let (whole, level) = (self.decide_read(ctx, &text(part)), self.decide_read(ctx, &named));
+            let named = clause_text(&part[k + 1..]);
+            let (whole, level) = (self.decide_read(ctx, &clause_text(part)), self.decide_read(ctx, &named));
             if whole.kind != DecisionKind::Absolute || level.kind != DecisionKind::Absolute {
                 return None;
             }
@@ -3631,11 +3633,7 @@ impl BuiltinReasoner {
     fn qualified_level(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
         let toks = tokenize(prompt);
         let b = toks.iter().position(|t| matches!(t.as_str(), "but" | "yet"))?;
-        let part = |ts: &[String]| {
-            let words: Vec<&str> = ts.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
-            words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
-        };
-        let (first, second) = (part(&toks[..b]), part(&toks[b + 1..]));
+        let (first, second) = (clause_text(&toks[..b]), clause_text(&toks[b + 1..]));
         if first.is_empty() || second.is_empty() {
             return None;
         }
