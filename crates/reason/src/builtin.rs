@@ -634,7 +634,7 @@ fn signed_steps(toks: Vec<String>) -> Vec<String> {
     }
 }
 
-/// "at most medium", "no more than half", "not less than 70%": a bound that includes its level
+/// "at most medium", "no more than half", "not less than 70%", "nothing less than firm": a bound that includes its level
 /// asks for that level (the words of the bound go); "anything but firm" is "not firm".
 fn inclusive_bounds(toks: &mut Vec<String>) {
     let mut i = 0;
@@ -643,7 +643,7 @@ fn inclusive_bounds(toks: &mut Vec<String>) {
         let followed = |k: usize| !matches!(w(k), "" | CLAUSE);
         let len = if w(i) == "at" && matches!(w(i + 1), "most" | "least") && followed(i + 2) {
             2
-        } else if matches!(w(i), "no" | "not")
+        } else if matches!(w(i), "no" | "not" | "nothing")
             && matches!(w(i + 1), "more" | "less")
             && w(i + 2) == "than"
             && followed(i + 3)
@@ -2205,6 +2205,14 @@ impl BuiltinReasoner {
             }
         }
         modal_negation(&mut toks);
+        // "a gentle wipe, nothing heavy", "nothing too rough": "nothing" right before a pole
+        // word (a degree between) negates it; "nothing but light", "nothing more" stay as said.
+        for i in 0..toks.len().saturating_sub(1) {
+            let j = if matches!(toks[i + 1].as_str(), "too" | "so" | "overly" | "very") { i + 2 } else { i + 1 };
+            if toks[i] == "nothing" && toks.get(j).is_some_and(|w| self.pole_word(w).is_some()) {
+                toks[i] = "not".into();
+            }
+        }
         self.hedges(&mut toks);
         // "all the way up" with no verb to set a level with is the highest (a height where the
         // labels name one), "all the way down" the lowest.
@@ -2361,12 +2369,18 @@ impl BuiltinReasoner {
             // level, not the size of a step.)
             let names_amount =
                 w == "little" && prev != Some("a") || w == "small" && next.is_some_and(|n| lex.noun(n).is_some());
-            if lex.is_small_step(w) && !lex.is_exact_pole(w) && !names_amount {
+            let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
+            // "quite a bit", "a good bit", "a fair bit" of a change: a large step, not a bit.
+            let sizeable_bit = w == "bit"
+                && (prev == Some("a") && prev2 == Some("quite")
+                    || matches!(prev, Some("good" | "fair")) && prev2 == Some("a"));
+            if sizeable_bit {
+                r.large = true;
+            } else if lex.is_small_step(w) && !lex.is_exact_pole(w) && !names_amount {
                 r.small = true;
             }
             // ("too much" is an amount, not the size of a step; "not (by) much" is a small one;
             // "the wrong way, looser" names a direction, not "way looser".)
-            let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
             let not_much = w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not"));
             let too_much = w == "much" && prev == Some("too");
             let a_direction = w == "way" && matches!(prev, Some("other" | "wrong" | "that"));

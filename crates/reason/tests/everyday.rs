@@ -2221,3 +2221,42 @@ fn chat_spellings_mean_what_they_stand_for() {
     }
     assert_lands(&r, &[("a bit tite", "fold", 0.675)]);
 }
+
+/// Sizes said in more than one word, and "nothing" before a level: "quite a bit harder", "a good
+/// bit softer" are large steps (were small: "bit"); "nudge it up", "a nudge harder" small ones
+/// (were normal); "take it down a notch" a notch like "take it up a notch" (was a normal step);
+/// "give it everything you've got" the level of "go all out" (was a normal step); "a gentle
+/// wipe, nothing heavy" is gentle (was between gentle and heavy: "heavy" read as asked for),
+/// "nothing less than firm" is firm, and "nothing but light pressure" stays light.
+#[test]
+fn sizes_in_several_words_and_nothing_before_a_level() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, step) in [
+            ("quite a bit harder", 0.35),
+            ("a good bit softer", -0.35),
+            ("a fair bit firmer", 0.35),
+            ("nudge the pressure up", 0.12),
+            ("a nudge harder", 0.12),
+            ("take it down a notch", -0.12),
+            ("take it up a notch", 0.12),
+            ("a bit harder", 0.12),
+        ] {
+            let ctx = context("wipe", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(
+        &r,
+        &[
+            ("give it everything you've got", "wipe", 0.85),
+            ("go all out", "wipe", 0.85),
+            ("just a gentle wipe, nothing heavy", "wipe", 0.15),
+            ("nothing less than firm", "wipe", 0.85),
+            ("nothing but light pressure", "wipe", 0.15),
+            ("nothing more than a light touch", "wipe", 0.15),
+        ],
+    );
+}
