@@ -530,7 +530,34 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
         }
     }
     out.retain(|w| !w.is_empty());
-    chat_spellings(out)
+    once_more(chat_spellings(out))
+}
+
+/// A prompt that is a number alone ("now 4", "maybe a 3?") after an earlier turn named the scale
+/// of its rating ("2 on a scale from 1 to 5", "3 out of 5"): the number on that scale, as a prompt
+/// that names it, and a note saying so. None where no turn named one, the number is off it, the
+/// scale is the one a number alone is read on anyway (0 to 10), or the number is a share ("0.6").
+fn on_earlier_scale(ctx: &StyleContext, prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    let (i, v, _) = crate::phrases::only_number(&toks)?;
+    if toks[i].contains('.') && v <= 1.0 {
+        return None;
+    }
+    let (a, b) = ctx.history.iter().rev().find_map(|t| crate::phrases::named_scale(&tokenize(&t.prompt)))?;
+    if (a, b) == (0.0, 10.0) || !(a..=b).contains(&v) {
+        return None;
+    }
+    Some((format!("{v} on a scale from {a} to {b}"), format!("read {v} on the scale from {a} to {b} named earlier")))
+}
+
+/// "one more time", "1 more time": "once more", a repeat (not a word of speed's "time").
+fn once_more(mut toks: Vec<String>) -> Vec<String> {
+    while let Some(i) = (0..toks.len().saturating_sub(2))
+        .find(|&i| matches!(toks[i].as_str(), "one" | "1") && toks[i + 1] == "more" && toks[i + 2] == "time")
+    {
+        toks.splice(i..i + 3, ["once".to_string(), "more".to_string()]);
+    }
+    toks
 }
 
 /// Words as people type them in a chat: degree words run together ("abit", "alittle", "alot"),
@@ -3484,6 +3511,12 @@ impl Reasoner for BuiltinReasoner {
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
         if let Some(d) = crate::context::too_long(ctx, prompt) {
+            return d;
+        }
+        // "a 2 on a scale from 1 to 5", then "now 4": on the scale the conversation named.
+        if let Some((on_scale, note)) = on_earlier_scale(ctx, prompt) {
+            let mut d = self.decide(ctx, &on_scale);
+            d.explanation = format!("{note}: {}", d.explanation);
             return d;
         }
         // End labels that speak of another kind of axis ("move slowly" / "move quickly"): read

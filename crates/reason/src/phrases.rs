@@ -142,7 +142,8 @@ pub fn latent_value(toks: &[String]) -> Option<Vec<f64>> {
 const AROUND_A_NUMBER: &[&str] = &[
     "set", "it", "to", "go", "make", "try", "at", "please", "use", "put", "now", "lets", "let", "us", "the", "around",
     "about", "maybe", "ok", "okay", "then", "so", "just", "do", "can", "you", "could", "turn", "dial", "knob",
-    "slider",
+    "slider", "and", "a", "an", "how", "what", "say", "instead", "hmm", "um", "uh", "well", "give", "me", "would",
+    "be", "good", "fine", "perhaps", "i", "think", "for", "with", "is",
 ];
 
 /// The number that is all a prompt says, besides words of setting it ("7", "set it to 7",
@@ -151,7 +152,7 @@ pub fn only_number(toks: &[String]) -> Option<(usize, f64, usize)> {
     let mut found = None;
     let mut i = 0;
     while i < toks.len() {
-        if AROUND_A_NUMBER.contains(&toks[i].as_str()) {
+        if AROUND_A_NUMBER.contains(&toks[i].as_str()) || toks[i] == CLAUSE {
             i += 1;
             continue;
         }
@@ -234,9 +235,9 @@ fn bare_level(toks: &[String]) -> Option<Rating> {
     Some(Rating { share, at, words: (i..at + len).collect(), rule })
 }
 
-/// A rating whose scale is named by the word "scale" at `s`: its two ends just after "scale
-/// of/from" or just before "scale", the value anywhere else in the prompt.
-fn on_scale(toks: &[String], s: usize) -> Option<Rating> {
+/// The two ends of a scale named by the word "scale" at `s` — just after "scale of/from" or just
+/// before "scale" — and the tokens that named it.
+fn scale_ends(toks: &[String], s: usize) -> Option<(f64, f64, Vec<usize>)> {
     let ends_after = || {
         let mut k = s + 1;
         if !matches!(toks.get(k).map(String::as_str), Some("of" | "from")) {
@@ -262,16 +263,35 @@ fn on_scale(toks: &[String], s: usize) -> Option<Rating> {
         let (a, _) = number_at(toks, k)?;
         Some((a, b, (k..=s).collect::<Vec<_>>()))
     };
-    let (a, b, mut words) = ends_after().or_else(ends_before)?;
-    if b <= a {
-        return None;
-    }
+    ends_after().or_else(ends_before).filter(|(a, b, _)| b > a)
+}
+
+/// A rating whose scale is named by the word "scale" at `s`: its two ends (see `scale_ends`),
+/// the value anywhere else in the prompt.
+fn on_scale(toks: &[String], s: usize) -> Option<Rating> {
+    let (a, b, mut words) = scale_ends(toks, s)?;
     let value = (0..toks.len())
         .filter(|k| !words.contains(k) && toks[*k] != CLAUSE)
         .find_map(|k| number_at(toks, k).filter(|(v, _)| (a..=b).contains(v)).map(|(v, len)| (k, v, len)))?;
     let (at, v, len) = value;
     words.extend(at..at + len);
     Some(Rating { share: (v - a) / (b - a), at, words, rule: NAMED_SCALE })
+}
+
+/// The ends of the scale a prompt names for its rating: "on a scale of 1 to 5" (1, 5), "a 1-10
+/// scale" (1, 10), "3 out of 5" and "3/5" (0, 5) — so that a later prompt that is a number alone
+/// ("now 4") can be read on the same scale.
+pub fn named_scale(toks: &[String]) -> Option<(f64, f64)> {
+    if let Some(ends) = toks.iter().position(|t| t == "scale").and_then(|s| scale_ends(toks, s)) {
+        return Some((ends.0, ends.1));
+    }
+    let r = rating(toks).filter(|r| r.rule == NAMED_SCALE)?;
+    // "N out of M", "N of M": the number after "of"; "N/M": after the slash.
+    let m = match r.words.iter().find(|&&k| toks[k] == "of") {
+        Some(&k) => number_at(toks, k + 1)?.0,
+        None => toks[r.at].split_once('/')?.1.parse::<f64>().ok()?,
+    };
+    (m > 0.0).then_some((0.0, m))
 }
 
 /// A share bounded from one side: "less than half", "more than 30%", "under a third", "over
@@ -331,6 +351,17 @@ mod tests {
         assert_eq!(number_at(&t, 8), Some((7.5, 1)));
         assert_eq!(number_at(&t, 10), Some((19.0, 1)));
         assert_eq!(number_at(&tokenize("firm"), 0), None);
+    }
+
+    #[test]
+    fn the_scale_a_prompt_names() {
+        let ends = |p: &str| named_scale(&tokenize(p));
+        assert_eq!(ends("a 2 on a scale from 1 to 5"), Some((1.0, 5.0)));
+        assert_eq!(ends("3 on a 1-7 scale"), Some((1.0, 7.0)));
+        assert_eq!(ends("three out of twenty five"), Some((0.0, 25.0)));
+        assert_eq!(ends("8/20"), Some((0.0, 20.0)));
+        assert_eq!(ends("level 3"), None);
+        assert_eq!(ends("7"), None);
     }
 
     #[test]

@@ -2260,3 +2260,43 @@ fn sizes_in_several_words_and_nothing_before_a_level() {
         ],
     );
 }
+
+/// A number alone, with the words people put around it ("and now 8", "how about a 6", "maybe
+/// 6?", "7 would be good" were unread), is read on the scale an earlier turn named ("a 2 on a
+/// scale from 1 to 5", then "now 4" is 75 %, was 40 %); a number off that scale or a share keeps
+/// its own reading. "one more time" repeats the last step (was read as a word of speed).
+#[test]
+fn a_number_alone_on_the_scale_named_before_and_one_more_time() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("and now 8", "wipe", 0.8),
+            ("how about a 6", "wipe", 0.6),
+            ("maybe 6?", "wipe", 0.6),
+            ("7 would be good", "wipe", 0.7),
+            ("give me a 3", "fold", 0.3),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let mut c = reason::Conversation::new(context("wipe", intense_at_max));
+        for (prompt, want) in [
+            ("make it a 2 on a scale from 1 to 5", 0.25),
+            ("now 4", 0.75),
+            ("maybe 3?", 0.5),
+            ("60", 0.6),
+            ("0.3", 0.3),
+            ("3 out of 4", 0.75),
+            ("2", 0.5),
+        ] {
+            let d = c.ask(&r, prompt);
+            let at = moved(&c.context, d.z, intense_at_max) + 0.5;
+            assert!((at - want).abs() < 1e-9, "\"{prompt}\": at {at:.3}, wanted {want}: {}", d.explanation);
+        }
+        let mut c = reason::Conversation::new(context("wipe", intense_at_max));
+        let first = c.ask(&r, "a bit firmer");
+        let again = c.ask(&r, "one more time");
+        let step = moved(&c.context, again.z, intense_at_max) - moved(&c.context, first.z, intense_at_max);
+        assert!((step - 0.12).abs() < 1e-9, "one more time: {}", again.explanation);
+    }
+}
