@@ -2232,6 +2232,39 @@ impl BuiltinReasoner {
             }
         }
         modal_negation(&mut toks);
+        // "if it's not too much trouble", "is it too much to ask": politeness, not a complaint.
+        while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
+            toks[i] == "too"
+                && toks[i + 1] == "much"
+                && (matches!(toks[i + 2].as_str(), "trouble" | "bother" | "hassle")
+                    || toks[i + 2] == "to" && toks.get(i + 3).is_some_and(|t| t == "ask"))
+        }) {
+            let start = if i > 0 && toks[i - 1] == "not" { i - 1 } else { i };
+            let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
+            toks.drain(start..end);
+        }
+        // "halfway between light and medium", "in between medium and firm": the middle of the two
+        // levels named ("between light and medium"), not also the middle of the range.
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            let at_between = toks[i + 1] == "between"
+                && matches!(toks[i].as_str(), "halfway" | "midway" | "in" | "somewhere" | "half");
+            let two_levels = || {
+                toks[i + 2..]
+                    .iter()
+                    .take_while(|t| t.as_str() != CLAUSE)
+                    .filter(|t| {
+                        self.pole_word(t).is_some() || self.lexicon.is_midpoint(t) || self.lexicon.is_extreme(t)
+                    })
+                    .nth(1)
+                    .is_some()
+            };
+            if at_between && two_levels() {
+                toks.remove(i);
+            } else {
+                i += 1;
+            }
+        }
         // "a gentle wipe, nothing heavy", "nothing too rough": "nothing" right before a pole
         // word (a degree between) negates it; "nothing but light", "nothing more" stay as said.
         for i in 0..toks.len().saturating_sub(1) {

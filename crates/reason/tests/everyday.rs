@@ -2300,3 +2300,33 @@ fn a_number_alone_on_the_scale_named_before_and_one_more_time() {
         assert!((step - 0.12).abs() < 1e-9, "one more time: {}", again.explanation);
     }
 }
+
+/// "halfway between light and medium", "in between medium and firm" are the middle of the two
+/// levels (were averaged with the middle of the range too: 38 % and 62 %); politeness with "too
+/// much" in it ("if it's not too much trouble, press slightly harder") is no complaint (was a
+/// contradiction: kept).
+#[test]
+fn between_two_levels_and_politeness() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("halfway between light and medium", "wipe", 0.325),
+            ("in between medium and firm", "wipe", 0.675),
+            ("midway between medium and firm", "wipe", 0.675),
+            ("halfway between light and firm", "wipe", 0.5),
+            ("halfway between the two", "wipe", 0.5),
+            ("something in between", "wipe", 0.5),
+            ("halfway between loose and medium", "fold", 0.325),
+        ],
+    );
+    assert_steps(
+        &r,
+        &[
+            ("Could you maybe, if it's not too much trouble, press slightly harder?", "wipe", 1.0),
+            ("is it too much to ask to go firmer", "wipe", 1.0),
+            ("if its not too much bother, lighter please", "wipe", -1.0),
+            ("that's too much", "wipe", -1.0),
+        ],
+    );
+}
