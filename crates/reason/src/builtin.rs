@@ -2243,6 +2243,28 @@ impl BuiltinReasoner {
             let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
             toks.drain(start..end);
         }
+        // "as loose as the loosest", "as firm as the firmest one": the level the comparison names
+        // (was the mean of "loose" and "loosest").
+        let mut i = 0;
+        while i + 3 < toks.len() {
+            let names_level = |t: &str| self.pole_word(t).is_some() || self.lexicon.is_extreme(t);
+            let mut j = i + 3;
+            if matches!(toks[j].as_str(), "the" | "a" | "an") {
+                j += 1;
+            }
+            // ("twice as firm as the lightest" is a step from it.)
+            let multiplied = i > 0 && matches!(toks[i - 1].as_str(), "twice" | "thrice" | "half" | "times");
+            if toks[i] == "as"
+                && !multiplied
+                && toks[i + 2] == "as"
+                && self.pole_word(&toks[i + 1]).is_some()
+                && toks.get(j).is_some_and(|t| names_level(t))
+            {
+                toks.drain(i..i + 3);
+            } else {
+                i += 1;
+            }
+        }
         // "halfway between light and medium", "in between medium and firm": the middle of the two
         // levels named ("between light and medium"), not also the middle of the range.
         let mut i = 0;

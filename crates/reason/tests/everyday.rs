@@ -2302,7 +2302,8 @@ fn a_number_alone_on_the_scale_named_before_and_one_more_time() {
 }
 
 /// "halfway between light and medium", "in between medium and firm" are the middle of the two
-/// levels (were averaged with the middle of the range too: 38 % and 62 %); politeness with "too
+/// levels (were averaged with the middle of the range too: 38 % and 62 %), "as loose as the
+/// loosest" the loosest (was the mean of "loose" and "loosest"); politeness with "too
 /// much" in it ("if it's not too much trouble, press slightly harder") is no complaint (was a
 /// contradiction: kept).
 #[test]
@@ -2318,6 +2319,9 @@ fn between_two_levels_and_politeness() {
             ("halfway between the two", "wipe", 0.5),
             ("something in between", "wipe", 0.5),
             ("halfway between loose and medium", "fold", 0.325),
+            ("as loose as the loosest", "fold", 0.0),
+            ("as firm as the firmest one", "wipe", 1.0),
+            ("as hard as the hardest demo", "wipe", 1.0),
         ],
     );
     assert_steps(
