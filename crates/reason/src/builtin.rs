@@ -958,7 +958,7 @@ pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
 }
 
 /// "halfway between the first and the second", "somewhere between the second one and the
-/// start", "between the last two", "a mix of the first two": two earlier styles by their place,
+/// start", "between the last two", "in between those", "a mix of the first two": two earlier styles by their place,
 /// each as a prompt of its own ("the first one", "the last one" is the current style, "the one
 /// before that" the style before it), and the words that said it; `None` unless both are.
 pub(crate) fn between_earlier(prompt: &str) -> Option<(String, String, String)> {
@@ -968,11 +968,14 @@ pub(crate) fn between_earlier(prompt: &str) -> Option<(String, String, String)> 
     let words: Vec<&str> = toks[b + 1..end]
         .iter()
         .map(String::as_str)
-        .filter(|w| !matches!(*w, "of" | "the" | "ones" | "styles"))
+        .filter(|w| !matches!(*w, "of" | "the" | "ones" | "styles" | "please" | "now"))
         .collect();
     let said = toks[b..end].join(" ");
     match words.as_slice() {
-        ["last", "two"] | ["two", "last"] => Some(("the last one".into(), "the one before that".into(), said)),
+        // ("something in between those", "between these two": the two just tried.)
+        ["last", "two"] | ["two", "last"] | ["those" | "these" | "them"] | ["those" | "these", "two"] => {
+            Some(("the last one".into(), "the one before that".into(), said))
+        }
         ["first", "two"] | ["two", "first"] => Some(("the first one".into(), "the second one".into(), said)),
         _ => {
             let and = b + 1 + toks[b + 1..end].iter().position(|t| t == "and")?;
@@ -2242,6 +2245,42 @@ impl BuiltinReasoner {
             let start = if i > 0 && toks[i - 1] == "not" { i - 1 } else { i };
             let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
             toks.drain(start..end);
+        }
+        // "it's clean now", "the table looks spotless": the work done, said of the thing handled,
+        // names no style (WordNet relates "clean" to "easy"); "it's not clean yet" is work left
+        // undone, as "it's still dirty" is. ("as clean as possible" keeps its reading.)
+        let mut i = 0;
+        while i < toks.len() {
+            let describes = |k: usize| {
+                k.checked_sub(1).is_some_and(|j| {
+                    matches!(
+                        toks[j].as_str(),
+                        "is" | "its"
+                            | "looks"
+                            | "look"
+                            | "seems"
+                            | "was"
+                            | "are"
+                            | "got"
+                            | "now"
+                            | "totally"
+                            | "all"
+                            | "still"
+                    )
+                })
+            };
+            if !self.lexicon.is_done(&toks[i]) {
+                i += 1;
+            } else if i > 0 && toks[i - 1] == "not" && describes(i - 1) {
+                toks.splice(i - 1..=i, ["dirty".to_string()]);
+            } else if i > 0 && matches!(toks[i - 1].as_str(), "isnt" | "arent" | "wasnt") {
+                toks[i] = "dirty".into();
+                toks.remove(i - 1);
+            } else if describes(i) {
+                toks.remove(i);
+            } else {
+                i += 1;
+            }
         }
         // "as loose as the loosest", "as firm as the firmest one": the level the comparison names
         // (was the mean of "loose" and "loosest").

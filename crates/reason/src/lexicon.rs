@@ -40,7 +40,7 @@ struct Raw {
     #[serde(default)]
     fragile: RawWords,
     #[serde(default)]
-    unfinished: RawWords,
+    unfinished: RawUnfinished,
     #[serde(default)]
     amounts: BTreeMap<String, f64>,
 }
@@ -53,6 +53,16 @@ struct Raw {
 struct RawWords {
     #[serde(default)]
     words: Vec<String>,
+}
+
+/// `[unfinished]`: words of work left to do (`words`) and of work done (`done`: "it's clean
+/// now", a state of the thing handled, no style).
+#[derive(Clone, Debug, Default, Deserialize)]
+struct RawUnfinished {
+    #[serde(default)]
+    words: Vec<String>,
+    #[serde(default)]
+    done: Vec<String>,
 }
 
 /// Set phrases that step toward more (`more`) or less (`less`) of the axis, or name a level
@@ -263,6 +273,7 @@ pub struct Lexicon {
     harm: BTreeSet<String>,
     fragile: BTreeSet<String>,
     unfinished: BTreeSet<String>,
+    done: BTreeSet<String>,
     /// The other kinds of axis as lexicons of their own, made on first need ([`Lexicon::other_axes`]).
     others: std::sync::OnceLock<Vec<(String, Lexicon)>>,
     /// The written forms of the pole words a typing slip may be near, made on first need.
@@ -563,6 +574,7 @@ impl Lexicon {
             harm: set(raw.harm.words),
             fragile: set(raw.fragile.words),
             unfinished: set(raw.unfinished.words),
+            done: set(raw.unfinished.done),
             others: std::sync::OnceLock::new(),
             slip_forms: std::sync::OnceLock::new(),
         })
@@ -590,6 +602,7 @@ impl Lexicon {
         lex.harm.clear();
         lex.fragile.clear();
         lex.unfinished.clear();
+        lex.done.clear();
         lex.forget_derived();
         let Some((kind, axis)) = found else {
             // "more speed_gain": the name and its words ("sweep_speed" → "sweep speed").
@@ -836,6 +849,12 @@ impl Lexicon {
     }
     /// A word of work left undone ("stain", "streaks", "dirty", "missed"): on an intensity
     /// axis, a complaint that asks for more.
+    /// Whether a word says the work is done ("it's clean now"): no style, even where WordNet
+    /// relates it to a pole word.
+    pub fn is_done(&self, word: &str) -> bool {
+        self.done.contains(word)
+    }
+
     pub fn is_unfinished(&self, word: &str) -> bool {
         self.unfinished.contains(word)
     }

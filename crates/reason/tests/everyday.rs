@@ -2334,3 +2334,42 @@ fn between_two_levels_and_politeness() {
         ],
     );
 }
+
+/// "it's clean now" says the work is done, no style (was a step firmer: WordNet relates "clean"
+/// to "easy", read as a complaint), so "it's clean now, you can ease off" eases off (was a
+/// contradiction); "it's not clean yet" is work left undone, as "it's still dirty" is; "as clean
+/// as possible" keeps WordNet's reading. After two turns, "something in between those" is the
+/// middle of the two (was the middle of the range).
+#[test]
+fn a_clean_table_and_between_those_two() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for p in ["it's clean now", "the table looks spotless"] {
+            let d = r.decide(&ctx, p);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
+        }
+        assert_eq!(r.decide(&ctx, "as clean as possible").kind, DecisionKind::Absolute);
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let a = conv.ask(&r, "firmer").z;
+        let b = conv.ask(&r, "much lighter").z;
+        for p in [
+            "something in between those",
+            "between those two please",
+            "Previous one was too soft; the one before was too hard. Something in between those please.",
+        ] {
+            let d = conv.clone().ask(&r, p);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{p}: {}", d.explanation);
+            assert!((d.z - 0.5 * (a + b)).abs() < 1e-9, "{p}: {}", d.explanation);
+        }
+    }
+    assert_steps(
+        &r,
+        &[
+            ("It's clean now, you can ease off.", "wipe", -1.0),
+            ("the table is clean, lighter please", "wipe", -1.0),
+            ("it's not clean yet", "wipe", 1.0),
+            ("the table isn't clean", "wipe", 1.0),
+        ],
+    );
+}
