@@ -223,19 +223,67 @@ fn asks_undo(toks: &[String]) -> bool {
                 || i > 1 && matches!(w(i - 2), "go" | "change" | "put" | "set" | "switch") && w(i - 1) == "it"
         }
         "was" => i > 1 && w(i - 1) == "it" && matches!(w(i - 2), "how" | "way"),
-        "previous" => matches!(w(i + 1), "one" | "style" | "setting"),
+        // "the previous one", "the previous was better", "go to the previous"
+        "previous" => matches!(w(i + 1), "one" | "style" | "setting" | "was" | "is" | "" | CLAUSE | "please"),
+        // "the earlier one was better"
+        "earlier" => i > 0 && w(i - 1) == "the" && matches!(w(i + 1), "one" | "style" | "setting" | "version"),
+        // "that was worse", "it got worse", "you made it worse": the last change, taken back.
+        "worse" => {
+            matches!(w(i + 1), "" | CLAUSE | "now" | "than") && {
+                let said = |k: usize| matches!(w(k), "was" | "thats" | "is" | "got" | "its" | "made" | "getting");
+                i > 0 && said(i - 1) || i > 1 && said(i - 2) && matches!(w(i - 1), "it" | "even" | "much" | "way")
+            }
+        }
         // "like it was two steps ago", "how it was a few changes ago".
         "ago" => {
             i > 0
                 && matches!(w(i - 1), "step" | "steps" | "change" | "changes" | "turn" | "turns" | "prompts" | "tries")
         }
-        // "the one before that", "the setting before this".
+        // "the one before that", "the setting before this", "the one before was better", "the
+        // one from before", "it was better before".
         "before" => {
-            i > 0
-                && matches!(w(i - 1), "one" | "style" | "setting" | "version" | "level")
-                && matches!(w(i + 1), "that" | "this")
-                && matches!(w(i + 2), "" | "one" | CLAUSE | "please")
+            let thing = |k: usize| matches!(w(k), "one" | "style" | "setting" | "version" | "level");
+            let this = matches!(w(i + 1), "that" | "this") && matches!(w(i + 2), "" | "one" | CLAUSE | "please");
+            let ends = matches!(w(i + 1), "" | CLAUSE | "please" | "was" | "is" | "better");
+            i > 0 && thing(i - 1) && (this || ends)
+                || i > 1 && w(i - 1) == "from" && thing(i - 2)
+                || i > 0 && w(i - 1) == "better"
         }
+        _ => false,
+    })
+}
+
+/// Whether a prompt speaks of the styles the conversation has had ("so far", "yet", "you've
+/// done", "we tried", "of those").
+fn names_styles_so_far(toks: &[String]) -> bool {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    (0..toks.len()).any(|i| match w(i) {
+        "far" => i > 0 && w(i - 1) == "so",
+        "yet" => matches!(w(i + 1), "" | CLAUSE | "please"),
+        "done" | "did" | "tried" | "made" | "had" => {
+            i > 0 && matches!(w(i - 1), "you" | "youve" | "we" | "weve" | "have" | "ive" | "i")
+        }
+        "those" | "them" => i > 0 && w(i - 1) == "of",
+        _ => false,
+    })
+}
+
+/// Whether a prompt says the last change was not felt ("nothing changed", "it didn't change",
+/// "I can't tell the difference", "did you even change anything?"): the step again. ("Don't
+/// change anything", "no changes" keep the style.)
+fn felt_no_change(toks: &[String]) -> bool {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    (0..toks.len()).any(|i| match w(i) {
+        "changed" | "happened" => {
+            w(i.wrapping_sub(1)) == "nothing" || w(i.wrapping_sub(2)) == "nothing" && w(i - 1) == "has"
+        }
+        "change" | "do" if i > 0 => matches!(w(i - 1), "didnt" | "hasnt" | "doesnt"),
+        "difference" => {
+            let before = &toks[i.saturating_sub(4)..i];
+            before.iter().any(|t| matches!(t.as_str(), "no" | "cant" | "cannot" | "couldnt" | "dont" | "any"))
+                && before.iter().all(|t| !matches!(t.as_str(), "more" | "big" | "bigger"))
+        }
+        "anything" => i > 0 && w(i - 1) == "change" && matches!(w(i.wrapping_sub(2)), "even" | "you"),
         _ => false,
     })
 }
@@ -2360,6 +2408,11 @@ impl BuiltinReasoner {
             ..Reading::default()
         };
         let mut consumed = vec![false; toks.len()];
+        // "nothing changed", "I can't feel any difference": the last step again.
+        if felt_no_change(&toks) {
+            r.repeat = true;
+            r.anchor = true;
+        }
         // "repeat", "two more times": the last step again (the "more" is no intensity).
         for i in 0..toks.len() {
             if toks[i] == "repeat" {
@@ -4089,6 +4142,30 @@ impl BuiltinReasoner {
             Some(out.join("; "))
         };
 
+        // "the firmest you've done so far", "the loosest one yet": of the styles this conversation
+        // has had, the one nearest that end.
+        let superlative = match r.signals.as_slice() {
+            [s] if !s.comparative && (s.q >= 1.0 || s.q <= 0.0) && !ctx.history.is_empty() => Some(s.q >= 1.0),
+            _ => None,
+        };
+        if let Some(most) = superlative.filter(|_| names_styles_so_far(&tokenize(prompt))) {
+            let tried = ctx.history.first().map(|t| t.z_before).into_iter().chain(ctx.history.iter().map(|t| t.z));
+            let key = |z: f64| if most { to_q(z) } else { -to_q(z) };
+            if let Some(z) = tried.max_by(|a, b| key(*a).total_cmp(&key(*b))) {
+                let end = if most { "most" } else { "least" };
+                return Decision {
+                    z,
+                    kind: DecisionKind::Absolute,
+                    explanation: format!(
+                        "of the styles tried so far, the {end} intense (z {z:.4}; \"{}\")",
+                        r.signals[0].word
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("the most or least intense style so far".into()),
+                };
+            }
+        }
         // "looser than the first one": a step from that earlier style; "as tight as the first
         // one": that style.
         let mut r = r;

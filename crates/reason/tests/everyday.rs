@@ -2373,3 +2373,41 @@ fn a_clean_table_and_between_those_two() {
         ],
     );
 }
+
+/// Going back, said as a judgement ("the previous was better", "the one from before was better",
+/// "it was better before", "that was worse", "you made it worse" were kept or unread); the last
+/// step not felt ("nothing changed", "I can't tell the difference", "it didn't do anything" were
+/// kept) is that step again; "the firmest you've done so far", "the lightest one yet" are the
+/// styles this conversation had nearest that end (were the ends of the range).
+#[test]
+fn better_before_nothing_changed_and_the_firmest_so_far() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let gentle = conv.ask(&r, "wipe gently").z;
+        let firm = conv.ask(&r, "much firmer").z;
+        for p in [
+            "the previous was better",
+            "the one from before was better",
+            "the earlier one was better",
+            "it was better before",
+            "that was worse",
+            "you made it worse",
+        ] {
+            let d = conv.clone().ask(&r, p);
+            assert_eq!(d.z, gentle, "{p}: {}", d.explanation);
+        }
+        for p in ["nothing changed", "I can't tell the difference", "it didn't do anything", "no difference"] {
+            let d = conv.clone().ask(&r, p);
+            assert!((d.z - (2.0 * firm - gentle)).abs() < 1e-9, "{p}: {}", d.explanation);
+        }
+        for p in ["don't change anything", "no changes"] {
+            assert_eq!(conv.clone().ask(&r, p).z, firm, "{p}");
+        }
+        conv.ask(&r, "a bit lighter");
+        assert_eq!(conv.clone().ask(&r, "the firmest you've done so far").z, firm);
+        assert_eq!(conv.clone().ask(&r, "the lightest one yet").z, gentle);
+        let d = conv.clone().ask(&r, "the firmest");
+        assert!((moved(&conv.context, d.z, intense_at_max) - 0.5).abs() < 1e-9, "{}", d.explanation);
+    }
+}
