@@ -150,7 +150,10 @@ fn asks_recall(toks: &[String]) -> Option<Recall> {
 
 /// [`asks_recall`] with the index of the word that names the place ("first", "start").
 fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
-    const THING: &[&str] = &["one", "style", "setting", "settings", "try", "attempt", "version", "time", "way"];
+    const THING: &[&str] = &[
+        "one", "style", "setting", "settings", "try", "attempt", "version", "time", "way", "fold", "wipe", "pass",
+        "run", "round", "go",
+    ];
     let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
     let at = |i: usize| match w(i) {
         "start" | "beginning" | "outset" if i > 0 && w(i - 1) == "the" => Some(Recall::Start),
@@ -2293,6 +2296,15 @@ impl BuiltinReasoner {
             let start = if i > 0 && toks[i - 1] == "not" { i - 1 } else { i };
             let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
             toks.drain(start..end);
+        }
+        // "lil looser", "little firmer": "a little", the size of the step (was the level "little").
+        for i in 0..toks.len().saturating_sub(1) {
+            let comparative = matches!(toks[i + 1].as_str(), "more" | "less")
+                || self.pole_word(&toks[i + 1]).is_some_and(|(_, f, _)| f == Form::Comparative);
+            if toks[i] == "little" && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too")) && comparative {
+                toks.insert(i, "a".into());
+                break;
+            }
         }
         // "it's clean now", "the table looks spotless": the work done, said of the thing handled,
         // names no style (WordNet relates "clean" to "easy"); "it's not clean yet" is work left

@@ -2411,3 +2411,31 @@ fn better_before_nothing_changed_and_the_firmest_so_far() {
         assert!((moved(&conv.context, d.z, intense_at_max) - 0.5).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// "lil looser", "little tighter" are small steps (were the level "little", 15 %); an earlier
+/// style called by the task's own word ("like the first fold", "the second fold was the best",
+/// "like the first pass"; were unread) is that style.
+#[test]
+fn a_little_without_a_and_the_first_fold() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, step) in [("lil looser", -0.12), ("little tighter", 0.12)] {
+            let ctx = context("fold", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        let first = conv.ask(&r, "fold it loosely").z;
+        let second = conv.ask(&r, "tighter").z;
+        conv.ask(&r, "a bit looser");
+        for (p, want) in [
+            ("can you make it like the first fold?", first),
+            ("the second fold was the best", second),
+            ("like the first pass", first),
+        ] {
+            let d = conv.clone().ask(&r, p);
+            assert_eq!(d.z, want, "{p}: {}", d.explanation);
+        }
+    }
+}
