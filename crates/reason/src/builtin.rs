@@ -1814,6 +1814,7 @@ impl BuiltinReasoner {
                     .typo_pole(t)
                     .map(|(_, _, meant)| meant)
                     .or_else(|| self.lexicon.typo_noun(t))
+                    .or_else(|| self.lexicon.typo_verb(t))
                     .map(|m| (k, m))
             })
             .collect()

@@ -42,6 +42,8 @@ struct Raw {
     #[serde(default)]
     unfinished: RawUnfinished,
     #[serde(default)]
+    slips: RawSlips,
+    #[serde(default)]
     amounts: BTreeMap<String, f64>,
 }
 
@@ -63,6 +65,16 @@ struct RawUnfinished {
     words: Vec<String>,
     #[serde(default)]
     done: Vec<String>,
+}
+
+/// `[slips]`: the verbs of change a mistyped word is compared with (`verbs`) and English words
+/// one slip from one of them (`words`).
+#[derive(Clone, Debug, Default, Deserialize)]
+struct RawSlips {
+    #[serde(default)]
+    verbs: Vec<String>,
+    #[serde(default)]
+    words: Vec<String>,
 }
 
 /// Set phrases that step toward more (`more`) or less (`less`) of the axis, or name a level
@@ -278,6 +290,12 @@ pub struct Lexicon {
     others: std::sync::OnceLock<Vec<(String, Lexicon)>>,
     /// The written forms of the pole words a typing slip may be near, made on first need.
     slip_forms: std::sync::OnceLock<Vec<(String, Form, Pole)>>,
+    /// The verbs of change a typing slip is looked for near (`[slips] verbs`), and English words
+    /// one slip from one of them that are no slip (`[slips] words`: "often" is not "soften").
+    slip_verbs: Vec<String>,
+    not_slips: BTreeSet<String>,
+    /// The written forms of the verbs of change a typing slip may be near, with their base.
+    verb_slip_forms: std::sync::OnceLock<Vec<(String, String)>>,
 }
 
 /// How strongly a word of a prompt belongs to the axis a lexicon reads.
@@ -577,6 +595,9 @@ impl Lexicon {
             done: set(raw.unfinished.done),
             others: std::sync::OnceLock::new(),
             slip_forms: std::sync::OnceLock::new(),
+            slip_verbs: raw.slips.verbs,
+            not_slips: set(raw.slips.words),
+            verb_slip_forms: std::sync::OnceLock::new(),
         })
     }
 
@@ -646,6 +667,7 @@ impl Lexicon {
     fn forget_derived(&mut self) {
         self.others = std::sync::OnceLock::new();
         self.slip_forms = std::sync::OnceLock::new();
+        self.verb_slip_forms = std::sync::OnceLock::new();
     }
 
     /// The lexicon of every other kind of axis (`[axes.<kind>]`), with its kind (made once).
@@ -749,6 +771,46 @@ impl Lexicon {
 
     /// A hand-written axis noun the word is one typing slip from ("presure", "tensoin"), when
     /// it is no word the lexicon knows and exactly one noun is that close.
+    /// A verb of change of `[slips]` one typing slip from `word` ("increse", "tigthen", "losen"),
+    /// under the form it was typed in ("incresing" is "increasing"); `None` where no verb or more
+    /// than one is that close, or the word is an English word of its own (`[slips] words`).
+    pub fn typo_verb(&self, word: &str) -> Option<String> {
+        if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
+            return None;
+        }
+        if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {
+            return None;
+        }
+        // ("drops" is "drop", a word of its own, not "droops".)
+        let stemmed = stems(word);
+        let known = [word.strip_suffix("es"), word.strip_suffix('s'), word.strip_suffix("ed")]
+            .into_iter()
+            .flatten()
+            .chain(stemmed.iter().map(|(s, _)| s.as_str()))
+            .any(|s| self.knows(s));
+        if known {
+            return None;
+        }
+        let forms = self.verb_slip_forms.get_or_init(|| {
+            let mut out = Vec::new();
+            for v in &self.slip_verbs {
+                let stem = v.strip_suffix('e').unwrap_or(v);
+                let past = if v.ends_with('e') { format!("{v}d") } else { format!("{v}ed") };
+                for f in [v.clone(), format!("{v}s"), past, format!("{stem}ing")] {
+                    out.push((f, v.clone()));
+                }
+            }
+            out
+        });
+        // (A form as written, "strengthens", is that verb: no slip.)
+        if self.not_slips.contains(word) || forms.iter().any(|(f, _)| f == word) {
+            return None;
+        }
+        let mut close = forms.iter().filter(|(f, _)| f.len().abs_diff(word.len()) <= 1 && one_slip_apart(word, f));
+        let (first, base) = close.next()?;
+        close.all(|(_, b)| b == base).then(|| first.clone())
+    }
+
     pub fn typo_noun(&self, word: &str) -> Option<String> {
         if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
             return None;

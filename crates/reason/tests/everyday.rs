@@ -256,6 +256,12 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
         ("hardr", "wipe", 1.0),
         ("a bit softr", "wipe", -1.0),
         ("tigher", "fold", 1.0),
+        // Verbs of change mistyped ("increse", "losen", "tigthen" were unread).
+        ("increse the pressure", "wipe", 1.0),
+        ("decrese the pressure", "wipe", -1.0),
+        ("losen it", "fold", -1.0),
+        ("tigthen it", "fold", 1.0),
+        ("tighen it up", "fold", 1.0),
         ("+", "wipe", 1.0),
         ("--", "fold", -1.0),
         // Complaints about the amount, with no style word.
@@ -287,6 +293,12 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
     }
     let d = r.decide(&ctx, "fighter");
     assert!(d.kind == DecisionKind::Unchanged && !d.explanation.starts_with("read"), "{}", d.explanation);
+    // English words one slip from a verb of change are meant as written ("often" is no "soften",
+    // "drops" no "droops").
+    for word in ["often", "i often do this", "strengthens", "drops"] {
+        let d = r.decide(&ctx, word);
+        assert!(!d.explanation.starts_with("read"), "{word}: {}", d.explanation);
+    }
     // "as firm as before", "just as tight as it was", praise, "don't change the pressure": the
     // same style (praise once read as "great" = high, "yes, that's it" as a step by similarity).
     for (prompt, task) in [
