@@ -68,7 +68,7 @@ struct RawUnfinished {
 }
 
 /// `[slips]`: the verbs of change a mistyped word is compared with (`verbs`) and English words
-/// one slip from one of them (`words`).
+/// one slip from one of them, a pole word or a noun, which are no slip (`words`).
 #[derive(Clone, Debug, Default, Deserialize)]
 struct RawSlips {
     #[serde(default)]
@@ -291,7 +291,8 @@ pub struct Lexicon {
     /// The written forms of the pole words a typing slip may be near, made on first need.
     slip_forms: std::sync::OnceLock<Vec<(String, Form, Pole)>>,
     /// The verbs of change a typing slip is looked for near (`[slips] verbs`), and English words
-    /// one slip from one of them that are no slip (`[slips] words`: "often" is not "soften").
+    /// one slip from one of them, a pole word's form or an axis noun that are no slip (`[slips]
+    /// words`: "often" is not "soften", "later" not "flater").
     slip_verbs: Vec<String>,
     not_slips: BTreeSet<String>,
     /// The written forms of the verbs of change a typing slip may be near, with their base.
@@ -734,6 +735,9 @@ impl Lexicon {
         if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
             return None;
         }
+        if self.not_slips.contains(word) {
+            return None;
+        }
         if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {
             return None;
         }
@@ -813,6 +817,9 @@ impl Lexicon {
 
     pub fn typo_noun(&self, word: &str) -> Option<String> {
         if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
+            return None;
+        }
+        if self.not_slips.contains(word) {
             return None;
         }
         if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {

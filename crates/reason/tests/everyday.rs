@@ -295,10 +295,14 @@ fn ratings_set_phrases_and_typing_slips_mean_what_a_person_means() {
     assert!(d.kind == DecisionKind::Unchanged && !d.explanation.starts_with("read"), "{}", d.explanation);
     // English words one slip from a verb of change are meant as written ("often" is no "soften",
     // "drops" no "droops").
-    for word in ["often", "i often do this", "strengthens", "drops"] {
+    for word in ["often", "i often do this", "strengthens", "drops", "wipe through the whole table", "do it later"] {
         let d = r.decide(&ctx, word);
         assert!(!d.explanation.starts_with("read"), "{word}: {}", d.explanation);
     }
+    // ("the slightest bit firmer" was 42 %: "slightest" read as "lightest".)
+    let d = r.decide(&ctx, "the slightest bit firmer");
+    assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+    assert!((moved(&ctx, d.z, true) - 0.12).abs() < 1e-9, "{}", d.explanation);
     // "as firm as before", "just as tight as it was", praise, "don't change the pressure": the
     // same style (praise once read as "great" = high, "yes, that's it" as a step by similarity).
     for (prompt, task) in [
