@@ -2839,11 +2839,6 @@ impl BuiltinReasoner {
                 });
                 continue;
             }
-            // "close, slightly less": "close" alone before another clause says how near the
-            // last try was, not a style.
-            if w == "close" && prev.is_none_or(|p| p == CLAUSE) && next == Some(CLAUSE) {
-                continue;
-            }
             // A word WordNet relates to a pole as an adjective but used here as a verb ("set the
             // pressure to medium", "set it to light") names no style.
             // ("set intensity=0.2", "set style to 0.7": the noun, then its value.)
@@ -2857,6 +2852,20 @@ impl BuiltinReasoner {
             if let Some((pole, form, pole_rule)) =
                 self.pole_word(w).filter(|(_, _, rule)| rule == "pole word" || !verb_use)
             {
+                // "keep it simple", "simply wipe", "close enough": a WordNet sense no style has,
+                // unless compared ("simpler", "as simple as possible", "not so simple").
+                let compared = prev.is_some_and(|p| {
+                    matches!(p, "more" | "less" | "most" | "least" | "as" | "so" | "too" | "not" | "even")
+                        || lex.degree(p).is_some()
+                });
+                if pole_rule != "pole word"
+                    && form == Form::Base
+                    && lex.is_compared_only(w)
+                    && !compared
+                    && !Self::as_possible(&toks, i)
+                {
+                    continue;
+                }
                 let mut direction = pole.polarity;
                 let mut strength = pole.strength;
                 let mut comparative = form == Form::Comparative;

@@ -44,6 +44,8 @@ struct Raw {
     #[serde(default)]
     slips: RawSlips,
     #[serde(default)]
+    compared_only: RawWords,
+    #[serde(default)]
     amounts: BTreeMap<String, f64>,
 }
 
@@ -295,6 +297,8 @@ pub struct Lexicon {
     /// words`: "often" is not "soften", "later" not "flater").
     slip_verbs: Vec<String>,
     not_slips: BTreeSet<String>,
+    /// WordNet words read only in a comparison (`[compared_only]`: "keep it simple" names no style).
+    compared_only: BTreeSet<String>,
     /// The written forms of the verbs of change a typing slip may be near, with their base.
     verb_slip_forms: std::sync::OnceLock<Vec<(String, String)>>,
 }
@@ -598,6 +602,7 @@ impl Lexicon {
             slip_forms: std::sync::OnceLock::new(),
             slip_verbs: raw.slips.verbs,
             not_slips: set(raw.slips.words),
+            compared_only: set(raw.compared_only.words),
             verb_slip_forms: std::sync::OnceLock::new(),
         })
     }
@@ -918,6 +923,11 @@ impl Lexicon {
     }
     /// A word of work left undone ("stain", "streaks", "dirty", "missed"): on an intensity
     /// axis, a complaint that asks for more.
+    /// Whether a word WordNet relates to a pole counts only in a comparison (`[compared_only]`).
+    pub fn is_compared_only(&self, word: &str) -> bool {
+        self.compared_only.contains(word)
+    }
+
     /// Whether a word says the work is done ("it's clean now"): no style, even where WordNet
     /// relates it to a pole word.
     pub fn is_done(&self, word: &str) -> bool {

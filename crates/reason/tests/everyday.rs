@@ -2455,3 +2455,29 @@ fn a_little_without_a_and_the_first_fold() {
         }
     }
 }
+
+/// Words WordNet relates to a pole only in a sense no style has, said plainly, name no style
+/// ("simply wipe the table" was 28 %, "simply press harder" 59 %: "simple" is similar to "easy";
+/// "close enough" was 78 %, "a clean wipe" 28 %); compared, they still are read ("as simple as
+/// possible", "simpler", "not so simple").
+#[test]
+fn plain_words_in_a_sense_no_style_has() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for p in ["simply wipe the table", "close enough", "a clean wipe", "set", "keep it simple"] {
+            let d = r.decide(&ctx, p);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
+        }
+    }
+    assert_steps(
+        &r,
+        &[
+            ("simply press harder", "wipe", 1.0),
+            ("it's simple, just wipe lighter", "wipe", -1.0),
+            ("simpler", "wipe", -1.0),
+            ("not so simple", "wipe", 1.0),
+        ],
+    );
+    assert_lands(&r, &[("as simple as possible", "wipe", 0.0)]);
+}
