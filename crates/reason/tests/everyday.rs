@@ -2465,7 +2465,7 @@ fn plain_words_in_a_sense_no_style_has() {
     let r = BuiltinReasoner::default();
     for intense_at_max in [true, false] {
         let ctx = context("wipe", intense_at_max);
-        for p in ["simply wipe the table", "close enough", "a clean wipe", "set", "keep it simple"] {
+        for p in ["simply wipe the table", "close enough", "a clean wipe", "set", "keep it simple", "keep cleaning"] {
             let d = r.decide(&ctx, p);
             assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
         }
