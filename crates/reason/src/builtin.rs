@@ -2298,11 +2298,43 @@ impl BuiltinReasoner {
             let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
             toks.drain(start..end);
         }
+        // "any firmer and it'll break", "any looser and it falls apart": a warning against going
+        // that way, as "no firmer" is.
+        let comparative =
+            |w: &str| matches!(w, "more" | "less") || self.pole_word(w).is_some_and(|(_, f, _)| f == Form::Comparative);
+        for i in 0..toks.len().saturating_sub(2) {
+            if toks[i] == "any"
+                && (i == 0 || toks[i - 1] == CLAUSE)
+                && toks[i + 2] == "and"
+                && comparative(&toks[i + 1])
+            {
+                toks[i] = "no".into();
+                toks.truncate(i + 2);
+                break;
+            }
+        }
+        // "I don't think it's too hard", "I don't feel it's too loose": no complaint; the "too …"
+        // is not read ("I don't think it's firm enough" still asks for more).
+        for i in 0..toks.len().saturating_sub(1) {
+            let doubts = matches!(toks[i].as_str(), "dont" | "didnt" | "doesnt")
+                && matches!(toks[i + 1].as_str(), "think" | "feel" | "believe" | "reckon");
+            if !doubts {
+                continue;
+            }
+            let end = toks[i..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| i + k);
+            if let Some(k) = (i + 2..end.saturating_sub(1)).find(|&k| toks[k] == "too") {
+                if self.pole_word(&toks[k + 1]).is_some() {
+                    toks.drain(k..k + 2);
+                }
+            }
+            break;
+        }
         // "lil looser", "little firmer": "a little", the size of the step (was the level "little").
         for i in 0..toks.len().saturating_sub(1) {
-            let comparative = matches!(toks[i + 1].as_str(), "more" | "less")
-                || self.pole_word(&toks[i + 1]).is_some_and(|(_, f, _)| f == Form::Comparative);
-            if toks[i] == "little" && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too")) && comparative {
+            if toks[i] == "little"
+                && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too"))
+                && comparative(&toks[i + 1])
+            {
                 toks.insert(i, "a".into());
                 break;
             }

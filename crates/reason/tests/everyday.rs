@@ -2481,3 +2481,29 @@ fn plain_words_in_a_sense_no_style_has() {
     );
     assert_lands(&r, &[("as simple as possible", "wipe", 0.0)]);
 }
+
+/// "any firmer and it'll break" warns against going firmer: kept (was a step firmer); "I don't
+/// think that's too hard" is no complaint: kept (was a step softer), while "I don't think it's
+/// firm enough" still asks for more.
+#[test]
+fn a_warning_against_more_and_a_doubted_complaint() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (p, task) in [
+            ("any firmer and it'll break", "wipe"),
+            ("any looser and it will fall apart", "fold"),
+            ("I don't think that's too hard", "wipe"),
+        ] {
+            let d = r.decide(&context(task, intense_at_max), p);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
+        }
+    }
+    assert_steps(
+        &r,
+        &[
+            ("I don't think it's firm enough", "wipe", 1.0),
+            ("I don't think it's too soft, but go a bit firmer", "wipe", 1.0),
+            ("any firmer please", "wipe", 1.0),
+        ],
+    );
+}
