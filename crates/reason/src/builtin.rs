@@ -1917,7 +1917,10 @@ impl BuiltinReasoner {
                 rule: if idiom.level { "set phrase (a level)" } else { "set phrase (a step)" }.into(),
             });
         }
-        if let Some(rating) = crate::phrases::rating(toks).filter(|x| x.words.iter().all(|&k| !consumed[k])) {
+        let axis_noun = |t: &str| self.lexicon.noun(t).is_some_and(|n| n > 0.0);
+        if let Some(rating) =
+            crate::phrases::rating_with(toks, axis_noun).filter(|x| x.words.iter().all(|&k| !consumed[k]))
+        {
             let noun = self.head_noun(toks, rating.at).map_or(1.0, |(n, _)| n);
             for &k in &rating.words {
                 consumed[k] = true;
@@ -2328,6 +2331,38 @@ impl BuiltinReasoner {
                 }
             }
             break;
+        }
+        // "add a little slack", "lose a bit of pressure": the amount is the size of the change,
+        // said after its noun ("add some slack a little"), as the reader takes it.
+        let mut i = 0;
+        while i + 2 < toks.len() {
+            let w = toks[i].as_str();
+            let change =
+                self.lexicon.magnitude(w).is_some() && !self.lexicon.is_extreme(w) && !self.lexicon.is_spatial(w);
+            let amount =
+                change
+                    .then(|| {
+                        self.lexicon.amounts().iter().map(|(words, _)| words).find(|words| {
+                            toks.len() > i + 1 + words.len() && toks[i + 1..i + 1 + words.len()] == words[..]
+                        })
+                    })
+                    .flatten()
+                    .cloned();
+            let Some(words) = amount else {
+                i += 1;
+                continue;
+            };
+            let mut noun_at = i + 1 + words.len();
+            if toks.get(noun_at).is_some_and(|t| t == "of") {
+                noun_at += 1;
+            }
+            if toks.get(noun_at).is_none_or(|t| self.lexicon.noun(t).is_none()) {
+                i += 1;
+                continue;
+            }
+            let noun = toks[noun_at].clone();
+            toks.splice(i + 1..=noun_at, ["some".to_string(), noun].into_iter().chain(words));
+            i += 3;
         }
         // "lil looser", "little firmer": "a little", the size of the step (was the level "little").
         for i in 0..toks.len().saturating_sub(1) {

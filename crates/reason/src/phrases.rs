@@ -73,6 +73,12 @@ pub struct Rating {
 /// "3 out of 10", "level 8 of 10", "8/10", "a 7 on a scale of 1 to 10", "2 on a 1-5 scale",
 /// "on a scale from 0 to 10, a 4". "50/50" is an even split, the middle.
 pub fn rating(toks: &[String]) -> Option<Rating> {
+    rating_with(toks, |_| false)
+}
+
+/// [`rating`], where `axis_noun` also names the axis a bare level is said of ("speed 8" where
+/// the axis is a speed, as "pressure 7" is on any intensity axis).
+pub fn rating_with(toks: &[String], axis_noun: impl Fn(&str) -> bool) -> Option<Rating> {
     for (i, w) in toks.iter().enumerate() {
         if let Some((n, m)) = w.split_once('/') {
             let (Ok(n), Ok(m)) = (n.parse::<f64>(), m.parse::<f64>()) else { continue };
@@ -103,7 +109,7 @@ pub fn rating(toks: &[String]) -> Option<Rating> {
     }
     match toks.iter().position(|t| t == "scale") {
         Some(s) => on_scale(toks, s),
-        None => bare_level(toks).or_else(|| lone_number(toks)),
+        None => bare_level(toks, axis_noun).or_else(|| lone_number(toks)),
     }
 }
 
@@ -187,7 +193,7 @@ fn lone_number(toks: &[String]) -> Option<Rating> {
 /// "level 3", "pressure setting 7", "go to level 9", "pressure 7", "style 0.3": a whole number from 0 to 10
 /// after "level", "setting" or an intensity noun, with no scale named, read on a scale from 0 to 10 (the scale people assume
 /// most; "level 3 of 5" names its own).
-fn bare_level(toks: &[String]) -> Option<Rating> {
+fn bare_level(toks: &[String], axis_noun: impl Fn(&str) -> bool) -> Option<Rating> {
     // "pressure 7", "tension 3": the axis's own noun before the number, as "level" is;
     // "position" is where a decision says it put the style ("70 % along the axis").
     let named = |t: &str| {
@@ -204,7 +210,7 @@ fn bare_level(toks: &[String]) -> Option<Rating> {
                 | "position"
                 | "style"
                 | "firmness"
-        )
+        ) || axis_noun(t)
     };
     // "set the intensity to 7", "pressure at 0.8", "level = 4" (a colon is read away already).
     let value_at = |k: usize| {

@@ -509,3 +509,22 @@ fn a_comparison_tail_bounds_and_the_other_extreme_per_axis() {
         assert!(value(&space, 1, d.axes[1].z, s).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// "speed 8" is the level 8 of 10 of the speed (was unread), and "pressure 3, speed 8" sets both;
+/// "lose a bit of pressure" is a small step toward less pressure, a higher pad (was the level
+/// "a bit of pressure", 20 %).
+#[test]
+fn a_bare_level_of_each_axis_and_the_amount_of_a_change() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        let d = r.decide_space(&space, "speed 8");
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.8).abs() < 1e-9, "{}", d.explanation);
+        assert_eq!(d.axes[0].kind, DecisionKind::Unchanged, "{}", d.explanation);
+        let d = r.decide_space(&space, "pressure 3, speed 8");
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.8).abs() < 1e-9, "{}", d.explanation);
+        assert!((value(&space, 0, d.axes[0].z, h) - 0.7).abs() < 1e-9, "{}", d.explanation);
+        let d = r.decide_space(&space, "lose a bit of pressure");
+        assert_eq!(d.axes[0].kind, DecisionKind::Relative, "{}", d.explanation);
+        assert!((value(&space, 0, d.axes[0].z, h) - 0.62).abs() < 1e-9, "{}", d.explanation);
+    }
+}

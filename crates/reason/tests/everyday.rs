@@ -2507,3 +2507,28 @@ fn a_warning_against_more_and_a_doubted_complaint() {
         ],
     );
 }
+
+/// An amount after a verb of change is the size of the change: "add a bit of pressure" and "lose
+/// a bit of pressure" are small steps (were the level "a bit of pressure", 20 %; "lose" was
+/// unread), "add a little slack" a small step looser (was 80 %: tighter), "remove some pressure",
+/// "release some tension" steps toward less; "use a lot of pressure" stays the level.
+#[test]
+fn the_amount_of_a_change() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, task, step) in [
+            ("add a bit of pressure", "wipe", 0.12),
+            ("lose a bit of pressure", "wipe", -0.12),
+            ("add a lot of pressure", "wipe", 0.35),
+            ("remove some pressure", "wipe", -0.2),
+            ("add a little slack", "fold", -0.12),
+            ("release some tension", "fold", -0.2),
+        ] {
+            let ctx = context(task, intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(&r, &[("use a lot of pressure", "wipe", 0.85), ("a bit of pressure", "wipe", 0.2)]);
+}
