@@ -1947,6 +1947,185 @@ impl BuiltinReasoner {
         }
     }
 
+    /// Everyday turns of phrase rewritten into words the reader takes as meant, before it reads
+    /// them: politeness with "too much" in it, "any firmer and …", a doubted complaint, an amount
+    /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
+    /// as the loosest", "halfway between X and Y" and "nothing" before a level.
+    fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "if it's not too much trouble", "is it too much to ask": politeness, not a complaint.
+        while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
+            toks[i] == "too"
+                && toks[i + 1] == "much"
+                && (matches!(toks[i + 2].as_str(), "trouble" | "bother" | "hassle")
+                    || toks[i + 2] == "to" && toks.get(i + 3).is_some_and(|t| t == "ask"))
+        }) {
+            let start = if i > 0 && toks[i - 1] == "not" { i - 1 } else { i };
+            let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
+            toks.drain(start..end);
+        }
+        // "any firmer and it'll break", "any looser and it falls apart": a warning against going
+        // that way, as "no firmer" is.
+        let comparative =
+            |w: &str| matches!(w, "more" | "less") || self.pole_word(w).is_some_and(|(_, f, _)| f == Form::Comparative);
+        for i in 0..toks.len().saturating_sub(2) {
+            if toks[i] == "any"
+                && (i == 0 || toks[i - 1] == CLAUSE)
+                && toks[i + 2] == "and"
+                && comparative(&toks[i + 1])
+            {
+                toks[i] = "no".into();
+                toks.truncate(i + 2);
+                break;
+            }
+        }
+        // "I don't think it's too hard", "I don't feel it's too loose": no complaint; the "too …"
+        // is not read ("I don't think it's firm enough" still asks for more).
+        for i in 0..toks.len().saturating_sub(1) {
+            let doubts = matches!(toks[i].as_str(), "dont" | "didnt" | "doesnt")
+                && matches!(toks[i + 1].as_str(), "think" | "feel" | "believe" | "reckon");
+            if !doubts {
+                continue;
+            }
+            let end = toks[i..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| i + k);
+            if let Some(k) = (i + 2..end.saturating_sub(1)).find(|&k| toks[k] == "too") {
+                if self.pole_word(&toks[k + 1]).is_some() {
+                    toks.drain(k..k + 2);
+                }
+            }
+            break;
+        }
+        // "add a little slack", "lose a bit of pressure": the amount is the size of the change,
+        // said after its noun ("add some slack a little"), as the reader takes it.
+        let mut i = 0;
+        while i + 2 < toks.len() {
+            let w = toks[i].as_str();
+            let change =
+                self.lexicon.magnitude(w).is_some() && !self.lexicon.is_extreme(w) && !self.lexicon.is_spatial(w);
+            let amount =
+                change
+                    .then(|| {
+                        self.lexicon.amounts().iter().map(|(words, _)| words).find(|words| {
+                            toks.len() > i + 1 + words.len() && toks[i + 1..i + 1 + words.len()] == words[..]
+                        })
+                    })
+                    .flatten()
+                    .cloned();
+            let Some(words) = amount else {
+                i += 1;
+                continue;
+            };
+            let mut noun_at = i + 1 + words.len();
+            if toks.get(noun_at).is_some_and(|t| t == "of") {
+                noun_at += 1;
+            }
+            if toks.get(noun_at).is_none_or(|t| self.lexicon.noun(t).is_none()) {
+                i += 1;
+                continue;
+            }
+            let noun = toks[noun_at].clone();
+            toks.splice(i + 1..=noun_at, ["some".to_string(), noun].into_iter().chain(words));
+            i += 3;
+        }
+        // "lil looser", "little firmer": "a little", the size of the step (was the level "little").
+        for i in 0..toks.len().saturating_sub(1) {
+            if toks[i] == "little"
+                && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too"))
+                && comparative(&toks[i + 1])
+            {
+                toks.insert(i, "a".into());
+                break;
+            }
+        }
+        // "it's clean now", "the table looks spotless": the work done, said of the thing handled,
+        // names no style (WordNet relates "clean" to "easy"); "it's not clean yet" is work left
+        // undone, as "it's still dirty" is. ("as clean as possible" keeps its reading.)
+        let mut i = 0;
+        while i < toks.len() {
+            let describes = |k: usize| {
+                k.checked_sub(1).is_some_and(|j| {
+                    matches!(
+                        toks[j].as_str(),
+                        "is" | "its"
+                            | "looks"
+                            | "look"
+                            | "seems"
+                            | "was"
+                            | "are"
+                            | "got"
+                            | "now"
+                            | "totally"
+                            | "all"
+                            | "still"
+                    )
+                })
+            };
+            if !self.lexicon.is_done(&toks[i]) {
+                i += 1;
+            } else if i > 0 && toks[i - 1] == "not" && describes(i - 1) {
+                toks.splice(i - 1..=i, ["dirty".to_string()]);
+            } else if i > 0 && matches!(toks[i - 1].as_str(), "isnt" | "arent" | "wasnt") {
+                toks[i] = "dirty".into();
+                toks.remove(i - 1);
+            } else if describes(i) {
+                toks.remove(i);
+            } else {
+                i += 1;
+            }
+        }
+        // "as loose as the loosest", "as firm as the firmest one": the level the comparison names
+        // (was the mean of "loose" and "loosest").
+        let mut i = 0;
+        while i + 3 < toks.len() {
+            let names_level = |t: &str| self.pole_word(t).is_some() || self.lexicon.is_extreme(t);
+            let mut j = i + 3;
+            if matches!(toks[j].as_str(), "the" | "a" | "an") {
+                j += 1;
+            }
+            // ("twice as firm as the lightest" is a step from it.)
+            let multiplied = i > 0 && matches!(toks[i - 1].as_str(), "twice" | "thrice" | "half" | "times");
+            if toks[i] == "as"
+                && !multiplied
+                && toks[i + 2] == "as"
+                && self.pole_word(&toks[i + 1]).is_some()
+                && toks.get(j).is_some_and(|t| names_level(t))
+            {
+                toks.drain(i..i + 3);
+            } else {
+                i += 1;
+            }
+        }
+        // "halfway between light and medium", "in between medium and firm": the middle of the two
+        // levels named ("between light and medium"), not also the middle of the range.
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            let at_between = toks[i + 1] == "between"
+                && matches!(toks[i].as_str(), "halfway" | "midway" | "in" | "somewhere" | "half");
+            let two_levels = || {
+                toks[i + 2..]
+                    .iter()
+                    .take_while(|t| t.as_str() != CLAUSE)
+                    .filter(|t| {
+                        self.pole_word(t).is_some() || self.lexicon.is_midpoint(t) || self.lexicon.is_extreme(t)
+                    })
+                    .nth(1)
+                    .is_some()
+            };
+            if at_between && two_levels() {
+                toks.remove(i);
+            } else {
+                i += 1;
+            }
+        }
+        // "a gentle wipe, nothing heavy", "nothing too rough": "nothing" right before a pole
+        // word (a degree between) negates it; "nothing but light", "nothing more" stay as said.
+        for i in 0..toks.len().saturating_sub(1) {
+            let j = if matches!(toks[i + 1].as_str(), "too" | "so" | "overly" | "very") { i + 2 } else { i + 1 };
+            if toks[i] == "nothing" && toks.get(j).is_some_and(|w| self.pole_word(w).is_some()) {
+                toks[i] = "not".into();
+            }
+        }
+    }
+
     /// Hedged levels rewritten as a degree before the pole word: "firm-ish", "lightish" and "on
     /// the firm side", "on the softer side" are "somewhat firm", "somewhat light", "somewhat soft".
     fn hedges(&self, toks: &mut Vec<String>) {
@@ -2290,178 +2469,7 @@ impl BuiltinReasoner {
             }
         }
         modal_negation(&mut toks);
-        // "if it's not too much trouble", "is it too much to ask": politeness, not a complaint.
-        while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
-            toks[i] == "too"
-                && toks[i + 1] == "much"
-                && (matches!(toks[i + 2].as_str(), "trouble" | "bother" | "hassle")
-                    || toks[i + 2] == "to" && toks.get(i + 3).is_some_and(|t| t == "ask"))
-        }) {
-            let start = if i > 0 && toks[i - 1] == "not" { i - 1 } else { i };
-            let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
-            toks.drain(start..end);
-        }
-        // "any firmer and it'll break", "any looser and it falls apart": a warning against going
-        // that way, as "no firmer" is.
-        let comparative =
-            |w: &str| matches!(w, "more" | "less") || self.pole_word(w).is_some_and(|(_, f, _)| f == Form::Comparative);
-        for i in 0..toks.len().saturating_sub(2) {
-            if toks[i] == "any"
-                && (i == 0 || toks[i - 1] == CLAUSE)
-                && toks[i + 2] == "and"
-                && comparative(&toks[i + 1])
-            {
-                toks[i] = "no".into();
-                toks.truncate(i + 2);
-                break;
-            }
-        }
-        // "I don't think it's too hard", "I don't feel it's too loose": no complaint; the "too …"
-        // is not read ("I don't think it's firm enough" still asks for more).
-        for i in 0..toks.len().saturating_sub(1) {
-            let doubts = matches!(toks[i].as_str(), "dont" | "didnt" | "doesnt")
-                && matches!(toks[i + 1].as_str(), "think" | "feel" | "believe" | "reckon");
-            if !doubts {
-                continue;
-            }
-            let end = toks[i..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| i + k);
-            if let Some(k) = (i + 2..end.saturating_sub(1)).find(|&k| toks[k] == "too") {
-                if self.pole_word(&toks[k + 1]).is_some() {
-                    toks.drain(k..k + 2);
-                }
-            }
-            break;
-        }
-        // "add a little slack", "lose a bit of pressure": the amount is the size of the change,
-        // said after its noun ("add some slack a little"), as the reader takes it.
-        let mut i = 0;
-        while i + 2 < toks.len() {
-            let w = toks[i].as_str();
-            let change =
-                self.lexicon.magnitude(w).is_some() && !self.lexicon.is_extreme(w) && !self.lexicon.is_spatial(w);
-            let amount =
-                change
-                    .then(|| {
-                        self.lexicon.amounts().iter().map(|(words, _)| words).find(|words| {
-                            toks.len() > i + 1 + words.len() && toks[i + 1..i + 1 + words.len()] == words[..]
-                        })
-                    })
-                    .flatten()
-                    .cloned();
-            let Some(words) = amount else {
-                i += 1;
-                continue;
-            };
-            let mut noun_at = i + 1 + words.len();
-            if toks.get(noun_at).is_some_and(|t| t == "of") {
-                noun_at += 1;
-            }
-            if toks.get(noun_at).is_none_or(|t| self.lexicon.noun(t).is_none()) {
-                i += 1;
-                continue;
-            }
-            let noun = toks[noun_at].clone();
-            toks.splice(i + 1..=noun_at, ["some".to_string(), noun].into_iter().chain(words));
-            i += 3;
-        }
-        // "lil looser", "little firmer": "a little", the size of the step (was the level "little").
-        for i in 0..toks.len().saturating_sub(1) {
-            if toks[i] == "little"
-                && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too"))
-                && comparative(&toks[i + 1])
-            {
-                toks.insert(i, "a".into());
-                break;
-            }
-        }
-        // "it's clean now", "the table looks spotless": the work done, said of the thing handled,
-        // names no style (WordNet relates "clean" to "easy"); "it's not clean yet" is work left
-        // undone, as "it's still dirty" is. ("as clean as possible" keeps its reading.)
-        let mut i = 0;
-        while i < toks.len() {
-            let describes = |k: usize| {
-                k.checked_sub(1).is_some_and(|j| {
-                    matches!(
-                        toks[j].as_str(),
-                        "is" | "its"
-                            | "looks"
-                            | "look"
-                            | "seems"
-                            | "was"
-                            | "are"
-                            | "got"
-                            | "now"
-                            | "totally"
-                            | "all"
-                            | "still"
-                    )
-                })
-            };
-            if !self.lexicon.is_done(&toks[i]) {
-                i += 1;
-            } else if i > 0 && toks[i - 1] == "not" && describes(i - 1) {
-                toks.splice(i - 1..=i, ["dirty".to_string()]);
-            } else if i > 0 && matches!(toks[i - 1].as_str(), "isnt" | "arent" | "wasnt") {
-                toks[i] = "dirty".into();
-                toks.remove(i - 1);
-            } else if describes(i) {
-                toks.remove(i);
-            } else {
-                i += 1;
-            }
-        }
-        // "as loose as the loosest", "as firm as the firmest one": the level the comparison names
-        // (was the mean of "loose" and "loosest").
-        let mut i = 0;
-        while i + 3 < toks.len() {
-            let names_level = |t: &str| self.pole_word(t).is_some() || self.lexicon.is_extreme(t);
-            let mut j = i + 3;
-            if matches!(toks[j].as_str(), "the" | "a" | "an") {
-                j += 1;
-            }
-            // ("twice as firm as the lightest" is a step from it.)
-            let multiplied = i > 0 && matches!(toks[i - 1].as_str(), "twice" | "thrice" | "half" | "times");
-            if toks[i] == "as"
-                && !multiplied
-                && toks[i + 2] == "as"
-                && self.pole_word(&toks[i + 1]).is_some()
-                && toks.get(j).is_some_and(|t| names_level(t))
-            {
-                toks.drain(i..i + 3);
-            } else {
-                i += 1;
-            }
-        }
-        // "halfway between light and medium", "in between medium and firm": the middle of the two
-        // levels named ("between light and medium"), not also the middle of the range.
-        let mut i = 0;
-        while i + 1 < toks.len() {
-            let at_between = toks[i + 1] == "between"
-                && matches!(toks[i].as_str(), "halfway" | "midway" | "in" | "somewhere" | "half");
-            let two_levels = || {
-                toks[i + 2..]
-                    .iter()
-                    .take_while(|t| t.as_str() != CLAUSE)
-                    .filter(|t| {
-                        self.pole_word(t).is_some() || self.lexicon.is_midpoint(t) || self.lexicon.is_extreme(t)
-                    })
-                    .nth(1)
-                    .is_some()
-            };
-            if at_between && two_levels() {
-                toks.remove(i);
-            } else {
-                i += 1;
-            }
-        }
-        // "a gentle wipe, nothing heavy", "nothing too rough": "nothing" right before a pole
-        // word (a degree between) negates it; "nothing but light", "nothing more" stay as said.
-        for i in 0..toks.len().saturating_sub(1) {
-            let j = if matches!(toks[i + 1].as_str(), "too" | "so" | "overly" | "very") { i + 2 } else { i + 1 };
-            if toks[i] == "nothing" && toks.get(j).is_some_and(|w| self.pole_word(w).is_some()) {
-                toks[i] = "not".into();
-            }
-        }
+        self.everyday_rewrites(&mut toks);
         self.hedges(&mut toks);
         // "all the way up" with no verb to set a level with is the highest (a height where the
         // labels name one), "all the way down" the lowest.
