@@ -1948,7 +1948,7 @@ impl BuiltinReasoner {
     }
 
     /// Everyday turns of phrase rewritten into words the reader takes as meant, before it reads
-    /// them: politeness with "too much" in it, "any firmer and …", a doubted complaint, an amount
+    /// them: politeness with "too much" in it, "not as much", "any firmer and …", a doubted complaint, an amount
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
@@ -1962,6 +1962,20 @@ impl BuiltinReasoner {
             let start = if i > 0 && toks[i - 1] == "not" { i - 1 } else { i };
             let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
             toks.drain(start..end);
+        }
+        // "not as much pressure", "not that much": less; "not quite as much": a bit less.
+        while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
+            toks[i] == "not" && {
+                let k = if toks[i + 1] == "quite" { i + 2 } else { i + 1 };
+                toks.get(k).is_some_and(|t| t == "as" || t == "that") && toks.get(k + 1).is_some_and(|t| t == "much")
+            }
+        }) {
+            let end = if toks[i + 1] == "quite" { i + 4 } else { i + 3 };
+            let less: &[&str] = if toks[i + 1] == "quite" { &["a", "bit", "less"] } else { &["less"] };
+            // ("not as much as before": the "as before" goes with it.)
+            let end = if toks.get(end).is_some_and(|t| t == "as") { end + 1 } else { end };
+            let then = if end > i + 3 + usize::from(toks[i + 1] == "quite") { &["than"][..] } else { &[][..] };
+            toks.splice(i..end, less.iter().chain(then).map(|w| w.to_string()));
         }
         // "any firmer and it'll break", "any looser and it falls apart": a warning against going
         // that way, as "no firmer" is.

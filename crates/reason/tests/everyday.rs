@@ -2484,7 +2484,8 @@ fn plain_words_in_a_sense_no_style_has() {
 
 /// "any firmer and it'll break" warns against going firmer: kept (was a step firmer); "I don't
 /// think that's too hard" is no complaint: kept (was a step softer), while "I don't think it's
-/// firm enough" still asks for more.
+/// firm enough" still asks for more. "not as much pressure", "not that much" are a step toward
+/// less, "not quite as much" a small one (were unread).
 #[test]
 fn a_warning_against_more_and_a_doubted_complaint() {
     let r = BuiltinReasoner::default();
@@ -2504,8 +2505,17 @@ fn a_warning_against_more_and_a_doubted_complaint() {
             ("I don't think it's firm enough", "wipe", 1.0),
             ("I don't think it's too soft, but go a bit firmer", "wipe", 1.0),
             ("any firmer please", "wipe", 1.0),
+            ("not as much pressure", "wipe", -1.0),
+            ("not that much", "wipe", -1.0),
+            ("not as much slack", "fold", 1.0),
+            ("not as much as before", "fold", -1.0),
         ],
     );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "not quite as much");
+        assert!((moved(&ctx, d.z, intense_at_max) + 0.12).abs() < 1e-9, "{}", d.explanation);
+    }
 }
 
 /// An amount after a verb of change is the size of the change: "add a bit of pressure" and "lose
