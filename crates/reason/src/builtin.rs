@@ -1963,6 +1963,18 @@ impl BuiltinReasoner {
             let end = if toks[i + 2] == "to" { i + 4 } else { i + 3 };
             toks.drain(start..end);
         }
+        // "the fold won't stay", "it doesn't hold its shape": it comes apart, work left undone
+        // (not "stay", a word of keeping).
+        for i in 0..toks.len().saturating_sub(1) {
+            let fails = matches!(toks[i].as_str(), "wont" | "doesnt" | "isnt" | "cant" | "didnt" | "wouldnt")
+                && matches!(toks[i + 1].as_str(), "stay" | "hold" | "holding" | "staying")
+                && toks
+                    .get(i + 2)
+                    .is_none_or(|t| matches!(t.as_str(), "its" | "together" | "folded" | "put" | "in" | CLAUSE));
+            if fails {
+                toks.splice(i..i + 2, ["comes".to_string(), "apart".to_string()]);
+            }
+        }
         // "not as much pressure", "not that much": less; "not quite as much": a bit less.
         while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
             toks[i] == "not" && {
@@ -3309,8 +3321,10 @@ impl BuiltinReasoner {
                     .any(|p| p[0] == "at" && p[1] == "all");
                 // "don't press", "don't pull on it": none of it either, when the negation is
                 // right before the verb and nothing after it in its clause says how much ("don't
-                // press hard" is a gentle level, "not so brushed" a step).
+                // press hard" is a gentle level, "not so brushed" a step) — for a mild verb; a
+                // strong one negated is less of it, not none ("don't crush it", "not scrubbed").
                 let bare = negated
+                    && pole.strength <= 0.6
                     && i > 0
                     && lex.is_negation(&toks[i - 1])
                     && toks[i + 1..].iter().take_while(|t| t.as_str() != CLAUSE).all(|t| {
@@ -3394,8 +3408,19 @@ impl BuiltinReasoner {
                 let spot_on =
                     w == "spot" && next == Some("on") && !after_on.is_some_and(|t| PLACE_DETERMINERS.contains(&t));
                 let praise = spot_on || toks.iter().any(|t| t == "gone");
-                if self.negation_before(&toks, i) == Negation::None && !praise {
-                    let rule = "work left undone (\"the stain is still there\"): a step toward more";
+                // "fold it so it doesn't come apart", "so that no streaks are left": what the work
+                // is to prevent, a step toward more as the thing left undone is.
+                let before = &toks[clause_start(&toks, i)..i];
+                let purpose = before.iter().position(|t| t == "so").is_some_and(|k| {
+                    before[k + 1..].iter().any(|t| lex.is_negation(t))
+                        && !matches!(before.get(k + 1).map(String::as_str), Some("much" | "many" | "far"))
+                });
+                if (self.negation_before(&toks, i) == Negation::None || purpose) && !praise {
+                    let rule = if purpose {
+                        "what the work is to prevent (\"so it doesn't come apart\"): a step toward more"
+                    } else {
+                        "work left undone (\"the stain is still there\"): a step toward more"
+                    };
                     r.verbs.push(Signal::step(1.0, w.to_string(), rule.into()));
                 }
                 continue;

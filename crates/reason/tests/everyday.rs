@@ -2542,3 +2542,31 @@ fn the_amount_of_a_change() {
     }
     assert_lands(&r, &[("use a lot of pressure", "wipe", 0.85), ("a bit of pressure", "wipe", 0.2)]);
 }
+
+/// What folding is to prevent: "fold it so it doesn't come apart", "it keeps unfolding", "the fold
+/// won't stay", "it doesn't hold its shape" ask for a step tighter (were unread or kept: "stay"
+/// read as keeping); "it's not coming apart" asks nothing. A strong verb negated is less of it,
+/// not none: "don't crush it" 32 % (was 0 %), "tight but not crushed" stays on the tight side
+/// (was 57 %); "don't press" is still none of it.
+#[test]
+fn what_folding_is_to_prevent_and_a_strong_verb_negated() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("fold it so it doesn't come apart", "fold", 1.0),
+            ("it keeps unfolding", "fold", 1.0),
+            ("the fold won't stay", "fold", 1.0),
+            ("it doesn't hold its shape", "fold", 1.0),
+            ("wipe so no streaks are left", "wipe", 1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let d = r.decide(&context("fold", intense_at_max), "it's not coming apart");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+        let d = r.decide(&context("fold", intense_at_max), "tight but not crushed");
+        assert!(moved(&context("fold", intense_at_max), d.z, intense_at_max) > 0.1, "{}", d.explanation);
+    }
+    assert_lands(&r, &[("don't crush it", "fold", 0.325), ("don't press", "wipe", 0.0)]);
+    assert_eq!(r.decide(&context("fold", true), "stay like this").kind, DecisionKind::Unchanged);
+}
