@@ -9,8 +9,9 @@
 //! only what it asks for. (A space of one axis never comes here: `SpaceConversation` asks the
 //! one-style reasoner.)
 
-use crate::builtin::{tokenize, BuiltinReasoner, CLAUSE, NOW_SUBJECTS};
+use crate::builtin::{BuiltinReasoner, NOW_SUBJECTS};
 use crate::quantity;
+use crate::tokens::{tokenize, CLAUSE};
 use crate::{Decision, DecisionKind, Ownership, Reasoner, SpaceDecision, StyleSpace};
 
 /// Words that join two clauses of one prompt, each of which may name its own style.

@@ -19,6 +19,7 @@ mod openai;
 mod phrases;
 mod quantity;
 mod space;
+mod tokens;
 
 pub use builtin::{BuiltinReasoner, Embedder};
 pub use calibration::Calibration;

@@ -4,8 +4,8 @@
 //! lexicon's set phrases ("put your back into it", "take up the slack"), whose words one by one
 //! would say something else or nothing.
 
-use crate::builtin::CLAUSE;
 use crate::lexicon::Idiom;
+use crate::tokens::CLAUSE;
 
 const UNITS: &[&str] = &[
     "zero",
@@ -346,7 +346,7 @@ pub fn set_phrases<'a>(toks: &[String], phrases: &'a [Idiom]) -> Vec<(usize, &'a
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::builtin::tokenize;
+    use crate::tokens::tokenize;
 
     #[test]
     fn numbers_in_digits_and_words() {

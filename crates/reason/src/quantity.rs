@@ -5,7 +5,7 @@
 //! between them linearly, and a change by a value ("2 cm lower", "raise it by 1 cm") moves by
 //! that share of the span.
 
-use crate::builtin::{tokenize, CLAUSE};
+use crate::tokens::{tokenize, CLAUSE};
 use crate::{Decision, DecisionKind, StyleContext};
 
 /// What a quantity measures.
