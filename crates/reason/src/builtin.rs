@@ -29,6 +29,10 @@
 //! one is read off the two labels with the same lexicon.
 
 use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
+use crate::history::{
+    asks_recall, asks_undo, felt_no_change, last_move, names_styles_so_far, recall_at, recall_target, step_was_off,
+    times_said, undo_count, undo_target, Recall, CORRECTION_RULE,
+};
 use crate::lexicon::{Form, Lexicon};
 use crate::tokens::{clause_start, clause_text, tokenize, CLAUSE};
 
@@ -132,164 +136,12 @@ struct Reading {
     refused: Option<f64>,
 }
 
-/// An earlier style of the conversation, named by its place.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Recall {
-    /// The style the conversation began with ("back to the start", "the original").
-    Start,
-    /// The n-th style a prompt gave (1 for "the first one"), each counted once.
-    Nth(usize),
-    /// The style now, said as the last one ("as tight as the last one", "like the last try").
-    Last,
-}
-
-/// Whether a prompt names an earlier style by its place: "go back to the start", "same as the
-/// beginning", "the original setting", "reset", "like the first one", "the second style".
-fn asks_recall(toks: &[String]) -> Option<Recall> {
-    recall_at(toks).map(|(r, _)| r)
-}
-
-/// [`asks_recall`] with the index of the word that names the place ("first", "start").
-fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
-    const THING: &[&str] = &[
-        "one", "style", "setting", "settings", "try", "attempt", "version", "time", "way", "fold", "wipe", "pass",
-        "run", "round", "go",
-    ];
-    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
-    let at = |i: usize| match w(i) {
-        "start" | "beginning" | "outset" if i > 0 && w(i - 1) == "the" => Some(Recall::Start),
-        "original" | "initial" if THING.contains(&w(i + 1)) || i > 0 && w(i - 1) == "the" => Some(Recall::Start),
-        "first" if i > 0 && w(i - 1) == "at" => Some(Recall::Start),
-        "reset" => Some(Recall::Start),
-        "over" if i > 0 && w(i - 1) == "start" => Some(Recall::Start),
-        "last" | "latest" if i > 0 && w(i - 1) == "the" && THING.contains(&w(i + 1)) => Some(Recall::Last),
-        o => {
-            let n = ["first", "second", "third", "fourth", "fifth"]
-                .iter()
-                .position(|x| *x == o)
-                .or_else(|| ["1st", "2nd", "3rd", "4th", "5th"].iter().position(|x| *x == o))?;
-            let ends = THING.contains(&w(i + 1)) || (i > 0 && w(i - 1) == "the" && matches!(w(i + 1), "" | CLAUSE));
-            ends.then_some(Recall::Nth(n + 1))
-        }
-    };
-    (0..toks.len()).find_map(|i| at(i).map(|r| (r, i)))
-}
-
-/// Whether a prompt asks for the style the conversation began with ("back to the start",
-/// "reset"): on several axes, every axis goes back.
-pub(crate) fn asks_start(toks: &[String]) -> bool {
-    asks_recall(toks) == Some(Recall::Start)
-}
-
-/// The axis value of an earlier style (`None` with no such style yet), and how it is described.
-fn recall_target(ctx: &StyleContext, recall: Recall) -> Result<(f64, String), String> {
-    match recall {
-        Recall::Start => ctx
-            .history
-            .first()
-            .map(|t| (t.z_before, "the style the conversation began with".to_string()))
-            .ok_or_else(|| "this is still the style the conversation began with".to_string()),
-        Recall::Last => Ok((ctx.current(), "the last style (the current one)".to_string())),
-        Recall::Nth(n) => {
-            // Each style once, in the order the conversation first gave it (going back to one
-            // gives no new one).
-            let start = ctx.history.first().map(|t| t.z_before);
-            let mut styles: Vec<f64> = Vec::new();
-            for t in &ctx.history {
-                if Some(t.z) != start && !styles.contains(&t.z) {
-                    styles.push(t.z);
-                }
-            }
-            let ordinal = ["first", "second", "third", "fourth", "fifth"][n.clamp(1, 5) - 1];
-            styles.get(n - 1).map(|z| (*z, format!("the {ordinal} style a prompt gave"))).ok_or_else(|| {
-                format!("there is no {ordinal} style yet (the conversation has given {} so far)", styles.len())
-            })
-        }
-    }
-}
-
 impl Reading {
     /// One comparative said again, for emphasis ("harder, harder!", "more more more").
     fn repeated_comparative(&self) -> bool {
         let words: Vec<&str> = self.signals.iter().filter(|s| s.comparative).map(|s| s.word.as_str()).collect();
         words.iter().enumerate().any(|(k, w)| words[k + 1..].contains(w))
     }
-}
-
-/// Whether a prompt asks to take the last change back ("undo that", "revert", "go back", "put it
-/// back how it was", "the previous one"); only where it names no style of its own.
-fn asks_undo(toks: &[String]) -> bool {
-    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
-    (0..toks.len()).any(|i| match w(i) {
-        "undo" | "revert" => true,
-        "back" => {
-            i > 0 && matches!(w(i - 1), "go" | "change" | "put" | "set" | "switch")
-                || i > 1 && matches!(w(i - 2), "go" | "change" | "put" | "set" | "switch") && w(i - 1) == "it"
-        }
-        "was" => i > 1 && w(i - 1) == "it" && matches!(w(i - 2), "how" | "way"),
-        // "the previous one", "the previous was better", "go to the previous"
-        "previous" => matches!(w(i + 1), "one" | "style" | "setting" | "was" | "is" | "" | CLAUSE | "please"),
-        // "the earlier one was better"
-        "earlier" => i > 0 && w(i - 1) == "the" && matches!(w(i + 1), "one" | "style" | "setting" | "version"),
-        // "that was worse", "it got worse", "you made it worse": the last change, taken back.
-        "worse" => {
-            matches!(w(i + 1), "" | CLAUSE | "now" | "than") && {
-                let said = |k: usize| matches!(w(k), "was" | "thats" | "is" | "got" | "its" | "made" | "getting");
-                i > 0 && said(i - 1) || i > 1 && said(i - 2) && matches!(w(i - 1), "it" | "even" | "much" | "way")
-            }
-        }
-        // "like it was two steps ago", "how it was a few changes ago".
-        "ago" => {
-            i > 0
-                && matches!(w(i - 1), "step" | "steps" | "change" | "changes" | "turn" | "turns" | "prompts" | "tries")
-        }
-        // "the one before that", "the setting before this", "the one before was better", "the
-        // one from before", "it was better before".
-        "before" => {
-            let thing = |k: usize| matches!(w(k), "one" | "style" | "setting" | "version" | "level");
-            let this = matches!(w(i + 1), "that" | "this") && matches!(w(i + 2), "" | "one" | CLAUSE | "please");
-            let ends = matches!(w(i + 1), "" | CLAUSE | "please" | "was" | "is" | "better");
-            i > 0 && thing(i - 1) && (this || ends)
-                || i > 1 && w(i - 1) == "from" && thing(i - 2)
-                || i > 0 && w(i - 1) == "better"
-        }
-        _ => false,
-    })
-}
-
-/// Whether a prompt speaks of the styles the conversation has had ("so far", "yet", "you've
-/// done", "we tried", "of those").
-fn names_styles_so_far(toks: &[String]) -> bool {
-    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
-    (0..toks.len()).any(|i| match w(i) {
-        "far" => i > 0 && w(i - 1) == "so",
-        "yet" => matches!(w(i + 1), "" | CLAUSE | "please"),
-        "done" | "did" | "tried" | "made" | "had" => {
-            i > 0 && matches!(w(i - 1), "you" | "youve" | "we" | "weve" | "have" | "ive" | "i")
-        }
-        "those" | "them" => i > 0 && w(i - 1) == "of",
-        _ => false,
-    })
-}
-
-/// Whether a prompt says the last change was not felt ("nothing changed", "it didn't change",
-/// "I can't tell the difference", "did you even change anything?"): the step again. ("Don't
-/// change anything", "no changes" keep the style.)
-fn felt_no_change(toks: &[String]) -> bool {
-    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
-    (0..toks.len()).any(|i| match w(i) {
-        "changed" | "happened" => {
-            w(i.wrapping_sub(1)) == "nothing" || w(i.wrapping_sub(2)) == "nothing" && w(i - 1) == "has"
-        }
-        "change" | "do" if i > 0 => matches!(w(i - 1), "didnt" | "hasnt" | "doesnt"),
-        "difference" => {
-            let before = &toks[i.saturating_sub(4)..i];
-            before.iter().any(|t| matches!(t.as_str(), "no" | "cant" | "cannot" | "couldnt" | "dont" | "any"))
-                && before.iter().all(|t| !matches!(t.as_str(), "more" | "big" | "bigger"))
-        }
-        "anything" => i > 0 && w(i - 1) == "change" && matches!(w(i.wrapping_sub(2)), "even" | "you"),
-        _ => false,
-    })
 }
 
 /// "times" after a count ("3 times", "two more times") counts repeats of a step, whatever an
@@ -308,152 +160,12 @@ fn names_of_axis(lex: &Lexicon, w: &str) -> bool {
         || lex.magnitude(w).is_some()
 }
 
-/// How far the last step went, said of the step alone ("too much", "not enough", "you went too
-/// far", "a bit too much"): `Some((true, share))` for a step that went too far, of which `share`
-/// is taken back; `Some((false, share))` for one that did not go far enough, `share` of it taken
-/// again. `None` when the prompt says more than that ("too much pressure" is a complaint about
-/// the style, not about the step).
-fn step_was_off(toks: &[String]) -> Option<(bool, f64)> {
-    const FILLERS: &[&str] = &[
-        "whoa", "woah", "oh", "oops", "ok", "okay", "no", "nope", "hmm", "um", "uh", "that", "thats", "this", "its",
-        "it", "is", "was", "still", "just", "now", "you", "yeah", "hey", "please", "the", "change", "step", "of",
-        "bit", "a", "again",
-    ];
-    let words: Vec<&str> = toks.iter().map(String::as_str).filter(|w| *w != CLAUSE && !FILLERS.contains(w)).collect();
-    // A degree before "too" ("way too much", "slightly too far", "a bit too much").
-    let too = toks.iter().position(|t| t == "too").unwrap_or(0);
-    let before = &toks[..too];
-    let degree = if before.iter().any(|t| matches!(t.as_str(), "way" | "far" | "much" | "lot")) {
-        1.5
-    } else if before.iter().any(|t| matches!(t.as_str(), "bit" | "little" | "slightly" | "tad" | "touch" | "somewhat"))
-    {
-        0.5
-    } else {
-        1.0
-    };
-    let core: Vec<&str> = match words.iter().position(|w| *w == "too") {
-        Some(k)
-            if words[..k].iter().all(|w| {
-                matches!(*w, "way" | "far" | "much" | "lot" | "little" | "slightly" | "tad" | "touch" | "somewhat")
-            }) =>
-        {
-            words[k..].to_vec()
-        }
-        _ => words.clone(),
-    };
-    let core = core.as_slice();
-    let over = matches!(
-        core,
-        ["too", "much" | "far" | "big" | "large"]
-            | ["went" | "gone" | "goes" | "moved", "too", "far"]
-            | ["overdid" | "overdone" | "overshot" | "overshoot" | "overcorrected"]
-    );
-    let under = matches!(
-        core,
-        ["not", "enough"]
-            | ["not", "far" | "quite" | "big", "enough"]
-            | ["too", "little" | "small"]
-            | ["didnt", "go", "far", "enough"]
-    );
-    let quite = core.contains(&"quite");
-    match (over, under) {
-        // Half of it back; "way too far" most of it, "slightly too much" a quarter.
-        (true, _) => Some((true, (0.5f64 * degree).min(0.75))),
-        // The same step again; "not quite enough" half of it.
-        (_, true) => Some((false, if quite || degree < 1.0 { 0.5 } else { 1.0 })),
-        _ => None,
-    }
-}
-
 /// Words that open the place after a preposition ("a spot on the corner", "crumbs on it").
 const PLACE_DETERMINERS: &[&str] =
     &["the", "it", "this", "that", "my", "your", "his", "her", "its", "their", "our", "a"];
 
 /// How many prompt-level rewrites one prompt goes through at most ([`BuiltinReasoner::decide_words`]).
 const MAX_REWRITES: usize = 8;
-
-/// The rule of a correction of the direction ("no, the other way" right after a step).
-const CORRECTION_RULE: &str = "the opposite: the last step the other way from where it started";
-
-/// The last step of the conversation as (where it started, its size in z), when the last turn was
-/// a step. A correction ("wrong way") counts as the step it corrected, from the same start the
-/// other way, so "again" after it repeats the corrected step and a second "the other way" turns it
-/// back.
-fn last_move(ctx: &StyleContext) -> Option<(f64, f64)> {
-    let mut sign = 1.0;
-    for (i, t) in ctx.history.iter().enumerate().rev() {
-        if t.kind != DecisionKind::Relative {
-            return None;
-        }
-        if i > 0 && t.rule.as_deref() == Some(CORRECTION_RULE) {
-            sign = -sign;
-            continue;
-        }
-        return Some((t.z_before, sign * (t.z - t.z_before)));
-    }
-    None
-}
-
-/// The style before the last change that was not itself taken back: each undo in the history
-/// cancels the change before it, so "undo" twice goes back two changes.
-/// "Undo twice", "go back two steps", "undo the last three changes" go back that many (as far as
-/// the history goes); with fewer changes than asked, to the style before the first.
-fn undo_target(ctx: &StyleContext, count: usize) -> Option<f64> {
-    let mut cancelled = 0usize;
-    let mut left = count.max(1);
-    let mut target = None;
-    for t in ctx.history.iter().rev() {
-        let toks = tokenize(&t.prompt);
-        if asks_undo(&toks) && asks_recall(&toks).is_none() {
-            cancelled += undo_count(&toks);
-        } else if t.z != t.z_before {
-            if cancelled == 0 {
-                target = Some(t.z_before);
-                left -= 1;
-                if left == 0 {
-                    break;
-                }
-            } else {
-                cancelled -= 1;
-            }
-        }
-    }
-    target
-}
-
-/// How many times a prompt says to do something: "twice", "thrice", "3 times", "two more
-/// times", "x2", "2x".
-fn times_said(toks: &[String]) -> Option<usize> {
-    let whole = |v: f64| (v.fract() == 0.0 && (2.0..=10.0).contains(&v)).then_some(v as usize);
-    (0..toks.len()).find_map(|i| match toks[i].as_str() {
-        "twice" => Some(2),
-        "thrice" => Some(3),
-        w if w.len() >= 2 && (w.starts_with('x') || w.ends_with('x')) => {
-            w.trim_matches('x').parse::<f64>().ok().and_then(whole)
-        }
-        _ => {
-            let (v, len) = crate::phrases::number_at(toks, i)?;
-            let mut j = i + len;
-            if toks.get(j).is_some_and(|t| t == "more") {
-                j += 1;
-            }
-            toks.get(j).is_some_and(|t| t == "times").then(|| whole(v)).flatten()
-        }
-    })
-}
-
-/// How many changes an undo takes back: "undo twice", "go back two steps", "the last 3
-/// changes"; one unless said.
-fn undo_count(toks: &[String]) -> usize {
-    let counted = (0..toks.len()).find_map(|i| {
-        let (v, len) = crate::phrases::number_at(toks, i)?;
-        let unit = toks.get(i + len).is_some_and(|t| {
-            matches!(t.as_str(), "steps" | "changes" | "step" | "change" | "turns" | "turn" | "prompts" | "tries")
-        });
-        (unit && v.fract() == 0.0 && (1.0..=20.0).contains(&v)).then_some(v as usize)
-    });
-    counted.or_else(|| times_said(toks)).unwrap_or(1)
-}
 
 /// A negation before a pole word.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

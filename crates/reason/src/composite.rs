@@ -289,7 +289,7 @@ impl BuiltinReasoner {
             let text = clause.join(" ");
             // "medium on both", "everything a bit faster": every axis; so does the style the
             // conversation began with ("back to the start", "reset").
-            let start = crate::builtin::asks_start(clause);
+            let start = crate::history::asks_start(clause);
             let targets = if (start || clause.iter().any(|w| ALL_AXES.contains(&w.as_str()))) && !clause.is_empty() {
                 (0..k).collect()
             } else {

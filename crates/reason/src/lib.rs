@@ -14,6 +14,7 @@ mod composite;
 mod context;
 mod corpus;
 mod error;
+mod history;
 mod lexicon;
 mod openai;
 mod phrases;
