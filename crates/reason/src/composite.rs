@@ -122,7 +122,7 @@ fn keep_latent(ctx: &crate::StyleContext) -> Decision {
 impl BuiltinReasoner {
     pub(crate) fn decide_composite(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
         // "firmer, no wait, faster": only what follows the correction is the request.
-        if let Some((rest, marker)) = crate::builtin::corrected(prompt) {
+        if let Some((rest, marker)) = crate::rewrites::corrected(prompt) {
             let mut d = self.decide_composite(space, &rest);
             d.explanation = format!("read what follows \"{marker}\": {}", d.explanation);
             return d;

@@ -19,6 +19,7 @@ mod lexicon;
 mod openai;
 mod phrases;
 mod quantity;
+mod rewrites;
 mod space;
 mod tokens;
 
