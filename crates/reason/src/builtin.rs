@@ -1333,11 +1333,11 @@ impl BuiltinReasoner {
                 i += 1;
             }
         }
-        // "a gentle wipe, nothing heavy", "nothing too rough": "nothing" right before a pole
-        // word (a degree between) negates it; "nothing but light", "nothing more" stay as said.
+        // "a gentle wipe, nothing heavy": "nothing" right before a pole word negates it;
+        // "nothing too gentle" stays the complaint "too gentle", "nothing but light", "nothing
+        // more" stay as said.
         for i in 0..toks.len().saturating_sub(1) {
-            let j = if matches!(toks[i + 1].as_str(), "too" | "so" | "overly" | "very") { i + 2 } else { i + 1 };
-            if toks[i] == "nothing" && toks.get(j).is_some_and(|w| self.pole_word(w).is_some()) {
+            if toks[i] == "nothing" && self.pole_word(&toks[i + 1]).is_some() {
                 toks[i] = "not".into();
             }
         }

@@ -2270,6 +2270,7 @@ fn sizes_in_several_words_and_nothing_before_a_level() {
             ("give it everything you've got", "wipe", 0.85),
             ("go all out", "wipe", 0.85),
             ("just a gentle wipe, nothing heavy", "wipe", 0.15),
+            ("gentle, nothing too hard", "wipe", 0.175),
             ("nothing less than firm", "wipe", 0.85),
             ("nothing but light pressure", "wipe", 0.15),
             ("nothing more than a light touch", "wipe", 0.15),
