@@ -477,6 +477,11 @@ impl BuiltinReasoner {
         })
     }
 
+    /// "more", "less" or a pole word in its comparative form ("firmer", "looser").
+    fn comparative_word(&self, w: &str) -> bool {
+        matches!(w, "more" | "less") || self.pole_word(w).is_some_and(|(_, f, _)| f == Form::Comparative)
+    }
+
     fn pole_word(&self, w: &str) -> Option<(crate::lexicon::Pole, Form, String)> {
         if !(self.lexicon.is_exact_pole(w) || self.lexicon.noun(w).is_none()) {
             return None;
@@ -1182,13 +1187,11 @@ impl BuiltinReasoner {
         }
         // "any firmer and it'll break", "any looser and it falls apart": a warning against going
         // that way, as "no firmer" is.
-        let comparative =
-            |w: &str| matches!(w, "more" | "less") || self.pole_word(w).is_some_and(|(_, f, _)| f == Form::Comparative);
         for i in 0..toks.len().saturating_sub(2) {
             if toks[i] == "any"
                 && (i == 0 || toks[i - 1] == CLAUSE)
                 && toks[i + 2] == "and"
-                && comparative(&toks[i + 1])
+                && self.comparative_word(&toks[i + 1])
             {
                 toks[i] = "no".into();
                 toks.truncate(i + 2);
@@ -1247,7 +1250,7 @@ impl BuiltinReasoner {
         for i in 0..toks.len().saturating_sub(1) {
             if toks[i] == "little"
                 && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too"))
-                && comparative(&toks[i + 1])
+                && self.comparative_word(&toks[i + 1])
             {
                 toks.insert(i, "a".into());
                 break;
@@ -2086,10 +2089,7 @@ impl BuiltinReasoner {
                 // "increase the pressure by 20%", "lighter by a third".
                 let before = start.checked_sub(1);
                 let by = before.is_some_and(|j| toks[j] == "by");
-                let comparative = toks.get(after).is_some_and(|n| {
-                    matches!(n.as_str(), "more" | "less")
-                        || self.pole_word(n).is_some_and(|(_, form, _)| form == Form::Comparative)
-                });
+                let comparative = toks.get(after).is_some_and(|n| self.comparative_word(n));
                 if by || comparative {
                     r.step = Some(p / 100.0);
                     continue;
@@ -2146,16 +2146,13 @@ impl BuiltinReasoner {
             {
                 // "keep it simple", "simply wipe", "close enough": a WordNet sense no style has,
                 // unless compared ("simpler", "as simple as possible", "not so simple").
-                let compared = prev.is_some_and(|p| {
-                    matches!(p, "more" | "less" | "most" | "least" | "as" | "so" | "too" | "not" | "even")
-                        || lex.degree(p).is_some()
-                });
-                if pole_rule != "pole word"
-                    && form == Form::Base
-                    && lex.is_compared_only(w)
-                    && !compared
-                    && !Self::as_possible(&toks, i)
-                {
+                let compared = || {
+                    prev.is_some_and(|p| {
+                        matches!(p, "more" | "less" | "most" | "least" | "as" | "so" | "too" | "not" | "even")
+                            || lex.degree(p).is_some()
+                    }) || Self::as_possible(&toks, i)
+                };
+                if lex.is_compared_only(w) && pole_rule != "pole word" && form == Form::Base && !compared() {
                     continue;
                 }
                 let mut direction = pole.polarity;

@@ -787,7 +787,11 @@ impl Lexicon {
         if word.chars().count() < 5 || !word.chars().all(|c| c.is_ascii_alphabetic()) || self.knows(word) {
             return None;
         }
-        if self.related.contains_key(word) || self.is_stopword(word) || self.is_unchanged(word) {
+        if self.related.contains_key(word)
+            || self.is_stopword(word)
+            || self.is_unchanged(word)
+            || self.not_slips.contains(word)
+        {
             return None;
         }
         // ("drops" is "drop", a word of its own, not "droops".)
@@ -812,7 +816,7 @@ impl Lexicon {
             out
         });
         // (A form as written, "strengthens", is that verb: no slip.)
-        if self.not_slips.contains(word) || forms.iter().any(|(f, _)| f == word) {
+        if forms.iter().any(|(f, _)| f == word) {
             return None;
         }
         let mut close = forms.iter().filter(|(f, _)| f.len().abs_diff(word.len()) <= 1 && one_slip_apart(word, f));
