@@ -31,7 +31,7 @@
 use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
 use crate::history::{
     asks_recall, asks_undo, felt_no_change, last_move, names_styles_so_far, recall_at, recall_target, step_was_off,
-    times_said, undo_count, undo_target, Recall, CORRECTION_RULE,
+    times_said, undo_count, undo_target, Recall, CORRECTION_RULE, PARTIAL_UNDO_RULE, UNDO_RULE,
 };
 use crate::lexicon::{Form, Lexicon};
 use crate::rewrites::{
@@ -898,15 +898,20 @@ impl BuiltinReasoner {
         false
     }
 
-    /// "as firm as possible", "as gently as you can", "as hard as it will go".
+    /// "as firm as possible", "as gently as you can", "as hard as it will go", "as hard as you
+    /// safely can" (an adverb before the verb).
     fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
         let after = toks.get(i + 1).map(String::as_str) == Some("as");
         let then = toks.get(i + 2).map(String::as_str);
-        let can = matches!(
-            toks.get(i + 3).map(String::as_str),
-            Some("can" | "could" | "possibly" | "will" | "dare" | "go" | "goes" | "gets" | "manage" | "are")
-        );
+        let modal = |k: usize| {
+            matches!(
+                toks.get(k).map(String::as_str),
+                Some("can" | "could" | "possibly" | "will" | "dare" | "go" | "goes" | "gets" | "manage" | "are")
+            )
+        };
+        let adverb = toks.get(i + 3).is_some_and(|w| w.len() > 4 && w.ends_with("ly"));
+        let can = modal(i + 3) || adverb && modal(i + 4);
         before
             && after
             && (matches!(then, Some("possible" | "can" | "physically" | "humanly" | "youre"))
@@ -1020,8 +1025,9 @@ impl BuiltinReasoner {
     /// (a step toward more or less of the axis; "don't" before one turns it around) and a rating
     /// on a scale (an absolute position). Their words are consumed.
     fn read_phrases(&self, toks: &[String], consumed: &mut [bool], r: &mut Reading) {
-        // Words of approximation say nothing of the style: "roughly 60%", "roughly medium" ("wipe
-        // roughly" is still rough; "more or less" is read away before, `without_approximation`).
+        // Words of approximation say nothing of the style: "roughly 60%", "roughly medium", "just
+        // roughly fold it" (before a verb of the task: about, not harshly; "wipe roughly" is
+        // still rough; "more or less" is read away before, `without_approximation`).
         for (i, c) in consumed.iter_mut().enumerate().take(toks.len()) {
             let w = |k: usize| toks.get(k).map(String::as_str).unwrap_or("");
             let next = w(i + 1);
@@ -1029,7 +1035,8 @@ impl BuiltinReasoner {
                 || crate::phrases::number_at(toks, i + 1).is_some()
                 || self.lexicon.is_midpoint(next)
                 || self.pole_word(next).is_some()
-                || matches!(next, "half" | "a" | "an" | "the" | "at" | "around" | "equal" | "as" | "level");
+                || matches!(next, "half" | "a" | "an" | "the" | "at" | "around" | "equal" | "as" | "level")
+                || self.lexicon.is_neutral_verb(next);
             if matches!(w(i), "roughly" | "approximately") && approximates {
                 *c = true;
             }
@@ -3611,13 +3618,27 @@ impl BuiltinReasoner {
                 let count = undo_count(&tokenize(prompt));
                 let changes = if count > 1 { format!("last {count} changes") } else { "last change".into() };
                 return match undo_target(ctx, count) {
+                    // "go back a bit", "go back a little": half of the way back.
+                    Some(z) if r.small && !r.large && count == 1 => {
+                        let z = ctx.current() + 0.5 * (z - ctx.current());
+                        Decision {
+                            z: ctx.clamp(z),
+                            kind: DecisionKind::Relative,
+                            explanation: format!(
+                                "went half of the way back to the style before the last change (z {z:.4})"
+                            ),
+                            error: None,
+                            position: None,
+                            rule: Some(PARTIAL_UNDO_RULE.into()),
+                        }
+                    }
                     Some(z) => Decision {
                         z: ctx.clamp(z),
                         kind: DecisionKind::Absolute,
                         explanation: format!("went back to the style before the {changes} (z {z:.4})"),
                         error: None,
                         position: None,
-                        rule: Some("undo the last change".into()),
+                        rule: Some(UNDO_RULE.into()),
                     },
                     None => unchanged("there is no change to take back yet; kept the current style".into(), "undo"),
                 };

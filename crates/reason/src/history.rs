@@ -237,6 +237,13 @@ pub(crate) fn last_move(ctx: &StyleContext) -> Option<(f64, f64)> {
     None
 }
 
+/// The rule of a decision that took the last change back: the turns that cancel a change.
+pub(crate) const UNDO_RULE: &str = "undo the last change";
+
+/// The rule of a decision that went part of the way back ("go back a bit"): a change of its own,
+/// which a later "undo" takes back, not the cancelling of the change before it.
+pub(crate) const PARTIAL_UNDO_RULE: &str = "undo part of the last change (\"go back a bit\")";
+
 /// The style before the last change that was not itself taken back: each undo in the history
 /// cancels the change before it, so "undo" twice goes back two changes.
 /// "Undo twice", "go back two steps", "undo the last three changes" go back that many (as far as
@@ -247,7 +254,13 @@ pub(crate) fn undo_target(ctx: &StyleContext, count: usize) -> Option<f64> {
     let mut target = None;
     for t in ctx.history.iter().rev() {
         let toks = tokenize(&t.prompt);
-        if asks_undo(&toks) && asks_recall(&toks).is_none() {
+        // A turn the built-in reader decided names its rule; one without (another reasoner's) is
+        // told by its words.
+        let cancels = match t.rule.as_deref() {
+            Some(rule) => rule == UNDO_RULE,
+            None => asks_undo(&toks) && asks_recall(&toks).is_none(),
+        };
+        if cancels {
             cancelled += undo_count(&toks);
         } else if t.z != t.z_before {
             if cancelled == 0 {

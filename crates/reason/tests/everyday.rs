@@ -2571,3 +2571,44 @@ fn what_folding_is_to_prevent_and_a_strong_verb_negated() {
     assert_lands(&r, &[("don't crush it", "fold", 0.325), ("don't press", "wipe", 0.0)]);
     assert_eq!(r.decide(&context("fold", true), "stay like this").kind, DecisionKind::Unchanged);
 }
+
+/// "as hard as you safely can" (an adverb before the verb) is the end, like "as hard as you can"
+/// (was a request to keep the style); "roughly" before a verb of the task is "about", no style
+/// ("just roughly fold it" was rough, 90 %), while "wipe it roughly" stays rough; "go back a bit"
+/// goes half of the way back, and a later "undo" takes that half step back, not the change before.
+#[test]
+fn an_adverb_before_can_roughly_before_the_verb_and_going_back_a_bit() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("push as hard as you safely can", "wipe", 1.0),
+            ("wipe as firmly as you comfortably can", "wipe", 1.0),
+            ("as loosely as you reasonably can", "fold", 0.0),
+            ("wipe it roughly", "wipe", 0.9),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        for (prompt, task) in [("just roughly fold it", "fold"), ("roughly wipe the table", "wipe")] {
+            let d = r.decide(&context(task, intense_at_max), prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+        }
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let before = conv.ask(&r, "wipe gently").z;
+        let firm = conv.ask(&r, "much firmer").z;
+        let half = conv.ask(&r, "go back a bit");
+        assert!((half.z - (before + firm) / 2.0).abs() < 1e-9, "{}", half.explanation);
+        assert_eq!(half.kind, DecisionKind::Relative);
+        assert_eq!(conv.clone().ask(&r, "go back").z, firm, "a full undo of the half step");
+        assert_eq!(conv.ask(&r, "undo").z, firm, "the half step taken back");
+        assert_eq!(conv.ask(&r, "undo").z, before, "then the change before it");
+        // After a step that a person might call "back" ("put it back a bit" read as a step),
+        // "revert slightly" goes half of the way back over that step.
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        conv.ask(&r, "firmer");
+        let stepped = conv.ask(&r, "put it back a bit");
+        let start = stepped.z;
+        let back = conv.ask(&r, "revert slightly").z;
+        assert!((back - (start + conv.context.history[0].z) / 2.0).abs() < 1e-9, "{back} {start}");
+    }
+}
