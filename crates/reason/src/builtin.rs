@@ -164,6 +164,10 @@ fn names_of_axis(lex: &Lexicon, w: &str) -> bool {
         || lex.magnitude(w).is_some()
 }
 
+/// What a cloth is worked on, for heights said by the distance to it ("close to the table").
+const SURFACES: &[&str] =
+    &["table", "tabletop", "surface", "counter", "countertop", "desk", "worktop", "bench", "floor", "wood", "glass"];
+
 /// Words that open the place after a preposition ("a spot on the corner", "crumbs on it").
 const PLACE_DETERMINERS: &[&str] =
     &["the", "it", "this", "that", "my", "your", "his", "her", "its", "their", "our", "a"];
@@ -1155,6 +1159,53 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "cut the pressure in half": as "by half", after a word of change; "fold it in half",
+        // "fold it in thirds": how the cloth is folded, no style.
+        let mut i = 1;
+        while i + 1 < toks.len() {
+            let parts =
+                matches!(toks[i + 1].as_str(), "half" | "halves" | "two" | "thirds" | "three" | "quarters" | "four");
+            if toks[i] == "in" && parts {
+                let before = &toks[clause_start(toks, i)..i];
+                if toks[i + 1] == "half" && before.iter().any(|t| self.lexicon.magnitude(t).is_some()) {
+                    toks[i] = "by".into();
+                } else if before.iter().any(|t| self.lexicon.is_neutral_verb(t)) {
+                    toks.drain(i..i + 2);
+                    continue;
+                }
+            }
+            i += 1;
+        }
+        // "keep the pad close to the table", "stay near the surface", "far from the table": a
+        // height said by the distance to the surface worked on, as "low" and "high" are.
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            let near = matches!(toks[i].as_str(), "close" | "near" | "right")
+                && matches!(toks[i + 1].as_str(), "to" | "on")
+                || toks[i] == "near" && toks[i + 1] != "to";
+            let far = toks[i] == "far" && toks[i + 1] == "from"
+                || toks[i] == "away"
+                    && toks[i + 1] == "from"
+                    && i.checked_sub(1)
+                        .is_some_and(|j| matches!(toks[j].as_str(), "stay" | "keep" | "remain" | "hover"))
+                || toks[i] == "far" && toks[i + 1] == "away" && toks.get(i + 2).is_some_and(|t| t == "from");
+            if near || far {
+                let mut k = i + if toks[i + 1] == "away" {
+                    3
+                } else if near && toks[i] == "near" && toks[i + 1] != "to" {
+                    1
+                } else {
+                    2
+                };
+                if toks.get(k).is_some_and(|t| matches!(t.as_str(), "the" | "a" | "its" | "your")) {
+                    k += 1;
+                }
+                if toks.get(k).is_some_and(|t| SURFACES.contains(&t.as_str())) {
+                    toks.splice(i..=k, [if near { "low" } else { "high" }.to_string()]);
+                }
+            }
+            i += 1;
+        }
         // "if it's not too much trouble", "is it too much to ask": politeness, not a complaint.
         while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
             toks[i] == "too"
@@ -1206,17 +1257,23 @@ impl BuiltinReasoner {
             }
         }
         // "I don't think it's too hard", "I don't feel it's too loose": no complaint; the "too …"
-        // is not read ("I don't think it's firm enough" still asks for more).
+        // is not read ("I don't think it's firm enough" still asks for more). "I don't want it too
+        // soft", "I wouldn't want it too tight": a warning against going that way, as "no softer"
+        // is, not the level "not too soft" (from the middle that was a step toward soft).
         for i in 0..toks.len().saturating_sub(1) {
-            let doubts = matches!(toks[i].as_str(), "dont" | "didnt" | "doesnt")
-                && matches!(toks[i + 1].as_str(), "think" | "feel" | "believe" | "reckon");
+            let doubts = matches!(toks[i].as_str(), "dont" | "didnt" | "doesnt" | "wouldnt")
+                && matches!(toks[i + 1].as_str(), "think" | "feel" | "believe" | "reckon" | "want" | "need" | "like");
             if !doubts {
                 continue;
             }
             let end = toks[i..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| i + k);
             if let Some(k) = (i + 2..end.saturating_sub(1)).find(|&k| toks[k] == "too") {
                 if self.pole_word(&toks[k + 1]).is_some() {
-                    toks.drain(k..k + 2);
+                    if matches!(toks[i + 1].as_str(), "want" | "need" | "like") {
+                        toks.splice(i..k + 1, ["no".to_string(), "more".to_string()]);
+                    } else {
+                        toks.drain(k..k + 2);
+                    }
                 }
             }
             break;
@@ -2098,7 +2155,12 @@ impl BuiltinReasoner {
                 let by = before.is_some_and(|j| toks[j] == "by");
                 let comparative = toks.get(after).is_some_and(|n| self.comparative_word(n));
                 if by || comparative {
-                    r.step = Some(p / 100.0);
+                    // "reduce it by half": halve it, a large step (as "halve it"), not half the range.
+                    if by && w == "half" {
+                        r.large = true;
+                    } else {
+                        r.step = Some(p / 100.0);
+                    }
                     continue;
                 }
                 let p = match bounds[i] {

@@ -2612,3 +2612,53 @@ fn an_adverb_before_can_roughly_before_the_verb_and_going_back_a_bit() {
         assert!((back - (start + conv.context.history[0].z) / 2.0).abs() < 1e-9, "{back} {start}");
     }
 }
+
+/// "I don't want it too soft" warns against going that way and keeps the style (from the middle
+/// it was the level "not too soft", a step toward soft); a height said by the distance to the
+/// table ("keep the pad close to the table", "stay far from the table"; were unread); "by half"
+/// and "in half" after a word of change halve, a large step like "halve it" (were half the
+/// range, and an average with "cut"); "fold it in half" says how to fold, no style.
+#[test]
+fn a_warning_in_want_the_distance_to_the_table_and_halves() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, task) in [
+            ("I don't want it too soft", "wipe"),
+            ("I don't want it too hard", "wipe"),
+            ("I wouldn't want it too tight", "fold"),
+            ("fold it in half", "fold"),
+            ("fold it in quarters", "fold"),
+        ] {
+            let d = r.decide(&context(task, intense_at_max), prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(
+        &r,
+        &[
+            ("keep the pad close to the table", "wipe", 0.85),
+            ("stay near the surface", "wipe", 0.85),
+            ("stay far from the table", "wipe", 0.15),
+            ("hover far away from the surface", "wipe", 0.15),
+            ("fold in half, tightly", "fold", 0.85),
+        ],
+    );
+    assert_steps(
+        &r,
+        &[
+            ("back away from the table", "wipe", -1.0),
+            ("reduce the pressure by half", "wipe", -1.0),
+            ("cut the pressure in half", "wipe", -1.0),
+            ("increase the tension by half", "fold", 1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let halve = r.decide(&ctx, "halve it").z;
+        for prompt in ["reduce the pressure by half", "cut the pressure in half"] {
+            assert_eq!(r.decide(&ctx, prompt).z, halve, "{prompt}");
+        }
+        let d = r.decide(&ctx, "reduce it by 50%");
+        assert!((moved(&ctx, d.z, intense_at_max) + 0.5).abs() < 1e-9, "a share stays its size: {}", d.explanation);
+    }
+}
