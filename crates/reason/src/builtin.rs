@@ -36,7 +36,7 @@ use crate::history::{
 use crate::lexicon::{Form, Lexicon};
 use crate::rewrites::{
     between_earlier, between_now_and, between_numbers, cannot_take, corrected, dial_steps, inclusive_bounds,
-    modal_negation, range_segments, signed_steps, signs, up_to_eleven, without_approximation,
+    modal_negation, range_segments, signed_steps, signs, surface_distance, up_to_eleven, without_approximation,
 };
 use crate::tokens::{clause_start, clause_text, tokenize, CLAUSE};
 
@@ -163,10 +163,6 @@ fn names_of_axis(lex: &Lexicon, w: &str) -> bool {
         || lex.change_verb(w).is_some()
         || lex.magnitude(w).is_some()
 }
-
-/// What a cloth is worked on, for heights said by the distance to it ("close to the table").
-const SURFACES: &[&str] =
-    &["table", "tabletop", "surface", "counter", "countertop", "desk", "worktop", "bench", "floor", "wood", "glass"];
 
 /// Words that open the place after a preposition ("a spot on the corner", "crumbs on it").
 const PLACE_DETERMINERS: &[&str] =
@@ -1176,36 +1172,7 @@ impl BuiltinReasoner {
             }
             i += 1;
         }
-        // "keep the pad close to the table", "stay near the surface", "far from the table": a
-        // height said by the distance to the surface worked on, as "low" and "high" are.
-        let mut i = 0;
-        while i + 1 < toks.len() {
-            let near = matches!(toks[i].as_str(), "close" | "near" | "right")
-                && matches!(toks[i + 1].as_str(), "to" | "on")
-                || toks[i] == "near" && toks[i + 1] != "to";
-            let far = toks[i] == "far" && toks[i + 1] == "from"
-                || toks[i] == "away"
-                    && toks[i + 1] == "from"
-                    && i.checked_sub(1)
-                        .is_some_and(|j| matches!(toks[j].as_str(), "stay" | "keep" | "remain" | "hover"))
-                || toks[i] == "far" && toks[i + 1] == "away" && toks.get(i + 2).is_some_and(|t| t == "from");
-            if near || far {
-                let mut k = i + if toks[i + 1] == "away" {
-                    3
-                } else if near && toks[i] == "near" && toks[i + 1] != "to" {
-                    1
-                } else {
-                    2
-                };
-                if toks.get(k).is_some_and(|t| matches!(t.as_str(), "the" | "a" | "its" | "your")) {
-                    k += 1;
-                }
-                if toks.get(k).is_some_and(|t| SURFACES.contains(&t.as_str())) {
-                    toks.splice(i..=k, [if near { "low" } else { "high" }.to_string()]);
-                }
-            }
-            i += 1;
-        }
+        surface_distance(toks);
         // "if it's not too much trouble", "is it too much to ask": politeness, not a complaint.
         while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| {
             toks[i] == "too"
@@ -2516,6 +2483,22 @@ impl BuiltinReasoner {
                 if w == "no" && there_is {
                     let rule = "complaint (\"there's no …\"): a step toward more";
                     r.signals.push(Signal::step(-direction, "there's no".into(), rule.into()));
+                    continue;
+                }
+                // "it's too low", "the cloth is way too high", "why so low?": a complaint, a step
+                // the other way (was the level "low").
+                let too = (1..=2)
+                    .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
+                    || Self::why_so(&toks, i);
+                if too && !negated && lex.is_absolute_magnitude(w) {
+                    r.signals.push(Signal::step(-direction, format!("too {w}"), "complaint (\"too …\")".into()));
+                    continue;
+                }
+                // "not too low": moderate, on the same side, as "not too firm" is.
+                if lex.is_absolute_magnitude(w) && self.negation_before(&toks, i) == Negation::Too {
+                    let (direction, q) = (sign * noun, q_of(sign * noun, 0.7 * 0.35));
+                    let rule = "magnitude word, \"not too\": moderate".into();
+                    r.signals.push(Signal { q, direction, comparative: false, word: w.to_string(), rule });
                     continue;
                 }
                 let (q, comparative) = if lex.is_extreme(w) {

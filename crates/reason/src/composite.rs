@@ -46,6 +46,8 @@ fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> (Vec<Vec<String>>,
     let mut out: Vec<Vec<String>> = vec![Vec::new()];
     let mut joiners: Vec<Option<String>> = vec![None];
     let mut toks = tokenize(prompt);
+    // "wipe slowly close to the table": the height, by its noun.
+    crate::rewrites::surface_distance(&mut toks);
     // "take it easy on the speed", "go easy on the pressure": less of what follows.
     while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| toks[i] == "easy" && toks[i + 1] == "on") {
         let det = matches!(toks.get(i + 2).map(String::as_str), Some("the" | "your" | "my" | "its"));

@@ -386,3 +386,41 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
     let rest = rest.join(" ").trim_start_matches([' ', ',']).to_string();
     (!rest.trim().is_empty()).then_some((rest, marker))
 }
+
+/// What a cloth is worked on, for heights said by the distance to it ("close to the table").
+const SURFACES: &[&str] =
+    &["table", "tabletop", "surface", "counter", "countertop", "desk", "worktop", "bench", "floor", "wood", "glass"];
+
+/// "keep the pad close to the table", "stay near the surface", "stay far from the table": a
+/// height said by the distance to the surface worked on, read as "low height" and "high height"
+/// (the noun keeps it off another axis: "wipe slowly close to the table"); after "too" as "low"
+/// and "high", the complaints ("too close to the table"). "back away from the table" is a move.
+pub(crate) fn surface_distance(toks: &mut Vec<String>) {
+    let mut i = 0;
+    while i + 1 < toks.len() {
+        let near = matches!(toks[i].as_str(), "close" | "near" | "right")
+            && matches!(toks[i + 1].as_str(), "to" | "on")
+            || toks[i] == "near" && toks[i + 1] != "to";
+        let stays = i.checked_sub(1).is_some_and(|j| matches!(toks[j].as_str(), "stay" | "keep" | "remain" | "hover"));
+        let far = toks[i] == "far" && toks[i + 1] == "from"
+            || toks[i] == "away" && toks[i + 1] == "from" && stays
+            || toks[i] == "far" && toks[i + 1] == "away" && toks.get(i + 2).is_some_and(|t| t == "from");
+        if near || far {
+            let mut k = i + match (toks[i].as_str(), toks[i + 1].as_str()) {
+                ("far", "away") => 3,
+                ("near", next) if next != "to" => 1,
+                _ => 2,
+            };
+            if toks.get(k).is_some_and(|t| matches!(t.as_str(), "the" | "a" | "its" | "your")) {
+                k += 1;
+            }
+            if toks.get(k).is_some_and(|t| SURFACES.contains(&t.as_str())) {
+                let level = if near { "low" } else { "high" }.to_string();
+                let complaint = i.checked_sub(1).is_some_and(|j| toks[j] == "too");
+                let with = if complaint { vec![level] } else { vec![level, "height".to_string()] };
+                toks.splice(i..=k, with);
+            }
+        }
+        i += 1;
+    }
+}

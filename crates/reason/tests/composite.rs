@@ -528,3 +528,25 @@ fn a_bare_level_of_each_axis_and_the_amount_of_a_change() {
         assert!((value(&space, 0, d.axes[0].z, h) - 0.62).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// "too high", "too low" are complaints on the axis they name (were the levels "high" and
+/// "low"); a height said by the distance to the table goes to the height, also beside a speed
+/// word ("wipe slowly close to the table" had put "close to the table" on the speed).
+#[test]
+fn too_high_too_low_and_the_distance_to_the_table() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        let d = r.decide_space(&space, "the speed is too high");
+        assert_eq!(d.axes[1].kind, DecisionKind::Relative, "{}", d.explanation);
+        assert!(value(&space, 1, d.axes[1].z, s) < 0.45, "{}", d.explanation);
+        assert_eq!(d.axes[0].kind, DecisionKind::Unchanged, "{}", d.explanation);
+        let d = r.decide_space(&space, "the height is too low");
+        assert!(value(&space, 0, d.axes[0].z, h) > 0.55, "{}", d.explanation);
+        let d = r.decide_space(&space, "wipe slowly close to the table");
+        assert!((value(&space, 0, d.axes[0].z, h) - 0.15).abs() < 1e-9, "{}", d.explanation);
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.15).abs() < 1e-9, "{}", d.explanation);
+        let d = r.decide_space(&space, "quickly, far from the table");
+        assert!((value(&space, 0, d.axes[0].z, h) - 0.85).abs() < 1e-9, "{}", d.explanation);
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.85).abs() < 1e-9, "{}", d.explanation);
+    }
+}

@@ -2662,3 +2662,29 @@ fn a_warning_in_want_the_distance_to_the_table_and_halves() {
         assert!((moved(&ctx, d.z, intense_at_max) + 0.5).abs() < 1e-9, "a share stays its size: {}", d.explanation);
     }
 }
+
+/// "it's too low", "you're too high", "too close to the table" are complaints about the height, a
+/// step the other way (were the levels "low" and "high": "too low" went lower); "not too low" is
+/// moderate, on the same side, as "not too firm" is.
+#[test]
+fn too_low_and_too_high_are_complaints() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("the cloth is too low", "wipe", -1.0),
+            ("it's way too low", "wipe", -1.0),
+            ("the cloth is too close to the table", "wipe", -1.0),
+            ("you're too high", "wipe", 1.0),
+            ("you're too far from the table", "wipe", 1.0),
+            ("why so high?", "wipe", 1.0),
+            ("the pressure is too high", "wipe", -1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let low = moved(&ctx, r.decide(&ctx, "not too low").z, intense_at_max);
+        let high = moved(&ctx, r.decide(&ctx, "not too high").z, intense_at_max);
+        assert!(low > 0.05 && low < 0.2 && high < -0.05 && high > -0.2, "{low} {high}");
+    }
+}
