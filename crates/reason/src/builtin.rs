@@ -2289,7 +2289,8 @@ impl BuiltinReasoner {
                     && !OF_THE_THING.contains(&w)
                     && self.describes_state(&toks, i)
                 {
-                    if self.praises(&toks) || i >= 1 && Self::nice_and(&toks, i - 1) {
+                    // ("that's firm enough": it is as wanted.)
+                    if self.praises(&toks) || i >= 1 && Self::nice_and(&toks, i - 1) || Self::enough_after(&toks, i) {
                         r.unchanged = true;
                     } else {
                         let rule = "complaint (it says what it does now: \"it's …\"): a step the other way";
@@ -2493,6 +2494,36 @@ impl BuiltinReasoner {
                 if too && !negated && lex.is_absolute_magnitude(w) {
                     r.signals.push(Signal::step(-direction, format!("too {w}"), "complaint (\"too …\")".into()));
                     continue;
+                }
+                if lex.is_absolute_magnitude(w) {
+                    let negation = self.negation_before(&toks, i);
+                    let enough = (i + 1..(i + 3).min(toks.len())).find(|&k| toks[k] == "enough");
+                    // "it's not low enough", "not high enough": a step toward it (was the other end).
+                    if negation == Negation::Plain && enough.is_some() {
+                        for k in enough {
+                            consumed[k] = true;
+                        }
+                        let rule = "magnitude word, \"not … enough\": a step toward it".into();
+                        r.signals.push(Signal::step(sign * noun, format!("not {w} enough"), rule));
+                        continue;
+                    }
+                    // "the pressure is low", "that's a bit high": what it does now, a complaint,
+                    // a step the other way; "it's low enough", "the height is nice and low": kept.
+                    if negation == Negation::None && self.describes_state(&toks, i) {
+                        // ("the pressure is a bit low": the subject is the noun it speaks of.)
+                        let subject = (clause_start(&toks, i)..i).rev().find_map(|k| lex.noun(&toks[k]));
+                        let direction = subject.map_or(direction, |n| sign * n);
+                        if enough.is_some() || self.praises(&toks) || i >= 1 && Self::nice_and(&toks, i - 1) {
+                            for k in enough {
+                                consumed[k] = true;
+                            }
+                            r.unchanged = true;
+                        } else {
+                            let rule = "complaint (it says what it does now: \"it's …\"): a step the other way";
+                            r.signals.push(Signal::step(-direction, format!("is {w}"), rule.into()));
+                        }
+                        continue;
+                    }
                 }
                 // "not too low": moderate, on the same side, as "not too firm" is.
                 if lex.is_absolute_magnitude(w) && self.negation_before(&toks, i) == Negation::Too {

@@ -2688,3 +2688,36 @@ fn too_low_and_too_high_are_complaints() {
         assert!(low > 0.05 && low < 0.2 && high < -0.05 && high > -0.2, "{low} {high}");
     }
 }
+
+/// Descriptions with "low" and "high": "the pressure is low", "that's a bit high" (of the height)
+/// are complaints, a step the other way (were levels: "that's a bit high" went higher); "it's not
+/// low enough" and "not high enough" step toward the word (were levels near the other end or an
+/// average with "not enough"); "it's low enough", "that's firm enough" are as wanted, kept (the
+/// latter was a complaint).
+#[test]
+fn low_and_high_said_of_what_it_does_now() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("the pressure is low", "wipe", 1.0),
+            ("the pressure is a bit low", "wipe", 1.0),
+            ("the force is kind of high", "wipe", -1.0),
+            ("the height is a bit low", "wipe", -1.0),
+            ("that's a bit high", "wipe", 1.0),
+            ("it's riding high", "wipe", 1.0),
+            ("it's not low enough", "wipe", 1.0),
+            ("the cloth isn't low enough", "wipe", 1.0),
+            ("not high enough", "wipe", -1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        for prompt in
+            ["it's low enough", "that's firm enough", "the height is nice and low", "the pressure is high, good"]
+        {
+            let d = r.decide(&context("wipe", intense_at_max), prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(&r, &[("high pressure", "wipe", 0.85), ("keep it low", "wipe", 0.85)]);
+}
