@@ -1307,14 +1307,20 @@ impl BuiltinReasoner {
                             | "totally"
                             | "all"
                             | "still"
+                            | "youre"
+                            | "really"
                     )
                 })
             };
-            if !self.lexicon.is_done(&toks[i]) {
+            // ("it's not cleaning anything", "it doesn't clean": the work is not getting done.)
+            let cleaning = matches!(toks[i].as_str(), "cleaning" | "cleans" | "clean");
+            if !self.lexicon.is_done(&toks[i]) && !cleaning {
                 i += 1;
             } else if i > 0 && toks[i - 1] == "not" && describes(i - 1) {
                 toks.splice(i - 1..=i, ["dirty".to_string()]);
-            } else if i > 0 && matches!(toks[i - 1].as_str(), "isnt" | "arent" | "wasnt") {
+            } else if i > 0 && matches!(toks[i - 1].as_str(), "isnt" | "arent" | "wasnt")
+                || cleaning && i > 0 && matches!(toks[i - 1].as_str(), "doesnt" | "didnt" | "wont" | "isnt" | "arent")
+            {
                 toks[i] = "dirty".into();
                 toks.remove(i - 1);
             } else if describes(i) {

@@ -2721,3 +2721,30 @@ fn low_and_high_said_of_what_it_does_now() {
     }
     assert_lands(&r, &[("high pressure", "wipe", 0.85), ("keep it low", "wipe", 0.85)]);
 }
+
+/// "it's not cleaning anything", "it doesn't clean", "you're not cleaning it": the work is not
+/// getting done, a step toward more as "it left streaks" is (were a negated level near 68 %,
+/// which turned "way too gentle, it's not cleaning anything" into an absolute 80 %).
+#[test]
+fn the_work_not_getting_done() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("it's not cleaning anything", "wipe", 1.0),
+            ("it doesn't clean", "wipe", 1.0),
+            ("you're not cleaning it", "wipe", 1.0),
+            ("it isn't cleaning", "wipe", 1.0),
+            ("it didn't clean the spill", "wipe", 1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let alone = r.decide(&ctx, "that's way too gentle");
+        let both = r.decide(&ctx, "that's way too gentle, it's not cleaning anything");
+        assert_eq!(both.kind, DecisionKind::Relative, "{}", both.explanation);
+        assert_eq!(both.z, alone.z, "{}", both.explanation);
+        let d = r.decide(&ctx, "it's cleaning well");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+    }
+}
