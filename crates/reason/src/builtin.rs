@@ -1155,6 +1155,22 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "keep the cloth under tension", "under a little tension": tight, as much as said.
+        if let Some(i) = toks.iter().position(|t| t == "under") {
+            let rest: Vec<&str> = toks[i + 1..].iter().map(String::as_str).collect();
+            let said = match rest.as_slice() {
+                ["tension", ..] => Some((1, &["tight"][..])),
+                ["some" | "slight" | "light" | "mild", "tension", ..] => Some((2, &["slightly", "tight"][..])),
+                ["a", "little" | "bit", "tension", ..] => Some((3, &["slightly", "tight"][..])),
+                ["a", "bit", "of", "tension", ..] => Some((4, &["slightly", "tight"][..])),
+                ["high" | "heavy" | "full" | "great" | "strong", "tension", ..] => Some((2, &["very", "tight"][..])),
+                ["a", "lot", "of", "tension", ..] => Some((4, &["very", "tight"][..])),
+                _ => None,
+            };
+            if let Some((len, with)) = said {
+                toks.splice(i..=i + len, with.iter().map(|w| w.to_string()));
+            }
+        }
         // "cut the pressure in half": as "by half", after a word of change; "fold it in half",
         // "fold it in thirds": how the cloth is folded, no style.
         let mut i = 1;

@@ -117,7 +117,7 @@ fn once_more(mut toks: Vec<String>) -> Vec<String> {
 }
 
 /// Words as people type them in a chat: degree words run together ("abit", "alittle", "alot"),
-/// "lil" and "tite" for "little" and "tight", and "lose" for "loose" after a word of degree or of
+/// "lil" and "tite" for "little" and "tight", "moar" and "les" for "more" and "less", and "lose" for "loose" after a word of degree or of
 /// being ("a bit lose", "more lose", "it's lose"; "don't lose contact" is the verb).
 fn chat_spellings(toks: Vec<String>) -> Vec<String> {
     // Words after which "lose" can only be the adjective.
@@ -125,7 +125,10 @@ fn chat_spellings(toks: Vec<String>) -> Vec<String> {
         "more", "less", "too", "very", "so", "bit", "little", "quite", "really", "lot", "its", "is", "was", "are",
         "kinda", "pretty", "fairly", "nice",
     ];
-    if !toks.iter().any(|t| matches!(t.as_str(), "abit" | "alittle" | "alot" | "lil" | "tite" | "lose")) {
+    if !toks
+        .iter()
+        .any(|t| matches!(t.as_str(), "abit" | "alittle" | "alot" | "lil" | "tite" | "lose" | "moar" | "les"))
+    {
         return toks;
     }
     let mut out: Vec<String> = Vec::with_capacity(toks.len() + 2);
@@ -138,6 +141,8 @@ fn chat_spellings(toks: Vec<String>) -> Vec<String> {
             }
             "lil" => out.push("little".into()),
             "tite" => out.push("tight".into()),
+            "moar" => out.push("more".into()),
+            "les" => out.push("less".into()),
             "lose" if prev.is_some_and(|p| LOOSE_AFTER.contains(&p)) => out.push("loose".into()),
             _ => out.push(t),
         }

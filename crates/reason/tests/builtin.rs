@@ -299,6 +299,24 @@ fn word_salad_of_the_grammar_words_never_panics_and_stays_in_range() {
         "unfolding",
         "stay",
         "wont",
+        // adverbs before "can", going back a bit, the distance to the table, halves, "too low"
+        "safely",
+        "can",
+        "roughly",
+        "want",
+        "close",
+        "far",
+        "from",
+        "table",
+        "in",
+        "half",
+        "low",
+        "high",
+        "cleaning",
+        "under",
+        "tension",
+        "squishing",
+        "moar",
     ];
     let r = BuiltinReasoner::default();
     let mut next = xorshift(0x2545_f491_4f6c_dd1d);
@@ -428,6 +446,11 @@ fn word_salad_of_conversations_never_panics_and_stays_in_range() {
         "yet",
         "time",
         "fold",
+        // going back part of the way
+        "bit",
+        "slightly",
+        "revert",
+        "undo",
     ];
     let r = BuiltinReasoner::default();
     let mut next = xorshift(0x9e37_79b9_7f4a_7c15);

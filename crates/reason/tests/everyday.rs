@@ -2748,3 +2748,29 @@ fn the_work_not_getting_done() {
         assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
     }
 }
+
+/// "keep the cloth under tension" is tight, as much as said ("under a little tension" less; was
+/// a repeat with no step); "you're squishing it", "that's strangling it" warn of harm, a step
+/// toward less (were unread); "moar tension" is more.
+#[test]
+fn under_tension_squishing_and_moar() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("keep the cloth under tension", "fold", 0.85),
+            ("under a lot of tension", "fold", 0.972),
+            ("keep it under a little tension", "fold", 0.658),
+        ],
+    );
+    assert_steps(
+        &r,
+        &[
+            ("you're squishing it", "fold", -1.0),
+            ("that's strangling it", "fold", -1.0),
+            ("you're mangling it", "fold", -1.0),
+            ("moar tension", "fold", 1.0),
+            ("the cloth is under too much tension", "fold", -1.0),
+        ],
+    );
+}
