@@ -1155,6 +1155,18 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "a solid 6 out of 10", "a strong 7": a manner of saying the number, no level of its own.
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            let number = toks[i + 1].starts_with(|c: char| c.is_ascii_digit())
+                || crate::phrases::number_at(toks, i + 1).is_some();
+            if matches!(toks[i].as_str(), "solid" | "strong" | "good" | "hard") && number && i > 0 && toks[i - 1] == "a"
+            {
+                toks.remove(i);
+            } else {
+                i += 1;
+            }
+        }
         // "keep the cloth under tension", "under a little tension": tight, as much as said.
         if let Some(i) = toks.iter().position(|t| t == "under") {
             let rest: Vec<&str> = toks[i + 1..].iter().map(String::as_str).collect();

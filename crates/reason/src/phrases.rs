@@ -255,8 +255,12 @@ fn scale_ends(toks: &[String], s: usize) -> Option<(f64, f64, Vec<usize>)> {
         if matches!(toks.get(e).map(String::as_str), Some("to" | "through" | "and")) {
             e += 1;
         }
-        let (b, lb) = number_at(toks, e)?;
-        Some((a, b, (s..e + lb).collect::<Vec<_>>()))
+        match number_at(toks, e) {
+            Some((b, lb)) => Some((a, b, (s..e + lb).collect::<Vec<_>>())),
+            // "on a scale of 10": only its top is named, read as "out of 10".
+            None if toks[s + 1] == "of" && a > 1.0 => Some((0.0, a, (s..e).collect::<Vec<_>>())),
+            None => None,
+        }
     };
     let ends_before = || {
         // "a 1 to 10 scale", "a 1-10 scale" (the hyphen splits the words)

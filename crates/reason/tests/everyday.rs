@@ -2774,3 +2774,27 @@ fn under_tension_squishing_and_moar() {
         ],
     );
 }
+
+/// "3 on a scale of 10" names only the top of its scale, read as "3 out of 10" (was unread); "a
+/// solid 6 out of 10", "a strong 7" are the number (were averaged with "solid" as firm, 71 %).
+#[test]
+fn a_scale_named_by_its_top_and_a_solid_number() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("a 3 on a scale of 10", "wipe", 0.3),
+            ("on a scale of 5, a 4", "wipe", 0.8),
+            ("a hard 3 on a scale of 10", "wipe", 0.3),
+            ("a solid 6 out of 10", "wipe", 0.6),
+            ("a strong 7", "wipe", 0.7),
+            ("a 3 on a scale from 1 to 10", "wipe", 2.0 / 9.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        conv.ask(&r, "on a scale of 10, a 3");
+        let d = conv.ask(&r, "now 6");
+        assert!((moved(&conv.context, d.z, intense_at_max) - 0.1).abs() < 1e-9, "{}", d.explanation);
+    }
+}
