@@ -1155,6 +1155,30 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "hold it like an egg", "hold it as if it were glass": handle it so, not "hold" (keep).
+        for i in 0..toks.len() {
+            let like = toks[i + 1..].iter().take(3).position(|t| matches!(t.as_str(), "like" | "as"));
+            let handled = like.is_some_and(|k| toks[i + 2 + k..].iter().take(5).any(|t| self.lexicon.is_fragile(t)));
+            if matches!(toks[i].as_str(), "hold" | "holding") && handled {
+                toks[i] = "treat".into();
+            }
+        }
+        // "scrub like crazy", "you're pressing like mad": a degree of the word before, which says
+        // the style ("stir like crazy", with no such word, is the set phrase: more).
+        let mut i = 1;
+        while i + 1 < toks.len() {
+            let manner = toks[i] == "like" && matches!(toks[i + 1].as_str(), "crazy" | "mad");
+            let said = || {
+                toks[clause_start(toks, i)..i]
+                    .iter()
+                    .any(|t| self.pole_word(t).is_some() || self.lexicon.verb(t).is_some())
+            };
+            if manner && said() {
+                toks.drain(i..i + 2);
+            } else {
+                i += 1;
+            }
+        }
         // "a solid 6 out of 10", "a strong 7": a manner of saying the number, no level of its own.
         let mut i = 0;
         while i + 1 < toks.len() {
@@ -2534,7 +2558,7 @@ impl BuiltinReasoner {
                     let enough = (i + 1..(i + 3).min(toks.len())).find(|&k| toks[k] == "enough");
                     // "it's not low enough", "not high enough": a step toward it (was the other end).
                     if negation == Negation::Plain && enough.is_some() {
-                        for k in enough {
+                        if let Some(k) = enough {
                             consumed[k] = true;
                         }
                         let rule = "magnitude word, \"not … enough\": a step toward it".into();
@@ -2548,7 +2572,7 @@ impl BuiltinReasoner {
                         let subject = (clause_start(&toks, i)..i).rev().find_map(|k| lex.noun(&toks[k]));
                         let direction = subject.map_or(direction, |n| sign * n);
                         if enough.is_some() || self.praises(&toks) || i >= 1 && Self::nice_and(&toks, i - 1) {
-                            for k in enough {
+                            if let Some(k) = enough {
                                 consumed[k] = true;
                             }
                             r.unchanged = true;

@@ -2798,3 +2798,35 @@ fn a_scale_named_by_its_top_and_a_solid_number() {
         assert!((moved(&conv.context, d.z, intense_at_max) - 0.1).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// "stir like crazy" with labels of stirring is more (was unread); "scrub like crazy" stays the
+/// level of "scrub" and "you're scrubbing like crazy, chill" the step down; "hold it like an egg"
+/// handles it with care, a step toward less (was "hold": keep), while "hold it like that" keeps.
+#[test]
+fn like_crazy_and_holding_it_like_an_egg() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let (lo, hi) = ("stir slowly".to_string(), "stir vigorously".to_string());
+        let ctx = if intense_at_max {
+            StyleContext::new("stir", -1.0, 1.0, lo, hi)
+        } else {
+            StyleContext::new("stir", -1.0, 1.0, hi, lo)
+        };
+        let ctx = ctx.expect("context").with_previous(Some(0.0));
+        let d = r.decide(&ctx, "stir like crazy");
+        assert!(moved(&ctx, d.z, intense_at_max) >= 0.1, "{}", d.explanation);
+    }
+    assert_lands(&r, &[("scrub like crazy", "wipe", 0.875)]);
+    assert_steps(
+        &r,
+        &[
+            ("you're scrubbing like crazy, chill", "wipe", -1.0),
+            ("hold it like an egg", "fold", -1.0),
+            ("hold it as if it were glass", "wipe", -1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let d = r.decide(&context("fold", intense_at_max), "hold it like that");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+    }
+}
