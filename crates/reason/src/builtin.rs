@@ -1938,8 +1938,10 @@ impl BuiltinReasoner {
             }
             // (A word that is a pole of this axis — "small", "big" on a size axis — names a
             // level, not the size of a step.)
-            let names_amount =
-                w == "little" && prev != Some("a") || w == "small" && next.is_some_and(|n| lex.noun(n).is_some());
+            // ("a lighter touch": the noun "touch" after a comparative names no size.)
+            let names_amount = w == "little" && prev != Some("a")
+                || w == "small" && next.is_some_and(|n| lex.noun(n).is_some())
+                || w == "touch" && prev.is_some_and(|p| self.comparative_word(p));
             let prev2 = i.checked_sub(2).map(|j| toks[j].as_str());
             // "quite a bit", "a good bit", "a fair bit" of a change: a large step, not a bit.
             let sizeable_bit = w == "bit"

@@ -2830,3 +2830,23 @@ fn like_crazy_and_holding_it_like_an_egg() {
         assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
     }
 }
+
+/// "a lighter touch", "use a firmer touch": the noun "touch" after a comparative is no size of the
+/// step (were small steps, as "a touch firmer" is).
+#[test]
+fn a_lighter_touch_is_a_normal_step() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, want) in [
+            ("a lighter touch", -0.2),
+            ("I'd prefer a lighter touch", -0.2),
+            ("use a firmer touch", 0.2),
+            ("a touch firmer", 0.12),
+            ("a touch lighter please", -0.12),
+        ] {
+            let d = r.decide(&ctx, prompt);
+            assert!((moved(&ctx, d.z, intense_at_max) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
