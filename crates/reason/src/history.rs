@@ -35,6 +35,14 @@ pub(crate) fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
         "original" | "initial" if THING.contains(&w(i + 1)) || i > 0 && w(i - 1) == "the" => Some(Recall::Start),
         "first" if i > 0 && w(i - 1) == "at" => Some(Recall::Start),
         "reset" => Some(Recall::Start),
+        // "back to where we started", "how it was when we began"
+        "started" | "began" | "begun" | "start" | "begin"
+            if i > 1
+                && matches!(w(i - 1), "we" | "you" | "it" | "i")
+                && matches!(w(i - 2), "where" | "when" | "how") =>
+        {
+            Some(Recall::Start)
+        }
         "over" if i > 0 && w(i - 1) == "start" => Some(Recall::Start),
         "last" | "latest" if i > 0 && w(i - 1) == "the" && THING.contains(&w(i + 1)) => Some(Recall::Last),
         o => {
@@ -69,8 +77,11 @@ pub(crate) fn recall_target(ctx: &StyleContext, recall: Recall) -> Result<(f64, 
             // gives no new one).
             let start = ctx.history.first().map(|t| t.z_before);
             let mut styles: Vec<f64> = Vec::new();
+            // (A first prompt that named the style already there gave it too: "medium" from the
+            // middle is the first style; a turn that kept it gave none.)
             for t in &ctx.history {
-                if Some(t.z) != start && !styles.contains(&t.z) {
+                let gave = Some(t.z) != start || t.kind != crate::DecisionKind::Unchanged;
+                if gave && !styles.contains(&t.z) {
                     styles.push(t.z);
                 }
             }

@@ -2850,3 +2850,23 @@ fn a_lighter_touch_is_a_normal_step() {
         }
     }
 }
+
+/// "go back to where we started" is the style the conversation began with (was an undo of the
+/// last change); a first prompt that names the style already there ("medium" from the middle)
+/// gave the first style, so "the first one" is it (was the next change); "take up some slack"
+/// is a step toward tight (was an average of "take up" and "slack").
+#[test]
+fn where_we_started_the_first_style_and_taking_up_slack() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.context.current();
+        let medium = conv.ask(&r, "wipe at medium pressure").z;
+        conv.ask(&r, "a bit harder");
+        conv.ask(&r, "more");
+        assert_eq!(conv.clone().ask(&r, "now go back to where we started").z, start);
+        assert_eq!(conv.clone().ask(&r, "back to how it was when we began").z, start);
+        assert_eq!(conv.clone().ask(&r, "the first one").z, medium);
+    }
+    assert_steps(&r, &[("take up some slack", "fold", 1.0), ("take up a bit of slack", "fold", 1.0)]);
+}
