@@ -1155,6 +1155,24 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "firm over gentle", "I prefer firm to gentle": the first; "more firm than gentle", "less
+        // gentle than firm" between two opposite levels: leaning to the one preferred (were the
+        // two averaged, and a step up from "gentle").
+        let base_pole = |t: &str| self.pole_word(t).filter(|(_, f, _)| *f == Form::Base).map(|(p, ..)| p.polarity);
+        let mut i = 0;
+        while i + 2 < toks.len() {
+            let (a, b) = (base_pole(&toks[i]), base_pole(&toks[i + 2]));
+            let opposite = matches!((a, b), (Some(x), Some(y)) if x * y < 0.0);
+            let prefers =
+                toks[..i].iter().rev().take(4).any(|t| matches!(t.as_str(), "prefer" | "rather" | "preferably"));
+            if opposite && (toks[i + 1] == "over" || matches!(toks[i + 1].as_str(), "to" | "than") && prefers) {
+                toks.drain(i + 1..i + 3);
+            } else if opposite && toks[i + 1] == "than" && i > 0 && matches!(toks[i - 1].as_str(), "more" | "less") {
+                let keep = if toks[i - 1] == "more" { toks[i].clone() } else { toks[i + 2].clone() };
+                toks.splice(i - 1..i + 3, ["somewhat".to_string(), keep]);
+            }
+            i += 1;
+        }
         // "hold it like an egg", "hold it as if it were glass": handle it so, not "hold" (keep).
         for i in 0..toks.len() {
             let like = toks[i + 1..].iter().take(3).position(|t| matches!(t.as_str(), "like" | "as"));

@@ -2879,3 +2879,25 @@ fn fierce_violent_and_rigid() {
     assert_lands(&r, &[("fierce", "wipe", 0.925), ("wipe violently", "wipe", 0.95), ("rigid", "fold", 0.875)]);
     assert_steps(&r, &[("too violent", "wipe", -1.0), ("it's too rigid", "fold", -1.0), ("fiercer", "wipe", 1.0)]);
 }
+
+/// Two opposite levels in one preference: "firm over gentle", "I'd rather have firm than gentle"
+/// are the first (were their average, 50 %); "more firm than gentle", "less gentle than firm"
+/// lean to firm (the first was a step up from "gentle", 35 %); "firmer than gentle" stays a step
+/// up from gentle.
+#[test]
+fn a_preference_between_two_opposite_levels() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("I prefer firm over gentle", "wipe", 0.85),
+            ("firm over gentle", "wipe", 0.85),
+            ("I'd rather have firm than gentle", "wipe", 0.85),
+            ("I prefer loose to tight", "fold", 0.15),
+            ("more firm than gentle", "wipe", 0.692),
+            ("less gentle than firm", "wipe", 0.692),
+            ("more loose than tight", "fold", 0.308),
+            ("firmer than gentle", "wipe", 0.35),
+        ],
+    );
+}
