@@ -1669,7 +1669,7 @@ fn a_one_style_latent_labelled_by_speed_is_read_with_the_speed_words() {
         ("draw small circles", "draw large circles", "a bit smaller", 0.38),
         ("draw small circles", "draw large circles", "less big", 0.3),
         ("draw small circles", "draw large circles", "huge", 0.95),
-        ("pour a little water", "pour a lot of water", "fill it up", 0.7),
+        ("pour a little water", "pour a lot of water", "fill it up", 0.85),
         ("pour a little water", "pour a lot of water", "fill it all the way up", 1.0),
         ("pour a little water", "pour a lot of water", "turn it all the way down", 0.0),
         ("pour a little water", "pour a lot of water", "just a splash", 0.15),
@@ -2900,4 +2900,25 @@ fn a_preference_between_two_opposite_levels() {
             ("firmer than gentle", "wipe", 0.35),
         ],
     );
+}
+
+/// With labels of an amount ("pour a little water" / "pour a lot of water"), "fill it up" is the
+/// high level as "fill it right up" is (was a step: "up").
+#[test]
+fn fill_it_up_is_a_level() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let (lo, hi) = ("pour a little water".to_string(), "pour a lot of water".to_string());
+        let ctx = if intense_at_max {
+            StyleContext::new("pour", -1.0, 1.0, lo, hi)
+        } else {
+            StyleContext::new("pour", -1.0, 1.0, hi, lo)
+        };
+        let ctx = ctx.expect("context").with_previous(Some(0.0));
+        for (prompt, want) in [("fill it up", 0.85), ("fill it all the way", 0.85), ("don't fill it up", 0.15)] {
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) + 0.5 - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
 }
