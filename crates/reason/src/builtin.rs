@@ -1155,6 +1155,30 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "halfway back", "part of the way back": back a bit, half of the way.
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            let part = match toks[i..].iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+                ["halfway" | "partway" | "midway", "back", ..] => 2,
+                ["half" | "part", "way", "back", ..] => 3,
+                ["part" | "half", "of", "the", "way", "back", ..] => 5,
+                _ => 0,
+            };
+            if part > 0 {
+                let go = i > 0 && matches!(toks[i - 1].as_str(), "go" | "come" | "move" | "put" | "set");
+                let with: &[&str] = if go { &["back", "a", "bit"] } else { &["go", "back", "a", "bit"] };
+                toks.splice(i..i + part, with.iter().map(|w| w.to_string()));
+            }
+            i += 1;
+        }
+        // "too much, undo that", "too far, go back": the undo says what to do about it.
+        if asks_undo(toks) && asks_recall(toks).is_none() {
+            while let Some(i) = (0..toks.len().saturating_sub(1))
+                .find(|&i| toks[i] == "too" && matches!(toks[i + 1].as_str(), "much" | "far"))
+            {
+                toks.drain(i..i + 2);
+            }
+        }
         // "firm over gentle", "I prefer firm to gentle": the first; "more firm than gentle", "less
         // gentle than firm" between two opposite levels: leaning to the one preferred (were the
         // two averaged, and a step up from "gentle").

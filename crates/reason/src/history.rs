@@ -99,9 +99,10 @@ pub(crate) fn asks_undo(toks: &[String]) -> bool {
     let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
     (0..toks.len()).any(|i| match w(i) {
         "undo" | "revert" => true,
-        "back" => {
-            i > 0 && matches!(w(i - 1), "go" | "change" | "put" | "set" | "switch")
-                || i > 1 && matches!(w(i - 2), "go" | "change" | "put" | "set" | "switch") && w(i - 1) == "it"
+        // ("move back from the table" is a move, not an undo.)
+        "back" if !matches!(w(i + 1), "from" | "away" | "off") => {
+            i > 0 && matches!(w(i - 1), "go" | "change" | "put" | "set" | "switch" | "move" | "come")
+                || i > 1 && matches!(w(i - 2), "go" | "change" | "put" | "set" | "switch" | "move") && w(i - 1) == "it"
         }
         "was" => i > 1 && w(i - 1) == "it" && matches!(w(i - 2), "how" | "way"),
         // "the previous one", "the previous was better", "go to the previous"

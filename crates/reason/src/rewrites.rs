@@ -278,7 +278,14 @@ pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
     } else {
         return None;
     };
-    Some((level.join(" "), toks[b..end].join(" ")))
+    // "between this and the last one": beside the current style, "the last one" is the one
+    // before it (as the last one it would be the current style itself).
+    let level = if asks_recall(level) == Some(crate::history::Recall::Last) {
+        "the one before that".to_string()
+    } else {
+        level.join(" ")
+    };
+    Some((level, toks[b..end].join(" ")))
 }
 
 /// "halfway between the first and the second", "somewhere between the second one and the

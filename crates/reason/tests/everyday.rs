@@ -2922,3 +2922,29 @@ fn fill_it_up_is_a_level() {
         }
     }
 }
+
+/// In a conversation: "halfway back", "move part of the way back" go half of the way back as "go
+/// back a bit" does (were unread or averaged with "halfway"); "too much, undo that" undoes (was a
+/// step of "too much"); "between this and the last one" is the middle of the current style and
+/// the one before it (was: "the last one" is the current style, kept); "move back from the table"
+/// is no undo.
+#[test]
+fn halfway_back_too_much_undo_and_between_this_and_the_last() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        let loose = conv.ask(&r, "loose fold please").z;
+        let tighter = conv.ask(&r, "tighter").z;
+        for p in ["too much, halfway back", "halfway back", "go halfway back", "move part of the way back"] {
+            let d = conv.clone().ask(&r, p);
+            assert!((d.z - (loose + tighter) / 2.0).abs() < 1e-9, "{p}: {}", d.explanation);
+        }
+        for p in ["too much, undo that", "too far, go back", "move it back"] {
+            assert_eq!(conv.clone().ask(&r, p).z, loose, "{p}");
+        }
+        let d = conv.clone().ask(&r, "between this and the last one");
+        assert!((d.z - (loose + tighter) / 2.0).abs() < 1e-9, "{}", d.explanation);
+        let d = conv.clone().ask(&r, "move back from the table");
+        assert_ne!(d.z, loose, "{}", d.explanation);
+    }
+}
