@@ -451,6 +451,12 @@ fn word_salad_of_conversations_never_panics_and_stays_in_range() {
         "slightly",
         "revert",
         "undo",
+        "halfway",
+        "move",
+        "started",
+        "we",
+        "last",
+        "one",
     ];
     let r = BuiltinReasoner::default();
     let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
