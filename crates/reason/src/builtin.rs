@@ -1155,6 +1155,39 @@ impl BuiltinReasoner {
     /// after a verb of change, "little" before a comparative, the work said to be done, "as loose
     /// as the loosest", "halfway between X and Y" and "nothing" before a level.
     fn everyday_rewrites(&self, toks: &mut Vec<String>) {
+        // "without any pressure", "without force": none of it, as "no pressure"; "without much
+        // pressure": little of it (were unread).
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            if toks[i] == "without" {
+                let (skip, with) = match toks[i + 1].as_str() {
+                    "any" | "the" => (2, "no"),
+                    "much" => (2, "little"),
+                    _ => (1, "no"),
+                };
+                if toks.get(i + skip).is_some_and(|t| self.lexicon.noun(t).is_some_and(|n| n > 0.0)) {
+                    toks.splice(i..i + skip, [with.to_string()]);
+                }
+            }
+            i += 1;
+        }
+        // "don't stop pressing", "never stop scrubbing": go on as now (were "stop pressing", the
+        // gentlest end); "not even a little firm": not firm.
+        let mut i = 0;
+        while i + 2 < toks.len() {
+            let dont = matches!(toks[i].as_str(), "dont" | "never") && matches!(toks[i + 1].as_str(), "stop" | "quit");
+            if dont && toks[i + 2].ends_with("ing") && self.lexicon.verb(&toks[i + 2]).is_some() {
+                toks.splice(i..i + 3, ["keep", "doing", "that"].map(String::from));
+            } else if toks[i] == "not"
+                && toks[i + 1] == "even"
+                && toks.get(i + 2).is_some_and(|t| t == "a")
+                && toks.get(i + 3).is_some_and(|t| matches!(t.as_str(), "little" | "bit"))
+                && toks.get(i + 4).is_some_and(|t| self.pole_word(t).is_some())
+            {
+                toks.drain(i + 1..i + 4);
+            }
+            i += 1;
+        }
         // "halfway back", "part of the way back": back a bit, half of the way.
         let mut i = 0;
         while i + 1 < toks.len() {

@@ -2948,3 +2948,28 @@ fn halfway_back_too_much_undo_and_between_this_and_the_last() {
         assert_ne!(d.z, loose, "{}", d.explanation);
     }
 }
+
+/// "without any force", "without pressure" are none of it, the gentlest end, and "without much
+/// pressure" little of it (were unread); "don't stop pressing", "never stop scrubbing" go on as
+/// now (were "stop pressing", the gentlest end); "not even a little firm" is "not firm" (was
+/// firm, 68 %).
+#[test]
+fn without_pressure_dont_stop_and_not_even_a_little() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("without any force", "wipe", 0.0),
+            ("wipe without pressure", "wipe", 0.0),
+            ("without much pressure", "wipe", 0.15),
+            ("not even a little firm", "wipe", 0.325),
+            ("stop pressing", "wipe", 0.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        for prompt in ["don't stop pressing", "never stop scrubbing"] {
+            let d = r.decide(&context("wipe", intense_at_max), prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+        }
+    }
+}
