@@ -2872,11 +2872,21 @@ fn where_we_started_the_first_style_and_taking_up_slack() {
 }
 
 /// Pole words that were missing: "fierce", "violent", "ferocious" (high intensity), "rigid" (a
-/// tight fold); were unread ("not fierce enough" was only "not enough").
+/// tight fold), and the verb "glide" (a light touch); were unread ("not fierce enough" was only
+/// "not enough").
 #[test]
 fn fierce_violent_and_rigid() {
     let r = BuiltinReasoner::default();
-    assert_lands(&r, &[("fierce", "wipe", 0.925), ("wipe violently", "wipe", 0.95), ("rigid", "fold", 0.875)]);
+    assert_lands(
+        &r,
+        &[
+            ("fierce", "wipe", 0.925),
+            ("wipe violently", "wipe", 0.95),
+            ("rigid", "fold", 0.875),
+            ("glide over it", "wipe", 0.15),
+            ("glide firmly", "wipe", 0.85),
+        ],
+    );
     assert_steps(&r, &[("too violent", "wipe", -1.0), ("it's too rigid", "fold", -1.0), ("fiercer", "wipe", 1.0)]);
 }
 
