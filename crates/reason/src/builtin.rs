@@ -2621,6 +2621,28 @@ impl BuiltinReasoner {
                     r.signals.push(Signal::step(-direction, "there's no".into(), rule.into()));
                     continue;
                 }
+                // A cloth said to hang, sag or droop low hangs loose: there "low" is slack, the
+                // other way round from a height above the table ("it's hanging too low" asks
+                // for tighter).
+                let start = clause_start(&toks, i);
+                let hang_verb =
+                    (start..i).find(|&k| ["hang", "sag", "droop", "dangl"].iter().any(|v| toks[k].starts_with(v)));
+                let hangs = hang_verb.is_some() && noun == -1.0 && lex.is_spatial(w);
+                let direction = if hangs { -direction } else { direction };
+                let sign = if hangs { -sign } else { sign };
+                // "the cloth is hanging low", "it sags low": said of it now, a complaint.
+                // ("let it hang low" asks for it.)
+                let said_of_it = hang_verb.and_then(|k| k.checked_sub(1)).is_some_and(|j| {
+                    matches!(
+                        toks[j].as_str(),
+                        "is" | "its" | "it" | "cloth" | "still" | "keeps" | "was" | "are" | "thats"
+                    ) && !j.checked_sub(1).is_some_and(|b| matches!(toks[b].as_str(), "let" | "make" | "have"))
+                });
+                if hangs && said_of_it && !negated && lex.is_absolute_magnitude(w) {
+                    let rule = "complaint (it hangs low now): a step tighter";
+                    r.signals.push(Signal::step(-direction, format!("hangs {w}"), rule.into()));
+                    continue;
+                }
                 // "it's too low", "the cloth is way too high", "why so low?": a complaint, a step
                 // the other way (was the level "low").
                 let too = (1..=2)

@@ -2983,3 +2983,23 @@ fn without_pressure_dont_stop_and_not_even_a_little() {
         }
     }
 }
+
+/// A cloth said to hang low hangs loose: "it's hanging too low", "the cloth is hanging low", "it's
+/// sagging low" ask for tighter (the first went looser once "too low" became a complaint about a
+/// height); "let it hang low" asks for loose; "it's too low" of a height is still a step up.
+#[test]
+fn a_cloth_hanging_low_hangs_loose() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("it's hanging too low", "fold", 1.0),
+            ("the cloth is hanging low", "fold", 1.0),
+            ("it's sagging low", "fold", 1.0),
+            ("the cloth droops too low", "fold", 1.0),
+            ("let it hang lower", "fold", -1.0),
+            ("it's too low", "wipe", -1.0),
+        ],
+    );
+    assert_lands(&r, &[("let it hang low", "fold", 0.15)]);
+}
