@@ -54,7 +54,15 @@ fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> (Vec<Vec<String>>,
         toks.splice(i..i + 2 + usize::from(det), ["less".to_string()]);
     }
     for t in toks {
-        if t == CLAUSE || JOINERS.contains(&t.as_str()) {
+        // "between this and the last one", "between medium and max": the "and" of a span joins
+        // no clauses.
+        let span = t == "and"
+            && out.last().is_some_and(|c| c.iter().rposition(|w| w == "between").is_some_and(|b| !c[b..].contains(&t)));
+        if span {
+            if let Some(last) = out.last_mut() {
+                last.push(t);
+            }
+        } else if t == CLAUSE || JOINERS.contains(&t.as_str()) {
             // ("firm, but gentle": the word after the comma joins them.)
             if out.last().is_some_and(|c| c.is_empty()) {
                 if let Some(j) = joiners.last_mut() {

@@ -550,3 +550,26 @@ fn too_high_too_low_and_the_distance_to_the_table() {
         assert!((value(&space, 1, d.axes[1].z, s) - 0.85).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// "between this and the last one" on height × speed is the middle of the current style and the
+/// one before it on the axes the last turn changed (the "and" of the span had cut it into two
+/// clauses, "the last one" then read as the current style); spans of levels read as before.
+#[test]
+fn between_this_and_the_last_one_on_two_axes() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        let mut conv = SpaceConversation::new(space.clone());
+        conv.ask(&r, "medium height, medium speed");
+        let before = conv.ask(&r, "a bit faster and a little higher");
+        let after = conv.ask(&r, "faster and higher");
+        let d = conv.clone().ask(&r, "between this and the last one");
+        for a in 0..2 {
+            let want = 0.5 * (before.axes[a].z + after.axes[a].z);
+            assert!((d.axes[a].z - want).abs() < 1e-9, "axis {a}: {}", d.explanation);
+        }
+        let d = r.decide_space(&space, "speed between medium and max");
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.75).abs() < 1e-9, "{}", d.explanation);
+        let d = r.decide_space(&space, "height between low and medium");
+        assert!((value(&space, 0, d.axes[0].z, h) - 0.325).abs() < 1e-9, "{}", d.explanation);
+    }
+}
