@@ -877,6 +877,13 @@ impl BuiltinReasoner {
             && !self.praises(toks)
     }
 
+    /// "too hard", "way too low", "overly tight", "why so rough?": the word at `i` said as a
+    /// complaint of too much of it (pole words and "low"/"high" alike).
+    fn too_before(toks: &[String], i: usize) -> bool {
+        (1..=2).any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
+            || Self::why_so(toks, i)
+    }
+
     /// "why so rough?", "why are you pressing so hard": "so" before the word in a clause that
     /// asks why — a complaint, like "too".
     fn why_so(toks: &[String], i: usize) -> bool {
@@ -1218,8 +1225,10 @@ impl BuiltinReasoner {
         let base_pole = |t: &str| self.pole_word(t).filter(|(_, f, _)| *f == Form::Base).map(|(p, ..)| p.polarity);
         let mut i = 0;
         while i + 2 < toks.len() {
-            let (a, b) = (base_pole(&toks[i]), base_pole(&toks[i + 2]));
-            let opposite = matches!((a, b), (Some(x), Some(y)) if x * y < 0.0);
+            // (The joining word first: two pole-word lookups only where one stands between.)
+            let joined = matches!(toks[i + 1].as_str(), "over" | "to" | "than");
+            let opposite =
+                joined && matches!((base_pole(&toks[i]), base_pole(&toks[i + 2])), (Some(x), Some(y)) if x * y < 0.0);
             let prefers =
                 toks[..i].iter().rev().take(4).any(|t| matches!(t.as_str(), "prefer" | "rather" | "preferably"));
             if opposite && (toks[i + 1] == "over" || matches!(toks[i + 1].as_str(), "to" | "than") && prefers) {
@@ -1232,9 +1241,11 @@ impl BuiltinReasoner {
         }
         // "hold it like an egg", "hold it as if it were glass": handle it so, not "hold" (keep).
         for i in 0..toks.len() {
+            if !matches!(toks[i].as_str(), "hold" | "holding") {
+                continue;
+            }
             let like = toks[i + 1..].iter().take(3).position(|t| matches!(t.as_str(), "like" | "as"));
-            let handled = like.is_some_and(|k| toks[i + 2 + k..].iter().take(5).any(|t| self.lexicon.is_fragile(t)));
-            if matches!(toks[i].as_str(), "hold" | "holding") && handled {
+            if like.is_some_and(|k| toks[i + 2 + k..].iter().take(5).any(|t| self.lexicon.is_fragile(t))) {
                 toks[i] = "treat".into();
             }
         }
@@ -1257,10 +1268,13 @@ impl BuiltinReasoner {
         // "a solid 6 out of 10", "a strong 7": a manner of saying the number, no level of its own.
         let mut i = 0;
         while i + 1 < toks.len() {
-            let number = toks[i + 1].starts_with(|c: char| c.is_ascii_digit())
-                || crate::phrases::number_at(toks, i + 1).is_some();
-            if matches!(toks[i].as_str(), "solid" | "strong" | "good" | "hard") && number && i > 0 && toks[i - 1] == "a"
-            {
+            let manner =
+                matches!(toks[i].as_str(), "solid" | "strong" | "good" | "hard") && i > 0 && toks[i - 1] == "a";
+            let number = || {
+                toks[i + 1].starts_with(|c: char| c.is_ascii_digit())
+                    || crate::phrases::number_at(toks, i + 1).is_some()
+            };
+            if manner && number() {
                 toks.remove(i);
             } else {
                 i += 1;
@@ -2408,10 +2422,7 @@ impl BuiltinReasoner {
                     continue;
                 }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
-                let too = (1..=2)
-                    .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
-                    || Self::why_so(&toks, i)
-                    || self.still_before(&toks, i);
+                let too = Self::too_before(&toks, i) || self.still_before(&toks, i);
                 if too && !negated && !comparative && !superlative {
                     r.signals.push(Signal::step(-direction, format!("too {w}"), "complaint (\"too …\")".into()));
                     continue;
@@ -2645,10 +2656,7 @@ impl BuiltinReasoner {
                 }
                 // "it's too low", "the cloth is way too high", "why so low?": a complaint, a step
                 // the other way (was the level "low").
-                let too = (1..=2)
-                    .any(|back| i.checked_sub(back).is_some_and(|j| matches!(toks[j].as_str(), "too" | "overly")))
-                    || Self::why_so(&toks, i);
-                if too && !negated && lex.is_absolute_magnitude(w) {
+                if Self::too_before(&toks, i) && !negated && lex.is_absolute_magnitude(w) {
                     r.signals.push(Signal::step(-direction, format!("too {w}"), "complaint (\"too …\")".into()));
                     continue;
                 }
