@@ -933,19 +933,33 @@ pub fn report(r: &Results) -> String {
         r.options.phrasings.map_or("all".to_string(), |p| p.to_string()),
         r.seconds
     ));
-    let pm = |m: &MeanSe, scale: f64, d: usize| format!("{:.d$} ± {:.d$}", m.mean * scale, m.se * scale);
+    let pm = |m: &MeanSe, scale: f64, d: usize| {
+        if m.mean.is_finite() {
+            format!("{:.d$} ± {:.d$}", m.mean * scale, m.se * scale)
+        } else {
+            "-".to_string()
+        }
+    };
+    let pct = |m: &MeanSe| if m.mean.is_finite() { format!("{} %", pm(m, 100.0, 1)) } else { "-".to_string() };
     for t in &r.tasks {
         s.push_str(&format!("## {}\n\nStyle error |target − achieved| over the absolute prompts ({}), mean ± standard error over seeds:\n\n", t.task, t.style_unit));
         s.push_str("| method | mean abs error | fraction of range | relative steps right | seeds monotone in every sequence |\n|---|---|---|---|---|\n");
         for m in &t.methods {
+            // A variant without relative prompts (a baseline on its own training labels) has
+            // no steps to count: a dash, not "NaN %" and "0/10".
+            let (right, monotone) = if m.relative_right_direction_fraction.mean.is_finite() {
+                (
+                    format!("{:.0} %", 100.0 * m.relative_right_direction_fraction.mean),
+                    format!("{}/{}", m.relative_monotone_seeds, m.per_seed_mean_abs_error.len()),
+                )
+            } else {
+                ("-".to_string(), "-".to_string())
+            };
             s.push_str(&format!(
-                "| {} | {} | {} % | {:.0} % | {}/{} |\n",
+                "| {} | {} | {} | {right} | {monotone} |\n",
                 m.display,
                 pm(&m.mean_abs_error, 1.0, 4),
-                pm(&m.mean_abs_error_fraction, 100.0, 1),
-                100.0 * m.relative_right_direction_fraction.mean,
-                m.relative_monotone_seeds,
-                m.per_seed_mean_abs_error.len()
+                pct(&m.mean_abs_error_fraction),
             ));
         }
         if !t.paired.is_empty() {
@@ -953,7 +967,7 @@ pub fn report(r: &Results) -> String {
                 "\nPaired by seed (difference of the error fraction, mean ± SE; negative: the first is better):\n\n",
             );
             for p in &t.paired {
-                s.push_str(&format!("- {} − {}: {} %\n", p.a, p.b, pm(&p.difference_fraction, 100.0, 1)));
+                s.push_str(&format!("- {} − {}: {}\n", p.a, p.b, pct(&p.difference_fraction)));
             }
         }
         s.push_str(&format!(
@@ -972,7 +986,10 @@ pub fn report(r: &Results) -> String {
                 .methods
                 .iter()
                 .map(|m| match m.per_target.iter().find(|x| (x.target - target).abs() < 1e-9) {
-                    Some(x) => format!("{} (bias {:+.4})", pm(&x.abs_error, 1.0, 4), x.bias.mean),
+                    Some(x) if x.bias.mean.is_finite() => {
+                        format!("{} (bias {:+.4})", pm(&x.abs_error, 1.0, 4), x.bias.mean)
+                    }
+                    Some(x) => format!("{} (no style measured)", pm(&x.abs_error, 1.0, 4)),
                     None => "-".into(),
                 })
                 .collect();
@@ -1028,7 +1045,11 @@ pub fn report(r: &Results) -> String {
         s.push_str("\nRelative prompts (achieved style after each iteration, mean ± SE over seeds):\n\n");
         s.push_str("| method | from | prompt | achieved per iteration | steps right | monotone seeds |\n|---|---|---|---|---|---|\n");
         for c in &t.relative {
-            let seq: Vec<String> = c.achieved.iter().map(|a| format!("{:.4}±{:.4}", a.mean, a.se)).collect();
+            let seq: Vec<String> = c
+                .achieved
+                .iter()
+                .map(|a| if a.mean.is_finite() { format!("{:.4}±{:.4}", a.mean, a.se) } else { "-".into() })
+                .collect();
             s.push_str(&format!(
                 "| {} | {} | {} | {} | {:.0} % | {}/{} |\n",
                 c.method,
@@ -1146,6 +1167,57 @@ mod tests {
         assert_eq!((rel[0].steps, rel[1].steps), (5, 3));
         let all = reason::parse_prompts(&experiment_prompts(Task::Wipe, None).unwrap(), "x").unwrap();
         assert_eq!(all.len(), 56 + 2);
+    }
+
+    #[test]
+    fn the_report_writes_a_dash_where_a_variant_has_no_relative_prompts() {
+        let ms = |v: &[f64]| mean_se(v);
+        let method = |key: &str, display: &str, rel: &[f64], monotone: usize| MethodSummary {
+            method: key.into(),
+            display: display.into(),
+            per_seed_mean_abs_error: vec![0.01, 0.02],
+            mean_abs_error: ms(&[0.01, 0.02]),
+            mean_abs_error_fraction: ms(&[0.1, 0.2]),
+            relative_right_direction_fraction: ms(rel),
+            relative_monotone_seeds: monotone,
+            per_target: vec![TargetSummary {
+                target: 0.05,
+                abs_error: ms(&[0.1, 0.1]),
+                bias: ms(&[f64::NAN, f64::NAN]),
+                unmeasured: 2,
+            }],
+            sweep: None,
+        };
+        let r = Results {
+            options: ReproduceOptions {
+                tasks: vec![Task::Wipe],
+                seeds: Some(2),
+                quick: false,
+                rollouts: 1,
+                phrasings: None,
+                out: PathBuf::from("out"),
+                lambdas: None,
+                sweep_rollouts: 1,
+            },
+            tasks: vec![TaskSummary {
+                task: Task::Wipe,
+                style_unit: "m".into(),
+                seeds: 2,
+                methods: vec![
+                    method("baseline-5", "Baseline (5)", &[0.5, 1.0], 1),
+                    method("baseline-5-own-labels", "Baseline (5), own labels", &[f64::NAN, f64::NAN], 0),
+                ],
+                relative: vec![],
+                paired: vec![],
+                figures: vec![],
+            }],
+            seconds: 1.0,
+        };
+        let text = report(&r);
+        assert!(!text.contains("NaN"), "{text}");
+        assert!(text.contains("| Baseline (5) | 0.0150 ± 0.0050 | 15.0 ± 5.0 % | 75 % | 1/2 |"), "{text}");
+        assert!(text.contains("| Baseline (5), own labels | 0.0150 ± 0.0050 | 15.0 ± 5.0 % | - | - |"), "{text}");
+        assert!(text.contains("0.1000 ± 0.0000 (no style measured)"), "{text}");
     }
 
     #[test]
