@@ -127,7 +127,9 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
         Some(k) => feature(k).map_err(|e| match e {
             DataError::Invalid { path, message } => DataError::Invalid {
                 path,
-                message: format!("{message}; --tactile-key none trains a policy without tactile readings"),
+                message: format!(
+                    "{message}; --tactile-key NAME reads another float vector feature as the touch readings, --tactile-key none trains a policy without tactile readings"
+                ),
             },
             e => e,
         })?,
