@@ -1311,6 +1311,57 @@ fn inspect_shows_what_a_lerobot_dataset_holds_and_what_training_would_use() {
 }
 
 #[test]
+fn a_dataset_of_ours_that_lost_its_metadata_still_reads_its_style_columns() {
+    // lerobot's own tools (merge_datasets, delete_episodes, …) write info.json anew from the
+    // fields they know: our `tacstyle` metadata and content hashes go, the episodes' style
+    // columns stay. Such a dataset reads as a foreign one whose styles are those columns.
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("wipe.toml");
+    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    let ds = tmp.path().join("ds");
+    let run = tacstyle()
+        .args(["demos", "wipe", "--per-style", "1", "--seed", "9", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&ds)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let info_path = ds.join("meta/info.json");
+    let mut info: serde_json::Value = serde_json::from_slice(&std::fs::read(&info_path).unwrap()).unwrap();
+    let obj = info.as_object_mut().unwrap();
+    assert!(obj.remove("tacstyle").is_some() && obj.remove("tacstyle_sha256").is_some());
+    std::fs::write(&info_path, serde_json::to_vec_pretty(&info).unwrap()).unwrap();
+
+    let run = tacstyle().arg("inspect").arg(&ds).output().unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(text.contains("without TacStyle metadata") && text.contains("style_value column"), "{text}");
+    assert!(text.contains("height 0.050 m") && text.contains("height 0.150 m"), "{text}");
+    let run = tacstyle().arg("inspect").arg(&ds).arg("--json").output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(v["trainable"].as_str().unwrap().contains("style_value"), "{v}");
+    // A lerobot-written dataset without such columns still points at its task sentences.
+    let run = tacstyle().arg("inspect").arg(lerobot_fixture("wipe-tasks")).output().unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("task sentences") && !text.contains("style_value column"), "{text}");
+
+    // And trains with no style option: the styles are the two recorded heights.
+    let ck = tmp.path().join("ck");
+    let run = tacstyle()
+        .args(["train", "--task", "wipe", "--epochs", "2", "--sweep-points", "0", "--data"])
+        .arg(&ds)
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let latents: serde_json::Value = serde_json::from_slice(&std::fs::read(ck.join("latents.json")).unwrap()).unwrap();
+    let text = latents.to_string();
+    assert!(text.contains("height 0.050 m") && text.contains("height 0.150 m"), "{text}");
+}
+
+#[test]
 fn a_policy_without_tactile_readings_trains_from_a_lerobot_dataset_and_runs_in_the_scene() {
     let tmp = tempfile::tempdir().unwrap();
     let ck = tmp.path().join("ck");

@@ -76,8 +76,12 @@ fn foreign(dir: &Path, json: bool) -> Result<()> {
                 .collect()
         })
         .unwrap_or_default();
-    let opts = data::ForeignOptions { style: data::StyleSource::Task, ..Default::default() };
-    let read = data::open(dir, &opts);
+    // Train's default reads each episode's `style_value` column (a dataset of ours that lerobot's
+    // tools rewrote keeps those columns but not our metadata); without it, the task sentences.
+    let by_column = data::open(dir, &data::ForeignOptions::default());
+    let styles_from_columns = by_column.is_ok();
+    let read = by_column
+        .or_else(|_| data::open(dir, &data::ForeignOptions { style: data::StyleSource::Task, ..Default::default() }));
     let mut tasks: Vec<(String, usize, usize)> = Vec::new();
     if let Ok(ds) = &read {
         for e in &ds.episodes {
@@ -97,7 +101,11 @@ fn foreign(dir: &Path, json: bool) -> Result<()> {
             "total_episodes": read.as_ref().map(|d| d.episodes.len()).ok(),
             "total_frames": read.as_ref().map(|d| d.total_frames()).ok(),
             "tasks": tasks.iter().map(|(t, n, f)| serde_json::json!({"task": t, "episodes": n, "frames": f})).collect::<Vec<_>>(),
-            "trainable": read.as_ref().err().map(|e| e.to_string()).unwrap_or_else(|| "yes, with --style-from task (or --style-file / --style-column)".into()),
+            "trainable": read.as_ref().err().map(|e| e.to_string()).unwrap_or_else(|| if styles_from_columns {
+                "yes, styles from the episodes' style_value column (or --style-from task / --style-file / --style-column)".into()
+            } else {
+                "yes, with --style-from task (or --style-file / --style-column)".into()
+            }),
         });
         outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
@@ -109,17 +117,26 @@ fn foreign(dir: &Path, json: bool) -> Result<()> {
     }
     match &read {
         Ok(ds) => {
-            outln!("{} episodes, {} frames; task sentences:", ds.episodes.len(), ds.total_frames());
+            outln!(
+                "{} episodes, {} frames; {}:",
+                ds.episodes.len(),
+                ds.total_frames(),
+                if styles_from_columns { "styles (style_label, or the style_value)" } else { "task sentences" }
+            );
             for (t, n, f) in &tasks {
                 outln!("  {n:>4} episodes {f:>7} frames  {}", crate::ui::untrusted(t));
             }
             outln!(
-                "training would use {} [{}] and {} [{}], styles from the task sentences (--style-from task), or \
-                 --style-file / --style-column; add --task wipe|fold to roll out in simulation",
+                "training would use {} [{}] and {} [{}], styles from {}; add --task wipe|fold to roll out in simulation",
                 ds.keys.state,
                 ds.names.state.len(),
                 ds.keys.tactile.as_deref().unwrap_or("no tactile feature"),
-                ds.names.tactile.len()
+                ds.names.tactile.len(),
+                if styles_from_columns {
+                    "the episodes' style_value column (train's default), or --style-from task / --style-file / --style-column"
+                } else {
+                    "the task sentences (--style-from task), or --style-file / --style-column"
+                }
             );
             let action = features.iter().any(|(k, _, s)| {
                 k == data::ACTION && s.as_array().is_some_and(|s| s.len() == 1 && s[0] == ds.names.state.len())
