@@ -202,6 +202,16 @@ pub struct Request {
     pub reset: bool,
     /// openpi's control frames: `episode_start`, `episode_end`.
     pub ctrl: Option<String>,
+    /// Observation features this policy does not read (a camera image sent by a client written
+    /// for another policy), named back in the reply's `ignored`.
+    pub ignored: Vec<String>,
+}
+
+/// A key naming an observation this policy may not read: `observation.…`, `observation/…`, or
+/// openpi's `image` / `images`. A required feature still has to be there, so a misspelt state
+/// or tactile key is an error all the same ("… without …").
+fn is_observation(key: &str) -> bool {
+    key.starts_with("observation.") || key.starts_with("observation/") || matches!(key, "image" | "images")
 }
 
 /// Longest prompt accepted, in characters: the longest a reasoner reads.
@@ -228,8 +238,9 @@ fn vector(v: &Value, field: &str, dim: usize) -> Result<Vec<f64>, WireError> {
 }
 
 impl Request {
-    /// Reads a decoded frame against the policy's feature names. Unknown keys are errors (a typo
-    /// in a feature name must not silently drop an observation).
+    /// Reads a decoded frame against the policy's feature names. An observation the policy does
+    /// not read is ignored and named in the reply; any other unknown key is an error (a misspelt
+    /// `prompt` must not silently drop a style request).
     pub fn parse(v: &Value, shared: &Shared) -> Result<Self, WireError> {
         let c = &shared.policy.meta.config;
         let entries = wire::entries(v, "a request")?;
@@ -272,6 +283,7 @@ impl Request {
                         Some(s @ ("episode_start" | "episode_end")) => r.ctrl = Some(s.to_string()),
                         _ => return Err(WireError("__ctrl__ must be \"episode_start\" or \"episode_end\"".into())),
                     },
+                    _ if is_observation(&k) => r.ignored.push(k),
                     _ => {
                         let mut known = vec![shared.state_key().to_string()];
                         known.extend(shared.tactile_key().map(String::from));
@@ -404,6 +416,11 @@ impl Session {
         }
         if let Some(d) = &decision {
             reply.push(("decision", wire::from_json(d)));
+        }
+        if !req.ignored.is_empty() {
+            let mut keys = req.ignored.clone();
+            keys.sort();
+            reply.push(("ignored", Value::Array(keys.into_iter().map(|k| Value::String(k.into())).collect())));
         }
         let Some(state) = req.state else {
             if let Some(c) = req.ctrl {

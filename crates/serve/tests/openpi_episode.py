@@ -1,6 +1,7 @@
 """Drives `tacstyle serve` with openpi-client from PyPI: reads the metadata, sends one recorded
-episode (float32 arrays, a reset and a z with the first observation), prints the actions and the
-error a malformed observation raises, as JSON. Arguments: PORT EPISODE_JSON Z."""
+episode (float32 arrays, a reset and a z with the first observation, a camera image the policy
+does not read with the second), prints the actions, what the server ignored and the error a
+malformed observation raises, as JSON. Arguments: PORT EPISODE_JSON Z."""
 
 import json
 import sys
@@ -13,6 +14,7 @@ client = websocket_client_policy.WebsocketClientPolicy(host="127.0.0.1", port=po
 metadata = client.get_server_metadata()
 actions = []
 dtype = shape = None
+ignored = None
 for i, row in enumerate(json.load(open(path))):
     obs = {
         "observation.state": np.asarray(row["state"], dtype=np.float32),
@@ -21,7 +23,12 @@ for i, row in enumerate(json.load(open(path))):
     if i == 0:
         obs["reset"] = True
         obs["z"] = np.float64(z)
+    if i == 1:
+        # A camera image, as clients written for openpi's image policies send: ignored, named.
+        obs["observation/image"] = np.zeros((16, 16, 3), np.uint8)
     out = client.infer(obs)
+    if i == 1:
+        ignored = [str(k) for k in out.get("ignored", [])]
     dtype, shape = str(out["actions"].dtype), list(out["actions"].shape)
     actions.append([float(x) for x in out["actions"][0]])
 try:
@@ -29,4 +36,8 @@ try:
     error = None
 except RuntimeError as e:
     error = str(e)
-print(json.dumps({"metadata": metadata, "actions": actions, "dtype": dtype, "shape": shape, "error": error}))
+print(
+    json.dumps(
+        {"metadata": metadata, "actions": actions, "dtype": dtype, "shape": shape, "error": error, "ignored": ignored}
+    )
+)

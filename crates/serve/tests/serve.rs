@@ -159,6 +159,39 @@ fn f32s(v: &[f32]) -> Vec<u8> {
 }
 
 #[test]
+fn observations_the_policy_does_not_read_are_ignored_and_named() {
+    // A client written for another openpi policy sends camera images beside the state.
+    let server = start(serve::ServeOptions::default());
+    let mut ws = raw(&server);
+    let good_state = ndarray(f32s(&[0.1; 7]), "<f4", vec![7]);
+    let good_tactile = ndarray(f32s(&[0.0; 3]), "<f4", vec![3]);
+    let image = ndarray(vec![7u8; 8 * 8 * 3], "|u1", vec![8, 8, 3]);
+    let frame = wire::map(vec![
+        ("observation/state", good_state.clone()),
+        ("observation/tactile", good_tactile.clone()),
+        ("observation/wrist_image", image.clone()),
+        ("observation.images.front", image.clone()),
+        ("images", wire::map(vec![("cam_high", image)])),
+    ]);
+    let reply = match answer(&mut ws, Message::binary(wire::encode(&frame))) {
+        Message::Binary(b) => wire::decode(&b).unwrap(),
+        other => panic!("answered {other:?}"),
+    };
+    let entries = wire::entries(&reply, "reply").unwrap();
+    assert!(entries.iter().any(|(k, _)| k == "actions"), "{reply:?}");
+    let ignored = entries.iter().find(|(k, _)| k == "ignored").map(|(_, v)| v.clone()).expect("ignored");
+    let names: Vec<&str> = ignored.as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    assert_eq!(names, ["images", "observation.images.front", "observation/wrist_image"]);
+    // A frame with only what the policy reads names nothing.
+    let frame = wire::map(vec![("observation.state", good_state), ("observation.tactile", good_tactile)]);
+    let reply = match answer(&mut ws, Message::binary(wire::encode(&frame))) {
+        Message::Binary(b) => wire::decode(&b).unwrap(),
+        other => panic!("answered {other:?}"),
+    };
+    assert!(!wire::entries(&reply, "reply").unwrap().iter().any(|(k, _)| k == "ignored"));
+}
+
+#[test]
 fn every_malformed_frame_gets_an_error_answer_and_harms_no_one() {
     let server = start(serve::ServeOptions { max_frame_bytes: 64 * 1024, ..Default::default() });
     let mut ws = raw(&server);
@@ -218,9 +251,14 @@ fn every_malformed_frame_gets_an_error_answer_and_harms_no_one() {
             frame(vec![
                 ("observation.state", good_state.clone()),
                 ("observation.tactile", good_tactile.clone()),
-                ("observation.image", good_tactile.clone()),
+                ("promt", Value::String("wipe firmly".into())),
             ]),
-            "unknown key 'observation.image'",
+            "unknown key 'promt'",
+        ),
+        (
+            "a misspelt tactile key",
+            frame(vec![("observation.state", good_state.clone()), ("observation.tactle", good_tactile.clone())]),
+            "reads touch",
         ),
         (
             "a huge array claimed",
@@ -409,6 +447,8 @@ fn openpi_client_from_pypi_gets_the_local_policys_actions_to_the_last_bit() {
     // The observations went as float32 arrays, as a robot process built from a dataset sends
     // them; the values are those of the dataset, so the local policy sees the same numbers.
     assert_eq!(remote, local_actions(z, &obs), "to the last bit");
+    // The camera image sent with the second observation changed nothing and is named back.
+    assert_eq!(v["ignored"], serde_json::json!(["observation/image"]), "{}", v["ignored"]);
     // Its error path: a wrong shape raises with our message in it.
     assert!(v["error"].as_str().unwrap().contains("expected [7] or [1, 7]"), "{}", v["error"]);
 }
