@@ -179,7 +179,7 @@ fn observations_the_policy_does_not_read_are_ignored_and_named() {
     };
     let entries = wire::entries(&reply, "reply").unwrap();
     assert!(entries.iter().any(|(k, _)| k == "actions"), "{reply:?}");
-    let ignored = entries.iter().find(|(k, _)| k == "ignored").map(|(_, v)| v.clone()).expect("ignored");
+    let ignored = entries.iter().find(|(k, _)| k == "ignored").map(|(_, v)| *v).expect("ignored");
     let names: Vec<&str> = ignored.as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
     assert_eq!(names, ["images", "observation.images.front", "observation/wrist_image"]);
     // A frame with only what the policy reads names nothing.
