@@ -30,8 +30,8 @@
 
 use crate::context::{Decision, DecisionKind, Reasoner, StyleContext};
 use crate::history::{
-    asks_recall, last_move, names_styles_so_far, recall_at, recall_target, step_was_off, undo_count, undo_target,
-    Recall, CORRECTION_RULE, PARTIAL_UNDO_RULE, UNDO_RULE,
+    asks_marked, asks_recall, last_move, marked_styles, marks, names_styles_so_far, recall_at, recall_target,
+    step_was_off, undo_count, undo_target, Marked, Recall, CORRECTION_RULE, MARK_RULE, PARTIAL_UNDO_RULE, UNDO_RULE,
 };
 use crate::lexicon::Lexicon;
 use crate::rewrites::{
@@ -322,6 +322,85 @@ impl Reasoner for BuiltinReasoner {
 }
 
 impl BuiltinReasoner {
+    /// "remember this one", "call this soft mode": the style kept and remembered (`MARK_RULE`);
+    /// "back to the saved one", "the one I liked", "soft mode": a remembered style again. `None`
+    /// for anything else, and for a prompt that also names a style of its own ("remember this
+    /// and press harder" is read as the style it names).
+    pub(crate) fn remembered(&self, ctx: &StyleContext, toks: &[String]) -> Option<Decision> {
+        let decision = |z: f64, kind: DecisionKind, explanation: String, rule: &str| Decision {
+            z: ctx.clamp(z),
+            kind,
+            explanation,
+            error: None,
+            position: None,
+            rule: Some(rule.into()),
+        };
+        if let Some(name) = marks(toks) {
+            // The words but the name say nothing of a style ("save this as soft mode": "soft" is
+            // the name's; "save this as soft mode, then press harder" asks for a step).
+            let at = (0..toks.len()).find(|&i| !name.is_empty() && toks[i..].starts_with(&name)).unwrap_or(toks.len());
+            let mut said: Vec<String> = toks[..at].to_vec();
+            said.extend(toks[(at + name.len()).min(toks.len())..].iter().cloned());
+            let reading = self.read(&said.join(" "), &[]);
+            if reading.signals.is_empty() && !reading.undo && reading.recall.is_none() {
+                let z = ctx.current();
+                let called = if name.is_empty() { String::new() } else { format!(" as \"{}\"", name.join(" ")) };
+                return Some(decision(
+                    z,
+                    DecisionKind::Unchanged,
+                    format!("remembered the current style (z {z:.4}){called}; kept it"),
+                    MARK_RULE,
+                ));
+            }
+        }
+        let saved = marked_styles(ctx);
+        let names: Vec<Vec<String>> = saved.iter().map(|(_, n)| n.clone()).collect();
+        if let Some(which) = asks_marked(toks, &names) {
+            const RECALL: &str = "a remembered style (\"back to the saved one\", \"soft mode\")";
+            let last_saved = saved.last().map(|(z, _)| *z);
+            // The last style remembered or praised while kept ("perfect, keep it like that").
+            let liked = ctx
+                .history
+                .iter()
+                .rev()
+                .find(|t| {
+                    t.rule.as_deref() == Some(MARK_RULE)
+                        || t.kind == DecisionKind::Unchanged && self.praises(&tokenize(&t.prompt))
+                })
+                .map(|t| t.z);
+            let found = match &which {
+                Marked::Named(n) => saved
+                    .iter()
+                    .rev()
+                    .find(|(_, m)| m == n)
+                    .map(|(z, _)| (*z, format!("the style remembered as \"{}\"", n.join(" "))))
+                    .or_else(|| {
+                        // "my favourite" with no style called so: the last one remembered or liked.
+                        (n.as_slice() == ["favourite"])
+                            .then(|| {
+                                last_saved.or(liked).map(|z| (z, "the last style remembered or liked".to_string()))
+                            })
+                            .flatten()
+                    }),
+                Marked::Saved => last_saved.map(|z| (z, "the last style remembered".to_string())),
+                Marked::Liked => liked.map(|z| (z, "the last style praised or remembered".to_string())),
+            };
+            return Some(match found {
+                Some((z, what)) => {
+                    decision(z, DecisionKind::Absolute, format!("went back to {what} (z {z:.4})"), RECALL)
+                }
+                None => decision(
+                    ctx.current(),
+                    DecisionKind::Unchanged,
+                    "no style has been remembered yet (\"remember this one\" remembers one); kept the current style"
+                        .into(),
+                    RECALL,
+                ),
+            });
+        }
+        None
+    }
+
     /// "more pressure but not too much", "firmer, but not too firm", "softer but don't overdo
     /// it": a step limited by what follows "but" is a small step, the prompt rewritten as "a bit
     /// …" without the limit, and the limit's words; `None` unless a step (a comparative, or
@@ -589,6 +668,9 @@ impl BuiltinReasoner {
     /// [`Self::decide_words`] of a prompt read as it is, word by word.
     fn decide_read(&self, ctx: &StyleContext, prompt: &str) -> Decision {
         let toks = tokenize(prompt);
+        if let Some(d) = self.remembered(ctx, &toks) {
+            return d;
+        }
         // "too much", "not enough" right after a step: of that step (after "a bit softer", "not
         // enough" is softer still); with no step before, of the style ("too much" is too intense).
         if let (Some((over, share)), Some((start, step))) = (step_was_off(&toks), last_move(ctx)) {

@@ -162,6 +162,18 @@ impl BuiltinReasoner {
                 Err(e) => return space.fallback(format!("the words of the style axis {}: {e}", a.name)),
             }
         }
+        // "remember this", "save this as quick mode", "back to the saved one", "quick mode": a
+        // remembered style is the whole style, on every axis (each axis keeps its own z of it).
+        let toks = tokenize(prompt);
+        let names: Vec<Vec<String>> =
+            space.axes.iter().flat_map(|a| crate::history::marked_styles(&a.context)).map(|(_, n)| n).collect();
+        if crate::history::marks(&toks).is_some() || crate::history::asks_marked(&toks, &names).is_some() {
+            let decided: Vec<Option<Decision>> =
+                readers.iter().zip(&space.axes).map(|(r, a)| r.remembered(&a.context, &toks)).collect();
+            if decided.iter().all(Option::is_some) {
+                return per_axis(space, decided.into_iter().flatten().collect());
+            }
+        }
         // "faster but not too much": a small step of the axis the limit is about.
         if let Some((rest, limit)) = readers.iter().find_map(|r| r.limited_step(prompt)) {
             let mut d = self.decide_composite(space, &rest);

@@ -322,3 +322,156 @@ pub(crate) fn undo_count(toks: &[String]) -> usize {
     });
     counted.or_else(|| times_said(toks)).unwrap_or(1)
 }
+
+/// The rule of a turn that remembered the style ("remember this one", "call this soft mode"):
+/// a later "back to the saved one" or "soft mode" finds it by this rule.
+pub(crate) const MARK_RULE: &str = "remember this style (\"save this one\", \"call this soft mode\")";
+
+/// Words that begin a name after "as" or "call it", and are not part of it.
+const NAME_SKIP: &[&str] = &["my", "the", "a", "an", "our", "your", "new"];
+
+/// Whether a prompt asks to remember the style it runs with now, and the name it gives it (empty
+/// when none): "remember this one", "save this setting", "bookmark that", "don't forget this",
+/// "keep this in mind", "note this down", "make this my favourite", "save it as my go-to",
+/// "call this soft mode". The name is what follows "as" or "call it", to the clause's end, without
+/// a leading "my"/"the". `None` for "remember to press harder" or "save the cloth".
+pub(crate) fn marks(toks: &[String]) -> Option<Vec<String>> {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    let object = |i: usize| matches!(w(i), "this" | "that" | "it" | "these");
+    let name_from = |mut i: usize| {
+        while NAME_SKIP.contains(&w(i)) {
+            i += 1;
+        }
+        let name: Vec<String> =
+            toks[i.min(toks.len())..].iter().take_while(|t| t.as_str() != CLAUSE).cloned().collect();
+        // "my go-to" (read as "go to") is a favourite.
+        if name == ["go", "to"] {
+            vec!["favourite".to_string()]
+        } else {
+            name
+        }
+    };
+    for i in 0..toks.len() {
+        let verb = match w(i) {
+            "remember" | "save" | "bookmark" | "memorize" | "memorise" | "store" | "mark" | "note" => true,
+            "forget" => i > 0 && matches!(w(i - 1), "dont" | "not" | "never"),
+            _ => false,
+        };
+        // "remember this (one|setting)", "save it as …", "note that down".
+        if verb && object(i + 1) {
+            let mut j = i + 2;
+            if matches!(w(j), "one" | "setting" | "style" | "level" | "pressure" | "tension" | "down") {
+                j += 1;
+            }
+            return Some(if w(j) == "as" { name_from(j + 1) } else { Vec::new() });
+        }
+        // "keep this in mind"
+        if w(i) == "keep" && object(i + 1) && w(i + 2) == "in" && w(i + 3) == "mind" {
+            return Some(Vec::new());
+        }
+        // "call this soft mode", "name it my go-to"
+        if matches!(w(i), "call" | "name") && object(i + 1) && !matches!(w(i + 2), "" | CLAUSE) {
+            let name = name_from(i + 2);
+            return (!name.is_empty()).then_some(name);
+        }
+        // "make this my favourite", "this is my favourite", "that's my go-to"
+        let favourite = |k: usize| matches!(w(k), "favourite" | "favorite" | "fav" | "goto");
+        if (w(i) == "make" && object(i + 1) && w(i + 2) == "my" && favourite(i + 3))
+            || (matches!(w(i), "this" | "that" | "thats" | "its")
+                && (favourite(i + 1)
+                    || w(i + 1) == "my" && favourite(i + 2)
+                    || w(i + 1) == "is" && w(i + 2) == "my" && favourite(i + 3)))
+        {
+            return Some(vec!["favourite".to_string()]);
+        }
+    }
+    None
+}
+
+/// A remembered style a prompt asks for.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Marked {
+    /// "back to the saved one", "the one I bookmarked", "what you remembered".
+    Saved,
+    /// "the one I liked", "the perfect one": the last style praised or remembered.
+    Liked,
+    /// A name a turn gave ("soft mode", "my favourite").
+    Named(Vec<String>),
+}
+
+/// Whether a prompt asks for a remembered style: "back to the saved setting", "the one I asked
+/// you to remember", "my favourite", "the one I liked", "the perfect one", or a name an earlier
+/// turn gave (`names`) after "back to", "go to", "use", "switch to", or alone.
+pub(crate) fn asks_marked(toks: &[String], names: &[Vec<String>]) -> Option<Marked> {
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    let words: Vec<&str> = toks.iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
+    // A name given earlier, said alone or after a word of going to it.
+    for name in names.iter().filter(|n| !n.is_empty()) {
+        let n = name.len();
+        let at = (0..words.len().saturating_sub(n - 1))
+            .find(|&i| words[i..i + n] == name.iter().map(String::as_str).collect::<Vec<_>>()[..]);
+        if let Some(i) = at {
+            let before: Vec<&str> = words[..i].iter().copied().filter(|t| !NAME_SKIP.contains(t)).collect();
+            let rest_empty =
+                words[i + n..].iter().all(|t| matches!(*t, "please" | "again" | "now" | "mode" | "setting"));
+            let cue = before.iter().any(|t| {
+                matches!(
+                    *t,
+                    "to" | "use" | "switch" | "back" | "return" | "go" | "like" | "as" | "pick" | "load" | "restore"
+                )
+            });
+            if cue || before.iter().all(|t| matches!(*t, "please" | "ok" | "okay" | "now")) && rest_empty {
+                return Some(Marked::Named(name.clone()));
+            }
+        }
+    }
+    const THING: &[&str] =
+        &["one", "style", "setting", "settings", "level", "version", "pressure", "tension", "fold", "wipe"];
+    for i in 0..toks.len() {
+        match w(i) {
+            // "the saved one", "the one I saved", "what you remembered"
+            "saved" | "remembered" | "bookmarked" | "stored" | "marked" | "memorized" | "memorised"
+                if THING.contains(&w(i + 1)) || i > 0 && matches!(w(i - 1), "i" | "you" | "we") =>
+            {
+                return Some(Marked::Saved);
+            }
+            // "the one I asked you to remember"
+            "remember" | "save" | "bookmark" | "store"
+                if i > 1 && w(i - 1) == "to" && matches!(w(i - 2), "you" | "me") =>
+            {
+                return Some(Marked::Saved);
+            }
+            "favourite" | "favorite" | "fav" | "goto" if i > 0 && matches!(w(i - 1), "my" | "the" | "our") => {
+                return Some(Marked::Named(vec!["favourite".to_string()]));
+            }
+            // "my go-to"
+            "go" if i > 0 && w(i - 1) == "my" && w(i + 1) == "to" && matches!(w(i + 2), "" | CLAUSE) => {
+                return Some(Marked::Named(vec!["favourite".to_string()]));
+            }
+            // "the one I liked", "the setting that we loved" (not "I liked it better before")
+            "liked" | "loved" | "enjoyed" | "preferred"
+                if i > 1
+                    && matches!(w(i - 1), "i" | "we")
+                    && (THING.contains(&w(i - 2))
+                        || matches!(w(i - 2), "that" | "which") && THING.contains(&w(i.saturating_sub(3)))) =>
+            {
+                return Some(Marked::Liked);
+            }
+            "perfect" | "good" | "great" | "ideal" if i > 0 && w(i - 1) == "the" && THING.contains(&w(i + 1)) => {
+                return Some(Marked::Liked);
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The styles the conversation remembered, oldest first: the z each marking turn ran with and the
+/// name it gave (empty when none).
+pub(crate) fn marked_styles(ctx: &StyleContext) -> Vec<(f64, Vec<String>)> {
+    ctx.history
+        .iter()
+        .filter(|t| t.rule.as_deref() == Some(MARK_RULE))
+        .map(|t| (t.z, marks(&tokenize(&t.prompt)).unwrap_or_default()))
+        .collect()
+}

@@ -573,3 +573,29 @@ fn between_this_and_the_last_one_on_two_axes() {
         assert!((value(&space, 0, d.axes[0].z, h) - 0.325).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+#[test]
+fn a_remembered_style_is_remembered_and_recalled_on_every_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, _) in spaces() {
+        let mut conv = SpaceConversation::new(space.clone());
+        let first = conv.ask(&r, "wipe firmly but slowly");
+        // "quick" in the name is a speed word: the name is still the whole style's.
+        let d = conv.ask(&r, "save this as quick mode");
+        for a in 0..2 {
+            assert_eq!((d.axes[a].kind, d.axes[a].z), (DecisionKind::Unchanged, first.axes[a].z), "{}", d.explanation);
+        }
+        conv.ask(&r, "much lighter and faster");
+        let d = conv.ask(&r, "quick mode");
+        for a in 0..2 {
+            assert_eq!((d.axes[a].kind, d.axes[a].z), (DecisionKind::Absolute, first.axes[a].z), "{}", d.explanation);
+        }
+        let second = conv.ask(&r, "medium height, fast");
+        conv.ask(&r, "remember this one");
+        conv.ask(&r, "slow and gentle");
+        let d = conv.ask(&r, "back to the saved one");
+        for a in 0..2 {
+            assert_eq!(d.axes[a].z, second.axes[a].z, "axis {a}: {}", d.explanation);
+        }
+    }
+}

@@ -3003,3 +3003,76 @@ fn a_cloth_hanging_low_hangs_loose() {
     );
     assert_lands(&r, &[("let it hang low", "fold", 0.15)]);
 }
+
+#[test]
+fn a_style_remembered_in_words_comes_back_by_those_words() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.current_z();
+        // Nothing remembered yet: kept, and said so.
+        let d = conv.ask(&r, "back to the saved one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, start), "{}", d.explanation);
+        assert!(d.explanation.contains("no style has been remembered"), "{}", d.explanation);
+        let firm = conv.ask(&r, "wipe firmly").z;
+        for prompt in ["remember this one", "save this setting", "keep this in mind", "don't forget this"] {
+            let d = conv.ask(&r, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, firm), "{prompt}: {}", d.explanation);
+        }
+        let light = conv.ask(&r, "much lighter").z;
+        assert!(light != firm);
+        for prompt in
+            ["go back to the one I asked you to remember", "back to the saved setting", "the one I bookmarked"]
+        {
+            conv.ask(&r, "much lighter");
+            let d = conv.ask(&r, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Absolute, firm), "{prompt}: {}", d.explanation);
+        }
+        // Named styles: the name is the style, whatever its words ("soft" is no pole word here).
+        let soft = conv.ask(&r, "wipe very gently").z;
+        let d = conv.ask(&r, "save this as soft mode");
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, soft), "{}", d.explanation);
+        let hard = conv.ask(&r, "as hard as you can").z;
+        let d = conv.ask(&r, "call this max mode");
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, hard), "{}", d.explanation);
+        for (prompt, want) in
+            [("go to soft mode", soft), ("max mode", hard), ("soft mode please", soft), ("switch to max mode", hard)]
+        {
+            let d = conv.ask(&r, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Absolute, want), "{prompt}: {}", d.explanation);
+        }
+        // An unnamed recall takes the last one remembered.
+        conv.ask(&r, "medium pressure");
+        let d = conv.ask(&r, "back to the saved one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, hard), "{}", d.explanation);
+    }
+    // Praise while kept is remembered as liked; a favourite is a name.
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        let tight = conv.ask(&r, "fold it a bit tighter").z;
+        conv.ask(&r, "perfect, keep it like that");
+        conv.ask(&r, "much looser");
+        for prompt in ["the one I liked", "go back to the perfect one", "back to my favourite"] {
+            let d = conv.ask(&r, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Absolute, tight), "{prompt}: {}", d.explanation);
+            conv.ask(&r, "much looser");
+        }
+        let loose = conv.current_z();
+        conv.ask(&r, "this is my favourite");
+        conv.ask(&r, "fold it tightly");
+        let d = conv.ask(&r, "my favourite");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, loose), "{}", d.explanation);
+    }
+    // Not a request to remember: a style named beside it, or something else to remember.
+    for (prompt, kind) in [
+        ("remember to press harder", DecisionKind::Relative),
+        ("note that the cloth is too loose", DecisionKind::Relative),
+        ("I liked it better before", DecisionKind::Absolute),
+    ] {
+        let mut conv = reason::Conversation::new(context("wipe", true));
+        conv.ask(&r, "wipe firmly");
+        let d = conv.ask(&r, prompt);
+        assert_eq!(d.kind, kind, "{prompt}: {}", d.explanation);
+        assert!(!d.explanation.contains("remember"), "{prompt}: {}", d.explanation);
+    }
+}

@@ -509,7 +509,7 @@ impl BuiltinReasoner {
 
     /// Whether the prompt praises or asks to keep ("good", "perfect"): a description in it is then
     /// not a complaint.
-    fn praises(&self, toks: &[String]) -> bool {
+    pub(super) fn praises(&self, toks: &[String]) -> bool {
         (0..toks.len()).any(|k| self.praise_at(toks, k))
     }
 
