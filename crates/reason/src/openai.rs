@@ -71,6 +71,10 @@ impl OpenAiConfig {
 pub struct OpenAiReasoner {
     config: OpenAiConfig,
     agent: ureq::Agent,
+    /// Set once the server refused a JSON-schema `response_format` (a 400 naming it): from
+    /// then on the requests ask for a JSON object (`{"type": "json_object"}`), whose answer is
+    /// checked the same way.
+    json_object_only: std::sync::atomic::AtomicBool,
 }
 
 /// Why one attempt failed, and whether another attempt may help.
@@ -114,7 +118,7 @@ impl OpenAiReasoner {
             .user_agent(concat!("tacstyle/", env!("CARGO_PKG_VERSION")))
             .build()
             .into();
-        Self { config, agent }
+        Self { config, agent, json_object_only: std::sync::atomic::AtomicBool::new(false) }
     }
 
     pub fn config(&self) -> &OpenAiConfig {
@@ -206,6 +210,9 @@ impl OpenAiReasoner {
             "messages": messages,
             "response_format": {"type": "json_schema", "json_schema": {"name": name, "strict": true, "schema": schema}}
         });
+        if self.json_object_only.load(std::sync::atomic::Ordering::Relaxed) {
+            body["response_format"] = json!({"type": "json_object"});
+        }
         if let Some(t) = self.config.temperature {
             body["temperature"] = json!(t);
         }
@@ -343,6 +350,26 @@ impl OpenAiReasoner {
         Ok(text)
     }
 
+    /// [`Self::call`] with a request body; a server that refuses the JSON-schema
+    /// `response_format` (HTTP 400 or 422 naming it: servers that only know JSON mode) is asked
+    /// once more with `{"type": "json_object"}`, and so is every later request.
+    fn call_body(&self, mut body: Value) -> Result<String, String> {
+        use std::sync::atomic::Ordering;
+        match self.call(&body.to_string()) {
+            Err(msg) if !self.json_object_only.load(Ordering::Relaxed) && refuses_schema(&msg) => {
+                self.json_object_only.store(true, Ordering::Relaxed);
+                tracing::warn!(
+                    "the reasoner's server refused a JSON-schema response_format ({}); asking for a JSON object from now on",
+                    self.redact(&msg)
+                );
+                body["response_format"] = json!({"type": "json_object"});
+                self.call(&body.to_string())
+                    .map_err(|e| format!("{e} (asked for a JSON object after the server refused a JSON schema)"))
+            }
+            other => other,
+        }
+    }
+
     /// Calls the endpoint with bounded retries; returns the response text of a 200.
     fn call(&self, body: &str) -> Result<String, String> {
         let mut wait = self.config.backoff;
@@ -373,6 +400,13 @@ impl OpenAiReasoner {
             }
         }
     }
+}
+
+/// Whether a failed call's message is a server's refusal of the JSON-schema `response_format`.
+fn refuses_schema(msg: &str) -> bool {
+    let m = msg.to_ascii_lowercase();
+    (m.starts_with("http 400") || m.starts_with("http 422"))
+        && (m.contains("response_format") || m.contains("json_schema") || m.contains("response format"))
 }
 
 fn snippet(text: &str) -> String {
@@ -491,8 +525,7 @@ impl Reasoner for OpenAiReasoner {
     }
 
     fn decide(&self, ctx: &StyleContext, prompt: &str) -> Decision {
-        let body = self.request_body(ctx, prompt).to_string();
-        let outcome = self.call(&body).and_then(|text| parse_response(&text, ctx));
+        let outcome = self.call_body(self.request_body(ctx, prompt)).and_then(|text| parse_response(&text, ctx));
         match outcome {
             Ok(mut decision) => {
                 decision.explanation = self.redact(&decision.explanation);
@@ -507,8 +540,8 @@ impl Reasoner for OpenAiReasoner {
     }
 
     fn decide_space(&self, space: &StyleSpace, prompt: &str) -> SpaceDecision {
-        let body = self.space_request_body(space, prompt).to_string();
-        match self.call(&body).and_then(|text| parse_space_response(&text, space)) {
+        match self.call_body(self.space_request_body(space, prompt)).and_then(|text| parse_space_response(&text, space))
+        {
             Ok(mut decision) => {
                 decision.explanation = self.redact(&decision.explanation);
                 for (d, a) in decision.axes.iter_mut().zip(&space.axes) {

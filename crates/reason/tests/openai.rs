@@ -464,3 +464,26 @@ fn a_latent_over_two_styles_gets_one_value_per_axis_and_nonsense_keeps_both() {
     assert!(last[1]["content"].as_str().is_some_and(|s| s.contains("height 0.2000, speed 1.5000")), "{last}");
     assert!(last[2]["content"].as_str().is_some_and(|s| s.contains("\"speed\"")), "{last}");
 }
+
+#[test]
+fn a_server_that_refuses_a_json_schema_is_asked_for_a_json_object() {
+    // Servers that know only JSON mode answer a schema with a 400 naming it.
+    let server = Server::start(vec![
+        reply(400, r#"{"error": {"message": "Unrecognized request argument: response_format.json_schema"}}"#),
+        reply(200, completion(r#"{"z": -0.4, "kind": "absolute", "explanation": "firm"}"#)),
+    ]);
+    let r = client(&server, 5000, 0);
+    let d = r.decide(&ctx(), "wipe firmly");
+    assert_eq!((d.kind, d.z, d.error.as_deref()), (DecisionKind::Absolute, -0.4, None), "{d:?}");
+    let d = r.decide(&ctx(), "wipe firmly again");
+    assert_eq!(d.z, -0.4, "{d:?}");
+    let formats: Vec<Value> = server.requests().iter().map(|q| q.body["response_format"]["type"].clone()).collect();
+    // The schema once, then a JSON object for the retry and every later request.
+    assert_eq!(formats, [json!("json_schema"), json!("json_object"), json!("json_object")]);
+
+    // Any other 400 is not retried, and a refusal that persists falls back safely.
+    let server = Server::start(vec![reply(400, r#"{"error": {"message": "response_format is not supported"}}"#)]);
+    let d = client(&server, 5000, 0).decide(&ctx(), "x");
+    assert_fallback(&d, "json object");
+    assert_eq!(server.requests().len(), 2);
+}
