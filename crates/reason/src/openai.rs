@@ -441,8 +441,11 @@ fn answer_object(text: &str) -> Result<serde_json::Map<String, Value>, String> {
     }
     let content =
         message.get("content").and_then(Value::as_str).ok_or_else(|| "the message has no text content".to_string())?;
-    let body = strip_fences(content);
+    let body = strip_fences(without_thinking(content));
+    // A model that wrote words around its object ("Here it is: {…}") still gave the object; it is
+    // checked like any other.
     let answer: Value = serde_json::from_str(body)
+        .or_else(|e| first_object(body).and_then(|o| serde_json::from_str(o).ok()).ok_or(e))
         .map_err(|e| format!("the answer is not a JSON object ({e}): {}", snippet(content)))?;
     match answer {
         Value::Object(obj) => Ok(obj),
@@ -512,6 +515,38 @@ pub fn parse_space_response(text: &str, space: &StyleSpace) -> Result<SpaceDecis
 }
 
 /// Accepts an answer wrapped in a Markdown code fence, as some local servers send.
+/// The answer after a reasoning model's "<think>…</think>" block (local servers often return it
+/// in the content); the whole content when there is none.
+fn without_thinking(content: &str) -> &str {
+    let t = content.trim_start();
+    match t.strip_prefix("<think>").and_then(|rest| rest.find("</think>").map(|k| &rest[k + "</think>".len()..])) {
+        Some(after) => after,
+        None => content,
+    }
+}
+
+/// The first balanced `{…}` of a text (braces inside JSON strings ignored), or None.
+fn first_object(text: &str) -> Option<&str> {
+    let start = text.find('{')?;
+    let (mut depth, mut in_string, mut escaped) = (0usize, false, false);
+    for (k, c) in text[start..].char_indices() {
+        match c {
+            _ if escaped => escaped = false,
+            '\\' if in_string => escaped = true,
+            '"' => in_string = !in_string,
+            '{' if !in_string => depth += 1,
+            '}' if !in_string => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(&text[start..start + k + 1]);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
 fn strip_fences(content: &str) -> &str {
     let t = content.trim();
     let Some(rest) = t.strip_prefix("```") else { return t };

@@ -255,7 +255,7 @@ fn malformed_answers_fall_back() {
 }
 
 #[test]
-fn near_range_answers_are_clamped_and_fenced_json_is_accepted() {
+fn near_range_answers_are_clamped_and_fenced_or_wrapped_json_is_accepted() {
     let server =
         Server::start(vec![reply(200, completion(r#"{"z": 1.04, "kind": "absolute", "explanation": "edge"}"#))]);
     let d = client(&server, 5000, 0).decide(&ctx(), "x");
@@ -265,6 +265,15 @@ fn near_range_answers_are_clamped_and_fenced_json_is_accepted() {
         completion("```json\n{\"z\": -0.25, \"kind\": \"relative\", \"explanation\": \"\"}\n```"),
     )]);
     assert_eq!(client(&server, 5000, 0).decide(&ctx(), "x").z, -0.25);
+    // A reasoning model's thoughts before the object, and words around it, are not the answer.
+    for content in [
+        "<think>The user wants it firm: z near -1. {not this}</think>\n{\"z\": -0.75, \"kind\": \"absolute\", \"explanation\": \"firm {}\"}",
+        "Sure! Here is the decision: {\"z\": -0.75, \"kind\": \"absolute\", \"explanation\": \"a \\\"firm\\\" one\"} Hope this helps.",
+    ] {
+        let server = Server::start(vec![reply(200, completion(content))]);
+        let d = client(&server, 5000, 0).decide(&ctx(), "x");
+        assert_eq!((d.kind, d.z, d.error.clone()), (DecisionKind::Absolute, -0.75, None), "{content}: {d:?}");
+    }
     // "unchanged" keeps the previous z whatever number came with it.
     let server = Server::start(vec![reply(200, completion(r#"{"z": 0.9, "kind": "unchanged", "explanation": ""}"#))]);
     assert_eq!(client(&server, 5000, 0).decide(&ctx(), "x").z, 0.2);
