@@ -174,6 +174,16 @@ impl BuiltinReasoner {
                 return per_axis(space, decided.into_iter().flatten().collect());
             }
         }
+        // "the second one", "like the first try": the n-th style the conversation gave, the
+        // values every axis had then (counted over the whole style: one axis's own n-th value
+        // may come from another turn).
+        if let Some(crate::history::Recall::Nth(n)) = crate::history::asks_recall(&toks) {
+            if readers.iter().all(|r| !toks.iter().any(|w| r.lexicon.ownership(w) != Ownership::None)) {
+                if let Some(d) = nth_style(space, n) {
+                    return d;
+                }
+            }
+        }
         // "faster but not too much": a small step of the axis the limit is about.
         if let Some((rest, limit)) = readers.iter().find_map(|r| r.limited_step(prompt)) {
             let mut d = self.decide_composite(space, &rest);
@@ -339,17 +349,26 @@ impl BuiltinReasoner {
             }
         }
         if !orphans.is_empty() {
-            // No clause names an axis ("again", "a bit more"): the axes the last turn changed.
-            let changed: Vec<usize> = (0..k)
-                .filter(|&a| {
-                    space.axes[a]
-                        .context
-                        .history
-                        .last()
-                        .is_some_and(|t| t.kind != DecisionKind::Unchanged && t.z != t.z_before)
-                })
-                .collect();
-            let targets = if changed.is_empty() { vec![0] } else { changed };
+            // No clause names an axis ("again", "a bit more"): the axes the last change moved,
+            // passing over turns that kept the style ("perfect"); an earlier style by its place
+            // ("back to the first one, please") is the whole style; with no change yet, the
+            // first axis.
+            let recall = orphans.iter().any(|(_, t)| crate::history::asks_recall(&tokenize(t)).is_some());
+            let turns = space.axes.iter().map(|a| a.context.history.len()).min().unwrap_or(0);
+            let moved = |back: usize| -> Vec<usize> {
+                (0..k)
+                    .filter(|&a| {
+                        let h = &space.axes[a].context.history;
+                        let t = &h[h.len() - back];
+                        t.kind != DecisionKind::Unchanged && t.z != t.z_before
+                    })
+                    .collect()
+            };
+            let targets: Vec<usize> = if recall {
+                (0..k).collect()
+            } else {
+                (1..=turns).map(moved).find(|c| !c.is_empty()).unwrap_or_else(|| vec![0])
+            };
             for a in targets {
                 parts[a].extend(orphans.iter().cloned());
             }
@@ -384,6 +403,59 @@ impl BuiltinReasoner {
                 .collect();
         per_axis(space, axes)
     }
+}
+
+/// Every axis at the n-th style the conversation gave (a turn gave one when it changed any
+/// axis, or decided a style that was already there; each style counted once), or why there is
+/// none, kept. `None` when the axes' histories are not of one length (no joint turns to count).
+fn nth_style(space: &StyleSpace, n: usize) -> Option<SpaceDecision> {
+    let turns = space.axes.first().map(|a| a.context.history.len())?;
+    if space.axes.iter().any(|a| a.context.history.len() != turns) {
+        return None;
+    }
+    let start: Vec<f64> =
+        space.axes.iter().map(|a| a.context.history.first().map_or(a.context.current(), |t| t.z_before)).collect();
+    let mut styles: Vec<Vec<f64>> = Vec::new();
+    for t in 0..turns {
+        let z: Vec<f64> = space.axes.iter().map(|a| a.context.history[t].z).collect();
+        let gave = z != start || space.axes.iter().any(|a| a.context.history[t].kind != DecisionKind::Unchanged);
+        if gave && !styles.contains(&z) {
+            styles.push(z);
+        }
+    }
+    let ordinal = ["first", "second", "third", "fourth", "fifth"][n.clamp(1, 5) - 1];
+    const RULE: &str = "an earlier style by its place (\"back to the start\", \"the first one\")";
+    let axes: Vec<Decision> = match styles.get(n - 1) {
+        Some(z) => space
+            .axes
+            .iter()
+            .zip(z)
+            .map(|(a, &v)| Decision {
+                z: a.context.clamp(v),
+                kind: DecisionKind::Absolute,
+                explanation: format!("went back to the {ordinal} style a prompt gave (z {v:.4})"),
+                error: None,
+                position: None,
+                rule: Some(RULE.into()),
+            })
+            .collect(),
+        None => space
+            .axes
+            .iter()
+            .map(|a| Decision {
+                z: a.context.current(),
+                kind: DecisionKind::Unchanged,
+                explanation: format!(
+                    "there is no {ordinal} style yet (the conversation has given {} so far); kept the current style",
+                    styles.len()
+                ),
+                error: None,
+                position: None,
+                rule: Some(RULE.into()),
+            })
+            .collect(),
+    };
+    Some(per_axis(space, axes))
 }
 
 /// The space's decision of one decision per axis, explained axis by axis.

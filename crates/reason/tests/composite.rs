@@ -599,3 +599,44 @@ fn a_remembered_style_is_remembered_and_recalled_on_every_axis() {
         }
     }
 }
+
+#[test]
+fn an_earlier_style_by_its_place_is_the_whole_style_at_that_turn() {
+    let r = BuiltinReasoner::default();
+    for (space, _) in spaces() {
+        // One axis per turn: the first style is the first turn's height with the speed it began
+        // with, not the first speed a prompt gave.
+        let mut conv = SpaceConversation::new(space.clone());
+        let start: Vec<f64> = space.axes.iter().map(|a| a.context.current()).collect();
+        let first = conv.ask(&r, "press harder");
+        let second = conv.ask(&r, "faster");
+        assert_eq!((first.axes[1].z, second.axes[0].z), (start[1], first.axes[0].z));
+        for (prompt, want) in
+            [("the first one", &first), ("like the second try", &second), ("go back to the first one", &first)]
+        {
+            let d = conv.ask(&r, prompt);
+            for a in 0..2 {
+                assert_eq!(d.axes[a].z, want.axes[a].z, "{prompt}, axis {a}: {}", d.explanation);
+            }
+        }
+        let before: Vec<f64> = conv.current_z().to_vec();
+        let d = conv.ask(&r, "the fifth one");
+        for a in 0..2 {
+            assert_eq!((d.axes[a].kind, d.axes[a].z), (DecisionKind::Unchanged, before[a]), "{}", d.explanation);
+        }
+        // A turn that kept the style is passed over: after "perfect", "a bit more" and "the
+        // first one" still concern the axes and the style of the turns before it.
+        let mut conv = SpaceConversation::new(space.clone());
+        let first = conv.ask(&r, "wipe firmly but slowly");
+        let moved = conv.ask(&r, "much lighter and faster");
+        conv.ask(&r, "perfect");
+        let d = conv.clone().ask(&r, "the first one");
+        for a in 0..2 {
+            assert_eq!(d.axes[a].z, first.axes[a].z, "axis {a}: {}", d.explanation);
+        }
+        let d = conv.ask(&r, "a bit more");
+        for a in 0..2 {
+            assert!(d.axes[a].z != moved.axes[a].z, "axis {a} kept: {}", d.explanation);
+        }
+    }
+}
