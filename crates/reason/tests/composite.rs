@@ -621,8 +621,8 @@ fn an_earlier_style_by_its_place_is_the_whole_style_at_that_turn() {
         }
         let before: Vec<f64> = conv.current_z().to_vec();
         let d = conv.ask(&r, "the fifth one");
-        for a in 0..2 {
-            assert_eq!((d.axes[a].kind, d.axes[a].z), (DecisionKind::Unchanged, before[a]), "{}", d.explanation);
+        for (axis, z) in d.axes.iter().zip(&before) {
+            assert_eq!((axis.kind, axis.z), (DecisionKind::Unchanged, *z), "{}", d.explanation);
         }
         // A turn that kept the style is passed over: after "perfect", "a bit more" and "the
         // first one" still concern the axes and the style of the turns before it.

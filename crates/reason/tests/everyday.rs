@@ -3076,3 +3076,20 @@ fn a_style_remembered_in_words_comes_back_by_those_words() {
         assert!(!d.explanation.contains("remember"), "{prompt}: {}", d.explanation);
     }
 }
+
+#[test]
+fn enough_with_the_pressure_and_how_it_was_when_we_began() {
+    let r = BuiltinReasoner::default();
+    assert_steps(&r, &[("enough with the pressure", "wipe", -1.0), ("enough of the tension already", "fold", -1.0)]);
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let start = conv.current_z();
+        conv.ask(&r, "wipe firmly");
+        conv.ask(&r, "much lighter");
+        // A clause ("how it was"), not a question ("how was it?").
+        let d = conv.ask(&r, "how it was when we began");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, start), "{}", d.explanation);
+        let d = conv.ask(&r, "how firm is it now?");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+    }
+}

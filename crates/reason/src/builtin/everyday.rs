@@ -46,6 +46,20 @@ impl BuiltinReasoner {
             }
             i += 1;
         }
+        // "enough with the pressure", "enough of the tension already": less of it (was kept).
+        let mut i = 0;
+        while i + 2 < toks.len() {
+            if toks[i] == "enough"
+                && matches!(toks[i + 1].as_str(), "with" | "of")
+                && (i == 0 || toks[i - 1] == CLAUSE || matches!(toks[i - 1].as_str(), "ok" | "okay" | "ah" | "oh"))
+            {
+                let k = if matches!(toks[i + 2].as_str(), "the" | "all" | "that" | "this") { i + 3 } else { i + 2 };
+                if toks.get(k).is_some_and(|t| self.lexicon.noun(t).is_some()) {
+                    toks.splice(i..k, ["less".to_string()]);
+                }
+            }
+            i += 1;
+        }
         // "halfway back", "part of the way back": back a bit, half of the way.
         let mut i = 0;
         while i + 1 < toks.len() {

@@ -165,7 +165,10 @@ pub(super) fn asks_about_now(toks: &[String], lexicon: &Lexicon) -> bool {
     let second = toks.get(1).map(String::as_str).unwrap_or("");
     // ("do it harder" is a request; "do you …" a question.)
     // ("what a weak wipe" is an exclamation.)
-    let question = matches!(first, "how" | "whats" | "which" | "is" | "are" | "was")
+    // ("how it was when we began", "how you did it before": a clause, not a question; a
+    // question puts its verb first, "how was it".)
+    let clause = first == "how" && matches!(second, "it" | "things" | "we" | "you" | "i" | "they");
+    let question = (matches!(first, "how" | "whats" | "which" | "is" | "are" | "was") && !clause)
         || first == "what" && !matches!(second, "a" | "an")
         || first == "do" && matches!(second, "you" | "we" | "i" | "they")
         // ("do it three times" is a request; "does it …" a question.)
