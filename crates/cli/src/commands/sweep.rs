@@ -155,7 +155,10 @@ pub fn inspect_checkpoint(dir: &std::path::Path, json: bool) -> Result<()> {
         "{}: {} on {} ({} episodes), seed {}, {} epochs, λ {} (paper units; {:.4} internal)",
         dir.display(),
         c.method.name(),
-        base::task_name(c.task),
+        match c.task {
+            Some(_) => base::task_name(c.task).to_string(),
+            None => "a dataset of no simulated task".to_string(),
+        },
         c.dataset_episodes,
         c.seed,
         c.preset.train.epochs,
