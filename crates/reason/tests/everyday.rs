@@ -3078,9 +3078,17 @@ fn a_style_remembered_in_words_comes_back_by_those_words() {
 }
 
 #[test]
-fn enough_with_the_pressure_and_how_it_was_when_we_began() {
+fn enough_with_the_pressure_crank_it_and_how_it_was_when_we_began() {
     let r = BuiltinReasoner::default();
-    assert_steps(&r, &[("enough with the pressure", "wipe", -1.0), ("enough of the tension already", "fold", -1.0)]);
+    assert_steps(
+        &r,
+        &[
+            ("enough with the pressure", "wipe", -1.0),
+            ("enough of the tension already", "fold", -1.0),
+            ("crank it", "wipe", 1.0),
+            ("crank it!", "fold", 1.0),
+        ],
+    );
     for intense_at_max in [true, false] {
         let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
         let start = conv.current_z();

@@ -46,6 +46,14 @@ impl BuiltinReasoner {
             }
             i += 1;
         }
+        // "crank it", "crank that": up, as "crank it up" (was unread).
+        if let Some(i) = (0..toks.len().saturating_sub(1)).find(|&i| {
+            matches!(toks[i].as_str(), "crank" | "cranks")
+                && matches!(toks[i + 1].as_str(), "it" | "that" | "this")
+                && toks.get(i + 2).is_none_or(|t| t == CLAUSE)
+        }) {
+            toks.insert(i + 2, "up".to_string());
+        }
         // "enough with the pressure", "enough of the tension already": less of it (was kept).
         let mut i = 0;
         while i + 2 < toks.len() {
