@@ -3101,3 +3101,29 @@ fn enough_with_the_pressure_crank_it_and_how_it_was_when_we_began() {
         assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
     }
 }
+
+#[test]
+fn keep_it_holds_the_style_and_keep_going_repeats_the_step() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for (prompt, repeats) in [
+            ("keep it", false),
+            ("keep that", false),
+            ("keep this", false),
+            ("keep it there", false),
+            ("keep it steady", false),
+            ("keep it up", false),
+            ("keep at it", false),
+            ("keep", false),
+            ("keep going", true),
+            ("keep on", true),
+        ] {
+            let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+            let before = conv.current_z();
+            let after = conv.ask(&r, "a bit firmer").z;
+            let d = conv.ask(&r, prompt);
+            let want = if repeats { after + (after - before) } else { after };
+            assert!((d.z - want).abs() < 1e-9, "{prompt}: {} (wanted z {want})", d.explanation);
+        }
+    }
+}

@@ -1438,7 +1438,22 @@ impl BuiltinReasoner {
                     .iter()
                     .find(|t| !SKIP_BEFORE_NOUN.contains(&t.as_str()))
                     .is_some_and(|t| lex.noun(t).is_some());
-            if keeps_noun {
+            // "keep it", "keep that", "keep it there", "keep it steady", "keep it up", "keep at it",
+            // "keep" alone: hold the style (were a repeat of the last step); "keep going", "keep
+            // on" still repeat it.
+            let after = |k: usize| toks.get(i + k).map(String::as_str).filter(|t| *t != CLAUSE);
+            let holds = w == "keep"
+                && match next.filter(|t| *t != CLAUSE) {
+                    None => true,
+                    Some("it" | "that" | "this" | "things") => matches!(
+                        after(2),
+                        None | Some("there" | "here" | "steady" | "constant" | "up" | "still" | "now" | "please")
+                    ),
+                    Some("at") => after(2) == Some("it"),
+                    Some("up") => matches!(after(2), None | Some("the")),
+                    _ => false,
+                };
+            if keeps_noun || holds {
                 r.unchanged = true;
             } else if lex.is_anchor(w) {
                 r.anchor = true;
