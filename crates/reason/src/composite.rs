@@ -207,6 +207,14 @@ impl BuiltinReasoner {
         for clause in &clauses {
             let mut own: Vec<Vec<Ownership>> =
                 readers.iter().map(|r| clause.iter().map(|w| r.lexicon.ownership(w)).collect()).collect();
+            // "last time", "every time": an occasion, no axis's word.
+            for o in own.iter_mut() {
+                for (i, x) in o.iter_mut().enumerate() {
+                    if crate::tokens::is_occasion(clause, i) {
+                        *x = Ownership::None;
+                    }
+                }
+            }
             // An axis's set phrase ("take your time", "step on it") and a typing slip of one of its
             // pole words ("fastr") are its own words too.
             for (a, r) in readers.iter().enumerate() {

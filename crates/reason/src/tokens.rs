@@ -155,3 +155,27 @@ pub(crate) fn clause_text(toks: &[String]) -> String {
     let words: Vec<&str> = toks.iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
     words.join(" ").trim_matches(|c: char| c == ',' || c == ' ').to_string()
 }
+
+/// Whether the word at `i` is "time" of an occasion ("last time", "this time", "the first
+/// time", "every time"), not the noun of duration a speed axis owns ("take more time").
+pub(crate) fn is_occasion(toks: &[String], i: usize) -> bool {
+    matches!(toks[i].as_str(), "time" | "times")
+        && i > 0
+        && matches!(
+            toks[i - 1].as_str(),
+            "last"
+                | "this"
+                | "next"
+                | "that"
+                | "each"
+                | "every"
+                | "first"
+                | "second"
+                | "third"
+                | "one"
+                | "any"
+                | "some"
+                | "other"
+                | "previous"
+        )
+}

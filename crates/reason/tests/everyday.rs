@@ -3127,3 +3127,18 @@ fn keep_it_holds_the_style_and_keep_going_repeats_the_step() {
         }
     }
 }
+
+#[test]
+fn last_time_is_an_occasion_not_a_word_of_speed() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "the same as last time but a touch lighter");
+        assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+        assert!(moved(&ctx, d.z, intense_at_max) < -0.1, "{}", d.explanation);
+        assert!(!d.explanation.contains("speed"), "{}", d.explanation);
+    }
+    // "take more time" still speaks of speed.
+    let d = r.decide(&context("wipe", true), "take more time");
+    assert!(d.explanation.contains("speed"), "{}", d.explanation);
+}

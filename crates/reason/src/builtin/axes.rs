@@ -6,7 +6,7 @@ use super::read::{counts_repeats, fraction_word, names_of_axis};
 use super::BuiltinReasoner;
 use crate::context::StyleContext;
 use crate::lexicon::Lexicon;
-use crate::tokens::{tokenize, CLAUSE};
+use crate::tokens::{is_occasion, tokenize, CLAUSE};
 
 impl BuiltinReasoner {
     /// The absolute intensity a text names, ignoring label-derived words (used on the labels).
@@ -131,9 +131,11 @@ impl BuiltinReasoner {
         let in_others_phrase = |i: usize| others_phrases.iter().any(|(s, p)| (*s..s + p.words.len()).contains(&i));
         // Its noun counts where an amount says how much of it ("half speed", "a medium pace").
         // ("3 times" counts repeats: no word of speed's "time".)
-        let owns_other = toks.iter().any(|w| strong(w) && !counts_repeats(w))
-            || !others_phrases.is_empty()
-            || (0..toks.len()).any(|i| self.of_other_at(other, &toks, i));
+        // ("the same as last time": an occasion, no word of speed's "time" either.)
+        let owns_other =
+            toks.iter().enumerate().any(|(i, w)| strong(w) && !counts_repeats(w) && !is_occasion(&toks, i))
+                || !others_phrases.is_empty()
+                || (0..toks.len()).any(|i| self.of_other_at(other, &toks, i));
         if !owns_other {
             return false;
         }
