@@ -47,6 +47,22 @@ mod read;
 pub(crate) use read::NOW_SUBJECTS;
 use read::{asks_about_now, Signal};
 
+/// "closer to A than (to) B", "nearer to A than B": the two levels' words (A first), the rest
+/// of the prompt left out; `None` unless both are there.
+fn closer_to(prompt: &str) -> Option<(String, String)> {
+    let toks = tokenize(prompt);
+    let i = toks.iter().position(|t| matches!(t.as_str(), "closer" | "nearer"))?;
+    if toks.get(i + 1).map(String::as_str) != Some("to") {
+        return None;
+    }
+    let than = i + 2 + toks[i + 2..].iter().take_while(|t| t.as_str() != CLAUSE).position(|t| t == "than")?;
+    let near = clause_text(&toks[i + 2..than]);
+    let start = if toks.get(than + 1).map(String::as_str) == Some("to") { than + 2 } else { than + 1 };
+    let end = toks[start.min(toks.len())..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| start + k);
+    let far = clause_text(&toks[start.min(end)..end]);
+    (!near.is_empty() && !far.is_empty()).then_some((near, far))
+}
+
 /// How many prompt-level rewrites one prompt goes through at most ([`BuiltinReasoner::decide_words`]).
 const MAX_REWRITES: usize = 8;
 
@@ -592,6 +608,29 @@ impl BuiltinReasoner {
         }
         if let Some((rest, span)) = between_numbers(prompt) {
             return Some(reread(&rest, format!("read \"{span}\" as its middle")));
+        }
+        // "closer to firm than to medium", "nearer to loose than tight": between the two, a third
+        // of the way from the first toward the second (was the first level itself).
+        if let Some((near, far)) = closer_to(prompt) {
+            let (a, b) = (self.decide_rewritten(ctx, &near, depth + 1), self.decide_rewritten(ctx, &far, depth + 1));
+            if a.kind == DecisionKind::Absolute && b.kind == DecisionKind::Absolute && a.z != b.z {
+                let z = ctx.clamp(a.z + (b.z - a.z) / 3.0);
+                return Some(Decision {
+                    z,
+                    kind: DecisionKind::Absolute,
+                    explanation: format!(
+                        "closer to \"{near}\" ({:.0}%) than to \"{far}\" ({:.0}%): a third of the way from the first toward the second, {:.0}% of the way from \"{}\" to \"{}\"",
+                        ctx.position(a.z) * 100.0,
+                        ctx.position(b.z) * 100.0,
+                        ctx.position(z) * 100.0,
+                        ctx.label_min,
+                        ctx.label_max
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("closer to one level than to another".into()),
+                });
+            }
         }
         // "halfway between that and the firmest": the middle of the current style and a level.
         if let Some((level, said)) = between_now_and(prompt) {

@@ -3142,3 +3142,20 @@ fn last_time_is_an_occasion_not_a_word_of_speed() {
     let d = r.decide(&context("wipe", true), "take more time");
     assert!(d.explanation.contains("speed"), "{}", d.explanation);
 }
+
+#[test]
+fn closer_to_one_level_than_another_is_between_them_nearer_the_first() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("closer to firm than medium", "wipe", 0.85 - 0.35 / 3.0),
+            ("closer to firm than to medium", "wipe", 0.85 - 0.35 / 3.0),
+            ("nearer to loose than tight", "fold", 0.15 + 0.7 / 3.0),
+            ("somewhere between medium and firm, closer to firm than medium", "wipe", 0.85 - 0.35 / 3.0),
+        ],
+    );
+    // "closer to the table" is a height, not a comparison of two levels.
+    let ctx = context("wipe", true);
+    assert_eq!(r.decide(&ctx, "move closer to the table").kind, DecisionKind::Relative);
+}
