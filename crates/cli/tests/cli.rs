@@ -47,14 +47,7 @@ fn demos_then_inspect_json() {
     let cfg = tmp.path().join("wipe.toml");
     std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
     let out = tmp.path().join("ds");
-    let run = tacstyle()
-        .args(["demos", "wipe", "--per-style", "1", "--seed", "9", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = demos("wipe", &cfg, &out, &["--per-style", "1", "--seed", "9"]);
     let text = String::from_utf8_lossy(&run.stdout);
     assert!(text.contains("2 episodes"), "{text}");
 
@@ -86,14 +79,7 @@ fn demos_over_height_and_speed_from_the_shipped_config() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/wipe-height-speed.toml");
     let out = tmp.path().join("ds");
-    let run = tacstyle()
-        .args(["demos", "wipe", "--per-style", "1", "--seed", "2", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = demos("wipe", &cfg, &out, &["--per-style", "1", "--seed", "2"]);
     let text = String::from_utf8_lossy(&run.stdout);
     assert!(text.contains("9 episodes") && text.contains("style axes: height (m), speed (m/s)"), "{text}");
 
@@ -122,14 +108,7 @@ fn a_two_style_checkpoint_answers_composite_prompts_one_axis_at_a_time() {
     let cfg = tmp.path().join("grid.toml");
     std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\nspeeds = [0.05, 0.15]\nper_style = 2\n").unwrap();
     let data = tmp.path().join("ds");
-    let run = tacstyle()
-        .args(["demos", "wipe", "--seed", "3", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&data)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    demos("wipe", &cfg, &data, &["--seed", "3"]);
     let ckpt = tmp.path().join("ckpt");
     let run = tacstyle()
         .args(["train", "--epochs", "5", "--sweep-points", "3", "--no-sweep-check", "--data"])
@@ -347,14 +326,7 @@ fn tiny_demos(tmp: &std::path::Path, heights: &str) -> std::path::PathBuf {
     let cfg = tmp.join("wipe.toml");
     std::fs::write(&cfg, format!("[demo]\nheights = {heights}\n\n[scene]\nsettle_steps = 300\n")).unwrap();
     let ds = tmp.join("ds");
-    let run = tacstyle()
-        .args(["demos", "wipe", "--per-style", "1", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&ds)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    demos("wipe", &cfg, &ds, &["--per-style", "1"]);
     ds
 }
 
@@ -716,14 +688,7 @@ fn the_fold_task_runs_end_to_end() {
     let cfg = tmp.path().join("fold.toml");
     std::fs::write(&cfg, "[demo]\nlevels = [0.0, 1.0]\n\n[scene]\nsettle_steps = 300\n").unwrap();
     let ds = tmp.path().join("ds");
-    let run = tacstyle()
-        .args(["demos", "fold", "--per-style", "1", "--seed", "4", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&ds)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    demos("fold", &cfg, &ds, &["--per-style", "1", "--seed", "4"]);
     let run = tacstyle().arg("inspect").arg(&ds).arg("--json").output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
@@ -1124,6 +1089,14 @@ fn an_llm_answer_cannot_leak_the_key_or_drive_the_terminal() {
     assert!(!log.contains(key) && log.contains("[redacted]"), "{log}");
 }
 
+/// `tacstyle demos TASK [extra…] --config CFG --out OUT`, asserted to succeed.
+fn demos(task: &str, cfg: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let run =
+        tacstyle().args(["demos", task]).args(extra).arg("--config").arg(cfg).arg("--out").arg(out).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    run
+}
+
 fn lerobot_fixture(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/tests/fixtures/lerobot").join(name)
 }
@@ -1316,17 +1289,7 @@ fn a_dataset_of_ours_that_lost_its_metadata_still_reads_its_style_columns() {
     // fields they know: our `tacstyle` metadata and content hashes go, the episodes' style
     // columns stay. Such a dataset reads as a foreign one whose styles are those columns.
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = tmp.path().join("wipe.toml");
-    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
-    let ds = tmp.path().join("ds");
-    let run = tacstyle()
-        .args(["demos", "wipe", "--per-style", "1", "--seed", "9", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&ds)
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let ds = tiny_demos(tmp.path(), "[0.05, 0.15]");
     let info_path = ds.join("meta/info.json");
     let mut info: serde_json::Value = serde_json::from_slice(&std::fs::read(&info_path).unwrap()).unwrap();
     let obj = info.as_object_mut().unwrap();
