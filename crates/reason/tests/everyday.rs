@@ -3159,3 +3159,20 @@ fn closer_to_one_level_than_another_is_between_them_nearer_the_first() {
     let ctx = context("wipe", true);
     assert_eq!(r.decide(&ctx, "move closer to the table").kind, DecisionKind::Relative);
 }
+
+#[test]
+fn a_word_of_assent_before_a_new_request_keeps_nothing() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("ok, scrub it", "wipe", 0.875),
+            ("good, now scrub it", "wipe", 0.875),
+            ("ok now really scrub it", "wipe", 0.875),
+        ],
+    );
+    let ctx = context("wipe", true);
+    for keep in ["ok", "perfect, thanks", "ok, fine", "good, good", "perfect, keep it like that"] {
+        assert_eq!(r.decide(&ctx, keep).kind, DecisionKind::Unchanged, "{keep}");
+    }
+}

@@ -1480,7 +1480,10 @@ impl BuiltinReasoner {
                 consumed[i + 1] = true;
                 continue;
             }
-            if self.praise_at(&toks, i) {
+            // ("ok, scrub it", "good, now scrub it", "ok now really scrub it": an opening word of
+            // assent before a new request keeps nothing; the request is read.)
+            let opening = i == 0 && matches!(next, Some(CLAUSE | "now")) && toks.len() > 2;
+            if self.praise_at(&toks, i) && !opening {
                 r.unchanged = true;
             }
             if consumed[i] {
