@@ -889,6 +889,12 @@ fn odd_flags_are_clear_errors_or_work() {
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("start_noise"));
 
+    // A z the policy's f32 arithmetic would see as infinity is refused by name.
+    let run = tacstyle().args(["rollout", "--z", "1e40", "--checkpoint"]).arg(&ck).output().unwrap();
+    no_panic(&run);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("too large for the policy"));
+
     // Bad sweep settings for `train` are refused before it trains, not after.
     for bad in [
         ["--sweep-rollouts", "0", "--sweep-start-noise", "0.003"],

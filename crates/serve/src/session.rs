@@ -382,8 +382,9 @@ impl Session {
 
     /// Sets z directly; it applies from the next step.
     pub fn set_z(&mut self, z: Vec<f64>) -> Result<(), String> {
-        if z.len() != self.z.len() || z.iter().any(|v| !v.is_finite()) {
-            return Err(format!("z must be {} finite value(s)", self.z.len()));
+        // (The policy computes in f32: a z past its range would reach it as infinity.)
+        if z.len() != self.z.len() || z.iter().any(|v| !(*v as f32).is_finite()) {
+            return Err(format!("z must be {} finite value(s) below {:e} in size", self.z.len(), f32::MAX));
         }
         self.conversation.set_z(&z);
         self.z = z;

@@ -269,6 +269,7 @@ fn every_malformed_frame_gets_an_error_answer_and_harms_no_one() {
         ("prompt not text", frame(vec![("prompt", Value::from(3))]), "prompt must be a string"),
         ("z of two values", frame(vec![("z", Value::Array(vec![Value::F64(0.0), Value::F64(1.0)]))]), "z has 2"),
         ("z not finite", frame(vec![("z", Value::F64(f64::INFINITY))]), "finite"),
+        ("z past f32", frame(vec![("z", Value::F64(1e40))]), "below"),
         ("unknown control", frame(vec![("__ctrl__", Value::String("reboot".into()))]), "__ctrl__"),
     ];
     for (name, msg, expect) in cases {

@@ -51,6 +51,10 @@ pub(crate) fn parse_z(text: &str) -> Result<Vec<f64>> {
     if let Some(v) = z.iter().find(|v| !v.is_finite()) {
         bail!("--z: {v} is not finite");
     }
+    // The policy computes in f32: a z past its range would reach it as infinity.
+    if let Some(v) = z.iter().find(|v| !(**v as f32).is_finite()) {
+        bail!("--z: {v} is too large for the policy (|z| must be below {:e})", f32::MAX);
+    }
     Ok(z)
 }
 
