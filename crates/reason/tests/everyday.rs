@@ -3161,7 +3161,7 @@ fn closer_to_one_level_than_another_is_between_them_nearer_the_first() {
 }
 
 #[test]
-fn a_word_of_assent_before_a_new_request_keeps_nothing() {
+fn a_word_of_assent_before_a_new_request_keeps_nothing_and_almost_not_is_barely() {
     let r = BuiltinReasoner::default();
     assert_lands(
         &r,
@@ -3171,6 +3171,10 @@ fn a_word_of_assent_before_a_new_request_keeps_nothing() {
             ("ok now really scrub it", "wipe", 0.875),
         ],
     );
+    // "almost not touching" is barely touching (was "not touching", a complaint asking for more);
+    // said of what it does now it is still that complaint.
+    assert_lands(&r, &[("almost not touching", "wipe", 0.0), ("nearly not pulling", "fold", 0.0)]);
+    assert_steps(&r, &[("you're almost not touching it", "wipe", 1.0)]);
     let ctx = context("wipe", true);
     for keep in ["ok", "perfect, thanks", "ok, fine", "good, good", "perfect, keep it like that"] {
         assert_eq!(r.decide(&ctx, keep).kind, DecisionKind::Unchanged, "{keep}");

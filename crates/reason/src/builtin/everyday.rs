@@ -46,6 +46,15 @@ impl BuiltinReasoner {
             }
             i += 1;
         }
+        // "almost not touching", "nearly not pressing": barely (was "not touching", a complaint
+        // that asked for more).
+        let mut i = 0;
+        while i + 1 < toks.len() {
+            if matches!(toks[i].as_str(), "almost" | "nearly") && toks[i + 1] == "not" {
+                toks.splice(i..i + 2, ["barely".to_string()]);
+            }
+            i += 1;
+        }
         // "crank it", "crank that": up, as "crank it up" (was unread).
         if let Some(i) = (0..toks.len().saturating_sub(1)).find(|&i| {
             matches!(toks[i].as_str(), "crank" | "cranks")
