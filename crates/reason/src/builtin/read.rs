@@ -59,6 +59,9 @@ pub(super) struct Reading {
     pub(super) recall: Option<Recall>,
     /// "twice", "three more times": how many times to repeat the last step.
     pub(super) times: Option<usize>,
+    /// A word of assent opened the prompt before more words ("ok, scrub it"): it keeps the style
+    /// only when nothing after it asks for one.
+    pub(super) assented: bool,
     /// "not softer", "I didn't ask for softer": the way of a comparative said not to be wanted
     /// (+1 more intense).
     pub(super) refused: Option<f64>,
@@ -1483,8 +1486,12 @@ impl BuiltinReasoner {
             // ("ok, scrub it", "good, now scrub it", "ok now really scrub it": an opening word of
             // assent before a new request keeps nothing; the request is read.)
             let opening = i == 0 && matches!(next, Some(CLAUSE | "now")) && toks.len() > 2;
-            if self.praise_at(&toks, i) && !opening {
-                r.unchanged = true;
+            if self.praise_at(&toks, i) {
+                if opening {
+                    r.assented = true;
+                } else {
+                    r.unchanged = true;
+                }
             }
             if consumed[i] {
                 continue;
@@ -2275,6 +2282,10 @@ impl BuiltinReasoner {
         // style ("slower without pressing harder": the negated comparative holds the pressure).
         if r.signals.is_empty() && !r.unchanged {
             r.signals = std::mem::take(&mut r.verbs);
+        }
+        // An opening word of assent with no request after it keeps the style ("yes, that's it").
+        if r.assented && r.signals.is_empty() {
+            r.unchanged = true;
         }
         r
     }
