@@ -1406,3 +1406,46 @@ fn serve_answers_a_remote_rollout_and_stops_cleanly_on_sigterm() {
     let log = String::from_utf8_lossy(&out.stderr);
     assert!(log.contains("session opened") && log.contains("session closed") && log.contains("stopped"), "{log}");
 }
+
+#[test]
+fn a_chat_resumed_from_its_log_goes_on_with_the_same_conversation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ck = tiny_checkpoint(tmp.path());
+    let log = tmp.path().join("session.jsonl");
+    let (flag, ckpt) = (std::ffi::OsStr::new("--checkpoint"), ck.as_os_str());
+    let run = chat_with(&[flag, ckpt], &log, "wipe firmly\nsave this as strong mode\n");
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let resume = std::ffi::OsStr::new("--resume");
+    let run = chat_with(&[flag, ckpt, resume], &log, "much lighter\nstrong mode\nthe first one\n");
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        String::from_utf8_lossy(&run.stderr).contains("resumed 2 turns"),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let lines: Vec<serde_json::Value> =
+        std::fs::read_to_string(&log).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 5);
+    assert_eq!(lines.iter().map(|l| l["turn"].as_u64().unwrap()).collect::<Vec<_>>(), [0, 1, 2, 3, 4]);
+    let z = |k: usize| lines[k]["decision"]["z"].as_f64().unwrap();
+    assert!(z(2) != z(0), "much lighter moved");
+    // The name given before the resume, and the first style of the whole conversation.
+    assert_eq!((lines[3]["decision"]["kind"].as_str(), z(3)), (Some("absolute"), z(0)), "{}", lines[3]);
+    assert_eq!(z(4), z(0), "{}", lines[4]);
+
+    // A log without the turns (written elsewhere, or by hand) is refused by name, and so is a
+    // resume of a log that is not there.
+    let old = tmp.path().join("old.jsonl");
+    std::fs::write(&old, "{\"turn\": 0, \"prompt\": \"wipe firmly\"}\n").unwrap();
+    let run = chat_with(&[flag, ckpt, resume], &old, "");
+    assert_eq!(run.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&run.stderr).contains("cannot be resumed"),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let run = chat_with(&[flag, ckpt, resume], &tmp.path().join("none.jsonl"), "");
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("reading the session log") && !err.contains("panicked"), "{err}");
+}

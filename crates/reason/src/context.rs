@@ -306,6 +306,25 @@ impl StyleContext {
         decision
     }
 
+    /// Puts back a turn of an earlier conversation (read from a session log) with the policy's z
+    /// it left, as [`Self::record`] left them; every value must lie in the range.
+    pub fn restore(&mut self, turn: Turn, policy: f64) -> Result<(), String> {
+        if turn.prompt.chars().count() > MAX_PROMPT_CHARS {
+            return Err(format!("a prompt longer than {MAX_PROMPT_CHARS} characters"));
+        }
+        let inside = |v: f64| v.is_finite() && v >= self.z_min && v <= self.z_max;
+        if !(inside(turn.z) && inside(turn.z_before) && inside(policy)) {
+            return Err(format!(
+                "a turn outside the range [{:.4}, {:.4}]: z {} (before it {}), the policy's z {policy}",
+                self.z_min, self.z_max, turn.z, turn.z_before
+            ));
+        }
+        self.z_prev = Some(turn.z);
+        self.z_prev_policy = Some(policy);
+        self.history.push(turn);
+        Ok(())
+    }
+
     /// Validates a raw answer: non-finite → fallback, otherwise clamped into range.
     pub fn validate(&self, mut decision: Decision) -> Decision {
         if !decision.z.is_finite() {

@@ -261,6 +261,11 @@ pub struct ChatArgs {
     /// styles one value per axis, comma-separated.
     #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
     pub z_prev: Vec<f64>,
+    /// Go on with the conversation of `--session FILE` (a log this command wrote): its turns are
+    /// put back, so "undo", "the first one" and styles remembered in it work, and new turns are
+    /// appended. A local checkpoint only (a server keeps its own conversation).
+    #[arg(long, requires = "session", conflicts_with = "z_prev")]
+    pub resume: bool,
 }
 
 /// Who answers in a chat: a reasoner and a policy here (over one style or several named ones),
@@ -290,7 +295,56 @@ struct ChatTurn {
     error: Option<String>,
 }
 
+/// The conversation's record of a turn per axis, with the policy's z it left: what `--resume`
+/// puts back.
+fn turns_json(contexts: &[&reason::StyleContext]) -> serde_json::Value {
+    contexts
+        .iter()
+        .map(|c| serde_json::json!({"turn": c.history.last(), "policy_z": c.current_policy()}))
+        .collect::<Vec<_>>()
+        .into()
+}
+
 impl ChatPolicy {
+    /// The conversations of each axis (one for one style); none for a server's.
+    fn contexts(&self) -> Vec<&reason::StyleContext> {
+        match self {
+            Self::Local { conv, .. } => vec![&conv.context],
+            Self::Space { conv, .. } => conv.space.axes.iter().map(|a| &a.context).collect(),
+            Self::Remote(_) => Vec::new(),
+        }
+    }
+
+    /// Puts back the turns of a session log written by `chat` (`--resume`); how many.
+    fn resume(&mut self, log: &Path) -> Result<u64> {
+        let text =
+            std::fs::read_to_string(log).with_context(|| format!("reading the session log {}", log.display()))?;
+        let mut contexts: Vec<&mut reason::StyleContext> = match self {
+            Self::Local { conv, .. } => vec![&mut conv.context],
+            Self::Space { conv, .. } => conv.space.axes.iter_mut().map(|a| &mut a.context).collect(),
+            Self::Remote(_) => bail!("--resume needs a local checkpoint: a policy server keeps its own conversation"),
+        };
+        let mut n = 0u64;
+        for (k, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            let at = || format!("{} line {}", log.display(), k + 1);
+            let v: serde_json::Value = serde_json::from_str(line).with_context(|| format!("{}: not JSON", at()))?;
+            let Some(turns) = v.get("turns").and_then(|t| t.as_array()) else {
+                bail!("{}: no \"turns\" (a log written before chat recorded them cannot be resumed)", at());
+            };
+            if turns.len() != contexts.len() {
+                bail!("{}: {} style axes in the log, {} in this checkpoint", at(), turns.len(), contexts.len());
+            }
+            for (c, t) in contexts.iter_mut().zip(turns) {
+                let turn: reason::Turn = serde_json::from_value(t["turn"].clone())
+                    .with_context(|| format!("{}: a turn that cannot be read", at()))?;
+                let policy = t["policy_z"].as_f64().with_context(|| format!("{}: no policy_z", at()))?;
+                c.restore(turn, policy).map_err(|e| anyhow::anyhow!("{}: {e}", at()))?;
+            }
+            n += 1;
+        }
+        Ok(n)
+    }
+
     fn decide(&mut self, prompt: &str) -> Result<ChatTurn> {
         let text = |d: &serde_json::Value, k: &str| d.get(k).and_then(|v| v.as_str()).map(String::from);
         match self {
@@ -469,6 +523,11 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             log_dir.join(format!("chat-{t}.jsonl"))
         }
     };
+    let mut turn = 0u64;
+    if args.resume {
+        turn = policy.resume(&session)?;
+        eprintln!("resumed {turn} turns of {}", session.display());
+    }
     let mut log = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -476,7 +535,6 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         .with_context(|| format!("opening the session log {}", session.display()))?;
     eprintln!("{}. Empty line or Ctrl-D ends; log: {}", chat_header(&name, &ends), session.display());
     let stdin = std::io::stdin();
-    let mut turn = 0u64;
     loop {
         eprint!("> ");
         let _ = std::io::stderr().flush();
@@ -529,6 +587,10 @@ pub fn chat(args: ChatArgs) -> Result<()> {
             "mean_tactile_normal": r.tactile_summary,
             "reasoner": name,
         });
+        let contexts = policy.contexts();
+        if let (false, Some(o)) = (contexts.is_empty(), record.as_object_mut()) {
+            o.insert("turns".into(), turns_json(&contexts));
+        }
         if let (false, Some(o)) = (achieved_axes.is_empty(), record.as_object_mut()) {
             o.insert("z".into(), serde_json::json!(t.z));
             let by_axis: serde_json::Map<String, serde_json::Value> =
