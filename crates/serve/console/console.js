@@ -432,6 +432,7 @@ function sessionLines() {
     achieved_style: t.done.achieved_style, style_unit: state.hello.style_unit,
     ...(Array.isArray(t.done.achieved_axes) ? { achieved_axes: Object.fromEntries(axes().map((a, k) => [a.name, t.done.achieved_axes[k]])) } : {}),
     mean_tactile_normal: t.done.tactile_summary, reasoner: state.hello.reasoner,
+    ...(Array.isArray(t.log) ? { turns: t.log } : {}),
   })).join("\n") + "\n";
 }
 
@@ -459,7 +460,7 @@ ws.onmessage = (event) => {
       render();
       break;
     case "decision":
-      if (turn) { turn.decision = m.decision; turn.z_before = m.z_before; }
+      if (turn) { turn.decision = m.decision; turn.z_before = m.z_before; turn.log = m.turns; }
       render();
       break;
     case "frame":

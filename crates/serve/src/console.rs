@@ -169,7 +169,19 @@ pub fn run<S: Read + Write>(
                 continue;
             }
         };
-        if send(ws, &serde_json::json!({"type": "decision", "turn": turn, "prompt": prompt, "z_before": z_before, "decision": d})).is_err() {
+        // The conversation's turn per axis and the policy's z it left, as `chat` logs them, so a
+        // downloaded session can be resumed with `chat --resume`.
+        let contexts: Vec<&reason::StyleContext> = match (&shared.text, &conversation) {
+            (Some(_), _) => Vec::new(),
+            (None, crate::StyleTalk::One(c)) => vec![&c.context],
+            (None, crate::StyleTalk::Space(s)) => s.space.axes.iter().map(|a| &a.context).collect(),
+        };
+        let turns: Vec<serde_json::Value> = contexts
+            .iter()
+            .map(|c| serde_json::json!({"turn": c.history.last(), "policy_z": c.current_policy()}))
+            .collect();
+        let turns = if turns.is_empty() { serde_json::Value::Null } else { turns.into() };
+        if send(ws, &serde_json::json!({"type": "decision", "turn": turn, "prompt": prompt, "z_before": z_before, "decision": d, "turns": turns})).is_err() {
             return (prompts, errors, "page gone".into());
         }
         let seed = turn;

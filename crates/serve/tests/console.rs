@@ -221,6 +221,15 @@ fn buttons(b: &mut Browser, shown: &Value, first_prompt: &str) {
         assert!(turn["text"].as_str().unwrap().contains(line["prompt"].as_str().unwrap()), "{line} vs {turn}");
         assert_eq!(line["decision"]["z"].as_f64(), turn["z"].as_f64(), "{line} vs {turn}");
         assert!(line["achieved_style"].is_number() && line["seed"].is_number(), "{line}");
+        // A z-conditioned page logs its turns as `chat` does, for `chat --resume`.
+        if line["decision"]["z"].is_number() || line["decision"]["axes"].is_array() {
+            let logged = line["turns"].as_array().unwrap_or_else(|| panic!("no turns in {line}"));
+            assert!(
+                !logged.is_empty()
+                    && logged.iter().all(|t| t["policy_z"].is_number() && t["turn"]["prompt"] == line["prompt"]),
+                "{line}"
+            );
+        }
     }
 
     let frames = b.eval("window.tacstyle.turns[window.tacstyle.turns.length - 1].frames.length").as_u64().unwrap();
