@@ -306,6 +306,20 @@ impl StyleContext {
         decision
     }
 
+    /// The last turn as a session log keeps it (`chat --session`, the console's download):
+    /// `{"turn": Turn, "policy_z": z}`, what [`Self::restore_logged`] reads back.
+    pub fn logged_turn(&self) -> serde_json::Value {
+        serde_json::json!({"turn": self.history.last(), "policy_z": self.current_policy()})
+    }
+
+    /// Puts back a turn written by [`Self::logged_turn`].
+    pub fn restore_logged(&mut self, logged: &serde_json::Value) -> Result<(), String> {
+        let turn: Turn =
+            serde_json::from_value(logged["turn"].clone()).map_err(|e| format!("a turn that cannot be read ({e})"))?;
+        let policy = logged["policy_z"].as_f64().ok_or("no policy_z")?;
+        self.restore(turn, policy)
+    }
+
     /// Puts back a turn of an earlier conversation (read from a session log) with the policy's z
     /// it left, as [`Self::record`] left them; every value must lie in the range.
     pub fn restore(&mut self, turn: Turn, policy: f64) -> Result<(), String> {
@@ -392,6 +406,37 @@ impl Conversation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_logged_turn_restores_the_same_conversation_and_bad_ones_are_refused() {
+        let calibration = Calibration::new(vec![-1.0, -0.2, 1.0], vec![0.0, 0.5, 1.0]).unwrap();
+        let ctx = StyleContext::new("wipe", -1.0, 1.0, "light", "firm").unwrap().with_calibration(Some(calibration));
+        let mut ctx = ctx.unwrap();
+        let (mut a, mut logged) = (ctx.clone(), Vec::new());
+        for (z, kind) in [(0.4, DecisionKind::Absolute), (0.1, DecisionKind::Relative), (0.1, DecisionKind::Unchanged)]
+        {
+            let d =
+                Decision { z, kind, explanation: String::new(), error: None, position: None, rule: Some("r".into()) };
+            a.record("p", d);
+            logged.push(a.logged_turn());
+        }
+        for l in &logged {
+            ctx.restore_logged(l).unwrap();
+        }
+        assert_eq!((&ctx.history, ctx.current(), ctx.current_policy()), (&a.history, a.current(), a.current_policy()));
+        // A value off the range, a prompt too long to read, or something else entirely.
+        let mut off = logged[0].clone();
+        off["turn"]["z"] = serde_json::json!(3.0);
+        let mut long = logged[0].clone();
+        long["turn"]["prompt"] = serde_json::json!("a".repeat(MAX_PROMPT_CHARS + 1));
+        for (bad, says) in
+            [(off, "outside the range"), (long, "longer than"), (serde_json::json!({"turn": 1}), "cannot be read")]
+        {
+            let err = ctx.restore_logged(&bad).unwrap_err();
+            assert!(err.contains(says), "{err}");
+        }
+        assert_eq!(ctx.history.len(), 3, "a refused turn is not kept");
+    }
 
     #[test]
     fn a_calibration_must_lie_within_the_range_and_its_ends_are_where_the_axis_ends() {

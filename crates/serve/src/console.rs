@@ -176,10 +176,7 @@ pub fn run<S: Read + Write>(
             (None, crate::StyleTalk::One(c)) => vec![&c.context],
             (None, crate::StyleTalk::Space(s)) => s.space.axes.iter().map(|a| &a.context).collect(),
         };
-        let turns: Vec<serde_json::Value> = contexts
-            .iter()
-            .map(|c| serde_json::json!({"turn": c.history.last(), "policy_z": c.current_policy()}))
-            .collect();
+        let turns: Vec<serde_json::Value> = contexts.iter().map(|c| c.logged_turn()).collect();
         let turns = if turns.is_empty() { serde_json::Value::Null } else { turns.into() };
         if send(ws, &serde_json::json!({"type": "decision", "turn": turn, "prompt": prompt, "z_before": z_before, "decision": d, "turns": turns})).is_err() {
             return (prompts, errors, "page gone".into());

@@ -295,16 +295,6 @@ struct ChatTurn {
     error: Option<String>,
 }
 
-/// The conversation's record of a turn per axis, with the policy's z it left: what `--resume`
-/// puts back.
-fn turns_json(contexts: &[&reason::StyleContext]) -> serde_json::Value {
-    contexts
-        .iter()
-        .map(|c| serde_json::json!({"turn": c.history.last(), "policy_z": c.current_policy()}))
-        .collect::<Vec<_>>()
-        .into()
-}
-
 impl ChatPolicy {
     /// The conversations of each axis (one for one style); none for a server's.
     fn contexts(&self) -> Vec<&reason::StyleContext> {
@@ -335,10 +325,7 @@ impl ChatPolicy {
                 bail!("{}: {} style axes in the log, {} in this checkpoint", at(), turns.len(), contexts.len());
             }
             for (c, t) in contexts.iter_mut().zip(turns) {
-                let turn: reason::Turn = serde_json::from_value(t["turn"].clone())
-                    .with_context(|| format!("{}: a turn that cannot be read", at()))?;
-                let policy = t["policy_z"].as_f64().with_context(|| format!("{}: no policy_z", at()))?;
-                c.restore(turn, policy).map_err(|e| anyhow::anyhow!("{}: {e}", at()))?;
+                c.restore_logged(t).map_err(|e| anyhow::anyhow!("{}: {e}", at()))?;
             }
             n += 1;
         }
@@ -589,7 +576,7 @@ pub fn chat(args: ChatArgs) -> Result<()> {
         });
         let contexts = policy.contexts();
         if let (false, Some(o)) = (contexts.is_empty(), record.as_object_mut()) {
-            o.insert("turns".into(), turns_json(&contexts));
+            o.insert("turns".into(), contexts.iter().map(|c| c.logged_turn()).collect::<Vec<_>>().into());
         }
         if let (false, Some(o)) = (achieved_axes.is_empty(), record.as_object_mut()) {
             o.insert("z".into(), serde_json::json!(t.z));
