@@ -3180,3 +3180,26 @@ fn a_word_of_assent_before_a_new_request_keeps_nothing_and_almost_not_is_barely(
         assert_eq!(r.decide(&ctx, keep).kind, DecisionKind::Unchanged, "{keep}");
     }
 }
+
+#[test]
+fn little_bit_before_a_comparative_and_why_not_are_what_they_mean() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("little bit harder", "wipe", 1.0),
+            ("lil bit looser", "fold", -1.0),
+            ("why not softer", "wipe", -1.0),
+            ("y not softer", "wipe", -1.0),
+            ("why not try a bit tighter", "fold", 1.0),
+            ("why don't you press harder", "wipe", 1.0),
+        ],
+    );
+    // A step of "a little": no bigger than "a bit".
+    let ctx = context("wipe", true);
+    let (small, bit) = (r.decide(&ctx, "little bit harder").z, r.decide(&ctx, "a bit harder").z);
+    assert!((small - bit).abs() < 1e-9, "{small} vs {bit}");
+    // "why so soft" is still a complaint, "why not" alone asks for nothing.
+    assert_steps(&r, &[("why so soft", "wipe", 1.0)]);
+    assert_eq!(r.decide(&ctx, "why not").kind, DecisionKind::Unchanged);
+}

@@ -300,14 +300,29 @@ impl BuiltinReasoner {
             toks.splice(i + 1..=noun_at, ["some".to_string(), noun].into_iter().chain(words));
             i += 3;
         }
-        // "lil looser", "little firmer": "a little", the size of the step (was the level "little").
+        // "lil looser", "little firmer", "little bit harder": "a little", the size of the step (was
+        // the level "little").
         for i in 0..toks.len().saturating_sub(1) {
+            let bit = usize::from(toks[i + 1] == "bit");
             if toks[i] == "little"
                 && (i == 0 || !matches!(toks[i - 1].as_str(), "a" | "very" | "too"))
-                && self.comparative_word(&toks[i + 1])
+                && toks.get(i + 1 + bit).is_some_and(|t| self.comparative_word(t))
             {
                 toks.insert(i, "a".into());
                 break;
+            }
+        }
+        // "why not softer", "why not try softer", "why don't you go softer": a suggestion of what
+        // follows (was a refusal of it, kept).
+        if toks.len() > 2 && matches!(toks[0].as_str(), "why" | "y") && matches!(toks[1].as_str(), "not" | "dont") {
+            let k =
+                if toks[1] == "dont" && matches!(toks.get(2).map(String::as_str), Some("you" | "we")) { 3 } else { 2 };
+            if toks[k..]
+                .iter()
+                .take_while(|t| t.as_str() != CLAUSE)
+                .any(|t| self.comparative_word(t) || self.pole_word(t).is_some())
+            {
+                toks.drain(..k);
             }
         }
         // "it's clean now", "the table looks spotless": the work done, said of the thing handled,
