@@ -423,15 +423,14 @@ fn nth_style(space: &StyleSpace, n: usize) -> Option<SpaceDecision> {
     }
     let start: Vec<f64> =
         space.axes.iter().map(|a| a.context.history.first().map_or(a.context.current(), |t| t.z_before)).collect();
-    let mut styles: Vec<Vec<f64>> = Vec::new();
-    for t in 0..turns {
-        let z: Vec<f64> = space.axes.iter().map(|a| a.context.history[t].z).collect();
-        let gave = z != start || space.axes.iter().any(|a| a.context.history[t].kind != DecisionKind::Unchanged);
-        if gave && !styles.contains(&z) {
-            styles.push(z);
-        }
-    }
-    let ordinal = ["first", "second", "third", "fourth", "fifth"][n.clamp(1, 5) - 1];
+    let styles = crate::history::styles_given(
+        &start,
+        (0..turns).map(|t| {
+            let z: Vec<f64> = space.axes.iter().map(|a| a.context.history[t].z).collect();
+            (z, space.axes.iter().any(|a| a.context.history[t].kind != DecisionKind::Unchanged))
+        }),
+    );
+    let ordinal = crate::history::ordinal(n);
     const RULE: &str = "an earlier style by its place (\"back to the start\", \"the first one\")";
     let axes: Vec<Decision> = match styles.get(n - 1) {
         Some(z) => space

@@ -73,24 +73,33 @@ pub(crate) fn recall_target(ctx: &StyleContext, recall: Recall) -> Result<(f64, 
             .ok_or_else(|| "this is still the style the conversation began with".to_string()),
         Recall::Last => Ok((ctx.current(), "the last style (the current one)".to_string())),
         Recall::Nth(n) => {
-            // Each style once, in the order the conversation first gave it (going back to one
-            // gives no new one).
-            let start = ctx.history.first().map(|t| t.z_before);
-            let mut styles: Vec<f64> = Vec::new();
-            // (A first prompt that named the style already there gave it too: "medium" from the
-            // middle is the first style; a turn that kept it gave none.)
-            for t in &ctx.history {
-                let gave = Some(t.z) != start || t.kind != crate::DecisionKind::Unchanged;
-                if gave && !styles.contains(&t.z) {
-                    styles.push(t.z);
-                }
-            }
-            let ordinal = ["first", "second", "third", "fourth", "fifth"][n.clamp(1, 5) - 1];
+            let start = ctx.history.first().map_or(ctx.current(), |t| t.z_before);
+            let styles = styles_given(&start, ctx.history.iter().map(|t| (t.z, t.kind != DecisionKind::Unchanged)));
+            let ordinal = ordinal(n);
             styles.get(n - 1).map(|z| (*z, format!("the {ordinal} style a prompt gave"))).ok_or_else(|| {
                 format!("there is no {ordinal} style yet (the conversation has given {} so far)", styles.len())
             })
         }
     }
+}
+
+/// The styles a conversation gave, each once, in the order it first gave them (going back to
+/// one gives no new one): `turns` holds each turn's style and whether it was decided as a change
+/// (a first prompt that named the style already there gave it too: "medium" from the middle is
+/// the first style; a turn that kept it gave none). One style per axis or the whole vector.
+pub(crate) fn styles_given<T: PartialEq>(start: &T, turns: impl IntoIterator<Item = (T, bool)>) -> Vec<T> {
+    let mut styles: Vec<T> = Vec::new();
+    for (z, changed) in turns {
+        if (z != *start || changed) && !styles.contains(&z) {
+            styles.push(z);
+        }
+    }
+    styles
+}
+
+/// "first" … "fifth" for a place 1 … 5 (the places a recall names).
+pub(crate) fn ordinal(n: usize) -> &'static str {
+    ["first", "second", "third", "fourth", "fifth"][n.clamp(1, 5) - 1]
 }
 
 /// Whether a prompt asks to take the last change back ("undo that", "revert", "go back", "put it
