@@ -261,6 +261,19 @@ impl Reasoner for BuiltinReasoner {
         if let Some(d) = crate::context::too_long(ctx, prompt) {
             return d;
         }
+        // "firmer, and remember this", "a bit softer, then save it as feather mode": the change
+        // read without the request (a name is not a style), and the style remembered (the
+        // history finds it again from the turn's prompt, `marked_styles`). A request beside no
+        // change ("perfect, remember this one") is read whole below.
+        if let Some(m) = crate::history::marks_beside_change(&tokenize(prompt)) {
+            let mut d = self.decide(ctx, &m.rest);
+            if d.kind != DecisionKind::Unchanged {
+                let called = if m.name.is_empty() { String::new() } else { format!(" as \"{}\"", m.name.join(" ")) };
+                let (which, z) = if m.after { ("the new style", d.z) } else { ("the style before it", ctx.current()) };
+                d.explanation = format!("{}; remembered {which} (z {:.4}){called}", d.explanation, ctx.shown_z(z));
+                return d;
+            }
+        }
         // "a 2 on a scale from 1 to 5", then "now 4": on the scale the conversation named.
         if let Some((on_scale, note)) = on_earlier_scale(ctx, prompt) {
             let mut d = self.decide(ctx, &on_scale);
@@ -364,7 +377,7 @@ impl BuiltinReasoner {
                 return Some(decision(
                     z,
                     DecisionKind::Unchanged,
-                    format!("remembered the current style (z {z:.4}){called}; kept it"),
+                    format!("remembered the current style (z {:.4}){called}; kept it", ctx.shown_z(z)),
                     MARK_RULE,
                 ));
             }
@@ -402,9 +415,12 @@ impl BuiltinReasoner {
                 Marked::Liked => liked.map(|z| (z, "the last style praised or remembered".to_string())),
             };
             return Some(match found {
-                Some((z, what)) => {
-                    decision(z, DecisionKind::Absolute, format!("went back to {what} (z {z:.4})"), RECALL)
-                }
+                Some((z, what)) => decision(
+                    z,
+                    DecisionKind::Absolute,
+                    format!("went back to {what} (z {:.4})", ctx.shown_z(z)),
+                    RECALL,
+                ),
                 None => decision(
                     ctx.current(),
                     DecisionKind::Unchanged,
@@ -642,7 +658,7 @@ impl BuiltinReasoner {
                     kind: DecisionKind::Absolute,
                     explanation: format!(
                         "halfway between the current style (z {:.4}) and \"{level}\" ({said}; {})",
-                        ctx.current(),
+                        ctx.current_policy(),
                         d.explanation
                     ),
                     error: None,
@@ -666,7 +682,8 @@ impl BuiltinReasoner {
                     kind: DecisionKind::Absolute,
                     explanation: format!(
                         "halfway between \"{a}\" (z {:.4}) and \"{b}\" (z {:.4}) ({said})",
-                        da.z, db.z
+                        ctx.shown_z(da.z),
+                        ctx.shown_z(db.z)
                     ),
                     error: None,
                     position: None,
@@ -728,7 +745,11 @@ impl BuiltinReasoner {
             return Decision {
                 z: ctx.clamp(z),
                 kind: DecisionKind::Relative,
-                explanation: format!("the last step (from z {start:.4}, {step:+.4} in z) {what}"),
+                explanation: format!(
+                    "the last step (from z {:.4}, {:+.4} in z) {what}",
+                    ctx.shown_z(start),
+                    ctx.shown_z(start + step) - ctx.shown_z(start)
+                ),
                 error: None,
                 position: None,
                 rule: Some(rule.into()),
@@ -863,7 +884,8 @@ impl BuiltinReasoner {
                     z,
                     kind: DecisionKind::Absolute,
                     explanation: format!(
-                        "of the styles tried so far, the {end} intense (z {z:.4}; \"{}\")",
+                        "of the styles tried so far, the {end} intense (z {:.4}; \"{}\")",
+                        ctx.shown_z(z),
                         r.signals[0].word
                     ),
                     error: None,
@@ -901,7 +923,7 @@ impl BuiltinReasoner {
                     return Decision {
                         z: ctx.clamp(z),
                         kind: DecisionKind::Absolute,
-                        explanation: format!("as {which}: went back to it (z {z:.4})"),
+                        explanation: format!("as {which}: went back to it (z {:.4})", ctx.shown_z(z)),
                         error: None,
                         position: None,
                         rule: Some("an earlier style by its place (\"as tight as the first one\")".into()),
@@ -981,7 +1003,7 @@ impl BuiltinReasoner {
                     Ok((z, which)) => Decision {
                         z: ctx.clamp(z),
                         kind: DecisionKind::Absolute,
-                        explanation: format!("went back to {which} (z {z:.4})"),
+                        explanation: format!("went back to {which} (z {:.4})", ctx.shown_z(z)),
                         error: None,
                         position: None,
                         rule: Some("an earlier style by its place (\"back to the start\", \"the first one\")".into()),
@@ -1000,7 +1022,8 @@ impl BuiltinReasoner {
                             z: ctx.clamp(z),
                             kind: DecisionKind::Relative,
                             explanation: format!(
-                                "went half of the way back to the style before the last change (z {z:.4})"
+                                "went half of the way back to the style before the last change (z {:.4})",
+                                ctx.shown_z(z)
                             ),
                             error: None,
                             position: None,
@@ -1010,7 +1033,7 @@ impl BuiltinReasoner {
                     Some(z) => Decision {
                         z: ctx.clamp(z),
                         kind: DecisionKind::Absolute,
-                        explanation: format!("went back to the style before the {changes} (z {z:.4})"),
+                        explanation: format!("went back to the style before the {changes} (z {:.4})", ctx.shown_z(z)),
                         error: None,
                         position: None,
                         rule: Some(UNDO_RULE.into()),
@@ -1047,8 +1070,9 @@ impl BuiltinReasoner {
                         z: ctx.clamp(start - step),
                         kind: DecisionKind::Relative,
                         explanation: format!(
-                            "took the last step the other way from where it started (z {start:.4}, {:+.4} in z)",
-                            -step
+                            "took the last step the other way from where it started (z {:.4}, {:+.4} in z)",
+                            ctx.shown_z(start),
+                            ctx.shown_z(start - step) - ctx.shown_z(start)
                         ),
                         error: None,
                         position: None,
@@ -1098,7 +1122,9 @@ impl BuiltinReasoner {
                             z: ctx.clamp(start),
                             kind: DecisionKind::Absolute,
                             explanation: format!(
-                                "the last step ({step:+.4} in z) went the way the prompt did not ask for: took it back (z {start:.4})"
+                                "the last step ({:+.4} in z) went the way the prompt did not ask for: took it back (z {:.4})",
+                                ctx.shown_z(start + step) - ctx.shown_z(start),
+                                ctx.shown_z(start)
                             ),
                             error: None,
                             position: None,

@@ -440,7 +440,7 @@ fn nth_style(space: &StyleSpace, n: usize) -> Option<SpaceDecision> {
             .map(|(a, &v)| Decision {
                 z: a.context.clamp(v),
                 kind: DecisionKind::Absolute,
-                explanation: format!("went back to the {ordinal} style a prompt gave (z {v:.4})"),
+                explanation: format!("went back to the {ordinal} style a prompt gave (z {:.4})", a.context.shown_z(v)),
                 error: None,
                 position: None,
                 rule: Some(RULE.into()),

@@ -241,6 +241,17 @@ impl StyleContext {
         }
     }
 
+    /// The policy's z an axis value stands for, as an explanation shows it, so that it reads as
+    /// the z a turn runs with: the policy's z now for the current value, else the value mapped
+    /// to the policy (clamped into the range). Without a calibration, the value itself.
+    pub fn shown_z(&self, axis: f64) -> f64 {
+        if axis.to_bits() == self.current().to_bits() {
+            self.previous_policy()
+        } else {
+            self.to_policy(self.clamp(axis))
+        }
+    }
+
     /// Position along the axis (0 at z_min, 1 at z_max) of an axis value.
     pub fn position(&self, axis: f64) -> f64 {
         (axis - self.z_min) / self.range()

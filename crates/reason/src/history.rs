@@ -345,6 +345,19 @@ const NAME_SKIP: &[&str] = &["my", "the", "a", "an", "our", "your", "new"];
 /// "call this soft mode". The name is what follows "as" or "call it", to the clause's end, without
 /// a leading "my"/"the". `None` for "remember to press harder" or "save the cloth".
 pub(crate) fn marks(toks: &[String]) -> Option<Vec<String>> {
+    marks_at(toks).map(|m| m.name)
+}
+
+/// A request to remember a style, and where in the prompt's tokens it is.
+pub(crate) struct Mark {
+    pub name: Vec<String>,
+    /// The first token of the request and the one after it.
+    pub start: usize,
+    pub end: usize,
+}
+
+/// [`marks`], with the request's place among the tokens.
+pub(crate) fn marks_at(toks: &[String]) -> Option<Mark> {
     let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
     let object = |i: usize| matches!(w(i), "this" | "that" | "it" | "these");
     let name_from = |mut i: usize| {
@@ -353,11 +366,12 @@ pub(crate) fn marks(toks: &[String]) -> Option<Vec<String>> {
         }
         let name: Vec<String> =
             toks[i.min(toks.len())..].iter().take_while(|t| t.as_str() != CLAUSE).cloned().collect();
+        let end = i + name.len();
         // "my go-to" (read as "go to") is a favourite.
         if name == ["go", "to"] {
-            vec!["favourite".to_string()]
+            (vec!["favourite".to_string()], end)
         } else {
-            name
+            (name, end)
         }
     };
     for i in 0..toks.len() {
@@ -366,35 +380,73 @@ pub(crate) fn marks(toks: &[String]) -> Option<Vec<String>> {
             "forget" => i > 0 && matches!(w(i - 1), "dont" | "not" | "never"),
             _ => false,
         };
+        let start = if w(i) == "forget" { i - 1 } else { i };
         // "remember this (one|setting)", "save it as …", "note that down".
         if verb && object(i + 1) {
             let mut j = i + 2;
             if matches!(w(j), "one" | "setting" | "style" | "level" | "pressure" | "tension" | "down") {
                 j += 1;
             }
-            return Some(if w(j) == "as" { name_from(j + 1) } else { Vec::new() });
+            let (name, end) = if w(j) == "as" { name_from(j + 1) } else { (Vec::new(), j) };
+            return Some(Mark { name, start, end });
         }
         // "keep this in mind"
         if w(i) == "keep" && object(i + 1) && w(i + 2) == "in" && w(i + 3) == "mind" {
-            return Some(Vec::new());
+            return Some(Mark { name: Vec::new(), start: i, end: i + 4 });
         }
         // "call this soft mode", "name it my go-to"
         if matches!(w(i), "call" | "name") && object(i + 1) && !matches!(w(i + 2), "" | CLAUSE) {
-            let name = name_from(i + 2);
-            return (!name.is_empty()).then_some(name);
+            let (name, end) = name_from(i + 2);
+            return (!name.is_empty()).then_some(Mark { name, start: i, end });
         }
         // "make this my favourite", "this is my favourite", "that's my go-to"
         let favourite = |k: usize| matches!(w(k), "favourite" | "favorite" | "fav" | "goto");
-        if (w(i) == "make" && object(i + 1) && w(i + 2) == "my" && favourite(i + 3))
-            || (matches!(w(i), "this" | "that" | "thats" | "its")
-                && (favourite(i + 1)
-                    || w(i + 1) == "my" && favourite(i + 2)
-                    || w(i + 1) == "is" && w(i + 2) == "my" && favourite(i + 3)))
-        {
-            return Some(vec!["favourite".to_string()]);
+        let end = if w(i) == "make" && object(i + 1) && w(i + 2) == "my" && favourite(i + 3) {
+            Some(i + 4)
+        } else if matches!(w(i), "this" | "that" | "thats" | "its") {
+            if favourite(i + 1) {
+                Some(i + 2)
+            } else if w(i + 1) == "my" && favourite(i + 2) {
+                Some(i + 3)
+            } else if w(i + 1) == "is" && w(i + 2) == "my" && favourite(i + 3) {
+                Some(i + 4)
+            } else {
+                None
+            }
+        } else {
+            None
+        };
+        if let Some(end) = end {
+            return Some(Mark { name: vec!["favourite".to_string()], start: i, end });
         }
     }
     None
+}
+
+/// A request to remember a style said in its own clause beside other words: "firmer, and
+/// remember this", "a bit softer, then save it as soft mode" (the style the change leads to:
+/// `after`), "remember this one, then press harder" (the style before it). The request must end
+/// its clause or be followed by "and", "then" or "please", so "note that it is too hard" asks
+/// for nothing to be remembered; `None` too when nothing else is said.
+pub(crate) struct MarkBeside {
+    pub name: Vec<String>,
+    pub after: bool,
+    /// The prompt without the request (clause marks as commas).
+    pub rest: String,
+}
+
+pub(crate) fn marks_beside_change(toks: &[String]) -> Option<MarkBeside> {
+    let m = marks_at(toks)?;
+    let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
+    let ends_clause = matches!(w(m.end), "" | CLAUSE | "and" | "then" | "please" | "too" | "also" | "now" | "for");
+    let filler = |t: &String| matches!(t.as_str(), CLAUSE | "and" | "then" | "please" | "too" | "also" | "now");
+    let before = &toks[..m.start];
+    let after_mark = &toks[m.end.min(toks.len())..];
+    if !ends_clause || before.iter().chain(after_mark).all(filler) {
+        return None;
+    }
+    let rest: Vec<&str> = before.iter().chain(after_mark).map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+    Some(MarkBeside { name: m.name, after: !before.iter().all(filler), rest: rest.join(" ") })
 }
 
 /// A remembered style a prompt asks for.
@@ -480,7 +532,14 @@ pub(crate) fn asks_marked(toks: &[String], names: &[Vec<String>]) -> Option<Mark
 pub(crate) fn marked_styles(ctx: &StyleContext) -> Vec<(f64, Vec<String>)> {
     ctx.history
         .iter()
-        .filter(|t| t.rule.as_deref() == Some(MARK_RULE))
-        .map(|t| (t.z, marks(&tokenize(&t.prompt)).unwrap_or_default()))
+        .filter_map(|t| {
+            let toks = tokenize(&t.prompt);
+            if t.rule.as_deref() == Some(MARK_RULE) {
+                return Some((t.z, marks(&toks).unwrap_or_default()));
+            }
+            // "firmer, and remember this": a request to remember beside a change (or, on a
+            // style of several axes, beside a change of another axis).
+            marks_beside_change(&toks).map(|m| (if m.after { t.z } else { t.z_before }, m.name))
+        })
         .collect()
 }

@@ -2400,7 +2400,8 @@ fn a_clean_table_and_between_those_two() {
 fn better_before_nothing_changed_and_the_firmest_so_far() {
     let r = BuiltinReasoner::default();
     for intense_at_max in [true, false] {
-        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let c = context("wipe", intense_at_max);
+        let mut conv = reason::Conversation::new(c.clone());
         let gentle = conv.ask(&r, "wipe gently").z;
         let firm = conv.ask(&r, "much firmer").z;
         for p in [
@@ -3075,6 +3076,70 @@ fn a_style_remembered_in_words_comes_back_by_those_words() {
         assert_eq!(d.kind, kind, "{prompt}: {}", d.explanation);
         assert!(!d.explanation.contains("remember"), "{prompt}: {}", d.explanation);
     }
+}
+
+#[test]
+fn a_style_remembered_beside_a_change_is_the_one_the_words_point_at() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let c = context("wipe", intense_at_max);
+        let mut conv = reason::Conversation::new(c.clone());
+        let gentle = conv.ask(&r, "wipe gently").z;
+        // The change is made, and the style it leads to remembered.
+        let d = conv.ask(&r, "firmer, and remember this");
+        assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+        assert!(d.explanation.contains("remembered the new style"), "{}", d.explanation);
+        let firmer = d.z;
+        assert!(moved(&c, firmer, intense_at_max) > moved(&c, gentle, intense_at_max));
+        conv.ask(&r, "much softer");
+        let d = conv.ask(&r, "back to the saved one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, firmer), "{}", d.explanation);
+        // Said first, the request is of the style before the change.
+        let d = conv.ask(&r, "remember this one, then press harder");
+        assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+        assert!(d.explanation.contains("remembered the style before it"), "{}", d.explanation);
+        assert!(d.z != firmer);
+        let d = conv.ask(&r, "go back to the remembered one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, firmer), "{}", d.explanation);
+        // A name is not read as a style: "feather" names it, "a bit softer" is a small step.
+        let before = conv.current_z();
+        let d = conv.ask(&r, "a bit softer, and save it as feather mode");
+        assert_eq!(d.kind, DecisionKind::Relative, "{}", d.explanation);
+        let feather = d.z;
+        let small = (moved(&c, before, intense_at_max) - moved(&c, feather, intense_at_max)).abs();
+        assert!(small > 0.0 && small < 0.2, "{small}: {}", d.explanation);
+        conv.ask(&r, "firm pressure");
+        let d = conv.ask(&r, "feather mode");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, feather), "{}", d.explanation);
+        // "note that …" is no request to remember.
+        conv.ask(&r, "note that it is too hard");
+        let d = conv.ask(&r, "back to the saved one");
+        assert_eq!((d.kind, d.z), (DecisionKind::Absolute, feather), "{}", d.explanation);
+    }
+}
+
+#[test]
+fn an_explanation_gives_the_z_the_policy_runs_with_on_a_calibrated_axis() {
+    let r = BuiltinReasoner::default();
+    // A strongly bent calibration: axis values and policy z differ everywhere but at the ends.
+    let c = reason::Calibration::new(vec![-1.0, 0.6, 1.0], vec![0.0, 0.5, 1.0]).unwrap();
+    let ctx = context("wipe", true).with_calibration(Some(c)).unwrap();
+    let mut conv = reason::Conversation::new(ctx);
+    let first = conv.ask(&r, "wipe gently").z;
+    let second = conv.ask(&r, "a bit firmer").z;
+    conv.ask(&r, "much firmer");
+    let shown = |d: &reason::Decision| -> f64 {
+        let at = d.explanation.find("(z ").unwrap_or_else(|| panic!("no z in {}", d.explanation)) + 3;
+        let end = d.explanation[at..].find([')', ',', ';']).unwrap() + at;
+        d.explanation[at..end].parse().unwrap()
+    };
+    for (prompt, want) in [("undo", second), ("back to the first one", first)] {
+        let d = conv.ask(&r, prompt);
+        assert_eq!(d.z, want, "{prompt}");
+        assert!((shown(&d) - d.z).abs() < 1e-4, "{prompt}: z {} but {}", d.z, d.explanation);
+    }
+    let d = conv.ask(&r, "remember this one");
+    assert!((shown(&d) - d.z).abs() < 1e-4, "z {} but {}", d.z, d.explanation);
 }
 
 #[test]
