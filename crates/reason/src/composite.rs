@@ -48,10 +48,14 @@ fn clauses(prompt: &str, adjective: impl Fn(&str) -> bool) -> (Vec<Vec<String>>,
     let mut toks = tokenize(prompt);
     // "wipe slowly close to the table": the height, by its noun.
     crate::rewrites::surface_distance(&mut toks);
-    // "take it easy on the speed", "go easy on the pressure": less of what follows.
+    // "take it easy on the speed", "go easy on the pressure": less of what follows; easy on the
+    // surface worked on ("go easy on the table") is less pressure on it.
     while let Some(i) = (0..toks.len().saturating_sub(2)).find(|&i| toks[i] == "easy" && toks[i + 1] == "on") {
         let det = matches!(toks.get(i + 2).map(String::as_str), Some("the" | "your" | "my" | "its"));
         toks.splice(i..i + 2 + usize::from(det), ["less".to_string()]);
+        if toks.get(i + 1).is_some_and(|t| crate::rewrites::SURFACES.contains(&t.as_str())) {
+            toks[i + 1] = "pressure".to_string();
+        }
     }
     for t in toks {
         // "between this and the last one", "between medium and max": the "and" of a span joins
@@ -290,7 +294,14 @@ impl BuiltinReasoner {
             let noun = |w: &str| owners.iter().any(|&a| readers[a].lexicon.noun(w).is_some());
             let filler = |w: &str| readers[owners[0]].lexicon.is_stopword(w);
             modifiers[named.len() - 1] = clause.iter().filter(|w| !noun(w) && !filler(w)).cloned().collect();
-            bare[named.len() - 1] = !cut && clause.iter().all(|w| noun(w) || filler(w));
+            // ("hurry" is also a verb of change: it asks for something itself, not bare.)
+            let pole = |w: &str| {
+                owners.iter().any(|&a| {
+                    let l = &readers[a].lexicon;
+                    l.pole(w).is_some() || l.verb(w).is_some() || l.change_verb(w).is_some()
+                })
+            };
+            bare[named.len() - 1] = !cut && clause.iter().all(|w| noun(w) && !pole(w) || filler(w));
         }
         // "medium pressure and speed": a clause that is only an axis's noun shares the modifiers
         // of the clause before it.

@@ -395,7 +395,7 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
 }
 
 /// What a cloth is worked on, for heights said by the distance to it ("close to the table").
-const SURFACES: &[&str] =
+pub(crate) const SURFACES: &[&str] =
     &["table", "tabletop", "surface", "counter", "countertop", "desk", "worktop", "bench", "floor", "wood", "glass"];
 
 /// "keep the pad close to the table", "stay near the surface", "stay far from the table": a

@@ -574,6 +574,34 @@ fn between_this_and_the_last_one_on_two_axes() {
     }
 }
 
+/// Easy on the surface worked on is less pressure, set against a speed ("go easy on the table
+/// but hurry"); "hurry" after a clause of pressure is a request of its own, not a noun that
+/// shares that clause's words.
+#[test]
+fn easy_on_the_table_is_the_pressure_and_hurry_is_a_request_of_its_own() {
+    assert_relative_steps(&[
+        ("go easy on the table, but hurry", 1, 1),
+        ("go easy on the surface and speed up", 1, 1),
+        ("take it easy on the pressure but hurry", 1, 1),
+        ("go easy on the table", 1, 0),
+    ]);
+}
+
+#[test]
+fn a_style_remembered_beside_a_change_is_remembered_on_every_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, _) in spaces() {
+        let mut conv = SpaceConversation::new(space.clone());
+        conv.ask(&r, "wipe firmly but slowly");
+        let saved = conv.ask(&r, "a bit faster, and remember this");
+        conv.ask(&r, "much lighter and much slower");
+        let d = conv.ask(&r, "back to the saved one");
+        for a in 0..2 {
+            assert_eq!((d.axes[a].kind, d.axes[a].z), (DecisionKind::Absolute, saved.axes[a].z), "{}", d.explanation);
+        }
+    }
+}
+
 #[test]
 fn a_remembered_style_is_remembered_and_recalled_on_every_axis() {
     let r = BuiltinReasoner::default();
