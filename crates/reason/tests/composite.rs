@@ -584,6 +584,10 @@ fn easy_on_the_table_is_the_pressure_and_hurry_is_a_request_of_its_own() {
         ("go easy on the surface and speed up", 1, 1),
         ("take it easy on the pressure but hurry", 1, 1),
         ("go easy on the table", 1, 0),
+        // The pedal is the speed's: "ease off" in it is no intensity word.
+        ("ease off the gas", 0, -1),
+        ("step on the gas", 0, 1),
+        ("ease off", 1, 0),
     ]);
 }
 

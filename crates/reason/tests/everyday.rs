@@ -3119,6 +3119,21 @@ fn a_style_remembered_beside_a_change_is_the_one_the_words_point_at() {
 }
 
 #[test]
+fn the_gas_pedal_is_speed_and_a_pressure_style_keeps_for_it() {
+    let r = BuiltinReasoner::default();
+    for prompt in ["ease off the gas", "step on the gas", "floor it", "foot off the gas a bit"] {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max);
+            let d = r.decide(&ctx, prompt);
+            assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+            assert!(d.explanation.contains("speaks of speed"), "{prompt}: {}", d.explanation);
+        }
+    }
+    // "ease off" alone is the pressure's.
+    assert_steps(&r, &[("ease off", "wipe", -1.0), ("ease off a little", "fold", -1.0)]);
+}
+
+#[test]
 fn an_explanation_gives_the_z_the_policy_runs_with_on_a_calibrated_axis() {
     let r = BuiltinReasoner::default();
     // A strongly bent calibration: axis values and policy z differ everywhere but at the ends.

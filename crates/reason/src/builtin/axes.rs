@@ -143,7 +143,11 @@ impl BuiltinReasoner {
             .iter()
             .enumerate()
             .any(|(i, w)| own(&self.lexicon, w) && !self.of_other_at(other, &toks, i) && !in_others_phrase(i))
-            || !crate::phrases::set_phrases(&toks, self.lexicon.idioms()).is_empty();
+            // (An own set phrase inside one of the other's counts for the other: "ease off the
+            // gas" is speed's, not intensity's "ease off".)
+            || crate::phrases::set_phrases(&toks, self.lexicon.idioms())
+                .iter()
+                .any(|(s, p)| !(*s..s + p.words.len()).all(in_others_phrase));
         !owns_own
     }
 
