@@ -1448,4 +1448,24 @@ fn a_chat_resumed_from_its_log_goes_on_with_the_same_conversation() {
     assert_eq!(run.status.code(), Some(1));
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(err.contains("reading the session log") && !err.contains("panicked"), "{err}");
+
+    // A log of a style with two axes does not resume on this one-axis checkpoint, nor does a
+    // turn outside its latent range; each error names the file and line, and the log is left
+    // as it was.
+    let mut two = lines[0].clone();
+    two["turns"] = serde_json::json!([lines[0]["turns"][0], lines[0]["turns"][0]]);
+    let mut far = lines[1].clone();
+    far["turns"][0]["turn"]["z"] = serde_json::json!(1e6);
+    for (name, line, want) in
+        [("two.jsonl", two, "2 style axes in the log, 1 in this checkpoint"), ("far.jsonl", far, "outside the range")]
+    {
+        let bad = tmp.path().join(name);
+        let text = format!("{}\n{line}\n", lines[0]);
+        std::fs::write(&bad, &text).unwrap();
+        let run = chat_with(&[flag, ckpt, resume], &bad, "wipe firmly\n");
+        assert_eq!(run.status.code(), Some(1), "{name}");
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(err.contains(want) && err.contains(&format!("{name} line 2")) && !err.contains("panicked"), "{err}");
+        assert_eq!(std::fs::read_to_string(&bad).unwrap(), text, "{name}");
+    }
 }
