@@ -72,6 +72,48 @@ fn demos_then_inspect_json() {
         .unwrap();
     assert_eq!(again.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&again.stderr).contains("already exists"));
+    assert!(styles.iter().all(|s| s["task"] == "wipe the table with the cloth"), "{v}");
+}
+
+/// `demos --task-text style`: each style's episodes carry its preference label as their task
+/// sentence (what a lerobot language-conditioned policy reads), the task's sentence with the
+/// style's values where the built-in labels have none; training reads them as styles.
+#[test]
+fn demos_can_write_each_styles_label_as_its_task_sentence() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("wipe.toml");
+    std::fs::write(&cfg, "[demo]\nheights = [0.05, 0.09, 0.15]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    let out = tmp.path().join("ds");
+    let run = demos("wipe", &cfg, &out, &["--per-style", "1", "--task-text", "style"]);
+    assert!(String::from_utf8_lossy(&run.stdout).contains("task sentences:"));
+    let ds = data::Dataset::read(&out).unwrap();
+    let labels = reason::Labels::builtin();
+    let tasks: Vec<&str> = ds.episodes.iter().map(|e| e.task.as_str()).collect();
+    assert_eq!(
+        tasks,
+        [
+            labels.first_for_style("wipe", 0.05, 1e-6).unwrap(),
+            "wipe the table with the cloth (height 0.090 m)",
+            labels.first_for_style("wipe", 0.15, 1e-6).unwrap(),
+        ]
+    );
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("meta/info.json")).unwrap()).unwrap();
+    assert_eq!(info["total_tasks"], 3);
+    // Trained with the task sentences as the styles: the two ends are the extreme labels.
+    let ck = tmp.path().join("ck");
+    let run = tacstyle()
+        .args(["train", "--style-from", "task", "--task", "wipe", "--epochs", "2", "--sweep-points", "0", "--data"])
+        .arg(&out)
+        .arg("--out")
+        .arg(&ck)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let latents: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ck.join("latents.json")).unwrap()).unwrap();
+    let ends = [latents["z_min_label"].as_str().unwrap_or(""), latents["z_max_label"].as_str().unwrap_or("")];
+    assert!(ends.contains(&tasks[0]) && ends.contains(&tasks[2]), "{latents}");
 }
 
 #[test]

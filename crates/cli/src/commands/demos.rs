@@ -35,6 +35,41 @@ pub(crate) struct DemosArgs {
     /// Replace an existing dataset folder.
     #[arg(long)]
     pub overwrite: bool,
+    /// Each episode's task sentence (`meta/tasks.parquet`, the `task` a lerobot policy reads):
+    /// `task`, the task's own sentence for every style; `style`, the style's preference label
+    /// ("wipe the surface with firm pressure"), or the task's sentence with the style's values
+    /// where the built-in labels have none, so a language-conditioned policy sees the style.
+    #[arg(long, value_enum, default_value_t = TaskText::Task)]
+    pub task_text: TaskText,
+}
+
+/// What an episode's task sentence says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum TaskText {
+    /// The task's sentence, the same for every style.
+    #[default]
+    Task,
+    /// The style's preference label.
+    Style,
+}
+
+/// Gives each episode the task sentence `text` asks for (`TaskText::Style`: its style's
+/// built-in preference label, else the task's sentence with the style's label in brackets).
+pub(crate) fn set_task_text(ds: &mut data::Dataset, text: TaskText) -> Result<()> {
+    if text == TaskText::Task {
+        return Ok(());
+    }
+    let task = dataset_task(ds)?;
+    let labels = reason::Labels::builtin();
+    let one_style = ds.meta.style_axes.is_empty();
+    for e in &mut ds.episodes {
+        let label = one_style.then(|| labels.first_for_style(task.name(), e.style_value, 1e-6)).flatten();
+        e.task = match label {
+            Some(l) => l.to_string(),
+            None => format!("{} ({})", task.description(), e.style_label),
+        };
+    }
+    Ok(())
 }
 
 /// `[scene]` and `[demo]` of a wiping config file.
@@ -61,16 +96,28 @@ pub(crate) fn load_config<T: Default + serde::de::DeserializeOwned>(path: Option
     toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))
 }
 
-pub(crate) fn generate_wipe(cfg: &WipeConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
+pub(crate) fn generate_wipe(
+    cfg: &WipeConfigFile,
+    seed: u64,
+    out: &Path,
+    overwrite: bool,
+    text: TaskText,
+) -> Result<data::Dataset> {
     let demonstrator = WipeDemonstrator::new(cfg.demo.clone());
     let total = demonstrator.total();
-    write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
+    write_demos(total, seed, out, overwrite, text, |p| demonstrator.generate(&cfg.scene, seed, p))
 }
 
-pub(crate) fn generate_fold(cfg: &FoldConfigFile, seed: u64, out: &Path, overwrite: bool) -> Result<data::Dataset> {
+pub(crate) fn generate_fold(
+    cfg: &FoldConfigFile,
+    seed: u64,
+    out: &Path,
+    overwrite: bool,
+    text: TaskText,
+) -> Result<data::Dataset> {
     let demonstrator = FoldDemonstrator::new(cfg.demo.clone());
     let total = cfg.demo.levels.len() * cfg.demo.per_style;
-    write_demos(total, seed, out, overwrite, |p| demonstrator.generate(&cfg.scene, seed, p))
+    write_demos(total, seed, out, overwrite, text, |p| demonstrator.generate(&cfg.scene, seed, p))
 }
 
 /// Runs a demonstrator (with a progress bar over `total` episodes) and writes the dataset.
@@ -79,6 +126,7 @@ pub(crate) fn write_demos(
     seed: u64,
     out: &Path,
     overwrite: bool,
+    text: TaskText,
     generate: impl FnOnce(&mut dyn FnMut(usize, usize)) -> Result<Vec<sim::Recording>, sim::SimError>,
 ) -> Result<data::Dataset> {
     data::Dataset::check_output(out, overwrite)?;
@@ -87,7 +135,8 @@ pub(crate) fn write_demos(
     let recordings = generate(&mut |done, _| bar.set_position(done as u64))?;
     bar.finish_and_clear();
     tracing::info!(episodes = recordings.len(), seconds = t0.elapsed().as_secs_f64(), "generated");
-    let dataset = data::dataset_from_recordings(&recordings, seed)?;
+    let mut dataset = data::dataset_from_recordings(&recordings, seed)?;
+    set_task_text(&mut dataset, text)?;
     dataset.write(out, overwrite).with_context(|| format!("writing dataset {}", out.display()))?;
     Ok(dataset)
 }
@@ -104,6 +153,9 @@ pub(crate) struct StyleSummary {
     pub mean_measured_style: f64,
     pub tactile_summary: f64,
     pub mean_tactile_normal_episode: f64,
+    /// The task sentence of the style's episodes (`demos --task-text style` gives each style its
+    /// own; the first episode's where they differ).
+    pub task: String,
     /// Per style axis of a dataset over several styles: what was asked and the mean measured.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub axes: Vec<AxisSummary>,
@@ -168,6 +220,7 @@ pub(crate) fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary
                 mean_measured_style: eps.iter().map(|e| e.style_measured).sum::<f64>() / n,
                 tactile_summary: eps.iter().map(|e| e.tactile_summary(task)).sum::<f64>() / n,
                 mean_tactile_normal_episode: eps.iter().map(|e| episode_normal(task, e)).sum::<f64>() / n,
+                task: eps.first().map(|e| e.task.clone()).unwrap_or_default(),
             }
         })
         .collect()
@@ -201,7 +254,7 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
         "tactile N",
         "normal all N"
     );
-    for s in rows {
+    for s in &rows {
         outln!(
             "{:>8.3}  {:<w$} {:>4} {:>7.1} {:>10.4} {:>14.3} {:>14.3}",
             s.style_value,
@@ -221,6 +274,13 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
             outln!("{:>10}{}", "", axes.join(", "));
         }
     }
+    // Task sentences that tell the styles apart (`--task-text style`): each style's.
+    if rows.iter().any(|s| s.task != rows[0].task) {
+        outln!("task sentences:");
+        for s in &rows {
+            outln!("{:>8.3}  {}", s.style_value, s.task);
+        }
+    }
     Ok(())
 }
 
@@ -232,7 +292,7 @@ pub(crate) fn run(task: DemosTask) -> Result<()> {
             if let Some(k) = args.per_style {
                 cfg.demo.per_style = k;
             }
-            let ds = generate_wipe(&cfg, args.seed, &args.out, args.overwrite)?;
+            let ds = generate_wipe(&cfg, args.seed, &args.out, args.overwrite, args.task_text)?;
             print_summary(&ds, &args.out)
         }
         DemosTask::Fold(args) => {
@@ -240,7 +300,7 @@ pub(crate) fn run(task: DemosTask) -> Result<()> {
             if let Some(k) = args.per_style {
                 cfg.demo.per_style = k;
             }
-            let ds = generate_fold(&cfg, args.seed, &args.out, args.overwrite)?;
+            let ds = generate_fold(&cfg, args.seed, &args.out, args.overwrite, args.task_text)?;
             print_summary(&ds, &args.out)
         }
     }

@@ -8,7 +8,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 
-use super::demos::{generate_wipe, print_summary, WipeConfigFile};
+use super::demos::{generate_wipe, print_summary, TaskText, WipeConfigFile};
 use crate::ui::{outln, progress};
 
 #[derive(Args)]
@@ -28,7 +28,7 @@ pub(crate) fn run(args: DemoArgs) -> Result<()> {
     outln!("TacStyle demo");
     outln!("1. scripted wiping demonstrations in MuJoCo, written as a LeRobot v3 dataset");
     let data_dir = args.out.join("demos");
-    let ds = generate_wipe(&cfg, args.seed, &data_dir, true)?;
+    let ds = generate_wipe(&cfg, args.seed, &data_dir, true, TaskText::Task)?;
     print_summary(&ds, &data_dir)?;
     outln!("\n2. training the style encoder and policy (ours, default preset, one core)");
     let preset = model::Preset::load("default")?;
