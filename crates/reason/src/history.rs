@@ -44,7 +44,12 @@ pub(crate) fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
             Some(Recall::Start)
         }
         "over" if i > 0 && w(i - 1) == "start" => Some(Recall::Start),
-        "last" | "latest" if i > 0 && w(i - 1) == "the" && THING.contains(&w(i + 1)) => Some(Recall::Last),
+        // ("between the first and the last": "the last" at a clause's end, as "the first".)
+        "last" | "latest"
+            if i > 0 && w(i - 1) == "the" && (THING.contains(&w(i + 1)) || matches!(w(i + 1), "" | CLAUSE)) =>
+        {
+            Some(Recall::Last)
+        }
         o => {
             let n = ["first", "second", "third", "fourth", "fifth"]
                 .iter()

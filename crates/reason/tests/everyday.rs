@@ -1967,7 +1967,13 @@ fn between_two_earlier_styles_and_a_step_from_one() {
         let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
         let first = conv.ask(&r, "wipe firmly").z;
         let second = conv.ask(&r, "a bit lighter").z;
-        for prompt in ["halfway between the first and the second", "a mix of the first two", "between the last two"] {
+        for prompt in [
+            "halfway between the first and the second",
+            "a mix of the first two",
+            "between the last two",
+            // "the last" at the end, as "the first" (was read as no style words).
+            "between the first and the last",
+        ] {
             let mut c = conv.clone();
             let d = c.ask(&r, prompt);
             assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
