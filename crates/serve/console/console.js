@@ -88,6 +88,11 @@ function drawScene(frames) {
   const arm = last.arm || [], cloth = last.cloth || [], partners = last.partners || [];
   const edges = state.hello.cloth_edges || [];
   const table = state.hello.table_top;
+  // The title names what the scene has: a table where the task has one (wipe), a partner's hand
+  // where one holds the cloth (fold).
+  const title = document.getElementById("side-title");
+  const shown = ["arm", "cloth"].concat(table != null ? ["table"] : [], partners.length ? ["partner's hand"] : []);
+  if (title) title.textContent = `The scene from the side (${shown.join(", ")}; to scale)`;
   // Extents over what is drawn in the first and the latest frame, one scale for both axes.
   const pts = [frames[0], last].flatMap((f) => [f.grasp].concat(f.arm || [], f.cloth || [], f.partners || []));
   const hs = pts.map((p) => p[a]), vs = pts.map((p) => p[2]).concat(table != null ? [table] : []);
@@ -455,6 +460,11 @@ ws.onmessage = (event) => {
           ? `ready: ${m.axes.length} style axes (${m.axes.map((a) => a.name).join(", ")}), reasoner ${m.reasoner}`
           : `ready: z in [${m.z_min.toFixed(3)}, ${m.z_max.toFixed(3)}], reasoner ${m.reasoner}`);
       $("status").dataset.ready = "1";
+      // An example in the task's own words.
+      $("prompt").placeholder = Array.isArray(m.axes) && m.axes.length > 1
+        ? (m.task === "wipe" ? "e.g. press firmly but move slowly, then: a bit faster" : "e.g. medium on both, then: a bit more")
+        : ({ wipe: "e.g. wipe firmly, then: a bit more gently than before",
+             fold: "e.g. fold it loosely, then: a bit tighter" })[m.task] || "e.g. the lightest style, then: a bit more";
       $("send").disabled = false;
       $("prompt").disabled = false;
       render();

@@ -264,7 +264,7 @@ fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
     // Let the playback of the last rollout run a little, then look.
     std::thread::sleep(Duration::from_millis(600));
     let shown = b.eval(
-        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, side: {...document.getElementById('side').dataset}, hello: window.tacstyle.hello})",
+        "JSON.stringify({turns: [...document.querySelectorAll('#turns .turn')].map(li => ({z: li.dataset.z === undefined ? null : +li.dataset.z, kind: li.dataset.kind, achieved: li.dataset.achieved, text: li.textContent})), points: +document.getElementById('tactile').dataset.points, side: {...document.getElementById('side').dataset}, title: document.getElementById('side-title').textContent, placeholder: document.getElementById('prompt').placeholder, hello: window.tacstyle.hello})",
     );
     let shown: Value = serde_json::from_str(shown.as_str().unwrap()).unwrap();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
@@ -299,6 +299,12 @@ fn converse(shared: Arc<serve::Shared>, checkpoint: &Path, task: &str) {
     };
     assert_eq!(side("cloth"), vertices as usize, "{shown}");
     assert_eq!(side("partners"), usize::from(task == "fold"), "{shown}");
+    // The view's title names what it drew (a table for wiping, the partner's hand for folding),
+    // and the prompt's example is in the task's words.
+    let title = shown["title"].as_str().unwrap_or("");
+    assert_eq!(title.contains("table"), task == "wipe", "{title}");
+    assert_eq!(title.contains("partner"), task == "fold", "{title}");
+    assert!(shown["placeholder"].as_str().unwrap_or("").contains(task), "{shown}");
     assert!(!shown["hello"]["cloth_edges"].as_array().unwrap().is_empty(), "{shown}");
     // The achieved styles are those the policy reaches locally with the same style input and seed
     // (the turn's index), in turn order.
