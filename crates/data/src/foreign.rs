@@ -288,6 +288,28 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
                 (v, m.label.clone().unwrap_or_else(|| format!("{c} {v}")))
             }
             StyleSource::Task => {
+                // An episode recorded over several tasks has no one style to read from them.
+                let mut several: Vec<String> = m.tasks.clone();
+                for r in &rows {
+                    if let Some(t) = tasks.get(&r.3) {
+                        several.push(t.clone());
+                    }
+                }
+                several.sort();
+                several.dedup();
+                if several.len() > 1 {
+                    let quoted: Vec<String> = several.iter().take(4).map(|t| format!("\"{t}\"")).collect();
+                    return Err(DataError::invalid(
+                        &dir.join(EPISODES_DIR),
+                        format!(
+                            "episode {index} holds frames of {} tasks ({}{}): --style-from task needs one task \
+                             sentence per episode; give its style with --style-file FILE or --style-column NAME",
+                            several.len(),
+                            quoted.join(", "),
+                            if several.len() > 4 { ", …" } else { "" }
+                        ),
+                    ));
+                }
                 let i = task_index.ok_or_else(|| missing("task sentence"))?;
                 (i as f64, task_text.clone())
             }

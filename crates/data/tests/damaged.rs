@@ -2,11 +2,14 @@
 //! clear error naming the file (or is read correctly), never a panic, an abort, a hang or values
 //! silently changed.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use arrow_array::{Array, ArrayRef, Int64Array, RecordBatch};
+use arrow_array::Int64Array;
+use common::replace_column;
 use data::{Dataset, DATA_PATH, EPISODES_PATH, INFO_PATH};
 use sim::{WipeDemoConfig, WipeDemonstrator, WipeSceneConfig};
 
@@ -38,27 +41,6 @@ fn drop_hashes(dir: &Path) {
     let mut v = info(dir);
     v.as_object_mut().unwrap().remove("tacstyle_sha256");
     set_info(dir, &v);
-}
-
-/// Rewrites one column of a parquet file.
-fn replace_column(path: &Path, name: &str, column: impl Fn(&dyn Array) -> ArrayRef) {
-    let file = std::fs::File::open(path).unwrap();
-    let batches: Vec<RecordBatch> = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
-        .unwrap()
-        .build()
-        .unwrap()
-        .collect::<Result<_, _>>()
-        .unwrap();
-    let schema = batches[0].schema();
-    let i = schema.index_of(name).unwrap();
-    let out = std::fs::File::create(path).unwrap();
-    let mut w = parquet::arrow::ArrowWriter::try_new(out, schema.clone(), None).unwrap();
-    for b in &batches {
-        let mut cols: Vec<ArrayRef> = b.columns().to_vec();
-        cols[i] = column(b.column(i).as_ref());
-        w.write(&RecordBatch::try_new(schema.clone(), cols).unwrap()).unwrap();
-    }
-    w.close().unwrap();
 }
 
 fn read_err(dir: &Path) -> String {

@@ -2,8 +2,12 @@
 //! episode files, and a merge with variable-length list vectors — read with the styles from the
 //! task sentences or from a side file, and the same frames as our own demonstrations.
 
-use std::path::PathBuf;
+mod common;
 
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use arrow_array::Int64Array;
 use data::{ActionSource, Dataset, ForeignOptions, StyleSource};
 
 fn fixture(name: &str) -> PathBuf {
@@ -155,6 +159,30 @@ fn what_a_foreign_dataset_lacks_is_said_in_words() {
     // The strict reader of our own layout still refuses a dataset without our metadata.
     let err = Dataset::read(&fixture("wipe-tasks")).unwrap_err().to_string();
     assert!(err.contains("tacstyle"), "{err}");
+}
+
+/// An episode whose frames belong to two tasks has no one style in its task sentences: an error
+/// naming it and both sentences, and the other sources of styles still read it.
+#[test]
+fn an_episode_of_several_tasks_is_no_style_of_its_task_sentence() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("mixed");
+    common::copy_dir(&fixture("wipe-tasks"), &dir);
+    // Frame 1 of episode 0 (the file's second row, in its first batch) gets another task.
+    let first = std::cell::Cell::new(true);
+    common::replace_column(&dir.join("data/chunk-000/file-000.parquet"), "task_index", |a| {
+        let a = a.as_any().downcast_ref::<Int64Array>().unwrap();
+        let other = i64::from(a.value(0) == 0);
+        let change = first.replace(false);
+        Arc::new(Int64Array::from_iter_values((0..a.len()).map(|i| if change && i == 1 { other } else { a.value(i) })))
+    });
+    let err = data::open(&dir, &by_task()).unwrap_err().to_string();
+    assert!(err.contains("episode 0 holds frames of 2 tasks") && err.contains("--style-file"), "{err}");
+    let f = tmp.path().join("s.csv");
+    let rows: String = (0..30).map(|e| format!("{e},{}\n", 0.05 + 0.025 * (e / 6) as f64)).collect();
+    std::fs::write(&f, format!("episode_index,style_value\n{rows}")).unwrap();
+    let opts = ForeignOptions { style: StyleSource::File(f), ..by_task() };
+    assert_eq!(data::open(&dir, &opts).unwrap().episodes.len(), 30);
 }
 
 /// The arrow schema of a parquet file and its key/value metadata.
