@@ -114,10 +114,17 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             ));
         }
         let d = shape[0] as usize;
+        // A list of names, or (as older lerobot datasets write them) an object holding one list
+        // of them: {"motors": ["shoulder_pan", …]}.
+        let list = |n: &serde_json::Value| {
+            n.as_array().map(|n| n.iter().filter_map(|x| x.as_str().map(String::from)).collect::<Vec<_>>())
+        };
         let names = f
             .get("names")
-            .and_then(|n| n.as_array())
-            .map(|n| n.iter().filter_map(|x| x.as_str().map(String::from)).collect::<Vec<_>>())
+            .and_then(|n| match n.as_object() {
+                Some(o) if o.len() == 1 => o.values().next().and_then(list),
+                _ => list(n),
+            })
             .filter(|n| n.len() == d)
             .unwrap_or_else(|| (0..d).map(|i| format!("{key}[{i}]")).collect());
         Ok((d, names))

@@ -185,6 +185,26 @@ fn an_episode_of_several_tasks_is_no_style_of_its_task_sentence() {
     assert_eq!(data::open(&dir, &opts).unwrap().episodes.len(), 30);
 }
 
+/// Feature names as older lerobot datasets write them, an object holding one list
+/// (`{"motors": […]}`), are those names; names of the wrong count are replaced by indices.
+#[test]
+fn feature_names_in_an_object_are_read_as_its_list() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("named");
+    common::copy_dir(&fixture("wipe-tasks"), &dir);
+    let path = dir.join("meta/info.json");
+    let mut info: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let names: Vec<String> = (1..=7).map(|k| format!("motor_{k}")).collect();
+    info["features"]["observation.state"]["names"] = serde_json::json!({ "motors": names });
+    info["features"]["observation.tactile"]["names"] = serde_json::json!({ "axes": ["only_one"] });
+    std::fs::write(&path, serde_json::to_string_pretty(&info).unwrap()).unwrap();
+    let ds = data::open(&dir, &by_task()).unwrap();
+    assert_eq!(ds.names.state, names);
+    let dim = ds.episodes[0].tactile[0].len();
+    assert!(dim > 1);
+    assert_eq!(ds.names.tactile, (0..dim).map(|i| format!("observation.tactile[{i}]")).collect::<Vec<_>>());
+}
+
 /// The arrow schema of a parquet file and its key/value metadata.
 fn schema_of(path: &std::path::Path) -> arrow_schema::Schema {
     let file = std::fs::File::open(path).unwrap();
