@@ -203,11 +203,20 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
         }
     }
     // A negated change asks for no change that way: the style stays.
-    for prompt in ["not lighter", "don't back off", "no firmer than this", "don't loosen up"] {
+    // ("no more pressure" as "no harder": was read as no style words.)
+    for prompt in [
+        "not lighter",
+        "don't back off",
+        "no firmer than this",
+        "don't loosen up",
+        "no more pressure",
+        "no more force please",
+    ] {
         for intense_at_max in [true, false] {
             let ctx = context("wipe", intense_at_max);
             let d = r.decide(&ctx, prompt);
             assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, ctx.current()), "{prompt}: {}", d.explanation);
+            assert_eq!(d.rule.as_deref(), Some("keep"), "{prompt}: {}", d.explanation);
         }
     }
     // A correction word with nothing before it takes nothing back.

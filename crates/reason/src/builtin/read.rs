@@ -1530,6 +1530,17 @@ impl BuiltinReasoner {
                     continue;
                 }
             }
+            // "no more pressure", "no more force": a warning against going further that way, as
+            // "no harder" is: keep ("there's no more pressure" is a description, read below).
+            if w == "more"
+                && prev == Some("no")
+                && next.is_some_and(|n| lex.noun(n).is_some())
+                && !(i >= 2 && matches!(toks[i - 2].as_str(), "theres" | "is" | "was" | "its"))
+            {
+                r.unchanged = true;
+                consumed[i + 1] = true;
+                continue;
+            }
             // "don't change the pressure", "don't touch it": keep.
             if matches!(w, "change" | "alter" | "adjust" | "touch" | "modify")
                 && (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| lex.is_negation(&toks[j])))
