@@ -78,7 +78,7 @@ fn get<'a>(map: &'a [(String, &'a Value)], key: &str) -> Option<&'a Value> {
     map.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
 }
 
-/// A number vector from a numpy array (`<f4`, `<f8`, `>f4`, `>f8`, integer dtypes), a numpy
+/// A number vector from a numpy array (float16/32/64, integer or bool dtypes, either byte order), a numpy
 /// scalar, a list of numbers or a plain number, with its shape. Every value must be finite.
 pub fn numbers(v: &Value, field: &str) -> Result<(Vec<f64>, Vec<usize>), WireError> {
     let out = match v {
@@ -149,10 +149,12 @@ fn ndarray(m: &[(String, &Value)], field: &str) -> Result<(Vec<f64>, Vec<usize>)
     let size = match code {
         b"f4" | b"i4" | b"u4" => 4,
         b"f8" | b"i8" | b"u8" => 8,
-        b"i2" | b"u2" => 2,
-        b"i1" | b"u1" => 1,
+        b"f2" | b"i2" | b"u2" => 2,
+        b"i1" | b"u1" | b"b1" => 1,
         _ => {
-            return Err(err(format!("{field}: dtype '{dtype}' is not supported (float32, float64 or an integer type)")))
+            return Err(err(format!(
+                "{field}: dtype '{dtype}' is not supported (float16, float32, float64, an integer type or bool)"
+            )))
         }
     };
     if data.len() != count * size {
@@ -180,6 +182,8 @@ fn ndarray(m: &[(String, &Value)], field: &str) -> Result<(Vec<f64>, Vec<usize>)
             match code {
                 b"f4" => f32::from_le_bytes([w[0], w[1], w[2], w[3]]) as f64,
                 b"f8" => f64::from_le_bytes(w),
+                b"f2" => half_to_f64(u16::from_le_bytes([w[0], w[1]])),
+                b"b1" => f64::from(u8::from(w[0] != 0)),
                 b"i1" => w[0] as i8 as f64,
                 b"u1" => w[0] as f64,
                 b"i2" => i16::from_le_bytes([w[0], w[1]]) as f64,
@@ -255,6 +259,19 @@ pub fn to_json(v: &Value) -> serde_json::Value {
     }
 }
 
+/// An IEEE 754 half-precision value (numpy's float16), exactly as a double.
+fn half_to_f64(h: u16) -> f64 {
+    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exponent = i32::from((h >> 10) & 0x1f);
+    let fraction = f64::from(h & 0x3ff);
+    sign * match exponent {
+        0 => fraction * 2f64.powi(-24),
+        0x1f if fraction == 0.0 => f64::INFINITY,
+        0x1f => f64::NAN,
+        e => (1.0 + fraction / 1024.0) * 2f64.powi(e - 15),
+    }
+}
+
 /// A map with text keys.
 pub fn map(entries: Vec<(&str, Value)>) -> Value {
     Value::Map(entries.into_iter().map(|(k, v)| (Value::String(k.into()), v)).collect())
@@ -278,7 +295,27 @@ mod tests {
         };
         m[1].1 = Value::Binary(3.0f64.to_be_bytes().to_vec());
         m[2].1 = Value::String(">f8".into());
-        assert_eq!(numbers(&Value::Map(m), "a").unwrap().0, vec![3.0]);
+        assert_eq!(numbers(&Value::Map(m.clone()), "a").unwrap().0, vec![3.0]);
+        // float16 (1.0, -2.5, 65504, the smallest subnormal 2^-24, in both byte orders) and bool.
+        let halves: [u16; 4] = [0x3c00, 0xc100, 0x7bff, 0x0001];
+        for (dtype, bytes) in [
+            ("<f2", halves.iter().flat_map(|h| h.to_le_bytes()).collect::<Vec<u8>>()),
+            (">f2", halves.iter().flat_map(|h| h.to_be_bytes()).collect()),
+        ] {
+            m[1].1 = Value::Binary(bytes);
+            m[2].1 = Value::String(dtype.into());
+            m[3].1 = Value::Array(vec![Value::from(4u64)]);
+            assert_eq!(numbers(&Value::Map(m.clone()), "a").unwrap().0, vec![1.0, -2.5, 65504.0, 2f64.powi(-24)]);
+        }
+        m[1].1 = Value::Binary(vec![1, 0, 7]);
+        m[2].1 = Value::String("|b1".into());
+        m[3].1 = Value::Array(vec![Value::from(3u64)]);
+        assert_eq!(numbers(&Value::Map(m.clone()), "a").unwrap().0, vec![1.0, 0.0, 1.0]);
+        // A float16 infinity or NaN is refused like any other non-finite value.
+        m[1].1 = Value::Binary(0x7c00u16.to_le_bytes().to_vec());
+        m[2].1 = Value::String("<f2".into());
+        m[3].1 = Value::Array(vec![Value::from(1u64)]);
+        assert!(numbers(&Value::Map(m), "a").unwrap_err().0.contains("finite"));
     }
 
     #[test]
