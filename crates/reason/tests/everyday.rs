@@ -203,7 +203,8 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
         }
     }
     // A negated change asks for no change that way: the style stays.
-    // ("no more pressure" as "no harder": was read as no style words.)
+    // ("no more pressure" as "no harder": was read as no style words; "no more pressing" as a
+    // negated level.)
     for prompt in [
         "not lighter",
         "don't back off",
@@ -211,6 +212,7 @@ fn shares_of_the_way_and_corrections_mean_what_a_person_means() {
         "don't loosen up",
         "no more pressure",
         "no more force please",
+        "no more pressing",
     ] {
         for intense_at_max in [true, false] {
             let ctx = context("wipe", intense_at_max);

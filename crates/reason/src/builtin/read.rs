@@ -1530,11 +1530,12 @@ impl BuiltinReasoner {
                     continue;
                 }
             }
-            // "no more pressure", "no more force": a warning against going further that way, as
-            // "no harder" is: keep ("there's no more pressure" is a description, read below).
+            // "no more pressure", "no more force", "no more pressing": a warning against going
+            // further that way, as "no harder" is: keep ("there's no more pressure" is a
+            // description, read below).
             if w == "more"
                 && prev == Some("no")
-                && next.is_some_and(|n| lex.noun(n).is_some())
+                && next.is_some_and(|n| lex.noun(n).is_some() || lex.verb(n).is_some())
                 && !(i >= 2 && matches!(toks[i - 2].as_str(), "theres" | "is" | "was" | "its"))
             {
                 r.unchanged = true;
