@@ -114,6 +114,15 @@ fn demos_can_write_each_styles_label_as_its_task_sentence() {
         serde_json::from_str(&std::fs::read_to_string(ck.join("latents.json")).unwrap()).unwrap();
     let ends = [latents["z_min_label"].as_str().unwrap_or(""), latents["z_max_label"].as_str().unwrap_or("")];
     assert!(ends.contains(&tasks[0]) && ends.contains(&tasks[2]), "{latents}");
+
+    // `annotation`: the style's labels in turn, one per demonstration (two of the firmest style).
+    let out = tmp.path().join("annotated");
+    std::fs::write(&cfg, "[demo]\nheights = [0.05]\n\n[scene]\nsettle_steps = 300\n").unwrap();
+    let run = demos("wipe", &cfg, &out, &["--per-style", "2", "--task-text", "annotation"]);
+    assert!(String::from_utf8_lossy(&run.stdout).contains("(and 1 other sentence)"));
+    let ds = data::Dataset::read(&out).unwrap();
+    let tasks: Vec<&str> = ds.episodes.iter().map(|e| e.task.as_str()).collect();
+    assert_eq!(tasks, labels.for_style("wipe", 0.05, 1e-6)[..2]);
 }
 
 #[test]

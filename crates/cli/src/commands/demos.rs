@@ -38,7 +38,9 @@ pub(crate) struct DemosArgs {
     /// Each episode's task sentence (`meta/tasks.parquet`, the `task` a lerobot policy reads):
     /// `task`, the task's own sentence for every style; `style`, the style's preference label
     /// ("wipe the surface with firm pressure"), or the task's sentence with the style's values
-    /// where the built-in labels have none, so a language-conditioned policy sees the style.
+    /// where the built-in labels have none, so a language-conditioned policy sees the style;
+    /// `annotation`, the style's labels in turn, one per demonstration, as an annotator writes a
+    /// paraphrase for each (the baselines' training labels).
     #[arg(long, value_enum, default_value_t = TaskText::Task)]
     pub task_text: TaskText,
 }
@@ -51,10 +53,13 @@ pub(crate) enum TaskText {
     Task,
     /// The style's preference label.
     Style,
+    /// The style's labels in turn, one per demonstration.
+    Annotation,
 }
 
-/// Gives each episode the task sentence `text` asks for (`TaskText::Style`: its style's
-/// built-in preference label, else the task's sentence with the style's label in brackets).
+/// Gives each episode the task sentence `text` asks for (`TaskText::Style`: its style's first
+/// built-in preference label, `TaskText::Annotation`: the style's labels in turn over its
+/// episodes; else the task's sentence with the style's label in brackets).
 pub(crate) fn set_task_text(ds: &mut data::Dataset, text: TaskText) -> Result<()> {
     if text == TaskText::Task {
         return Ok(());
@@ -62,8 +67,16 @@ pub(crate) fn set_task_text(ds: &mut data::Dataset, text: TaskText) -> Result<()
     let task = dataset_task(ds)?;
     let labels = reason::Labels::builtin();
     let one_style = ds.meta.style_axes.is_empty();
+    // Episodes of each style seen so far (by the style value's bits).
+    let mut seen: std::collections::HashMap<u64, usize> = std::collections::HashMap::new();
     for e in &mut ds.episodes {
-        let label = one_style.then(|| labels.first_for_style(task.name(), e.style_value, 1e-6)).flatten();
+        let of_style = if one_style { labels.for_style(task.name(), e.style_value, 1e-6) } else { Vec::new() };
+        let k = seen.entry(e.style_value.to_bits()).or_insert(0);
+        let label = match text {
+            TaskText::Annotation if !of_style.is_empty() => Some(of_style[*k % of_style.len()]),
+            _ => of_style.first().copied(),
+        };
+        *k += 1;
         e.task = match label {
             Some(l) => l.to_string(),
             None => format!("{} ({})", task.description(), e.style_label),
@@ -154,8 +167,9 @@ pub(crate) struct StyleSummary {
     pub tactile_summary: f64,
     pub mean_tactile_normal_episode: f64,
     /// The task sentence of the style's episodes (`demos --task-text style` gives each style its
-    /// own; the first episode's where they differ).
+    /// own; the first episode's where they differ), and how many different ones they have.
     pub task: String,
+    pub task_sentences: usize,
     /// Per style axis of a dataset over several styles: what was asked and the mean measured.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub axes: Vec<AxisSummary>,
@@ -221,6 +235,7 @@ pub(crate) fn summarize(ds: &data::Dataset, task: sim::Task) -> Vec<StyleSummary
                 tactile_summary: eps.iter().map(|e| e.tactile_summary(task)).sum::<f64>() / n,
                 mean_tactile_normal_episode: eps.iter().map(|e| episode_normal(task, e)).sum::<f64>() / n,
                 task: eps.first().map(|e| e.task.clone()).unwrap_or_default(),
+                task_sentences: eps.iter().map(|e| e.task.as_str()).collect::<std::collections::BTreeSet<_>>().len(),
             }
         })
         .collect()
@@ -275,10 +290,15 @@ pub(crate) fn print_summary(ds: &data::Dataset, dir: &Path) -> Result<()> {
         }
     }
     // Task sentences that tell the styles apart (`--task-text style`): each style's.
-    if rows.iter().any(|s| s.task != rows[0].task) {
+    if rows.iter().any(|s| s.task != rows[0].task || s.task_sentences > 1) {
         outln!("task sentences:");
         for s in &rows {
-            outln!("{:>8.3}  {}", s.style_value, s.task);
+            let others = match s.task_sentences {
+                0 | 1 => String::new(),
+                2 => " (and 1 other sentence)".to_string(),
+                n => format!(" (and {} other sentences)", n - 1),
+            };
+            outln!("{:>8.3}  {}{others}", s.style_value, s.task);
         }
     }
     Ok(())
