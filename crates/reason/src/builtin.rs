@@ -265,7 +265,8 @@ impl Reasoner for BuiltinReasoner {
         // read without the request (a name is not a style), and the style remembered (the
         // history finds it again from the turn's prompt, `marked_styles`). A request beside no
         // change ("perfect, remember this one") is read whole below.
-        if let Some(m) = crate::history::marks_beside_change(&tokenize(prompt)) {
+        let toks = tokenize(prompt);
+        if let Some(m) = crate::history::marks_beside_change(&toks) {
             let mut d = self.decide(ctx, &m.rest);
             if d.kind != DecisionKind::Unchanged {
                 let called = if m.name.is_empty() { String::new() } else { format!(" as \"{}\"", m.name.join(" ")) };
@@ -306,7 +307,6 @@ impl Reasoner for BuiltinReasoner {
             return d;
         }
         let mut d = self.decide_words(ctx, prompt);
-        let toks = tokenize(prompt);
         // "faster", "speed it up", "more speed" where the style is a pressure: another axis's
         // words, which this axis cannot place (neither by its words nor by text similarity).
         if let Some((kind, other)) =

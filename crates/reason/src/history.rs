@@ -361,6 +361,28 @@ pub(crate) struct Mark {
     pub end: usize,
 }
 
+/// The verbs of a request to remember ("remember this", "save it as …").
+const MARK_VERBS: &[&str] = &["remember", "save", "bookmark", "memorize", "memorise", "store", "mark", "note"];
+/// The words that make a style a favourite ("make this my favourite").
+const FAVOURITE: &[&str] = &["favourite", "favorite", "fav", "goto"];
+
+/// Whether `prompt` can hold a request to remember: it has one of the words every such request
+/// needs (`MARK_VERBS`, "forget", "keep", "call", "name", `FAVOURITE`), looked for in its text
+/// lower-cased, without apostrophes and with letter runs cut to two, as `tokenize` leaves its
+/// words. A test to pass over the turns of a conversation without tokenizing each of them.
+fn may_mark(prompt: &str) -> bool {
+    let mut text = String::with_capacity(prompt.len());
+    let (mut last, mut run) = (None, 0);
+    for c in prompt.chars().flat_map(char::to_lowercase).filter(|&c| c != '\'' && c != '’') {
+        run = if Some(c) == last { run + 1 } else { 1 };
+        last = Some(c);
+        if run <= 2 || !c.is_alphabetic() {
+            text.push(c);
+        }
+    }
+    MARK_VERBS.iter().chain(FAVOURITE).chain(&["forget", "keep", "call", "name"]).any(|w| text.contains(w))
+}
+
 /// [`marks`], with the request's place among the tokens.
 pub(crate) fn marks_at(toks: &[String]) -> Option<Mark> {
     let w = |i: usize| toks.get(i).map(String::as_str).unwrap_or("");
@@ -381,7 +403,7 @@ pub(crate) fn marks_at(toks: &[String]) -> Option<Mark> {
     };
     for i in 0..toks.len() {
         let verb = match w(i) {
-            "remember" | "save" | "bookmark" | "memorize" | "memorise" | "store" | "mark" | "note" => true,
+            v if MARK_VERBS.contains(&v) => true,
             "forget" => i > 0 && matches!(w(i - 1), "dont" | "not" | "never"),
             _ => false,
         };
@@ -405,7 +427,7 @@ pub(crate) fn marks_at(toks: &[String]) -> Option<Mark> {
             return (!name.is_empty()).then_some(Mark { name, start: i, end });
         }
         // "make this my favourite", "this is my favourite", "that's my go-to"
-        let favourite = |k: usize| matches!(w(k), "favourite" | "favorite" | "fav" | "goto");
+        let favourite = |k: usize| FAVOURITE.contains(&w(k));
         let end = if w(i) == "make" && object(i + 1) && w(i + 2) == "my" && favourite(i + 3) {
             Some(i + 4)
         } else if matches!(w(i), "this" | "that" | "thats" | "its") {
@@ -507,7 +529,7 @@ pub(crate) fn asks_marked(toks: &[String], names: &[Vec<String>]) -> Option<Mark
             {
                 return Some(Marked::Saved);
             }
-            "favourite" | "favorite" | "fav" | "goto" if i > 0 && matches!(w(i - 1), "my" | "the" | "our") => {
+            f if FAVOURITE.contains(&f) && i > 0 && matches!(w(i - 1), "my" | "the" | "our") => {
                 return Some(Marked::Named(vec!["favourite".to_string()]));
             }
             // "my go-to"
@@ -538,8 +560,12 @@ pub(crate) fn marked_styles(ctx: &StyleContext) -> Vec<(f64, Vec<String>)> {
     ctx.history
         .iter()
         .filter_map(|t| {
+            let marking = t.rule.as_deref() == Some(MARK_RULE);
+            if !marking && !may_mark(&t.prompt) {
+                return None;
+            }
             let toks = tokenize(&t.prompt);
-            if t.rule.as_deref() == Some(MARK_RULE) {
+            if marking {
                 return Some((t.z, marks(&toks).unwrap_or_default()));
             }
             // "firmer, and remember this": a request to remember beside a change (or, on a
