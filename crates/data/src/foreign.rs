@@ -5,7 +5,7 @@
 //! rest of the system trains on. The user names the features (`state_key`, `tactile_key`) and where
 //! each episode's style comes from ([`StyleSource`]).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use arrow_array::{
@@ -296,14 +296,10 @@ pub fn read_lerobot(dir: &Path, opts: &ForeignOptions) -> Result<Dataset, DataEr
             }
             StyleSource::Task => {
                 // An episode recorded over several tasks has no one style to read from them.
-                let mut several: Vec<String> = m.tasks.clone();
-                for r in &rows {
-                    if let Some(t) = tasks.get(&r.3) {
-                        several.push(t.clone());
-                    }
-                }
-                several.sort();
-                several.dedup();
+                // (The frames' distinct task indices first: no string per frame.)
+                let indices: BTreeSet<i64> = rows.iter().map(|r| r.3).collect();
+                let mut several: BTreeSet<&str> = m.tasks.iter().map(String::as_str).collect();
+                several.extend(indices.iter().filter_map(|i| tasks.get(i)).map(String::as_str));
                 if several.len() > 1 {
                     let quoted: Vec<String> = several.iter().take(4).map(|t| format!("\"{t}\"")).collect();
                     return Err(DataError::invalid(
