@@ -102,6 +102,9 @@ for group in (lex["nouns"], lex["magnitude"], lex["step"], lex["relative"]):
         if isinstance(v, list):
             KNOWN.update(v)
 KNOWN.update(lex["stopwords"]["words"])
+# Words of work done ("clean", "spotless") are the hand lexicon's: WordNet's "clean" as similar
+# to "easy" is a sense no task here has ("make it cleaner" asks for a better result).
+KNOWN.update(lex["unfinished"]["done"])
 # Words another kind of axis names ([axes.<kind>]: "fast", "slow", "big") are that axis's, not
 # intensity words, whatever WordNet relates them to ("fast" is similar to "smooth" there).
 OTHER_AXES = set()

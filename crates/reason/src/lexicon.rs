@@ -307,7 +307,8 @@ pub struct Lexicon {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Ownership {
     None,
-    /// A word that means this axis only when no other axis is named ("go lower": height).
+    /// A word that means this axis only when no other axis is named ("go lower": height;
+    /// "there's still a stain": the intensity axis).
     Weak,
     /// A pole word, verb or noun of this axis, as written in the lexicon (not a WordNet relation).
     Strong,
@@ -699,7 +700,12 @@ impl Lexicon {
         let hedged = word.strip_suffix("ish").is_some_and(|s| s.len() >= 3 && self.pole(s).is_some());
         if self.pole(word).is_some() || self.verb(word).is_some() || noun || change || hedged {
             Ownership::Strong
-        } else if self.spatial.contains(word) {
+        } else if self.spatial.contains(word)
+            || self.is_unfinished(word)
+            || self.done_form(word).is_some_and(|form| form != Form::Base)
+        {
+            // Work left undone or a cleaner result asked for ("you missed a spot", "cleaner")
+            // speak of this axis when no other is named ("you missed a spot, and faster").
             Ownership::Weak
         } else {
             Ownership::None
@@ -936,6 +942,14 @@ impl Lexicon {
     /// relates it to a pole word.
     pub fn is_done(&self, word: &str) -> bool {
         self.done.contains(word)
+    }
+
+    /// A word of work done under any of its forms ("cleaner", "shiniest"), with the form.
+    pub fn done_form(&self, word: &str) -> Option<Form> {
+        if self.done.contains(word) {
+            return Some(Form::Base);
+        }
+        stems(word).into_iter().find(|(stem, _)| self.done.contains(stem)).map(|(_, form)| form)
     }
 
     pub fn is_unfinished(&self, word: &str) -> bool {

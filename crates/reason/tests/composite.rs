@@ -276,6 +276,30 @@ fn clauses_that_name_no_axis_go_where_the_prompt_means_them() {
     }
 }
 
+/// Work left undone and a cleaner result asked for speak of the pressure: beside a clause of
+/// speed ("there's still a stain, go faster" was only faster: the clause went with its
+/// neighbour, whose axis does not read it) and after a turn that changed only the speed ("you
+/// missed a spot" after "faster" kept every axis: it went to the axis the last turn moved).
+#[test]
+fn work_left_undone_speaks_of_the_pressure_beside_or_after_speed() {
+    assert_relative_steps(&[
+        ("there's still a stain, go faster", -1, 1),
+        ("you missed a spot and slow down a bit", -1, -1),
+        ("make it cleaner, and go faster", -1, 1),
+        ("the stain is stubborn", -1, 0),
+    ]);
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        let mut conv = SpaceConversation::new(space.clone());
+        conv.ask(&r, "faster");
+        let before = conv.ask(&r, "a bit faster").z();
+        let d = conv.ask(&r, "you missed a spot");
+        let lower = value(&space, 0, d.axes[0].z, h) - value(&space, 0, before[0], h);
+        assert!(lower < -0.05, "height ({h}): moved {lower:.3}; {d:?}");
+        assert_eq!(d.axes[1].z, before[1], "speed ({s}) kept; {d:?}");
+    }
+}
+
 /// The end labels carry the demonstrated values ("low height (height 0.050 m)"), so a prompt
 /// asking for a value in a compatible unit is placed between them linearly, on the axis whose
 /// unit it is, whether or not it names the axis.

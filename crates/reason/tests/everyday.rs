@@ -2371,9 +2371,8 @@ fn between_two_levels_and_politeness() {
 
 /// "it's clean now" says the work is done, no style (was a step firmer: WordNet relates "clean"
 /// to "easy", read as a complaint), so "it's clean now, you can ease off" eases off (was a
-/// contradiction); "it's not clean yet" is work left undone, as "it's still dirty" is; "as clean
-/// as possible" keeps WordNet's reading. After two turns, "something in between those" is the
-/// middle of the two (was the middle of the range).
+/// contradiction); "it's not clean yet" is work left undone, as "it's still dirty" is. After two
+/// turns, "something in between those" is the middle of the two (was the middle of the range).
 #[test]
 fn a_clean_table_and_between_those_two() {
     let r = BuiltinReasoner::default();
@@ -2383,7 +2382,6 @@ fn a_clean_table_and_between_those_two() {
             let d = r.decide(&ctx, p);
             assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
         }
-        assert_eq!(r.decide(&ctx, "as clean as possible").kind, DecisionKind::Absolute);
         let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
         let a = conv.ask(&r, "firmer").z;
         let b = conv.ask(&r, "much lighter").z;
@@ -2406,6 +2404,43 @@ fn a_clean_table_and_between_those_two() {
             ("the table isn't clean", "wipe", 1.0),
         ],
     );
+}
+
+/// A cleaner result asked for ("make it cleaner", "as clean as possible", "shinier", "a cleaner
+/// fold") is a step toward more, as work left undone is: WordNet's "clean" as similar to "easy"
+/// made them steps toward less ("wipe it as clean as possible" was the lightest style); "less
+/// clean" is a step toward less, and another style word decides ("make it cleaner but gently").
+/// Said of the thing ("it's cleaner now", "it looks shinier") or negated ("no cleaner") they ask
+/// for nothing, and a plain "clean" is the task ("a clean wipe", "clean it up"). Work left undone
+/// beside a request of speed is read, the speed left out, on a style of pressure alone.
+#[test]
+fn a_cleaner_result_asked_for_is_a_step_toward_more() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("make it cleaner", "wipe", 1.0),
+            ("wipe it as clean as possible", "wipe", 1.0),
+            ("I want it cleaner, press more", "wipe", 1.0),
+            ("the table should be cleaner", "wipe", 1.0),
+            ("even cleaner than before", "wipe", 1.0),
+            ("make it shinier", "wipe", 1.0),
+            ("a little less clean than last time", "wipe", -1.0),
+            ("a cleaner fold", "fold", 1.0),
+            // On a style of pressure alone the speed is left out, the rest read (was unchanged:
+            // "speaks of speed").
+            ("you missed a spot, slow down", "wipe", 1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for p in ["it's cleaner now", "it looks shinier", "no cleaner", "a clean wipe", "clean it up"] {
+            let d = r.decide(&ctx, p);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
+        }
+        let d = r.decide(&ctx, "make it cleaner but gently");
+        assert!(moved(&ctx, d.z, intense_at_max) < -0.2, "{}", d.explanation);
+    }
 }
 
 /// Going back, said as a judgement ("the previous was better", "the one from before was better",

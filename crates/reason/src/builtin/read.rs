@@ -117,6 +117,9 @@ const INTERJECTIONS: &[&str] =
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
 const NOW_AUX: &[&str] = &["is", "are", "was", "were"];
+/// Verbs that say what the thing handled is like ("it's cleaner now", "it looks shinier").
+const DESCRIBING_VERBS: &[&str] =
+    &["is", "its", "are", "was", "were", "looks", "look", "looked", "seems", "seemed", "got", "getting", "gets"];
 
 /// Words that follow a verb rather than an adjective ("set the …", "set it …", "set to …").
 const VERB_OBJECTS: &[&str] = &["the", "it", "to", "this", "that", "my", "your", "its", "them", "a", "an"];
@@ -1731,6 +1734,30 @@ impl BuiltinReasoner {
                         .get(i + 2)
                         .is_some_and(|t| t == "to" || crate::phrases::number_at(&toks, i + 2).is_some())
                         || !matches!(prev, Some("a" | "an" | "the")));
+            // "make it cleaner", "as clean as possible", "shinier": a better result of the work
+            // asked for, a step toward more when nothing else names a style (as work left undone
+            // is; "less clean" toward less). Said of the thing ("it's cleaner now", "it looks
+            // shinier") or negated ("no cleaner") it asks for nothing.
+            if let Some(form) = lex.done_form(w) {
+                let compared_by = (1..=2)
+                    .filter_map(|back| i.checked_sub(back))
+                    .take_while(|&j| toks[j] != CLAUSE)
+                    .find(|&j| matches!(toks[j].as_str(), "more" | "less"));
+                let compared = form != Form::Base || compared_by.is_some() || Self::as_possible(&toks, i);
+                let said_of_it = toks[clause_start(&toks, i)..i].iter().any(|t| DESCRIBING_VERBS.contains(&t.as_str()));
+                if compared && !said_of_it && self.negation_before(&toks, i) == Negation::None {
+                    let direction = match compared_by {
+                        Some(j) if toks[j] == "less" => -1.0,
+                        _ => 1.0,
+                    };
+                    if let Some(j) = compared_by {
+                        consumed[j] = true;
+                    }
+                    let rule = "a better result asked for (\"make it cleaner\"): a step toward more";
+                    r.verbs.push(Signal::step(direction, w.to_string(), rule.into()));
+                }
+                continue;
+            }
             if let Some((pole, form, pole_rule)) =
                 self.pole_word(w).filter(|(_, _, rule)| rule == "pole word" || !verb_use)
             {
