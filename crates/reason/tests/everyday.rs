@@ -2427,6 +2427,7 @@ fn a_cleaner_result_asked_for_is_a_step_toward_more() {
             ("make it shinier", "wipe", 1.0),
             ("a little less clean than last time", "wipe", -1.0),
             ("a cleaner fold", "fold", 1.0),
+            ("get the table a bit cleaner", "wipe", 1.0),
             // On a style of pressure alone the speed is left out, the rest read (was unchanged:
             // "speaks of speed").
             ("you missed a spot, slow down", "wipe", 1.0),
@@ -2434,7 +2435,15 @@ fn a_cleaner_result_asked_for_is_a_step_toward_more() {
     );
     for intense_at_max in [true, false] {
         let ctx = context("wipe", intense_at_max);
-        for p in ["it's cleaner now", "it looks shinier", "no cleaner", "a clean wipe", "clean it up"] {
+        // ("like a professional cleaner": someone who cleans, no comparison.)
+        for p in [
+            "it's cleaner now",
+            "it looks shinier",
+            "no cleaner",
+            "a clean wipe",
+            "clean it up",
+            "like a professional cleaner",
+        ] {
             let d = r.decide(&ctx, p);
             assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
         }

@@ -117,6 +117,14 @@ const INTERJECTIONS: &[&str] =
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
 const NOW_AUX: &[&str] = &["is", "are", "was", "were"];
+/// Words before a noun ("a cleaner", "the window cleaner").
+const NOUN_DETERMINERS: &[&str] =
+    &["a", "an", "the", "some", "any", "this", "that", "my", "your", "his", "her", "their", "our"];
+/// Words that may follow a noun at a clause's end ("like a cleaner on a window").
+const NOUN_FOLLOWERS: &[&str] = &["on", "in", "at", "for", "with", "to", "from", "of", "would", "does", "please"];
+/// Verbs that make their object what follows it ("get the table cleaner").
+const MAKING_VERBS: &[&str] =
+    &["get", "make", "keep", "want", "need", "leave", "have", "wipe", "scrub", "rub", "polish", "clean", "fold"];
 /// Verbs that say what the thing handled is like ("it's cleaner now", "it looks shinier").
 const DESCRIBING_VERBS: &[&str] =
     &["is", "its", "are", "was", "were", "looks", "look", "looked", "seems", "seemed", "got", "getting", "gets"];
@@ -1744,8 +1752,28 @@ impl BuiltinReasoner {
                     .take_while(|&j| toks[j] != CLAUSE)
                     .find(|&j| matches!(toks[j].as_str(), "more" | "less"));
                 let compared = form != Form::Base || compared_by.is_some() || Self::as_possible(&toks, i);
-                let said_of_it = toks[clause_start(&toks, i)..i].iter().any(|t| DESCRIBING_VERBS.contains(&t.as_str()));
-                if compared && !said_of_it && self.negation_before(&toks, i) == Negation::None {
+                let start = clause_start(&toks, i);
+                let said_of_it = toks[start..i].iter().any(|t| DESCRIBING_VERBS.contains(&t.as_str()));
+                // "like a professional cleaner", "use the glass cleaner": the noun, someone or
+                // something that cleans (a determiner, the words between it and the word saying
+                // no degree, and nothing after but a preposition or the clause's end); "a cleaner
+                // fold", "a bit cleaner", "the cleaner the better" are comparisons.
+                let noun = form == Form::Comparative
+                    && (start..i).rev().take(3).find(|&j| NOUN_DETERMINERS.contains(&toks[j].as_str())).is_some_and(
+                        |d| {
+                            // ("get the table cleaner": what is made cleaner, then how.)
+                            let made = d.checked_sub(1).is_some_and(|v| MAKING_VERBS.contains(&toks[v].as_str()));
+                            !made
+                                && toks[d + 1..i].iter().all(|t| {
+                                    lex.degree(t).is_none()
+                                        && !lex.is_small_step(t)
+                                        && !lex.is_large_step(t)
+                                        && !matches!(t.as_str(), "more" | "less" | "bit" | "little" | "lot" | "much")
+                                })
+                        },
+                    )
+                    && next.is_none_or(|n| n == CLAUSE || NOUN_FOLLOWERS.contains(&n));
+                if compared && !said_of_it && !noun && self.negation_before(&toks, i) == Negation::None {
                     let direction = match compared_by {
                         Some(j) if toks[j] == "less" => -1.0,
                         _ => 1.0,
