@@ -65,6 +65,8 @@ fn closer_to(prompt: &str) -> Option<(String, String)> {
 
 /// How many prompt-level rewrites one prompt goes through at most ([`BuiltinReasoner::decide_words`]).
 const MAX_REWRITES: usize = 8;
+/// The rule of a step bounded short of its end ("firmer, but not the firmest").
+const SHORT_OF_END_RULE: &str = "a step bounded short of its end (\"firmer, but not the firmest\")";
 
 /// A prompt that is a number alone ("now 4", "maybe a 3?") after an earlier turn named the scale
 /// of its rating ("2 on a scale from 1 to 5", "3 out of 5"): the number on that scale, as a prompt
@@ -468,6 +470,82 @@ impl BuiltinReasoner {
         Some((text.trim().to_string(), toks[b..end].join(" ")))
     }
 
+    /// "firmer, but not the firmest", "a bit more but not max", "harder but not all the way",
+    /// "firmer but below the maximum", "tighter but not as tight as you can": a step bounded
+    /// short of the end it goes toward. Returns the prompt without the bound and the bound's
+    /// words; `None` unless a step (a comparative, or "more"/"less") comes before "but" and the
+    /// bound names the end on that step's side (or no side: "not all the way", "not to the end").
+    fn bounded_short_of_end(&self, prompt: &str) -> Option<(String, String)> {
+        const OPENERS: &[&str] = &["not", "dont", "never", "below", "under", "short", "stay", "stop", "just"];
+        const FILLERS: &[&str] = &[
+            "not", "dont", "never", "below", "under", "beneath", "short", "of", "stay", "stop", "just", "the", "your",
+            "its", "to", "go", "going", "all", "way", "quite", "as", "you", "can", "possible", "use", "at", "reach",
+            "hit", "it", "a", "of", "pressure", "force", "tension", "level", "setting", "one", "please", "end",
+            "limit",
+        ];
+        let toks = tokenize(prompt);
+        let b = toks.iter().position(|t| t == "but")?;
+        let end = toks[b + 1..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + 1 + k);
+        let bound: Vec<&str> = toks[b + 1..end].iter().map(String::as_str).collect();
+        if !bound.first().is_some_and(|t| OPENERS.contains(t)) {
+            return None;
+        }
+        // The side of the step before "but" (+1 toward more).
+        let before = &toks[..b];
+        let step: f64 = before
+            .iter()
+            .map(|t| match t.as_str() {
+                "more" => 1.0,
+                "less" => -1.0,
+                _ => self
+                    .lexicon
+                    .pole(t)
+                    .filter(|(_, f)| *f == crate::lexicon::Form::Comparative)
+                    .map_or(0.0, |(p, _)| p.polarity),
+            })
+            .sum();
+        if step == 0.0 {
+            return None;
+        }
+        // The end the bound names: a superlative ("the firmest", its side), a word of the end
+        // ("max", "the minimum"), or the end said without a side ("all the way", "the end", "as
+        // … as you can").
+        let mut side: Option<f64> = None;
+        let mut names_end = false;
+        for (k, w) in bound.iter().enumerate() {
+            if let Some((p, f)) = self.lexicon.pole(w) {
+                match f {
+                    crate::lexicon::Form::Superlative => {
+                        side = Some(p.polarity);
+                        names_end = true;
+                    }
+                    // ("not as firm as the firmest", "not as tight as you can": the word compared.)
+                    crate::lexicon::Form::Base if k > 0 && bound[k - 1] == "as" => {}
+                    _ => return None,
+                }
+            } else if self.lexicon.extreme_more(w) && *w != "all" {
+                side = Some(1.0);
+                names_end = true;
+            } else if self.lexicon.extreme_less(w) && *w != "no" {
+                side = Some(-1.0);
+                names_end = true;
+            } else if matches!(*w, "end" | "limit" | "possible" | "can")
+                || *w == "way" && k >= 2 && bound[k - 2] == "all"
+            {
+                names_end = true;
+            } else if !FILLERS.contains(w) {
+                return None;
+            }
+        }
+        if !names_end || side.is_some_and(|s| s != step.signum()) {
+            return None;
+        }
+        let after: Vec<&str> = toks[end..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+        let before: Vec<&str> = before.iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
+        let text = format!("{} {}", before.join(" "), after.join(" "));
+        Some((text.trim().to_string(), toks[b..end].join(" ")))
+    }
+
     /// "more than medium but less than max", "above light pressure but below medium", "harder
     /// than light but softer than medium": two bounds, each a step from a level named after
     /// "than" or a preposition, on opposite sides of the span between them, are the middle of the
@@ -699,6 +777,51 @@ impl BuiltinReasoner {
         }
         if let Some((rest, limit)) = self.limited_step(prompt) {
             return Some(reread(&rest, format!("read \"{limit}\" as a small step")));
+        }
+        // "firmer, but not the firmest": the step, kept short of the end it goes toward (at most
+        // half of the way left to it; was read as the level "not the firmest", 80 %, so from
+        // 90 % "firmer but not max" went down).
+        if let Some((rest, bound)) = self.bounded_short_of_end(prompt) {
+            let d = self.decide_rewritten(ctx, &rest, depth + 1);
+            if d.kind == DecisionKind::Relative {
+                let (from, to) = (ctx.position(ctx.current()), ctx.position(d.z));
+                let end = if to > from { 1.0 } else { 0.0 };
+                if (end - from).abs() < 1e-9 || (to - from).abs() < 1e-12 {
+                    return Some(Decision {
+                        z: ctx.current(),
+                        kind: DecisionKind::Unchanged,
+                        explanation: format!(
+                            "read \"{bound}\" as a bound short of the end the step goes toward, and the current style is at that end already; kept it"
+                        ),
+                        error: None,
+                        position: None,
+                        rule: Some(SHORT_OF_END_RULE.into()),
+                    });
+                }
+                let cap = from + 0.5 * (end - from);
+                let capped = (to - cap) * (end - from) > 0.0;
+                let position = if capped { cap } else { to };
+                let explanation = if capped {
+                    format!(
+                        "read \"{bound}\" as a bound short of that end: {}, kept to half of the way left to the end ({:.0}% of the range)",
+                        d.explanation,
+                        position * 100.0
+                    )
+                } else {
+                    format!(
+                        "read \"{bound}\" as a bound short of that end, which the step stays short of: {}",
+                        d.explanation
+                    )
+                };
+                return Some(Decision {
+                    z: ctx.clamp(ctx.z_min + position * ctx.range()),
+                    kind: DecisionKind::Relative,
+                    explanation,
+                    error: None,
+                    position: None,
+                    rule: Some(SHORT_OF_END_RULE.into()),
+                });
+            }
         }
         // "more than medium but less than max", "above light and below medium": between the
         // two levels named.

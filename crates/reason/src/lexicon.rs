@@ -894,6 +894,14 @@ impl Lexicon {
         }
     }
 
+    /// A word that takes a magnitude to the intense end ("max", "full").
+    pub fn extreme_more(&self, word: &str) -> bool {
+        self.extreme_more.contains(word)
+    }
+    /// A word that takes a magnitude to the gentle end ("minimum", "least").
+    pub fn extreme_less(&self, word: &str) -> bool {
+        self.extreme_less.contains(word)
+    }
     pub fn is_extreme(&self, word: &str) -> bool {
         self.extreme_more.contains(word) || self.extreme_less.contains(word)
     }

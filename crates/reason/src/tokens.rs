@@ -103,7 +103,24 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
         }
     }
     out.retain(|w| !w.is_empty());
-    once_more(chat_spellings(out))
+    emphatic_very(once_more(chat_spellings(out)))
+}
+
+/// "the very first one", "back to the very beginning", "the very same": "very" stresses the
+/// place named, it is no degree (it made "slightly firmer than the very first one" a normal
+/// step, and "the very beginning" went unread).
+fn emphatic_very(mut toks: Vec<String>) -> Vec<String> {
+    const PLACES: &[&str] =
+        &["first", "last", "beginning", "start", "end", "top", "bottom", "same", "next", "previous", "second", "third"];
+    let mut i = 1;
+    while i + 1 < toks.len() {
+        if toks[i] == "very" && toks[i - 1] == "the" && PLACES.contains(&toks[i + 1].as_str()) {
+            toks.remove(i);
+        } else {
+            i += 1;
+        }
+    }
+    toks
 }
 
 /// "one more time", "1 more time": "once more", a repeat (not a word of speed's "time").

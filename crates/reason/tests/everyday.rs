@@ -3344,3 +3344,43 @@ fn little_bit_before_a_comparative_and_why_not_are_what_they_mean() {
     assert_steps(&r, &[("why so soft", "wipe", 1.0)]);
     assert_eq!(r.decide(&ctx, "why not").kind, DecisionKind::Unchanged);
 }
+
+/// A step bounded short of the end it goes toward ("firmer, but not the firmest", "firmer but
+/// not max", "a bit firmer but not all the way", "firmer but below the maximum") goes that way
+/// and stops short of the end: at most half of the way left to it. (Was read as the level "not
+/// the firmest", 80 % of the way, so from 90 % "firmer but not max" went down; "firmer than that,
+/// but not as firm as the firmest" went to the firmest.) From the middle it is the plain step;
+/// at that end already it keeps the style. "the very first one" is the first one ("slightly
+/// firmer than the very first one" was a normal step: "very" read as a degree).
+#[test]
+fn a_step_bounded_short_of_its_end_goes_that_way_and_stops_short() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let near_end = |first: &str, p: &str| {
+            let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+            let from = conv.ask(&r, first).z;
+            let ctx = context("wipe", intense_at_max);
+            let d = conv.ask(&r, p);
+            (moved(&ctx, from, intense_at_max), moved(&ctx, d.z, intense_at_max), d)
+        };
+        for p in [
+            "firmer, but not the firmest",
+            "firmer but not max",
+            "a bit firmer but not all the way",
+            "firmer but below the maximum",
+            "firmer than that, but not as firm as the firmest",
+        ] {
+            let (from, to, d) = near_end("90% pressure", p);
+            assert_eq!(d.kind, DecisionKind::Relative, "{p}: {}", d.explanation);
+            assert!(to > from + 0.02 && to < 0.5 - 1e-6, "{p}: {from:+.3} -> {to:+.3}: {}", d.explanation);
+            let (from, to, d) = near_end("medium", p);
+            assert!(to > from + 0.1 && to < 0.5 - 1e-6, "{p} from the middle: {to:+.3}: {}", d.explanation);
+            let (_, to, d) = near_end("max pressure", p);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{p} at the end: {to:+.3}: {}", d.explanation);
+        }
+        let (from, to, d) = near_end("10% pressure", "softer but not the softest");
+        assert!(to < from - 0.02 && to > -0.5 + 1e-6, "{from:+.3} -> {to:+.3}: {}", d.explanation);
+        let (from, to, _) = near_end("gently", "slightly firmer than the very first one");
+        assert!((to - from - r.lexicon().step_small).abs() < 1e-9, "{from:+.3} -> {to:+.3}");
+    }
+}
