@@ -149,7 +149,7 @@ const AROUND_A_NUMBER: &[&str] = &[
     "set", "it", "to", "go", "make", "try", "at", "please", "use", "put", "now", "lets", "let", "us", "the", "around",
     "about", "maybe", "ok", "okay", "then", "so", "just", "do", "can", "you", "could", "turn", "dial", "knob",
     "slider", "and", "a", "an", "how", "what", "say", "instead", "hmm", "um", "uh", "well", "give", "me", "would",
-    "be", "good", "fine", "perhaps", "i", "think", "for", "with", "is",
+    "be", "good", "fine", "perhaps", "i", "think", "for", "with", "is", "like",
 ];
 
 /// The number that is all a prompt says, besides words of setting it ("7", "set it to 7",

@@ -61,10 +61,14 @@ pub(crate) fn quantities(toks: &[String]) -> Vec<Quantity> {
             continue;
         }
         // A number in digits with its unit written on or next ("8cm", "8 cm"), or in words
-        // ("eight cm", "half a centimetre").
+        // ("eight cm", "half a centimetre", "a centimetre").
         let (value, rest, len) = match split_number(word(i)) {
             Some((value, rest)) => (value, rest, 1),
             None if word(i) == "half" && word(i + 1) == "a" => (0.5, "", 2),
+            // "raise it by a centimetre", "a millimetre lower": one of the unit written out.
+            None if matches!(word(i), "a" | "an") && word(i + 1).len() > 2 && length_unit(word(i + 1)).is_some() => {
+                (1.0, "", 1)
+            }
             None => match crate::phrases::number_at(toks, i) {
                 Some((value, len)) if !word(i).starts_with(|c: char| c.is_ascii_digit()) => (value, "", len),
                 _ => continue,
@@ -75,6 +79,32 @@ pub(crate) fn quantities(toks: &[String]) -> Vec<Quantity> {
         let (unit, next) = if rest.is_empty() { (word(i + len), i + len + 1) } else { (rest, i + 1) };
         let per_second = matches!(word(next), "s" | "sec" | "second")
             || matches!(word(next), "per" | "a") && matches!(word(next + 1), "s" | "sec" | "second");
+        // "30 cm of the table", "move a centimetre to the left", "2 cm sideways": a stretch of
+        // the surface or a move along it, no height (a length read as one went to an end of
+        // the range); "2 cm of clearance" stays one.
+        let after = if per_second { next + 1 } else { next };
+        let along = matches!(
+            word(after),
+            "left"
+                | "right"
+                | "sideways"
+                | "forward"
+                | "forwards"
+                | "backward"
+                | "backwards"
+                | "along"
+                | "across"
+                | "wide"
+                | "long"
+        ) || word(after) == "of"
+            && matches!(word(after + 1), "the" | "this" | "that" | "a" | "an" | "my" | "your" | "its")
+            || word(after) == "to"
+                && (matches!(word(after + 1), "left" | "right" | "side")
+                    || word(after + 1) == "the"
+                        && matches!(word(after + 2), "left" | "right" | "side" | "edge" | "front" | "back"));
+        if along && length_unit(unit).is_some() {
+            continue;
+        }
         let found = match (length_unit(unit), unit) {
             (Some(scale), _) if per_second => Some((value * scale, Dimension::Speed)),
             (Some(scale), _) => Some((value * scale, Dimension::Length)),

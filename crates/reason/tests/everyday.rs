@@ -1380,13 +1380,54 @@ fn heights_in_words_spans_in_a_unit_and_heights_to_stay_at() {
         assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
         assert!((d.z - z_of(height)).abs() < 1e-9, "{prompt}: {}", d.explanation);
     }
-    // From 0.10 m (z = 0): moves by a length said in words.
-    for (prompt, height) in
-        [("go down by half a centimetre", 0.095), ("two cm higher", 0.12), ("move it 2 cm up", 0.12)]
-    {
+    // From 0.10 m (z = 0): moves by a length said in words ("a centimetre" was a normal step).
+    for (prompt, height) in [
+        ("go down by half a centimetre", 0.095),
+        ("two cm higher", 0.12),
+        ("move it 2 cm up", 0.12),
+        ("raise it by a centimetre", 0.11),
+        ("lower it a centimetre", 0.09),
+        ("a millimetre lower", 0.099),
+    ] {
         let d = r.decide(&ctx, prompt);
         assert_eq!(d.kind, DecisionKind::Relative, "{prompt}: {}", d.explanation);
         assert!((d.z - z_of(height)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+    }
+    // A stretch of the surface or a move along it is no height (each went to an end of the
+    // range); "2 cm of clearance" is one.
+    for prompt in ["wipe 30 cm of the table", "move a centimetre to the left", "go 5 cm sideways"] {
+        let d = r.decide(&ctx, prompt);
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+    }
+    let d = r.decide(&ctx, "go 5 cm to the right and press harder");
+    assert!(d.kind == DecisionKind::Relative && d.z > 0.1, "{}", d.explanation);
+    let d = r.decide(&ctx, "leave 12 cm of clearance");
+    assert!((d.z - z_of(0.12)).abs() < 1e-9, "{}", d.explanation);
+}
+
+/// "more like a 7", "more like 70%", "more like medium", "more like the first one": rather that
+/// level or style (were "more" averaged with the level: 70 % and 65 %, or a step up from the
+/// first style), and "like a 7" is the 7 (was unread); "more like dusting" is still a step toward
+/// the style of the word after "like".
+#[test]
+fn more_like_a_level_is_that_level() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, want) in
+            [("more like a 7", 0.2), ("like a 7", 0.2), ("more like 70%", 0.2), ("more like medium", 0.0)]
+        {
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            assert!((moved(&ctx, d.z, intense_at_max) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let first = conv.ask(&r, "gently").z;
+        conv.ask(&r, "much firmer");
+        let d = conv.ask(&r, "more like the first one");
+        assert!((d.z - first).abs() < 1e-9, "{}", d.explanation);
+        let d = r.decide(&ctx, "more like dusting");
+        assert!(d.kind == DecisionKind::Relative && moved(&ctx, d.z, intense_at_max) < -0.1, "{}", d.explanation);
     }
 }
 

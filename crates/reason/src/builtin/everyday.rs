@@ -411,6 +411,28 @@ impl BuiltinReasoner {
                 i += 1;
             }
         }
+        // "more like a 7", "more like 70%", "more like medium", "more like the first one":
+        // rather that level or style, a correction of what was said or done (was "more" and the
+        // level averaged, or a step from the style named); "more like dusting", "more like
+        // gentle" stay a step toward the style of the word after "like".
+        let mut i = 0;
+        while i + 2 < toks.len() {
+            if toks[i] == "more" && toks[i + 1] == "like" {
+                let j = if matches!(toks[i + 2].as_str(), "a" | "an" | "the") { i + 3 } else { i + 2 };
+                let level = toks.get(j).is_some_and(|t| {
+                    crate::phrases::number_at(toks, j).is_some()
+                        || t.strip_suffix('%').is_some_and(|n| n.parse::<f64>().is_ok())
+                        || self.lexicon.is_midpoint(t)
+                        || self.lexicon.is_extreme(t)
+                        || matches!(t.as_str(), "first" | "second" | "third" | "last" | "previous" | "original")
+                });
+                if level {
+                    toks.remove(i);
+                    continue;
+                }
+            }
+            i += 1;
+        }
         // "a gentle wipe, nothing heavy": "nothing" right before a pole word negates it;
         // "nothing too gentle" stays the complaint "too gentle", "nothing but light", "nothing
         // more" stay as said.
