@@ -483,6 +483,9 @@ impl BuiltinReasoner {
             "hit", "it", "a", "of", "pressure", "force", "tension", "level", "setting", "one", "please", "end",
             "limit",
         ];
+        if !prompt.to_lowercase().contains("but") {
+            return None;
+        }
         let toks = tokenize(prompt);
         let b = toks.iter().position(|t| t == "but")?;
         let end = toks[b + 1..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + 1 + k);

@@ -957,6 +957,11 @@ impl Lexicon {
         if self.done.contains(word) {
             return Some(Form::Base);
         }
+        // (Most words share no first four letters with a word of work done: no stems to form.)
+        let shares_head = |d: &String| d.len() >= 4 && word.len() >= 4 && word.as_bytes()[..4] == d.as_bytes()[..4];
+        if !self.done.iter().any(shares_head) {
+            return None;
+        }
         stems(word).into_iter().find(|(stem, _)| self.done.contains(stem)).map(|(_, form)| form)
     }
 
