@@ -226,6 +226,11 @@ fn bare_level(toks: &[String], axis_noun: impl Fn(&str) -> bool) -> Option<Ratin
     if crate::quantity::quantities(toks).iter().any(|q| q.at == at) {
         return None;
     }
+    // "set pressure to two thirds", "tension at three quarters": a share of the range, read as
+    // one (was "two" on a dial, averaged with the share).
+    if toks.get(at + len).is_some_and(|t| matches!(t.as_str(), "third" | "thirds" | "quarter" | "quarters" | "half")) {
+        return None;
+    }
     // A decimal from 0 to 1 is a share of the range ("intensity 0.8"); a whole number, out of 10;
     // a larger whole number up to 100, in percent ("intensity 70").
     let (share, rule) = if toks[at].contains('.') {

@@ -3425,3 +3425,28 @@ fn a_step_bounded_short_of_its_end_goes_that_way_and_stops_short() {
         assert!((to - from - r.lexicon().step_small).abs() < 1e-9, "{from:+.3} -> {to:+.3}");
     }
 }
+
+/// "set pressure to two thirds", "tension at three quarters" are those shares (were "two" on a
+/// dial averaged with the share: 43 %); "the way you did before but firmer", "the same way but
+/// firmer" are a normal step ("way" was read as "way firmer", a large one); "yank" is a verb of
+/// pulling hard, so "don't yank it" leans gentle and "yank it" intense (were unread).
+#[test]
+fn shares_after_a_noun_a_manner_and_yanking() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        for task in ["wipe", "fold"] {
+            let ctx = context(task, intense_at_max);
+            for (prompt, want) in [("set pressure to two thirds", 2.0 / 3.0), ("tension at three quarters", 0.75)] {
+                let d = r.decide(&ctx, prompt);
+                assert!((moved(&ctx, d.z, intense_at_max) + 0.5 - want).abs() < 1e-6, "{prompt}: {}", d.explanation);
+            }
+            for prompt in ["wipe it the way you did before but firmer", "the same way but firmer"] {
+                let d = r.decide(&ctx, prompt);
+                let step = moved(&ctx, d.z, intense_at_max);
+                assert!((step - r.lexicon().step_normal).abs() < 1e-9, "{prompt}: {}", d.explanation);
+            }
+            assert!(moved(&ctx, r.decide(&ctx, "don't yank it").z, intense_at_max) < -0.1);
+            assert!(moved(&ctx, r.decide(&ctx, "yank it").z, intense_at_max) > 0.1);
+        }
+    }
+}

@@ -1424,10 +1424,12 @@ impl BuiltinReasoner {
                 r.small = true;
             }
             // ("too much" is an amount, not the size of a step; "not (by) much" is a small one;
-            // "the wrong way, looser" names a direction, not "way looser".)
+            // "the wrong way, looser" names a direction, not "way looser"; "the way you did it
+            // but firmer", "the same way" a manner.)
             let not_much = w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not"));
             let too_much = w == "much" && prev == Some("too");
-            let a_direction = w == "way" && matches!(prev, Some("other" | "wrong" | "that"));
+            let a_direction = w == "way"
+                && matches!(prev, Some("other" | "wrong" | "that" | "the" | "same" | "this" | "which" | "your"));
             if not_much {
                 r.small = true;
             } else if lex.is_large_step(w) && !lex.is_exact_pole(w) && !too_much && !a_direction {
