@@ -300,6 +300,22 @@ fn work_left_undone_speaks_of_the_pressure_beside_or_after_speed() {
     }
 }
 
+/// "keep everything the same", "keep it all the same" right after a step hold every axis (the
+/// axis the step moved repeated it).
+#[test]
+fn keep_everything_the_same_holds_every_axis() {
+    let r = BuiltinReasoner::default();
+    for (space, _) in spaces() {
+        for prompt in ["keep everything the same", "keep it all the same", "keep the pressure the same"] {
+            let mut conv = SpaceConversation::new(space.clone());
+            conv.ask(&r, "a bit faster and a bit firmer");
+            let before = conv.ask(&r, "faster").z();
+            let d = conv.ask(&r, prompt);
+            assert_eq!(d.z(), before, "{prompt}: {d:?}");
+        }
+    }
+}
+
 /// The end labels carry the demonstrated values ("low height (height 0.050 m)"), so a prompt
 /// asking for a value in a compatible unit is placed between them linearly, on the axis whose
 /// unit it is, whether or not it names the axis.

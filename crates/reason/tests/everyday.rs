@@ -3284,6 +3284,7 @@ fn enough_with_the_pressure_crank_it_and_how_it_was_when_we_began() {
     }
 }
 
+/// "keep it", "keep it the same" hold the style; "keep going", "keep on" repeat the last step.
 #[test]
 fn keep_it_holds_the_style_and_keep_going_repeats_the_step() {
     let r = BuiltinReasoner::default();
@@ -3297,6 +3298,13 @@ fn keep_it_holds_the_style_and_keep_going_repeats_the_step() {
             ("keep it up", false),
             ("keep at it", false),
             ("keep", false),
+            // "keep it the same", "keep everything as it is", "keep going like this" were a
+            // repeat of the last step.
+            ("keep it the same", false),
+            ("keep everything the same", false),
+            ("keep it all the same", false),
+            ("keep everything as it is", false),
+            ("keep going like this", false),
             ("keep going", true),
             ("keep on", true),
         ] {

@@ -1469,7 +1469,19 @@ impl BuiltinReasoner {
                     Some("up") => matches!(after(2), None | Some("the")),
                     _ => false,
                 };
-            if keeps_noun || holds {
+            // "keep it the same", "keep everything as it is", "keep going like this": hold the
+            // style (were a repeat of the last step).
+            let held_so = w == "keep" && {
+                let rest: Vec<&str> = toks[i + 1..]
+                    .iter()
+                    .map(String::as_str)
+                    .take_while(|t| !matches!(*t, CLAUSE | "but" | "and" | "then"))
+                    .collect();
+                rest.iter().any(|t| {
+                    matches!(*t, "same" | "unchanged" | "constant" | "steady" | "stable" | "consistent" | "is")
+                }) || rest.windows(2).any(|p| p[0] == "like" && matches!(p[1], "this" | "that"))
+            };
+            if keeps_noun || holds || held_so {
                 r.unchanged = true;
             } else if lex.is_anchor(w) {
                 r.anchor = true;
