@@ -3307,6 +3307,8 @@ fn keep_it_holds_the_style_and_keep_going_repeats_the_step() {
             ("keep going like this", false),
             ("keep going", true),
             ("keep on", true),
+            // (Was a normal step of "more", whatever the last step.)
+            ("more of the same", true),
         ] {
             let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
             let before = conv.current_z();

@@ -411,6 +411,13 @@ impl BuiltinReasoner {
                 i += 1;
             }
         }
+        // "more of the same": the last step again (was a normal step of "more", whatever the last
+        // step was).
+        while let Some(i) = (0..toks.len().saturating_sub(3))
+            .find(|&i| toks[i] == "more" && toks[i + 1] == "of" && toks[i + 2] == "the" && toks[i + 3] == "same")
+        {
+            toks.splice(i..i + 4, ["again".to_string()]);
+        }
         // "more like a 7", "more like 70%", "more like medium", "more like the first one":
         // rather that level or style, a correction of what was said or done (was "more" and the
         // level averaged, or a step from the style named); "more like dusting", "more like
