@@ -379,13 +379,17 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
             }
         }
     }
-    // "firmer… no, softer": a lone "no" between two clause marks, after something.
+    // "firmer… no, softer": a lone "no" between two clause marks, after something; "the firmest
+    // possible, no the lightest", "softer, no make it firmer": a clause opened by "no" and a
+    // new request (were read together: "no the lightest" as "not the lightest").
+    let opens_anew = |t: &str| matches!(t, "the" | "make" | "go" | "just" | "actually" | "rather");
     if let Some(k) = (2..toks.len().saturating_sub(1))
         .rev()
-        .find(|&k| toks[k] == "no" && toks[k - 1] == CLAUSE && toks[k + 1] == CLAUSE)
+        .find(|&k| toks[k] == "no" && toks[k - 1] == CLAUSE && (toks[k + 1] == CLAUSE || opens_anew(&toks[k + 1])))
     {
+        let rest_from = if toks[k + 1] == CLAUSE { k + 2 } else { k + 1 };
         if cut.as_ref().is_none_or(|(from, _)| *from <= k) {
-            cut = Some((k + 2, "no".to_string()));
+            cut = Some((rest_from, "no".to_string()));
         }
     }
     let (from, marker) = cut?;

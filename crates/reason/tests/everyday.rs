@@ -424,6 +424,7 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("give it a good scrub", "wipe", 0.875),
     ];
     assert_lands(&r, places);
+    assert_lands(&r, &[("the firmest possible, no the lightest", "wipe", 0.0)]);
     let steps: &[(&str, &str, f64)] = &[
         ("you'll break the table", "wipe", -1.0),
         ("you're going to damage the table", "wipe", -1.0),
@@ -448,6 +449,9 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("you're not being gentle", "wipe", -1.0),
         ("it isn't tight", "fold", 1.0),
         ("firmer... no, softer", "wipe", -1.0),
+        // A clause opened by "no" and a new request corrects what came before (was read together).
+        ("softer, no make it firmer", "wipe", 1.0),
+        ("harder, no go lighter", "fold", -1.0),
         // A request not to: "no need to …", "you don't have to …" read as "don't …".
         ("no need to press so hard", "wipe", -1.0),
         ("you don't have to pull it that tight", "fold", -1.0),
