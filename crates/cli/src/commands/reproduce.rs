@@ -4,7 +4,7 @@
 
 use crate::ui::outln;
 use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
@@ -48,11 +48,8 @@ pub struct ReproduceArgs {
     pub sweep_rollouts: usize,
 }
 
-struct Running {
-    index: usize,
-    child: Child,
-    started: Instant,
-}
+/// A job's child process that ended: the job's index, how it ended and its wall time (s).
+type Finished = (usize, std::io::Result<std::process::ExitStatus>, f64);
 
 pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     let t0 = Instant::now();
@@ -192,9 +189,13 @@ fn run_jobs(
         eprintln!("{skipped} of {} jobs already done in {}", jobs.len(), out.display());
     }
     let mut started = vec![false; jobs.len()];
-    let mut running: Vec<Running> = Vec::new();
+    // Each child is waited for on a thread of its own, which says when it ends: the next job
+    // starts the moment a core is free (a 200-ms poll left a core idle 0.1 s per job).
+    let (ended, endings) = std::sync::mpsc::channel::<Finished>();
+    let mut running: Vec<usize> = Vec::new();
     let mut failure: Option<String> = None;
     let mut timings: Vec<(String, f64)> = Vec::new();
+    bar.enable_steady_tick(Duration::from_secs(1));
     loop {
         // Start what is ready.
         while failure.is_none() && running.len() < width {
@@ -208,39 +209,38 @@ fn run_jobs(
             if let Some(dir) = encoder_dir {
                 command.env(text::ENV_VAR, dir);
             }
-            let child = command
+            let mut child = command
                 .stdin(Stdio::null())
                 .stdout(Stdio::from(log))
                 .stderr(Stdio::from(err_log))
                 .spawn()
                 .with_context(|| format!("starting {}", jobs[i].name))?;
             started[i] = true;
-            running.push(Running { index: i, child, started: Instant::now() });
+            running.push(i);
+            let (ended, t) = (ended.clone(), Instant::now());
+            std::thread::spawn(move || {
+                let status = child.wait();
+                // (The receiver outlives every job it started, unless an error ended the run.)
+                let _ = ended.send((i, status, t.elapsed().as_secs_f64()));
+            });
         }
         if running.is_empty() {
             break;
         }
-        bar.set_message(running.iter().map(|r| jobs[r.index].name.clone()).collect::<Vec<_>>().join("; "));
-        std::thread::sleep(Duration::from_millis(200));
-        let mut k = 0;
-        while k < running.len() {
-            match running[k].child.try_wait()? {
-                Some(status) => {
-                    let r = running.swap_remove(k);
-                    if status.success() && jobs[r.index].is_done() {
-                        done[r.index] = true;
-                        timings.push((jobs[r.index].name.clone(), r.started.elapsed().as_secs_f64()));
-                        bar.inc(1);
-                    } else if failure.is_none() {
-                        failure = Some(format!(
-                            "{} failed ({status}); its output is in {}",
-                            jobs[r.index].name,
-                            logs.join(format!("{:03}.log", r.index)).display()
-                        ));
-                    }
-                }
-                None => k += 1,
-            }
+        bar.set_message(running.iter().map(|&i| jobs[i].name.clone()).collect::<Vec<_>>().join("; "));
+        let (i, status, seconds) = endings.recv().context("waiting for the running jobs")?;
+        running.retain(|&r| r != i);
+        let status = status.with_context(|| format!("waiting for {}", jobs[i].name))?;
+        if status.success() && jobs[i].is_done() {
+            done[i] = true;
+            timings.push((jobs[i].name.clone(), seconds));
+            bar.inc(1);
+        } else if failure.is_none() {
+            failure = Some(format!(
+                "{} failed ({status}); its output is in {}",
+                jobs[i].name,
+                logs.join(format!("{i:03}.log")).display()
+            ));
         }
     }
     bar.finish_and_clear();
