@@ -449,6 +449,13 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("you're not being gentle", "wipe", -1.0),
         ("it isn't tight", "fold", 1.0),
         ("firmer... no, softer", "wipe", -1.0),
+        // Too little of it, said as a lack or as not feeling it (were unread, or "barely" the
+        // gentlest end).
+        ("it lacks pressure", "wipe", 1.0),
+        ("it's lacking tension", "fold", 1.0),
+        ("I can barely feel it", "wipe", 1.0),
+        ("I can hardly feel anything", "wipe", 1.0),
+        ("you're underdoing it", "wipe", 1.0),
         // A clause opened by "no" and a new request corrects what came before (was read together).
         ("softer, no make it firmer", "wipe", 1.0),
         ("harder, no go lighter", "fold", -1.0),
