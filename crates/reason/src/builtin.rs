@@ -1020,6 +1020,37 @@ impl BuiltinReasoner {
                 };
             }
         }
+        // "tighter than you've ever done", "lighter than ever before": a step past the style
+        // nearest that end of those tried so far (was a step from the current style).
+        let past_all = match r.signals.as_slice() {
+            [s] if s.comparative && s.direction != 0.0 && !ctx.history.is_empty() => Some(s.direction > 0.0),
+            _ => None,
+        };
+        let than_ever =
+            toks.iter().any(|t| t == "than") && (toks.iter().any(|t| t == "ever") || names_styles_so_far(&toks));
+        if let Some(up) = past_all.filter(|_| than_ever) {
+            let tried = ctx.history.first().map(|t| t.z_before).into_iter().chain(ctx.history.iter().map(|t| t.z));
+            let key = |z: f64| if up { to_q(z) } else { -to_q(z) };
+            if let Some(z) = tried.max_by(|a, b| key(*a).total_cmp(&key(*b))) {
+                let step = self.step_size(&r).0;
+                let q = (to_q(z) + if up { step } else { -step }).clamp(0.0, 1.0);
+                return Decision {
+                    z: to_z(q),
+                    kind: DecisionKind::Relative,
+                    explanation: format!(
+                        "a step of {:.0}% of the range past the {} intense style tried so far (z {:.4}; \"{}\"), so {:.0}% of the way toward \"{intense_label}\"{orientation_note}",
+                        step * 100.0,
+                        if up { "most" } else { "least" },
+                        ctx.shown_z(z),
+                        r.signals[0].word,
+                        q * 100.0
+                    ),
+                    error: None,
+                    position: None,
+                    rule: Some("a step past the styles tried so far".into()),
+                };
+            }
+        }
         // "looser than the first one": a step from that earlier style; "as tight as the first
         // one": that style.
         let mut r = r;
@@ -1029,8 +1060,13 @@ impl BuiltinReasoner {
             // from that style, as after "than".
             let likeness = near.iter().any(|t| t == "like" || t == "same")
                 && r.signals.iter().any(|s| s.comparative && s.direction != 0.0);
-            let than = near.iter().any(|t| t == "than") || likeness;
-            let as_as = near.iter().any(|t| t == "as") && toks[..at.saturating_sub(3)].iter().any(|t| t == "as");
+            let mut than = near.iter().any(|t| t == "than") || likeness;
+            let mut as_as = near.iter().any(|t| t == "as") && toks[..at.saturating_sub(3)].iter().any(|t| t == "as");
+            // "as tight as the last one but a little looser": a step from that style (was kept:
+            // "as the last style").
+            if as_as && r.signals.iter().any(|s| s.comparative && s.direction != 0.0) {
+                (as_as, than) = (false, true);
+            }
             // "as firm as at the start" before any change: the style now.
             if let (true, Err(why)) = (as_as, recall_target(ctx, recall)) {
                 return unchanged(

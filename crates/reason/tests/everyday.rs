@@ -3471,3 +3471,33 @@ fn shares_after_a_noun_a_manner_and_yanking() {
         }
     }
 }
+
+/// "tighter than you've ever done", "looser than ever", "firmer than the firmest so far": a step
+/// past the style nearest that end of those the conversation has tried (were a step from the
+/// current style; "so far" also made it a large one); "as tight as the last one but a little
+/// looser" is a small step from it (was kept: "as the last style").
+#[test]
+fn a_step_past_every_style_so_far_and_as_the_last_one_but_looser() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("fold", intense_at_max);
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        conv.ask(&r, "medium");
+        let tightest = conv.ask(&r, "70% tight").z;
+        conv.ask(&r, "much looser");
+        let d = conv.clone().ask(&r, "tighter than you've ever done");
+        let past = moved(&ctx, d.z, intense_at_max) - moved(&ctx, tightest, intense_at_max);
+        assert!((past - r.lexicon().step_normal).abs() < 1e-9, "{}", d.explanation);
+        let d = conv.clone().ask(&r, "tighter than the tightest so far");
+        let past = moved(&ctx, d.z, intense_at_max) - moved(&ctx, tightest, intense_at_max);
+        assert!((past - r.lexicon().step_normal).abs() < 1e-9, "{}", d.explanation);
+        let now = conv.current_z();
+        let d = conv.clone().ask(&r, "as tight as the last one but a little looser");
+        let step = moved(&ctx, d.z, intense_at_max) - moved(&ctx, now, intense_at_max);
+        assert!((step + r.lexicon().step_small).abs() < 1e-9, "{}", d.explanation);
+        // The loosest so far is the style now ("much looser" from 70 %: 35 %): past it.
+        let d = conv.ask(&r, "looser than ever");
+        let past = moved(&ctx, d.z, intense_at_max) - moved(&ctx, now, intense_at_max);
+        assert!((past + r.lexicon().step_normal).abs() < 1e-9, "{}", d.explanation);
+    }
+}

@@ -1429,7 +1429,9 @@ impl BuiltinReasoner {
             let not_much = w == "much" && (prev == Some("not") || prev == Some("by") && prev2 == Some("not"));
             let too_much = w == "much" && prev == Some("too");
             let a_direction = w == "way"
-                && matches!(prev, Some("other" | "wrong" | "that" | "the" | "same" | "this" | "which" | "your"));
+                && matches!(prev, Some("other" | "wrong" | "that" | "the" | "same" | "this" | "which" | "your"))
+                // ("the tightest so far": up to now, no size.)
+                || w == "far" && prev == Some("so") && next.is_none_or(|n| matches!(n, CLAUSE | "please" | "today"));
             if not_much {
                 r.small = true;
             } else if lex.is_large_step(w) && !lex.is_exact_pole(w) && !too_much && !a_direction {
