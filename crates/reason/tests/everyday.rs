@@ -456,6 +456,9 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("I can barely feel it", "wipe", 1.0),
         ("I can hardly feel anything", "wipe", 1.0),
         ("you're underdoing it", "wipe", 1.0),
+        // A fold that slips is not tight enough (were unread).
+        ("it keeps slipping out", "fold", 1.0),
+        ("fold it so it doesn't slip", "fold", 1.0),
         // A clause opened by "no" and a new request corrects what came before (was read together).
         ("softer, no make it firmer", "wipe", 1.0),
         ("harder, no go lighter", "fold", -1.0),
