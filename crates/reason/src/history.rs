@@ -310,6 +310,12 @@ pub(crate) fn times_said(toks: &[String]) -> Option<usize> {
     (0..toks.len()).find_map(|i| match toks[i].as_str() {
         "twice" => Some(2),
         "thrice" => Some(3),
+        // "a couple more times", "a few more times".
+        "couple" | "few"
+            if toks.get(i + 1).is_some_and(|t| t == "more") && toks.get(i + 2).is_some_and(|t| t == "times") =>
+        {
+            Some(if toks[i] == "couple" { 2 } else { 3 })
+        }
         w if w.len() >= 2 && (w.starts_with('x') || w.ends_with('x')) => {
             w.trim_matches('x').parse::<f64>().ok().and_then(whole)
         }

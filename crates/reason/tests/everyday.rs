@@ -3504,3 +3504,27 @@ fn a_step_past_every_style_so_far_and_as_the_last_one_but_looser() {
         assert!((past + r.lexicon().step_normal).abs() < 1e-9, "{}", d.explanation);
     }
 }
+
+/// An amount of something no style sets ("cover more area", "use less water", "more passes")
+/// changes nothing (each was a step of intensity), and "a few more times", "a couple more times"
+/// repeat the last step three and two times (were a normal step of "more", whatever the last
+/// step was).
+#[test]
+fn amounts_of_other_things_and_a_few_more_times() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for p in ["cover more area", "use less water", "more passes", "more strokes please"] {
+            let d = r.decide(&ctx, p);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
+        }
+        for (p, times) in [("a few more times", 3.0), ("a couple more times", 2.0)] {
+            let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+            conv.ask(&r, "medium");
+            let before = conv.current_z();
+            let after = conv.ask(&r, "a little softer").z;
+            let d = conv.ask(&r, p);
+            assert!((d.z - (after + times * (after - before))).abs() < 1e-9, "{p}: {}", d.explanation);
+        }
+    }
+}

@@ -117,6 +117,26 @@ const INTERJECTIONS: &[&str] =
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
 const NOW_AUX: &[&str] = &["is", "are", "was", "were"];
+/// Things a task uses or covers whose amount no style sets ("cover more area", "less water").
+const NOT_A_STYLE: &[&str] = &[
+    "area",
+    "surface",
+    "ground",
+    "water",
+    "soap",
+    "spray",
+    "detergent",
+    "cleaner",
+    "polish",
+    "passes",
+    "strokes",
+    "circles",
+    "coverage",
+    "cloths",
+    "towels",
+    "shirts",
+    "folds",
+];
 /// Words before a noun ("a cleaner", "the window cleaner").
 const NOUN_DETERMINERS: &[&str] =
     &["a", "an", "the", "some", "any", "this", "that", "my", "your", "his", "her", "their", "our"];
@@ -2071,6 +2091,11 @@ impl BuiltinReasoner {
                     continue;
                 }
                 if w == "all" && prev == Some("at") {
+                    continue;
+                }
+                // "cover more area", "use less water", "more passes": an amount of something no
+                // style sets (was a step of intensity).
+                if matches!(w, "more" | "less" | "fewer") && next.is_some_and(|n| NOT_A_STYLE.contains(&n)) {
                     continue;
                 }
                 let noun = match self.head_noun(&toks, i) {
