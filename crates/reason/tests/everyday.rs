@@ -456,6 +456,12 @@ fn hedged_ends_warnings_and_what_was_left_undone_mean_what_a_person_means() {
         ("I can barely feel it", "wipe", 1.0),
         ("I can hardly feel anything", "wipe", 1.0),
         ("you're underdoing it", "wipe", 1.0),
+        // Care said plainly, and the things it is for (were unread).
+        ("watch out, it's fragile", "wipe", -1.0),
+        ("handle with care", "fold", -1.0),
+        ("mind the table", "wipe", -1.0),
+        ("it's not fragile", "wipe", 1.0),
+        ("put your elbow into it", "wipe", 1.0),
         // A fold that slips is not tight enough (were unread).
         ("it keeps slipping out", "fold", 1.0),
         ("fold it so it doesn't slip", "fold", 1.0),
