@@ -264,6 +264,11 @@ pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
                 | ["where", "you", "are", "now"]
                 | ["where", "now"]
                 | ["how", "now"]
+                // "between how it is and the tightest", "between where it is and max".
+                | ["how"]
+                | ["where"]
+                | ["where", "we", "are"]
+                | ["where", "we", "are", "now"]
                 | ["this", "one"]
                 | ["that", "one"]
                 | ["you", "have", "now"]

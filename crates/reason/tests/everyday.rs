@@ -1291,6 +1291,9 @@ fn between_the_current_style_and_a_level_is_their_middle() {
             (0.2, "somewhere between this and medium", 0.5),
             (0.4, "between the max and where it is now", 1.0),
             (0.9, "something between the current one and the lightest", 0.0),
+            // ("how it is", "where we are": the current style too; were averaged with "halfway".)
+            (0.6, "halfway between how it is and the firmest", 1.0),
+            (0.6, "between where we are and the lightest", 0.0),
         ] {
             let ctx = context("wipe", intense_at_max);
             let at = |p: f64| ctx.z_min + ctx.range() * if intense_at_max { p } else { 1.0 - p };
