@@ -268,6 +268,24 @@ impl Reasoner for BuiltinReasoner {
         // history finds it again from the turn's prompt, `marked_styles`). A request beside no
         // change ("perfect, remember this one") is read whole below.
         let toks = tokenize(prompt);
+        if crate::history::asks_redo(&toks) {
+            let (z, kind, explanation) = match crate::history::redo_target(ctx) {
+                Ok(z) => (
+                    ctx.clamp(z),
+                    DecisionKind::Absolute,
+                    format!("made the change the last undo took back again (z {:.4})", ctx.shown_z(z)),
+                ),
+                Err(why) => (ctx.current(), DecisionKind::Unchanged, format!("{why}; kept the current style")),
+            };
+            return Decision {
+                z,
+                kind,
+                explanation,
+                error: None,
+                position: None,
+                rule: Some(crate::history::REDO_RULE.into()),
+            };
+        }
         if let Some(m) = crate::history::marks_beside_change(&toks) {
             let mut d = self.decide(ctx, &m.rest);
             if d.kind != DecisionKind::Unchanged {

@@ -269,6 +269,36 @@ pub(crate) const UNDO_RULE: &str = "undo the last change";
 /// The rule of a decision that went part of the way back ("go back a bit"): a change of its own,
 /// which a later "undo" takes back, not the cancelling of the change before it.
 pub(crate) const PARTIAL_UNDO_RULE: &str = "undo part of the last change (\"go back a bit\")";
+/// The rule of a redo: the change the last undo took back, made again.
+pub(crate) const REDO_RULE: &str = "redo the change the last undo took back";
+
+/// "redo", "redo that", "undo the undo": the change the last undo took back, made again (a
+/// "redo" alone was unread; "undo the undo" was an undo of the undo's own turn, which is the
+/// same place, but said nothing of it).
+pub(crate) fn asks_redo(toks: &[String]) -> bool {
+    let words: Vec<&str> = toks
+        .iter()
+        .map(String::as_str)
+        .filter(|t| {
+            !matches!(
+                *t,
+                CLAUSE | "please" | "ok" | "okay" | "actually" | "that" | "it" | "the" | "this" | "last" | "one"
+            )
+        })
+        .collect();
+    matches!(words.as_slice(), ["redo"] | ["undo", "undo"] | ["undo", "your", "undo"] | ["undo", "my", "undo"])
+}
+
+/// The z a redo goes to: where the last change that moved the style started from, when that
+/// change was an undo (`Err` says why there is none).
+pub(crate) fn redo_target(ctx: &StyleContext) -> Result<f64, &'static str> {
+    let last = ctx.history.iter().rev().find(|t| t.kind != DecisionKind::Unchanged && t.z != t.z_before);
+    match last {
+        Some(t) if matches!(t.rule.as_deref(), Some(UNDO_RULE | PARTIAL_UNDO_RULE)) => Ok(t.z_before),
+        Some(_) => Err("the last change was no undo, so there is nothing to redo"),
+        None => Err("there is no change to redo yet"),
+    }
+}
 
 /// The style before the last change that was not itself taken back: each undo in the history
 /// cancels the change before it, so "undo" twice goes back two changes.

@@ -3537,3 +3537,27 @@ fn amounts_of_other_things_and_a_few_more_times() {
         }
     }
 }
+
+/// "redo", "undo the undo" make the change the last undo took back again (were unread, or an
+/// undo); with no undo before them they keep the style and say why.
+#[test]
+fn redo_makes_the_undone_change_again() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        conv.ask(&r, "medium");
+        let firm = conv.ask(&r, "much firmer").z;
+        let back = conv.ask(&r, "undo").z;
+        for p in ["redo", "undo the undo", "redo that please"] {
+            let d = conv.clone().ask(&r, p);
+            assert_eq!((d.kind, d.z), (DecisionKind::Absolute, firm), "{p}: {}", d.explanation);
+        }
+        conv.ask(&r, "redo");
+        let d = conv.ask(&r, "redo");
+        assert_eq!((d.kind, d.z), (DecisionKind::Unchanged, firm), "{}", d.explanation);
+        assert!(d.explanation.contains("nothing to redo"), "{}", d.explanation);
+        assert_ne!(back, firm);
+        let d = r.decide(&context("wipe", intense_at_max), "redo");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+    }
+}
