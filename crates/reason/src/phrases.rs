@@ -337,9 +337,16 @@ pub fn set_phrases<'a>(toks: &[String], phrases: &'a [Idiom]) -> Vec<(usize, &'a
     let mut i = 0;
     while i < toks.len() {
         let n = toks.len() - i;
+        // (The first letters first: most phrases differ there, and a whole comparison per phrase
+        // and word was a tenth of a decision's time.)
+        let initial = toks[i].as_bytes().first();
         let best = phrases
             .iter()
-            .filter(|p| n >= p.words.len() && toks[i..i + p.words.len()] == p.words[..])
+            .filter(|p| {
+                n >= p.words.len()
+                    && p.words.first().is_some_and(|w| w.as_bytes().first() == initial)
+                    && toks[i..i + p.words.len()] == p.words[..]
+            })
             .max_by_key(|p| p.words.len());
         match best {
             Some(p) => {
