@@ -349,6 +349,13 @@ impl BuiltinReasoner {
                 // speed"): then to the axes no clause names.
                 let next = (c + 1..clauses.len()).find(|&d| named[d].is_some());
                 let prev = (0..c).rev().find(|&d| named[d].is_some());
+                // "firmer but not max, and a bit faster": a bound after "but" bounds the step
+                // before it (it went with the speed clause after it).
+                let bounds_before = joiners.get(c).cloned().flatten().is_some_and(|j| j == "but")
+                    && clause.first().is_some_and(|w| {
+                        matches!(w.as_str(), "not" | "dont" | "never" | "below" | "under" | "short" | "just" | "only")
+                    });
+                let (next, prev) = if bounds_before && prev.is_some() { (prev, next) } else { (next, prev) };
                 match (next.filter(|&d| !holding[d]), prev.filter(|&d| !holding[d])) {
                     (Some(d), _) | (None, Some(d)) => owners_of(d),
                     (None, None) if !unnamed_axes.is_empty() && (next.is_some() || prev.is_some()) => {

@@ -215,7 +215,12 @@ fn bare_level(toks: &[String], axis_noun: impl Fn(&str) -> bool) -> Option<Ratin
     // "set the intensity to 7", "pressure at 0.8", "level = 4" (a colon is read away already).
     let value_at = |k: usize| {
         let mut j = k + 1;
-        while toks.get(j).is_some_and(|t| matches!(t.as_str(), "to" | "at" | "of" | "=" | "is")) && j < k + 3 {
+        // ("speed like a 7", "pressure around 6".)
+        while toks
+            .get(j)
+            .is_some_and(|t| matches!(t.as_str(), "to" | "at" | "of" | "=" | "is" | "like" | "a" | "around"))
+            && j < k + 3
+        {
             j += 1;
         }
         number_at(toks, j).map(|(v, len)| (j, v, len))

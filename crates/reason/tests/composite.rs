@@ -300,6 +300,31 @@ fn work_left_undone_speaks_of_the_pressure_beside_or_after_speed() {
     }
 }
 
+/// A bound after "but" bounds the step before it ("firmer but not max, and a bit faster": the
+/// pressure steps and stops short of its end, the speed takes a small step; the bound went with
+/// the speed clause after it, which read "not max, a bit faster" as a level of 82 %); "speed
+/// like a 7", "pressure around 6" are those levels of their axis (were unread).
+#[test]
+fn a_bound_after_but_bounds_the_step_before_it_and_levels_like_a_7() {
+    let r = BuiltinReasoner::default();
+    for (space, [h, s]) in spaces() {
+        // Near the firm end (the height 10 % of the way up from its lowest): a plain step would
+        // reach the end.
+        let mut conv = SpaceConversation::new(space.clone());
+        conv.set_z(&[if h { -0.8 } else { 0.8 }, 0.4]);
+        let before = conv.current_z().to_vec();
+        let d = conv.ask(&r, "press harder but not max, and a bit faster");
+        let firmer = value(&space, 0, before[0], h) - value(&space, 0, d.axes[0].z, h);
+        let faster = value(&space, 1, d.axes[1].z, s) - value(&space, 1, before[1], s);
+        assert!(firmer > 0.02 && value(&space, 0, d.axes[0].z, h) > 0.04, "height ({h}): {d:?}");
+        assert!(faster > 0.05 && faster < 0.15 && d.axes[1].kind == DecisionKind::Relative, "speed ({s}): {d:?}");
+        let d = SpaceConversation::new(space.clone()).ask(&r, "speed like a 7");
+        assert!((value(&space, 1, d.axes[1].z, s) - 0.7).abs() < 1e-9, "{d:?}");
+        let d = SpaceConversation::new(space.clone()).ask(&r, "pressure around 6");
+        assert!((value(&space, 0, d.axes[0].z, h) - 0.4).abs() < 1e-9, "{d:?}");
+    }
+}
+
 /// "keep everything the same", "keep it all the same" right after a step hold every axis (the
 /// axis the step moved repeated it).
 #[test]
