@@ -3527,6 +3527,9 @@ fn amounts_of_other_things_and_a_few_more_times() {
             let d = r.decide(&ctx, p);
             assert_eq!(d.kind, DecisionKind::Unchanged, "{p}: {}", d.explanation);
         }
+        // A noun of this axis after the thing keeps the amount this axis's.
+        assert!(moved(&ctx, r.decide(&ctx, "less surface pressure").z, intense_at_max) < -0.1);
+        assert!(moved(&ctx, r.decide(&ctx, "more surface contact").z, intense_at_max) > 0.1);
         for (p, times) in [("a few more times", 3.0), ("a couple more times", 2.0)] {
             let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
             conv.ask(&r, "medium");

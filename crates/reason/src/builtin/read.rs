@@ -2095,7 +2095,10 @@ impl BuiltinReasoner {
                 }
                 // "cover more area", "use less water", "more passes": an amount of something no
                 // style sets (was a step of intensity).
-                if matches!(w, "more" | "less" | "fewer") && next.is_some_and(|n| NOT_A_STYLE.contains(&n)) {
+                // ("less surface pressure", "more surface contact": a noun of this axis after it.)
+                let of_axis = toks.get(i + 2).is_some_and(|t| lex.noun(t).is_some() || t == "contact");
+                if matches!(w, "more" | "less" | "fewer") && next.is_some_and(|n| NOT_A_STYLE.contains(&n)) && !of_axis
+                {
                     continue;
                 }
                 let noun = match self.head_noun(&toks, i) {
