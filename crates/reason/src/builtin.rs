@@ -453,6 +453,17 @@ impl BuiltinReasoner {
         None
     }
 
+    /// The first "but" of a prompt's tokens and the end of its clause: (index of "but", index
+    /// after the clause), and the prompt without that clause, with `lead` before it ("a bit").
+    fn without_but_clause(toks: &[String], lead: &str) -> Option<(usize, usize, String)> {
+        let b = toks.iter().position(|t| t == "but")?;
+        let end = toks[b + 1..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + 1 + k);
+        let before: Vec<&str> = toks[..b].iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
+        let after: Vec<&str> = toks[end..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
+        let text = format!("{lead} {} {}", before.join(" "), after.join(" "));
+        Some((b, end, text.trim().to_string()))
+    }
+
     /// "more pressure but not too much", "firmer, but not too firm", "softer but don't overdo
     /// it": a step limited by what follows "but" is a small step, the prompt rewritten as "a bit
     /// …" without the limit, and the limit's words; `None` unless a step (a comparative, or
@@ -460,7 +471,7 @@ impl BuiltinReasoner {
     /// as it is, a level between the two.
     pub(crate) fn limited_step(&self, prompt: &str) -> Option<(String, String)> {
         let toks = tokenize(prompt);
-        let b = toks.iter().position(|t| t == "but")?;
+        let (b, end, text) = Self::without_but_clause(&toks, "a bit")?;
         let rest: Vec<&str> = toks[b + 1..].iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
         // (What "too" limits is an amount or this axis's own word: "firmer but not too fast" on
         // height and speed limits the speed.)
@@ -474,18 +485,14 @@ impl BuiltinReasoner {
             ["not", "a", "lot", ..] | ["only", "a", "little", ..] | ["just", "a", "little", ..] => true,
             _ => false,
         };
-        let end = toks[b + 1..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + 1 + k);
-        let before: Vec<&str> = toks[..b].iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
-        let step = before.iter().any(|t| {
-            matches!(*t, "more" | "less")
+        let step = toks[..b].iter().any(|t| {
+            matches!(t.as_str(), "more" | "less")
                 || self.lexicon.pole(t).is_some_and(|(_, f)| f == crate::lexicon::Form::Comparative)
         });
         if !limits || !step {
             return None;
         }
-        let after: Vec<&str> = toks[end..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
-        let text = format!("a bit {} {}", before.join(" "), after.join(" "));
-        Some((text.trim().to_string(), toks[b..end].join(" ")))
+        Some((text, toks[b..end].join(" ")))
     }
 
     /// "firmer, but not the firmest", "a bit more but not max", "harder but not all the way",
@@ -501,12 +508,11 @@ impl BuiltinReasoner {
             "hit", "it", "a", "of", "pressure", "force", "tension", "level", "setting", "one", "please", "end",
             "limit",
         ];
-        if !prompt.to_lowercase().contains("but") {
+        if !prompt.as_bytes().windows(3).any(|w| w.eq_ignore_ascii_case(b"but")) {
             return None;
         }
         let toks = tokenize(prompt);
-        let b = toks.iter().position(|t| t == "but")?;
-        let end = toks[b + 1..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + 1 + k);
+        let (b, end, text) = Self::without_but_clause(&toks, "")?;
         let bound: Vec<&str> = toks[b + 1..end].iter().map(String::as_str).collect();
         if !bound.first().is_some_and(|t| OPENERS.contains(t)) {
             return None;
@@ -561,10 +567,7 @@ impl BuiltinReasoner {
         if !names_end || side.is_some_and(|s| s != step.signum()) {
             return None;
         }
-        let after: Vec<&str> = toks[end..].iter().map(|t| if t == CLAUSE { "," } else { t.as_str() }).collect();
-        let before: Vec<&str> = before.iter().map(String::as_str).filter(|t| *t != CLAUSE).collect();
-        let text = format!("{} {}", before.join(" "), after.join(" "));
-        Some((text.trim().to_string(), toks[b..end].join(" ")))
+        Some((text, toks[b..end].join(" ")))
     }
 
     /// "more than medium but less than max", "above light pressure but below medium", "harder
@@ -1013,16 +1016,21 @@ impl BuiltinReasoner {
             Some(out.join("; "))
         };
 
+        // Of the styles this conversation has had (its start, then every turn's), the one nearest
+        // the intense end (`most`) or the gentle one.
+        let extreme_tried = |most: bool| {
+            let tried = ctx.history.first().map(|t| t.z_before).into_iter().chain(ctx.history.iter().map(|t| t.z));
+            let key = |z: f64| if most { to_q(z) } else { -to_q(z) };
+            tried.max_by(|a, b| key(*a).total_cmp(&key(*b)))
+        };
         // "the firmest you've done so far", "the loosest one yet": of the styles this conversation
         // has had, the one nearest that end.
         let superlative = match r.signals.as_slice() {
             [s] if !s.comparative && (s.q >= 1.0 || s.q <= 0.0) && !ctx.history.is_empty() => Some(s.q >= 1.0),
             _ => None,
         };
-        if let Some(most) = superlative.filter(|_| names_styles_so_far(&tokenize(prompt))) {
-            let tried = ctx.history.first().map(|t| t.z_before).into_iter().chain(ctx.history.iter().map(|t| t.z));
-            let key = |z: f64| if most { to_q(z) } else { -to_q(z) };
-            if let Some(z) = tried.max_by(|a, b| key(*a).total_cmp(&key(*b))) {
+        if let Some(most) = superlative.filter(|_| names_styles_so_far(&toks)) {
+            if let Some(z) = extreme_tried(most) {
                 let end = if most { "most" } else { "least" };
                 return Decision {
                     z,
@@ -1047,9 +1055,7 @@ impl BuiltinReasoner {
         let than_ever =
             toks.iter().any(|t| t == "than") && (toks.iter().any(|t| t == "ever") || names_styles_so_far(&toks));
         if let Some(up) = past_all.filter(|_| than_ever) {
-            let tried = ctx.history.first().map(|t| t.z_before).into_iter().chain(ctx.history.iter().map(|t| t.z));
-            let key = |z: f64| if up { to_q(z) } else { -to_q(z) };
-            if let Some(z) = tried.max_by(|a, b| key(*a).total_cmp(&key(*b))) {
+            if let Some(z) = extreme_tried(up) {
                 let step = self.step_size(&r).0;
                 let q = (to_q(z) + if up { step } else { -step }).clamp(0.0, 1.0);
                 return Decision {
