@@ -434,6 +434,40 @@ impl BuiltinReasoner {
                 Marked::Saved => last_saved.map(|z| (z, "the last style remembered".to_string())),
                 Marked::Liked => liked.map(|z| (z, "the last style praised or remembered".to_string())),
             };
+            // "softer than my favourite", "soft mode but a bit firmer": a step from that style.
+            if let Some((z, what)) = &found {
+                let name = match &which {
+                    Marked::Named(n) if n.as_slice() != ["favourite"] => n.clone(),
+                    _ => Vec::new(),
+                };
+                let mut keep: Vec<bool> =
+                    toks.iter().map(|t| t != CLAUSE && !crate::history::FAVOURITE.contains(&t.as_str())).collect();
+                if let Some(at) = (0..toks.len()).find(|&i| !name.is_empty() && toks[i..].starts_with(&name)) {
+                    keep[at..at + name.len()].iter_mut().for_each(|k| *k = false);
+                }
+                let rest: Vec<&str> = toks.iter().zip(&keep).filter(|(_, k)| **k).map(|(t, _)| t.as_str()).collect();
+                let rest = rest.join(" ");
+                let reading = self.read(&rest, &[]);
+                let sum: f64 = reading.signals.iter().map(|s| s.direction).sum();
+                if !reading.signals.is_empty() && reading.signals.iter().all(|s| s.comparative) && sum != 0.0 {
+                    let mut from = ctx.clone();
+                    from.z_prev = Some(*z);
+                    from.z_prev_policy = None;
+                    let d = self.decide_read(&from, &rest);
+                    if d.kind == DecisionKind::Relative {
+                        return Some(decision(
+                            d.z,
+                            DecisionKind::Absolute,
+                            format!(
+                                "from {what} (z {:.4}): {}",
+                                ctx.shown_z(*z),
+                                d.explanation.replace("from the previous z", "from it")
+                            ),
+                            RECALL,
+                        ));
+                    }
+                }
+            }
             return Some(match found {
                 Some((z, what)) => decision(
                     z,
@@ -1048,25 +1082,45 @@ impl BuiltinReasoner {
         }
         // "tighter than you've ever done", "lighter than ever before": a step past the style
         // nearest that end of those tried so far (was a step from the current style).
+        // "softer than the firmest so far", "firmer than the gentlest one yet": the end the words
+        // after "than" name picks the style the step starts from (was the comparative's end).
+        let is_end = |q: f64| q <= 0.0 || q >= 1.0;
+        let named_end = r.from_level.as_ref().filter(|(l, _)| is_end(*l)).map(|(l, _)| *l >= 1.0);
         let past_all = match r.signals.as_slice() {
-            [s] if s.comparative && s.direction != 0.0 && !ctx.history.is_empty() => Some(s.direction > 0.0),
+            [s] if s.comparative && s.direction != 0.0 && !ctx.history.is_empty() => {
+                Some((s.direction > 0.0, named_end, &s.word))
+            }
+            [a, b] if !ctx.history.is_empty() && named_end.is_none() => {
+                let (c, e) = if a.comparative { (a, b) } else { (b, a) };
+                (c.comparative && c.direction != 0.0 && !e.comparative && is_end(e.q)).then_some((
+                    c.direction > 0.0,
+                    Some(e.q >= 1.0),
+                    &c.word,
+                ))
+            }
             _ => None,
         };
         let than_ever =
             toks.iter().any(|t| t == "than") && (toks.iter().any(|t| t == "ever") || names_styles_so_far(&toks));
-        if let Some(up) = past_all.filter(|_| than_ever) {
-            if let Some(z) = extreme_tried(up) {
+        if let Some((up, end, word)) = past_all.filter(|_| than_ever) {
+            let from_most = end.unwrap_or(up);
+            if let Some(z) = extreme_tried(from_most) {
                 let step = self.step_size(&r).0;
                 let q = (to_q(z) + if up { step } else { -step }).clamp(0.0, 1.0);
                 return Decision {
                     z: to_z(q),
                     kind: DecisionKind::Relative,
                     explanation: format!(
-                        "a step of {:.0}% of the range past the {} intense style tried so far (z {:.4}; \"{}\"), so {:.0}% of the way toward \"{intense_label}\"{orientation_note}",
+                        "a step of {:.0}% of the range {} the {} intense style tried so far (z {:.4}; \"{}\"), so {:.0}% of the way toward \"{intense_label}\"{orientation_note}",
                         step * 100.0,
-                        if up { "most" } else { "least" },
+                        match (from_most == up, up) {
+                            (true, _) => "past",
+                            (false, true) => "up in intensity from",
+                            (false, false) => "down in intensity from",
+                        },
+                        if from_most { "most" } else { "least" },
                         ctx.shown_z(z),
-                        r.signals[0].word,
+                        word,
                         q * 100.0
                     ),
                     error: None,

@@ -208,6 +208,8 @@ impl BuiltinReasoner {
         let mut named: Vec<Option<Vec<(usize, String)>>> = Vec::with_capacity(clauses.len());
         let mut modifiers: Vec<Vec<String>> = vec![Vec::new(); clauses.len()];
         let mut bare = vec![false; clauses.len()];
+        // Per axis, the words of another axis read as its own ("relaxed pace" as "slow pace").
+        let mut read_as: Vec<Vec<String>> = vec![Vec::new(); k];
         for clause in &clauses {
             let mut own: Vec<Vec<Ownership>> =
                 readers.iter().map(|r| clause.iter().map(|w| r.lexicon.ownership(w)).collect()).collect();
@@ -257,6 +259,31 @@ impl BuiltinReasoner {
             // last one at the end.
             let owner_of = |i: usize| owners.iter().copied().find(|&a| own[a][i] == Ownership::Strong);
             let mut word_axis: Vec<Option<usize>> = (0..clause.len()).map(owner_of).collect();
+            // "at a relaxed pace", "a gentle speed": a plain pole word of one axis right before
+            // another axis's noun describes that noun, and is read as that axis's pole word of
+            // the same side and strength ("slow pace").
+            let mut said = clause.clone();
+            for i in 0..clause.len().saturating_sub(1) {
+                let Some(a) = word_axis[i] else { continue };
+                let Some(b) =
+                    owners.iter().copied().find(|&b| b != a && readers[b].lexicon.noun(&clause[i + 1]).is_some())
+                else {
+                    continue;
+                };
+                let (lex_a, lex_b) = (&readers[a].lexicon, &readers[b].lexicon);
+                if lex_b.pole(&clause[i]).is_some() || lex_a.noun(&clause[i + 1]).is_some() {
+                    continue;
+                }
+                if let Some((pole, crate::lexicon::Form::Base)) = lex_a.pole(&clause[i]) {
+                    if let Some(w) = lex_b.nearest_pole(pole.polarity, pole.strength) {
+                        read_as[b].push(format!("\"{} {}\" as \"{w} {}\"", clause[i], clause[i + 1], clause[i + 1]));
+                        said[i] = w.to_string();
+                        word_axis[i] = Some(b);
+                    }
+                }
+            }
+            let owned = word_axis.clone();
+            let owner_of = |i: usize| owned[i];
             let mut next = None;
             for i in (0..clause.len()).rev() {
                 match word_axis[i] {
@@ -279,7 +306,7 @@ impl BuiltinReasoner {
             let pieces = owners
                 .iter()
                 .map(|&a| {
-                    let words: Vec<&str> = clause
+                    let words: Vec<&str> = said
                         .iter()
                         .zip(&word_axis)
                         .filter(|(_, w)| !cut || w.or(last) == Some(a))
@@ -417,16 +444,18 @@ impl BuiltinReasoner {
                 text
             })
             .collect();
-        let axes: Vec<Decision> =
-            (0..k)
-                .map(|a| {
-                    if texts[a].is_empty() {
-                        space.keep(a)
-                    } else {
-                        readers[a].decide(&space.axes[a].context, &texts[a])
-                    }
-                })
-                .collect();
+        let axes: Vec<Decision> = (0..k)
+            .map(|a| {
+                if texts[a].is_empty() {
+                    return space.keep(a);
+                }
+                let mut d = readers[a].decide(&space.axes[a].context, &texts[a]);
+                if !read_as[a].is_empty() {
+                    d.explanation = format!("read {}: {}", read_as[a].join(", "), d.explanation);
+                }
+                d
+            })
+            .collect();
         per_axis(space, axes)
     }
 }

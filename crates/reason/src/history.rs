@@ -223,6 +223,10 @@ pub(crate) fn step_was_off(toks: &[String]) -> Option<(bool, f64)> {
         ["too", "much" | "far" | "big" | "large"]
             | ["went" | "gone" | "goes" | "moved", "too", "far"]
             | ["overdid" | "overdone" | "overshot" | "overshoot" | "overcorrected"]
+            // "not that much", "not so far", "not quite so much" ("that" is a filler)
+            | ["not", "much" | "far"]
+            | ["not", "so" | "quite", "much" | "far"]
+            | ["not", "quite", "so", "much" | "far"]
     );
     let under = matches!(
         core,
@@ -234,6 +238,7 @@ pub(crate) fn step_was_off(toks: &[String]) -> Option<(bool, f64)> {
     let quite = core.contains(&"quite");
     match (over, under) {
         // Half of it back; "way too far" most of it, "slightly too much" a quarter.
+        (true, _) if quite => Some((true, 0.25)),
         (true, _) => Some((true, (0.5f64 * degree).min(0.75))),
         // The same step again; "not quite enough" half of it.
         (_, true) => Some((false, if quite || degree < 1.0 { 0.5 } else { 1.0 })),
@@ -400,7 +405,7 @@ pub(crate) struct Mark {
 /// The verbs of a request to remember ("remember this", "save it as …").
 const MARK_VERBS: &[&str] = &["remember", "save", "bookmark", "memorize", "memorise", "store", "mark", "note"];
 /// The words that make a style a favourite ("make this my favourite").
-const FAVOURITE: &[&str] = &["favourite", "favorite", "fav", "goto"];
+pub(crate) const FAVOURITE: &[&str] = &["favourite", "favorite", "fav", "goto"];
 
 /// Whether `prompt` can hold a request to remember: it has one of the words every such request
 /// needs (`MARK_VERBS`, "forget", "keep", "call", "name", `FAVOURITE`), looked for in its text
@@ -544,7 +549,11 @@ pub(crate) fn asks_marked(toks: &[String], names: &[Vec<String>]) -> Option<Mark
                     "to" | "use" | "switch" | "back" | "return" | "go" | "like" | "as" | "pick" | "load" | "restore"
                 )
             });
-            if cue || before.iter().all(|t| matches!(*t, "please" | "ok" | "okay" | "now")) && rest_empty {
+            // "firmer than soft mode", "soft mode but a bit firmer": a step from it.
+            let compared = before.last() == Some(&"than")
+                || matches!(words.get(i + n).copied(), Some("but" | "only" | "just" | "except"));
+            let alone = before.iter().all(|t| matches!(*t, "please" | "ok" | "okay" | "now"));
+            if cue || compared || alone && rest_empty {
                 return Some(Marked::Named(name.clone()));
             }
         }

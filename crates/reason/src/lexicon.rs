@@ -712,6 +712,16 @@ impl Lexicon {
         }
     }
 
+    /// The pole word of this lexicon on `polarity`'s side whose strength is nearest `strength`
+    /// ("slow" for 0.7 toward less on the speed).
+    pub fn nearest_pole(&self, polarity: f64, strength: f64) -> Option<&str> {
+        self.poles
+            .iter()
+            .filter(|(_, p)| p.polarity * polarity > 0.0)
+            .min_by(|(_, a), (_, b)| (a.strength - strength).abs().total_cmp(&(b.strength - strength).abs()))
+            .map(|(w, _)| w.as_str())
+    }
+
     /// A pole word under any of its forms.
     pub fn pole(&self, word: &str) -> Option<(Pole, Form)> {
         lookup(&self.poles, word)
@@ -1015,6 +1025,10 @@ pub fn stems(word: &str) -> Vec<(String, Form)> {
         let b = stem.as_bytes();
         b.len() >= 2 && b[b.len() - 1] == b[b.len() - 2]
     };
+    // "energetically", "frantically"
+    if let Some(stem) = word.strip_suffix("ically") {
+        out.push((format!("{stem}ic"), Form::Base));
+    }
     if let Some(stem) = word.strip_suffix("ily") {
         out.push((format!("{stem}y"), Form::Base));
     }

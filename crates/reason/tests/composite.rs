@@ -68,6 +68,15 @@ fn absolute_composite_prompts_place_each_axis_on_its_own() {
         ("speed: fast, pressure: low", Some(true), Some(true)),
         ("height: low", Some(false), None),
         ("quickish, with firm-ish pressure", Some(false), Some(true)),
+        // A word of one axis before another axis's noun describes that noun ("relaxed" went to
+        // the height, the speed was unread).
+        ("press hard at a relaxed pace", Some(false), Some(false)),
+        ("relaxed pace, firm pressure", Some(false), Some(false)),
+        ("at an easy pace", None, Some(false)),
+        ("a gentle speed and firm pressure", Some(false), Some(false)),
+        ("light pressure at an intense pace", Some(true), Some(true)),
+        ("at a breakneck pace", None, Some(true)),
+        ("energetically", Some(false), None),
     ];
     for (space, [h, s]) in spaces() {
         for &(prompt, want_h, want_s) in cases {

@@ -3564,3 +3564,58 @@ fn redo_makes_the_undone_change_again() {
         assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
     }
 }
+
+/// "softer than my favourite", "soft mode but a bit firmer", "harder than soft mode": a step from
+/// the remembered style (went back to it, the step dropped); "firmer than the gentlest one so
+/// far", "softer than the firmest you've done": a step from the end of the styles tried that the
+/// words after "than" name (was a step past the other end); "not that much", "not so far" after a
+/// step take half of it back and "not quite so much" a quarter ("not so much" was a large step
+/// back past where the step began).
+#[test]
+fn steps_from_a_remembered_style_or_an_end_so_far_and_not_that_much() {
+    let r = BuiltinReasoner::default();
+    let (small, normal) = (r.lexicon().step_small, r.lexicon().step_normal);
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let at = |z: f64| moved(&ctx, z, intense_at_max);
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let soft = conv.ask(&r, "much softer").z;
+        conv.ask(&r, "save this as soft mode");
+        let fav = conv.ask(&r, "wipe firmly").z;
+        conv.ask(&r, "remember this as my favourite");
+        conv.ask(&r, "medium pressure");
+        for (prompt, from, step) in [
+            ("softer than my favourite", fav, -normal),
+            ("my favourite, only a bit softer", fav, -small),
+            ("soft mode but a bit firmer", soft, small),
+            ("harder than soft mode please", soft, normal),
+        ] {
+            let d = conv.clone().ask(&r, prompt);
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            assert!((at(d.z) - at(from) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        // Without a step it is the remembered style itself.
+        assert_eq!(conv.clone().ask(&r, "back to my favourite").z, fav);
+        assert_eq!(conv.clone().ask(&r, "soft mode").z, soft);
+        // The ends of the styles tried: soft (the least intense) and firm (the most).
+        for (prompt, from, step) in [
+            ("firmer than the gentlest one so far", soft, normal),
+            ("firmer than the softest yet", soft, normal),
+            ("softer than the firmest you've done", fav, -normal),
+            ("firmer than the firmest so far", fav, normal),
+        ] {
+            let d = conv.clone().ask(&r, prompt);
+            let want = (at(from) + step).clamp(-0.5, 0.5);
+            assert!((at(d.z) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        for (prompt, share) in
+            [("not that much", 0.5), ("not so much", 0.5), ("not that far", 0.5), ("not quite so much", 0.25)]
+        {
+            let mut c = reason::Conversation::new(context("wipe", intense_at_max));
+            let start = c.ask(&r, "wipe gently").z;
+            let step = c.ask(&r, "now firmer").z - start;
+            let d = c.ask(&r, prompt);
+            assert!((d.z - (start + step * (1.0 - share))).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
