@@ -45,7 +45,7 @@ mod everyday;
 mod read;
 
 pub(crate) use read::NOW_SUBJECTS;
-use read::{asks_about_now, Signal};
+use read::{asks_about_now, Reading, Signal};
 
 /// "closer to A than (to) B", "nearer to A than B": the two levels' words (A first), the rest
 /// of the prompt left out; `None` unless both are there.
@@ -529,6 +529,56 @@ impl BuiltinReasoner {
         Some((text, toks[b..end].join(" ")))
     }
 
+    /// A level before "but" and nothing but a step after it ("loose is good, but a bit tighter",
+    /// "medium, but a little firmer", "firm pressure, only softer"): the step from that level.
+    fn level_then_step(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
+        let toks = tokenize(prompt);
+        let b = toks.iter().position(|t| matches!(t.as_str(), "but" | "only" | "just"))?;
+        let words = |r: std::ops::Range<usize>| {
+            toks[r].iter().map(String::as_str).filter(|t| *t != CLAUSE).collect::<Vec<_>>().join(" ")
+        };
+        let (level, step) = (words(0..b), words(b + 1..toks.len()));
+        if level.is_empty() || step.is_empty() {
+            return None;
+        }
+        let (rl, rs) = (self.read(&level, &[]), self.read(&step, &[]));
+        let plain = |r: &Reading| {
+            !(r.anchor || r.undo || r.opposite || r.other_end || r.from_midpoint || r.recall.is_some())
+                && r.from_level.is_none()
+        };
+        let levels = !rl.signals.is_empty() && rl.signals.iter().all(|s| !s.comparative) && plain(&rl);
+        let steps = !rs.signals.is_empty()
+            && rs.signals.iter().all(|s| s.comparative && s.direction != 0.0)
+            && rs.signals.iter().map(|s| s.direction).sum::<f64>() != 0.0
+            && !rs.by_verbs
+            && plain(&rs);
+        if !levels || !steps {
+            return None;
+        }
+        let at = self.decide_rewritten(ctx, &level, depth + 1);
+        if at.kind != DecisionKind::Absolute {
+            return None;
+        }
+        let mut from = ctx.clone();
+        from.z_prev = Some(at.z);
+        from.z_prev_policy = None;
+        let d = self.decide_rewritten(&from, &step, depth + 1);
+        (d.kind == DecisionKind::Relative).then(|| Decision {
+            z: d.z,
+            kind: DecisionKind::Absolute,
+            explanation: format!(
+                "\"{level}\" as a level ({:.0}% of the way from \"{}\" to \"{}\"), then \"{step}\" from it: {}",
+                ctx.position(at.z) * 100.0,
+                ctx.label_min,
+                ctx.label_max,
+                d.explanation.replace("from the previous z", "from it")
+            ),
+            error: None,
+            position: None,
+            rule: Some("a level, then a step from it (\"medium, but a bit firmer\")".into()),
+        })
+    }
+
     /// "firmer, but not the firmest", "a bit more but not max", "harder but not all the way",
     /// "firmer but below the maximum", "tighter but not as tight as you can": a step bounded
     /// short of the end it goes toward. Returns the prompt without the bound and the bound's
@@ -890,6 +940,11 @@ impl BuiltinReasoner {
         if let Some(d) = self.qualified_level(ctx, prompt, depth) {
             return Some(d);
         }
+        // "loose is good, but a bit tighter", "medium, but a little firmer": the level, then the
+        // step from it (the comparative was read as a level and averaged with it).
+        if let Some(d) = self.level_then_step(ctx, prompt, depth) {
+            return Some(d);
+        }
         // "increase the pressure to medium", "reduce it to the minimum": the level named after
         // "to" (when what follows names one; "reduce it to avoid scratches" is read whole).
         if let Some((rest, change)) = self.change_to_level(prompt) {
@@ -1063,7 +1118,9 @@ impl BuiltinReasoner {
             [s] if !s.comparative && (s.q >= 1.0 || s.q <= 0.0) && !ctx.history.is_empty() => Some(s.q >= 1.0),
             _ => None,
         };
-        if let Some(most) = superlative.filter(|_| names_styles_so_far(&toks)) {
+        // ("back to the tightest one", "the firmest again": one tried before.)
+        let returns = toks.iter().any(|t| matches!(t.as_str(), "back" | "again" | "return" | "returning"));
+        if let Some(most) = superlative.filter(|_| names_styles_so_far(&toks) || returns) {
             if let Some(z) = extreme_tried(most) {
                 let end = if most { "most" } else { "least" };
                 return Decision {

@@ -3619,3 +3619,43 @@ fn steps_from_a_remembered_style_or_an_end_so_far_and_not_that_much() {
         }
     }
 }
+
+/// "loose is good, but a bit tighter", "medium, but a little firmer": the level, then the step
+/// from it (the comparative was read as a level and averaged with it: 50 %); "less like a
+/// bulldozer" is a step away from it, and "don't wipe like a bulldozer", "stop wiping like a
+/// bulldozer" are the negated level (were the bulldozer itself, 95 %); "go back to the tightest
+/// one", "the tightest again" are the tightest style tried so far (were the tightest end).
+#[test]
+fn a_level_then_a_step_likenesses_negated_and_back_to_the_most_so_far() {
+    let r = BuiltinReasoner::default();
+    let (small, normal) = (r.lexicon().step_small, r.lexicon().step_normal);
+    for intense_at_max in [true, false] {
+        let at = |ctx: &StyleContext, z: f64| moved(ctx, z, intense_at_max) + 0.5;
+        let ctx = context("fold", intense_at_max);
+        for (prompt, level, step) in [
+            ("loose is good, but a bit tighter", "loose", small),
+            ("medium, but a little tighter", "medium", small),
+            ("tight, only looser", "tight", -normal),
+        ] {
+            let d = r.decide(&ctx, prompt);
+            let want = at(&ctx, r.decide(&ctx, level).z) + step;
+            assert_eq!(d.kind, DecisionKind::Absolute, "{prompt}: {}", d.explanation);
+            assert!((at(&ctx, d.z) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        let ctx = context("wipe", intense_at_max);
+        assert!(at(&ctx, r.decide(&ctx, "wipe like a bulldozer").z) > 0.85);
+        for prompt in ["less like a bulldozer", "don't wipe like a bulldozer", "stop wiping like a bulldozer"] {
+            let d = r.decide(&ctx, prompt);
+            assert!(at(&ctx, d.z) < 0.4, "{prompt}: {}", d.explanation);
+        }
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        conv.ask(&r, "tighter");
+        let tightest = conv.ask(&r, "tighter").z;
+        conv.ask(&r, "much looser");
+        for prompt in ["go back to the tightest one", "the tightest again"] {
+            assert_eq!(conv.clone().ask(&r, prompt).z, tightest, "{prompt}");
+        }
+        let ctx = conv.context.clone();
+        assert!(at(&ctx, conv.clone().ask(&r, "the tightest").z) > 0.99);
+    }
+}

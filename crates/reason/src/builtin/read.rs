@@ -44,6 +44,9 @@ pub(super) struct Reading {
     /// "softer than the maximum", "a notch above the lightest": the level (q) a step is measured
     /// from, and the words that name it.
     pub(super) from_level: Option<(f64, String)>,
+    /// The signals are the verbs' and warnings' ("press", "don't scratch it"), which count
+    /// only when nothing else names a style.
+    pub(super) by_verbs: bool,
     /// "undo that", "go back to how it was": the style before the last change.
     pub(super) undo: bool,
     /// "the opposite", "no, the other way": the last step taken the other way from where it
@@ -360,12 +363,18 @@ impl BuiltinReasoner {
         // "don't pull it so tight", "don't push the cloth so hard": past the verb's object.
         let object =
             (1..=3).any(|b| i.checked_sub(b).is_some_and(|j| matches!(toks[j].as_str(), "it" | "them" | "the")));
-        let reach = if object { 5 } else { 3 };
+        // "don't wipe like a bulldozer": past a likeness.
+        let likeness = (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "like"));
+        let reach = if object || likeness { 5 } else { 3 };
         for back in 1..=reach {
             let Some(j) = i.checked_sub(back) else { break };
             let w = toks[j].as_str();
             if w == CLAUSE {
                 break;
+            }
+            // "stop wiping like a bulldozer", "quit being so rough": a doing stopped.
+            if matches!(w, "stop" | "quit") && toks.get(j + 1).is_some_and(|n| n.ends_with("ing") && n.len() > 4) {
+                return kind;
             }
             // "not too firm", "not crazy firm", "not super tight": not excessively so.
             if matches!(w, "too" | "overly" | "excessively") || self.lexicon.degree(w).is_some_and(|f| f >= 1.4) {
@@ -1561,17 +1570,20 @@ impl BuiltinReasoner {
             }
             // "more like dusting", "less like scrubbing": a step toward (away from) the style of
             // the word after "like".
+            // ("less like a bulldozer": a thing's article before it.)
             if matches!(w, "more" | "less") && next == Some("like") {
-                let liked = toks.get(i + 2).and_then(|t| {
+                let at = i + 2 + usize::from(toks.get(i + 2).is_some_and(|t| matches!(t.as_str(), "a" | "an")));
+                let liked = toks.get(at).and_then(|t| {
                     self.pole_word(t).map(|(p, ..)| p.polarity).or_else(|| lex.verb(t).map(|p| p.polarity))
                 });
                 if let Some(polarity) = liked {
                     let direction = if w == "more" { polarity } else { -polarity };
-                    consumed[i + 1] = true;
-                    consumed[i + 2] = true;
+                    for c in consumed.iter_mut().take(at + 1).skip(i + 1) {
+                        *c = true;
+                    }
                     r.signals.push(Signal::step(
                         direction,
-                        toks[i..i + 3].join(" "),
+                        toks[i..=at].join(" "),
                         "\"more/less like …\": a step toward (away from) it".into(),
                     ));
                     continue;
@@ -2393,6 +2405,7 @@ impl BuiltinReasoner {
         // style ("slower without pressing harder": the negated comparative holds the pressure).
         if r.signals.is_empty() && !r.unchanged {
             r.signals = std::mem::take(&mut r.verbs);
+            r.by_verbs = !r.signals.is_empty();
         }
         // An opening word of assent with no request after it keeps the style ("yes, that's it").
         if r.assented && r.signals.is_empty() {
