@@ -3658,4 +3658,14 @@ fn a_level_then_a_step_likenesses_negated_and_back_to_the_most_so_far() {
         let ctx = conv.context.clone();
         assert!(at(&ctx, conv.clone().ask(&r, "the tightest").z) > 0.99);
     }
+    // Amounts and a middle in everyday words (were unread).
+    assert_lands(
+        &r,
+        &[
+            ("a sensible pressure", "wipe", 0.5),
+            ("a healthy amount of pressure", "wipe", 0.7),
+            ("a generous amount of tension", "fold", 0.8),
+            ("like a sledgehammer", "wipe", 0.95),
+        ],
+    );
 }
