@@ -3658,6 +3658,18 @@ fn a_level_then_a_step_likenesses_negated_and_back_to_the_most_so_far() {
         let ctx = conv.context.clone();
         assert!(at(&ctx, conv.clone().ask(&r, "the tightest").z) > 0.99);
     }
+    // A pole word before a thing handled describes the thing ("it's a heavy blanket" was a
+    // complaint, a step toward less; "it's a rough surface, scrub hard" averaged the two), unless
+    // it is a word of care ("a delicate fabric").
+    for intense_at_max in [true, false] {
+        let ctx = context("fold", intense_at_max);
+        let d = r.decide(&ctx, "it's a heavy blanket");
+        assert_eq!(d.kind, DecisionKind::Unchanged, "{}", d.explanation);
+        assert!(moved(&ctx, r.decide(&ctx, "it's a delicate fabric").z, intense_at_max) < -0.3);
+        let ctx = context("wipe", intense_at_max);
+        let d = r.decide(&ctx, "it's a rough surface, scrub hard");
+        assert!(moved(&ctx, d.z, intense_at_max) > 0.35, "{}", d.explanation);
+    }
     // Amounts and a middle in everyday words (were unread).
     assert_lands(
         &r,

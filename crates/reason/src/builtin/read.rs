@@ -5,7 +5,7 @@
 use super::BuiltinReasoner;
 use crate::history::{asks_recall, asks_undo, felt_no_change, times_said, Recall};
 use crate::lexicon::{Form, Lexicon};
-use crate::rewrites::{inclusive_bounds, modal_negation, range_segments, signed_steps, signs};
+use crate::rewrites::{inclusive_bounds, modal_negation, range_segments, signed_steps, signs, SURFACES};
 use crate::tokens::{clause_start, tokenize, CLAUSE};
 
 /// One piece of evidence about the intensity.
@@ -113,6 +113,25 @@ enum Negation {
 /// Pole words that, said of "it", describe the thing handled rather than how it is handled ("be
 /// gentle, it's delicate"): a reason for that style, not a complaint about it.
 const OF_THE_THING: &[&str] = &["delicate", "tender", "fragile", "sensitive"];
+/// Things a task handles, besides the surfaces worked on: a pole word right before one of them
+/// describes the thing ("a heavy blanket"), not the style.
+const THINGS: &[&str] = &[
+    "cloth",
+    "towel",
+    "blanket",
+    "fabric",
+    "sheet",
+    "shirt",
+    "napkin",
+    "rag",
+    "garment",
+    "sweater",
+    "linen",
+    "material",
+    "duvet",
+    "quilt",
+    "tablecloth",
+];
 /// Words that may open a clause before its subject ("hmm, it's tight", "but it's loose").
 const INTERJECTIONS: &[&str] =
     &["but", "and", "now", "oh", "hmm", "ugh", "wow", "well", "hey", "ok", "okay", "man", "honestly"];
@@ -1927,6 +1946,15 @@ impl BuiltinReasoner {
                 if !negated && !comparative && !superlative && self.left_so(&toks, i) {
                     let rule = "complaint (\"you're leaving it …\"): a step the other way";
                     r.signals.push(Signal::step(-direction, format!("left {w}"), rule.into()));
+                    continue;
+                }
+                // "it's a heavy blanket", "on the rough table": a word of the thing handled, which
+                // names no style.
+                if !comparative
+                    && !superlative
+                    && !OF_THE_THING.contains(&w)
+                    && next.is_some_and(|n| THINGS.contains(&n) || SURFACES.contains(&n))
+                {
                     continue;
                 }
                 // "too hard", "still way too firm": a complaint, i.e. a step the other way.
