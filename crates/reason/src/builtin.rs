@@ -853,6 +853,10 @@ impl BuiltinReasoner {
                 });
             }
         }
+        // "split the difference" after a change: the middle of the last two styles (without one,
+        // the middle of the range, as the lexicon's phrase).
+        let split = tokenize(prompt).windows(3).any(|w| w[0] == "split" && w[1] == "the" && w[2] == "difference");
+        let prompt = if split && !ctx.history.is_empty() { "between the last two" } else { prompt };
         // "halfway between the first and the second", "between the last two": the middle of two
         // earlier styles.
         if let Some((a, b, said)) = between_earlier(prompt) {
@@ -1392,13 +1396,22 @@ impl BuiltinReasoner {
                 let times = r.times.unwrap_or(1);
                 return match last_move(ctx) {
                     Some((_, step)) => {
+                        // "a bit more in that direction": a small step that way.
+                        let sized = r.that_way && (r.small || r.large || r.step.is_some()) && step != 0.0;
+                        let (size, size_name) = self.step_size(&r);
+                        let step = if sized { step.signum() * size * ctx.range() } else { step };
                         let z = ctx.clamp(ctx.current() + step * times as f64);
                         let said = if times > 1 { format!(" {times} times") } else { String::new() };
                         let end = if z == ctx.current() { " (already at the end of the range)" } else { "" };
+                        let what = if sized {
+                            format!("a {size_name} step the way the last step went{said}")
+                        } else {
+                            format!("repeated the last step{said}")
+                        };
                         Decision {
                             z,
                             kind: DecisionKind::Relative,
-                            explanation: format!("repeated the last step{said} ({step:+.4} in z){end}"),
+                            explanation: format!("{what} ({step:+.4} in z){end}"),
                             error: None,
                             position: None,
                             rule: Some("repeat the last step".into()),

@@ -45,8 +45,13 @@ pub(crate) fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
         }
         "over" if i > 0 && w(i - 1) == "start" => Some(Recall::Start),
         // ("between the first and the last": "the last" at a clause's end, as "the first".)
+        // ("forget the last one" takes it back.)
         "last" | "latest"
-            if i > 0 && w(i - 1) == "the" && (THING.contains(&w(i + 1)) || matches!(w(i + 1), "" | CLAUSE)) =>
+            if i > 0
+                && w(i - 1) == "the"
+                && (THING.contains(&w(i + 1)) || matches!(w(i + 1), "" | CLAUSE))
+                && !(i > 1
+                    && matches!(w(i - 2), "forget" | "ignore" | "scratch" | "cancel" | "disregard" | "undo")) =>
         {
             Some(Recall::Last)
         }
@@ -117,7 +122,33 @@ pub(crate) fn asks_undo(toks: &[String]) -> bool {
         "back" if !matches!(w(i + 1), "from" | "away" | "off") => {
             i > 0 && matches!(w(i - 1), "go" | "change" | "put" | "set" | "switch" | "move" | "come")
                 || i > 1 && matches!(w(i - 2), "go" | "change" | "put" | "set" | "switch" | "move") && w(i - 1) == "it"
+                // "back two steps", "back 3 changes"
+                || crate::phrases::number_at(toks, i + 1).is_some_and(|(_, len)| CHANGES.contains(&w(i + 1 + len)))
         }
+        // "never mind", "scratch that", "forget the last one", "ignore what I said": the last
+        // change taken back (were kept; "scratch that" was a warning of damage).
+        "nevermind" => true,
+        "mind" => i > 0 && w(i - 1) == "never" && matches!(w(i + 1), "" | CLAUSE | "that" | "then" | "please"),
+        // (Said as a request, first in its clause: "you'll scratch it" is a warning.)
+        "scratch" | "forget" | "ignore" | "disregard" | "cancel"
+            if i == 0
+                || matches!(
+                    w(i - 1),
+                    CLAUSE | "no" | "actually" | "wait" | "ok" | "okay" | "oh" | "just" | "please" | "hmm" | "sorry"
+                ) =>
+        {
+            let ends = |k: usize| matches!(w(k), "" | CLAUSE | "please" | "then");
+            matches!(w(i + 1), "that" | "this") && ends(i + 2)
+                || w(i + 1) == "it" && w(i) != "scratch" && ends(i + 2)
+                || matches!(w(i + 1), "the" | "my" | "that")
+                    && w(i + 2) == "last"
+                    && (ends(i + 3) || matches!(w(i + 3), "one" | "change" | "step" | "request" | "bit"))
+                || w(i + 1) == "what" && matches!(w(i + 2), "i" | "you") && matches!(w(i + 3), "said" | "just" | "did")
+        }
+        // "the one before last", "the second to last one", "the penultimate one": the style
+        // before the current one.
+        "penultimate" => true,
+        "second" => w(i + 1) == "to" && w(i + 2) == "last",
         "was" => i > 1 && w(i - 1) == "it" && matches!(w(i - 2), "how" | "way"),
         // "the previous one", "the previous was better", "go to the previous"
         "previous" => matches!(w(i + 1), "one" | "style" | "setting" | "was" | "is" | "" | CLAUSE | "please"),
@@ -141,7 +172,8 @@ pub(crate) fn asks_undo(toks: &[String]) -> bool {
             let thing = |k: usize| matches!(w(k), "one" | "style" | "setting" | "version" | "level");
             let this = matches!(w(i + 1), "that" | "this") && matches!(w(i + 2), "" | "one" | CLAUSE | "please");
             let ends = matches!(w(i + 1), "" | CLAUSE | "please" | "was" | "is" | "better");
-            i > 0 && thing(i - 1) && (this || ends)
+            let last = w(i + 1) == "last" && matches!(w(i + 2), "" | "one" | CLAUSE | "please");
+            i > 0 && thing(i - 1) && (this || ends || last)
                 || i > 1 && w(i - 1) == "from" && thing(i - 2)
                 || i > 0 && w(i - 1) == "better"
         }
@@ -370,13 +402,16 @@ pub(crate) fn times_said(toks: &[String]) -> Option<usize> {
 pub(crate) fn undo_count(toks: &[String]) -> usize {
     let counted = (0..toks.len()).find_map(|i| {
         let (v, len) = crate::phrases::number_at(toks, i)?;
-        let unit = toks.get(i + len).is_some_and(|t| {
-            matches!(t.as_str(), "steps" | "changes" | "step" | "change" | "turns" | "turn" | "prompts" | "tries")
-        });
+        // ("go back two": the number right after "back")
+        let unit = toks.get(i + len).is_some_and(|t| CHANGES.contains(&t.as_str()))
+            || i > 0 && toks[i - 1] == "back" && toks.get(i + len).is_none_or(|t| t == CLAUSE || t == "please");
         (unit && v.fract() == 0.0 && (1.0..=20.0).contains(&v)).then_some(v as usize)
     });
     counted.or_else(|| times_said(toks)).unwrap_or(1)
 }
+
+/// Words that count changes ("two steps", "3 changes").
+const CHANGES: &[&str] = &["steps", "changes", "step", "change", "turns", "turn", "prompts", "tries"];
 
 /// The rule of a turn that remembered the style ("remember this one", "call this soft mode"):
 /// a later "back to the saved one" or "soft mode" finds it by this rule.
@@ -448,7 +483,7 @@ pub(crate) fn marks_at(toks: &[String]) -> Option<Mark> {
             "forget" => i > 0 && matches!(w(i - 1), "dont" | "not" | "never"),
             _ => false,
         };
-        let start = if w(i) == "forget" { i - 1 } else { i };
+        let start = if verb && w(i) == "forget" { i - 1 } else { i };
         // "remember this (one|setting)", "save it as …", "note that down".
         if verb && object(i + 1) {
             let mut j = i + 2;

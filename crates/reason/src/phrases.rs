@@ -38,6 +38,11 @@ pub fn number_at(toks: &[String], i: usize) -> Option<(f64, usize)> {
     if let Ok(v) = w.parse::<f64>() {
         return v.is_finite().then_some((v, 1));
     }
+    // "4ish", "sevenish": about that number.
+    if let Some(v) = w.strip_suffix("ish").filter(|s| !s.is_empty()) {
+        let one = [v.to_string()];
+        return number_at(&one, 0).filter(|&(_, len)| len == 1);
+    }
     if w == "hundred" {
         return Some((100.0, 1));
     }
@@ -149,7 +154,7 @@ const AROUND_A_NUMBER: &[&str] = &[
     "set", "it", "to", "go", "make", "try", "at", "please", "use", "put", "now", "lets", "let", "us", "the", "around",
     "about", "maybe", "ok", "okay", "then", "so", "just", "do", "can", "you", "could", "turn", "dial", "knob",
     "slider", "and", "a", "an", "how", "what", "say", "instead", "hmm", "um", "uh", "well", "give", "me", "would",
-    "be", "good", "fine", "perhaps", "i", "think", "for", "with", "is", "like",
+    "be", "good", "fine", "perhaps", "i", "think", "for", "with", "is", "like", "roughly", "near", "close", "or",
 ];
 
 /// The number that is all a prompt says, besides words of setting it ("7", "set it to 7",
@@ -158,7 +163,10 @@ pub fn only_number(toks: &[String]) -> Option<(usize, f64, usize)> {
     let mut found = None;
     let mut i = 0;
     while i < toks.len() {
-        if AROUND_A_NUMBER.contains(&toks[i].as_str()) || toks[i] == CLAUSE {
+        if AROUND_A_NUMBER.contains(&toks[i].as_str())
+            || toks[i] == CLAUSE
+            || matches!(toks[i].as_str(), "somewhere" | "approximately")
+        {
             i += 1;
             continue;
         }

@@ -226,19 +226,30 @@ pub(crate) fn without_approximation(prompt: &str) -> Option<String> {
 /// prompt with "the max" for the number.
 pub(crate) fn up_to_eleven(prompt: &str) -> Option<(String, String)> {
     let toks = tokenize(prompt);
-    let i = toks.windows(3).position(|w| w[0] == "up" && w[1] == "to" && matches!(w[2].as_str(), "eleven" | "11"))?;
+    // "up to 11", "an 11", "turn it to 11", "take it to eleven" (a dial's verb before "to").
+    let dial = |k: usize| {
+        toks[..k].iter().rev().take_while(|t| t.as_str() != CLAUSE).any(|t| {
+            matches!(t.as_str(), "turn" | "crank" | "take" | "go" | "goes" | "dial" | "jack" | "ramp" | "pump" | "bump")
+        })
+    };
+    let n = (1..toks.len()).find(|&k| {
+        matches!(toks[k].as_str(), "eleven" | "11")
+            && (toks[k - 1] == "an" || toks[k - 1] == "to" && (k >= 2 && toks[k - 2] == "up" || dial(k - 1)))
+    })?;
     // Not a unit or a scale after it ("up to 11 cm", "up to 11 out of 20").
-    if toks.get(i + 3).is_some_and(|t| t != CLAUSE && t != "please") {
+    if toks.get(n + 1).is_some_and(|t| t != CLAUSE && t != "please") {
         return None;
     }
-    let rest: Vec<&str> = toks[..i + 2]
+    let i = if n >= 2 && toks[n - 2] == "up" { n - 2 } else { n - 1 };
+    let rest: Vec<&str> = toks[..n]
         .iter()
         .map(String::as_str)
+        .filter(|t| *t != "an")
         .chain(["the", "max"])
-        .chain(toks[i + 3..].iter().map(String::as_str))
+        .chain(toks[n + 1..].iter().map(String::as_str))
         .map(|t| if t == CLAUSE { "," } else { t })
         .collect();
-    Some((rest.join(" "), toks[i..i + 3].join(" ")))
+    Some((rest.join(" "), toks[i..=n].join(" ")))
 }
 
 /// "halfway between that and the firmest", "somewhere between this and medium", "between the
@@ -246,7 +257,10 @@ pub(crate) fn up_to_eleven(prompt: &str) -> Option<(String, String)> {
 /// `None` unless one end of a "between … and …" is the current style.
 pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
     let toks = tokenize(prompt);
-    let b = toks.iter().position(|t| t == "between")?;
+    // ("in the middle of what you did and the max")
+    let b = (0..toks.len()).find(|&i| {
+        toks[i] == "between" || toks[i] == "of" && i > 0 && matches!(toks[i - 1].as_str(), "middle" | "midpoint")
+    })?;
     let end = toks[b..].iter().position(|t| t == CLAUSE).map_or(toks.len(), |k| b + k);
     let and = b + toks[b..end].iter().position(|t| t == "and")?;
     let now = |part: &[String]| {
@@ -273,6 +287,11 @@ pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
                 | ["that", "one"]
                 | ["you", "have", "now"]
                 | ["you", "are", "doing", "now"]
+                | ["you", "are", "doing"]
+                | ["youre", "doing"]
+                | ["youre", "doing", "now"]
+                | ["you", "did"]
+                | ["you", "just", "did"]
         )
     };
     let (first, second) = (&toks[b + 1..and], &toks[and + 1..end]);
@@ -290,7 +309,8 @@ pub(crate) fn between_now_and(prompt: &str) -> Option<(String, String)> {
     } else {
         level.join(" ")
     };
-    Some((level, toks[b..end].join(" ")))
+    let said_from = if toks[b] == "of" { b - 1 } else { b };
+    Some((level, toks[said_from..end].join(" ")))
 }
 
 /// "halfway between the first and the second", "somewhere between the second one and the
@@ -380,7 +400,11 @@ pub(crate) fn corrected(prompt: &str) -> Option<(String, String)> {
             let end = start + marker.len();
             // Something must come before a correction for it to take anything back.
             if start > 0 && end <= words.len() && words[start..end].iter().map(|(_, w)| *w).eq(marker.iter().copied()) {
-                cut = Some((words[end - 1].0 + 1, marker.join(" ")));
+                // ("don't scratch that table" is a warning: "scratch that" ends its clause.)
+                let after = toks.get(words[end - 1].0 + 1);
+                if marker[0] != "scratch" || after.is_none_or(|t| t == CLAUSE) {
+                    cut = Some((words[end - 1].0 + 1, marker.join(" ")));
+                }
             }
         }
     }

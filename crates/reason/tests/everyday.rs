@@ -3681,3 +3681,150 @@ fn a_level_then_a_step_likenesses_negated_and_back_to_the_most_so_far() {
         ],
     );
 }
+
+/// "even more in that direction", "a bit further that way" after a step continue it, whichever
+/// way it went ("more" was a step toward more, so after "softer" it went back up); "split the
+/// difference" after a change is the middle of the last two styles (was the middle of the
+/// range); "in the middle of what you did and the max" is between the current style and the max
+/// (was the middle of the middle and the max).
+#[test]
+fn more_that_way_split_the_difference_and_the_middle_of_now_and_a_level() {
+    let r = BuiltinReasoner::default();
+    let (small, normal) = (r.lexicon().step_small, r.lexicon().step_normal);
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let at = |z: f64| moved(&ctx, z, intense_at_max) + 0.5;
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let firm = conv.ask(&r, "wipe firmly").z;
+        let now = conv.ask(&r, "softer").z;
+        assert!((at(firm) - at(now) - normal).abs() < 1e-9);
+        for (prompt, step) in [
+            ("even more in that direction", -normal),
+            ("further that way", -normal),
+            ("a bit more in that direction", -small),
+        ] {
+            let d = conv.clone().ask(&r, prompt);
+            assert!((at(d.z) - at(now) - step).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        assert_eq!(conv.clone().ask(&r, "keep it that way").z, now);
+        let d = conv.clone().ask(&r, "split the difference");
+        assert!((d.z - 0.5 * (firm + now)).abs() < 1e-9, "{}", d.explanation);
+        let d = conv.clone().ask(&r, "somewhere in the middle of what you did and the max");
+        assert!((at(d.z) - 0.5 * (at(now) + 1.0)).abs() < 1e-9, "{}", d.explanation);
+        let d = r.decide(&ctx, "split the difference");
+        assert!((at(d.z) - 0.5).abs() < 1e-9, "{}", d.explanation);
+    }
+}
+
+/// "that's plenty (firm)" is enough, kept (was a large step toward less); set phrases of full
+/// effort ("let it rip" was a warning of tearing, "no holding back" a step back); a pole word
+/// used as the verb before "more" is a step its way ("smooth it out more" averaged "more" in);
+/// "crank the tension" is up; numbers said loosely ("somewhere around 4", "4ish", "from 7 to
+/// 5", "make it an 11"), dial points ("up by 2" read "up" as a height, the wrong way on
+/// folding) and shares along the range ("halfway up" averaged "up" in).
+#[test]
+fn enough_full_effort_pole_verbs_and_numbers_said_loosely() {
+    let r = BuiltinReasoner::default();
+    for prompt in ["that's plenty", "that's plenty firm", "that's plenty of pressure"] {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max).with_previous(Some(0.3));
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.kind, DecisionKind::Unchanged, "{prompt}: {}", d.explanation);
+            assert_eq!(d.z, ctx.current(), "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_steps(
+        &r,
+        &[
+            ("let it rip", "wipe", 1.0),
+            ("really go at it", "wipe", 1.0),
+            ("no holding back", "wipe", 1.0),
+            ("hold nothing back", "wipe", 1.0),
+            ("lay into it", "wipe", 1.0),
+            ("don't let it rip", "wipe", -1.0),
+            ("smooth it out more", "fold", -1.0),
+            ("crank the tension", "fold", 1.0),
+            ("crank the tension down", "fold", -1.0),
+        ],
+    );
+    assert_lands(
+        &r,
+        &[
+            ("give it your all", "wipe", 0.85),
+            ("with all your might", "wipe", 0.85),
+            ("go at it gently", "wipe", 0.15),
+            ("hammer it", "wipe", 0.9),
+            ("tickle it", "wipe", 0.1),
+            ("somewhere around 4", "fold", 0.4),
+            ("roughly a 4", "wipe", 0.4),
+            ("4ish", "fold", 0.4),
+            ("sevenish", "wipe", 0.7),
+            ("from 7 to 5", "fold", 0.5),
+            ("go from a 7 to a 5", "wipe", 0.5),
+            ("from 70% to 50%", "fold", 0.5),
+            ("make it an 11", "wipe", 1.0),
+            ("turn it to 11", "fold", 1.0),
+            ("set it to 11", "fold", 0.11),
+            ("halfway up", "wipe", 0.5),
+            ("halfway down", "fold", 0.5),
+            ("a quarter of the way up", "fold", 0.25),
+        ],
+    );
+    for task in ["wipe", "fold"] {
+        for intense_at_max in [true, false] {
+            let ctx = context(task, intense_at_max);
+            let at = |z: f64| moved(&ctx, z, intense_at_max) + 0.5;
+            let mut conv = reason::Conversation::new(ctx.clone());
+            conv.ask(&r, "now 7");
+            for (prompt, want) in [("up by 2", 0.9), ("down one", 0.8), ("down 3 points", 0.5), ("up by 15", 0.65)] {
+                let d = conv.ask(&r, prompt);
+                assert!((at(d.z) - want).abs() < 1e-9, "{task} {prompt}: {}", d.explanation);
+            }
+        }
+    }
+}
+
+/// "never mind", "scratch that", "forget the last one", "cancel that" take the last change back
+/// (were kept, "scratch that" a warning of damage, "forget the last one" the current style);
+/// "back two steps", "go back two" take two back (one, or none); "the one before last", "the
+/// second to last one", "the penultimate one" are the style before the current one. A warning
+/// stays a warning ("you'll scratch it", "don't scratch that table").
+#[test]
+fn never_mind_scratch_that_and_the_one_before_last() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("wipe", intense_at_max));
+        let first = conv.ask(&r, "wipe firmly").z;
+        let second = conv.ask(&r, "softer").z;
+        let third = conv.ask(&r, "softer").z;
+        for prompt in [
+            "never mind",
+            "nevermind",
+            "scratch that",
+            "no, scratch that",
+            "forget that",
+            "forget the last one",
+            "ignore that",
+            "cancel that",
+            "disregard what I said",
+            "the one before last",
+            "the second to last one",
+            "the penultimate one",
+        ] {
+            let d = conv.clone().ask(&r, prompt);
+            assert_eq!(d.z, second, "{prompt}: {}", d.explanation);
+        }
+        for prompt in ["back two steps", "go back two", "undo twice"] {
+            let d = conv.clone().ask(&r, prompt);
+            assert_eq!(d.z, first, "{prompt}: {}", d.explanation);
+        }
+        for prompt in ["you'll scratch it", "don't scratch that table"] {
+            let d = conv.clone().ask(&r, prompt);
+            assert!(
+                moved(&conv.context, d.z, intense_at_max) < moved(&conv.context, third, intense_at_max) - 0.1,
+                "{prompt}: {}",
+                d.explanation
+            );
+        }
+    }
+}

@@ -63,6 +63,52 @@ impl BuiltinReasoner {
         }) {
             toks.insert(i + 2, "up".to_string());
         }
+        // "crank the tension", "crank the pressure a bit": up, as "crank up the tension".
+        if let Some(i) = (0..toks.len().saturating_sub(1)).find(|&i| {
+            let k = if matches!(toks[i + 1].as_str(), "the" | "that" | "this" | "your") { i + 2 } else { i + 1 };
+            matches!(toks[i].as_str(), "crank" | "cranks")
+                && toks.get(k).is_some_and(|t| self.lexicon.noun(t).is_some())
+                && !toks[k..].iter().take_while(|t| t.as_str() != CLAUSE).any(|t| matches!(t.as_str(), "up" | "down"))
+        }) {
+            toks.insert(i + 1, "up".to_string());
+        }
+        // "from 7 to 5", "go from a 7 to a 5", "from 70% to 50%": the level it goes to (the
+        // two were averaged, or unread).
+        let mut k = 0;
+        while k + 2 < toks.len() {
+            if toks[k] == "from" {
+                if let Some(n) = number_words(toks, k + 1).filter(|&n| toks.get(k + 1 + n).is_some_and(|t| t == "to")) {
+                    // (Not a scale: "a 3 on a scale from 1 to 10", "from 0 to 5, a 4".)
+                    let scale = toks.iter().any(|t| matches!(t.as_str(), "scale" | "range" | "out"));
+                    if let Some(m) = number_words(toks, k + 2 + n).filter(|_| !scale) {
+                        let after = k + 2 + n + m;
+                        if !(after..toks.len()).any(|j| number_words(toks, j).is_some()) {
+                            toks.drain(k..k + 1 + n);
+                        }
+                    }
+                }
+            }
+            k += 1;
+        }
+        // "up by 2", "down one", "up 3 points": that many points of a dial of ten ("up 20%";
+        // "up" alone was a height, "by 2" unread), or percent past ten.
+        let mut k = 0;
+        while k + 1 < toks.len() {
+            let by = usize::from(toks[k + 1] == "by");
+            if matches!(toks[k].as_str(), "up" | "down") {
+                if let Some((v, 1)) = crate::phrases::number_at(toks, k + 1 + by) {
+                    let at = k + 1 + by;
+                    let points = toks.get(at + 1).is_some_and(|t| matches!(t.as_str(), "points" | "point"));
+                    let end = at + 1 + usize::from(points);
+                    let alone = toks.get(end).is_none_or(|t| t == CLAUSE || t == "please");
+                    if alone && v.fract() == 0.0 && (1.0..=100.0).contains(&v) && !toks[at].contains('.') {
+                        let share = if v <= 10.0 { 10.0 * v } else { v };
+                        toks.splice(k + 1..end, [format!("{share}%")]);
+                    }
+                }
+            }
+            k += 1;
+        }
         // "enough with the pressure", "enough of the tension already": less of it (was kept).
         let mut i = 0;
         while i + 2 < toks.len() {
@@ -508,4 +554,18 @@ impl BuiltinReasoner {
             i += 1;
         }
     }
+}
+
+/// The tokens of a number said as a level at `k` ("7", "a 7", "seventy", "70%", "70 percent"):
+/// how many, or `None`.
+fn number_words(toks: &[String], k: usize) -> Option<usize> {
+    let article = usize::from(toks.get(k).is_some_and(|t| t == "a" || t == "an"));
+    let at = k + article;
+    let w = toks.get(at)?;
+    let len = match w.strip_suffix('%') {
+        Some(v) => v.parse::<f64>().ok().filter(|v| v.is_finite()).map(|_| 1)?,
+        None => crate::phrases::number_at(toks, at)?.1,
+    };
+    let percent = usize::from(toks.get(at + len).is_some_and(|t| t == "percent"));
+    Some(article + len + percent)
 }

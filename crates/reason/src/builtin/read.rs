@@ -47,6 +47,8 @@ pub(super) struct Reading {
     /// The signals are the verbs' and warnings' ("press", "don't scratch it"), which count
     /// only when nothing else names a style.
     pub(super) by_verbs: bool,
+    /// "more in that direction": the last step's way, sized by the prompt's amount if it has one.
+    pub(super) that_way: bool,
     /// "undo that", "go back to how it was": the style before the last change.
     pub(super) undo: bool,
     /// "the opposite", "no, the other way": the last step taken the other way from where it
@@ -418,7 +420,10 @@ impl BuiltinReasoner {
         (start..i).rev().any(|k| {
             let t = toks[k].as_str();
             let particle = t == "down" && k > start && lex.verb(&toks[k - 1]).is_some();
-            lex.change_verb(t).is_some()
+            // "smooth it out more", "firm it up a bit more": a pole word used as the verb.
+            let pole_verb = k == start && toks.get(k + 1).is_some_and(|n| n == "it") && self.pole_word(t).is_some();
+            pole_verb
+                || lex.change_verb(t).is_some()
                 || (lex.magnitude(t).is_some()
                     && !particle
                     && !lex.is_absolute_magnitude(t)
@@ -1329,6 +1334,24 @@ impl BuiltinReasoner {
             r.repeat = true;
             r.anchor = true;
         }
+        // "even more in that direction", "a bit further that way", "go on in the same direction":
+        // the last step again, whichever way it went ("more" was a step toward more).
+        for j in 1..toks.len() {
+            let way = matches!(toks[j - 1].as_str(), "that" | "same" | "this")
+                && matches!(toks[j].as_str(), "direction" | "way")
+                && !(j >= 2 && matches!(toks[j - 2].as_str(), "not" | "other" | "wrong"));
+            let on: Vec<usize> = (clause_start(&toks, j)..j)
+                .filter(|&k| matches!(toks[k].as_str(), "more" | "further" | "farther" | "going" | "continue" | "go"))
+                .collect();
+            if way && !on.is_empty() {
+                for k in on {
+                    consumed[k] = true;
+                }
+                r.repeat = true;
+                r.anchor = true;
+                r.that_way = true;
+            }
+        }
         // "repeat", "two more times": the last step again (the "more" is no intensity).
         for i in 0..toks.len() {
             if toks[i] == "repeat" {
@@ -2100,7 +2123,14 @@ impl BuiltinReasoner {
             }
             if matches!(w, "more" | "further") && self.changes_before(&toks, i) {
                 // "soften it a little more", "loosen it further": more of the change the verb
-                // asks for, not more intensity.
+                // asks for, not more intensity; "smooth it out more": a step of the pole word
+                // used as the verb.
+                let start = clause_start(&toks, i);
+                if toks.get(start + 1).is_some_and(|n| n == "it") {
+                    if let Some(s) = r.signals.iter_mut().rev().find(|s| s.word == toks[start] && !s.comparative) {
+                        *s = Signal::step(s.direction, s.word.clone(), s.rule.clone());
+                    }
+                }
                 r.anchor = true;
                 continue;
             }
@@ -2111,6 +2141,13 @@ impl BuiltinReasoner {
             }
             // "wipe down the table", "fold it up tighter": the verb's particle, no direction.
             if matches!(w, "up" | "down") && self.neutral_particle(&toks, i) {
+                continue;
+            }
+            // "halfway up", "halfway down", "a quarter of the way up": where along the range the
+            // share says ("up" was averaged in as a level of its own).
+            let along = |k: usize| matches!(toks[k].as_str(), "halfway" | "midway" | "partway");
+            let of_the_way = i >= 3 && toks[i - 1] == "way" && toks[i - 2] == "the" && toks[i - 3] == "of";
+            if (w == "up" && i >= 1 && (along(i - 1) || of_the_way)) || (w == "down" && i >= 1 && along(i - 1)) {
                 continue;
             }
             if let Some(sign) = lex.magnitude(w) {
@@ -2222,6 +2259,17 @@ impl BuiltinReasoner {
                         // ("the pressure is a bit low": the subject is the noun it speaks of.)
                         let subject = (clause_start(&toks, i)..i).rev().find_map(|k| lex.noun(&toks[k]));
                         let direction = subject.map_or(direction, |n| sign * n);
+                        // "that's plenty", "that's plenty firm", "it's plenty of pressure": enough.
+                        if w == "plenty" {
+                            let of = usize::from(next == Some("of"));
+                            if let Some(k) =
+                                Some(i + 1 + of).filter(|&k| toks.get(k).is_some_and(|t| self.pole_word(t).is_some()))
+                            {
+                                consumed[k] = true;
+                            }
+                            r.unchanged = true;
+                            continue;
+                        }
                         if enough.is_some() || self.praises(&toks) || i >= 1 && Self::nice_and(&toks, i - 1) {
                             if let Some(k) = enough {
                                 consumed[k] = true;
@@ -2359,7 +2407,9 @@ impl BuiltinReasoner {
             }
             // ("baby steps" are small steps, no thing handled with care.)
             let fragile = lex.is_fragile(w) && !matches!(next, Some("step" | "steps"));
-            if lex.is_harm(w) || fragile {
+            // ("scratch that": take the last change back.)
+            let retracts = r.undo && w == "scratch" && matches!(next, Some("that" | "this"));
+            if (lex.is_harm(w) || fragile) && !retracts {
                 // "careful, you'll scratch the table", "try not to tear it": a warning, a step
                 // toward less; "it won't break": no danger, a step toward more. Like a verb, it
                 // counts only when nothing else names a style. A thing handled with care ("like
