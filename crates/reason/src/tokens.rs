@@ -52,7 +52,13 @@ pub fn tokenize(prompt: &str) -> Vec<String> {
             prev = Some(c);
         }
         word.clear();
-        out.push(if STRETCHED.contains(&once.as_str()) { once } else { twice });
+        out.push(if STRETCHED.contains(&once.as_str()) {
+            once
+        } else if once == "realy" {
+            "really".to_string() // "reaaally"
+        } else {
+            twice
+        });
     };
     let chars: Vec<char> = prompt.chars().flat_map(char::to_lowercase).collect();
     for (k, &ch) in chars.iter().enumerate() {
@@ -135,23 +141,42 @@ fn once_more(mut toks: Vec<String>) -> Vec<String> {
 
 /// Words as people type them in a chat: degree words run together ("abit", "alittle", "alot"),
 /// "lil" and "tite" for "little" and "tight", "moar" and "les" for "more" and "less", and "lose" for "loose" after a word of degree or of
-/// being ("a bit lose", "more lose", "it's lose"; "don't lose contact" is the verb).
+/// being ("a bit lose", "more lose", "it's lose"; "don't lose contact" is the verb); "v gentle"
+/// and "firm af" for "very", "super duper" for "super", "w/o" for "without", "y so hard" for
+/// "why".
 fn chat_spellings(toks: Vec<String>) -> Vec<String> {
     // Words after which "lose" can only be the adjective.
     const LOOSE_AFTER: &[&str] = &[
         "more", "less", "too", "very", "so", "bit", "little", "quite", "really", "lot", "its", "is", "was", "are",
         "kinda", "pretty", "fairly", "nice",
     ];
-    if !toks
-        .iter()
-        .any(|t| matches!(t.as_str(), "abit" | "alittle" | "alot" | "lil" | "tite" | "lose" | "moar" | "les"))
-    {
+    if !toks.iter().any(|t| {
+        matches!(
+            t.as_str(),
+            "abit" | "alittle" | "alot" | "lil" | "tite" | "lose" | "moar" | "les" | "v" | "af" | "duper" | "w" | "y"
+        )
+    }) {
         return toks;
     }
-    let mut out: Vec<String> = Vec::with_capacity(toks.len() + 2);
-    for t in toks {
+    let n = toks.len();
+    let mut out: Vec<String> = Vec::with_capacity(n + 2);
+    let mut toks = toks.into_iter().enumerate().peekable();
+    while let Some((k, t)) = toks.next() {
         let prev = out.last().map(String::as_str);
+        let next = toks.peek().map(|(_, t)| t.as_str());
         match t.as_str() {
+            "v" if k + 1 < n && next != Some(CLAUSE) => out.push("very".into()),
+            "af" if prev.is_some_and(|p| p != CLAUSE) => {
+                let at = out.len() - 1;
+                out.insert(at, "very".into());
+            }
+            "duper" if prev == Some("super") => {}
+            "w" if next == Some("o") => {
+                toks.next();
+                out.push("without".into());
+            }
+            "w" if k + 1 < n => out.push("with".into()),
+            "y" if matches!(next, Some("so" | "is" | "are" | "did" | "do" | "does" | "r")) => out.push("why".into()),
             "abit" | "alittle" | "alot" => {
                 out.push("a".into());
                 out.push(t[1..].to_string());

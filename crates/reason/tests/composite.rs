@@ -746,3 +746,25 @@ fn an_earlier_style_by_its_place_is_the_whole_style_at_that_turn() {
         }
     }
 }
+
+/// "keep everything but go faster" after a pressure step holds the pressure and steps the speed
+/// (it repeated the pressure step: "keep … go" was read as "keep going"); on one style it holds.
+#[test]
+fn keep_everything_but_one_change_holds_the_rest() {
+    let r = BuiltinReasoner::default();
+    for (space, [_, s]) in spaces() {
+        let mut conv = SpaceConversation::new(space.clone());
+        conv.ask(&r, "lighter");
+        let before = conv.space.axes.iter().map(|a| a.context.current()).collect::<Vec<_>>();
+        for prompt in ["keep everything but go faster", "keep the rest but go faster"] {
+            let d = conv.clone().ask(&r, prompt);
+            assert_eq!(d.axes[0].z, before[0], "{prompt}: {}", d.explanation);
+            let moved = value(&space, 1, d.axes[1].z, s) - value(&space, 1, before[1], s);
+            assert!(moved > 0.05, "{prompt}: {}", d.explanation);
+        }
+        let mut one = Conversation::new(space.axes[0].context.clone());
+        one.ask(&r, "firmer");
+        let z = one.context.current();
+        assert_eq!(one.ask(&r, "keep everything but go faster").z, z);
+    }
+}

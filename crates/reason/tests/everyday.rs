@@ -3828,3 +3828,91 @@ fn never_mind_scratch_that_and_the_one_before_last() {
         }
     }
 }
+
+/// Chat shorthand: "v gentle" and "firm af" say "very" (were the plain level), "super duper soft"
+/// is "super soft", "w/o pressure" is without it (was unread), "y so hard" asks why it is so hard
+/// (a complaint; was the level), "reaaally hard" is "really hard".
+#[test]
+fn chat_shorthand_for_very_without_and_why() {
+    let r = BuiltinReasoner::default();
+    for (shorthand, meant) in [
+        ("v gentle", "very gentle"),
+        ("firm af", "very firm"),
+        ("super duper soft", "super soft"),
+        ("wipe w/o pressure", "wipe without pressure"),
+        ("y so hard", "why so hard"),
+        ("reaaally hard", "really hard"),
+        ("wipe w/ more pressure", "wipe with more pressure"),
+    ] {
+        for intense_at_max in [true, false] {
+            let ctx = context("wipe", intense_at_max).with_previous(Some(0.2));
+            let (a, b) = (r.decide(&ctx, shorthand), r.decide(&ctx, meant));
+            assert_eq!((a.z, a.kind), (b.z, b.kind), "{shorthand}: {} / {meant}: {}", a.explanation, b.explanation);
+            assert_ne!(a.kind, DecisionKind::Unchanged, "{shorthand}: {}", a.explanation);
+        }
+    }
+}
+
+/// "as much pressure as possible" is the top (was unread), "as little tension as you can" the
+/// bottom (was a plain "little"), "as much slack as it will take" the loosest; "as low as it
+/// goes", "as high as you can" are the ends of the height (were 85 %, a plain "low").
+#[test]
+fn as_much_of_the_axis_as_possible_and_as_low_as_it_goes_are_ends() {
+    assert_lands(
+        &BuiltinReasoner::default(),
+        &[
+            ("as much pressure as possible", "wipe", 1.0),
+            ("with as much force as you can", "wipe", 1.0),
+            ("as little pressure as possible", "wipe", 0.0),
+            ("as little tension as you can", "fold", 0.0),
+            ("as much slack as it will take", "fold", 0.0),
+            ("as much tension as possible", "fold", 1.0),
+            ("as low as it goes", "wipe", 1.0),
+            ("as high as you can", "wipe", 0.0),
+        ],
+    );
+}
+
+/// Little soil said of the surface ("it's just dusty", "it's only a little dirty", "it's barely
+/// dirty") asks for a lighter wipe (was a step toward more, "barely" a complaint of too little
+/// contact); dirt said plainly, and cloth left a little wrinkled, are still work left undone.
+#[test]
+fn little_soil_asks_for_less_and_plain_dirt_for_more() {
+    let r = BuiltinReasoner::default();
+    assert_steps(
+        &r,
+        &[
+            ("it's just dusty", "wipe", -1.0),
+            ("it's only a little dirty", "wipe", -1.0),
+            ("the table is only slightly dirty", "wipe", -1.0),
+            ("it's barely dirty", "wipe", -1.0),
+            ("it's dirty", "wipe", 1.0),
+            ("there's just one spot left", "wipe", 1.0),
+            ("it's only a little wrinkled", "fold", 1.0),
+            ("you're barely touching it", "wipe", 1.0),
+        ],
+    );
+}
+
+/// A dislike of how it is now asks for the other way: "I hate how loose it is", "I dislike how
+/// tight it is", "I hate loose folds" (each was the level it names), "I don't like that it's
+/// loose" (was the level); "I love that it's loose" is no complaint.
+#[test]
+fn dislikes_of_how_it_is_now_ask_for_the_other_way() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("fold", intense_at_max);
+        let at = |p: &str| moved(&ctx, r.decide(&ctx, p).z, intense_at_max);
+        for (prompt, want) in [
+            ("I hate how loose it is", 1.0),
+            ("I hate it this loose", 1.0),
+            ("I hate loose folds", 1.0),
+            ("I dislike how tight it is", -1.0),
+            ("I don't like that it's loose", 1.0),
+            ("I hate that it's so loose", 1.0),
+            ("I love that it's loose", -1.0),
+        ] {
+            assert!(at(prompt) * want >= 0.15, "{prompt}: {}", r.decide(&ctx, prompt).explanation);
+        }
+    }
+}

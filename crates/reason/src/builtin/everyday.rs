@@ -109,6 +109,36 @@ impl BuiltinReasoner {
             }
             k += 1;
         }
+        // "as much pressure as possible", "as little tension as you can": the end of the noun, as
+        // "maximum pressure possible" (the first was unread, the second a plain "little").
+        let mut k = 0;
+        while k + 4 < toks.len() {
+            let amount = match toks[k + 1].as_str() {
+                "much" | "many" => Some("maximum"),
+                "little" | "few" => Some("minimum"),
+                _ => None,
+            };
+            if let Some(end) = amount.filter(|_| {
+                toks[k] == "as" && self.lexicon.noun(&toks[k + 2]).is_some() && {
+                    let mut probe = vec!["as".to_string(), "x".to_string()];
+                    probe.extend(toks[k + 3..].iter().cloned());
+                    Self::as_possible(&probe, 1)
+                }
+            }) {
+                toks.splice(k..k + 2, [end.to_string()]);
+                toks.remove(k + 2);
+            }
+            k += 1;
+        }
+        // "I hate how loose it is", "I dislike it this tight": "don't like" (the level itself was
+        // read as asked for).
+        let mut k = 0;
+        while k < toks.len() {
+            if matches!(toks[k].as_str(), "hate" | "hated" | "dislike" | "disliked" | "detest") {
+                toks.splice(k..=k, ["dont".to_string(), "like".to_string()]);
+            }
+            k += 1;
+        }
         // "enough with the pressure", "enough of the tension already": less of it (was kept).
         let mut i = 0;
         while i + 2 < toks.len() {

@@ -665,7 +665,13 @@ impl BuiltinReasoner {
             }
             _ => return false,
         };
-        before[..before.len() - subject_len].iter().all(|w| INTERJECTIONS.contains(&w.as_str()))
+        let lead = &before[..before.len() - subject_len];
+        // "I don't like that it's loose", "I can't stand how tight it is": a dislike of what it
+        // is now.
+        let dislike = matches!(lead.last().map(String::as_str), Some("that" | "how"))
+            && lead.iter().any(|w| matches!(w.as_str(), "dont" | "cant" | "not" | "never"))
+            && lead.iter().any(|w| matches!(w.as_str(), "like" | "stand"));
+        dislike || lead.iter().all(|w| INTERJECTIONS.contains(&w.as_str()))
     }
 
     /// "nice and tight", "good and firm": the word before the "and" at `k` praises the one after.
@@ -768,7 +774,7 @@ impl BuiltinReasoner {
 
     /// "as firm as possible", "as gently as you can", "as hard as it will go", "as hard as you
     /// safely can" (an adverb before the verb).
-    fn as_possible(toks: &[String], i: usize) -> bool {
+    pub(super) fn as_possible(toks: &[String], i: usize) -> bool {
         let before = i.checked_sub(1).map(|j| toks[j].as_str()) == Some("as");
         let after = toks.get(i + 1).map(String::as_str) == Some("as");
         let then = toks.get(i + 2).map(String::as_str);
@@ -1543,15 +1549,27 @@ impl BuiltinReasoner {
                     _ => false,
                 };
             // "keep it the same", "keep everything as it is", "keep going like this": hold the
-            // style (were a repeat of the last step).
+            // style (were a repeat of the last step; so was "keep everything but go faster").
             let held_so = w == "keep" && {
                 let rest: Vec<&str> = toks[i + 1..]
                     .iter()
                     .map(String::as_str)
                     .take_while(|t| !matches!(*t, CLAUSE | "but" | "and" | "then"))
                     .collect();
+                // ("keep everything but go faster", "keep the rest": hold what is not named.)
                 rest.iter().any(|t| {
-                    matches!(*t, "same" | "unchanged" | "constant" | "steady" | "stable" | "consistent" | "is")
+                    matches!(
+                        *t,
+                        "same"
+                            | "unchanged"
+                            | "constant"
+                            | "steady"
+                            | "stable"
+                            | "consistent"
+                            | "is"
+                            | "everything"
+                            | "rest"
+                    )
                 }) || rest.windows(2).any(|p| p[0] == "like" && matches!(p[1], "this" | "that"))
             };
             if keeps_noun || holds || held_so {
@@ -1960,6 +1978,11 @@ impl BuiltinReasoner {
                 }
                 // "you're barely touching it", "there's hardly any pressure": what it does now is
                 // too little, a step toward more.
+                // ("it's barely dirty": little left to do, read with the dirt.)
+                let dirt_next = next.is_some_and(|n| lex.is_unfinished(n));
+                if matches!(w, "barely" | "hardly" | "scarcely") && dirt_next {
+                    continue;
+                }
                 if matches!(w, "barely" | "hardly" | "scarcely") && Self::describes_now(&toks, i) && !negated {
                     let rule = "complaint (it is \"barely\" doing it now): a step toward more";
                     r.signals.push(Signal::step(-direction, format!("{} {w}", toks[i - 1]), rule.into()));
@@ -2289,21 +2312,23 @@ impl BuiltinReasoner {
                     r.signals.push(Signal { q, direction, comparative: false, word: w.to_string(), rule });
                     continue;
                 }
-                let (q, comparative) = if lex.is_extreme(w) {
-                    if negated {
-                        // "as firm as possible but not max", "don't use maximum pressure": just
-                        // short of that end, like "not the firmest".
-                        (q_of(-direction, 0.6), false)
-                    } else if self.short_of_end(&toks, i) {
-                        (q_of(direction, 0.8), false) // "nearly maximum pressure"
+                // ("as low as it goes", "as high as possible": the end, like "the lowest".)
+                let (q, comparative) =
+                    if lex.is_extreme(w) || lex.is_absolute_magnitude(w) && Self::as_possible(&toks, i) {
+                        if negated {
+                            // "as firm as possible but not max", "don't use maximum pressure": just
+                            // short of that end, like "not the firmest".
+                            (q_of(-direction, 0.6), false)
+                        } else if self.short_of_end(&toks, i) {
+                            (q_of(direction, 0.8), false) // "nearly maximum pressure"
+                        } else {
+                            (q_of(direction, 1.0), false)
+                        }
+                    } else if lex.is_absolute_magnitude(w) {
+                        (q_of(direction, 0.7 * self.degree_before(&toks, i)), false)
                     } else {
-                        (q_of(direction, 1.0), false)
-                    }
-                } else if lex.is_absolute_magnitude(w) {
-                    (q_of(direction, 0.7 * self.degree_before(&toks, i)), false)
-                } else {
-                    (q_of(direction, 0.6), true)
-                };
+                        (q_of(direction, 0.6), true)
+                    };
                 let rule = if noun != 1.0 || self.head_noun(&toks, i).is_some() {
                     "magnitude with an axis noun"
                 } else if lex.is_spatial(w) {
@@ -2445,6 +2470,24 @@ impl BuiltinReasoner {
                     before[k + 1..].iter().any(|t| lex.is_negation(t))
                         && !matches!(before.get(k + 1).map(String::as_str), Some("much" | "many" | "far"))
                 });
+                // "it's just dusty", "the table is only a little dirty": little to do, a step
+                // toward less (was toward more).
+                let said = before.iter().rposition(|t| matches!(t.as_str(), "is" | "its" | "thats" | "are" | "looks"));
+                let minor = said.is_some_and(|k| {
+                    let between = &before[k + 1..];
+                    let slight = |t: &str| matches!(t, "just" | "only" | "slightly" | "barely" | "mildly" | "hardly");
+                    between.iter().any(|t| slight(t))
+                        && between.iter().all(|t| slight(t) || matches!(t.as_str(), "a" | "little" | "bit" | "tad"))
+                });
+                // (Of soil on a surface only: "it's only a little wrinkled" is still work left.)
+                let of_cloth = ["wrinkl", "unrav", "unfold", "slip", "slid", "undone", "apart", "missed"]
+                    .iter()
+                    .any(|p| w.starts_with(p));
+                if minor && !of_cloth && self.negation_before(&toks, i) == Negation::None && !praise {
+                    let rule = "little left to do (\"it's only a little dirty\"): a step toward less";
+                    r.verbs.push(Signal::step(-1.0, w.to_string(), rule.into()));
+                    continue;
+                }
                 if (self.negation_before(&toks, i) == Negation::None || purpose) && !praise {
                     let rule = if purpose {
                         "what the work is to prevent (\"so it doesn't come apart\"): a step toward more"
