@@ -746,9 +746,13 @@ impl BuiltinReasoner {
     fn change_to_level(&self, prompt: &str) -> Option<(String, String)> {
         let toks = tokenize(prompt);
         let lex = &self.lexicon;
-        let verb = toks.iter().position(|t| {
+        // ("back off to 60"; "back to where we started" is an earlier style.)
+        let verb = toks.iter().enumerate().position(|(k, t)| {
+            let retreat =
+                lex.is_retreat_verb(t) && !(t.as_str() == "back" && toks.get(k + 1).is_some_and(|n| n == "to"));
             lex.change_verb(t).is_some()
                 || lex.is_control_verb(t)
+                || retreat
                 || lex.magnitude(t).is_some_and(|_| !lex.is_absolute_magnitude(t))
                     && !matches!(t.as_str(), "more" | "less" | "most" | "least" | "little" | "all" | "no" | "zero")
         })?;
@@ -958,7 +962,34 @@ impl BuiltinReasoner {
                 return Some(d);
             }
         }
-        None
+        // "too much, go to 40%", "too hard, make it a 3": a level said by a number after a
+        // complaint or a step is where to go (it was averaged with the step, or left out).
+        self.number_after_a_step(ctx, prompt, depth)
+    }
+
+    /// The level a number names in a prompt's last clause, when what comes before it is a step
+    /// or a complaint ("that's too soft, set it to 7", "a bit much. back off to around 60").
+    fn number_after_a_step(&self, ctx: &StyleContext, prompt: &str, depth: usize) -> Option<Decision> {
+        let toks = tokenize(prompt);
+        let cut = toks.iter().rposition(|t| t == CLAUSE).filter(|&k| k > 0 && k + 1 < toks.len())?;
+        let tail = &toks[cut + 1..];
+        let numbered = (0..tail.len()).any(|k| tail[k].ends_with('%') || crate::phrases::number_at(tail, k).is_some());
+        if !numbered {
+            return None;
+        }
+        let level = self.decide_rewritten(ctx, &clause_text(tail), depth + 1);
+        let by_number = level
+            .rule
+            .as_deref()
+            .is_some_and(|r| ["percentage", "number", "rating", "level with no scale"].iter().any(|w| r.contains(w)));
+        if level.kind != DecisionKind::Absolute || !by_number {
+            return None;
+        }
+        let head = clause_text(&toks[..cut]);
+        (self.decide_rewritten(ctx, &head, depth + 1).kind == DecisionKind::Relative).then(|| Decision {
+            explanation: format!("read the level after \"{head}\": {}", level.explanation),
+            ..level
+        })
     }
 
     /// [`Self::decide_words`] of a prompt read as it is, word by word.

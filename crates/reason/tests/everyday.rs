@@ -3751,6 +3751,9 @@ fn enough_full_effort_pole_verbs_and_numbers_said_loosely() {
         &r,
         &[
             ("give it your all", "wipe", 0.85),
+            ("fold it military style", "fold", 0.85),
+            ("a hospital corner fold", "fold", 0.85),
+            ("fold it so it looks store-bought", "fold", 0.85),
             ("with all your might", "wipe", 0.85),
             ("go at it gently", "wipe", 0.15),
             ("hammer it", "wipe", 0.9),
@@ -3914,5 +3917,81 @@ fn dislikes_of_how_it_is_now_ask_for_the_other_way() {
         ] {
             assert!(at(prompt) * want >= 0.15, "{prompt}: {}", r.decide(&ctx, prompt).explanation);
         }
+    }
+}
+
+/// A level said by a number after a complaint or a step is where to go ("too much, go to 40%"
+/// averaged the two, "that's too soft, set it to 8" left the 8 out); "back off to around 60" is
+/// the 60 (was a step back); "the full range" names no level (it was the top).
+#[test]
+fn a_number_after_a_complaint_is_the_level_and_the_full_range_is_none() {
+    assert_lands(
+        &BuiltinReasoner::default(),
+        &[
+            ("too much, go to 40%", "wipe", 0.4),
+            ("too hard, make it a 2", "wipe", 0.2),
+            ("that's too soft, set it to 8", "wipe", 0.8),
+            ("firmer, like 70%", "wipe", 0.7),
+            ("looser, 3 out of 10", "fold", 0.3),
+            ("too tight. 2", "fold", 0.2),
+            ("back off to around 60", "wipe", 0.6),
+            ("that's a bit much. back off to around 60", "wipe", 0.6),
+            ("I want to see the full range: start with the lightest possible.", "wipe", 0.0),
+        ],
+    );
+    let r = BuiltinReasoner::default();
+    let ctx = context("wipe", true);
+    assert_eq!(r.decide(&ctx, "use the full range").kind, DecisionKind::Unchanged);
+    assert_eq!(r.decide(&ctx, "back off to avoid scratching").kind, DecisionKind::Relative);
+}
+
+/// A share before "below"/"above"/"over" sizes the step from the level named ("10% below the
+/// max" was 20 % below it, "40% over medium" 66 %); "twice as firm as now", "half as hard as
+/// before" are large steps from the style now (were kept, as "as firm as before" is).
+#[test]
+fn shares_from_a_level_and_twice_as_firm_as_now() {
+    let r = BuiltinReasoner::default();
+    assert_lands(
+        &r,
+        &[
+            ("10% below the max", "wipe", 0.9),
+            ("about 10% below the max", "fold", 0.9),
+            ("30% above the minimum", "wipe", 0.3),
+            ("40% over medium", "fold", 0.9),
+            ("10% below the middle", "wipe", 0.4),
+        ],
+    );
+    assert_steps(
+        &r,
+        &[
+            ("twice as firm as now", "wipe", 1.0),
+            ("half as hard as before", "wipe", -1.0),
+            ("half as tight as it is now", "fold", -1.0),
+            ("twice as loose as now", "fold", -1.0),
+        ],
+    );
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        let (twice, once) = (r.decide(&ctx, "twice as firm as now"), r.decide(&ctx, "firmer"));
+        assert!(moved(&ctx, twice.z, intense_at_max) > moved(&ctx, once.z, intense_at_max), "{}", twice.explanation);
+        assert_eq!(r.decide(&ctx, "as firm as before").kind, DecisionKind::Unchanged);
+    }
+}
+
+/// "go back halfway" after a step takes half of it back (was the middle of the range); "that's
+/// the sweet spot" keeps the style (was a spot left unwiped, a step toward more).
+#[test]
+fn back_halfway_and_the_sweet_spot() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        let before = conv.ask(&r, "tighter").z;
+        let after = conv.ask(&r, "tighter").z;
+        for prompt in ["go back halfway", "too far, go back halfway"] {
+            let d = conv.clone().ask(&r, prompt);
+            assert!((d.z - 0.5 * (before + after)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+        let d = conv.clone().ask(&r, "that's the sweet spot");
+        assert_eq!((d.z, d.kind), (after, DecisionKind::Unchanged), "{}", d.explanation);
     }
 }

@@ -153,11 +153,13 @@ impl BuiltinReasoner {
             }
             i += 1;
         }
-        // "halfway back", "part of the way back": back a bit, half of the way.
+        // "halfway back", "go back halfway", "part of the way back": back a bit, half of the way.
         let mut i = 0;
         while i + 1 < toks.len() {
             let part = match toks[i..].iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
                 ["halfway" | "partway" | "midway", "back", ..] => 2,
+                // ("go back halfway", "back partway")
+                ["back", "halfway" | "partway", ..] => 2,
                 ["half" | "part", "way", "back", ..] => 3,
                 ["part" | "half", "of", "the", "way", "back", ..] => 5,
                 _ => 0,

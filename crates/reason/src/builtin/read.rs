@@ -1793,7 +1793,10 @@ impl BuiltinReasoner {
                 // "increase the pressure by 20%", "lighter by a third".
                 let before = start.checked_sub(1);
                 let by = before.is_some_and(|j| toks[j] == "by");
-                let comparative = toks.get(after).is_some_and(|n| self.comparative_word(n));
+                // ("10% below the max", "30% above the minimum": the size of the step from it.)
+                let comparative = toks.get(after).is_some_and(|n| {
+                    self.comparative_word(n) || matches!(n.as_str(), "below" | "above" | "under" | "over")
+                });
                 if by || comparative {
                     // "reduce it by half": halve it, a large step (as "halve it"), not half the range.
                     if by && w == "half" {
@@ -1967,10 +1970,17 @@ impl BuiltinReasoner {
                 }
                 let negation = self.negation_before(&toks, i);
                 let negated = negation != Negation::None;
+                // ("twice as firm as now", "half as hard as before": the large step above, from
+                // the style now; they were kept.)
+                let multiplied = matches!(times, Some("twice" | "double" | "thrice" | "half"));
                 if !negated && Self::as_before(&toks, i) {
-                    r.unchanged = true;
                     consumed[i + 1] = true;
-                    continue;
+                    if multiplied {
+                        r.anchor = true;
+                    } else {
+                        r.unchanged = true;
+                        continue;
+                    }
                 }
                 // "barely above medium": how far past the level, read with the level.
                 if matches!(w, "barely" | "hardly") && matches!(next, Some("above" | "over" | "below" | "under")) {
@@ -2107,7 +2117,9 @@ impl BuiltinReasoner {
                     // below average" is the plain reading, a sixth of the range.)
                     let side_at = if prev == Some("the") { i.saturating_sub(2) } else { i.saturating_sub(1) };
                     let qualifier = side_at.checked_sub(1).map(|j| toks[j].as_str());
+                    // ("40% over medium": the share said before it.)
                     let strength = match qualifier {
+                        _ if r.step.is_some() => 2.0 * r.step.unwrap_or_default(),
                         Some("just" | "barely") => 2.0 * lex.step_small,
                         Some(q) if q == "well" || lex.is_large_step(q) => 2.0 * lex.step_large,
                         _ => 0.33,
@@ -2188,6 +2200,10 @@ impl BuiltinReasoner {
                 }
                 if w == "down" && prev.is_some_and(|p| matches!(p, "press" | "push" | "bear" | "pressing" | "pushing"))
                 {
+                    continue;
+                }
+                // "show me the full range", "the whole scale": all of it, no level.
+                if matches!(w, "full" | "whole" | "entire") && matches!(next, Some("range" | "spectrum" | "scale")) {
                     continue;
                 }
                 if w == "all" && prev == Some("at") {
