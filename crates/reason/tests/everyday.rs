@@ -3745,6 +3745,10 @@ fn enough_full_effort_pole_verbs_and_numbers_said_loosely() {
             ("smooth it out more", "fold", -1.0),
             ("crank the tension", "fold", 1.0),
             ("crank the tension down", "fold", -1.0),
+            ("with more care", "wipe", -1.0),
+            ("with less care", "wipe", 1.0),
+            ("beef it up", "wipe", 1.0),
+            ("beef up the tension", "fold", 1.0),
         ],
     );
     assert_lands(
@@ -3878,7 +3882,8 @@ fn as_much_of_the_axis_as_possible_and_as_low_as_it_goes_are_ends() {
 
 /// Little soil said of the surface ("it's just dusty", "it's only a little dirty", "it's barely
 /// dirty") asks for a lighter wipe (was a step toward more, "barely" a complaint of too little
-/// contact); dirt said plainly, and cloth left a little wrinkled, are still work left undone.
+/// contact); dirt said plainly, and cloth left a little wrinkled, are still work left undone;
+/// "the middle needs more pressure" speaks of the table's middle (was the range's, averaged in).
 #[test]
 fn little_soil_asks_for_less_and_plain_dirt_for_more() {
     let r = BuiltinReasoner::default();
@@ -3893,8 +3898,12 @@ fn little_soil_asks_for_less_and_plain_dirt_for_more() {
             ("there's just one spot left", "wipe", 1.0),
             ("it's only a little wrinkled", "fold", 1.0),
             ("you're barely touching it", "wipe", 1.0),
+            // the middle of the table, not of the range
+            ("the middle needs more pressure", "wipe", 1.0),
+            ("the center is still dirty", "wipe", 1.0),
         ],
     );
+    assert_lands(&r, &[("the middle is fine", "wipe", 0.5)]);
 }
 
 /// A dislike of how it is now asks for the other way: "I hate how loose it is", "I dislike how

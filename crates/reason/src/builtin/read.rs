@@ -141,6 +141,8 @@ const INTERJECTIONS: &[&str] =
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
 const NOW_AUX: &[&str] = &["is", "are", "was", "were"];
+/// Words that praise what they follow ("the middle is fine").
+const PRAISE: &[&str] = &["fine", "good", "great", "perfect", "ok", "okay", "better", "best", "nice", "right"];
 /// Things a task uses or covers whose amount no style sets ("cover more area", "less water").
 const NOT_A_STYLE: &[&str] = &[
     "area",
@@ -2134,6 +2136,16 @@ impl BuiltinReasoner {
                 } else if (1..=2).any(|b| i.checked_sub(b).is_some_and(|j| toks[j] == "than")) {
                     // "firmer than normal": the comparative is measured from the middle
                     r.from_midpoint = true;
+                } else if matches!(w, "middle" | "center" | "centre")
+                    && prev == Some("the")
+                    && (matches!(
+                        next,
+                        Some("needs" | "need" | "could" | "should" | "has" | "still" | "wants" | "requires")
+                    ) || matches!(next, Some("is" | "looks"))
+                        && toks.get(i + 2).is_some_and(|t| !PRAISE.contains(&t.as_str())))
+                {
+                    // "the middle needs more pressure", "the center is still dirty": a place, the
+                    // subject of what follows (was the middle of the range averaged in).
                 } else if side == Some("in")
                     && matches!(w, "middle" | "center" | "centre")
                     && (clause_start(&toks, i)..i).any(|k| self.in_progress(&toks, k))
