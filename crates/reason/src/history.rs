@@ -158,7 +158,16 @@ pub(crate) fn asks_undo(toks: &[String]) -> bool {
         "worse" => {
             matches!(w(i + 1), "" | CLAUSE | "now" | "than") && {
                 let said = |k: usize| matches!(w(k), "was" | "thats" | "is" | "got" | "its" | "made" | "getting");
-                i > 0 && said(i - 1) || i > 1 && said(i - 2) && matches!(w(i - 1), "it" | "even" | "much" | "way")
+                // ("worse", "even worse", "ugh, much worse": said alone, of the last change)
+                let alone = toks[..i].iter().all(|t| {
+                    matches!(
+                        t.as_str(),
+                        CLAUSE | "even" | "much" | "way" | "far" | "ugh" | "no" | "nope" | "oh" | "hmm"
+                    )
+                });
+                alone
+                    || i > 0 && said(i - 1)
+                    || i > 1 && said(i - 2) && matches!(w(i - 1), "it" | "even" | "much" | "way")
             }
         }
         // "like it was two steps ago", "how it was a few changes ago".
@@ -263,6 +272,7 @@ pub(crate) fn step_was_off(toks: &[String]) -> Option<(bool, f64)> {
     let under = matches!(
         core,
         ["not", "enough"]
+            | ["undershot" | "undershoot" | "underdid" | "underdone" | "undercorrected"]
             | ["not", "far" | "quite" | "big", "enough"]
             | ["too", "little" | "small"]
             | ["didnt", "go", "far", "enough"]

@@ -4004,3 +4004,24 @@ fn back_halfway_and_the_sweet_spot() {
         assert_eq!((d.z, d.kind), (after, DecisionKind::Unchanged), "{}", d.explanation);
     }
 }
+
+/// "worse", "even worse", "ugh, much worse" said alone after a change take it back (were kept,
+/// as "that was worse" already did); "undershot", "underdid it" take the step again, as "not far
+/// enough" does (were unread).
+#[test]
+fn worse_alone_undoes_and_undershot_goes_further() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let mut conv = reason::Conversation::new(context("fold", intense_at_max));
+        let before = conv.context.current();
+        let after = conv.ask(&r, "tighter").z;
+        for prompt in ["worse", "even worse", "ugh, much worse"] {
+            let d = conv.clone().ask(&r, prompt);
+            assert_eq!(d.z, before, "{prompt}: {}", d.explanation);
+        }
+        for prompt in ["undershot", "underdid it", "you undershot"] {
+            let d = conv.clone().ask(&r, prompt);
+            assert!((d.z - (2.0 * after - before)).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+}
