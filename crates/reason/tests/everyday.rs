@@ -4025,3 +4025,21 @@ fn worse_alone_undoes_and_undershot_goes_further() {
         }
     }
 }
+
+/// "the same but on the other side", "the other side of the table" name a place (went to the
+/// other end of the range); "the other side of the range", "the other end" still do.
+#[test]
+fn the_other_side_of_the_table_is_a_place_not_an_end() {
+    let r = BuiltinReasoner::default();
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max).with_previous(Some(-0.7));
+        for prompt in ["the same but on the other side", "the other side of the table"] {
+            let d = r.decide(&ctx, prompt);
+            assert_eq!(d.z, ctx.current(), "{prompt}: {}", d.explanation);
+        }
+        for prompt in ["the other side of the range", "the other end"] {
+            let d = r.decide(&ctx, prompt);
+            assert!((d.z - ctx.current()).abs() > 1.0, "{prompt}: {}", d.explanation);
+        }
+    }
+}

@@ -1585,7 +1585,12 @@ impl BuiltinReasoner {
             // ("the other direction", "wrong way", "reverse that", "not that way")
             let way = matches!(next, Some("way" | "direction"));
             let not_that_way = w == "not" && next == Some("that") && toks.get(i + 2).is_some_and(|t| t == "way");
-            let end = matches!(next, Some("end" | "extreme" | "side" | "ends" | "extremes"));
+            // ("on the other side", "the other side of the table": a place, not an end.)
+            let place = next == Some("side")
+                && (i >= 2 && matches!(toks[i - 2].as_str(), "on" | "at" | "from")
+                    || toks.get(i + 2).is_some_and(|t| t == "of")
+                        && !toks.get(i + 4).is_some_and(|t| matches!(t.as_str(), "range" | "scale" | "spectrum")));
+            let end = matches!(next, Some("end" | "extreme" | "side" | "ends" | "extremes")) && !place;
             if matches!(w, "other" | "opposite") && end {
                 r.other_end = true;
             } else if w == "opposite"
