@@ -4043,3 +4043,36 @@ fn the_other_side_of_the_table_is_a_place_not_an_end() {
         }
     }
 }
+
+/// Formal requests: "by a small amount" is a small step, "by a large amount" a large one (each
+/// read "small"/"large" as a level and averaged it in), "by a moderate amount" a normal one;
+/// "apply pressure at 40 percent" is the 40 % ("apply pressure", a step toward more, was averaged
+/// with it), while "apply pressure" alone stays that step.
+#[test]
+fn steps_by_an_amount_and_pressure_applied_at_a_level() {
+    let r = BuiltinReasoner::default();
+    let lex = r.lexicon();
+    let (small, normal, large) = (lex.step_small, lex.step_normal, lex.step_large);
+    for intense_at_max in [true, false] {
+        let ctx = context("wipe", intense_at_max);
+        for (prompt, want) in [
+            ("decrease the pressure by a small amount", -small),
+            ("reduce it by a tiny amount", -small),
+            ("increase it by a moderate amount", normal),
+            ("lower the pressure by a significant amount", -large),
+            ("Increase the intensity by a large amount.", large),
+        ] {
+            let d = r.decide(&ctx, prompt);
+            assert!((moved(&ctx, d.z, intense_at_max) - want).abs() < 1e-9, "{prompt}: {}", d.explanation);
+        }
+    }
+    assert_lands(
+        &r,
+        &[
+            ("apply pressure at 40 percent", "wipe", 0.4),
+            ("apply pressure of 7 out of 10", "wipe", 0.7),
+            ("use tension around 30%", "fold", 0.3),
+        ],
+    );
+    assert_steps(&r, &[("apply pressure", "wipe", 1.0)]);
+}

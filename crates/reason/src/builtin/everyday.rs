@@ -139,6 +139,43 @@ impl BuiltinReasoner {
             }
             k += 1;
         }
+        // "decrease the pressure by a small amount", "increase it by a large margin": a small or a
+        // large step ("small" and "large" were read as levels, averaged in); "by a moderate
+        // amount" a plain one.
+        let mut k = 0;
+        while k + 3 < toks.len() {
+            if toks[k] == "by" && toks[k + 1] == "a" && matches!(toks[k + 3].as_str(), "amount" | "margin" | "degree") {
+                let with: Option<&[&str]> = match toks[k + 2].as_str() {
+                    "small" | "little" | "slight" | "tiny" | "minor" | "modest" => Some(&["a", "little"]),
+                    "large" | "big" | "great" | "significant" | "substantial" | "considerable" | "huge" | "wide" => {
+                        Some(&["a", "lot"])
+                    }
+                    "moderate" | "fair" | "reasonable" | "medium" | "normal" => Some(&[]),
+                    _ => None,
+                };
+                if let Some(with) = with {
+                    toks.splice(k..k + 4, with.iter().map(|w| w.to_string()));
+                }
+            }
+            k += 1;
+        }
+        // "apply pressure at 40 percent": the level said ("apply pressure", a set phrase of a step
+        // toward more, was averaged with it).
+        let mut k = 0;
+        while k + 2 < toks.len() {
+            let level_after = || {
+                toks[k + 2..]
+                    .iter()
+                    .take_while(|t| t.as_str() != CLAUSE)
+                    .enumerate()
+                    .any(|(j, t)| t.ends_with('%') || crate::phrases::number_at(&toks[k + 2..], j).is_some())
+            };
+            if matches!(toks[k].as_str(), "apply" | "use") && self.lexicon.noun(&toks[k + 1]).is_some() && level_after()
+            {
+                toks.remove(k);
+            }
+            k += 1;
+        }
         // "enough with the pressure", "enough of the tension already": less of it (was kept).
         let mut i = 0;
         while i + 2 < toks.len() {
