@@ -50,8 +50,7 @@ pub(crate) fn recall_at(toks: &[String]) -> Option<(Recall, usize)> {
             if i > 0
                 && w(i - 1) == "the"
                 && (THING.contains(&w(i + 1)) || matches!(w(i + 1), "" | CLAUSE))
-                && !(i > 1
-                    && matches!(w(i - 2), "forget" | "ignore" | "scratch" | "cancel" | "disregard" | "undo")) =>
+                && !(i > 1 && (RETRACTS.contains(&w(i - 2)) || w(i - 2) == "undo")) =>
         {
             Some(Recall::Last)
         }
@@ -130,12 +129,12 @@ pub(crate) fn asks_undo(toks: &[String]) -> bool {
         "nevermind" => true,
         "mind" => i > 0 && w(i - 1) == "never" && matches!(w(i + 1), "" | CLAUSE | "that" | "then" | "please"),
         // (Said as a request, first in its clause: "you'll scratch it" is a warning.)
-        "scratch" | "forget" | "ignore" | "disregard" | "cancel"
-            if i == 0
+        r if RETRACTS.contains(&r)
+            && (i == 0
                 || matches!(
                     w(i - 1),
                     CLAUSE | "no" | "actually" | "wait" | "ok" | "okay" | "oh" | "just" | "please" | "hmm" | "sorry"
-                ) =>
+                )) =>
         {
             let ends = |k: usize| matches!(w(k), "" | CLAUSE | "please" | "then");
             matches!(w(i + 1), "that" | "this") && ends(i + 2)
@@ -171,10 +170,7 @@ pub(crate) fn asks_undo(toks: &[String]) -> bool {
             }
         }
         // "like it was two steps ago", "how it was a few changes ago".
-        "ago" => {
-            i > 0
-                && matches!(w(i - 1), "step" | "steps" | "change" | "changes" | "turn" | "turns" | "prompts" | "tries")
-        }
+        "ago" => i > 0 && CHANGES.contains(&w(i - 1)),
         // "the one before that", "the setting before this", "the one before was better", "the
         // one from before", "it was better before".
         "before" => {
@@ -419,6 +415,9 @@ pub(crate) fn undo_count(toks: &[String]) -> usize {
     });
     counted.or_else(|| times_said(toks)).unwrap_or(1)
 }
+
+/// Verbs that take back what was said ("scratch that", "forget the last one").
+const RETRACTS: &[&str] = &["scratch", "forget", "ignore", "disregard", "cancel"];
 
 /// Words that count changes ("two steps", "3 changes").
 const CHANGES: &[&str] = &["steps", "changes", "step", "change", "turns", "turn", "prompts", "tries"];

@@ -141,8 +141,6 @@ const INTERJECTIONS: &[&str] =
 pub(crate) const NOW_SUBJECTS: &[&str] = &["youre", "its", "theyre"];
 /// Auxiliaries of such a description ("the cloth is barely moving").
 const NOW_AUX: &[&str] = &["is", "are", "was", "were"];
-/// Words that praise what they follow ("the middle is fine").
-const PRAISE: &[&str] = &["fine", "good", "great", "perfect", "ok", "okay", "better", "best", "nice", "right"];
 /// Things a task uses or covers whose amount no style sets ("cover more area", "less water").
 const NOT_A_STYLE: &[&str] = &[
     "area",
@@ -2125,10 +2123,10 @@ impl BuiltinReasoner {
                     let side_at = if prev == Some("the") { i.saturating_sub(2) } else { i.saturating_sub(1) };
                     let qualifier = side_at.checked_sub(1).map(|j| toks[j].as_str());
                     // ("40% over medium": the share said before it.)
-                    let strength = match qualifier {
-                        _ if r.step.is_some() => 2.0 * r.step.unwrap_or_default(),
-                        Some("just" | "barely") => 2.0 * lex.step_small,
-                        Some(q) if q == "well" || lex.is_large_step(q) => 2.0 * lex.step_large,
+                    let strength = match (r.step, qualifier) {
+                        (Some(step), _) => 2.0 * step,
+                        (None, Some("just" | "barely")) => 2.0 * lex.step_small,
+                        (None, Some(q)) if q == "well" || lex.is_large_step(q) => 2.0 * lex.step_large,
                         _ => 0.33,
                     };
                     r.signals.push(Signal {
@@ -2147,7 +2145,7 @@ impl BuiltinReasoner {
                         next,
                         Some("needs" | "need" | "could" | "should" | "has" | "still" | "wants" | "requires")
                     ) || matches!(next, Some("is" | "looks"))
-                        && toks.get(i + 2).is_some_and(|t| !PRAISE.contains(&t.as_str())))
+                        && toks.get(i + 2).is_some_and(|t| !lex.is_unchanged(t)))
                 {
                     // "the middle needs more pressure", "the center is still dirty": a place, the
                     // subject of what follows (was the middle of the range averaged in).
